@@ -1,0 +1,64 @@
+"""The one error family of kinsolve.
+
+Solvers and loaders raise these; only the command-line edge turns them into a
+message and an exit status (input errors: 2, a wrong answer key or methods that
+disagree: 1).
+"""
+from __future__ import annotations
+
+
+class KinsolveError(Exception):
+    """Base of every error kinsolve raises on purpose."""
+
+    exit_code = 2
+
+    def message(self) -> str:
+        return str(self)
+
+
+class InputError(KinsolveError):
+    """Bad input: names the file, the field and, when known, the YAML line.
+
+    >>> print(InputError("expected a number", file="p.yaml", field="wrench.force[1]", line=7).message())
+    p.yaml:7: wrench.force[1]: expected a number
+    """
+
+    def __init__(self, what: str, *, file: str | None = None, field: str | None = None,
+                 line: int | None = None) -> None:
+        super().__init__(what)
+        self.what = what
+        self.file = file
+        self.field = field
+        self.line = line
+
+    def message(self) -> str:
+        where = self.file or ""
+        if where and self.line is not None:
+            where += f":{self.line}"
+        parts = [p for p in (where, self.field) if p]
+        return ": ".join(parts + [self.what])
+
+
+class ExpressionError(KinsolveError):
+    """Text that is not an admissible expression.
+
+    ``reason`` is a short code for statistics (``syntax``, ``unknown_name``,
+    ``too_long``, ``too_deep``, ``too_large``, ``angle_unit`` ...) and
+    ``position`` the 0-based character offset where the problem was seen.
+    """
+
+    def __init__(self, what: str, *, reason: str = "syntax", position: int | None = None) -> None:
+        super().__init__(what)
+        self.what = what
+        self.reason = reason
+        self.position = position
+
+
+class SingularError(KinsolveError):
+    """A computation that needs a regular configuration met a singular one."""
+
+    exit_code = 1
+
+
+class GradingError(KinsolveError):
+    """A grading run that cannot go on (a broken sheet, not a broken submission)."""

@@ -1,0 +1,291 @@
+"""YAML -> validated model: robots (``robots.yaml``) and problems, with clear errors.
+
+Every failure is an :class:`~kinsolve.errors.InputError` that names the file,
+the field and the line.  Expression text goes through the project's own
+whitelist parser (:mod:`kinsolve.expressions`), never through ``eval`` or
+``sympify``.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Mapping
+
+import sympy
+from sympy import ImmutableMatrix
+
+from . import yamlsource
+from .errors import ExpressionError, InputError
+from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
+from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_rate, joint_variable
+from .problem import TASKS, Expected, Problem, Tolerance, Tool, Wrench
+from .yamlsource import Node, Source
+
+ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
+ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
+PROBLEM_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols",
+                  "wrench", "tool", "expected", "tolerance", "description")
+NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+# --- expressions in fields -------------------------------------------------------------------
+
+def expression(node: Node, names: Mapping[str, sympy.Basic], *, angle: bool = False,
+               joint_angles: Mapping[int, sympy.Symbol] | None = None) -> sympy.Expr:
+    """Parse one field's value as an (angle) expression; errors name the field."""
+    parse = parse_angle if angle else parse_expression
+    try:
+        return parse(node.value, names, joint_angles=joint_angles)
+    except ExpressionError as exc:
+        raise node.error(exc.what) from None
+
+
+def matrix(node: Node, names, shape: tuple[int, int] | None = None, **kw) -> ImmutableMatrix:
+    """A scalar, list or list of lists of expressions; ``shape`` (rows, cols) is enforced if given."""
+    value = node.value
+    if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
+        rows = [[expression(c, names, **kw) for c in r.items()] for r in node.items()]
+        if len({len(r) for r in rows}) != 1:
+            raise node.error("rows of a matrix must have the same length")
+        m = ImmutableMatrix(rows)
+    elif isinstance(value, list):
+        m = ImmutableMatrix([expression(c, names, **kw) for c in node.items()])
+    else:
+        m = ImmutableMatrix([[expression(node, names, **kw)]])
+    if shape is not None and m.shape != shape:
+        want = f"a vector of {shape[0]} entries" if shape[1] == 1 else f"a {shape[0]}x{shape[1]} matrix"
+        raise node.error(f"expected {want}, got shape {m.shape[0]}x{m.shape[1]}")
+    if not m:
+        raise node.error("expected at least one entry")
+    return m
+
+
+# --- robots ----------------------------------------------------------------------------------
+
+def _row(node: Node, index: int, parameter_names: dict) -> DHRow:
+    fields = node.mapping(required=ROW_FIELDS, what=f"a DH row {{joint, theta, d, a, alpha}}")
+    joint = fields["joint"].value
+    if joint not in JOINT_TYPES:
+        raise fields["joint"].error(f"expected one of {', '.join(JOINT_TYPES)}, got {yamlsource.describe(joint)}")
+    q = joint_variable(index, joint)
+    own = {"revolute": "theta", "prismatic": "d"}.get(joint)
+    values = {}
+    for name in ("theta", "d", "a", "alpha"):
+        field = fields[name]
+        names = dict(parameter_names)
+        for ident in _identifiers(field):
+            if ident in names or ident in RESERVED_NAMES:
+                continue
+            if q is not None and ident == q.name:
+                if name != own:
+                    raise field.error(f"the joint variable {q.name} belongs in the {own} field")
+                names[ident] = q
+            elif re.fullmatch(r"(theta|d)\d+", ident) and ident not in parameter_names:
+                raise field.error(f"{ident!r} looks like another row's joint variable; row {index} is "
+                                  f"{joint}" + (f" with variable {q.name}" if q else ""))
+            else:
+                parameter_names[ident] = names[ident] = sympy.Symbol(ident)
+        values[name] = expression(field, names, angle=name in ("theta", "alpha"))
+    if q is not None and q not in values[own].free_symbols:
+        raise fields[own].error(f"row {index} is {joint}: this field must contain its joint variable "
+                                f"{q.name} (optionally with an offset, e.g. '{q.name} - 90 deg')")
+    return DHRow(joint, **values)
+
+
+def _identifiers(node: Node) -> tuple[str, ...]:
+    if not isinstance(node.value, str):
+        return ()
+    try:
+        return identifiers(node.value)
+    except ExpressionError as exc:
+        raise node.error(exc.what) from None
+
+
+def robot_from_node(name: str, node: Node) -> Robot:
+    """One robot mapping -> Robot (the name is its key in robots.yaml, or 'inline')."""
+    fields = node.mapping(required=("convention", "links"), optional=ROBOT_FIELDS,
+                          what="a robot mapping {title, convention, links, parameters}")
+    convention = fields["convention"].value
+    if convention not in CONVENTIONS:
+        raise fields["convention"].error(f"expected one of {', '.join(CONVENTIONS)}, got "
+                                         f"{yamlsource.describe(convention)}")
+    rows_nodes = fields["links"].items(what="a list of DH rows")
+    if not rows_nodes:
+        raise fields["links"].error("a robot needs at least one row")
+    parameter_names: dict = {}
+    rows = [_row(r, i, parameter_names) for i, r in enumerate(rows_nodes, start=1)]
+    if not any(r.joint != "fixed" for r in rows):
+        raise fields["links"].error("a robot needs at least one revolute or prismatic joint")
+    parameters = {}
+    if "parameters" in fields:
+        parameters = numeric_values(fields["parameters"], parameter_names, "a parameter of this robot")
+    title = fields["title"].string() if "title" in fields else name
+    source = fields["source"].string() if "source" in fields else ""
+    return Robot.from_rows(name, convention, rows, title=title, parameters=parameters, source=source)
+
+
+def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> dict:
+    """{symbol: exact number} from a mapping name -> number or constant expression."""
+    if not isinstance(node.value, dict):
+        raise node.error(f"expected a mapping name -> value, got {yamlsource.describe(node.value)}")
+    result = {}
+    for key in node.value:
+        child = node.child(key)
+        if key not in known:
+            choices = ", ".join(sorted(known)) or "none"
+            raise child.error(f"unknown symbol {key!r}: expected {what} ({choices})")
+        result[known[key]] = expression(child, {})
+    return result
+
+
+def load_robots(path: str | Path) -> dict[str, Robot]:
+    """All robots of a robots.yaml file."""
+    source = yamlsource.load(path)
+    root = source.node()
+    if not isinstance(root.value, dict) or not root.value:
+        raise root.error("expected a mapping of robot names to robots")
+    robots = {}
+    for name, node in root.mapping(optional=tuple(root.value)).items():
+        if not isinstance(name, str) or not NAME_RE.fullmatch(name):
+            raise node.error(f"robot name {name!r} must be a word (letters, digits, _)")
+        robots[name] = robot_from_node(name, node)
+    return robots
+
+
+def find_robot(name: str, problem_file: Path, node: Node) -> Robot:
+    """The robot called ``name`` in the robots.yaml next to the problem or in a parent folder."""
+    searched = []
+    for folder in [problem_file.resolve().parent, *problem_file.resolve().parents]:
+        candidate = folder / "robots.yaml"
+        if candidate.is_file():
+            robots = load_robots(candidate)
+            searched.append((candidate, robots))
+            if name in robots:
+                return robots[name]
+    if not searched:
+        raise node.error(f"unknown robot {name!r}: no robots.yaml next to the problem or above it")
+    known = sorted({n for _, r in searched for n in r})
+    raise node.error(f"unknown robot {name!r}; known robots: {', '.join(known)}")
+
+
+# --- problems --------------------------------------------------------------------------------
+
+def load_problem(path: str | Path) -> Problem:
+    """A problem file -> Problem, with its robot resolved and every field validated."""
+    source = yamlsource.load(path)
+    root = source.node()
+    fields = root.mapping(required=("robot", "task"), optional=PROBLEM_FIELDS,
+                          what="a problem mapping {title, robot, task, ...}")
+    robot = _problem_robot(fields["robot"], Path(path))
+    task = fields["task"].value
+    if task not in TASKS:
+        raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
+    names = _names(robot, fields.get("symbols"))
+    joint_angles = {int(q.name[5:]): q for q in robot.joint_variables if q.name.startswith("theta")}
+    problem = dict(
+        title=fields["title"].string() if "title" in fields else Path(path).stem,
+        path=str(path), robot=robot, task=task,
+        source=fields["source"].string() if "source" in fields else "",
+        symbols=tuple(s for s in names.values() if s not in set(robot.symbols) | set(robot.joint_variables)
+                      | set(robot.joint_rates)),
+    )
+    if "configuration" in fields:
+        problem["configuration"] = tuple(_configuration(fields["configuration"], robot).items())
+    if "parameters" in fields:
+        known = {s.name: s for s in robot.symbols}
+        problem["parameters"] = tuple(numeric_values(fields["parameters"], known, "a robot parameter").items())
+    if "wrench" in fields:
+        problem["wrench"] = _wrench(fields["wrench"], robot, names)
+    if "tool" in fields:
+        problem["tool"] = _tool(fields["tool"], robot, names)
+    if "tolerance" in fields:
+        problem["tolerance"] = _tolerance(fields["tolerance"])
+    if "expected" in fields:
+        problem["expected"] = _expected(fields["expected"], names, joint_angles)
+    _require_task_data(task, fields, root)
+    return Problem(**problem)
+
+
+def _require_task_data(task: str, fields: dict, root: Node) -> None:
+    needed = {"statics": ("wrench",)}.get(task, ())
+    for key in needed:
+        if key not in fields:
+            raise root.error(f"task {task!r} needs the field {key!r}")
+
+
+def _problem_robot(node: Node, path: Path) -> Robot:
+    if isinstance(node.value, str):
+        if not NAME_RE.fullmatch(node.value):
+            raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
+        return find_robot(node.value, path, node)
+    if isinstance(node.value, dict):
+        return robot_from_node("inline", node)
+    raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
+
+
+def _names(robot: Robot, symbols_node: Node | None) -> dict[str, sympy.Symbol]:
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+    if symbols_node is not None:
+        for child in symbols_node.items(what="a list of symbol names"):
+            name = child.value
+            if not isinstance(name, str) or not NAME_RE.fullmatch(name) or name in RESERVED_NAMES \
+                    or name.startswith("_"):
+                raise child.error(f"expected a symbol name (a word such as f2x), got {yamlsource.describe(name)}")
+            if name in names:
+                raise child.error(f"symbol {name!r} is already defined by the robot")
+            names[name] = sympy.Symbol(name)
+    return names
+
+
+def _configuration(node: Node, robot: Robot) -> dict:
+    variables = robot.joint_variables
+    if isinstance(node.value, list):
+        items = node.items(len(variables), what=f"a list of joint values ({', '.join(v.name for v in variables)})")
+        pairs = list(zip(variables, items))
+    else:
+        fields = node.mapping(required=tuple(v.name for v in variables),
+                              what="a mapping joint variable -> value")
+        pairs = [(v, fields[v.name]) for v in variables]
+    return {q: expression(child, {}, angle=q.name.startswith("theta")) for q, child in pairs}
+
+
+def _wrench(node: Node, robot: Robot, names) -> Wrench:
+    fields = node.mapping(required=("frame", "force", "moment"), what="a wrench {frame, force, moment}")
+    return Wrench(fields["frame"].integer(0, robot.n),
+                  matrix(fields["force"], names, (3, 1)), matrix(fields["moment"], names, (3, 1)))
+
+
+def _tool(node: Node, robot: Robot, names) -> Tool:
+    fields = node.mapping(required=("frame", "position"), optional=("rotation",),
+                          what="a tool {frame, position, rotation}")
+    rotation = ImmutableMatrix.eye(3)
+    if "rotation" in fields:
+        rotation = matrix(fields["rotation"], names, (3, 3))
+        residue = (rotation * rotation.T - sympy.eye(3))
+        if not residue.free_symbols and max(abs(float(x)) for x in residue) > 1e-9:
+            raise fields["rotation"].error("the rotation is not orthonormal (R·Rᵀ ≠ I)")
+    return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1)), rotation)
+
+
+def _tolerance(node: Node) -> Tolerance:
+    if isinstance(node.value, dict):
+        fields = node.mapping(optional=("relative", "absolute"), what="a tolerance {relative, absolute}")
+        values = {k: v.number() for k, v in fields.items()}
+    else:
+        values = {"relative": node.number()}
+    for key, value in values.items():
+        if not 0 <= value < 1:
+            raise node.error(f"{key} tolerance must be a number in [0, 1), got {value}")
+    return Tolerance(**values)
+
+
+def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
+    items = []
+    for key, child in node.mapping(optional=tuple(node.value) if isinstance(node.value, dict) else (),
+                                   what="a mapping result name -> expected value").items():
+        if not isinstance(key, str) or not NAME_RE.fullmatch(key):
+            raise child.error(f"expected a result name, got {key!r}")
+        value = matrix(child, names, joint_angles=joint_angles)
+        items.append(Expected(key, value, yamlsource.field_name(child.path),
+                              child.source.line(child.path)))
+    return tuple(items)

@@ -1,0 +1,259 @@
+r"""The robot model: a DH table resolved once into per-link transforms and joint axes.
+
+A robot is built from its table rows and a convention.  At construction every
+row becomes a :class:`Link` carrying ${}^{i-1}T_i$ and the joint axis in a
+convention-free form, so the algorithms never ask which convention they run on:
+
+* ``axis_frame`` -- the frame whose $z$ axis is the joint's axis
+  ($i$ in the modified convention, $i-1$ in the standard one);
+* ``axis`` -- that axis expressed in frame $i$;
+* ``lever`` -- the vector from a point of the axis to the origin of frame $i$,
+  expressed in frame $i$ (zero in the modified convention).
+
+>>> import sympy
+>>> t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
+>>> arm = Robot.from_rows("planar_2r", "standard", [
+...     DHRow("revolute", t1, 0, a1, 0), DHRow("revolute", t2, 0, a2, 0)])
+>>> arm.joint_variables
+(theta1, theta2)
+>>> [link.axis_frame for link in arm.links]
+[0, 1]
+>>> arm.transform(0, 2)[0, 3]
+a1*cos(theta1) + a2*cos(theta1 + theta2)
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable, Mapping, Sequence
+
+import sympy
+from sympy import ImmutableMatrix
+
+from .simplify import compact_matrix
+
+JOINT_TYPES = ("revolute", "prismatic", "fixed")
+Z = ImmutableMatrix([0, 0, 1])
+
+
+def rot_x(angle) -> ImmutableMatrix:
+    r"""Homogeneous rotation about $x$: $R_x(\alpha)$ (4x4)."""
+    c, s = sympy.cos(angle), sympy.sin(angle)
+    return ImmutableMatrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
+
+
+def rot_z(angle) -> ImmutableMatrix:
+    r"""Homogeneous rotation about $z$: $R_z(\theta)$ (4x4)."""
+    c, s = sympy.cos(angle), sympy.sin(angle)
+    return ImmutableMatrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
+def trans(x=0, y=0, z=0) -> ImmutableMatrix:
+    """Homogeneous translation by (x, y, z) (4x4)."""
+    return ImmutableMatrix([[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, z], [0, 0, 0, 1]])
+
+
+def standard_transform(theta, d, a, alpha) -> ImmutableMatrix:
+    r"""${}^{i-1}T_i = R_z(\theta_i)\,T_z(d_i)\,T_x(a_i)\,R_x(\alpha_i)$ (distal DH).
+
+    >>> standard_transform(0, 0, 2, 0)[0, 3]
+    2
+    """
+    return rot_z(theta) * trans(z=d) * trans(x=a) * rot_x(alpha)
+
+
+def modified_transform(theta, d, a, alpha) -> ImmutableMatrix:
+    r"""${}^{i-1}T_i = R_x(\alpha_{i-1})\,T_x(a_{i-1})\,R_z(\theta_i)\,T_z(d_i)$ (proximal DH, Craig).
+
+    The row holds $\alpha_{i-1}$ and $a_{i-1}$, as printed on the sheet.
+
+    >>> modified_transform(0, 3, 0, sympy.pi/2)[1, 3]   # d along the rotated z: -d along y
+    -3
+    """
+    return rot_x(alpha) * trans(x=a) * rot_z(theta) * trans(z=d)
+
+
+@dataclass(frozen=True)
+class Convention:
+    """How one DH convention turns a row into a transform and where its joint axes lie.
+
+    ``axis_offset`` is 0 when joint i turns about $z_i$ (modified) and 1 when it
+    turns about $z_{i-1}$ (standard).
+    """
+
+    name: str
+    title: str
+    link_transform: Callable[..., ImmutableMatrix]
+    axis_offset: int
+    columns: tuple[tuple[str, str, str], ...]  # (row field, text head, LaTeX head) in printed order
+    transform_formula: str                 # LaTeX of the link transform
+    offset_symbol: str                     # the lecture's letter for the link offset: u or P
+
+
+CONVENTIONS: Mapping[str, Convention] = {
+    "standard": Convention("standard", "standard (distal) DH", standard_transform, 1,
+                           (("theta", "θᵢ", r"\theta_i"), ("d", "dᵢ", "d_i"), ("a", "aᵢ", "a_i"),
+                            ("alpha", "αᵢ", r"\alpha_i")),
+                           r"R_z(\theta_i)\,T_z(d_i)\,T_x(a_i)\,R_x(\alpha_i)", "u"),
+    "modified": Convention("modified", "modified (proximal, Craig) DH", modified_transform, 0,
+                           (("alpha", "αᵢ₋₁", r"\alpha_{i-1}"), ("a", "aᵢ₋₁", "a_{i-1}"),
+                            ("d", "dᵢ", "d_i"), ("theta", "θᵢ", r"\theta_i")),
+                           r"R_x(\alpha_{i-1})\,T_x(a_{i-1})\,R_z(\theta_i)\,T_z(d_i)", "P"),
+}
+
+
+@dataclass(frozen=True)
+class DHRow:
+    """One table row as printed, whatever the convention (angles in radians)."""
+
+    joint: str
+    theta: sympy.Expr
+    d: sympy.Expr
+    a: sympy.Expr
+    alpha: sympy.Expr
+
+    def __post_init__(self) -> None:
+        if self.joint not in JOINT_TYPES:
+            raise ValueError(f"joint type {self.joint!r} is not one of {JOINT_TYPES}")
+        for name in ("theta", "d", "a", "alpha"):
+            object.__setattr__(self, name, sympy.sympify(getattr(self, name)))
+
+
+@dataclass(frozen=True)
+class Link:
+    r"""Frame ``index`` relative to frame ``index - 1``: ${}^{i-1}T_i$ and joint ``index``."""
+
+    index: int
+    joint: str
+    q: sympy.Symbol | None
+    T: ImmutableMatrix
+    axis_frame: int
+    axis: ImmutableMatrix
+    lever: ImmutableMatrix
+
+    @property
+    def R(self) -> ImmutableMatrix:
+        r"""${}^{i-1}_{\;i}R$, the rotation part of ``T``."""
+        return self.T[:3, :3]
+
+    @property
+    def P(self) -> ImmutableMatrix:
+        r"""${}^{i-1}P_i$, the origin of frame i in frame i-1."""
+        return self.T[:3, 3]
+
+    @property
+    def movable(self) -> bool:
+        return self.joint != "fixed"
+
+
+def joint_variable(index: int, joint: str) -> sympy.Symbol | None:
+    """The variable of joint ``index``: ``theta<i>`` (revolute), ``d<i>`` (prismatic), none (fixed)."""
+    return {"revolute": sympy.Symbol(f"theta{index}"),
+            "prismatic": sympy.Symbol(f"d{index}")}.get(joint)
+
+
+def joint_rate(q: sympy.Symbol) -> sympy.Symbol:
+    r"""The rate symbol of a joint variable: ``dtheta1`` ($\dot\theta_1$), ``dd3`` ($\dot d_3$)."""
+    return sympy.Symbol(f"d{q.name}")
+
+
+def _resolve(index: int, row: DHRow, convention: Convention) -> Link:
+    T = ImmutableMatrix(compact_matrix(convention.link_transform(row.theta, row.d, row.a, row.alpha)))
+    R, P = T[:3, :3], T[:3, 3]
+    if convention.axis_offset == 0:
+        axis, lever = Z, ImmutableMatrix.zeros(3, 1)
+    else:
+        axis = ImmutableMatrix(compact_matrix(R.T * Z))
+        lever = ImmutableMatrix(compact_matrix(R.T * P))
+    return Link(index, row.joint, joint_variable(index, row.joint), T,
+                index - convention.axis_offset, axis, lever)
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial manipulator: its DH table, convention and the links resolved from them."""
+
+    name: str
+    title: str
+    convention: Convention
+    rows: tuple[DHRow, ...]
+    links: tuple[Link, ...]
+    parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    source: str = ""
+    symbols: tuple[sympy.Symbol, ...] = field(default=())
+
+    @classmethod
+    def from_rows(cls, name: str, convention: str, rows: Sequence[DHRow], *, title: str = "",
+                  parameters: Mapping[sympy.Symbol, sympy.Expr] | None = None,
+                  source: str = "") -> "Robot":
+        conv = CONVENTIONS[convention]
+        rows = tuple(rows)
+        links = tuple(_resolve(i, row, conv) for i, row in enumerate(rows, start=1))
+        variables = {link.q for link in links if link.q is not None}
+        free = set().union(*(r.theta.free_symbols | r.d.free_symbols | r.a.free_symbols
+                             | r.alpha.free_symbols for r in rows)) - variables
+        return cls(name, title or name, conv, rows, links,
+                   tuple(sorted((parameters or {}).items(), key=lambda kv: kv[0].name)),
+                   source, tuple(sorted(free, key=lambda s: s.name)))
+
+    @property
+    def n(self) -> int:
+        """Number of frames after the base (one per table row, fixed rows included)."""
+        return len(self.links)
+
+    @property
+    def joints(self) -> tuple[Link, ...]:
+        """The movable links, in order: one Jacobian column and one torque each."""
+        return tuple(link for link in self.links if link.movable)
+
+    @property
+    def joint_variables(self) -> tuple[sympy.Symbol, ...]:
+        return tuple(link.q for link in self.joints)
+
+    @property
+    def joint_rates(self) -> tuple[sympy.Symbol, ...]:
+        return tuple(joint_rate(q) for q in self.joint_variables)
+
+    @property
+    def parameter_values(self) -> dict[sympy.Symbol, sympy.Expr]:
+        return dict(self.parameters)
+
+    def link(self, i: int) -> Link:
+        r"""The link whose transform is ${}^{i-1}T_i$ (1-based)."""
+        return self.links[i - 1]
+
+    def transform(self, i: int, j: int) -> ImmutableMatrix:
+        r"""${}^{i}T_{j}$, frame j expressed in frame i, for any frames 0..n (compacted).
+
+        >>> t1 = sympy.Symbol("theta1")
+        >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", t1, 0, 0, 0)])
+        >>> (arm.transform(1, 0) * arm.transform(0, 1)).applyfunc(sympy.simplify) == sympy.eye(4)
+        True
+        """
+        if not (0 <= i <= self.n and 0 <= j <= self.n):
+            raise IndexError(f"frames are 0..{self.n}")
+        if i > j:
+            return invert_transform(self.transform(j, i))
+        T = sympy.eye(4)
+        for link in self.links[i:j]:
+            T = T * link.T
+        return ImmutableMatrix(compact_matrix(T))
+
+    def rotation(self, i: int, j: int) -> ImmutableMatrix:
+        r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$."""
+        return self.transform(i, j)[:3, :3]
+
+    def joint_axis_frames(self) -> tuple[int, ...]:
+        """For each movable joint, the frame whose z axis is its axis."""
+        return tuple(link.axis_frame for link in self.joints)
+
+
+def invert_transform(T) -> ImmutableMatrix:
+    r"""${}^{j}T_{i} = ({}^{i}T_{j})^{-1} = \begin{pmatrix}R^T & -R^TP\\0&1\end{pmatrix}$.
+
+    >>> invert_transform(trans(1, 2, 3))[:3, 3].T
+    Matrix([[-1, -2, -3]])
+    """
+    R, P = T[:3, :3], T[:3, 3]
+    Rt = R.T
+    top = Rt.row_join(-Rt * P)
+    return ImmutableMatrix(compact_matrix(top.col_join(sympy.Matrix([[0, 0, 0, 1]]))))

@@ -1,0 +1,175 @@
+r"""The lecture's notation for printing: $s_{23}$, $c_{12}$, $\dot\theta_1$, ${}^if_i$.
+
+Printing is kept apart from the objects: these functions take sympy
+expressions and return strings, LaTeX for reports and plain Unicode text for
+the terminal.
+
+>>> import sympy
+>>> t2, t3 = sympy.symbols("theta2 theta3")
+>>> joints = (sympy.Symbol("theta1"), t2, t3)
+>>> text(sympy.sin(t2 + t3) * 3 + sympy.cos(t2), joints)
+'c2 + 3·s23'
+>>> latex(sympy.sin(t2 + t3) * 3, joints)
+'3 s_{23}'
+"""
+from __future__ import annotations
+
+import re
+from typing import Sequence
+
+import sympy
+from sympy.printing.latex import LatexPrinter
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.str import StrPrinter
+
+SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+SUBSCRIPT = str.maketrans("0123456789-", "₀₁₂₃₄₅₆₇₈₉₋")
+GREEK = {"theta": "θ", "alpha": "α", "omega": "ω", "tau": "τ", "phi": "φ", "psi": "ψ",
+         "beta": "β", "gamma": "γ", "delta": "δ"}
+
+
+def _joint_number(q: sympy.Symbol) -> str:
+    return "".join(ch for ch in q.name if ch.isdigit())
+
+
+def abbreviate(expr, joint_angles: Sequence[sympy.Symbol]) -> sympy.Expr:
+    """Replace sin/cos of a sum of joint angles by the symbols ``s23``, ``c1``...
+
+    >>> t1, t2 = sympy.symbols("theta1 theta2")
+    >>> abbreviate(sympy.cos(t1 + t2) + sympy.sin(t1), (t1, t2))
+    c12 + s1
+    """
+    angles = {q: _joint_number(q) for q in joint_angles if q.name.startswith("theta")}
+    if not angles:
+        return sympy.sympify(expr)
+
+    def short(f):
+        terms = sympy.Add.make_args(f.args[0])
+        if all(t in angles for t in terms) and len(set(terms)) == len(terms):
+            digits = "".join(angles[t] for t in sorted(terms, key=lambda t: int(angles[t])))
+            return sympy.Symbol(("s" if isinstance(f, sympy.sin) else "c") + digits)
+        return f
+
+    return sympy.sympify(expr).replace(
+        lambda e: isinstance(e, (sympy.sin, sympy.cos)), short)
+
+
+def _split_name(name: str) -> tuple[str, str, str]:
+    """'dtheta12' -> ('d', 'theta', '12'); 'l1' -> ('', 'l', '1'); 'F1' -> ('', 'F', '1')."""
+    m = re.fullmatch(r"(d?)([A-Za-z]+?)(\d*)", name)
+    if not m:
+        return "", name, ""
+    dot, base, index = m.groups()
+    if dot and not (base in GREEK or len(base) == 1) or not index and dot:
+        return "", dot + base, index
+    return dot, base, index
+
+
+def _split_coefficient(expr: sympy.Mul) -> tuple[sympy.Expr, sympy.Expr] | None:
+    """(coefficient, rest) when a product has an irrational or compound number in front."""
+    numeric = [a for a in expr.args if a.is_number]
+    rest = [a for a in expr.args if not a.is_number]
+    if not numeric or not rest:
+        return None
+    coeff = sympy.Mul(*numeric)
+    if coeff.is_Rational:
+        return None
+    return coeff, sympy.Mul(*rest)
+
+
+class _CoefficientFirst:
+    """Print a compound numeric coefficient in front, as a sheet does: ``(7 - 6√2)·c34``."""
+
+    brackets = ("(", ")")
+    times = "*"
+
+    def _print_Mul(self, expr):
+        split = _split_coefficient(expr)
+        if split is None:
+            return super()._print_Mul(expr)
+        coeff, rest = split
+        head = self._print(coeff)
+        if coeff.is_Add:
+            head = self.brackets[0] + head + self.brackets[1]
+        return head + self.times + self.parenthesize(rest, PRECEDENCE["Mul"], strict=True)
+
+
+class _TextPrinter(_CoefficientFirst, StrPrinter):
+    def _print_Symbol(self, expr):
+        dot, base, index = _split_name(expr.name)
+        base = GREEK.get(base, base)
+        return base + ("\u0307" if dot else "") + index
+
+    def _print_Pow(self, expr, rational=False):
+        if expr.exp == sympy.S.Half:
+            return "√" + (self._print(expr.base) if expr.base.is_Atom else self.parenthesize(expr.base, 60))
+        return super()._print_Pow(expr, rational)
+
+
+class _LatexPrinter(_CoefficientFirst, LatexPrinter):
+    brackets = (r"\left(", r"\right)")
+    times = " "
+
+    def _print_Symbol(self, expr, style="plain"):
+        dot, base, index = _split_name(expr.name)
+        base = "\\" + base if base in GREEK else base
+        core = f"\\dot{{{base}}}" if dot else base
+        return core + (f"_{{{index}}}" if index else "")
+
+
+def text(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
+    """One-line Unicode text of an expression in lecture notation (``·`` for products)."""
+    s = _TextPrinter({"order": None}).doprint(abbreviate(expr, joint_angles))
+    return s.replace("**", "^").replace("*", "·")
+
+
+def latex(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
+    r"""LaTeX of an expression or matrix in lecture notation (matrices as ``pmatrix``)."""
+    value = abbreviate(expr, joint_angles) if not isinstance(expr, sympy.MatrixBase) else \
+        sympy.Matrix(expr).applyfunc(lambda e: abbreviate(e, joint_angles))
+    return _LatexPrinter({"mat_delim": "(", "mat_str": "matrix"}).doprint(value) \
+        .replace(r"\left(\begin{matrix}", r"\begin{pmatrix}").replace(r"\end{matrix}\right)", r"\end{pmatrix}")
+
+
+def number(x: float | None, digits: int = 6) -> str:
+    """A float as the terminal shows it: up to ``digits`` significant digits, no ``-0``."""
+    if x is None:
+        return "—"
+    if abs(x) < 10 ** -(digits + 3):
+        x = 0.0
+    s = f"{x:.{digits}g}"
+    return "0" if s in ("-0", "0") else s
+
+
+def frame_label(symbol: str, frame: int | str, index: int | str | None = None) -> tuple[str, str]:
+    r"""A quantity in a frame: ('{}^{3}f_{3}', '³f₃') for ``frame_label('f', 3)``.
+
+    >>> frame_label("n", 2)
+    ('{}^{2}n_{2}', '²n₂')
+    """
+    index = frame if index is None else index
+    greek = {"omega": r"\omega", "tau": r"\tau"}
+    tex = f"{{}}^{{{frame}}}{greek.get(symbol, symbol)}_{{{index}}}"
+    txt = str(frame).translate(SUPERSCRIPT) + GREEK.get(symbol, symbol) + str(index).translate(SUBSCRIPT)
+    return tex, txt
+
+
+def angle_text(angle) -> str:
+    """An angle for display: constant multiples of pi in degrees (``90°``), else as text.
+
+    >>> angle_text(sympy.pi/4), angle_text(sympy.Symbol("theta2") - sympy.pi/2), angle_text(0)
+    ('45°', 'θ2 - 90°', '0')
+    """
+    angle = sympy.sympify(angle)
+    if angle == 0:
+        return "0"
+    if angle.free_symbols:
+        var, const = angle.as_independent(*angle.free_symbols, as_Add=True)[::-1]
+        if const == 0:
+            return text(var)
+        sign = "-" if const.could_extract_minus_sign() else "+"
+        return f"{text(var)} {sign} {angle_text(abs(const))}"
+    degrees = sympy.nsimplify(angle * 180 / sympy.pi)
+    if degrees.is_Rational:
+        return f"{degrees}°"
+    return text(angle)

@@ -1,0 +1,81 @@
+"""A validated exercise problem: the robot, the task, its data and the answer key."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy
+from sympy import ImmutableMatrix
+
+from .model import Robot
+
+TASKS = ("statics", "fk")
+
+
+@dataclass(frozen=True)
+class Wrench:
+    """A force and a moment at the origin of ``frame``, both expressed in that frame."""
+
+    frame: int
+    force: ImmutableMatrix
+    moment: ImmutableMatrix
+
+
+@dataclass(frozen=True)
+class Tool:
+    """A tool frame fixed to frame ``frame``: its origin ``position`` and ``rotation`` in that frame."""
+
+    frame: int
+    position: ImmutableMatrix
+    rotation: ImmutableMatrix = field(default_factory=lambda: ImmutableMatrix.eye(3))
+
+    @property
+    def T(self) -> ImmutableMatrix:
+        r"""${}^{k}T_{tool}$ as a 4x4 homogeneous matrix."""
+        top = sympy.Matrix(self.rotation).row_join(sympy.Matrix(self.position))
+        return ImmutableMatrix(top.col_join(sympy.Matrix([[0, 0, 0, 1]])))
+
+
+@dataclass(frozen=True)
+class Expected:
+    """One answer-key item: the quantity's name and the expected value (exact expressions)."""
+
+    name: str
+    value: ImmutableMatrix
+    field: str
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    relative: float = 1e-3
+    absolute: float = 1e-9
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything a solver needs, validated; ``values`` substitutes configuration and parameters."""
+
+    title: str
+    path: str
+    robot: Robot
+    task: str
+    configuration: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    symbols: tuple[sympy.Symbol, ...] = ()
+    wrench: Wrench | None = None
+    tool: Tool | None = None
+    expected: tuple[Expected, ...] = ()
+    tolerance: Tolerance = Tolerance()
+    source: str = ""
+
+    @property
+    def values(self) -> dict[sympy.Symbol, sympy.Expr]:
+        """Numeric values to substitute: the robot's parameters, the problem's, the configuration."""
+        values = dict(self.robot.parameters)
+        values.update(self.parameters)
+        values.update(self.configuration)
+        return values
+
+    @property
+    def has_configuration(self) -> bool:
+        return bool(self.configuration)

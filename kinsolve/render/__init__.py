@@ -1,0 +1,1 @@
+"""Renderers: they read a Derivation and never compute kinematics themselves."""

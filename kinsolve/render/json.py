@@ -1,0 +1,53 @@
+"""The derivation as one JSON object.
+
+Every entry of ``expression`` is a string that ``sympy.sympify`` reads back;
+``value`` holds floats, or ``null`` where symbols remain.
+"""
+from __future__ import annotations
+
+import json
+
+import sympy
+
+from ..answers import Check
+from ..derivation import Derivation, Step, flat
+
+
+def _expression(step: Step):
+    rows = [[sympy.sstr(step.expression[i, j]) for j in range(step.expression.cols)]
+            for i in range(step.expression.rows)]
+    return rows[0][0] if step.is_scalar else flat(rows)
+
+
+def _value(step: Step):
+    if step.value is None:
+        rows = [[None] * step.expression.cols for _ in range(step.expression.rows)]
+    else:
+        rows = [list(r) for r in step.value]
+    return rows[0][0] if step.is_scalar else flat(rows)
+
+
+def step_json(step: Step) -> dict:
+    return {"name": step.name, "latex": step.label.latex, "frame": step.frame,
+            "formula": step.formula.latex if step.formula else None,
+            "expression": _expression(step), "value": _value(step),
+            **({"note": step.note} if step.note else {})}
+
+
+def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
+                    steps: bool = True) -> dict:
+    robot = derivation.robot
+    out = {"task": derivation.task, "title": derivation.title, "robot": robot.name,
+           "convention": robot.convention.name,
+           "steps": [step_json(s) for s in derivation.steps] if steps else [],
+           "result": {r.name: {"expression": _expression(r), "value": _value(r)} for r in derivation.result}}
+    out.update(dict(derivation.meta))
+    if derivation.notes:
+        out["notes"] = list(derivation.notes)
+    if checks:
+        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail} for c in checks]
+    return out
+
+
+def render_json(derivation: Derivation, checks: tuple[Check, ...] = (), *, steps: bool = True) -> str:
+    return json.dumps(derivation_json(derivation, checks, steps=steps), indent=2, ensure_ascii=False)

@@ -1,0 +1,112 @@
+"""The derivation in the terminal with rich: steps, symbolic and numeric side by side."""
+from __future__ import annotations
+
+from rich.console import Console, Group
+from rich.panel import Panel
+from rich.table import Table
+from rich.text import Text
+
+from ..answers import Check
+from ..derivation import Derivation, Step
+from ..model import Robot
+from ..notation import angle_text, number, text
+
+
+def component_names(step: Step) -> list[str]:
+    """Names of a vector's entries: x, y, z for 3-vectors, the joint numbers for τ, else 1..n."""
+    n = step.expression.rows
+    if n == 3:
+        return ["x", "y", "z"]
+    if n == 6:
+        return ["vx", "vy", "vz", "ωx", "ωy", "ωz"]
+    return [str(i) for i in range(1, n + 1)]
+
+
+def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
+    """(component, symbolic, numeric) lines of a step: one per vector entry or matrix row."""
+    e = step.expression
+    if step.is_scalar:
+        return [("", text(e[0, 0], joints), number(step.value[0][0]) if step.value else "")]
+    if e.cols == 1:
+        values = [v[0] for v in step.value] if step.value else [None] * e.rows
+        return [(name, text(x, joints), number(v) if step.value else "")
+                for name, x, v in zip(component_names(step), e, values)]
+    rows = []
+    for i in range(e.rows):
+        symbolic = "[ " + ",  ".join(text(e[i, j], joints) for j in range(e.cols)) + " ]"
+        numeric = "[ " + ",  ".join(number(v) for v in step.value[i]) + " ]" if step.value else ""
+        rows.append((f"row {i + 1}", symbolic, numeric))
+    return rows
+
+
+def dh_table(robot: Robot) -> Table:
+    """The robot's DH table as printed on a sheet, in its convention's column order."""
+    joints = robot.joint_variables
+    table = Table(title=f"{robot.title} — {robot.convention.title}", title_justify="left")
+    columns = robot.convention.columns
+    table.add_column("i", justify="right")
+    table.add_column("joint")
+    for _, head, _ in columns:
+        table.add_column(head)
+    for i, row in enumerate(robot.rows, start=1):
+        table.add_row(str(i), row.joint, *(
+            angle_text(getattr(row, name)) if name in ("theta", "alpha") else text(getattr(row, name), joints)
+            for name, _, _ in columns))
+    return table
+
+
+def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
+    """Each step as a head line (its label and formula) and one line per entry."""
+    numeric = numeric and any(step.value is not None for step in steps)
+    table = Table(title=title, title_justify="left", expand=False, show_edge=False)
+    table.add_column("", no_wrap=True)
+    table.add_column("symbolic")
+    if numeric:
+        table.add_column("numeric", justify="right", no_wrap=True)
+    for step in steps:
+        head = step.formula.text if step.formula and step.formula.text != step.label.text else ""
+        if step.note:
+            head = f"{head}  ({step.note})" if head else f"({step.note})"
+        rows = _rows(step, joints)
+        if head or len(rows) > 1:
+            table.add_row(Text(step.label.text, style="bold"), Text(head, style="italic"), *([""] if numeric else []))
+            for name, symbolic, value in rows:
+                table.add_row(f"  {name}", symbolic, *([value] if numeric else []))
+        else:
+            _, symbolic, value = rows[0]
+            table.add_row(Text(step.label.text, style="bold"), symbolic, *([value] if numeric else []))
+        table.rows[-1].end_section = True
+    return table
+
+
+def checks_table(checks: tuple[Check, ...]) -> Table:
+    table = Table(title="answer key", title_justify="left")
+    table.add_column("item")
+    table.add_column("verdict")
+    table.add_column("detail")
+    for c in checks:
+        verdict = Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
+        table.add_row(c.name, verdict, c.detail)
+    return table
+
+
+def render_terminal(derivation: Derivation, console: Console, checks: tuple[Check, ...] = (), *,
+                    steps: bool = True) -> None:
+    robot = derivation.robot
+    joints = robot.joint_variables
+    head = Text.assemble((derivation.title, "bold"), "\n",
+                         f"{derivation.task} · robot {robot.name} ({robot.title}) · {robot.convention.title}")
+    if derivation.values:
+        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
+                                         for s, v in derivation.values))
+    console.print(Panel(head, expand=False))
+    numeric = bool(derivation.values)
+    parts = []
+    if steps and derivation.steps:
+        parts.append(step_table(derivation.steps, joints, "steps", numeric))
+    parts.append(step_table(derivation.result, joints, "result", numeric))
+    for note in derivation.notes:
+        parts.append(Text(f"note: {note}", style="yellow"))
+    if checks:
+        parts.append(checks_table(checks))
+    console.print(Group(*parts))

@@ -1,0 +1,227 @@
+r"""Cheap, exact simplification of the trigonometric polynomials kinematics produces.
+
+sympy's ``simplify``/``trigsimp`` are slow on propagated expressions and pick
+forms nobody writes by hand (``sin(theta2 - theta4)`` pieces).  Here an
+expression is brought into a canonical form and then recombined the way a
+lecture writes it:
+
+1. :func:`trig_normal` -- expand sines and cosines of sums into products of
+   $s_i = \sin\theta_i$, $c_i = \cos\theta_i$, expand, and reduce modulo
+   $s_i^2 + c_i^2 - 1$ (replace $c_i^2$ by $1 - s_i^2$).  The polynomials
+   $c_i^2 + s_i^2 - 1$ for distinct angles form a Groebner basis, so this normal
+   form is canonical: an expression is zero exactly when its normal form is
+   (:func:`is_zero`).
+2. :func:`compact` -- from the normal form, recombine pairs of terms into
+   sines and cosines of angle sums ($s_ac_b + c_as_b \to s_{ab}$,
+   $c_ac_b - s_as_b \to c_{ab}$), preferring sums of consecutive joints, group
+   equal trigonometric monomials and pull out common factors.
+
+>>> t2, t3 = sympy.symbols("theta2 theta3")
+>>> e = sympy.sin(t2)*sympy.cos(t3) + sympy.cos(t2)*sympy.sin(t3)
+>>> compact(e)
+sin(theta2 + theta3)
+>>> is_zero(sympy.sin(t2 + t3) - e)
+True
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from typing import Iterable, Sequence
+
+import sympy
+from sympy import cos, sin
+
+__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix"]
+
+
+def _reduce_cos_squares(expr: sympy.Expr) -> sympy.Expr:
+    def is_cos_power(e):
+        return (e.is_Pow and isinstance(e.base, cos) and e.exp.is_Integer and e.exp >= 2)
+
+    def reduce(e):
+        k = int(e.exp)
+        return cos(e.base.args[0]) ** (k % 2) * (1 - sin(e.base.args[0]) ** 2) ** (k // 2)
+
+    return expr.replace(is_cos_power, reduce)
+
+
+def trig_normal(expr) -> sympy.Expr:
+    r"""Canonical polynomial form in single-angle sines and cosines, modulo $s^2+c^2=1$.
+
+    >>> t = sympy.Symbol("theta1")
+    >>> trig_normal(sympy.cos(t)**2 + sympy.sin(t)**2)
+    1
+    >>> trig_normal(sympy.cos(2*t))
+    1 - 2*sin(theta1)**2
+    """
+    expr = sympy.sympify(expr)
+    if not expr.has(sin, cos):
+        return sympy.expand(expr)
+    expr = sympy.expand(sympy.expand_trig(expr))
+    previous = None
+    while expr != previous:
+        previous = expr
+        expr = sympy.expand(_reduce_cos_squares(expr))
+    return expr
+
+
+def is_zero(expr) -> bool:
+    """Exact zero test for rational functions of joint sines and cosines.
+
+    >>> t = sympy.Symbol("theta1")
+    >>> is_zero(sympy.sin(t)**2 - (1 - sympy.cos(t))*(1 + sympy.cos(t)))
+    True
+    >>> is_zero(sympy.sin(t))
+    False
+    """
+    numerator, _ = sympy.fraction(sympy.together(sympy.sympify(expr)))
+    return trig_normal(numerator) == 0
+
+
+# --- recombination -------------------------------------------------------------------------
+
+def _split(term: sympy.Expr) -> tuple[sympy.Expr, dict]:
+    """A product term -> (numeric coefficient, {factor base: exponent})."""
+    coeff, rest = term.as_coeff_Mul()
+    factors: dict = {}
+    for base, exp in rest.as_powers_dict().items():
+        if base.is_number:
+            coeff *= base ** exp
+        else:
+            factors[base] = factors.get(base, 0) + exp
+    return coeff, factors
+
+
+def _key(factors: dict) -> frozenset:
+    return frozenset((b, e) for b, e in factors.items() if e != 0)
+
+
+def _angle_rank(angle: sympy.Expr, order: Sequence[sympy.Symbol]) -> tuple:
+    """Sort key for a combined angle: sums of consecutive joints first, shorter first."""
+    syms = sorted((order.index(s) if s in order else len(order) for s in angle.free_symbols))
+    gaps = sum(b - a - 1 for a, b in zip(syms, syms[1:]))
+    negative = any(c.could_extract_minus_sign() for c in sympy.Add.make_args(angle))
+    return (negative, gaps, len(syms), syms)
+
+
+def _candidates(factors: dict, order):
+    """Pairs (a, b) of single-power trig factors in one term, best combined angle first."""
+    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos))]
+    pairs = []
+    for i, f in enumerate(trig):
+        for g in trig[i + 1:]:
+            if f.args[0] != g.args[0]:
+                pairs.append((f, g))
+    return sorted(pairs, key=lambda fg: _angle_rank(fg[0].args[0] + fg[1].args[0], order))
+
+
+def _partner(f, g):
+    """For factors f(A) g(B): the partner factors, the sign relation and the combined factor."""
+    A, B = f.args[0], g.args[0]
+    if isinstance(f, sin) and isinstance(g, cos):      # sA cB + cA sB = s(A+B); sA cB - cA sB = s(A-B)
+        return cos(A), sin(B), {1: sin(A + B), -1: sin(A - B)}
+    if isinstance(f, cos) and isinstance(g, sin):      # cA sB + sA cB = s(A+B); cA sB - sA cB = s(B-A)
+        return sin(A), cos(B), {1: sin(A + B), -1: sin(B - A)}
+    if isinstance(f, cos) and isinstance(g, cos):      # cA cB - sA sB = c(A+B); cA cB + sA sB = c(A-B)
+        return sin(A), sin(B), {-1: cos(A + B), 1: cos(A - B)}
+    return cos(A), cos(B), {-1: cos(A + B), 1: cos(A - B)}   # sA sB (+/-) cA cB, from the other side
+
+
+def _combine_once(terms: dict, order) -> bool:
+    """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
+    for key in sorted(terms, key=sympy.default_sort_key):
+        coeff, factors = terms[key]
+        for f, g in _candidates(factors, order):
+            pf, pg, results = _partner(f, g)
+            other = dict(factors)
+            del other[f], other[g]
+            partner_factors = dict(other)
+            partner_factors[pf] = partner_factors.get(pf, 0) + 1
+            partner_factors[pg] = partner_factors.get(pg, 0) + 1
+            pkey = _key(partner_factors)
+            if pkey not in terms or pkey == key:
+                continue
+            pcoeff = terms[pkey][0]
+            for sign, combined in results.items():
+                if sympy.expand(pcoeff - sign * coeff) == 0:
+                    if isinstance(f, sin) and isinstance(g, sin):
+                        coeff = sign * coeff     # the cos-cos partner carries the sign of the result
+                    del terms[key], terms[pkey]
+                    new = dict(other)
+                    new[combined] = new.get(combined, 0) + 1
+                    _add(terms, coeff if not (isinstance(f, sin) and isinstance(g, sin)) else pcoeff, new)
+                    return True
+    return False
+
+
+def _add(terms: dict, coeff, factors: dict) -> None:
+    key = _key(factors)
+    if key in terms:
+        total = sympy.expand(terms[key][0] + coeff)
+        if total == 0:
+            del terms[key]
+        else:
+            terms[key] = (total, terms[key][1])
+    else:
+        terms[key] = (coeff, {b: e for b, e in factors.items() if e != 0})
+
+
+def _angle_order(expr: sympy.Expr) -> list[sympy.Symbol]:
+    def index(s):
+        digits = "".join(ch for ch in s.name if ch.isdigit())
+        return (int(digits) if digits else 0, s.name)
+    return sorted(expr.free_symbols, key=index)
+
+
+def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
+    r"""The lecture's compact form: angle sums recombined, like terms grouped, factors pulled out.
+
+    ``collect_on`` names symbols (joint rates, wrench components) to collect the
+    result on, as in $\dot\theta_1(\dots) + \dot\theta_2(\dots)$.
+
+    >>> t1, t2, t3, l1, l2, l3 = sympy.symbols("theta1 theta2 theta3 l1 l2 l3")
+    >>> c = sympy.cos
+    >>> compact(-l1 - l2*c(t2) - l3*(c(t2)*c(t3) - sympy.sin(t2)*sympy.sin(t3)))
+    -(l1 + l2*cos(theta2) + l3*cos(theta2 + theta3))
+    """
+    expr = sympy.sympify(expr)
+    if expr.is_number:
+        return sympy.nsimplify(expr) if expr.has(sympy.Float) else sympy.radsimp(expr)
+    numerator, denominator = sympy.fraction(sympy.together(expr))
+    if denominator != 1 and denominator.has(sin, cos):
+        return _compact_polynomial(numerator, collect_on) / _compact_polynomial(denominator, ())
+    return _compact_polynomial(numerator, collect_on) / denominator
+
+
+def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
+    normal = trig_normal(expr)
+    if not normal.has(sin, cos):
+        result = normal
+    else:
+        order = _angle_order(normal)
+        terms: dict = {}
+        for term in sympy.Add.make_args(normal):
+            _add(terms, *_split(term))
+        while _combine_once(terms, order):
+            pass
+        result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in terms.values()))
+    collect_on = [s for s in collect_on if result.has(s)]
+    if collect_on:
+        collected = sympy.collect(result, collect_on, evaluate=False)
+        return sympy.Add(*(_pull_common_factor(v) * k for k, v in collected.items()))
+    return _pull_common_factor(result)
+
+
+def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:
+    """Factor out what all terms share -- a symbol, or a minus sign -- but not a bare number."""
+    factored = sympy.factor_terms(expr)
+    coeff, rest = factored.as_coeff_Mul()
+    if rest.is_Add and coeff not in (1, -1):
+        return expr
+    return factored
+
+
+def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
+    """:func:`compact` applied to every entry of a matrix."""
+    collect_on = tuple(collect_on)
+    return sympy.ImmutableMatrix(sympy.Matrix(M).applyfunc(lambda e: compact(e, collect_on)))
