@@ -18,7 +18,8 @@ from . import yamlsource
 from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
 from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_rate, joint_variable
-from .problem import TASKS, Expected, Problem, Tolerance, Tool, Wrench
+from .problem import Expected, Problem, Tolerance, Tool, Wrench
+from .tasks import TASKS
 from .yamlsource import Node, Source
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
@@ -170,47 +171,65 @@ def find_robot(name: str, problem_file: Path, node: Node) -> Robot:
 
 # --- problems --------------------------------------------------------------------------------
 
-def load_problem(path: str | Path) -> Problem:
-    """A problem file -> Problem, with its robot resolved and every field validated."""
+def load_problems(path: str | Path) -> tuple[Problem, ...]:
+    """A problem file -> its problems: one, or one per part of a ``tasks:`` list (a whole sheet).
+
+    Fields at the top of a multi-part file are shared by every part; a part's own
+    fields override them.
+    """
     source = yamlsource.load(path)
     root = source.node()
+    if isinstance(root.value, dict) and "tasks" in root.value:
+        shared = root.mapping(required=("tasks",), optional=PROBLEM_FIELDS,
+                              what="a sheet mapping {title, robot, tasks: [...]}")
+        parts = shared.pop("tasks").items(what="a list of tasks")
+        if not parts:
+            raise root.child("tasks").error("expected at least one task")
+        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i)
+                     for i, part in enumerate(parts, start=1))
     fields = root.mapping(required=("robot", "task"), optional=PROBLEM_FIELDS,
                           what="a problem mapping {title, robot, task, ...}")
-    robot = _problem_robot(fields["robot"], Path(path))
+    return (_problem(root, fields, Path(path)),)
+
+
+def load_problem(path: str | Path) -> Problem:
+    """A single-task problem file -> Problem (a multi-part sheet is an error here)."""
+    problems = load_problems(path)
+    if len(problems) != 1:
+        raise InputError(f"this file holds {len(problems)} tasks; run 'kinsolve solve' on it",
+                         file=str(path), field="tasks")
+    return problems[0]
+
+
+def _part_fields(part: Node) -> dict:
+    return part.mapping(required=("task",), optional=PROBLEM_FIELDS + ("part",),
+                        what="a task mapping {task, ...}")
+
+
+def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None, number: int = 0) -> Problem:
+    where = part_node or root
+    if "robot" not in fields:
+        raise where.error("missing field 'robot'")
+    robot = _problem_robot(fields["robot"], path)
     task = fields["task"].value
     if task not in TASKS:
         raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
     names = _names(robot, fields.get("symbols"))
-    joint_angles = {int(q.name[5:]): q for q in robot.joint_variables if q.name.startswith("theta")}
-    problem = dict(
-        title=fields["title"].string() if "title" in fields else Path(path).stem,
-        path=str(path), robot=robot, task=task,
-        source=fields["source"].string() if "source" in fields else "",
-        symbols=tuple(s for s in names.values() if s not in set(robot.symbols) | set(robot.joint_variables)
-                      | set(robot.joint_rates)),
-    )
-    if "configuration" in fields:
-        problem["configuration"] = tuple(_configuration(fields["configuration"], robot).items())
-    if "parameters" in fields:
-        known = {s.name: s for s in robot.symbols}
-        problem["parameters"] = tuple(numeric_values(fields["parameters"], known, "a robot parameter").items())
-    if "wrench" in fields:
-        problem["wrench"] = _wrench(fields["wrench"], robot, names)
-    if "tool" in fields:
-        problem["tool"] = _tool(fields["tool"], robot, names)
-    if "tolerance" in fields:
-        problem["tolerance"] = _tolerance(fields["tolerance"])
-    if "expected" in fields:
-        problem["expected"] = _expected(fields["expected"], names, joint_angles)
-    _require_task_data(task, fields, root)
-    return Problem(**problem)
-
-
-def _require_task_data(task: str, fields: dict, root: Node) -> None:
-    needed = {"statics": ("wrench",)}.get(task, ())
-    for key in needed:
+    context = (robot, names, {int(q.name[5:]): q for q in robot.joint_variables if q.name.startswith("theta")})
+    problem = dict(title=fields["title"].string() if "title" in fields else path.stem,
+                   path=str(path), robot=robot, task=task,
+                   source=fields["source"].string() if "source" in fields else "",
+                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
+                                 | set(robot.joint_variables) | set(robot.joint_rates)))
+    if part_node is not None:
+        problem["part"] = str(fields["part"].value) if "part" in fields else str(number)
+    for key, node in fields.items():
+        if key in FIELD_READERS:
+            problem[key] = FIELD_READERS[key](node, *context)
+    for key in TASK_NEEDS.get(task, ()):
         if key not in fields:
-            raise root.error(f"task {task!r} needs the field {key!r}")
+            raise where.error(f"task {task!r} needs the field {key!r}")
+    return Problem(**problem)
 
 
 def _problem_robot(node: Node, path: Path) -> Robot:
@@ -289,3 +308,21 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
     return tuple(items)
+
+
+def _parameters(node: Node, robot: Robot, names, joint_angles) -> tuple:
+    known = {s.name: s for s in robot.symbols}
+    return tuple(numeric_values(node, known, "a parameter of the robot").items())
+
+
+# field -> reader(node, robot, names, joint_angles); a field without a reader is only validated
+FIELD_READERS = {
+    "configuration": lambda node, robot, names, ja: tuple(_configuration(node, robot).items()),
+    "parameters": _parameters,
+    "wrench": lambda node, robot, names, ja: _wrench(node, robot, names),
+    "tool": lambda node, robot, names, ja: _tool(node, robot, names),
+    "tolerance": lambda node, robot, names, ja: _tolerance(node),
+    "expected": lambda node, robot, names, ja: _expected(node, names, ja),
+}
+# task -> the fields it cannot do without
+TASK_NEEDS = {"statics": ("wrench",)}

@@ -8,9 +8,6 @@ from sympy import ImmutableMatrix
 
 from .model import Robot
 
-TASKS = ("statics", "fk")
-
-
 @dataclass(frozen=True)
 class Wrench:
     """A force and a moment at the origin of ``frame``, both expressed in that frame."""
@@ -67,6 +64,7 @@ class Problem:
     expected: tuple[Expected, ...] = ()
     tolerance: Tolerance = Tolerance()
     source: str = ""
+    part: str = ""
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:
