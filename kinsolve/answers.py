@@ -26,6 +26,7 @@ class Check:
     passed: bool
     detail: str
     line: int | None = None
+    skipped: bool = False
 
 
 def close(a: float, b: float, tol: Tolerance) -> bool:
@@ -92,11 +93,18 @@ def check_item(item: Expected, quantity: Step, tol: Tolerance) -> Check:
     return Check(item.name, not problems, "; ".join(problems) or "matches", item.line)
 
 
-def check_answers(problem: Problem, derivation: Derivation) -> tuple[Check, ...]:
-    """Every ``expected:`` item of the problem, checked; unknown names are input errors."""
+def check_answers(problem: Problem, derivation: Derivation, strict: bool = True) -> tuple[Check, ...]:
+    """Every ``expected:`` item of the problem, checked.
+
+    An unknown name is an input error -- unless ``strict`` is off (the command line chose
+    a narrower derivation than the file's, e.g. one Jacobian method): then it is skipped.
+    """
     checks = []
     for item in problem.expected:
         quantity = derivation.quantity(item.name)
+        if quantity is None and not strict:
+            checks.append(Check(item.name, True, "not derived here, not checked", item.line, skipped=True))
+            continue
         if quantity is None:
             raise InputError(f"unknown result {item.name!r}; this task gives: "
                              + ", ".join(derivation.names()), file=problem.path, field=item.field,

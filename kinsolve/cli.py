@@ -4,14 +4,17 @@ Exit status: 0 success; 1 an answer-key mismatch; 2 bad input (message on stderr
 """
 from __future__ import annotations
 
+import json
 import sys
+from enum import Enum
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Optional
 
 import typer
 from rich.console import Console
 
-from .errors import KinsolveError
+from .errors import InputError, KinsolveError
+from .grading.cli import register as register_grading
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Step-by-step solutions of serial-manipulator kinematics exercises.")
@@ -20,10 +23,14 @@ JsonOption = typer.Option(False, "--json", help="Print one JSON object instead o
 StepsOption = typer.Option(True, "--steps/--no-steps", help="Show every propagation step.")
 ColorOption = typer.Option(False, "--no-color", help="Plain output without colour.")
 FileArgument = typer.Argument(..., help="A problem YAML file.", show_default=False)
+FilesArgument = typer.Argument(..., help="Problem YAML files.", show_default=False)
+FrameOption = typer.Option(None, "--frame", "-f", help="Express the result in this frame (default: the file's).")
 
 
-def _console(no_color: bool) -> Console:
-    return Console(no_color=no_color, highlight=False, soft_wrap=False)
+def _console(no_color: bool, stderr: bool = False) -> Console:
+    """Colour on a terminal; ``--no-color`` (or not a terminal) gives plain text without escape codes."""
+    return Console(stderr=stderr, no_color=no_color, color_system=None if no_color else "auto",
+                   highlight=False, soft_wrap=False)
 
 
 def _fail(exc: KinsolveError) -> None:
@@ -31,15 +38,18 @@ def _fail(exc: KinsolveError) -> None:
     raise typer.Exit(exc.exit_code)
 
 
-def _run_task(path: Path, task: str, solver: Callable, as_json: bool, steps: bool, no_color: bool) -> None:
+def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, **overrides) -> None:
+    """Load one problem, apply command-line overrides, solve, check the answer key, render."""
     from .answers import check_answers
-    from .loading import load_problem
+    from .loading import apply_overrides, load_problem
+    from .tasks import solver
     try:
-        problem = load_problem(path)
+        problem = apply_overrides(load_problem(path), **overrides)
         if problem.task != task:
-            raise KinsolveError(f"{path}: task is {problem.task!r}; run 'kinsolve {problem.task} {path}'")
-        derivation = solver(problem)
-        checks = check_answers(problem, derivation)
+            raise InputError(f"the task is {problem.task!r}; run 'kinsolve {problem.task} {path}'",
+                             file=str(path), field="task")
+        derivation = solver(task)(problem)
+        checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
     except KinsolveError as exc:
         _fail(exc)
     if as_json:
@@ -48,7 +58,7 @@ def _run_task(path: Path, task: str, solver: Callable, as_json: bool, steps: boo
     else:
         from .render.terminal import render_terminal
         render_terminal(derivation, _console(no_color), checks, steps=steps)
-    if any(not c.passed for c in checks):
+    if derivation.failures or any(not c.passed for c in checks):
         raise typer.Exit(1)
 
 
@@ -56,16 +66,100 @@ def _run_task(path: Path, task: str, solver: Callable, as_json: bool, steps: boo
 def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
             no_color: bool = ColorOption) -> None:
     """Static force/moment propagation from a wrench to the base, and the joint torques."""
-    from .solvers.statics import solve_statics
-    _run_task(file, "statics", solve_statics, as_json, steps, no_color)
+    _run_task(file, "statics", as_json, steps, no_color)
 
 
 @app.command()
 def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
        no_color: bool = ColorOption) -> None:
     """Forward kinematics: every link transform and the end frame in the base."""
-    from .solvers.fk import solve_fk
-    _run_task(file, "fk", solve_fk, as_json, steps, no_color)
+    _run_task(file, "fk", as_json, steps, no_color)
+
+
+@app.command()
+def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
+             steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+    """Outward velocity propagation, link by link; the end twist in a frame and in the base."""
+    _run_task(file, "velocity", as_json, steps, no_color, frame=frame)
+
+
+@app.command()
+def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption,
+             method: Optional[str] = typer.Option(None, "--method", "-m", metavar="all|velocity|force|geometric",
+                                                  help="How to derive J (default: the file's, else all three)."),
+             as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+    """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
+    _run_task(file, "jacobian", as_json, steps, no_color, frame=frame, method=method)
+
+
+def _solved(files: list[Path], no_color: bool) -> list:
+    """Every part of every file, solved in order (progress shown on a terminal); bad input stops here."""
+    from .render.terminal import progress
+    from .report import solve_file
+    try:
+        return [s for f in progress(files, "solving", _console(no_color, stderr=True)) for s in solve_file(f)]
+    except KinsolveError as exc:
+        _fail(exc)
+
+
+def _exit_on_findings(solutions) -> None:
+    """Exit 1 after naming every answer-key mismatch and failure (file, part, item) on stderr."""
+    findings = [f for s in solutions for f in s.findings()]
+    for finding in findings:
+        Console(stderr=True, highlight=False, soft_wrap=True).print(finding, markup=False)
+    if findings:
+        raise typer.Exit(1)
+
+
+@app.command()
+def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
+          no_color: bool = ColorOption) -> None:
+    """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
+    solutions = _solved(files, no_color)
+    if as_json:
+        from .render.json import derivation_json
+        typer.echo(json.dumps([{"file": s.problem.path, "part": s.problem.part,
+                                **derivation_json(s.derivation, s.checks, steps=steps)} for s in solutions],
+                              indent=2, ensure_ascii=False))
+    else:
+        from rich.text import Text
+        from .render.terminal import render_terminal
+        console = _console(no_color)
+        for s in solutions:
+            if s.problem.part:
+                console.rule(Text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}"), align="left")
+            render_terminal(s.derivation, console, s.checks, steps=steps)
+    _exit_on_findings(solutions)
+
+
+class ReportFormat(str, Enum):
+    md = "md"
+
+
+@app.command()
+def report(files: list[Path] = FilesArgument,
+           output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for the reports (created)."),
+           fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
+           stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown instead; no pictures."),
+           no_color: bool = ColorOption) -> None:
+    """One Markdown report per problem file, with pictures of the arm, and an index.md."""
+    from .render.terminal import progress
+    from .report import INDEX, build_report, write_reports
+    try:
+        if stdout == (output is not None):
+            raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
+        folder = Path.cwd() if stdout else output
+        reports = [build_report(f, folder, pictures=not stdout)
+                   for f in progress(files, "reporting", _console(no_color, stderr=True))]
+        if not stdout:
+            write_reports(reports, output)
+    except KinsolveError as exc:
+        _fail(exc)
+    if stdout:
+        typer.echo("\n".join(r.markdown for r in reports), nl=False)
+    else:
+        _console(no_color).print(f"wrote {len(reports)} report(s) and {INDEX} to {output}", markup=False)
+    _exit_on_findings([s for r in reports for s in r.solutions])
 
 
 @app.command()
@@ -73,7 +167,6 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            robot: Optional[str] = typer.Option(None, "--robot", "-r", help="Show only this robot."),
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
-    from .errors import InputError
     from .loading import load_robots
     from .render.terminal import dh_table
     try:
@@ -90,8 +183,12 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             console.print(dh_table(r))
 
 
+
+
+register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
+
+
 def _find_robots_file() -> Path:
-    from .errors import InputError
     for folder in [Path.cwd(), *Path.cwd().parents]:
         if (folder / "robots.yaml").is_file():
             return folder / "robots.yaml"

@@ -34,6 +34,9 @@ class Step:
     formula: Formula | None = None
     frame: int | None = None
     note: str = ""
+    group: str = ""
+    secondary: bool = False   # a result also shown among the steps (the terminal lists it once)
+    components: tuple[str, ...] = ()   # names of a vector's entries, when not x, y, z
 
     @property
     def is_vector(self) -> bool:
@@ -56,6 +59,7 @@ class Derivation:
     values: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     notes: tuple[str, ...] = ()
     meta: tuple[tuple[str, object], ...] = field(default=())
+    failures: tuple[str, ...] = ()   # findings that make the command fail (exit status 1)
 
     def quantity(self, name: str) -> Step | None:
         """A result quantity by name, else a step by name (the last one of that name)."""
@@ -112,10 +116,12 @@ def _to_float(entry: sympy.Expr) -> float | None:
 
 
 def make_step(name: str, label: Formula, expression, values: Mapping | None, *,
-              formula: Formula | None = None, frame: int | None = None, note: str = "") -> Step:
+              formula: Formula | None = None, frame: int | None = None, note: str = "",
+              group: str = "", secondary: bool = False, components: tuple[str, ...] = ()) -> Step:
     """Build a step, computing its numeric value from ``expression`` at ``values``."""
     matrix = as_matrix(expression)
-    return Step(name, label, matrix, evaluate(matrix, values or {}), formula, frame, note)
+    return Step(name, label, matrix, evaluate(matrix, values or {}), formula, frame, note, group,
+                secondary, tuple(components))
 
 
 def flat(values: Iterable) -> list:

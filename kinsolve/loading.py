@@ -7,6 +7,7 @@ whitelist parser (:mod:`kinsolve.expressions`), never through ``eval`` or
 """
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 from typing import Mapping
@@ -19,13 +20,15 @@ from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
 from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_rate, joint_variable
 from .problem import Expected, Problem, Tolerance, Tool, Wrench
-from .tasks import TASKS
+from .tasks import SOLVER_SYMBOLS, TASKS
 from .yamlsource import Node, Source
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
 PROBLEM_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols",
-                  "wrench", "tool", "expected", "tolerance", "description")
+                  "wrench", "tool", "expected", "tolerance", "description", "frame", "joint_velocities",
+                  "base_velocity", "method")
+JACOBIAN_METHODS = ("all", "velocity", "force", "geometric")
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 
@@ -214,7 +217,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     task = fields["task"].value
     if task not in TASKS:
         raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
-    names = _names(robot, fields.get("symbols"))
+    names = _names(robot, fields.get("symbols"), SOLVER_SYMBOLS.get(task, ()), fields["task"])
     context = (robot, names, {int(q.name[5:]): q for q in robot.joint_variables if q.name.startswith("theta")})
     problem = dict(title=fields["title"].string() if "title" in fields else path.stem,
                    path=str(path), robot=robot, task=task,
@@ -242,8 +245,12 @@ def _problem_robot(node: Node, path: Path) -> Robot:
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
-def _names(robot: Robot, symbols_node: Node | None) -> dict[str, sympy.Symbol]:
+def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
     names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+    for name in task_symbols:
+        if name in names:
+            raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
+        names[name] = sympy.Symbol(name)
     if symbols_node is not None:
         for child in symbols_node.items(what="a list of symbol names"):
             name = child.value
@@ -315,6 +322,30 @@ def _parameters(node: Node, robot: Robot, names, joint_angles) -> tuple:
     return tuple(numeric_values(node, known, "a parameter of the robot").items())
 
 
+def _joint_velocities(node: Node, robot: Robot, names, joint_angles) -> tuple:
+    """Joint rates: a mapping {dtheta1: 0.5, dd3: 0.1} naming every joint, or a list in joint order."""
+    rates = robot.joint_rates
+    if isinstance(node.value, list):
+        items = node.items(len(rates), what=f"a list of joint rates ({', '.join(r.name for r in rates)})")
+        pairs = list(zip(rates, items))
+    else:
+        fields = node.mapping(required=tuple(r.name for r in rates), what="a mapping joint rate -> value")
+        pairs = [(r, fields[r.name]) for r in rates]
+    return tuple((r, expression(child, {})) for r, child in pairs)
+
+
+def _base_velocity(node: Node, robot: Robot, names, joint_angles) -> tuple:
+    fields = node.mapping(optional=("omega", "v"), what="a base velocity {omega, v} in frame 0")
+    zero = ImmutableMatrix.zeros(3, 1)
+    return tuple(matrix(fields[k], names, (3, 1)) if k in fields else zero for k in ("omega", "v"))
+
+
+def _method(node: Node, *context) -> str:
+    if node.value not in JACOBIAN_METHODS:
+        raise node.error(f"expected one of {', '.join(JACOBIAN_METHODS)}, got {yamlsource.describe(node.value)}")
+    return node.value
+
+
 # field -> reader(node, robot, names, joint_angles); a field without a reader is only validated
 FIELD_READERS = {
     "configuration": lambda node, robot, names, ja: tuple(_configuration(node, robot).items()),
@@ -323,6 +354,22 @@ FIELD_READERS = {
     "tool": lambda node, robot, names, ja: _tool(node, robot, names),
     "tolerance": lambda node, robot, names, ja: _tolerance(node),
     "expected": lambda node, robot, names, ja: _expected(node, names, ja),
+    "frame": lambda node, robot, names, ja: node.integer(0, robot.n),
+    "joint_velocities": _joint_velocities,
+    "base_velocity": _base_velocity,
+    "method": _method,
 }
 # task -> the fields it cannot do without
 TASK_NEEDS = {"statics": ("wrench",)}
+
+
+def apply_overrides(problem: Problem, **overrides) -> Problem:
+    """The problem with command-line options (``frame``, ``method``) applied and validated."""
+    changes = {k: v for k, v in overrides.items() if v is not None}
+    where = dict(file=problem.path)
+    if "frame" in changes and not 0 <= changes["frame"] <= problem.robot.n:
+        raise InputError(f"frame {changes['frame']} is out of range 0..{problem.robot.n}", field="--frame", **where)
+    if "method" in changes and changes["method"] not in JACOBIAN_METHODS:
+        raise InputError(f"expected one of {', '.join(JACOBIAN_METHODS)}, got {changes['method']!r}",
+                         field="--method", **where)
+    return dataclasses.replace(problem, **changes) if changes else problem

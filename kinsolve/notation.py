@@ -8,7 +8,7 @@ the terminal.
 >>> t2, t3 = sympy.symbols("theta2 theta3")
 >>> joints = (sympy.Symbol("theta1"), t2, t3)
 >>> text(sympy.sin(t2 + t3) * 3 + sympy.cos(t2), joints)
-'c2 + 3·s23'
+'3·s23 + c2'
 >>> latex(sympy.sin(t2 + t3) * 3, joints)
 '3 s_{23}'
 """
@@ -77,24 +77,62 @@ def _split_coefficient(expr: sympy.Mul) -> tuple[sympy.Expr, sympy.Expr] | None:
     return coeff, sympy.Mul(*rest)
 
 
-class _CoefficientFirst:
-    """Print a compound numeric coefficient in front, as a sheet does: ``(7 - 6√2)·c34``."""
+def _factor_rank(factor) -> tuple:
+    """Order of factors in a printed product, as a sheet writes it: l2·c3, F1·l2·s3."""
+    if factor.is_number:
+        return (0, "")
+    if factor.is_Symbol:
+        return (1, factor.name)
+    if isinstance(factor, (sympy.sin, sympy.cos)):
+        return (2, sympy.default_sort_key(factor))
+    return (3, sympy.default_sort_key(factor))
+
+
+class _LecturePrinter:
+    """Shared by the text and LaTeX printers: abbreviations, factor order, coefficient first."""
 
     brackets = ("(", ")")
     times = "*"
+    joint_numbers: dict = {}
+
+    def _abbreviation(self, f) -> str | None:
+        terms = sympy.Add.make_args(f.args[0])
+        if terms and all(t in self.joint_numbers for t in terms) and len(set(terms)) == len(terms):
+            return "".join(sorted((self.joint_numbers[t] for t in terms), key=int))
+        return None
+
+    def _print_sin(self, expr, exp=None):
+        digits = self._abbreviation(expr)
+        return self._short("s", digits, exp) if digits else super()._print_Function(expr) \
+            if exp is None else super()._print_Function(expr, exp)
+
+    def _print_cos(self, expr, exp=None):
+        digits = self._abbreviation(expr)
+        return self._short("c", digits, exp) if digits else super()._print_Function(expr) \
+            if exp is None else super()._print_Function(expr, exp)
 
     def _print_Mul(self, expr):
         split = _split_coefficient(expr)
-        if split is None:
+        if split is not None:
+            coeff, rest = split
+            head = self._print(coeff)
+            if coeff.is_Add:
+                head = self.brackets[0] + head + self.brackets[1]
+            return head + self.times + self.parenthesize(rest, PRECEDENCE["Mul"], strict=True)
+        c, rest = expr.as_coeff_Mul()
+        factors = sympy.Mul.make_args(rest)
+        if not c.is_Integer or any(f.is_Pow and f.exp.is_negative for f in factors) or len(factors) < 2:
             return super()._print_Mul(expr)
-        coeff, rest = split
-        head = self._print(coeff)
-        if coeff.is_Add:
-            head = self.brackets[0] + head + self.brackets[1]
-        return head + self.times + self.parenthesize(rest, PRECEDENCE["Mul"], strict=True)
+        parts = [self.parenthesize(f, PRECEDENCE["Mul"], strict=True) for f in sorted(factors, key=_factor_rank)]
+        sign = "-" if c < 0 else ""
+        head = [] if abs(c) == 1 else [self._print(abs(c))]
+        return sign + self.times.join(head + parts)
 
 
-class _TextPrinter(_CoefficientFirst, StrPrinter):
+class _TextPrinter(_LecturePrinter, StrPrinter):
+    def _short(self, letter, digits, exp=None):
+        return letter + digits
+
     def _print_Symbol(self, expr):
         dot, base, index = _split_name(expr.name)
         base = GREEK.get(base, base)
@@ -106,9 +144,12 @@ class _TextPrinter(_CoefficientFirst, StrPrinter):
         return super()._print_Pow(expr, rational)
 
 
-class _LatexPrinter(_CoefficientFirst, LatexPrinter):
+class _LatexPrinter(_LecturePrinter, LatexPrinter):
     brackets = (r"\left(", r"\right)")
     times = " "
+
+    def _short(self, letter, digits, exp=None):
+        return f"{letter}_{{{digits}}}" + (f"^{{{exp}}}" if exp else "")
 
     def _print_Symbol(self, expr, style="plain"):
         dot, base, index = _split_name(expr.name)
@@ -117,18 +158,23 @@ class _LatexPrinter(_CoefficientFirst, LatexPrinter):
         return core + (f"_{{{index}}}" if index else "")
 
 
+def _printer(cls, joint_angles: Sequence[sympy.Symbol], settings: dict):
+    printer = cls(settings)
+    printer.joint_numbers = {q: _joint_number(q) for q in joint_angles if q.name.startswith("theta")}
+    return printer
+
+
 def text(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
     """One-line Unicode text of an expression in lecture notation (``·`` for products)."""
-    s = _TextPrinter({"order": None}).doprint(abbreviate(expr, joint_angles))
+    s = _printer(_TextPrinter, joint_angles, {"order": None}).doprint(sympy.sympify(expr))
     return s.replace("**", "^").replace("*", "·")
 
 
 def latex(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
     r"""LaTeX of an expression or matrix in lecture notation (matrices as ``pmatrix``)."""
-    value = abbreviate(expr, joint_angles) if not isinstance(expr, sympy.MatrixBase) else \
-        sympy.Matrix(expr).applyfunc(lambda e: abbreviate(e, joint_angles))
-    return _LatexPrinter({"mat_delim": "(", "mat_str": "matrix"}).doprint(value) \
-        .replace(r"\left(\begin{matrix}", r"\begin{pmatrix}").replace(r"\end{matrix}\right)", r"\end{pmatrix}")
+    printer = _printer(_LatexPrinter, joint_angles, {"mat_delim": "(", "mat_str": "matrix"})
+    return printer.doprint(expr).replace(r"\left(\begin{matrix}", r"\begin{pmatrix}") \
+        .replace(r"\end{matrix}\right)", r"\end{pmatrix}")
 
 
 def number(x: float | None, digits: int = 6) -> str:

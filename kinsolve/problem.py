@@ -65,6 +65,10 @@ class Problem:
     tolerance: Tolerance = Tolerance()
     source: str = ""
     part: str = ""
+    frame: int | None = None          # the frame results are expressed in (velocity, jacobian)
+    joint_velocities: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # rate symbol -> value
+    base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None  # (omega_0, v_0) in frame 0
+    method: str = "all"               # jacobian: all, velocity, force or geometric
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

@@ -55,14 +55,19 @@ def trig_normal(expr) -> sympy.Expr:
     1 - 2*sin(theta1)**2
     """
     expr = sympy.sympify(expr)
-    if not expr.has(sin, cos):
+    trig = expr.atoms(sin, cos)
+    if not trig:
         return sympy.expand(expr)
-    expr = sympy.expand(sympy.expand_trig(expr))
-    previous = None
-    while expr != previous:
-        previous = expr
+    if any(not f.args[0].is_Symbol for f in trig):
+        expr = sympy.expand_trig(expr)
+    expr = sympy.expand(expr)
+    while _has_cos_square(expr):
         expr = sympy.expand(_reduce_cos_squares(expr))
     return expr
+
+
+def _has_cos_square(expr) -> bool:
+    return any(isinstance(p.base, cos) and p.exp.is_Integer and p.exp >= 2 for p in expr.atoms(sympy.Pow))
 
 
 def is_zero(expr) -> bool:
@@ -74,8 +79,10 @@ def is_zero(expr) -> bool:
     >>> is_zero(sympy.sin(t))
     False
     """
-    numerator, _ = sympy.fraction(sympy.together(sympy.sympify(expr)))
-    return trig_normal(numerator) == 0
+    expr = sympy.sympify(expr)
+    if _has_symbolic_denominator(expr):
+        expr, _ = sympy.fraction(sympy.together(expr))
+    return trig_normal(expr) == 0
 
 
 # --- recombination -------------------------------------------------------------------------
@@ -127,9 +134,21 @@ def _partner(f, g):
     return cos(A), cos(B), {-1: cos(A + B), 1: cos(A - B)}   # sA sB (+/-) cA cB, from the other side
 
 
-def _combine_once(terms: dict, order) -> bool:
+def _same(a, b) -> bool:
+    """Exact equality of two numeric coefficients (structural first, then by expansion)."""
+    if a == b:
+        return True
+    if a.is_Rational and b.is_Rational:
+        return False
+    return sympy.expand(a - b) == 0
+
+
+def _combine_pass(terms: dict, order) -> bool:
     """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
-    for key in sorted(terms, key=sympy.default_sort_key):
+    changed = False
+    for key in list(terms):
+        if key not in terms:
+            continue
         coeff, factors = terms[key]
         for f, g in _candidates(factors, order):
             pf, pg, results = _partner(f, g)
@@ -142,22 +161,24 @@ def _combine_once(terms: dict, order) -> bool:
             if pkey not in terms or pkey == key:
                 continue
             pcoeff = terms[pkey][0]
-            for sign, combined in results.items():
-                if sympy.expand(pcoeff - sign * coeff) == 0:
-                    if isinstance(f, sin) and isinstance(g, sin):
-                        coeff = sign * coeff     # the cos-cos partner carries the sign of the result
-                    del terms[key], terms[pkey]
-                    new = dict(other)
-                    new[combined] = new.get(combined, 0) + 1
-                    _add(terms, coeff if not (isinstance(f, sin) and isinstance(g, sin)) else pcoeff, new)
-                    return True
-    return False
+            match = next((sign for sign in results if _same(pcoeff, sign * coeff)), None)
+            if match is None:
+                continue
+            del terms[key], terms[pkey]
+            other[results[match]] = other.get(results[match], 0) + 1
+            # for sA sB (+/-) cA cB the cos-cos partner carries the sign of the result
+            _add(terms, pcoeff if isinstance(f, sin) and isinstance(g, sin) else coeff, other)
+            changed = True
+            break
+    return changed
 
 
 def _add(terms: dict, coeff, factors: dict) -> None:
     key = _key(factors)
     if key in terms:
-        total = sympy.expand(terms[key][0] + coeff)
+        total = terms[key][0] + coeff
+        if not total.is_Rational:
+            total = sympy.expand(total)
         if total == 0:
             del terms[key]
         else:
@@ -171,6 +192,10 @@ def _angle_order(expr: sympy.Expr) -> list[sympy.Symbol]:
         digits = "".join(ch for ch in s.name if ch.isdigit())
         return (int(digits) if digits else 0, s.name)
     return sorted(expr.free_symbols, key=index)
+
+
+def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
+    return any(p.exp.is_negative and p.base.free_symbols for p in expr.atoms(sympy.Pow))
 
 
 def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
@@ -187,8 +212,10 @@ def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
     expr = sympy.sympify(expr)
     if expr.is_number:
         return sympy.nsimplify(expr) if expr.has(sympy.Float) else sympy.radsimp(expr)
+    if not _has_symbolic_denominator(expr):
+        return _compact_polynomial(expr, collect_on)
     numerator, denominator = sympy.fraction(sympy.together(expr))
-    if denominator != 1 and denominator.has(sin, cos):
+    if denominator.has(sin, cos):
         return _compact_polynomial(numerator, collect_on) / _compact_polynomial(denominator, ())
     return _compact_polynomial(numerator, collect_on) / denominator
 
@@ -202,7 +229,7 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         terms: dict = {}
         for term in sympy.Add.make_args(normal):
             _add(terms, *_split(term))
-        while _combine_once(terms, order):
+        while _combine_pass(terms, order):
             pass
         result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in terms.values()))
     collect_on = [s for s in collect_on if result.has(s)]
@@ -213,12 +240,29 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
 
 
 def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:
-    """Factor out what all terms share -- a symbol, or a minus sign -- but not a bare number."""
-    factored = sympy.factor_terms(expr)
-    coeff, rest = factored.as_coeff_Mul()
-    if rest.is_Add and coeff not in (1, -1):
+    """Factor out what all terms share -- symbols, or a minus sign -- but not a bare number.
+
+    >>> l1, l2, c = sympy.symbols("l1 l2 c")
+    >>> _pull_common_factor(-l1*c - l2*c**2)
+    -c*(c*l2 + l1)
+    """
+    terms = sympy.Add.make_args(expr)
+    if len(terms) < 2:
         return expr
-    return factored
+    split = [_split(t) for t in terms]
+    common = dict(split[0][1])
+    for _, factors in split[1:]:
+        common = {b: min(e, factors[b]) for b, e in common.items()
+                  if b in factors and e.is_Integer and factors[b].is_Integer}
+    common = {b: e for b, e in common.items() if e > 0}
+    negative = all(c.is_extended_negative for c, _ in split)
+    if not common and not negative:
+        return expr
+    sign = -1 if negative else 1
+    inner = sympy.Add(*(sign * c * sympy.Mul(*(b ** (e - common.get(b, 0)) for b, e in f.items()))
+                        for c, f in split))
+    factored = sympy.Mul(*(b ** e for b, e in common.items())) * inner
+    return sympy.Mul(-1, factored, evaluate=False) if negative else factored
 
 
 def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:

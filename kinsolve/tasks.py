@@ -15,8 +15,12 @@ if TYPE_CHECKING:
 SOLVERS: dict[str, tuple[str, str]] = {
     "statics": ("statics", "solve_statics"),
     "fk": ("fk", "solve_fk"),
+    "velocity": ("velocity", "solve_velocity"),
+    "jacobian": ("jacobian", "solve_jacobian"),
 }
 TASKS = tuple(SOLVERS)
+# symbols a task's solver introduces, which answer keys may use: the force method's wrench
+SOLVER_SYMBOLS: dict[str, tuple[str, ...]] = {"jacobian": ("F1", "F2", "F3", "N1", "N2", "N3")}
 
 
 def solver(task: str) -> Callable[["Problem"], "Derivation"]:

@@ -80,7 +80,7 @@ def test_terminal_rendering_golden():
     out = StringIO()
     render_terminal(d, Console(file=out, width=80, color_system=None), steps=False)
     lines = [line.rstrip() for line in out.getvalue().splitlines()]
-    assert lines[-3:] == [" τ   │", "   1 │ a1·c2·f2y + a1·f2x·s2 + a2·f2y", "   2 │ a2·f2y"]
+    assert lines[-3:] == [" τ   │", "   1 │ a1·f2x·s2 + a1·f2y·c2 + a2·f2y", "   2 │ a2·f2y"]
 
 
 def test_console_script_entry_point_runs():

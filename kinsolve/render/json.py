@@ -29,6 +29,7 @@ def _value(step: Step):
 
 def step_json(step: Step) -> dict:
     return {"name": step.name, "latex": step.label.latex, "frame": step.frame,
+            **({"group": step.group} if step.group else {}),
             "formula": step.formula.latex if step.formula else None,
             "expression": _expression(step), "value": _value(step),
             **({"note": step.note} if step.note else {})}
@@ -41,11 +42,14 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
            "convention": robot.convention.name,
            "steps": [step_json(s) for s in derivation.steps] if steps else [],
            "result": {r.name: {"expression": _expression(r), "value": _value(r)} for r in derivation.result}}
-    out.update(dict(derivation.meta))
+    out["result"].update(dict(derivation.meta))
+    if derivation.failures:
+        out["failures"] = list(derivation.failures)
     if derivation.notes:
         out["notes"] = list(derivation.notes)
     if checks:
-        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail} for c in checks]
+        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail,
+                          **({"skipped": True} if c.skipped else {})} for c in checks]
     return out
 
 

@@ -1,6 +1,8 @@
 """The derivation in the terminal with rich: steps, symbolic and numeric side by side."""
 from __future__ import annotations
 
+from typing import Iterable, Iterator
+
 from rich.console import Console, Group
 from rich.panel import Panel
 from rich.table import Table
@@ -15,6 +17,8 @@ from ..notation import angle_text, number, text
 def component_names(step: Step) -> list[str]:
     """Names of a vector's entries: x, y, z for 3-vectors, the joint numbers for τ, else 1..n."""
     n = step.expression.rows
+    if len(step.components) == n:
+        return list(step.components)
     if n == 3:
         return ["x", "y", "z"]
     if n == 6:
@@ -85,9 +89,20 @@ def checks_table(checks: tuple[Check, ...]) -> Table:
     table.add_column("verdict")
     table.add_column("detail")
     for c in checks:
-        verdict = Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
+        verdict = Text("skipped", style="dim") if c.skipped else \
+            Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
         table.add_row(c.name, verdict, c.detail)
     return table
+
+
+def grouped(steps) -> list[tuple[str, list[Step]]]:
+    """Consecutive steps of the same group, in order."""
+    groups: list[tuple[str, list[Step]]] = []
+    for step in steps:
+        if not groups or groups[-1][0] != step.group:
+            groups.append((step.group, []))
+        groups[-1][1].append(step)
+    return groups
 
 
 def render_terminal(derivation: Derivation, console: Console, checks: tuple[Check, ...] = (), *,
@@ -102,11 +117,39 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     console.print(Panel(head, expand=False))
     numeric = bool(derivation.values)
     parts = []
-    if steps and derivation.steps:
-        parts.append(step_table(derivation.steps, joints, "steps", numeric))
-    parts.append(step_table(derivation.result, joints, "result", numeric))
+    if steps:
+        for group, group_steps in grouped(derivation.steps):
+            parts.append(step_table(group_steps, joints, group or "steps", numeric))
+    parts.append(step_table([r for r in derivation.result if not (steps and r.secondary)],
+                            joints, "result", numeric))
+    for failure in derivation.failures:
+        parts.append(Text(f"FAILED: {failure}", style="bold red"))
     for note in derivation.notes:
         parts.append(Text(f"note: {note}", style="yellow"))
     if checks:
         parts.append(checks_table(checks))
     console.print(Group(*parts))
+
+
+def progress(items: Iterable, description: str, console: Console) -> Iterator:
+    """Iterate over ``items`` with a transient progress bar, shown only while ``console`` is a terminal.
+
+    A pipe, a file or a test sees nothing of it, so their output stays plain.
+
+    >>> from io import StringIO
+    >>> out = StringIO()
+    >>> list(progress([1, 2, 3], "solving", Console(file=out))), out.getvalue()
+    ([1, 2, 3], '')
+    """
+    items = list(items)
+    if not console.is_terminal or len(items) < 2:
+        yield from items
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+    with Progress(TextColumn("{task.description}", markup=False), BarColumn(), MofNCompleteColumn(),
+                  console=console, transient=True) as bar:
+        task = bar.add_task(description, total=len(items))
+        for item in items:
+            bar.update(task, description=f"{description} {item}")
+            yield item
+            bar.advance(task)

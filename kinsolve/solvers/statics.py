@@ -59,6 +59,11 @@ def joint_torques(robot: Robot, frame: int, wrenches: dict[int, tuple]) -> Immut
     return ImmutableMatrix(tau)
 
 
+def joint_numbers(robot: Robot) -> tuple[str, ...]:
+    """Entry names of a per-joint vector such as τ: the joints' row numbers."""
+    return tuple(str(link.index) for link in robot.joints)
+
+
 def to_tool(tool: Tool, f, n) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     r"""The wrench at the tool point: $f' = R^T f$, $n' = R^T(n - P\times f)$."""
     R, P = tool.rotation, tool.position
@@ -84,13 +89,17 @@ def _torque_formula(link) -> Formula:
                    f"τ{str(j).translate(SUBSCRIPT)} = {frame_label(q, a)[1]} · ẑ")
 
 
-def wrench_steps(robot: Robot, wrenches: dict[int, tuple], values, offset: str) -> list[Step]:
-    """The propagation as steps, from the wrench's frame inward."""
+GIVEN = Formula("given", "given")
+
+
+def wrench_steps(robot: Robot, wrenches: dict[int, tuple], values, offset: str,
+                 given: Formula = GIVEN) -> list[Step]:
+    """The propagation as steps, from the wrench's frame inward (the first one ``given``)."""
     steps = []
     for i in sorted(wrenches, reverse=True):
         f, n = wrenches[i]
         first = i == max(wrenches)
-        ff, fn = (Formula("given", "given"),) * 2 if first else _recursion_formulas(i, offset)
+        ff, fn = (given, given) if first else _recursion_formulas(i, offset)
         for name, value, formula in (("f", f, ff), ("n", n, fn)):
             tex, txt = frame_label(name, i)
             steps.append(make_step(f"{name}_{i}", Formula(tex, txt), value, values,
@@ -110,7 +119,7 @@ def solve_statics(problem: Problem) -> Derivation:
         label = Formula(rf"\tau_{{{link.index}}}", "τ" + str(link.index).translate(SUBSCRIPT))
         steps.append(make_step(f"tau_{link.index}", label, t, values,
                                formula=_torque_formula(link), note=note))
-    result = [make_step("tau", Formula(r"\tau", "τ"), tau, values)]
+    result = [make_step("tau", Formula(r"\tau", "τ"), tau, values, components=joint_numbers(robot))]
     if problem.tool is not None:
         result += _tool_results(robot, problem.tool, wrench, wrenches, values, steps)
     return Derivation("statics", problem.title, robot, tuple(steps), tuple(result),

@@ -1,0 +1,177 @@
+r"""Outward velocity propagation, link by link from the base.
+
+With the convention resolved into each link's axis (seen from frame $i$) and
+lever (from the axis to the origin of frame $i$), one recursion serves both
+DH conventions, in frame $i$:
+
+$$ {}^i\omega_i = {}^i_{i-1}R\,{}^{i-1}\omega_{i-1} + \dot\theta_i\,\hat a_i, \qquad
+   {}^iv_i = {}^i_{i-1}R\,({}^{i-1}v_{i-1} + {}^{i-1}\omega_{i-1}\times{}^{i-1}P_i)
+             + \dot\theta_i\,\hat a_i\times\ell_i + \dot d_i\,\hat a_i $$
+
+which is Craig's form in the modified convention ($\hat a_i = \hat z$,
+$\ell_i = 0$) and the lecture's
+${}^{i+1}v_{i+1} = {}^{i+1}_iR({}^iv_i + {}^i\omega_{i+1}\times{}^iu_{i+1})$ in the
+standard one.
+"""
+from __future__ import annotations
+
+import sympy
+from sympy import ImmutableMatrix
+
+from ..derivation import Derivation, Formula, Step, make_step
+from ..model import Robot
+from ..notation import SUBSCRIPT, SUPERSCRIPT, frame_label
+from ..problem import Problem, Tool
+from ..simplify import compact_matrix
+
+ZERO = ImmutableMatrix.zeros(3, 1)
+
+# (omega, v) formulas per convention and joint type, for joint j = i+1 between frames i and j;
+# each as (LaTeX, text), with @i and @j standing for the frame numbers
+FORMULAS = {
+    "standard": {
+        "revolute": ((r"{}^{@j}_{@i}R\,({}^{@i}\omega_{@i} + \dot\theta_{@j}\,{}^{@i}\hat z_{@i})",
+                      "^@jR_@i·(^@iω_@i + θ̇_@j·^@iẑ_@i)"),
+                     (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@j}\times{}^{@i}u_{@j})",
+                      "^@jR_@i·(^@iv_@i + ^@iω_@j × ^@iu_@j)")),
+        "prismatic": ((r"{}^{@j}_{@i}R\,{}^{@i}\omega_{@i}", "^@jR_@i·^@iω_@i"),
+                      (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@j}\times{}^{@i}u_{@j}"
+                       r" + \dot d_{@j}\,{}^{@i}\hat z_{@i})",
+                       "^@jR_@i·(^@iv_@i + ^@iω_@j × ^@iu_@j + ḋ_@j·^@iẑ_@i)")),
+        "fixed": ((r"{}^{@j}_{@i}R\,{}^{@i}\omega_{@i}", "^@jR_@i·^@iω_@i"),
+                  (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@i}\times{}^{@i}u_{@j})",
+                   "^@jR_@i·(^@iv_@i + ^@iω_@i × ^@iu_@j)")),
+    },
+    "modified": {
+        "revolute": ((r"{}^{@j}_{@i}R\,{}^{@i}\omega_{@i} + \dot\theta_{@j}\,\hat z", "^@jR_@i·^@iω_@i + θ̇_@j·ẑ"),
+                     (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@i}\times{}^{@i}P_{@j})",
+                      "^@jR_@i·(^@iv_@i + ^@iω_@i × ^@iP_@j)")),
+        "prismatic": ((r"{}^{@j}_{@i}R\,{}^{@i}\omega_{@i}", "^@jR_@i·^@iω_@i"),
+                      (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@i}\times{}^{@i}P_{@j}) + \dot d_{@j}\,\hat z",
+                       "^@jR_@i·(^@iv_@i + ^@iω_@i × ^@iP_@j) + ḋ_@j·ẑ")),
+        "fixed": ((r"{}^{@j}_{@i}R\,{}^{@i}\omega_{@i}", "^@jR_@i·^@iω_@i"),
+                  (r"{}^{@j}_{@i}R\,({}^{@i}v_{@i} + {}^{@i}\omega_{@i}\times{}^{@i}P_{@j})",
+                   "^@jR_@i·(^@iv_@i + ^@iω_@i × ^@iP_@j)")),
+    },
+}
+
+
+def fill(template: tuple[str, str], i: int, j: int) -> Formula:
+    """Put frame numbers into a (LaTeX, text) template; in the text, ^k and _k become scripts.
+
+    >>> fill(("{}^{@j}_{@i}R", "^@jR_@i"), 1, 2)
+    Formula(latex='{}^{2}_{1}R', text='²R₁')
+    """
+    latex = template[0].replace("@i", str(i)).replace("@j", str(j))
+    text = template[1]
+    for mark, k in (("@i", i), ("@j", j)):
+        text = text.replace("^" + mark, str(k).translate(SUPERSCRIPT))
+        text = text.replace("_" + mark, str(k).translate(SUBSCRIPT))
+    return Formula(latex, text)
+
+
+def velocity_formulas(robot: Robot, index: int) -> tuple[Formula, Formula]:
+    """The formulas that give the twist of frame ``index`` from frame ``index - 1``."""
+    omega, v = FORMULAS[robot.convention.name][robot.link(index).joint]
+    result = []
+    for name, template in (("omega", omega), ("v", v)):
+        body = fill(template, index - 1, index)
+        tex, txt = frame_label(name, index)
+        result.append(Formula(f"{tex} = {body.latex}", f"{txt} = {body.text}"))
+    return tuple(result)
+
+
+def propagate_velocity(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO,
+                       collect_on=()) -> dict[int, tuple[ImmutableMatrix, ImmutableMatrix]]:
+    r"""{i: (${}^i\omega_i$, ${}^iv_i$)} for every frame 0..n, each in its own frame.
+
+    ``rates`` maps each joint variable to its rate (a symbol such as ``dtheta1`` or a number).
+
+    >>> from kinsolve.model import DHRow, Robot
+    >>> t1, a1 = sympy.symbols("theta1 a1")
+    >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0)])
+    >>> w, v = propagate_velocity(arm, {t1: sympy.Symbol("dtheta1")})[1]
+    >>> list(w), list(v)
+    ([0, 0, dtheta1], [0, a1*dtheta1, 0])
+    """
+    twists = {0: (ImmutableMatrix(omega0), ImmutableMatrix(v0))}
+    for link in robot.links:
+        omega, v = twists[link.index - 1]
+        Rt = link.R.T
+        new_omega = Rt * omega
+        new_v = Rt * (v + omega.cross(link.P))
+        if link.joint == "revolute":
+            rate = rates[link.q]
+            new_omega = new_omega + rate * link.axis
+            new_v = new_v + rate * link.axis.cross(link.lever)
+        elif link.joint == "prismatic":
+            new_v = new_v + rates[link.q] * link.axis
+        twists[link.index] = (compact_matrix(new_omega, collect_on), compact_matrix(new_v, collect_on))
+    return twists
+
+
+def point_velocity(omega, v, position) -> ImmutableMatrix:
+    r"""Velocity of a point fixed to a moving frame: $v_P = v + \omega\times P$ (all in that frame)."""
+    return ImmutableMatrix(v) + ImmutableMatrix(omega).cross(ImmutableMatrix(position))
+
+
+def tool_twist(robot: Robot, twists: dict, tool: Tool | None, collect_on=()):
+    """(ω, v, frame label) of the end point: the tool point in the tool frame, else the last frame."""
+    if tool is None:
+        return (*twists[robot.n], robot.n)
+    omega, v = twists[tool.frame]
+    Rt = tool.rotation.T
+    return (compact_matrix(Rt * omega, collect_on),
+            compact_matrix(Rt * point_velocity(omega, v, tool.position), collect_on), robot.n + 1)
+
+
+def rates_of(robot: Robot) -> dict:
+    """{joint variable: rate symbol} — ``theta1 -> dtheta1``, ``d3 -> dd3``."""
+    return dict(zip(robot.joint_variables, robot.joint_rates))
+
+
+def velocity_steps(robot: Robot, twists: dict, values, group: str = "") -> list[Step]:
+    """The propagation as derivation steps, frame 1 to n."""
+    steps = []
+    for i in range(1, robot.n + 1):
+        fw, fv = velocity_formulas(robot, i)
+        for name, vec, formula in (("omega", twists[i][0], fw), ("v", twists[i][1], fv)):
+            tex, txt = frame_label(name, i)
+            steps.append(make_step(f"{name}_{i}", Formula(tex, txt), vec, values, formula=formula,
+                                   frame=i, group=group))
+    return steps
+
+
+def in_frame(robot: Robot, vector, source: int, target: int, tool: Tool | None = None) -> ImmutableMatrix:
+    r"""A free vector expressed in frame ``source`` re-expressed in ``target``: ${}^tR_s\,{}^sx$.
+
+    ``source`` may be n+1, the tool frame.
+    """
+    if source == robot.n + 1:
+        R = robot.rotation(target, tool.frame) * tool.rotation
+    else:
+        R = robot.rotation(target, source)
+    return compact_matrix(R * ImmutableMatrix(vector), robot.joint_rates)
+
+
+def solve_velocity(problem: Problem) -> Derivation:
+    """Velocity propagation; the end-frame (or tool-point) twist in the requested frame and the base."""
+    robot, values = problem.robot, problem.values
+    rates = rates_of(robot)
+    values = {**values, **dict(problem.joint_velocities)}
+    omega0, v0 = problem.base_velocity or (ZERO, ZERO)
+    twists = propagate_velocity(robot, rates, omega0, v0, robot.joint_rates)
+    given = Formula("given (the base)", "given (the base)")
+    steps = [make_step(f"{name}_0", Formula(*frame_label(name, 0)), vec, values, frame=0, formula=given)
+             for name, vec in (("omega", omega0), ("v", v0))]
+    steps += velocity_steps(robot, twists, values)
+    omega, v, end = tool_twist(robot, twists, problem.tool, robot.joint_rates)
+    frame = problem.frame if problem.frame is not None else end
+    result = []
+    for name, vec in (("omega", omega), ("v", v)):
+        for target, key in ((frame, name), (0, f"{name}_0")):
+            expressed = in_frame(robot, vec, end, target, problem.tool) if target != end else vec
+            tex, txt = frame_label(name, target, end)
+            result.append(make_step(key, Formula(tex, txt), expressed, values, frame=target))
+    return Derivation("velocity", problem.title, robot, tuple(steps), tuple(result),
+                      tuple(values.items()), meta=(("frame", frame),))
