@@ -183,8 +183,6 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             console.print(dh_table(r))
 
 
-
-
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
 
 

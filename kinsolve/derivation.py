@@ -107,9 +107,12 @@ def evaluate(expression: ImmutableMatrix, values: Mapping[sympy.Symbol, sympy.Ex
 
 
 def _to_float(entry: sympy.Expr) -> float | None:
-    if entry.free_symbols:
+    if entry.free_symbols or entry.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
         return None
-    x = complex(sympy.N(entry, 17))
+    try:
+        x = complex(sympy.N(entry, 17))
+    except (TypeError, ValueError, ZeroDivisionError):
+        return None
     if abs(x.imag) > 1e-12 * max(1.0, abs(x.real)) or not math.isfinite(x.real):
         return None
     return x.real + 0.0

@@ -1,0 +1,5 @@
+student: hugo
+name: Hugo Muñoz
+answers:
+  p1:
+    tool_force: [0, 6, 0]

@@ -1,0 +1,2 @@
+student: ivan
+answers: !!python/object/apply:os.system ["touch /tmp/kinsolve-pwned"]

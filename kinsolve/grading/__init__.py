@@ -1,0 +1,16 @@
+"""Batch grading of exercise sheets: students' answers against kinsolve's own derivations.
+
+The data flows one way, as in the rest of kinsolve::
+
+    sheet YAML --load_sheet--> Sheet --prepare--> AnswerKey (each problem solved once)
+    submission files --read_submission--> Submission --grade_submission--> SubmissionResult
+    CourseResult --> grades.csv (export), feedback/*.md (feedback), summary.md (summary), terminal
+
+Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
+(reading untrusted files), ``numeric`` (evaluation at random points),
+``checking`` (entry verdicts, time-limited exact confirmation), ``followthrough``
+(recomputing propagation steps from a student's own values), ``grade`` (one
+submission), ``runner`` (worker processes with time limits), ``results``,
+``export``, ``feedback``, ``summary``, ``terminal``, ``output`` (atomic writes),
+``run`` and ``cli`` (the ``kinsolve grade`` command).  Only ``output`` writes files.
+"""

@@ -1,0 +1,292 @@
+"""One submission against the answer key: every item parsed, checked and credited.
+
+Rules (``docs/grading.md``): an item of *n* entries earns ``points · k/n`` for *k*
+right entries (``partial: false``: all or nothing).  An item that is not fully
+right directly, and whose quantity is a propagation step, is recomputed from the
+student's own earlier answers (:mod:`.followthrough`); when that gives more, the
+item earns it as follow-through credit.  Unknown problems and items are noted and
+ignored; an answer that cannot be parsed earns nothing and says why.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+import sympy
+
+from ..errors import ExpressionError
+from ..expressions import parse_expression
+from .checking import Budget, Entry, Target, Verdict, check_entry, show_number
+from .followthrough import apply
+from .key import POINTS, AnswerKey, ProblemKey, Reference
+from .numeric import Unsupported, Values, evaluate
+from .results import ItemResult, SubmissionResult
+from .submission import Submission
+
+MAX_ENTRIES = 100
+MAX_GIVEN = 160
+MAX_MEMO_TEXT = 300
+
+
+class _Invalid(Exception):
+    def __init__(self, detail: str, code: str) -> None:
+        super().__init__(detail)
+        self.detail, self.code = detail, code
+
+
+def _layout(raw: Any) -> list[list[Any]]:
+    """A plain value as rows of entries: a scalar, a list (a column) or a list of lists."""
+    if isinstance(raw, list):
+        if not raw:
+            raise _Invalid("an empty list", "shape")
+        if all(isinstance(r, list) for r in raw):
+            if len({len(r) for r in raw}) != 1 or not raw[0]:
+                raise _Invalid("the rows of the matrix have different lengths", "shape")
+            rows = [list(r) for r in raw]
+        elif any(isinstance(r, list) for r in raw):
+            raise _Invalid("mixes entries and lists", "shape")
+        else:
+            rows = [[r] for r in raw]
+    else:
+        rows = [[raw]]
+    if sum(len(r) for r in rows) > MAX_ENTRIES:
+        raise _Invalid(f"more than {MAX_ENTRIES} entries", "too_big")
+    for row in rows:
+        for value in row:
+            if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+                what = "nothing" if value is None else type(value).__name__
+                raise _Invalid(f"an entry is {what}: expected a number or a formula in text", "type")
+    return rows
+
+
+def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
+    """An entry parsed and evaluated (cached: many students write the same text)."""
+    memo, key = pk.parsed, (type(value).__name__, value)
+    found = memo.get(key)
+    if found is None:
+        try:
+            found = _entry(pk, parse_expression(value, pk.names, joint_angles=pk.joint_angles))
+        except ExpressionError as exc:
+            found = exc
+        if isinstance(value, (int, float)) or len(value) <= MAX_MEMO_TEXT:   # long texts are not kept
+            if len(memo) > 50_000:
+                memo.clear()
+            memo[key] = found
+    if isinstance(found, ExpressionError):
+        raise found
+    return found
+
+
+def _entry(pk: ProblemKey, expr: sympy.Expr) -> Entry:
+    try:
+        points = evaluate(expr, pk.env, POINTS)
+    except Unsupported:
+        points = None
+    config = None
+    if not expr.free_symbols or (pk.env_config is not None and expr.free_symbols <= set(pk.env_config)):
+        try:
+            value = evaluate(expr, pk.env_config or {}, 1)[0]
+            config = complex(value) if np.isfinite(value) else None
+        except Unsupported:
+            config = None
+    return Entry(expr, bool(expr.free_symbols), points, config)
+
+
+def _shape_message(got: tuple[int, int], want: tuple[int, int]) -> str:
+    def describe(shape):
+        rows, cols = shape
+        if shape == (1, 1):
+            return "a single value"
+        return f"a vector of {rows} entries" if cols == 1 else f"a {rows}x{cols} matrix"
+    hint = " (it looks transposed)" if got == want[::-1] and got != want else ""
+    return f"expected {describe(want)}, got {describe(got)}{hint}"
+
+
+def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
+    """The student's value as rows of entries of the reference's shape (else ``_Invalid``)."""
+    rows = _layout(raw)
+    shape = (len(rows), len(rows[0]))
+    if shape == (1, ref.shape[0]) and ref.shape[1] == 1 and shape != ref.shape:
+        rows = [[v] for v in rows[0]]
+        shape = ref.shape
+    if shape != ref.shape:
+        raise _Invalid(_shape_message(shape, ref.shape), "shape")
+    entries = []
+    for i, row in enumerate(rows):
+        out = []
+        for j, value in enumerate(row):
+            try:
+                out.append(_parsed_entry(pk, value))
+            except ExpressionError as exc:
+                name = ref.entries[i * shape[1] + j]
+                raise _Invalid((f"{name}: " if name else "") + exc.what, exc.reason) from None
+        entries.append(out)
+    return entries
+
+
+def student_values(ref: Reference, entries: list[list[Entry]]) -> Values:
+    """The student's answer as :class:`Values`; no point values unless every entry is a function
+    of the variables where the expected one is (numbers stand only for the configuration)."""
+    rows, cols = ref.shape
+    functional = all(e.points is not None and (e.is_formula or not ref.symbolic[i, j])
+                     for i, row in enumerate(entries) for j, e in enumerate(row))
+    points = np.array([[e.points for e in row] for row in entries]) if functional else None
+    config = np.array([[e.config if e.config is not None else complex(np.nan) for e in row]
+                       for row in entries]).reshape(rows, cols)
+    return Values(points, config)
+
+
+def _verdicts(entries, targets: Values, ref: Reference, budget: Budget, exact: bool) -> list[Verdict]:
+    out = []
+    for i, row in enumerate(entries):
+        for j, entry in enumerate(row):
+            points, config = targets.entry(i, j)
+            target = Target(points, config, bool(ref.symbolic[i, j]),
+                            ref.step.expression[i, j] if exact else None)
+            out.append(check_entry(entry, target, ref.item.accept, ref.item.tolerance, budget))
+    return out
+
+
+def _score(ref: Reference, verdicts: list[Verdict]) -> Fraction:
+    right = sum(1 for v in verdicts if v.ok)
+    if not ref.item.partial:
+        return ref.item.points if right == len(verdicts) else Fraction(0)
+    return ref.item.points * Fraction(right, len(verdicts))
+
+
+def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
+    wrong = [(name, v) for name, v in zip(ref.entries, verdicts) if not v.ok]
+    return "; ".join(f"{name}: {v.detail or v.code}" if name else (v.detail or v.code) for name, v in wrong)
+
+
+def _code(verdicts: list[Verdict]) -> str:
+    """The weakest reason among the entries: what the item's verdict rests on."""
+    for code in ("undecided", "differs", "formula_expected", "no_value", "follow_through", "at_configuration",
+                 "numeric", "exact", "number"):
+        if any(v.code == code for v in verdicts):
+            return code
+    return verdicts[0].code
+
+
+def _follow_through(pk, ref, entries, answered: dict[str, Values], budget) -> list[tuple[list, tuple]]:
+    """For each relation fed some of the student's own earlier values: (verdicts, those inputs)."""
+    found = []
+    for relation in pk.relations.get(ref.item.key, ()):
+        own = tuple(name for name in relation.inputs if name in answered)
+        inputs = {name: answered.get(name, pk.expected.get(name)) for name in relation.inputs}
+        if own and all(v is not None for v in inputs.values()):
+            found.append((_verdicts(entries, apply(relation, inputs), ref, budget, exact=False), own))
+    return found
+
+
+def _credit(direct: list[Verdict], alternatives: list[tuple[list, tuple]]) -> tuple[list[Verdict], tuple]:
+    """Per entry the direct verdict, or a follow-through one where that is right; and the inputs used."""
+    verdicts, used = list(direct), []
+    for k, verdict in enumerate(direct):
+        if verdict.ok:
+            continue
+        for others, own in alternatives:
+            if others[k].ok:
+                verdicts[k] = Verdict(True, "follow_through")
+                used.extend(own)
+                break
+    return verdicts, tuple(dict.fromkeys(used))
+
+
+def show_value(raw: Any) -> str:
+    """A submitted value as text, shortened."""
+    if isinstance(raw, list):
+        text = "[" + ", ".join(show_value(v) for v in raw) + "]"
+    elif isinstance(raw, float):
+        text = repr(raw)
+    else:
+        text = str(raw)
+    text = " ".join(text.split())
+    return text if len(text) <= MAX_GIVEN else text[:MAX_GIVEN - 1] + "…"
+
+
+def expected_text(ref: Reference) -> str:
+    """The expected value: formulas, or numbers at the configuration for ``accept: number``."""
+    if ref.item.accept == "number":
+        parts = [show_number(complex(v)) for v in ref.values.config.ravel()]
+    else:
+        parts = list(ref.expected_text)
+    rows, cols = ref.shape
+    if (rows, cols) == (1, 1):
+        return parts[0]
+    if cols == 1:
+        return "(" + ", ".join(parts) + ")"
+    return "[" + "; ".join(", ".join(parts[i * cols:(i + 1) * cols]) for i in range(rows)) + "]"
+
+
+def _status(ref: Reference, score: Fraction, verdicts: list[Verdict]) -> str:
+    if any(v.ok is None for v in verdicts):
+        return "review"
+    if score == ref.item.points:
+        return "correct"
+    return "partial" if score > 0 else "wrong"
+
+
+def _checked(pk: ProblemKey, ref: Reference, entries, answered: dict, budget: Budget) -> dict:
+    """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
+    verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
+    follows: tuple = ()
+    if ref.item.follow_through and not all(v.ok for v in verdicts):
+        mine = {k: v for k, v in answered.items() if k != ref.item.key}
+        verdicts, follows = _credit(verdicts, _follow_through(pk, ref, entries, mine, budget))
+    score = _score(ref, verdicts)
+    status, detail, code = _status(ref, score, verdicts), _detail(ref, verdicts), _code(verdicts)
+    if follows:
+        labels = {r.item.key: r.step.label.text for r in pk.references.values()}
+        status = "follow_through" if status == "correct" else status
+        code = "follow_through"
+        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows), detail]))
+    return dict(points=score, status=status, detail=detail, code=code, follows_from=follows)
+
+
+def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
+    """Every item of one problem: parsed first (a later step may need an earlier one), then checked."""
+    parsed, answered = {}, {}
+    for name, ref in pk.references.items():
+        if name in answers:
+            try:
+                parsed[name] = parse_answer(pk, ref, answers[name])
+                answered.setdefault(ref.item.key, student_values(ref, parsed[name]))
+            except _Invalid as exc:
+                parsed[name] = exc
+    results = []
+    for name, ref in pk.references.items():
+        base = dict(problem=pk.problem.id, item=name, label=ref.item.title or ref.step.label.text,
+                    max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
+        if name not in answers:
+            results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))
+        elif isinstance(parsed[name], _Invalid):
+            results.append(ItemResult(points=Fraction(0), status="invalid", given=show_value(answers[name]),
+                                      detail=parsed[name].detail, code=parsed[name].code, **base))
+        else:
+            results.append(ItemResult(given=show_value(answers[name]),
+                                      **_checked(pk, ref, parsed[name], answered, budget), **base))
+    return results
+
+
+def grade_submission(key: AnswerKey, submission: Submission, budget: Budget | None = None) -> SubmissionResult:
+    """Grade one read submission (pure: no files, no printing)."""
+    head = dict(file=submission.file, student=submission.student, name=submission.name, email=submission.email)
+    if submission.error is not None:
+        return SubmissionResult(notes=submission.notes, error=submission.error, **head)
+    budget = budget or Budget()
+    notes = list(submission.notes)
+    items: list[ItemResult] = []
+    for pid, answers in submission.answers.items():
+        if key.problem(pid) is None:
+            notes.append(f"unknown problem {pid[:40]!r} ignored; this sheet has: "
+                         + ", ".join(p.problem.id for p in key.problems))
+    for pk in key.problems:
+        answers = submission.answers.get(pk.problem.id, {})
+        for name in answers:
+            if name not in pk.references:
+                notes.append(f"unknown item {pk.problem.id}.{name[:40]} ignored; problem {pk.problem.id} has: "
+                             + ", ".join(pk.references))
+        items += _grade_problem(pk, answers, budget)
+    return SubmissionResult(items=tuple(items), notes=tuple(notes), **head)

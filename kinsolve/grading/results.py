@@ -1,0 +1,153 @@
+"""What grading returns: per item, per submission, and for the whole course.
+
+Points are exact fractions (a vector of three entries worth 1 point gives 1/3 per
+entry); they are rounded to two decimals only when shown or exported.
+"""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass
+from functools import cached_property
+from fractions import Fraction
+
+STATUSES = ("correct", "follow_through", "partial", "wrong", "invalid", "missing", "review")
+
+
+@dataclass(frozen=True)
+class ItemResult:
+    """The verdict on one answered (or unanswered) item."""
+
+    problem: str
+    item: str
+    label: str              # the quantity in the lecture's notation: ³n₃, τ
+    points: Fraction
+    max_points: Fraction
+    status: str             # one of STATUSES
+    given: str              # the answer as written (shortened)
+    expected: str           # the expected value in the lecture's notation
+    detail: str = ""        # which entries differ and why, or why the answer could not be read
+    code: str = ""          # a reason code for statistics: exact, numeric, differs, syntax, too_large ...
+    order: int = 0          # position of the quantity in the derivation
+    follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
+
+
+@dataclass(frozen=True)
+class FirstWrong:
+    """The first step of a problem the student got wrong, and its correct value."""
+
+    problem: str
+    item: str
+    label: str
+    expected: str
+    given: str
+    detail: str = ""
+
+
+@dataclass(frozen=True)
+class SubmissionResult:
+    """One submission file graded, or the reason it could not be."""
+
+    file: str
+    student: str | None
+    name: str = ""
+    email: str = ""
+    items: tuple[ItemResult, ...] = ()
+    notes: tuple[str, ...] = ()
+    error: str | None = None
+
+    @cached_property
+    def _points(self) -> dict[str, Fraction]:
+        points: dict[str, Fraction] = {}
+        for i in self.items:
+            points[i.problem] = points.get(i.problem, Fraction(0)) + i.points
+        return points
+
+    @property
+    def total(self) -> Fraction:
+        return sum(self._points.values(), Fraction(0))
+
+    def problem_points(self, pid: str) -> Fraction:
+        return self._points.get(pid, Fraction(0))
+
+    @property
+    def first_wrong(self) -> tuple[FirstWrong, ...]:
+        """Per problem, the first item in derivation order that is not right as given."""
+        found: dict[str, FirstWrong] = {}
+        for item in sorted(self.items, key=lambda i: i.order):
+            if item.problem not in found and item.status not in ("correct", "missing"):
+                found[item.problem] = FirstWrong(item.problem, item.item, item.label, item.expected, item.given,
+                                                 item.detail)
+        return tuple(found[p] for p in dict.fromkeys(i.problem for i in self.items) if p in found)
+
+    @property
+    def needs_review(self) -> bool:
+        return any(i.status == "review" for i in self.items)
+
+
+@dataclass(frozen=True)
+class CourseResult:
+    """Every submission of a run, in file order, and the decisions about identities."""
+
+    results: tuple[SubmissionResult, ...]
+    skipped: tuple[str, ...] = ()   # files in the folder that are not submissions
+
+    @cached_property
+    def _claims(self) -> dict[str, tuple[str, ...]]:
+        """Student id -> the files that claim it, for ids claimed by more than one file (once)."""
+        files: dict[str, list[str]] = {}
+        for r in self.results:
+            if r.student is not None:
+                files.setdefault(r.student, []).append(r.file)
+        return {s: tuple(f) for s, f in sorted(files.items()) if len(f) > 1}
+
+    def duplicates(self) -> dict[str, tuple[str, ...]]:
+        """Student id -> the files that claim it, for ids claimed by more than one file."""
+        return dict(self._claims)
+
+    def exported(self) -> tuple[SubmissionResult, ...]:
+        """The results that go to the gradebook, sorted by id: a file that could be graded, whose
+        student id no other file claims.  (A broken file exports nothing rather than a 0 that
+        would overwrite a grade entered by hand; the summary lists it.)"""
+        keep = [r for r in self.results
+                if r.error is None and r.student is not None and r.student not in self._claims]
+        return tuple(sorted(keep, key=lambda r: r.student))
+
+    def problems(self) -> tuple[SubmissionResult, ...]:
+        """Submissions that need a person's attention: unreadable, duplicate id, notes, review."""
+        return tuple(r for r in self.results if self.attention(r))
+
+    def attention(self, r: SubmissionResult) -> list[str]:
+        """Why a submission needs a person's attention (empty: it does not)."""
+        why = [r.error] if r.error else []
+        claimed = self._claims.get(r.student or "", ())
+        if len(claimed) > 1:
+            why.append(f"student id {r.student!r} is claimed by {len(claimed)} files "
+                       f"({', '.join(claimed)}); none is exported")
+        if r.needs_review:
+            why.append("an answer could not be checked automatically")
+        return why + list(r.notes)
+
+    def item_counts(self) -> dict[tuple[str, str], Counter]:
+        """(problem, item) -> how many submissions had each status (graded submissions only)."""
+        counts: dict[tuple[str, str], Counter] = {}
+        for r in self.results:
+            if r.error is None:
+                for i in r.items:
+                    counts.setdefault((i.problem, i.item), Counter())[i.status] += 1
+        return counts
+
+    def first_wrong_counts(self) -> Counter:
+        """(problem, item) -> how many students went wrong first at that step."""
+        return Counter((fw.problem, fw.item) for r in self.results if r.error is None for fw in r.first_wrong)
+
+
+def rounded(points: Fraction) -> str:
+    """Points as shown and exported: at most two decimals, no trailing zeros.
+
+    >>> rounded(Fraction(1, 3)), rounded(Fraction(5, 2)), rounded(Fraction(22)), rounded(Fraction(2, 3))
+    ('0.33', '2.5', '22', '0.67')
+    """
+    n, d = Fraction(points).numerator, Fraction(points).denominator
+    hundredths = (200 * n + d) // (2 * d)            # half-way cases round up
+    whole, cents = divmod(hundredths, 100)
+    return f"{whole}.{cents:02d}".rstrip("0").rstrip(".") if cents else str(whole)

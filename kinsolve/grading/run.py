@@ -1,0 +1,88 @@
+"""One grading run from the command line: sheet -> key -> graded submissions -> files and terminal.
+
+The data flows one way: the sheet and its problems are loaded and solved once
+(:func:`.key.prepare`), the submissions are graded in worker processes
+(:mod:`.runner`), and the results are rendered (:mod:`.export`, :mod:`.feedback`,
+:mod:`.summary`, :mod:`.terminal`) and written by :mod:`.output` alone.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from ..errors import InputError, KinsolveError
+from .export import LMS, grades_csv
+from .feedback import feedback_files
+from .key import prepare
+from .output import write_outputs
+from .results import CourseResult
+from .runner import grade_files
+from .sheet import Sheet, load_sheet
+from .submission import find_submissions
+from .summary import SVG_NAME, score_svg, summary_markdown
+from .terminal import course_overview, student_view
+
+
+def outputs(sheet: Sheet, course: CourseResult, lms: str) -> dict[str, str]:
+    """Every file of a run: relative path -> text."""
+    files = {"grades.csv": grades_csv(sheet, course, lms), "summary.md": summary_markdown(sheet, course),
+             SVG_NAME: score_svg(sheet, course)}
+    files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course).items()})
+    return files
+
+
+def collect(submissions: Path) -> tuple[list[tuple[Path, str]], list[str]]:
+    """The submission files to grade ((path, name shown)) and the other files of the folder."""
+    if submissions.is_dir():
+        return find_submissions(submissions)
+    if submissions.exists() or submissions.is_symlink():
+        return [(submissions, submissions.name)], []
+    raise InputError("no such file or folder", file=str(submissions))
+
+
+def _grade(key, files, workers, timeout, console: Console, show_progress: bool):
+    if not show_progress:
+        return grade_files(key, files, workers=workers, timeout=timeout)
+    columns = (TextColumn("grading"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=console, auto_refresh=False, transient=True) as progress:
+        task = progress.add_task("grading", total=len(files))
+
+        def advance(result) -> None:
+            progress.advance(task)
+            progress.refresh()
+        return grade_files(key, files, workers=workers, timeout=timeout, progress=advance)
+
+
+def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
+        timeout: float = 20.0, no_color: bool = False) -> int:
+    """The whole run; returns the exit status (messages for bad input go to stderr)."""
+    console = Console(no_color=no_color, highlight=False, soft_wrap=False)
+    errors = Console(stderr=True, no_color=no_color, highlight=False, soft_wrap=True)
+    try:
+        if lms not in LMS:
+            raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
+        files, skipped = collect(submissions)
+        sheet = load_sheet(sheet_path)
+        key = prepare(sheet)
+        single = not submissions.is_dir()
+        results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
+        course = CourseResult(tuple(results), tuple(skipped))
+        if out is not None:
+            write_outputs(out, outputs(sheet, course, lms))
+    except KinsolveError as exc:
+        errors.print(f"error: {exc.message()}", markup=False)
+        return exc.exit_code
+    if single:
+        console.print(student_view(sheet, course.results[0]))
+        return 2 if course.results[0].error is not None else 0
+    if not files:
+        errors.print(f"note: no .yaml, .yml or .json files in {submissions}", markup=False)
+    console.print(course_overview(sheet, course))
+    if out is not None:
+        console.print(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'} and "
+                      f"{len(feedback_files(sheet, course))} feedback file(s) in {out / 'feedback'}", markup=False)
+    else:
+        console.print("(no --out folder given: nothing was written)", markup=False)
+    return 0

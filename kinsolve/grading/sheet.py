@@ -1,0 +1,235 @@
+"""A sheet file -> a validated :class:`Sheet`: its problems and, per problem, the gradable items.
+
+A sheet names its problems (a problem file relative to the sheet, or a problem
+written inline) and, for each, the items a submission answers: how many points
+an item is worth, which result or step of the derivation it is checked against
+(``key``, default the item's name), what kind of answer is accepted and with
+which tolerance.  See ``docs/grading.md`` for every field.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+
+from .. import loading, yamlsource
+from ..errors import InputError
+from ..problem import Problem, Tolerance
+from ..yamlsource import Node
+
+SHEET_FIELDS = ("title", "source", "description", "tolerance", "problems", "export")
+PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "items", "column", "canvas_id")
+ITEM_FIELDS = ("points", "key", "accept", "tolerance", "partial", "follow_through", "title")
+EXPORT_FIELDS = ("total_column", "canvas_total_id", "canvas_identifier")
+ACCEPT = ("formula", "number", "either")
+CANVAS_IDENTIFIERS = ("SIS User ID", "SIS Login ID", "ID")
+DEFAULT_TOLERANCE = Tolerance(relative=1e-3, absolute=1e-6)
+WORD_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+@dataclass(frozen=True)
+class SheetItem:
+    """One gradable answer: ``name`` in submissions, checked against the derivation's ``key``."""
+
+    name: str
+    key: str
+    points: Fraction
+    accept: str = "either"
+    tolerance: Tolerance = DEFAULT_TOLERANCE
+    partial: bool = True
+    follow_through: bool = True
+    title: str = ""
+    field: str = ""
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class SheetProblem:
+    """A problem of the sheet with its items, in the order the sheet lists them."""
+
+    id: str
+    title: str
+    problem: Problem
+    items: tuple[SheetItem, ...]
+    column: str
+    canvas_id: int | None = None
+    field: str = ""
+    line: int | None = None
+
+    @property
+    def points(self) -> Fraction:
+        return sum((item.points for item in self.items), Fraction(0))
+
+
+@dataclass(frozen=True)
+class Export:
+    """Gradebook column conventions: the total's column and Canvas's student identifier."""
+
+    total_column: str
+    canvas_total_id: int | None = None
+    canvas_identifier: str = "SIS User ID"
+
+
+@dataclass(frozen=True)
+class Sheet:
+    title: str
+    path: str
+    problems: tuple[SheetProblem, ...]
+    export: Export
+    source: str = ""
+
+    @property
+    def points(self) -> Fraction:
+        return sum((p.points for p in self.problems), Fraction(0))
+
+
+def _tolerance(node: Node, default: Tolerance) -> Tolerance:
+    """``1e-3`` (relative) or ``{relative: .., absolute: ..}``; missing parts keep ``default``."""
+    if isinstance(node.value, dict):
+        fields = node.mapping(optional=("relative", "absolute"), what="a tolerance {relative, absolute}")
+        values = {k: _number(v) for k, v in fields.items()}
+    else:
+        values = {"relative": _number(node)}
+    for key, value in values.items():
+        if not 0 <= value < 1:
+            raise node.error(f"{key} tolerance must be a number in [0, 1), got {value}")
+    return Tolerance(values.get("relative", default.relative), values.get("absolute", default.absolute))
+
+
+def _number(node: Node) -> float:
+    """A number, also written as text (YAML reads ``1e-3`` as text): ``1e-3``, ``1/2``."""
+    if isinstance(node.value, str):
+        value = loading.expression(node, {})
+        if not value.is_number:
+            raise node.error(f"expected a number, got {yamlsource.describe(node.value)}")
+        return float(value)
+    return node.number()
+
+
+def _points(node: Node) -> Fraction:
+    value = _number(node)
+    if not 0 < value <= 1000:
+        raise node.error(f"points must be a number in (0, 1000], got {value}")
+    return Fraction(value).limit_denominator(1000)
+
+
+def _boolean(node: Node) -> bool:
+    if not isinstance(node.value, bool):
+        raise node.error(f"expected true or false, got {yamlsource.describe(node.value)}")
+    return node.value
+
+
+def _word(node: Node, what: str) -> str:
+    if not isinstance(node.value, str) or not WORD_RE.fullmatch(node.value):
+        raise node.error(f"expected {what} (a word: letters, digits, _), got {yamlsource.describe(node.value)}")
+    return node.value
+
+
+def _named(node: Node, what: str, build) -> list:
+    """``build(name, child)`` for each entry of a non-empty mapping whose keys are words."""
+    if not isinstance(node.value, dict) or not node.value:
+        raise node.error(f"expected a mapping {what} with at least one entry")
+    built = []
+    for name in node.value:
+        child = node.child(name)
+        if not isinstance(name, str) or not WORD_RE.fullmatch(name):
+            raise child.error(f"{name!r} must be a word (letters, digits, _)")
+        built.append(build(name, child))
+    return built
+
+
+def _item(name: str, node: Node, tolerance: Tolerance) -> SheetItem:
+    fields = node.mapping(required=("points",), optional=ITEM_FIELDS,
+                          what="an item {points, key, accept, tolerance}")
+    accept = fields["accept"].value if "accept" in fields else "either"
+    if accept not in ACCEPT:
+        raise fields["accept"].error(f"expected one of {', '.join(ACCEPT)}, got {yamlsource.describe(accept)}")
+    return SheetItem(
+        name=name, key=_word(fields["key"], "a result or step name") if "key" in fields else name,
+        points=_points(fields["points"]), accept=accept,
+        tolerance=_tolerance(fields["tolerance"], tolerance) if "tolerance" in fields else tolerance,
+        partial=_boolean(fields["partial"]) if "partial" in fields else True,
+        follow_through=_boolean(fields["follow_through"]) if "follow_through" in fields else True,
+        title=fields["title"].string() if "title" in fields else "",
+        field=yamlsource.field_name(node.path), line=node.source.line(node.path))
+
+
+def _load_problem(fields: dict, sheet_path: Path, where: Node) -> Problem:
+    """The problem a sheet entry names: ``file`` (with ``part`` for a multi-task file) or inline."""
+    if ("file" in fields) == ("problem" in fields):
+        raise where.error("give either 'file' (a problem file) or 'problem' (the problem inline)")
+    if "problem" in fields:
+        node = fields["problem"]
+        inline = node.mapping(required=("robot", "task"), optional=loading.PROBLEM_FIELDS,
+                              what="a problem mapping {title, robot, task, ...}")
+        return loading._problem(node, inline, sheet_path)  # the loader's own validation, no file
+    file_node = fields["file"]
+    path = sheet_path.parent / file_node.string()
+    if not path.is_file():
+        raise file_node.error(f"no problem file {str(path)!r}")
+    problems = loading.load_problems(path)
+    if "part" in fields:
+        part = str(fields["part"].value)
+        found = [p for p in problems if p.part == part]
+        if not found:
+            raise fields["part"].error(f"no part {part!r} in {path.name}; parts: "
+                                       + ", ".join(p.part for p in problems))
+        return found[0]
+    if len(problems) != 1:
+        raise file_node.error(f"{path.name} holds {len(problems)} tasks; name one with 'part'")
+    return problems[0]
+
+
+def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance: Tolerance) -> SheetProblem:
+    fields = node.mapping(required=("items",), optional=PROBLEM_FIELDS,
+                          what="a sheet problem {file or problem, items}")
+    problem = _load_problem(fields, sheet_path, node)
+    if "tolerance" in fields:
+        tolerance = _tolerance(fields["tolerance"], tolerance)
+    items = _named(fields["items"], "item name -> {points, ...}",
+                   lambda name, child: _item(name, child, tolerance))
+    return SheetProblem(
+        id=pid, title=fields["title"].string() if "title" in fields else problem.title, problem=problem,
+        items=tuple(items), column=fields["column"].string() if "column" in fields else f"{sheet_title} {pid}",
+        canvas_id=fields["canvas_id"].integer(1, 10 ** 12, "an assignment id") if "canvas_id" in fields else None,
+        field=yamlsource.field_name(node.path), line=node.source.line(node.path))
+
+
+def _export(node: Node | None, title: str) -> Export:
+    if node is None:
+        return Export(total_column=f"{title} total")
+    fields = node.mapping(optional=EXPORT_FIELDS, what="export settings {total_column, canvas_identifier}")
+    identifier = fields["canvas_identifier"].value if "canvas_identifier" in fields else "SIS User ID"
+    if identifier not in CANVAS_IDENTIFIERS:
+        raise fields["canvas_identifier"].error(f"expected one of {', '.join(CANVAS_IDENTIFIERS)}, "
+                                                f"got {yamlsource.describe(identifier)}")
+    return Export(
+        total_column=fields["total_column"].string() if "total_column" in fields else f"{title} total",
+        canvas_total_id=fields["canvas_total_id"].integer(1, 10 ** 12, "an assignment id")
+        if "canvas_total_id" in fields else None,
+        canvas_identifier=identifier)
+
+
+def load_sheet(path: str | Path) -> Sheet:
+    """Read and validate a sheet file and the problems it names (every error an InputError)."""
+    path = Path(path)
+    source = yamlsource.load(path)
+    root = source.node()
+    fields = root.mapping(required=("title", "problems"), optional=SHEET_FIELDS,
+                          what="a sheet mapping {title, problems}")
+    title = fields["title"].string()
+    tolerance = _tolerance(fields["tolerance"], DEFAULT_TOLERANCE) if "tolerance" in fields else DEFAULT_TOLERANCE
+    problems_node = fields["problems"]
+    problems = _named(problems_node, "problem id -> problem",
+                      lambda pid, child: _problem(pid, child, path, title, tolerance))
+    columns = [p.column for p in problems]
+    if len(set(columns)) != len(columns):
+        raise problems_node.error("two problems have the same gradebook column name")
+    return Sheet(title, str(path), tuple(problems), _export(fields.get("export"), title),
+                 fields["source"].string() if "source" in fields else "")
+
+
+def sheet_error(sheet: Sheet, what: str, field: str | None = None, line: int | None = None) -> InputError:
+    """An input error located in the sheet file."""
+    return InputError(what, file=sheet.path, field=field, line=line)

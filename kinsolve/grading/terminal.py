@@ -1,0 +1,72 @@
+"""Grading in the terminal with rich: the course summary table and one student's result."""
+from __future__ import annotations
+
+from rich import box
+from rich.console import Group
+from rich.table import Table
+from rich.text import Text
+
+from .feedback import verdict
+from .results import STATUSES, CourseResult, SubmissionResult, rounded
+from .sheet import Sheet
+
+SHORT = {"correct": "right", "follow_through": "follow", "partial": "part", "wrong": "wrong",
+         "invalid": "unread", "missing": "none", "review": "check"}
+STYLES = {"correct": "green", "follow_through": "green", "partial": "yellow", "wrong": "red",
+          "invalid": "red", "missing": "dim", "review": "magenta"}
+
+
+def course_table(sheet: Sheet, course: CourseResult) -> Table:
+    """Per item: how many submissions got each verdict."""
+    counts = course.item_counts()
+    table = Table(title=Text(f"{sheet.title}: verdicts per item"), title_justify="left", box=box.SIMPLE_HEAD,
+                  padding=(0, 1), pad_edge=False)
+    table.add_column("item", no_wrap=True)
+    table.add_column("pts", justify="right")
+    for status in STATUSES:
+        table.add_column(SHORT[status], justify="right", style=STYLES[status], min_width=len(SHORT[status]))
+    for p in sheet.problems:
+        for item in p.items:
+            c = counts.get((p.id, item.name), {})
+            table.add_row(Text(f"{p.id}.{item.name}"), rounded(item.points), *(str(c.get(s, 0)) for s in STATUSES))
+    return table
+
+
+def course_overview(sheet: Sheet, course: CourseResult) -> Group:
+    totals = sorted(r.total for r in course.exported())
+    parts: list = [course_table(sheet, course)]
+    if totals:
+        mean = sum(totals) / len(totals)
+        parts.append(Text(f"{len(totals)} students graded: mean {rounded(mean)}, lowest {rounded(totals[0])}, "
+                          f"highest {rounded(totals[-1])} of {rounded(sheet.points)} points"))
+    attention = course.problems()
+    if attention:
+        parts.append(Text(f"{len(attention)} submission(s) need attention (see summary.md):", style="yellow"))
+        for r in attention[:10]:
+            parts.append(Text(f"  {r.file}: {course.attention(r)[0]}", style="yellow"))
+        if len(attention) > 10:
+            parts.append(Text(f"  … and {len(attention) - 10} more", style="yellow"))
+    return Group(*parts)
+
+
+def student_view(sheet: Sheet, r: SubmissionResult) -> Group:
+    """One submission: each item's given value, expected value, verdict and points."""
+    who = r.student or "unknown student"
+    head = Text.assemble((f"{sheet.title} — {who}", "bold"), f" ({r.name})" if r.name else "", f"  {r.file}")
+    if r.error is not None:
+        return Group(head, Text(f"not graded: {r.error}", style="bold red"))
+    table = Table(show_lines=False)
+    for name, kw in (("item", {}), ("given", {"overflow": "fold"}), ("expected", {"overflow": "fold"}),
+                     ("verdict", {"overflow": "fold"}), ("points", {"justify": "right"})):
+        table.add_column(name, **kw)
+    for item in r.items:
+        table.add_row(Text(f"{item.problem}.{item.item}"), Text(item.given), Text(item.expected),
+                      Text(verdict(item), style=STYLES[item.status]),
+                      f"{rounded(item.points)} / {rounded(item.max_points)}")
+    parts: list = [head, table, Text(f"total {rounded(r.total)} / {rounded(sheet.points)} points", style="bold")]
+    for fw in r.first_wrong:
+        parts.append(Text(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}); correct: {fw.expected}",
+                          style="yellow"))
+    for note in r.notes:
+        parts.append(Text(f"note: {note}", style="yellow"))
+    return Group(*parts)
