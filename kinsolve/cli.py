@@ -41,13 +41,12 @@ def _fail(exc: KinsolveError) -> None:
 def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, **overrides) -> None:
     """Load one problem, apply command-line overrides, solve, check the answer key, render."""
     from .answers import check_answers
-    from .loading import apply_overrides, load_problem
+    from .loading import apply_overrides, load_problem, retask
     from .tasks import solver
     try:
         problem = apply_overrides(load_problem(path), **overrides)
         if problem.task != task:
-            raise InputError(f"the task is {problem.task!r}; run 'kinsolve {problem.task} {path}'",
-                             file=str(path), field="task")
+            problem = retask(problem, task)
         derivation = solver(task)(problem)
         checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
     except KinsolveError as exc:
@@ -90,6 +89,27 @@ def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption,
              as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
     """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
     _run_task(file, "jacobian", as_json, steps, no_color, frame=frame, method=method)
+
+
+RowsOption = typer.Option(None, "--rows", "-r", metavar="vx,vy,...",
+                          help="Task-space rows to analyse (default: the file's, else automatic).")
+ThresholdOption = typer.Option(None, "--threshold", help="Near-singular when σ_min ≤ threshold·σ_max (default 0.01).")
+
+
+@app.command()
+def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
+                threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
+                steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+    """Where the arm loses a degree of freedom: det J factored, each singular configuration classified."""
+    _run_task(file, "singularity", as_json, steps, no_color, frame=frame, rows=rows, threshold=threshold)
+
+
+@app.command()
+def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
+            threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
+            steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+    """Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped."""
+    _run_task(file, "inverse", as_json, steps, no_color, frame=frame, rows=rows, threshold=threshold)
 
 
 def _solved(files: list[Path], no_color: bool) -> list:

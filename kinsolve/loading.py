@@ -27,7 +27,7 @@ ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "descrip
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
 PROBLEM_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols",
                   "wrench", "tool", "expected", "tolerance", "description", "frame", "joint_velocities",
-                  "base_velocity", "method")
+                  "base_velocity", "method", "rows", "cartesian_velocity", "threshold", "damping")
 JACOBIAN_METHODS = ("all", "velocity", "force", "geometric")
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
@@ -346,6 +346,31 @@ def _method(node: Node, *context) -> str:
     return node.value
 
 
+ROW_NAMES = {"vx": "vx", "vy": "vy", "vz": "vz", "wx": "wx", "wy": "wy", "wz": "wz",
+             "ωx": "wx", "ωy": "wy", "ωz": "wz", "omega_x": "wx", "omega_y": "wy", "omega_z": "wz"}
+
+
+def _rows(node: Node, *context) -> tuple[str, ...]:
+    items = node.items(what="a list of task-space rows (vx, vy, vz, wx, wy, wz)")
+    rows = []
+    for child in items:
+        if child.value not in ROW_NAMES:
+            raise child.error(f"expected one of vx, vy, vz, wx, wy, wz, got {yamlsource.describe(child.value)}")
+        if ROW_NAMES[child.value] in rows:
+            raise child.error(f"row {child.value} is named twice")
+        rows.append(ROW_NAMES[child.value])
+    if not rows:
+        raise node.error("expected at least one row")
+    return tuple(sorted(rows, key=list(ROW_NAMES).index))
+
+
+def _positive(node: Node, *context) -> float:
+    value = node.number()
+    if not value > 0:
+        raise node.error(f"expected a positive number, got {value}")
+    return value
+
+
 # field -> reader(node, robot, names, joint_angles); a field without a reader is only validated
 FIELD_READERS = {
     "configuration": lambda node, robot, names, ja: tuple(_configuration(node, robot).items()),
@@ -358,15 +383,41 @@ FIELD_READERS = {
     "joint_velocities": _joint_velocities,
     "base_velocity": _base_velocity,
     "method": _method,
+    "rows": _rows,
+    "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names),
+    "threshold": _positive,
+    "damping": _positive,
 }
 # task -> the fields it cannot do without
-TASK_NEEDS = {"statics": ("wrench",)}
+TASK_NEEDS = {"statics": ("wrench",), "inverse": ("cartesian_velocity",)}
+
+
+# a command may run on a problem file of another task that carries what it needs
+RETASKABLE = {"singularity": ("jacobian", "velocity", "inverse"), "jacobian": ("velocity", "singularity", "inverse"),
+              "velocity": ("jacobian", "singularity", "inverse")}
+
+
+def retask(problem: Problem, task: str) -> Problem:
+    """The problem's arm and data under another task; its answer key belongs to its own task and is dropped."""
+    if problem.task not in RETASKABLE.get(task, ()):
+        raise InputError(f"the task is {problem.task!r}; run 'kinsolve {problem.task} {problem.path}'",
+                         file=problem.path, field="task")
+    return dataclasses.replace(problem, task=task, expected=())
 
 
 def apply_overrides(problem: Problem, **overrides) -> Problem:
-    """The problem with command-line options (``frame``, ``method``) applied and validated."""
+    """The problem with command-line options (``frame``, ``method``, ``rows``, ``threshold``) applied."""
     changes = {k: v for k, v in overrides.items() if v is not None}
     where = dict(file=problem.path)
+    if "rows" in changes:
+        names = [r.strip() for r in changes["rows"].split(",") if r.strip()]
+        bad = [r for r in names if r not in ROW_NAMES]
+        if bad or not names or len(set(names)) != len(names):
+            raise InputError(f"expected distinct rows from vx, vy, vz, wx, wy, wz separated by commas, "
+                             f"got {changes['rows']!r}", field="--rows", **where)
+        changes["rows"] = tuple(sorted({ROW_NAMES[r] for r in names}, key=list(ROW_NAMES).index))
+    if "threshold" in changes and not changes["threshold"] > 0:
+        raise InputError(f"expected a positive number, got {changes['threshold']}", field="--threshold", **where)
     if "frame" in changes and not 0 <= changes["frame"] <= problem.robot.n:
         raise InputError(f"frame {changes['frame']} is out of range 0..{problem.robot.n}", field="--frame", **where)
     if "method" in changes and changes["method"] not in JACOBIAN_METHODS:

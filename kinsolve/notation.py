@@ -133,6 +133,9 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
     def _short(self, letter, digits, exp=None):
         return letter + digits
 
+    def _print_Pi(self, expr):
+        return "π"
+
     def _print_Symbol(self, expr):
         dot, base, index = _split_name(expr.name)
         base = GREEK.get(base, base)

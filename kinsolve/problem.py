@@ -69,6 +69,10 @@ class Problem:
     joint_velocities: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # rate symbol -> value
     base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None  # (omega_0, v_0) in frame 0
     method: str = "all"               # jacobian: all, velocity, force or geometric
+    rows: tuple[str, ...] | None = None   # task-space rows (vx, vy, vz, wx, wy, wz); None: automatic
+    cartesian_velocity: ImmutableMatrix | None = None   # wanted twist on the selected rows (inverse)
+    threshold: float = 1e-2           # near-singular when sigma_min <= threshold * sigma_max
+    damping: float | None = None      # damped least squares lambda (inverse); None: chosen
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

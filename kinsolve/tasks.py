@@ -17,6 +17,8 @@ SOLVERS: dict[str, tuple[str, str]] = {
     "fk": ("fk", "solve_fk"),
     "velocity": ("velocity", "solve_velocity"),
     "jacobian": ("jacobian", "solve_jacobian"),
+    "singularity": ("singularity", "solve_singularity"),
+    "inverse": ("inverse", "solve_inverse"),
 }
 TASKS = tuple(SOLVERS)
 # symbols a task's solver introduces, which answer keys may use: the force method's wrench

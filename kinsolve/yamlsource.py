@@ -7,6 +7,7 @@ an error can name the file, the field and the line.  Duplicate keys, which
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -16,6 +17,7 @@ import yaml
 from .errors import InputError
 
 MAX_FILE_BYTES = 2_000_000
+NUMBER_RE = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 
 FieldPath = tuple  # of str keys and int indices
 
@@ -101,9 +103,13 @@ class Node:
         return self.value
 
     def number(self) -> float:
-        if isinstance(self.value, bool) or not isinstance(self.value, (int, float)):
-            raise self.error(f"expected a number, got {describe(self.value)}")
-        return float(self.value)
+        """A plain number; also text such as ``1e-3``, which YAML 1.1 leaves as a string."""
+        value = self.value
+        if isinstance(value, str) and NUMBER_RE.fullmatch(value.strip()):
+            return float(value)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(f"expected a number, got {describe(value)}")
+        return float(value)
 
 
 def describe(value: Any) -> str:

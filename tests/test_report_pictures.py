@@ -87,7 +87,7 @@ def test_captions_name_what_the_picture_assumes():
 
 # --- the singularity hook, on a synthetic derivation with the lecture's det J --------------------------
 
-def _planar_singularity(measure="det_J", values=None):
+def _planar_singularity(measure="det", values=None):
     robot = load_robots(ROOT / "robots.yaml")["planar_2r"]
     t1, t2 = robot.joint_variables
     a1, a2 = sympy.symbols("a1 a2")

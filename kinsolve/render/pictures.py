@@ -17,7 +17,7 @@ parameters without a value (symbolic lengths) as ``DEFAULT_PARAMETER`` = 1.
 
 Tasks may add pictures through ``PICTURE_HOOKS`` (task -> function of the
 derivation returning pictures).  The one registered here, for ``singularity``,
-maps $|\det J|$ over two varying joints from a scalar result named ``det_J``
+maps $|\det J|$ over two varying joints from a scalar result named ``det``
 (or ``manipulability``) and marks the singular curves $\det J = 0$.
 
 >>> import sympy
@@ -48,7 +48,7 @@ FIGSIZE = (6.4, 5.2)          # inches; with DPI fixed, every PNG has the same p
 DPI = 100
 AXIS_COLORS = ("#d62728", "#2ca02c", "#1f77b4")   # x red, y green, z blue
 LINK_COLOR = "0.62"
-SINGULARITY_MEASURES = ("det_J", "manipulability")
+SINGULARITY_MEASURES = ("det", "manipulability")
 Vector = tuple[float, float, float]
 
 
@@ -310,7 +310,7 @@ MAP_RESOLUTION = 181            # grid points per joint (2° steps for a revolut
 class SingularityMap:
     r"""A scalar singularity measure ($\det J$ or the manipulability) on a grid of two joints."""
 
-    measure: str                       # the result's name: det_J or manipulability
+    measure: str                       # the result's name: det or manipulability
     label: str                         # its LaTeX label
     joints: tuple[str, str]            # LaTeX of the two joint variables
     units: tuple[str, str]             # "deg" for a revolute joint, "" for a prismatic one

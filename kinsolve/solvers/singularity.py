@@ -1,0 +1,290 @@
+r"""Singularities: where the Jacobian loses rank, symbolically first, then at a configuration.
+
+On the selected task-space rows (:mod:`kinsolve.solvers.taskspace`): square $J$ ->
+$\det J$; tall $J$ -> $\det(J^TJ)$; wide $J$ -> $\det(JJ^T)$ (the rank drops exactly
+where it vanishes). The measure is compacted and factored; every factor that
+depends on the joints is solved over one turn ($\theta\in(-\pi,\pi]$) where a closed
+form exists, else kept as a condition. Each singular configuration is classified
+by the lost Cartesian direction $u$ ($J^Tu = 0$): a **boundary** singularity when
+$u\cdot p(q)$ has a local extremum there (the end point cannot cross the surface:
+arm stretched or folded), otherwise **interior**. Factors free of joint variables
+(link lengths) are reported as parameter conditions, not as configurations.
+"""
+from __future__ import annotations
+
+import random
+
+import numpy as np
+import sympy
+
+from ..derivation import Derivation, Formula, Step, make_step
+from ..notation import text
+from ..problem import Problem
+from ..simplify import compact, compact_matrix
+from .jacobian import by_velocity
+from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
+
+SINGULAR_SIGMA = 1e-9
+TURN = sympy.Interval.Lopen(-sympy.pi, sympy.pi)
+
+
+def rank_measure(J) -> tuple[sympy.Expr, Formula]:
+    """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted."""
+    rows, cols = J.shape
+    if rows == cols:
+        return compact(sympy.Matrix(J).det(method="berkowitz")), Formula(r"\det J", "det J")
+    if rows > cols:
+        return compact((J.T * J).det(method="berkowitz")), Formula(r"\det(J^TJ)", "det(JᵀJ)")
+    return compact((J * J.T).det(method="berkowitz")), Formula(r"\det(JJ^T)", "det(JJᵀ)")
+
+
+def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
+    """(variable, values over one turn) when the factor depends on one joint and has a closed form."""
+    involved = [q for q in variables if factor.has(q)]
+    if len(involved) != 1:
+        return None
+    q = involved[0]
+    domain = TURN if q.name.startswith("theta") else sympy.S.Reals
+    try:
+        found = sympy.solveset(factor, q, domain)
+    except (NotImplementedError, ValueError, TypeError):
+        return None
+    if not isinstance(found, sympy.FiniteSet) or not found:
+        return None
+    return q, sorted(found, key=lambda v: float(sympy.N(v)))
+
+
+def sample_values(problem: Problem, seed: int = 0) -> dict:
+    """Numbers for every symbol: the problem's, else seeded random lengths in [0.5, 1.5] and angles."""
+    rng = random.Random(seed)
+    values = {s: v for s, v in problem.values.items() if not sympy.sympify(v).free_symbols}
+    for s in problem.robot.symbols:
+        values.setdefault(s, sympy.Rational(rng.randint(50, 150), 100))
+    return values
+
+
+def _lambdify(robot, J, values):
+    """Numeric J(q) and end point p(q) for the analysis (parameters fixed at ``values``)."""
+    q = robot.joint_variables
+    fixed = {k: v for k, v in values.items() if k not in q}
+    p = robot.transform(0, robot.n)[:3, 3]
+    return (sympy.lambdify([q], sympy.Matrix(J).xreplace(fixed), "numpy"),
+            sympy.lambdify([q], p.xreplace(fixed), "numpy"))
+
+
+def classify(J_of, p_of, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]) -> str:
+    r"""'boundary' (a fold: the end point stays on one side) or 'interior'.
+
+    With $u$ the lost direction and $K$ a basis of the joint motions that do not move the
+    end point to first order ($JK = 0$), the singularity is a fold of the workspace --
+    its boundary, arm stretched or folded -- when the Hessian of $u\cdot p(q)$ restricted
+    to $K$ is definite; otherwise (indefinite or zero, e.g. the end point on a joint axis)
+    the arm is singular inside its workspace.
+    """
+    translational = [i for i, r in enumerate(rows) if r.startswith("v")]
+    if not translational or np.linalg.norm(lost[translational]) < 1e-6:
+        return "interior"
+    axes = {"vx": 0, "vy": 1, "vz": 2}
+    u = np.zeros(3)
+    for i in translational:
+        u[axes[rows[i]]] = lost[i]
+    phi = lambda x: float(u @ np.ravel(p_of(x)))  # noqa: E731
+    n, h = len(q0), 1e-4
+    H = np.zeros((n, n))
+    for i in range(n):
+        for j in range(n):
+            ei, ej = np.eye(n)[i] * h, np.eye(n)[j] * h
+            H[i, j] = (phi(q0 + ei + ej) - phi(q0 + ei - ej) - phi(q0 - ei + ej) + phi(q0 - ei - ej)) / (4 * h * h)
+    _, sigma, vt = np.linalg.svd(np.array(J_of(q0), dtype=float))
+    sigma = np.concatenate([sigma, np.zeros(n - len(sigma))])
+    K = vt.T[:, sigma < 1e-6 * max(1.0, sigma.max())]
+    if K.shape[1] == 0:
+        return "interior"
+    eig = np.linalg.eigvalsh(K.T @ ((H + H.T) / 2) @ K)
+    tol = 1e-4 * max(1.0, float(np.abs(H).max()))
+    return "boundary" if eig.min() > tol or eig.max() < -tol else "interior"
+
+
+def _shape(robot, p_of, values, fixed: dict, x: np.ndarray) -> str:
+    """'stretched' or 'folded': the end's distance from the previous joint's axis is a local max or min."""
+    if len(fixed) != 1:
+        return ""
+    (q, _), = fixed.items()
+    joints = robot.joints
+    k = next(i for i, link in enumerate(joints) if link.q == q)
+    if k == 0 or not q.name.startswith("theta"):
+        return ""
+    origin = robot.transform(0, joints[k - 1].axis_frame)[:3, 3]
+    o_of = sympy.lambdify([robot.joint_variables], origin.xreplace(
+        {s: v for s, v in values.items() if s not in robot.joint_variables}), "numpy")
+    def distance(y):
+        return float(np.linalg.norm(np.ravel(p_of(y)) - np.ravel(o_of(y))))
+    d0, h = distance(x), 1e-3
+    dx = np.eye(len(x))[k] * h
+    up, down = distance(x + dx) - d0, distance(x - dx) - d0
+    if up < 0 and down < 0:
+        return "stretched"
+    if up > 0 and down > 0:
+        return "folded"
+    return ""
+
+
+def _lost_direction(Jn: np.ndarray) -> np.ndarray:
+    u, _, _ = np.linalg.svd(Jn)
+    d = u[:, -1]
+    k = int(np.argmax(np.abs(d)))
+    return d / np.sign(d[k]) if d[k] else d
+
+
+def _configurations(problem, factor, rng) -> list[tuple[dict, str]]:
+    """Points on the singular set of one factor: closed-form values, else found numerically."""
+    robot = problem.robot
+    closed = solve_factor(factor, robot.joint_variables)
+    if closed:
+        q, vals = closed
+        return [({q: v}, f"{q.name} = {sympy.sstr(v)}") for v in vals]
+    return [({}, f"{sympy.sstr(factor)} = 0")]
+
+
+def _point_on(problem, factor, fixed: dict, values, rng) -> np.ndarray | None:
+    """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found."""
+    q = problem.robot.joint_variables
+    f = sympy.lambdify([q], factor.xreplace({k: v for k, v in values.items() if k not in q}), "numpy")
+    free = [i for i, v in enumerate(q) if v not in fixed]
+    grid = np.linspace(-np.pi, np.pi, 721)
+    for _ in range(20):
+        x = np.array([float(fixed[v]) if v in fixed else rng.uniform(-np.pi, np.pi) for v in q])
+        if abs(f(x)) < 1e-12:
+            return x
+        for k in free:
+            def g(t, x=x, k=k):
+                y = x.copy()
+                y[k] = t
+                return float(f(y))
+            ys = np.array([g(t) for t in grid])
+            change = np.where(np.sign(ys[:-1]) * np.sign(ys[1:]) < 0)[0]
+            if len(change):
+                a, b = grid[change[0]], grid[change[0] + 1]
+                ga = g(a)
+                for _ in range(100):
+                    m = (a + b) / 2
+                    if np.sign(g(m)) == np.sign(ga):
+                        a, ga = m, g(m)
+                    else:
+                        b = m
+                x[k] = (a + b) / 2
+                return x
+    return None
+
+
+def analyse(problem: Problem, selection, factors, values, seed: int = 0):
+    """Every singular configuration: condition, kind, lost direction, and the check sigma_min < 1e-9."""
+    robot = problem.robot
+    J_of, p_of = _lambdify(robot, selection.J, values)
+    rng = random.Random(seed)
+    found, parameter_notes = [], []
+    for factor, _ in factors:
+        if not factor.has(*robot.joint_variables):
+            parameter_notes.append(f"J is singular for every configuration when {text(factor)} = 0")
+            continue
+        for fixed, condition in _configurations(problem, factor, rng):
+            x = _point_on(problem, factor, fixed, values, rng)
+            if x is None:
+                found.append({"condition": condition, "kind": "unknown", "lost_direction": [],
+                              "verified": False, "factor": factor, "fixed": fixed})
+                continue
+            Jn = np.array(J_of(x), dtype=float)
+            sigma = np.linalg.svd(Jn, compute_uv=False)
+            lost = _lost_direction(Jn)
+            kind = classify(J_of, p_of, x, lost, selection.rows)
+            shape = _shape(robot, p_of, values, fixed, x) if kind == "boundary" else ""
+            found.append({"condition": condition, "kind": kind, "shape": shape,
+                          "lost_direction": _symbolic_direction(selection, fixed, lost),
+                          "verified": bool(sigma.min() < SINGULAR_SIGMA), "factor": factor, "fixed": fixed})
+    return found, parameter_notes
+
+
+def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
+    """The lost direction: symbolic (a null vector of J^T with the singular value put in) when cheap."""
+    if fixed:
+        M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
+        try:
+            null = M.nullspace(simplify=True)
+        except (NotImplementedError, ValueError):
+            null = []
+        if len(null) == 1:
+            entries = [sympy.together(x) for x in null[0]]
+            denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
+            v = compact_matrix(sympy.Matrix(entries) * denominator)
+            return [sympy.sstr(x) for x in v]
+    return [float(round(x, 12)) + 0.0 for x in lost]
+
+
+def solve_singularity(problem: Problem) -> Derivation:
+    """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is."""
+    robot = problem.robot
+    frame = problem.frame if problem.frame is not None else 0
+    values = problem.values
+    J6, _ = by_velocity(robot, frame, problem.tool, {})
+    selection = select_rows(J6, problem.rows)
+    rows_tex = ", ".join(ROW_LATEX[r] for r in selection.rows)
+    steps = [make_step("J", Formula(rf"{{}}^{{{frame}}}J_{{{rows_tex}}}", f"J ({', '.join(selection.rows)})"),
+                       selection.J, values, frame=frame, note=selection.note,
+                       formula=Formula(rf"\text{{rows }} {rows_tex} \text{{ of }} {{}}^{{{frame}}}J",
+                                       f"rows {', '.join(selection.rows)} of {frame}J"))]
+    measure, label = rank_measure(selection.J)
+    coeff, factors = sympy.factor_list(measure)
+    factored = sympy.Mul(coeff, *(f ** m for f, m in factors), evaluate=False) if factors else measure
+    steps.append(make_step("det", label, measure, values, formula=Formula(
+        label.latex + " = " + sympy.latex(factored), label.text + " = " + text(factored, robot.joint_variables))))
+    found, parameter_notes = analyse(problem, selection, factors, sample_values(problem))
+    singular = [_singular_step(i, item, robot, selection.rows) for i, item in enumerate(found, start=1)]
+    meta = [("frame", frame), ("rows", list(selection.rows)),
+            ("factors", [sympy.sstr(f) for f, _ in factors]),
+            ("singularities", [{k: v for k, v in item.items() if k in ("condition", "kind", "shape",
+                                                                          "lost_direction", "verified")}
+                               for item in found])]
+    notes = [n for n in (selection.note,) if n] + parameter_notes
+    if not found:
+        notes.append("no configuration makes the selected rows lose rank")
+    meta += _at_configuration(problem, selection, notes)
+    result = [make_step("det", label, measure, values), *singular]
+    return Derivation("singularity", problem.title, robot, tuple(steps), tuple(result), tuple(values.items()),
+                      notes=tuple(notes), meta=tuple(meta))
+
+
+def _singular_step(i: int, item: dict, robot, rows) -> Step:
+    kind = {"boundary": "workspace boundary", "interior": "inside the workspace",
+            "unknown": "no point found to classify"}[item["kind"]]
+    if item.get("shape"):
+        kind += f" (arm {item['shape']})"
+    check = "rank drops there (σ_min < 1e-9)" if item["verified"] else "not confirmed numerically"
+    condition = item["condition"]
+    shown = sympy.Matrix([round(x, 6) if isinstance(x, float) else x for x in item["lost_direction"]]) \
+        if item["lost_direction"] else sympy.Matrix([0])
+    if item["lost_direction"] and isinstance(item["lost_direction"][0], str):
+        from ..expressions import parse_expression
+        names = {s.name: s for s in (*robot.symbols, *robot.joint_variables)}
+        shown = sympy.Matrix([parse_expression(x, names) for x in item["lost_direction"]])
+    pretty = text(item["factor"], robot.joint_variables) + " = 0"
+    if item["fixed"]:
+        (q, v), = item["fixed"].items()
+        pretty = f"{text(q)} = {text(v)}"
+    return make_step(f"singularity_{i}", Formula(rf"\text{{singularity {i}}}", f"singular {i}"), shown, {},
+                     formula=Formula(rf"\text{{{condition}}}", pretty), components=rows if len(rows) == len(shown) else (),
+                     note=f"{kind}; {check}; below: the lost direction")
+
+
+def _at_configuration(problem: Problem, selection, notes: list) -> list:
+    if not problem.has_configuration:
+        return []
+    Jn = numeric(selection.J, problem.values)
+    if Jn is None:
+        notes.append("the configuration leaves symbols in J: give numeric parameters for the numbers")
+        return []
+    c = conditioning(Jn, problem.threshold)
+    if c.near_singular:
+        notes.append(f"near a singularity: σ_min = {c.sigma_min:.3g} ≤ {problem.threshold:g}·σ_max")
+    return [("rank", c.rank), ("sigma_min", c.sigma_min), ("sigma_max", c.sigma_max),
+            ("condition_number", c.condition_number), ("manipulability", c.manipulability),
+            ("det_value", c.det), ("near_singular", c.near_singular)]

@@ -1,0 +1,99 @@
+r"""The Cartesian rows a task cares about, and how well conditioned a Jacobian is there.
+
+A 6xn Jacobian of an arm with fewer than six joints always has dependent rows:
+$\det(JJ^T) \equiv 0$. The analysis therefore works on selected rows: the ones the
+problem names (``rows: [vx, vy]``), else the rows that are not identically zero --
+and when those are still more than the joints while the non-zero translational rows
+are exactly as many, those (a positioning arm: the planar 2R's $v_x, v_y$, a 3R
+arm's $v_x, v_y, v_z$).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy
+
+from ..simplify import is_zero
+
+ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
+ROW_LATEX = {"vx": "v_x", "vy": "v_y", "vz": "v_z", "wx": r"\omega_x", "wy": r"\omega_y", "wz": r"\omega_z"}
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Rows picked from a 6xn Jacobian, and why."""
+
+    rows: tuple[str, ...]
+    J: sympy.ImmutableMatrix
+    note: str = ""
+
+
+def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
+    """The task-space rows of ``J`` (6xn, rows vx..wz) to analyse.
+
+    >>> t1, t2 = sympy.symbols("theta1 theta2")
+    >>> s1, c1, s12, c12 = sympy.sin(t1), sympy.cos(t1), sympy.sin(t1 + t2), sympy.cos(t1 + t2)
+    >>> J = sympy.Matrix([[-s1 - s12, -s12], [c1 + c12, c12], [0, 0], [0, 0], [0, 0], [1, 1]])
+    >>> select_rows(J).rows
+    ('vx', 'vy')
+    """
+    if rows:
+        chosen = tuple(rows)
+        note = ""
+    else:
+        nonzero = [r for i, r in enumerate(ROWS) if not all(is_zero(x) for x in J.row(i))]
+        dropped = [r for r in ROWS if r not in nonzero]
+        chosen, note = tuple(nonzero), (f"rows {', '.join(dropped)} are identically zero and left out"
+                                        if dropped else "")
+        translational = tuple(r for r in chosen if r.startswith("v"))
+        if len(chosen) > J.cols and len(translational) == J.cols:
+            note = (note + "; " if note else "") + (
+                f"{len(chosen)} rows for {J.cols} joints: analysing the translational rows "
+                f"{', '.join(translational)} (name others with rows:)")
+            chosen = translational
+    picked = sympy.ImmutableMatrix.vstack(*(J.row(ROWS.index(r)) for r in chosen))
+    return Selection(chosen, picked, note)
+
+
+def numeric(M, values) -> np.ndarray | None:
+    """A matrix at ``values`` as floats, or None while symbols remain."""
+    M = sympy.Matrix(M).xreplace(dict(values))
+    if M.free_symbols:
+        return None
+    return np.array(M.evalf(), dtype=float)
+
+
+@dataclass(frozen=True)
+class Conditioning:
+    """Numbers that tell how close a Jacobian is to losing rank."""
+
+    rank: int
+    sigma_min: float
+    sigma_max: float
+    condition_number: float | None     # None when singular (infinite)
+    manipulability: float              # Yoshikawa: sqrt(det(J J^T)), or sqrt(det(J^T J)) for tall J
+    det: float | None                  # square J only
+    near_singular: bool
+
+
+def conditioning(J: np.ndarray, threshold: float) -> Conditioning:
+    r"""Rank, singular values, condition number and manipulability of a numeric J.
+
+    ``near_singular`` when $\sigma_{min} \le$ ``threshold`` $\cdot\,\sigma_{max}$.
+
+    >>> c = conditioning(np.array([[1.0, 0.0], [0.0, 1e-12]]), 1e-2)
+    >>> c.rank, c.near_singular, c.condition_number
+    (1, True, None)
+    """
+    sigma = np.linalg.svd(J, compute_uv=False)
+    smax = float(sigma.max()) if sigma.size else 0.0
+    smin = float(sigma.min()) if sigma.size == min(J.shape) and sigma.size else 0.0
+    tol = 1e-9 * max(smax, 1.0)
+    rank = int((sigma > tol).sum())
+    full = min(J.shape)
+    cond = smax / smin if rank == full and smin > 0 else None
+    square = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
+    manip = float(np.sqrt(max(np.linalg.det(square), 0.0)))
+    det = float(np.linalg.det(J)) if J.shape[0] == J.shape[1] else None
+    return Conditioning(rank, smin, smax, cond, manip, det, rank < full or smin <= threshold * smax)

@@ -1,0 +1,152 @@
+"""Singularities and inverse velocities: the lecture's results, and every claim checked numerically."""
+import dataclasses
+import random
+
+import numpy as np
+import pytest
+import sympy
+
+from kinsolve.loading import load_problem
+from kinsolve.problem import Problem
+from kinsolve.solvers.inverse import solve_inverse
+from kinsolve.solvers.singularity import sample_values, solve_singularity
+from kinsolve.solvers.taskspace import conditioning
+from tests.conftest import ROOT, float_rows, numeric_jacobian, robot_from
+
+
+def test_lecture_planar_2r_singularities():
+    d = solve_singularity(load_problem(ROOT / "problems/planar_2r_singularity.yaml"))
+    a1, a2, t2 = sympy.symbols("a1 a2 theta2")
+    assert sympy.simplify(d.quantity("det").expression[0] - a1 * a2 * sympy.sin(t2)) == 0
+    meta = dict(d.meta)
+    found = {s["condition"]: s for s in meta["singularities"]}
+    assert set(found) == {"theta2 = 0", "theta2 = pi"}
+    assert found["theta2 = 0"]["kind"] == "boundary" and found["theta2 = 0"]["shape"] == "stretched"
+    assert found["theta2 = pi"]["shape"] == "folded"
+    assert all(s["verified"] for s in meta["singularities"])
+    # a1 = 0 and a2 = 0 are parameter conditions, not configurations
+    assert any("a1 = 0" in n for n in d.notes) and not any("a1" in c for c in found)
+
+
+def test_lecture_planar_2r_inverse_equals_the_slide():
+    p = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
+    d = solve_inverse(p)
+    t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
+    s, c = sympy.sin, sympy.cos
+    slide = sympy.Matrix([[a2 * c(t1 + t2), a2 * s(t1 + t2)],
+                          [-a1 * c(t1) - a2 * c(t1 + t2), -a1 * s(t1) - a2 * s(t1 + t2)]]) / (a1 * a2 * s(t2))
+    assert (d.quantity("J_inv").expression - slide).applyfunc(sympy.simplify) == sympy.zeros(2, 2)
+    assert dict(d.meta)["method"] == "inverse"
+
+
+def test_tum_3r_singularities_each_drop_the_rank():
+    p = dataclasses.replace(load_problem(ROOT / "problems/p02.yaml"), task="singularity", expected=())
+    d = solve_singularity(p)
+    conditions = [s["condition"] for s in dict(d.meta)["singularities"]]
+    assert "theta3 = 0" in conditions and "theta3 = pi" in conditions
+    assert any("l1 + l2*cos(theta2)" in c for c in conditions)
+    kinds = {s["condition"]: s["kind"] for s in dict(d.meta)["singularities"]}
+    assert kinds["theta3 = 0"] == "boundary"
+    assert kinds[next(c for c in conditions if c.startswith("l1"))] == "interior"
+    # substitute back: theta3 = 0 and pi make the position Jacobian rank-deficient for any theta1, theta2
+    J = d.steps[0].expression
+    rng = np.random.default_rng(0)
+    l = dict(zip(sympy.symbols("l1 l2 l3"), (0.7, 1.1, 0.9)))
+    t1, t2, t3 = p.robot.joint_variables
+    for value in (0, np.pi):
+        for _ in range(5):
+            x = {t1: rng.uniform(-3, 3), t2: rng.uniform(-3, 3), t3: value, **l}
+            sigma = np.linalg.svd(np.array(J.xreplace(x).evalf(), dtype=float), compute_uv=False)
+            assert sigma.min() < 1e-9
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_arms_reported_singularities_drop_rank_and_random_points_do_not(seed):
+    rng = random.Random(seed)
+    n = rng.choice([2, 3])
+    rows = [(rng.choice(["revolute", "revolute", "prismatic"]), 0, sympy.Rational(rng.randint(1, 9), 10),
+             sympy.Rational(rng.randint(1, 9), 10), sympy.pi * rng.choice([0, 1, -1]) / 2) for _ in range(n)]
+    robot = robot_from(rows, rng.choice(["standard", "modified"]))
+    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", rows=("vx", "vy", "vz")[:n]
+                                  if n == 3 else ("vx", "vy")))
+    J = d.steps[0].expression
+    q = robot.joint_variables
+    for item in dict(d.meta)["singularities"]:
+        assert item["verified"], item
+        cond = item["condition"]
+        if "=" in cond and cond.split(" = ")[0] in {v.name for v in q}:
+            name, value = cond.split(" = ")
+            var = next(v for v in q if v.name == name)
+            for _ in range(3):
+                x = {v: rng.uniform(-3, 3) for v in q}
+                x[var] = sympy.sympify(value)
+                sigma = np.linalg.svd(np.array(J.xreplace(x).evalf(), dtype=float), compute_uv=False)
+                assert sigma.min() < 1e-9
+    measure = sympy.lambdify([q], d.quantity("det").expression[0], "numpy")
+    regular = 0
+    for _ in range(20):
+        x = [rng.uniform(-3, 3) for _ in q]
+        if abs(measure(x)) > 1e-6:
+            regular += 1
+            sigma = np.linalg.svd(np.array(J.xreplace(dict(zip(q, x))).evalf(), dtype=float), compute_uv=False)
+            assert sigma.min() > 1e-9
+    if dict(d.meta)["factors"]:
+        assert regular > 0
+
+
+def _inverse_problem(robot, rows, y, configuration):
+    return Problem("t", "t.yaml", robot, "inverse", rows=rows, cartesian_velocity=sympy.ImmutableMatrix(y),
+                   configuration=tuple(zip(robot.joint_variables, configuration)))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_inverse_solutions_satisfy_the_equations(seed):
+    rng = random.Random(seed)
+    lengths = [sympy.Rational(rng.randint(3, 9), 10) for _ in range(3)]
+    q = [sympy.Rational(rng.randint(5, 25), 10) * rng.choice([-1, 1]) for _ in range(3)]
+    arm3 = [("revolute", 0, 0, a, 0) for a in lengths]
+    # square: vx, vy, wz of a planar 3R -> J^-1, exact
+    y = [sympy.Rational(rng.randint(-9, 9), 10) for _ in range(3)]
+    d = solve_inverse(_inverse_problem(robot_from(arm3, "standard"), ("vx", "vy", "wz"), y, q))
+    J = numeric_jacobian(float_rows(arm3), "standard", [float(v) for v in q])[[0, 1, 5]]
+    qd = np.array([v[0] for v in d.quantity("joint_rates").value])
+    assert dict(d.meta)["method"] == "inverse"
+    np.testing.assert_allclose(J @ qd, np.array(y, float), atol=1e-9)
+    # wide: vx, vy of the same arm -> minimum norm: J qd = y and qd = pinv(J) y
+    d = solve_inverse(_inverse_problem(robot_from(arm3, "standard"), ("vx", "vy"), y[:2], q))
+    qd = np.array([v[0] for v in d.quantity("joint_rates").value])
+    assert dict(d.meta)["method"] == "minimum norm"
+    np.testing.assert_allclose(J[:2] @ qd, np.array(y[:2], float), atol=1e-9)
+    np.testing.assert_allclose(qd, np.linalg.pinv(J[:2]) @ np.array(y[:2], float), atol=1e-9)
+    assert any("null space" in n for n in d.notes)
+    # tall: vx, vy, wz of a planar 2R -> least squares: the normal equations hold
+    arm2 = arm3[:2]
+    d = solve_inverse(_inverse_problem(robot_from(arm2, "standard"), ("vx", "vy", "wz"), y, q[:2]))
+    qd = np.array([v[0] for v in d.quantity("joint_rates").value])
+    J2 = numeric_jacobian(float_rows(arm2), "standard", [float(v) for v in q[:2]])[[0, 1, 5]]
+    assert dict(d.meta)["method"] == "least squares"
+    np.testing.assert_allclose(J2.T @ (J2 @ qd - np.array(y, float)), 0, atol=1e-9)
+    assert dict(d.meta)["residual"] == pytest.approx(np.linalg.norm(J2 @ qd - np.array(y, float)), abs=1e-8)
+
+
+def test_near_singular_request_warns_and_stays_finite():
+    rows = [("revolute", 0, 0, 1, 0), ("revolute", 0, 0, 1, 0)]
+    robot = robot_from(rows, "standard")
+    for theta2 in (0, sympy.Rational(1, 10**8)):
+        d = solve_inverse(_inverse_problem(robot, ("vx", "vy"), [1, 0], [sympy.Rational(3, 10), theta2]))
+        assert dict(d.meta)["method"] == "damped least squares"
+        assert any("refused the plain inverse" in n and "λ" in n for n in d.notes)
+        values = [v[0] for v in d.quantity("joint_rates").value]
+        assert all(v is not None and np.isfinite(v) for v in values)
+
+
+def test_conditioning_numbers():
+    c = conditioning(np.array([[2.0, 0.0], [0.0, 0.5]]), 1e-2)
+    assert (c.rank, c.sigma_min, c.sigma_max, c.condition_number) == (2, 0.5, 2.0, 4.0)
+    assert c.manipulability == pytest.approx(1.0) and c.det == pytest.approx(1.0) and not c.near_singular
+
+
+def test_sample_values_use_the_problems_numbers():
+    p = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
+    values = sample_values(p)
+    assert values[sympy.Symbol("a1")] == 1
