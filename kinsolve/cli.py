@@ -4,6 +4,7 @@ Exit status: 0 success; 1 an answer-key mismatch; 2 bad input (message on stderr
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from enum import Enum
@@ -38,7 +39,8 @@ def _fail(exc: KinsolveError) -> None:
     raise typer.Exit(exc.exit_code)
 
 
-def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, **overrides) -> None:
+def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, samples: int = 0,
+              **overrides) -> None:
     """Load one problem, apply command-line overrides, solve, check the answer key, render."""
     from .answers import check_answers
     from .loading import apply_overrides, load_problem, retask
@@ -49,14 +51,24 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
             problem = retask(problem, task)
         derivation = solver(task)(problem)
         checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
+        survey = None
+        if samples:
+            from .batch import jacobian_survey
+            survey = jacobian_survey(problem, derivation.quantity("J").expression, samples)
     except KinsolveError as exc:
         _fail(exc)
     if as_json:
-        from .render.json import render_json
-        typer.echo(render_json(derivation, checks, steps=steps))
+        from .render.json import derivation_json
+        out = derivation_json(derivation, checks, steps=steps)
+        if survey:
+            out["survey"] = {"rows": list(survey[1]), **dataclasses.asdict(survey[0])}
+        typer.echo(json.dumps(out, indent=2, ensure_ascii=False))
     else:
-        from .render.terminal import render_terminal
-        render_terminal(derivation, _console(no_color), checks, steps=steps)
+        from .render.terminal import render_terminal, survey_table
+        console = _console(no_color)
+        render_terminal(derivation, console, checks, steps=steps)
+        if survey:
+            console.print(survey_table(*survey))
     if derivation.failures or any(not c.passed for c in checks):
         raise typer.Exit(1)
 
@@ -86,9 +98,11 @@ def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_j
 def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption,
              method: Optional[str] = typer.Option(None, "--method", "-m", metavar="all|velocity|force|geometric",
                                                   help="How to derive J (default: the file's, else all three)."),
+             samples: int = typer.Option(0, "--samples", min=0, max=10_000_000,
+                                         help="Also evaluate J at N random configurations: a manipulability survey."),
              as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
     """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
-    _run_task(file, "jacobian", as_json, steps, no_color, frame=frame, method=method)
+    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, frame=frame, method=method)
 
 
 RowsOption = typer.Option(None, "--rows", "-r", metavar="vx,vy,...",
@@ -191,7 +205,7 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
     from .render.terminal import dh_table
     try:
         path = file or _find_robots_file()
-        found = load_robots(path)
+        found = load_robots(path, only=robot)
         if robot is not None and robot not in found:
             raise InputError(f"unknown robot {robot!r}; known robots: {', '.join(sorted(found))}", file=str(path))
     except KinsolveError as exc:
@@ -199,7 +213,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
     console = _console(no_color)
     for name, r in found.items():
         if robot is None or name == robot:
-            console.print(f"[bold]{name}[/bold]" + (f" — {r.source}" if r.source else ""))
+            from rich.text import Text
+            console.print(Text.assemble((name, "bold"), f" — {r.source}" if r.source else ""))
             console.print(dh_table(r))
 
 

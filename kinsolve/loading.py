@@ -66,7 +66,8 @@ def matrix(node: Node, names, shape: tuple[int, int] | None = None, **kw) -> Imm
 
 # --- robots ----------------------------------------------------------------------------------
 
-def _row(node: Node, index: int, parameter_names: dict) -> DHRow:
+def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) -> DHRow:
+    """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>)."""
     fields = node.mapping(required=ROW_FIELDS, what=f"a DH row {{joint, theta, d, a, alpha}}")
     joint = fields["joint"].value
     if joint not in JOINT_TYPES:
@@ -84,8 +85,9 @@ def _row(node: Node, index: int, parameter_names: dict) -> DHRow:
                 if name != own:
                     raise field.error(f"the joint variable {q.name} belongs in the {own} field")
                 names[ident] = q
-            elif re.fullmatch(r"(theta|d)\d+", ident) and ident not in parameter_names:
-                raise field.error(f"{ident!r} looks like another row's joint variable; row {index} is "
+            elif ident in variables or re.fullmatch(r"theta\d+", ident):
+                raise field.error(f"{ident!r} is " + ("another row's joint variable" if ident in variables
+                                                       else "the name of a joint angle") + f"; row {index} is "
                                   f"{joint}" + (f" with variable {q.name}" if q else ""))
             else:
                 parameter_names[ident] = names[ident] = sympy.Symbol(ident)
@@ -107,6 +109,12 @@ def _identifiers(node: Node) -> tuple[str, ...]:
 
 def robot_from_node(name: str, node: Node) -> Robot:
     """One robot mapping -> Robot (the name is its key in robots.yaml, or 'inline')."""
+    rows, convention, options = _robot_spec(name, node)
+    return Robot.from_rows(name, convention, rows, **options)
+
+
+def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
+    """A robot mapping validated and parsed: (rows, convention, options), nothing resolved yet."""
     fields = node.mapping(required=("convention", "links"), optional=ROBOT_FIELDS,
                           what="a robot mapping {title, convention, links, parameters}")
     convention = fields["convention"].value
@@ -117,7 +125,9 @@ def robot_from_node(name: str, node: Node) -> Robot:
     if not rows_nodes:
         raise fields["links"].error("a robot needs at least one row")
     parameter_names: dict = {}
-    rows = [_row(r, i, parameter_names) for i, r in enumerate(rows_nodes, start=1)]
+    variables = frozenset(q.name for i, r in enumerate(rows_nodes, start=1) if isinstance(r.value, dict)
+                          for q in [joint_variable(i, r.value.get("joint"))] if q is not None)
+    rows = [_row(r, i, parameter_names, variables) for i, r in enumerate(rows_nodes, start=1)]
     if not any(r.joint != "fixed" for r in rows):
         raise fields["links"].error("a robot needs at least one revolute or prismatic joint")
     parameters = {}
@@ -125,7 +135,7 @@ def robot_from_node(name: str, node: Node) -> Robot:
         parameters = numeric_values(fields["parameters"], parameter_names, "a parameter of this robot")
     title = fields["title"].string() if "title" in fields else name
     source = fields["source"].string() if "source" in fields else ""
-    return Robot.from_rows(name, convention, rows, title=title, parameters=parameters, source=source)
+    return rows, convention, dict(title=title, parameters=parameters, source=source)
 
 
 def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> dict:
@@ -142,8 +152,8 @@ def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> 
     return result
 
 
-def load_robots(path: str | Path) -> dict[str, Robot]:
-    """All robots of a robots.yaml file."""
+def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
+    """The robots of a robots.yaml file; with ``only``, every robot is validated but just that one built."""
     source = yamlsource.load(path)
     root = source.node()
     if not isinstance(root.value, dict) or not root.value:
@@ -152,7 +162,11 @@ def load_robots(path: str | Path) -> dict[str, Robot]:
     for name, node in root.mapping(optional=tuple(root.value)).items():
         if not isinstance(name, str) or not NAME_RE.fullmatch(name):
             raise node.error(f"robot name {name!r} must be a word (letters, digits, _)")
-        robots[name] = robot_from_node(name, node)
+        rows, convention, options = _robot_spec(name, node)
+        if only is None or name == only:
+            robots[name] = Robot.from_rows(name, convention, rows, **options)
+        else:
+            robots[name] = None
     return robots
 
 
@@ -162,7 +176,7 @@ def find_robot(name: str, problem_file: Path, node: Node) -> Robot:
     for folder in [problem_file.resolve().parent, *problem_file.resolve().parents]:
         candidate = folder / "robots.yaml"
         if candidate.is_file():
-            robots = load_robots(candidate)
+            robots = load_robots(candidate, only=name)
             searched.append((candidate, robots))
             if name in robots:
                 return robots[name]

@@ -233,10 +233,17 @@ class Robot:
             raise IndexError(f"frames are 0..{self.n}")
         if i > j:
             return invert_transform(self.transform(j, i))
-        T = sympy.eye(4)
+        T = ImmutableMatrix.eye(4)
         for link in self.links[i:j]:
-            T = T * link.T
-        return ImmutableMatrix(compact_matrix(T))
+            T = ImmutableMatrix(compact_matrix(T * link.T))
+        return T
+
+    def frames(self) -> tuple[ImmutableMatrix, ...]:
+        r"""$({}^0T_0, {}^0T_1, \dots, {}^0T_n)$, each from the previous one, compacted at every step."""
+        frames = [ImmutableMatrix.eye(4)]
+        for link in self.links:
+            frames.append(ImmutableMatrix(compact_matrix(frames[-1] * link.T)))
+        return tuple(frames)
 
     def rotation(self, i: int, j: int) -> ImmutableMatrix:
         r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$."""

@@ -212,6 +212,8 @@ def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
     expr = sympy.sympify(expr)
     if expr.is_number:
         return sympy.nsimplify(expr) if expr.has(sympy.Float) else sympy.radsimp(expr)
+    if not expr.has(sympy.Add) and not _has_cos_square(expr):
+        return expr                      # a single product of atoms: nothing to combine
     if not _has_symbolic_denominator(expr):
         return _compact_polynomial(expr, collect_on)
     numerator, denominator = sympy.fraction(sympy.together(expr))
@@ -255,7 +257,7 @@ def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:
         common = {b: min(e, factors[b]) for b, e in common.items()
                   if b in factors and e.is_Integer and factors[b].is_Integer}
     common = {b: e for b, e in common.items() if e > 0}
-    negative = all(c.is_extended_negative for c, _ in split)
+    negative = all(c.as_coeff_Mul()[0] < 0 for c, _ in split)
     if not common and not negative:
         return expr
     sign = -1 if negative else 1
@@ -269,3 +271,37 @@ def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Immutabl
     """:func:`compact` applied to every entry of a matrix."""
     collect_on = tuple(collect_on)
     return sympy.ImmutableMatrix(sympy.Matrix(M).applyfunc(lambda e: compact(e, collect_on)))
+
+
+def compact_det(M) -> sympy.Expr:
+    r"""$\det M$ in compact form, keeping the products that the matrix's zeros give.
+
+    A block-triangular matrix gives the product of its diagonal blocks' determinants,
+    a row or column with one non-zero entry gives that entry times its minor
+    (Laplace); only where neither applies are terms summed. So a wrist-partitioned
+    arm's $\det J$ comes out as a product of its singularity factors.
+
+    >>> t2, t3, a, b = sympy.symbols("theta2 theta3 a b")
+    >>> compact_det(sympy.Matrix([[a*sympy.cos(t2), 0], [1, b*sympy.sin(t3)]]))
+    a*b*sin(theta3)*cos(theta2)
+    """
+    M = sympy.Matrix(M)
+    n = M.rows
+    if n == 1:
+        return compact(M[0, 0])
+    for k in range(1, n):
+        if all(x == 0 for x in M[:k, k:]) or all(x == 0 for x in M[k:, :k]):
+            return compact_det(M[:k, :k]) * compact_det(M[k:, k:])
+    lines = [(sum(1 for x in M.row(i) if x != 0), "row", i) for i in range(n)] + \
+            [(sum(1 for x in M.col(j) if x != 0), "col", j) for j in range(n)]
+    count, kind, index = min(lines)
+    if count == 0:
+        return sympy.Integer(0)
+    if count == 1:
+        j = next(j for j in range(n) if (M[index, j] if kind == "row" else M[j, index]) != 0)
+        i, j = (index, j) if kind == "row" else (j, index)
+        minor = M.copy()
+        minor.row_del(i)
+        minor.col_del(j)
+        return (-1) ** (i + j) * compact(M[i, j]) * compact_det(minor)
+    return compact(M.det(method="berkowitz"))

@@ -202,3 +202,23 @@ def test_inline_robot(tmp_path):
     """))
     result = run("statics", path)
     assert result.exit_code == 0, result.output
+
+
+def test_d_parameters_of_revolute_rows_and_foreign_variables(tmp_path):
+    """A revolute arm may call its offsets d3, d4 (as the PUMA's table does); a prismatic
+    joint's variable used in another row is refused."""
+    arm = textwrap.dedent("""
+        arm:
+          convention: modified
+          links:
+            - {joint: revolute, alpha: 0, a: 0, d: d1, theta: theta1}
+            - {joint: revolute, alpha: -90 deg, a: a2, d: d2, theta: theta2}
+    """)
+    slider = arm.replace("{joint: revolute, alpha: 0, a: 0, d: d1, theta: theta1}",
+                         "{joint: prismatic, alpha: 0, a: 0, d: d1, theta: 0}").replace("a: a2", "a: d1")
+    problem = "robot: arm\ntask: fk\n"
+    path = _write(tmp_path, problem, arm)
+    assert run("fk", path).exit_code == 0
+    path = _write(tmp_path, problem, slider)
+    result = run("fk", path)
+    assert result.exit_code == 2 and "another row's joint variable" in result.output

@@ -133,15 +133,6 @@ def _squeeze(tex: str) -> str:
     return re.sub(r"\s+", "", tex)
 
 
-def label_latex(tex: str) -> str:
-    r"""A quantity's label with consecutive subscripts merged, as the lecture writes them.
-
-    >>> label_latex("{}^{5}f_{5}_z")
-    '{}^{5}f_{5z}'
-    """
-    return re.sub(r"_\{([^{}]*)\}_(?:\{([^{}]*)\}|(\w))", lambda m: f"_{{{m[1]}{m[2] or m[3]}}}", tex)
-
-
 # --- steps ----------------------------------------------------------------------------------------
 
 def step_lines(step: Step, joints, head: str | None, lead_in: str) -> list[str]:
@@ -154,7 +145,7 @@ def step_lines(step: Step, joints, head: str | None, lead_in: str) -> list[str]:
     ``label =``, the formula on its own line when it is another equation, and a
     word after the head (*given*) when it is prose.
     """
-    label, formula = label_latex(step.label.latex), step.formula.latex if step.formula else ""
+    label, formula = step.label.latex, step.formula.latex if step.formula else ""
     symbolic = symbolic_latex(step, joints)
     words = [f"{head} {inline(label)}" if head else ""]
     blocks: list[str] = []
@@ -217,7 +208,7 @@ def checks_section(part: Part, level: int) -> list[str]:
     lines = [heading(level, "Answer key"), "", "| item | line | verdict | detail |", "|---|---|---|---|"]
     for c in part.checks:
         quantity = part.derivation.quantity(c.name)
-        item = f"`{c.name}`" + (f" {inline(label_latex(quantity.label.latex))}" if quantity else "")
+        item = f"`{c.name}`" + (f" {inline(quantity.label.latex)}" if quantity else "")
         verdict = "skipped" if c.skipped else "pass" if c.passed else "**MISMATCH**"
         line = str(c.line) if c.line is not None else ""
         lines.append(f"| {item} | {line} | {verdict} | {escape(c.detail)} |")

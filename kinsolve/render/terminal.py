@@ -153,3 +153,18 @@ def progress(items: Iterable, description: str, console: Console) -> Iterator:
             bar.update(task, description=f"{description} {item}")
             yield item
             bar.advance(task)
+
+
+def survey_table(survey, rows) -> Table:
+    """The manipulability survey of a batch of configurations."""
+    table = Table(title=f"survey of {survey.samples} random configurations (rows {', '.join(rows)})",
+                  title_justify="left")
+    for head in ("", "min", "median", "max"):
+        table.add_column(head, justify="right" if head else "left")
+    table.add_row("manipulability √det(JJᵀ)", *(number(x, 4) for x in survey.manipulability))
+    table.add_row("σ_min", *(number(x, 4) for x in survey.sigma_min))
+    table.add_row(f"near a singularity (σ_min ≤ {survey.threshold:g}·σ_max)",
+                  f"{100 * survey.near_singular_share:.2f} %", "", "")
+    per = survey.seconds / max(survey.samples, 1) * 1e6
+    table.add_row("evaluation", f"{survey.seconds * 1e3:.1f} ms", f"{per:.2f} µs each", "")
+    return table

@@ -116,11 +116,12 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Immut
 def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
     """J_v from differentiating the FK position, J_w from the joint axes, then a frame change."""
     group = "geometric"
-    T = robot.transform(0, tool.frame) * tool.T if tool else robot.transform(0, robot.n)
+    frames = robot.frames()
+    T = frames[tool.frame] * tool.T if tool else frames[robot.n]
     p = compact_matrix(sympy.Matrix(T[:3, 3]))
     q = robot.joint_variables
     Jv = compact_matrix(p.jacobian(q))
-    axes = [robot.rotation(0, link.axis_frame)[:, 2] if link.joint == "revolute" else sympy.zeros(3, 1)
+    axes = [frames[link.axis_frame][:3, 2] if link.joint == "revolute" else sympy.zeros(3, 1)
             for link in robot.joints]
     Jw = compact_matrix(sympy.Matrix.hstack(*axes))
     J0 = ImmutableMatrix(sympy.Matrix(Jv).col_join(sympy.Matrix(Jw)))
@@ -136,7 +137,7 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     if frame == 0:
         J = J0
     else:
-        J = change_frame(J0, robot.rotation(frame, 0))
+        J = change_frame(J0, frames[frame][:3, :3].T)
         steps.append(make_step("J_0", _label(0, ""), J0, values, frame=0, group=group,
                                formula=Formula(r"\begin{pmatrix}{}^{0}J_v\\{}^{0}J_\omega\end{pmatrix}", "(⁰J_v; ⁰J_ω)")))
     steps.append(make_step("J", _label(frame, "geometric"), J, values, frame=frame, group=group,

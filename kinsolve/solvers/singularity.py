@@ -12,6 +12,7 @@ arm stretched or folded), otherwise **interior**. Factors free of joint variable
 """
 from __future__ import annotations
 
+import dataclasses
 import random
 
 import numpy as np
@@ -20,7 +21,7 @@ import sympy
 from ..derivation import Derivation, Formula, Step, make_step
 from ..notation import text
 from ..problem import Problem
-from ..simplify import compact, compact_matrix
+from ..simplify import compact_det, compact_matrix
 from .jacobian import by_velocity
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 
@@ -32,10 +33,10 @@ def rank_measure(J) -> tuple[sympy.Expr, Formula]:
     """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted."""
     rows, cols = J.shape
     if rows == cols:
-        return compact(sympy.Matrix(J).det(method="berkowitz")), Formula(r"\det J", "det J")
+        return compact_det(J), Formula(r"\det J", "det J")
     if rows > cols:
-        return compact((J.T * J).det(method="berkowitz")), Formula(r"\det(J^TJ)", "det(JᵀJ)")
-    return compact((J * J.T).det(method="berkowitz")), Formula(r"\det(JJ^T)", "det(JJᵀ)")
+        return compact_det(compact_matrix(J.T * J)), Formula(r"\det(J^TJ)", "det(JᵀJ)")
+    return compact_det(compact_matrix(J * J.T)), Formula(r"\det(JJ^T)", "det(JJᵀ)")
 
 
 def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
@@ -190,7 +191,7 @@ def analyse(problem: Problem, selection, factors, values, seed: int = 0):
         for fixed, condition in _configurations(problem, factor, rng):
             x = _point_on(problem, factor, fixed, values, rng)
             if x is None:
-                found.append({"condition": condition, "kind": "unknown", "lost_direction": [],
+                found.append({"condition": condition, "kind": "unknown", "shape": "", "lost_direction": [],
                               "verified": False, "factor": factor, "fixed": fixed})
                 continue
             Jn = np.array(J_of(x), dtype=float)
@@ -205,8 +206,9 @@ def analyse(problem: Problem, selection, factors, values, seed: int = 0):
 
 
 def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
-    """The lost direction: symbolic (a null vector of J^T with the singular value put in) when cheap."""
-    if fixed:
+    """The lost direction: a symbolic null vector of J^T with the singular value put in, when small;
+    else the numeric one (entries near whole numbers shown as such)."""
+    if fixed and selection.J.rows <= 3:
         M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
         try:
             null = M.nullspace(simplify=True)
@@ -216,9 +218,9 @@ def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
             entries = [sympy.together(x) for x in null[0]]
             denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
             v = compact_matrix(sympy.Matrix(entries) * denominator)
-            return [sympy.sstr(x) for x in v]
-    return [float(round(x, 12)) + 0.0 for x in lost]
-
+            if sum(sympy.count_ops(x) for x in v) <= 40:
+                return list(v)
+    return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else sympy.Float(x, 4) for x in lost]
 
 def solve_singularity(problem: Problem) -> Derivation:
     """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is."""
@@ -227,6 +229,7 @@ def solve_singularity(problem: Problem) -> Derivation:
     values = problem.values
     J6, _ = by_velocity(robot, frame, problem.tool, {})
     selection = select_rows(J6, problem.rows)
+    frame, J6, selection = _simplest_frame(problem, frame, J6, selection)
     rows_tex = ", ".join(ROW_LATEX[r] for r in selection.rows)
     steps = [make_step("J", Formula(rf"{{}}^{{{frame}}}J_{{{rows_tex}}}", f"J ({', '.join(selection.rows)})"),
                        selection.J, values, frame=frame, note=selection.note,
@@ -241,9 +244,10 @@ def solve_singularity(problem: Problem) -> Derivation:
     singular = [_singular_step(i, item, robot, selection.rows) for i, item in enumerate(found, start=1)]
     meta = [("frame", frame), ("rows", list(selection.rows)),
             ("factors", [sympy.sstr(f) for f, _ in factors]),
-            ("singularities", [{k: v for k, v in item.items() if k in ("condition", "kind", "shape",
-                                                                          "lost_direction", "verified")}
-                               for item in found])]
+            ("singularities", [{"condition": item["condition"], "kind": item["kind"], "shape": item["shape"],
+                                "lost_direction": [sympy.sstr(x) if x.free_symbols else round(float(x), 6)
+                                                   for x in item["lost_direction"]],
+                                "verified": item["verified"]} for item in found])]
     notes = [n for n in (selection.note,) if n] + parameter_notes
     if not found:
         notes.append("no configuration makes the selected rows lose rank")
@@ -253,6 +257,31 @@ def solve_singularity(problem: Problem) -> Derivation:
                       notes=tuple(notes), meta=tuple(meta))
 
 
+def _simplest_frame(problem: Problem, frame: int, J6, selection):
+    r"""When the rows are whole blocks ($v$ and/or $\omega$), the rank measure does not depend on
+    the frame ($\det\operatorname{diag}(R, R) = 1$): use the frame whose J has the most zeros,
+    where the determinant falls apart into its factors."""
+    blocks = {r[0] for r in selection.rows}
+    whole = all(sum(r[0] == b for r in selection.rows) == 3 for b in blocks)
+    if not whole or problem.rows is None and len(selection.rows) < 3:
+        return frame, J6, selection
+    best = (sum(1 for x in selection.J if x == 0), frame, J6, selection)
+    for candidate in range(problem.robot.n + 1):
+        if candidate == frame:
+            continue
+        J, _ = by_velocity(problem.robot, candidate, problem.tool, {})
+        sel = select_rows(J, selection.rows)
+        zeros = sum(1 for x in sel.J if x == 0)
+        if zeros > best[0]:
+            best = (zeros, candidate, J, sel)
+    _, frame, J6, chosen = best
+    if chosen is not selection:
+        note = "; ".join(n for n in (selection.note, f"J in frame {frame}, where it has the most zeros "
+                                     "(the rank measure does not depend on the frame)") if n)
+        chosen = dataclasses.replace(chosen, note=note)
+    return frame, J6, chosen
+
+
 def _singular_step(i: int, item: dict, robot, rows) -> Step:
     kind = {"boundary": "workspace boundary", "interior": "inside the workspace",
             "unknown": "no point found to classify"}[item["kind"]]
@@ -260,12 +289,7 @@ def _singular_step(i: int, item: dict, robot, rows) -> Step:
         kind += f" (arm {item['shape']})"
     check = "rank drops there (σ_min < 1e-9)" if item["verified"] else "not confirmed numerically"
     condition = item["condition"]
-    shown = sympy.Matrix([round(x, 6) if isinstance(x, float) else x for x in item["lost_direction"]]) \
-        if item["lost_direction"] else sympy.Matrix([0])
-    if item["lost_direction"] and isinstance(item["lost_direction"][0], str):
-        from ..expressions import parse_expression
-        names = {s.name: s for s in (*robot.symbols, *robot.joint_variables)}
-        shown = sympy.Matrix([parse_expression(x, names) for x in item["lost_direction"]])
+    shown = sympy.Matrix(item["lost_direction"]) if item["lost_direction"] else sympy.Matrix([0])
     pretty = text(item["factor"], robot.joint_variables) + " = 0"
     if item["fixed"]:
         (q, v), = item["fixed"].items()

@@ -146,8 +146,8 @@ def _tool_results(robot, tool, wrench, wrenches, values, steps) -> list[Step]:
     return [
         make_step("tool_force", Formula(ftex, ftxt), ft, values, frame=k),
         make_step("tool_moment", Formula(ntex, ntxt), nt, values, frame=k),
-        make_step("tool_force_z", Formula(ftex + "_z", ftxt + "z"), ft[2], values, frame=k,
+        make_step("tool_force_z", Formula(rf"{{}}^{{{k}}}f_{{{k}z}}", ftxt + "z"), ft[2], values, frame=k,
                   note="force along the tool's z axis"),
-        make_step("tool_moment_z", Formula(ntex + "_z", ntxt + "z"), nt[2], values, frame=k,
+        make_step("tool_moment_z", Formula(rf"{{}}^{{{k}}}n_{{{k}z}}", ntxt + "z"), nt[2], values, frame=k,
                   note="moment about the tool's z axis"),
     ]

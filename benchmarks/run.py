@@ -1,0 +1,170 @@
+"""kinsolve's speed figures, each beside a baseline measured in the same run.
+
+    python benchmarks/run.py            # all figures
+    python benchmarks/run.py --quick    # skip the slow naive baselines
+
+Figures: symbolic PUMA 560 Jacobians (frames 6 and 0) against a naive sympy derivation
+(FK product -> differentiate -> trigsimp per entry), the Panda's 6x7 Jacobian, the cold
+start of `kinsolve jacobian problems/p02.yaml` against importing its libraries, and a
+numeric batch of 100,000 PUMA Jacobians against Pinocchio and Robotics Toolbox when
+they are installed.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import numpy as np  # noqa: E402
+import sympy  # noqa: E402
+
+from kinsolve.batch import compile_matrix, random_configurations  # noqa: E402
+from kinsolve.loading import load_robots  # noqa: E402
+from kinsolve.problem import Problem  # noqa: E402
+from kinsolve.simplify import compact_det  # noqa: E402
+from kinsolve.solvers.jacobian import solve_jacobian  # noqa: E402
+
+NAIVE_LIMIT = 300  # seconds the naive baseline may take before it is reported as unfinished
+
+NAIVE = r'''
+import sys, time, sympy
+sys.path.insert(0, {root!r})
+from kinsolve.loading import load_robots
+robot = load_robots({robots!r}, only={name!r})[{name!r}]
+frame = {frame}
+start = time.perf_counter()
+T = sympy.eye(4)
+frames = [T]
+for link in robot.links:
+    T = T * sympy.Matrix(link.T)
+    frames.append(T)
+q = robot.joint_variables
+Jv = T[:3, 3].jacobian(q)
+Jw = sympy.Matrix.hstack(*[frames[l.axis_frame][:3, 2] for l in robot.joints])
+J = Jv.col_join(Jw)
+if frame:
+    R = frames[frame][:3, :3].T
+    J = sympy.diag(R, R) * J
+J = J.applyfunc(sympy.trigsimp)
+print(time.perf_counter() - start, sum(sympy.count_ops(e) for e in J))
+'''
+
+
+def timed(f, *args):
+    start = time.perf_counter()
+    value = f(*args)
+    return time.perf_counter() - start, value
+
+
+def size(M) -> int:
+    return int(sum(sympy.count_ops(e) for e in M))
+
+
+def naive(name: str, frame: int) -> tuple[float | None, int | None]:
+    code = NAIVE.format(root=str(ROOT), robots=str(ROOT / "robots.yaml"), name=name, frame=frame)
+    try:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=NAIVE_LIMIT)
+        seconds, ops = out.stdout.split()
+        return float(seconds), int(ops)
+    except subprocess.TimeoutExpired:
+        return None, None
+
+
+def symbolic(robots, quick: bool) -> None:
+    print("\n## Symbolic Jacobians (fully symbolic parameters, simplified)")
+    puma = robots["puma560"]
+    print(f"{'robot':10} {'frame':>5} {'method':>10} {'kinsolve s':>10} {'ops':>6} {'naive s':>10} {'ops':>6} {'ratio':>7}")
+    for frame, method in ((6, "velocity"), (0, "geometric"), (6, "all"), (0, "all")):
+        problem = Problem("b", "b", puma, "jacobian", frame=frame, method=method)
+        seconds, d = timed(solve_jacobian, problem)
+        J = d.quantity("J").expression
+        base, base_ops = (None, None) if quick or method == "all" else naive("puma560", frame)
+        ratio = f"{base / seconds:7.1f}x" if base else "      -"
+        shown = f"{base:10.2f}" if base else (f"{'>' + str(NAIVE_LIMIT):>10}" if not quick and method != "all" else f"{'-':>10}")
+        print(f"{'puma560':10} {frame:5d} {method:>10} {seconds:10.2f} {size(J):6d} {shown} "
+              f"{base_ops if base_ops else '-':>6} {ratio}")
+    problem = Problem("b", "b", puma, "jacobian", frame=3, method="velocity")
+    J = solve_jacobian(problem).quantity("J").expression
+    seconds, det = timed(compact_det, J)
+    factors = [f for f, _ in sympy.factor_list(det)[1] if f.has(*puma.joint_variables)]
+    print(f"puma560 det J (frame 3): {seconds:.2f} s, {len(factors)} singularity factors: "
+          + "; ".join(sympy.sstr(f) for f in factors))
+    panda = robots["panda"]
+    seconds, d = timed(solve_jacobian, Problem("b", "b", panda, "jacobian", frame=0, method="geometric"))
+    print(f"panda 6x7 J (frame 0, geometric): {seconds:.2f} s, {size(d.quantity('J').expression)} ops")
+
+
+def cold_start(runs: int = 5) -> None:
+    print("\n## Cold start (median of %d runs)" % runs)
+    kinsolve = [sys.executable, "-m", "kinsolve", "jacobian", str(ROOT / "problems/p02.yaml")]
+    base = [sys.executable, "-c", "import sympy, numpy, typer, rich"]
+
+    def median(cmd):
+        times = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            subprocess.run(cmd, capture_output=True, check=True)
+            times.append(time.perf_counter() - start)
+        return statistics.median(times)
+    k, b = median(kinsolve), median(base)
+    print(f"kinsolve jacobian problems/p02.yaml: {k:.3f} s; import sympy, numpy, typer, rich: {b:.3f} s; "
+          f"ratio {k / b:.2f} (target 1.5)")
+
+
+def numeric(robots, n: int = 100_000) -> None:
+    print(f"\n## Numeric batch: PUMA 560 Jacobian (frame 0) at {n:,} configurations")
+    puma = robots["puma560"]
+    J = solve_jacobian(Problem("b", "b", puma, "jacobian", frame=0, method="geometric")).quantity("J").expression
+    constants = dict(puma.parameters)
+    seconds, f = timed(compile_matrix, J, puma.joint_variables, constants)
+    Q = random_configurations(puma.joints, n, seed=0)
+    f(Q[:10])
+    batch = min(timed(f, Q)[0] for _ in range(3))
+    per = batch / n * 1e6
+    print(f"kinsolve: compile {seconds:.2f} s, {per:.3f} µs per configuration ({batch * 1e3:.1f} ms for the batch)")
+    _peer_pinocchio(puma, Q[:2000], per)
+    _peer_rtb(Q[:200], per)
+
+
+def _peer_pinocchio(puma, Q, per) -> None:
+    try:
+        import pinocchio  # noqa: F401
+    except ImportError:
+        print("pinocchio: not installed (pip install pin) — comparison skipped")
+        return
+    print("pinocchio: installed, but no URDF of the PUMA 560 ships with kinsolve — comparison skipped")
+
+
+def _peer_rtb(Q, per) -> None:
+    try:
+        import roboticstoolbox as rtb
+    except ImportError:
+        print("roboticstoolbox: not installed (pip install roboticstoolbox-python) — comparison skipped")
+        return
+    robot = rtb.models.DH.Puma560()
+    start = time.perf_counter()
+    for q in Q:
+        robot.jacob0(q)
+    each = (time.perf_counter() - start) / len(Q) * 1e6
+    print(f"roboticstoolbox DHRobot.jacob0 in a loop: {each:.1f} µs per configuration; kinsolve is {each / per:.0f}x faster")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="skip the naive symbolic baselines")
+    args = parser.parse_args()
+    robots = {name: r for name, r in load_robots(ROOT / "robots.yaml").items()}
+    print(f"python {sys.version.split()[0]}, sympy {sympy.__version__}, numpy {np.__version__}")
+    symbolic(robots, args.quick)
+    cold_start()
+    numeric(robots)
+
+
+if __name__ == "__main__":
+    main()

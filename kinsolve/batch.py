@@ -1,0 +1,95 @@
+r"""Numbers for many configurations at once: a derived closed form compiled once, evaluated with numpy.
+
+The symbolic result (a Jacobian, say) is turned into one numpy function with
+common-subexpression elimination (``sympy.lambdify(..., cse=True)``) and applied
+to a whole batch of configurations; the values are the same expressions the
+derivation shows, so they cannot disagree with it.
+
+>>> t = sympy.Symbol("theta1")
+>>> f = compile_matrix(sympy.Matrix([[sympy.cos(t), 1]]), (t,))
+>>> f(np.array([[0.0], [np.pi]])).round(12).tolist()
+[[[1.0, 1.0]], [[-1.0, 1.0]]]
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import sympy
+
+
+def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | None = None
+                   ) -> Callable[[np.ndarray], np.ndarray]:
+    """A function Q (N x k, one configuration per row) -> (N, rows, cols) for the matrix ``M``."""
+    M = sympy.Matrix(M).xreplace(dict(constants or {}))
+    extra = M.free_symbols - set(variables)
+    if extra:
+        raise ValueError("symbols without values: " + ", ".join(sorted(s.name for s in extra)))
+    rows, cols = M.shape
+    entries = list(M)
+    f = sympy.lambdify([list(variables)], entries, modules="numpy", cse=True)
+
+    def evaluate(Q: np.ndarray) -> np.ndarray:
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        values = f(Q.T)
+        out = np.empty((Q.shape[0], rows * cols))
+        for k, v in enumerate(values):
+            out[:, k] = v
+        return out.reshape(Q.shape[0], rows, cols)
+
+    return evaluate
+
+
+def random_configurations(joints: Sequence, n: int, seed: int = 0, reach: float = 1.0) -> np.ndarray:
+    """n configurations: revolute angles uniform in [-pi, pi), prismatic offsets in [-reach, reach)."""
+    rng = np.random.default_rng(seed)
+    span = np.array([np.pi if link.joint == "revolute" else reach for link in joints])
+    return (rng.random((n, len(joints))) * 2 - 1) * span
+
+
+@dataclass(frozen=True)
+class Survey:
+    """Singular-value statistics of a Jacobian over a batch of configurations."""
+
+    samples: int
+    manipulability: tuple[float, float, float]   # min, median, max of sqrt(det J J^T)
+    sigma_min: tuple[float, float, float]        # min, median, max of the smallest singular value
+    near_singular_share: float                   # share with sigma_min <= threshold * sigma_max
+    threshold: float
+    seconds: float                               # evaluation time of the batch (compiling excluded)
+
+
+def survey(J_batch: np.ndarray, threshold: float, seconds: float = 0.0) -> Survey:
+    """Statistics of a batch (N, m, n) of Jacobians."""
+    sigma = np.linalg.svd(J_batch, compute_uv=False)
+    smin, smax = sigma.min(axis=1), sigma.max(axis=1)
+    manip = np.prod(sigma, axis=1)
+    stats = lambda x: (float(x.min()), float(np.median(x)), float(x.max()))  # noqa: E731
+    return Survey(len(J_batch), stats(manip), stats(smin), float(np.mean(smin <= threshold * smax)),
+                  threshold, seconds)
+
+
+def jacobian_survey(problem, J, samples: int, seed: int = 0) -> tuple[Survey, tuple[str, ...]]:
+    """The manipulability survey of a derived Jacobian over ``samples`` random configurations.
+
+    The rows analysed are chosen as for singularities (the problem's ``rows``, else the
+    rows that matter); parameters take the problem's numeric values.
+    """
+    import time
+
+    from .errors import InputError
+    from .solvers.taskspace import select_rows
+    robot = problem.robot
+    selection = select_rows(J, problem.rows)
+    constants = {k: v for k, v in problem.values.items() if k not in robot.joint_variables}
+    missing = (sympy.Matrix(selection.J).xreplace(constants).free_symbols - set(robot.joint_variables))
+    if missing:
+        raise InputError("sampling needs numbers for " + ", ".join(sorted(s.name for s in missing))
+                         + " (give them under parameters:)", file=problem.path, field="--samples")
+    f = compile_matrix(selection.J, robot.joint_variables, constants)
+    Q = random_configurations(robot.joints, samples, seed)
+    start = time.perf_counter()
+    batch = f(Q)
+    seconds = time.perf_counter() - start
+    return survey(batch, problem.threshold, seconds), selection.rows
