@@ -28,15 +28,19 @@ def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | No
         raise ValueError("symbols without values: " + ", ".join(sorted(s.name for s in extra)))
     rows, cols = M.shape
     entries = list(M)
-    f = sympy.lambdify([list(variables)], entries, modules="numpy", cse=True)
+    varying = [k for k, e in enumerate(entries) if e.free_symbols]
+    constant = [(k, float(e)) for k, e in enumerate(entries) if not e.free_symbols and e != 0]
+    f = sympy.lambdify([list(variables)], [entries[k] for k in varying], modules="numpy", cse=True)
 
     def evaluate(Q: np.ndarray) -> np.ndarray:
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
-        values = f(Q.T)
-        out = np.empty((Q.shape[0], rows * cols))
-        for k, v in enumerate(values):
-            out[:, k] = v
-        return out.reshape(Q.shape[0], rows, cols)
+        values = f(np.ascontiguousarray(Q.T))          # one contiguous row per joint variable
+        out = np.zeros((rows * cols, Q.shape[0]))
+        for k, v in zip(varying, values):
+            out[k] = v
+        for k, v in constant:
+            out[k] = v
+        return out.reshape(rows, cols, Q.shape[0]).transpose(2, 0, 1)
 
     return evaluate
 

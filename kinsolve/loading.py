@@ -18,10 +18,10 @@ from sympy import ImmutableMatrix
 from . import yamlsource
 from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
-from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_rate, joint_variable
+from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_variable
 from .problem import Expected, Problem, Tolerance, Tool, Wrench
 from .tasks import SOLVER_SYMBOLS, TASKS
-from .yamlsource import Node, Source
+from .yamlsource import Node
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
@@ -68,7 +68,7 @@ def matrix(node: Node, names, shape: tuple[int, int] | None = None, **kw) -> Imm
 
 def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) -> DHRow:
     """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>)."""
-    fields = node.mapping(required=ROW_FIELDS, what=f"a DH row {{joint, theta, d, a, alpha}}")
+    fields = node.mapping(required=ROW_FIELDS, what="a DH row {joint, theta, d, a, alpha}")
     joint = fields["joint"].value
     if joint not in JOINT_TYPES:
         raise fields["joint"].error(f"expected one of {', '.join(JOINT_TYPES)}, got {yamlsource.describe(joint)}")

@@ -25,7 +25,6 @@ True
 """
 from __future__ import annotations
 
-from collections import defaultdict
 from typing import Iterable, Sequence
 
 import sympy

@@ -137,10 +137,9 @@ def _lost_direction(Jn: np.ndarray) -> np.ndarray:
     return d / np.sign(d[k]) if d[k] else d
 
 
-def _configurations(problem, factor, rng) -> list[tuple[dict, str]]:
-    """Points on the singular set of one factor: closed-form values, else found numerically."""
-    robot = problem.robot
-    closed = solve_factor(factor, robot.joint_variables)
+def _configurations(problem, factor) -> list[tuple[dict, str]]:
+    """The singular sets of one factor: ({joint: value}, condition) per closed-form value, else the condition."""
+    closed = solve_factor(factor, problem.robot.joint_variables)
     if closed:
         q, vals = closed
         return [({q: v}, f"{q.name} = {sympy.sstr(v)}") for v in vals]
@@ -188,7 +187,7 @@ def analyse(problem: Problem, selection, factors, values, seed: int = 0):
         if not factor.has(*robot.joint_variables):
             parameter_notes.append(f"J is singular for every configuration when {text(factor)} = 0")
             continue
-        for fixed, condition in _configurations(problem, factor, rng):
+        for fixed, condition in _configurations(problem, factor):
             x = _point_on(problem, factor, fixed, values, rng)
             if x is None:
                 found.append({"condition": condition, "kind": "unknown", "shape": "", "lost_direction": [],

@@ -19,7 +19,7 @@ from sympy import ImmutableMatrix
 from ..derivation import Derivation, Formula, Step, make_step
 from ..model import Robot
 from ..notation import SUBSCRIPT, frame_label
-from ..problem import Problem, Tool, Wrench
+from ..problem import Problem, Tool
 from ..simplify import compact_matrix
 
 

@@ -15,7 +15,6 @@ standard one.
 """
 from __future__ import annotations
 
-import sympy
 from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
