@@ -15,6 +15,7 @@ standard one.
 """
 from __future__ import annotations
 
+import sympy  # noqa: F401 (used by the doctests)
 from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
