@@ -222,3 +222,20 @@ def angle_text(angle) -> str:
     if degrees.is_Rational:
         return f"{degrees}°"
     return text(angle)
+
+
+def length_text(value) -> str:
+    """A table entry for display: a terminating decimal fraction as a decimal (0.4318), else as text.
+
+    >>> length_text(sympy.Rational(4318, 10000)), length_text(sympy.sqrt(2)), length_text(sympy.Rational(1, 3))
+    ('0.4318', '√2', '1/3')
+    """
+    value = sympy.sympify(value)
+    if value.is_Rational and not value.is_Integer:
+        q = int(value.q)
+        for prime in (2, 5):
+            while q % prime == 0:
+                q //= prime
+        if q == 1:
+            return str(sympy.Float(value, 17)).rstrip("0").rstrip(".")
+    return text(value)

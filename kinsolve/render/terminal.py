@@ -11,7 +11,7 @@ from rich.text import Text
 from ..answers import Check
 from ..derivation import Derivation, Step
 from ..model import Robot
-from ..notation import angle_text, number, text
+from ..notation import angle_text, length_text, number, text
 
 
 def component_names(step: Step) -> list[str]:
@@ -54,7 +54,7 @@ def dh_table(robot: Robot) -> Table:
         table.add_column(head)
     for i, row in enumerate(robot.rows, start=1):
         table.add_row(str(i), row.joint, *(
-            angle_text(getattr(row, name)) if name in ("theta", "alpha") else text(getattr(row, name), joints)
+            angle_text(getattr(row, name)) if name in ("theta", "alpha") else length_text(getattr(row, name))
             for name, _, _ in columns))
     return table
 
