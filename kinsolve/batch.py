@@ -18,6 +18,8 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import sympy
 
+CHUNK = 8192   # configurations per numpy pass: the temporaries of one pass stay in the CPU cache
+
 
 def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | None = None
                    ) -> Callable[[np.ndarray], np.ndarray]:
@@ -34,13 +36,16 @@ def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | No
 
     def evaluate(Q: np.ndarray) -> np.ndarray:
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
-        values = f(np.ascontiguousarray(Q.T))          # one contiguous row per joint variable
-        out = np.zeros((rows * cols, Q.shape[0]))
-        for k, v in zip(varying, values):
-            out[k] = v
+        QT = np.ascontiguousarray(Q.T)                 # one contiguous row per joint variable
+        n = Q.shape[0]
+        out = np.zeros((rows * cols, n))
+        for start in range(0, n, CHUNK):               # chunks small enough to stay in the cache
+            stop = min(start + CHUNK, n)
+            for k, v in zip(varying, f(QT[:, start:stop])):
+                out[k, start:stop] = v
         for k, v in constant:
             out[k] = v
-        return out.reshape(rows, cols, Q.shape[0]).transpose(2, 0, 1)
+        return out.reshape(rows, cols, n).transpose(2, 0, 1)
 
     return evaluate
 

@@ -153,7 +153,11 @@ def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> 
 
 
 def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
-    """The robots of a robots.yaml file; with ``only``, every robot is validated but just that one built."""
+    """The robots of a robots.yaml file; with ``only``, just that one is read (the others map to None).
+
+    The file as a whole is always valid YAML without duplicate keys; a broken entry of
+    another robot is reported when that robot is used (or listed with ``kinsolve robots``).
+    """
     source = yamlsource.load(path)
     root = source.node()
     if not isinstance(root.value, dict) or not root.value:
@@ -162,8 +166,8 @@ def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
     for name, node in root.mapping(optional=tuple(root.value)).items():
         if not isinstance(name, str) or not NAME_RE.fullmatch(name):
             raise node.error(f"robot name {name!r} must be a word (letters, digits, _)")
-        rows, convention, options = _robot_spec(name, node)
         if only is None or name == only:
+            rows, convention, options = _robot_spec(name, node)
             robots[name] = Robot.from_rows(name, convention, rows, **options)
         else:
             robots[name] = None

@@ -17,6 +17,9 @@ import yaml
 from .errors import InputError
 
 MAX_FILE_BYTES = 2_000_000
+# one pass: compose the node tree (for lines, duplicates, aliases), then construct plain data
+# from it -- the safe constructor only; libyaml's parser when PyYAML has it
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 NUMBER_RE = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 
 FieldPath = tuple  # of str keys and int indices
@@ -169,17 +172,24 @@ def load(path: str | Path) -> Source:
 def loads(text: str, file: str = "<text>") -> Source:
     """Parse YAML text safely (see :func:`load`)."""
     lines: dict = {}
+    loader = SAFE_LOADER(text)
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = loader.get_single_node()
+        data = None
         if root is not None:
             _walk(root, (), lines, file, set())
-        data = yaml.safe_load(text)
+            data = loader.construct_document(root)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
-        raise InputError(f"invalid YAML: {exc.problem or exc.context}", file=file, line=line) from None
+        problem = exc.problem or exc.context or ""
+        if "nesting depth" in problem:
+            problem = "nested too deeply"
+        raise InputError(f"invalid YAML: {problem}", file=file, line=line) from None
     except yaml.YAMLError as exc:
         raise InputError(f"invalid YAML: {exc}", file=file) from None
     except RecursionError:
         raise InputError("invalid YAML: nested too deeply", file=file) from None
+    finally:
+        loader.dispose()
     return Source(file, data, lines)

@@ -151,7 +151,7 @@ BAD_ROBOTS = {
                            "joint"),
     "revolute without variable": (ROBOTS.replace("theta: theta1, d: 0, a: a1", "theta: 0, d: 0, a: a1"),
                                   "must contain its joint variable theta1"),
-    "alpha without unit": (ROBOTS.replace("alpha: 45 deg", "alpha: 45"), "no unit"),
+    "alpha without unit": (ROBOTS.replace("a: a1, alpha: 0}", "a: a1, alpha: 45}"), "no unit"),
     "missing row field": (ROBOTS.replace("{joint: revolute, theta: theta2, d: 0, a: a2, alpha: 0}",
                                          "{joint: revolute, theta: theta2, d: 0, a: a2}"), "missing field 'alpha'"),
     "another row's variable": (ROBOTS.replace("a: a2, alpha: 0}", "a: theta1, alpha: 0}"), "theta1"),

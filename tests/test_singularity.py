@@ -150,3 +150,17 @@ def test_sample_values_use_the_problems_numbers():
     p = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
     values = sample_values(p)
     assert values[sympy.Symbol("a1")] == 1
+
+
+def test_puma_position_rows_give_elbow_and_shoulder():
+    """Wrist joints do not move the wrist centre: their zero columns are left out of det."""
+    from kinsolve.loading import load_robots
+    puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
+    d = solve_singularity(Problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
+    t2, t3 = sympy.symbols("theta2 theta3")
+    a2, a3, d4 = sympy.symbols("a2 a3 d4")
+    s, c = sympy.sin, sympy.cos
+    expected = a2 * (a3 * s(t3) + d4 * c(t3)) * (a2 * c(t2) + a3 * c(t2 + t3) - d4 * s(t2 + t3))
+    det = d.quantity("det").expression[0]
+    assert sympy.simplify(det - expected) == 0 or sympy.simplify(det + expected) == 0
+    assert len(dict(d.meta)["singularities"]) == 2 and all(x["verified"] for x in dict(d.meta)["singularities"])

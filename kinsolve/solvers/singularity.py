@@ -30,7 +30,15 @@ TURN = sympy.Interval.Lopen(-sympy.pi, sympy.pi)
 
 
 def rank_measure(J) -> tuple[sympy.Expr, Formula]:
-    """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted."""
+    """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted.
+
+    Columns that are identically zero on the selected rows (joints that do not move
+    them, like a wrist for the position rows) do not change the rank and are left out first.
+    """
+    J = sympy.Matrix(J)
+    nonzero = [c for c in range(J.cols) if any(x != 0 for x in J.col(c))]
+    if 0 < len(nonzero) < J.cols and len(nonzero) >= J.rows:
+        J = J.extract(list(range(J.rows)), nonzero)
     rows, cols = J.shape
     if rows == cols:
         return compact_det(J), Formula(r"\det J", "det J")
