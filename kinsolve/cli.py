@@ -44,12 +44,12 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
     """Load one problem, apply command-line overrides, solve, check the answer key, render."""
     from .answers import check_answers
     from .loading import apply_overrides, load_problem, retask
-    from .tasks import solver
+    from .tasks import solve
     try:
         problem = apply_overrides(load_problem(path), **overrides)
         if problem.task != task:
             problem = retask(problem, task)
-        derivation = solver(task)(problem)
+        derivation = solve(problem)
         checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
         survey = None
         if samples:

@@ -25,12 +25,61 @@ True
 """
 from __future__ import annotations
 
+import signal
+import threading
+from contextlib import contextmanager
+from contextvars import ContextVar
+from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
 import sympy
 from sympy import cos, sin
 
-__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix"]
+__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "time_budget"]
+
+
+# --- a time budget per simplification ---------------------------------------------------------
+
+@dataclass
+class _Budget:
+    seconds: float
+    fallbacks: list = field(default_factory=list)   # the expressions left as derived
+    running: bool = False
+
+
+_BUDGET: ContextVar[_Budget | None] = ContextVar("kinsolve_simplify_budget", default=None)
+
+
+class _OverBudget(Exception):
+    pass
+
+
+@contextmanager
+def time_budget(seconds: float):
+    """Within this block every :func:`compact` may take at most ``seconds``.
+
+    One that takes longer is abandoned and its expression kept as derived -- exact, only
+    not simplified; the block yields the list of those expressions so the caller can say
+    so. (The limit is a timer signal, so it applies in the main thread of a process on
+    systems that have ``setitimer``; elsewhere simplification is unlimited.)
+    """
+    budget = _Budget(seconds)
+    token = _BUDGET.set(budget)
+    try:
+        yield budget.fallbacks
+    finally:
+        _BUDGET.reset(token)
+
+
+def _can_time(budget: _Budget | None) -> bool:
+    return (budget is not None and not budget.running and hasattr(signal, "setitimer")
+            and threading.current_thread() is threading.main_thread()
+            and signal.getitimer(signal.ITIMER_REAL)[0] == 0)
+
+
+def _on_alarm(signum, frame):
+    raise _OverBudget
+
 
 
 def _reduce_cos_squares(expr: sympy.Expr) -> sympy.Expr:
@@ -198,6 +247,25 @@ def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
 
 
 def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
+    """The lecture's compact form (see :func:`_compact`), within the current :func:`time_budget`."""
+    budget = _BUDGET.get()
+    if not _can_time(budget):
+        return _compact(expr, collect_on)
+    previous = signal.signal(signal.SIGALRM, _on_alarm)
+    budget.running = True
+    try:
+        signal.setitimer(signal.ITIMER_REAL, budget.seconds)
+        return _compact(expr, collect_on)
+    except _OverBudget:
+        budget.fallbacks.append(expr)
+        return sympy.sympify(expr)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        budget.running = False
+
+
+def _compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
     r"""The lecture's compact form: angle sums recombined, like terms grouped, factors pulled out.
 
     ``collect_on`` names symbols (joint rates, wrench components) to collect the

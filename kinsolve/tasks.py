@@ -35,6 +35,22 @@ def solver(task: str) -> Callable[["Problem"], "Derivation"]:
     return getattr(import_module(f"kinsolve.solvers.{module}"), function)
 
 
-def solve(problem: "Problem") -> "Derivation":
-    """Derive a problem with its task's solver."""
-    return solver(problem.task)(problem)
+SIMPLIFY_SECONDS = 20.0   # the time budget of one simplification (documented in docs/conventions.md)
+
+
+def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation":
+    """Derive a problem with its task's solver, each simplification within ``seconds``.
+
+    Expressions whose simplification ran out of time stay as derived (exact); the
+    derivation then says how many, in a note that every renderer shows.
+    """
+    import dataclasses
+
+    from .simplify import time_budget
+    with time_budget(seconds) as fallbacks:
+        derivation = solver(problem.task)(problem)
+    if fallbacks:
+        note = (f"{len(fallbacks)} expression(s) took longer than {seconds:g} s to simplify and are shown "
+                "as derived: exact, not simplified")
+        derivation = dataclasses.replace(derivation, notes=derivation.notes + (note,))
+    return derivation
