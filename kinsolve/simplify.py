@@ -45,6 +45,7 @@ class _Budget:
     seconds: float
     fallbacks: list = field(default_factory=list)   # the expressions left as derived
     running: bool = False
+    memo: dict = field(default_factory=dict)        # results within this block (expressions are immutable)
 
 
 _BUDGET: ContextVar[_Budget | None] = ContextVar("kinsolve_simplify_budget", default=None)
@@ -247,15 +248,28 @@ def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
 
 
 def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
-    """The lecture's compact form (see :func:`_compact`), within the current :func:`time_budget`."""
+    """The lecture's compact form (see :func:`_compact`), within the current :func:`time_budget`.
+
+    Within a budget block, results are remembered for the block's length: a derivation
+    meets the same entries again (the same transform in several methods, a result
+    compacted twice), and an immutable expression always compacts to the same form.
+    """
     budget = _BUDGET.get()
+    key = (sympy.sympify(expr), tuple(collect_on))
+    if budget is not None and key in budget.memo:
+        return budget.memo[key]
     if not _can_time(budget):
-        return _compact(expr, collect_on)
+        result = _compact(*key)
+        if budget is not None:
+            budget.memo[key] = budget.memo[(result, key[1])] = result
+        return result
     previous = signal.signal(signal.SIGALRM, _on_alarm)
     budget.running = True
     try:
         signal.setitimer(signal.ITIMER_REAL, budget.seconds)
-        return _compact(expr, collect_on)
+        result = _compact(*key)
+        budget.memo[key] = budget.memo[(result, key[1])] = result
+        return result
     except _OverBudget:
         budget.fallbacks.append(expr)
         return sympy.sympify(expr)
