@@ -340,12 +340,39 @@ def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:
     common = {b: e for b, e in common.items() if e > 0}
     negative = all(c.as_coeff_Mul()[0] < 0 for c, _ in split)
     if not common and not negative:
-        return expr
+        return _group_by_joint_trig(split, expr)
     sign = -1 if negative else 1
     inner = sympy.Add(*(sign * c * sympy.Mul(*(b ** (e - common.get(b, 0)) for b, e in f.items()))
                         for c, f in split))
     factored = sympy.Mul(*(b ** e for b, e in common.items())) * inner
     return sympy.Mul(-1, factored, evaluate=False) if negative else factored
+
+
+def _group_by_joint_trig(split, expr):
+    r"""Group the terms that share the sine or cosine of one joint angle, as the sheet's
+    ${}^1n_1 = ((6 - \tfrac{7\sqrt2}{2})s_{34} + 6c_4 + 4\sqrt2)\,s_2 + (7 - 6\sqrt2)\,c_2c_{34}$:
+    the factor found in most terms (at least two, not all), when that makes the expression smaller.
+
+    >>> t2, t4, a, b = sympy.symbols("theta2 theta4 a b")
+    >>> s2 = sympy.sin(t2)
+    >>> _group_by_joint_trig([_split(t) for t in (a*s2, b*s2*sympy.cos(t4), sympy.cos(t2))], 0)
+    (a + b*cos(theta4))*sin(theta2) + cos(theta2)
+    """
+    counts: dict = {}
+    for _, factors in split:
+        for b, e in factors.items():
+            if e == 1 and isinstance(b, (sin, cos)) and b.args[0].is_Symbol:
+                counts[b] = counts.get(b, 0) + 1
+    best = [b for b, k in counts.items() if 2 <= k < len(split)]
+    if not best:
+        return expr
+    b = max(best, key=lambda f: (counts[f], -len(str(f))))
+    inside = [c * sympy.Mul(*(g ** e for g, e in f.items() if g != b)) for c, f in split if f.get(b) == 1]
+    outside = [c * sympy.Mul(*(g ** e for g, e in f.items())) for c, f in split if f.get(b) != 1]
+    grouped = _pull_common_factor(sympy.Add(*inside)) * b + sympy.Add(*outside)
+    if expr != 0 and sympy.count_ops(grouped) >= sympy.count_ops(expr):
+        return expr
+    return grouped
 
 
 def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
