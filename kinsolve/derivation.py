@@ -39,10 +39,6 @@ class Step:
     components: tuple[str, ...] = ()   # names of a vector's entries, when not x, y, z
 
     @property
-    def is_vector(self) -> bool:
-        return self.expression.shape[1] == 1 and self.expression.shape[0] > 1
-
-    @property
     def is_scalar(self) -> bool:
         return self.expression.shape == (1, 1)
 

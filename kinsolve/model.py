@@ -249,10 +249,6 @@ class Robot:
         r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$."""
         return self.transform(i, j)[:3, :3]
 
-    def joint_axis_frames(self) -> tuple[int, ...]:
-        """For each movable joint, the frame whose z axis is its axis."""
-        return tuple(link.axis_frame for link in self.joints)
-
 
 def invert_transform(T) -> ImmutableMatrix:
     r"""${}^{j}T_{i} = ({}^{i}T_{j})^{-1} = \begin{pmatrix}R^T & -R^TP\\0&1\end{pmatrix}$.

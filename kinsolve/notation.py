@@ -32,28 +32,6 @@ def _joint_number(q: sympy.Symbol) -> str:
     return "".join(ch for ch in q.name if ch.isdigit())
 
 
-def abbreviate(expr, joint_angles: Sequence[sympy.Symbol]) -> sympy.Expr:
-    """Replace sin/cos of a sum of joint angles by the symbols ``s23``, ``c1``...
-
-    >>> t1, t2 = sympy.symbols("theta1 theta2")
-    >>> abbreviate(sympy.cos(t1 + t2) + sympy.sin(t1), (t1, t2))
-    c12 + s1
-    """
-    angles = {q: _joint_number(q) for q in joint_angles if q.name.startswith("theta")}
-    if not angles:
-        return sympy.sympify(expr)
-
-    def short(f):
-        terms = sympy.Add.make_args(f.args[0])
-        if all(t in angles for t in terms) and len(set(terms)) == len(terms):
-            digits = "".join(angles[t] for t in sorted(terms, key=lambda t: int(angles[t])))
-            return sympy.Symbol(("s" if isinstance(f, sympy.sin) else "c") + digits)
-        return f
-
-    return sympy.sympify(expr).replace(
-        lambda e: isinstance(e, (sympy.sin, sympy.cos)), short)
-
-
 def _split_name(name: str) -> tuple[str, str, str]:
     """'dtheta12' -> ('d', 'theta', '12'); 'l1' -> ('', 'l', '1'); 'F1' -> ('', 'F', '1')."""
     m = re.fullmatch(r"(d?)([A-Za-z]+?)(\d*)", name)

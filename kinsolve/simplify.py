@@ -355,7 +355,8 @@ def _group_by_joint_trig(split, expr):
 
     >>> t2, t4, a, b = sympy.symbols("theta2 theta4 a b")
     >>> s2 = sympy.sin(t2)
-    >>> _group_by_joint_trig([_split(t) for t in (a*s2, b*s2*sympy.cos(t4), sympy.cos(t2))], 0)
+    >>> terms = (a*s2, b*s2*sympy.cos(t4), sympy.cos(t2))
+    >>> _group_by_joint_trig([_split(t) for t in terms], sympy.Add(*terms))
     (a + b*cos(theta4))*sin(theta2) + cos(theta2)
     """
     counts: dict = {}
@@ -370,7 +371,7 @@ def _group_by_joint_trig(split, expr):
     inside = [c * sympy.Mul(*(g ** e for g, e in f.items() if g != b)) for c, f in split if f.get(b) == 1]
     outside = [c * sympy.Mul(*(g ** e for g, e in f.items())) for c, f in split if f.get(b) != 1]
     grouped = _pull_common_factor(sympy.Add(*inside)) * b + sympy.Add(*outside)
-    if expr != 0 and sympy.count_ops(grouped) >= sympy.count_ops(expr):
+    if sympy.count_ops(grouped) >= sympy.count_ops(expr):
         return expr
     return grouped
 

@@ -45,7 +45,6 @@ def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
 
 def dh_table(robot: Robot) -> Table:
     """The robot's DH table as printed on a sheet, in its convention's column order."""
-    joints = robot.joint_variables
     table = Table(title=f"{robot.title} — {robot.convention.title}", title_justify="left")
     columns = robot.convention.columns
     table.add_column("i", justify="right")
