@@ -35,6 +35,8 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
+from .trigpoly import Unsupported, trig_expand
+
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "time_budget"]
 
 
@@ -104,6 +106,18 @@ def trig_normal(expr) -> sympy.Expr:
     1 - 2*sin(theta1)**2
     """
     expr = sympy.sympify(expr)
+    try:
+        return trig_expand(expr)         # the same form, computed on coefficient dictionaries
+    except Unsupported:
+        return trig_normal_sympy(expr)
+
+
+def trig_normal_sympy(expr: sympy.Expr) -> sympy.Expr:
+    """:func:`trig_normal` by sympy's ``expand_trig`` and ``expand``: any expression, but slower.
+
+    >>> trig_normal_sympy(sympy.cos(sympy.Symbol("x") + sympy.pi/4)**2)
+    -sin(x)*cos(x) + 1/2
+    """
     trig = expr.atoms(sin, cos)
     if not trig:
         return sympy.expand(expr)

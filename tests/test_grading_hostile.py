@@ -100,10 +100,12 @@ def test_values_of_the_wrong_kind_are_refused(value, fragment):
 
 
 def test_a_slow_exact_check_is_interrupted_and_the_numbers_decide():
-    """Equal at every point, but the exact test would expand a 40th power of 13 terms."""
-    bomb = "+".join(f"(s{j} + c{j})^2 - 1 - 2*s{j}*c{j}" for j in (1, 2, 3, 4))
+    """Zero at every point, but the exact test would expand two 40th powers of 8 terms."""
+    x = "+".join(f"s{j} + c{j}" for j in (1, 2, 3, 4))
+    y = x.replace("c1", "c1*(s1^2 + c1^2)")          # the same function, another expression
+    bomb = f"(({x})/8)^40 - (({y})/8)^40"
     start = time.perf_counter()
-    item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + ({bomb})^40"], budget=Budget(per_check=0.3, total=1))
+    item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + {bomb}"], budget=Budget(per_check=0.3, total=1))
     assert time.perf_counter() - start < 5
     assert (item.status, item.code) == ("correct", "numeric")
 

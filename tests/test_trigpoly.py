@@ -1,0 +1,72 @@
+"""The dictionary-based normal form against sympy's expansion and against numbers."""
+import random
+
+import pytest
+import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from kinsolve.simplify import is_zero, trig_normal, trig_normal_sympy
+from kinsolve.trigpoly import Unsupported, trig_expand
+
+t1, t2, t3, l1, l2 = sympy.symbols("theta1 theta2 theta3 l1 l2")
+ANGLES = [t1, t2, t3, t1 + t2, t2 + t3, t1 + t2 + t3, 2 * t1, t2 - t3, -t1, 3 * t2 - t1]
+ATOMS = ([sympy.sin(a) for a in ANGLES] + [sympy.cos(a) for a in ANGLES]
+         + [l1, l2, sympy.sqrt(2), sympy.sqrt(3), sympy.Rational(3, 7), sympy.Integer(-2)])
+
+
+def expressions():
+    leaf = st.sampled_from(ATOMS)
+    return st.recursive(leaf, lambda inner: st.one_of(
+        st.tuples(inner, inner).map(lambda ab: ab[0] + ab[1]),
+        st.tuples(inner, inner).map(lambda ab: ab[0] * ab[1]),
+        st.tuples(inner, inner).map(lambda ab: ab[0] - ab[1]),
+        st.tuples(inner, st.integers(2, 3)).map(lambda ak: ak[0] ** ak[1])), max_leaves=12)
+
+
+def at(expr, point):
+    return complex(expr.xreplace(point).evalf(30))
+
+
+@settings(max_examples=200, deadline=None)
+@given(expressions())
+def test_the_same_expression_as_sympys_expansion(expr):
+    assert trig_expand(expr) == trig_normal_sympy(expr)
+
+
+@settings(max_examples=100, deadline=None)
+@given(expressions(), st.integers(0, 10_000))
+def test_the_same_function(expr, seed):
+    rng = random.Random(seed)
+    point = {s: sympy.Float(rng.uniform(-3, 3), 30) for s in (t1, t2, t3, l1, l2)}
+    assert at(trig_expand(expr), point) == pytest.approx(at(expr, point), rel=1e-12, abs=1e-12)
+
+
+def test_the_normal_form_has_no_cosine_squares_and_no_root_squares():
+    e = trig_expand((sympy.cos(t1) + sympy.sqrt(2) * sympy.sin(t2 + t3)) ** 4)
+    assert not any(p.exp >= 2 for p in e.atoms(sympy.Pow) if isinstance(p.base, sympy.cos))
+    assert all(p.exp == sympy.S.Half for p in e.atoms(sympy.Pow) if p.base == 2)
+
+
+def test_the_pythagorean_identity_and_double_angles_vanish():
+    assert trig_expand(sympy.sin(t1) ** 2 + sympy.cos(t1) ** 2 - 1) == 0
+    assert trig_expand(sympy.sin(2 * t1) - 2 * sympy.sin(t1) * sympy.cos(t1)) == 0
+    assert trig_expand(sympy.cos(t1 - t2) - sympy.cos(t1) * sympy.cos(t2) - sympy.sin(t1) * sympy.sin(t2)) == 0
+
+
+@pytest.mark.parametrize("expr", [
+    sympy.sin(t1 + sympy.pi / 5), sympy.sin(t1 / 2), sympy.Float(0.5) * t1, 1 / l1, sympy.exp(t1),
+    sympy.sqrt(l1), sympy.cos(sympy.sin(t1)), sympy.I * t1, sympy.pi * l1,
+])
+def test_outside_the_class_it_refuses_and_trig_normal_falls_back(expr):
+    with pytest.raises(Unsupported):
+        trig_expand(expr)
+    assert trig_normal(expr) == trig_normal_sympy(expr)
+
+
+def test_is_zero_of_a_long_identity():
+    lhs = sympy.cos(t1 + t2 + t3) ** 3
+    c, s = sympy.cos, sympy.sin
+    rhs = (c(t1) * c(t2 + t3) - s(t1) * s(t2 + t3)) ** 3
+    assert is_zero(lhs - rhs)
+    assert not is_zero(lhs - rhs + sympy.Rational(1, 10**9))
