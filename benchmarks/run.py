@@ -20,6 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import numpy as np  # noqa: E402
 import sympy  # noqa: E402
@@ -128,17 +129,32 @@ def numeric(robots, n: int = 100_000) -> None:
     batch = min(timed(f, Q)[0] for _ in range(3))
     per = batch / n * 1e6
     print(f"kinsolve: compile {seconds:.2f} s, {per:.3f} µs per configuration ({batch * 1e3:.1f} ms for the batch)")
-    _peer_pinocchio(puma, Q[:2000], per)
+    _peer_pinocchio(puma, Q[:20000], per, f(Q[:200]))
     _peer_rtb(Q[:200], per)
 
 
-def _peer_pinocchio(puma, Q, per) -> None:
+def _peer_pinocchio(puma, Q, per, J_batch) -> None:
     try:
-        import pinocchio  # noqa: F401
+        import pinocchio as pin
     except ImportError:
         print("pinocchio: not installed (pip install pin) — comparison skipped")
         return
-    print("pinocchio: installed, but no URDF of the PUMA 560 ships with kinsolve — comparison skipped")
+    from pinocchio_model import build
+    model, frame = build(puma)
+    data = model.createData()
+    jacobian = lambda q: pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
+    error = max(float(np.abs(jacobian(q) - J).max()) for q, J in zip(Q[:200], J_batch[:200]))
+    each = min(_loop(jacobian, Q) for _ in range(3))
+    print(f"pinocchio {pin.__version__} computeFrameJacobian in a loop: {each:.2f} µs per configuration "
+          f"(same J to {error:.0e}); kinsolve takes {per / each:.2f} of that (target at most 0.33)")
+
+
+def _loop(f, Q) -> float:
+    """Microseconds per call of f over the rows of Q."""
+    start = time.perf_counter()
+    for q in Q:
+        f(q)
+    return (time.perf_counter() - start) / len(Q) * 1e6
 
 
 def _peer_rtb(Q, per) -> None:
@@ -148,10 +164,7 @@ def _peer_rtb(Q, per) -> None:
         print("roboticstoolbox: not installed (pip install roboticstoolbox-python) — comparison skipped")
         return
     robot = rtb.models.DH.Puma560()
-    start = time.perf_counter()
-    for q in Q:
-        robot.jacob0(q)
-    each = (time.perf_counter() - start) / len(Q) * 1e6
+    each = _loop(robot.jacob0, Q)
     print(f"roboticstoolbox DHRobot.jacob0 in a loop: {each:.1f} µs per configuration; kinsolve is {each / per:.0f}x faster")
 
 
