@@ -35,7 +35,7 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
-from .trigpoly import Unsupported, trig_expand
+from .trigpoly import Unsupported, trig_expand, trig_terms
 
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "time_budget"]
 
@@ -250,11 +250,11 @@ def _add(terms: dict, coeff, factors: dict) -> None:
         terms[key] = (coeff, {b: e for b, e in factors.items() if e != 0})
 
 
-def _angle_order(expr: sympy.Expr) -> list[sympy.Symbol]:
+def _angle_order(symbols: Iterable[sympy.Symbol]) -> list[sympy.Symbol]:
     def index(s):
         digits = "".join(ch for ch in s.name if ch.isdigit())
         return (int(digits) if digits else 0, s.name)
-    return sorted(expr.free_symbols, key=index)
+    return sorted(symbols, key=index)
 
 
 def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
@@ -317,18 +317,25 @@ def _compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
     return _compact_polynomial(numerator, collect_on) / denominator
 
 
+def _normal_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
+    """The terms of :func:`trig_normal` as (numeric coefficient, {factor: exponent}) pairs."""
+    try:
+        return trig_terms(expr)
+    except Unsupported:
+        return [_split(term) for term in sympy.Add.make_args(trig_normal_sympy(expr))]
+
+
 def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
-    normal = trig_normal(expr)
-    if not normal.has(sin, cos):
-        result = normal
-    else:
-        order = _angle_order(normal)
+    normal = _normal_terms(expr)
+    if any(isinstance(b, (sin, cos)) for _, f in normal for b in f):
+        order = _angle_order(set().union(*(b.free_symbols for _, f in normal for b in f)))
         terms: dict = {}
-        for term in sympy.Add.make_args(normal):
-            _add(terms, *_split(term))
+        for coeff, factors in normal:
+            _add(terms, coeff, factors)
         while _combine_pass(terms, order):
             pass
-        result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in terms.values()))
+        normal = list(terms.values())
+    result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]
     if collect_on:
         collected = sympy.collect(result, collect_on, evaluate=False)

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import sympy
 from sympy import cos, sin
+from sympy.core.sorting import default_sort_key
 from sympy.polys.domains import QQ
 
 Poly = dict  # {exponents (one per generator): coefficient in QQ}, zero coefficients dropped
@@ -56,6 +57,8 @@ class _Generators:
         self.atoms: list[sympy.Expr] = []
         self.index: dict[sympy.Expr, int] = {}
         self._collect(expr)
+        self.atoms.sort(key=default_sort_key)          # a canonical order, whatever the route to expr
+        self.index = {a: i for i, a in enumerate(self.atoms)}
         self.zero = (0,) * len(self.atoms)
         # (generator, its sine's generator or None, the value of its square or None)
         self.rules = [(i, self.index[sin(a.args[0])], None) if isinstance(a, cos) else (i, None, QQ(int(a.base)))
@@ -167,9 +170,29 @@ class _Generators:
                 square = self.reduce(_product(square, square))
         return out
 
-    def as_expr(self, P: Poly) -> sympy.Expr:
-        return sympy.Add(*(sympy.Mul(QQ.to_sympy(c), *(g ** k for g, k in zip(self.atoms, m) if k))
-                           for m, c in P.items()))
+    def terms(self, P: Poly) -> list[tuple[sympy.Expr, dict]]:
+        """P as (numeric coefficient, {factor: exponent}) pairs; square roots join the coefficient."""
+        out = []
+        for m, c in sorted(P.items(), reverse=True):
+            coeff, factors = QQ.to_sympy(c), {}
+            for g, k in zip(self.atoms, m):
+                if k and g.is_Pow:
+                    coeff *= g
+                elif k:
+                    factors[g] = k
+            out.append((coeff, factors))
+        return out
+
+
+def trig_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
+    """The terms of :func:`trig_expand` as (numeric coefficient, {factor: exponent}) pairs.
+
+    >>> x = sympy.Symbol("x")
+    >>> trig_terms(sympy.sqrt(2) * sympy.cos(x) ** 2)
+    [(-sqrt(2), {sin(x): 2}), (sqrt(2), {})]
+    """
+    gens = _Generators(expr)
+    return gens.terms(gens.build(expr))
 
 
 def trig_expand(expr: sympy.Expr) -> sympy.Expr:
@@ -178,5 +201,4 @@ def trig_expand(expr: sympy.Expr) -> sympy.Expr:
     Raises :class:`Unsupported` for expressions outside polynomials in symbols,
     sines and cosines of integer combinations of symbols, and square roots of integers.
     """
-    gens = _Generators(expr)
-    return gens.as_expr(gens.build(expr))
+    return sympy.Add(*(c * sympy.Mul(*(b ** k for b, k in f.items())) for c, f in trig_terms(expr)))

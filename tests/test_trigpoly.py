@@ -6,7 +6,7 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinsolve.simplify import is_zero, trig_normal, trig_normal_sympy
+from kinsolve.simplify import compact, is_zero, trig_normal, trig_normal_sympy
 from kinsolve.trigpoly import Unsupported, trig_expand
 
 t1, t2, t3, l1, l2 = sympy.symbols("theta1 theta2 theta3 l1 l2")
@@ -70,3 +70,10 @@ def test_is_zero_of_a_long_identity():
     rhs = (c(t1) * c(t2 + t3) - s(t1) * s(t2 + t3)) ** 3
     assert is_zero(lhs - rhs)
     assert not is_zero(lhs - rhs + sympy.Rational(1, 10**9))
+
+
+@settings(max_examples=100, deadline=None)
+@given(expressions())
+def test_the_compact_form_of_a_sum_does_not_depend_on_how_it_was_written(expr):
+    u = sympy.Symbol("u")     # a sum for certain: compact leaves a lone product as written
+    assert compact(expr + u) == compact(sympy.expand(sympy.expand_trig(expr)) + u)
