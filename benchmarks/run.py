@@ -12,6 +12,7 @@ they are installed.
 from __future__ import annotations
 
 import argparse
+import compileall
 import statistics
 import subprocess
 import sys
@@ -101,19 +102,21 @@ def symbolic(robots, quick: bool) -> None:
     print(f"panda 6x7 J (frame 0, geometric): {seconds:.2f} s, {size(d.quantity('J').expression)} ops")
 
 
-def cold_start(runs: int = 5) -> None:
+def cold_start(runs: int = 9) -> None:
     print("\n## Cold start (median of %d runs)" % runs)
+    # An installed package has its bytecode; an editable install under PYTHONDONTWRITEBYTECODE
+    # would compile every module on every run, which no user's installation does.
+    compileall.compile_dir(str(ROOT / "kinsolve"), quiet=1)
     kinsolve = [sys.executable, "-m", "kinsolve", "jacobian", str(ROOT / "problems/p02.yaml")]
     base = [sys.executable, "-c", "import sympy, numpy, typer, rich"]
 
-    def median(cmd):
-        times = []
-        for _ in range(runs):
+    times: dict[str, list[float]] = {"kinsolve": [], "base": []}
+    for _ in range(runs):                      # interleaved, so that a busy moment hits both
+        for name, cmd in (("kinsolve", kinsolve), ("base", base)):
             start = time.perf_counter()
             subprocess.run(cmd, capture_output=True, check=True)
-            times.append(time.perf_counter() - start)
-        return statistics.median(times)
-    k, b = median(kinsolve), median(base)
+            times[name].append(time.perf_counter() - start)
+    k, b = statistics.median(times["kinsolve"]), statistics.median(times["base"])
     print(f"kinsolve jacobian problems/p02.yaml: {k:.3f} s; import sympy, numpy, typer, rich: {b:.3f} s; "
           f"ratio {k / b:.2f} (target 1.5)")
 

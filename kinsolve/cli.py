@@ -5,6 +5,7 @@ Exit status: 0 success; 1 an answer-key mismatch; 2 bad input (message on stderr
 from __future__ import annotations
 
 import dataclasses
+import gc
 import json
 import sys
 from enum import Enum
@@ -233,3 +234,8 @@ def main() -> None:  # console-script entry point
         app()
     except KeyboardInterrupt:
         sys.exit(130)
+    finally:
+        # The process ends here. Python's last garbage collections would walk every
+        # expression sympy built (a fifth of a second on a small exercise) to free memory
+        # the exit frees anyway; frozen objects are skipped. Files are closed by then.
+        gc.freeze()
