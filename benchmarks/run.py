@@ -121,35 +121,44 @@ def cold_start(runs: int = 9) -> None:
           f"ratio {k / b:.2f} (target 1.5)")
 
 
-def numeric(robots, n: int = 100_000) -> None:
-    print(f"\n## Numeric batch: PUMA 560 Jacobian (frame 0) at {n:,} configurations")
+def numeric(robots, n: int = 100_000, rounds: int = 5) -> None:
+    print(f"\n## Numeric batch: PUMA 560 Jacobian (frame 0) at {n:,} configurations (best of {rounds} rounds)")
     puma = robots["puma560"]
     J = solve_jacobian(Problem("b", "b", puma, "jacobian", frame=0, method="geometric")).quantity("J").expression
     constants = dict(puma.parameters)
     seconds, f = timed(compile_matrix, J, puma.joint_variables, constants)
     Q = random_configurations(puma.joints, n, seed=0)
     f(Q[:10])
-    batch = min(timed(f, Q)[0] for _ in range(3))
-    per = batch / n * 1e6
-    print(f"kinsolve: compile {seconds:.2f} s, {per:.3f} µs per configuration ({batch * 1e3:.1f} ms for the batch)")
-    _peer_pinocchio(puma, Q[:20000], per, f(Q[:200]))
+    peer = _pinocchio(puma, f(Q[:200]), Q[:200])
+    best = {"kinsolve": float("inf"), "pinocchio": float("inf")}
+    for _ in range(rounds):              # interleaved, so that a busy moment hits both
+        best["kinsolve"] = min(best["kinsolve"], timed(f, Q)[0] / n * 1e6)
+        if peer:
+            best["pinocchio"] = min(best["pinocchio"], _loop(peer, Q[:20000]))
+    per = best["kinsolve"]
+    print(f"kinsolve: compile {seconds:.2f} s, {per:.3f} µs per configuration ({per * n / 1e3:.1f} ms for the batch)")
+    if peer:
+        print(f"pinocchio {peer.version} computeFrameJacobian in a loop: {best['pinocchio']:.2f} µs per configuration "
+              f"(same J to {peer.error:.0e}); kinsolve takes {per / best['pinocchio']:.2f} of that (target at most 0.33)")
     _peer_rtb(Q[:200], per)
 
 
-def _peer_pinocchio(puma, Q, per, J_batch) -> None:
+def _pinocchio(puma, J_batch, Q):
+    """Pinocchio's frame Jacobian of the same arm as a function of q, checked against kinsolve's."""
     try:
         import pinocchio as pin
     except ImportError:
         print("pinocchio: not installed (pip install pin) — comparison skipped")
-        return
+        return None
     from pinocchio_model import build
     model, frame = build(puma)
     data = model.createData()
-    jacobian = lambda q: pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)  # noqa: E731
-    error = max(float(np.abs(jacobian(q) - J).max()) for q, J in zip(Q[:200], J_batch[:200]))
-    each = min(_loop(jacobian, Q) for _ in range(3))
-    print(f"pinocchio {pin.__version__} computeFrameJacobian in a loop: {each:.2f} µs per configuration "
-          f"(same J to {error:.0e}); kinsolve takes {per / each:.2f} of that (target at most 0.33)")
+
+    def jacobian(q):
+        return pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL_WORLD_ALIGNED)
+    jacobian.version = pin.__version__
+    jacobian.error = max(float(np.abs(jacobian(q) - J).max()) for q, J in zip(Q, J_batch))
+    return jacobian
 
 
 def _loop(f, Q) -> float:

@@ -31,14 +31,14 @@ def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | No
     rows, cols = M.shape
     entries = list(M)
     varying = [k for k, e in enumerate(entries) if e.free_symbols]
-    constant = [(k, float(e)) for k, e in enumerate(entries) if not e.free_symbols and e != 0]
+    constant = [(k, float(e)) for k, e in enumerate(entries) if not e.free_symbols]
     f = sympy.lambdify([list(variables)], [entries[k] for k in varying], modules="numpy", cse=True)
 
     def evaluate(Q: np.ndarray) -> np.ndarray:
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         QT = np.ascontiguousarray(Q.T)                 # one contiguous row per joint variable
         n = Q.shape[0]
-        out = np.zeros((rows * cols, n))
+        out = np.empty((rows * cols, n))               # every row is written below
         for start in range(0, n, CHUNK):               # chunks small enough to stay in the cache
             stop = min(start + CHUNK, n)
             for k, v in zip(varying, f(QT[:, start:stop])):
