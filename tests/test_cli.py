@@ -64,6 +64,19 @@ def test_fk_and_robots_commands():
     assert run("robots", ROOT / "robots.yaml", "--robot", "nope").exit_code == 2
 
 
+def test_text_from_files_is_never_read_as_rich_markup(tmp_path):
+    robots = (ROOT / "robots.yaml").read_text().replace(
+        "title: 4R arm with a force-torque sensor", 'title: "[/bold] 4R [red]arm" # ', 1)
+    (tmp_path / "robots.yaml").write_text(robots)
+    text = (ROOT / "problems/p01.yaml").read_text()
+    (tmp_path / "p.yaml").write_text(text.replace("title: ", 'title: "[/] [link=x]', 1).replace("\nsource:", '"\nsource:', 1))
+    for args in (("robots", tmp_path / "robots.yaml", "--no-color"), ("statics", tmp_path / "p.yaml", "--no-color")):
+        result = run(*args)
+        assert result.exit_code == 0, result.output
+        assert "[/bold] 4R [red]arm" in result.output
+    assert "[/] [link=x]" in result.output
+
+
 def test_a_mismatching_answer_key_exits_1_and_names_the_item(tmp_path):
     text = (ROOT / "problems/p01.yaml").read_text().replace("tool_moment: [61, 0, 8]",
                                                             "tool_moment: [60, 0, 8]")

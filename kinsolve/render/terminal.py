@@ -14,6 +14,11 @@ from ..model import Robot
 from ..notation import angle_text, length_text, number, text
 
 
+def plain(*cells: str) -> list[Text]:
+    """Table cells as plain text: nothing from a file is read as rich markup (``[red]``)."""
+    return [Text(c) for c in cells]
+
+
 def component_names(step: Step) -> list[str]:
     """Names of a vector's entries: x, y, z for 3-vectors, the joint numbers for τ, else 1..n."""
     n = step.expression.rows
@@ -45,23 +50,23 @@ def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
 
 def dh_table(robot: Robot) -> Table:
     """The robot's DH table as printed on a sheet, in its convention's column order."""
-    table = Table(title=f"{robot.title} — {robot.convention.title}", title_justify="left")
+    table = Table(title=Text(f"{robot.title} — {robot.convention.title}"), title_justify="left")
     columns = robot.convention.columns
     table.add_column("i", justify="right")
     table.add_column("joint")
     for _, head, _ in columns:
         table.add_column(head)
     for i, row in enumerate(robot.rows, start=1):
-        table.add_row(str(i), row.joint, *(
+        table.add_row(*plain(str(i), row.joint, *(
             angle_text(getattr(row, name)) if name in ("theta", "alpha") else length_text(getattr(row, name))
-            for name, _, _ in columns))
+            for name, _, _ in columns)))
     return table
 
 
 def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
     """Each step as a head line (its label and formula) and one line per entry."""
     numeric = numeric and any(step.value is not None for step in steps)
-    table = Table(title=title, title_justify="left", expand=False, show_edge=False)
+    table = Table(title=Text(title), title_justify="left", expand=False, show_edge=False)
     table.add_column("", no_wrap=True)
     table.add_column("symbolic")
     if numeric:
@@ -74,10 +79,10 @@ def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
         if head or len(rows) > 1:
             table.add_row(Text(step.label.text, style="bold"), Text(head, style="italic"), *([""] if numeric else []))
             for name, symbolic, value in rows:
-                table.add_row(f"  {name}", symbolic, *([value] if numeric else []))
+                table.add_row(*plain(f"  {name}", symbolic, *([value] if numeric else [])))
         else:
             _, symbolic, value = rows[0]
-            table.add_row(Text(step.label.text, style="bold"), symbolic, *([value] if numeric else []))
+            table.add_row(Text(step.label.text, style="bold"), *plain(symbolic, *([value] if numeric else [])))
         table.rows[-1].end_section = True
     return table
 
@@ -90,7 +95,7 @@ def checks_table(checks: tuple[Check, ...]) -> Table:
     for c in checks:
         verdict = Text("skipped", style="dim") if c.skipped else \
             Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
-        table.add_row(c.name, verdict, c.detail)
+        table.add_row(Text(c.name), verdict, Text(c.detail))
     return table
 
 
@@ -160,8 +165,8 @@ def survey_table(survey, rows) -> Table:
                   title_justify="left")
     for head in ("", "min", "median", "max"):
         table.add_column(head, justify="right" if head else "left")
-    table.add_row("manipulability √det(JJᵀ)", *(number(x, 4) for x in survey.manipulability))
-    table.add_row("σ_min", *(number(x, 4) for x in survey.sigma_min))
+    table.add_row(*plain("manipulability √det(JJᵀ)", *(number(x, 4) for x in survey.manipulability)))
+    table.add_row(*plain("σ_min", *(number(x, 4) for x in survey.sigma_min)))
     table.add_row(f"near a singularity (σ_min ≤ {survey.threshold:g}·σ_max)",
                   f"{100 * survey.near_singular_share:.2f} %", "", "")
     per = survey.seconds / max(survey.samples, 1) * 1e6
