@@ -185,7 +185,7 @@ def test_jacobian_problem_keys_are_the_toolbox_values(file):
 
 
 SINGULARITY_PROBLEMS = {"planar_3r_singularity.yaml": "planar_3r", "puma560_singularity.yaml": "puma560"}
-# singular sets found and confirmed: theta2 = 0, pi; theta5 = 0, pi, the elbow and the shoulder
+# singular sets found and confirmed: theta2 = 0, pi; theta5 = 0, pi, the elbow (two angles) and the shoulder
 SINGULAR_SETS = {"planar_3r_singularity.yaml": 2, "puma560_singularity.yaml": 4}
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 

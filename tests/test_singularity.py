@@ -163,4 +163,16 @@ def test_puma_position_rows_give_elbow_and_shoulder():
     expected = a2 * (a3 * s(t3) + d4 * c(t3)) * (a2 * c(t2) + a3 * c(t2 + t3) - d4 * s(t2 + t3))
     det = d.quantity("det").expression[0]
     assert sympy.simplify(det - expected) == 0 or sympy.simplify(det + expected) == 0
-    assert len(dict(d.meta)["singularities"]) == 2 and all(x["verified"] for x in dict(d.meta)["singularities"])
+    found = dict(d.meta)["singularities"]
+    assert len(found) == 3 and all(x["verified"] for x in found)
+    # the elbow in closed form: two angles half a turn apart where a3 s3 + d4 c3 vanishes
+    numbers = {a3: 0.0203, d4: 0.4318}
+    angles = [float(sympy.sympify(x["condition"].split("=")[1]).xreplace(numbers))
+              for x in found if x["condition"].startswith("theta3 =")]
+    assert len(angles) == 2 and abs(abs(angles[0] - angles[1]) - np.pi) < 1e-12
+    for angle in angles:
+        assert abs(0.0203 * np.sin(angle) + 0.4318 * np.cos(angle)) < 1e-12
+    # with all six rows, the elbow angle near -90 degrees stretches the arm (Craig's frames)
+    full = solve_singularity(load_problem(ROOT / "problems/robots/puma560_singularity.yaml"))
+    shapes = {x["condition"]: x["shape"] for x in dict(full.meta)["singularities"]}
+    assert shapes["theta3 = atan2(-d4, a3)"] == "stretched" and shapes["theta3 = atan2(d4, -a3)"] == "folded"

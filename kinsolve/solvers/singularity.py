@@ -19,7 +19,7 @@ import numpy as np
 import sympy
 
 from ..derivation import Derivation, Formula, Step, make_step
-from ..notation import text
+from ..notation import latex, text
 from ..problem import Problem
 from ..simplify import compact_det, compact_matrix
 from .jacobian import by_velocity
@@ -57,10 +57,26 @@ def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
     try:
         found = sympy.solveset(factor, q, domain)
     except (NotImplementedError, ValueError, TypeError):
+        found = None
+    if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
+        return q, sorted(found, key=lambda v: float(sympy.N(v)))
+    roots = harmonic_roots(factor, q) if domain is TURN else None
+    return (q, roots) if roots else None
+
+
+def harmonic_roots(factor, q) -> list | None:
+    r"""The two roots per turn of $A\sin q + B\cos q = 0$ ($A$, $B$ free of $q$, neither zero):
+    $q = \operatorname{atan2}(-B, A)$ and $q = \operatorname{atan2}(B, -A)$, half a turn apart.
+
+    >>> a3, d4, t3 = sympy.symbols("a3 d4 theta3")
+    >>> harmonic_roots(a3*sympy.sin(t3) + d4*sympy.cos(t3), t3)
+    [atan2(-d4, a3), atan2(d4, -a3)]
+    """
+    e = sympy.expand(sympy.expand_trig(factor))
+    A, B = e.coeff(sympy.sin(q)), e.coeff(sympy.cos(q))
+    if A == 0 or B == 0 or A.has(q) or B.has(q) or sympy.expand(e - A * sympy.sin(q) - B * sympy.cos(q)) != 0:
         return None
-    if not isinstance(found, sympy.FiniteSet) or not found:
-        return None
-    return q, sorted(found, key=lambda v: float(sympy.N(v)))
+    return [sympy.atan2(-B, A), sympy.atan2(B, -A)]
 
 
 def sample_values(problem: Problem, seed: int = 0) -> dict:
@@ -157,11 +173,13 @@ def _configurations(problem, factor) -> list[tuple[dict, str]]:
 def _point_on(problem, factor, fixed: dict, values, rng) -> np.ndarray | None:
     """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found."""
     q = problem.robot.joint_variables
-    f = sympy.lambdify([q], factor.xreplace({k: v for k, v in values.items() if k not in q}), "numpy")
+    parameters = {k: v for k, v in values.items() if k not in q}
+    f = sympy.lambdify([q], factor.xreplace(parameters), "numpy")
+    at = {v: float(sympy.N(sympy.sympify(value).xreplace(parameters))) for v, value in fixed.items()}
     free = [i for i, v in enumerate(q) if v not in fixed]
     grid = np.linspace(-np.pi, np.pi, 721)
     for _ in range(20):
-        x = np.array([float(fixed[v]) if v in fixed else rng.uniform(-np.pi, np.pi) for v in q])
+        x = np.array([at[v] if v in at else rng.uniform(-np.pi, np.pi) for v in q])
         if abs(f(x)) < 1e-12:
             return x
         for k in free:
@@ -295,14 +313,15 @@ def _singular_step(i: int, item: dict, robot, rows) -> Step:
     if item.get("shape"):
         kind += f" (arm {item['shape']})"
     check = "rank drops there (σ_min < 1e-9)" if item["verified"] else "not confirmed numerically"
-    condition = item["condition"]
     shown = sympy.Matrix(item["lost_direction"]) if item["lost_direction"] else sympy.Matrix([0])
-    pretty = text(item["factor"], robot.joint_variables) + " = 0"
+    joints = robot.joint_variables
     if item["fixed"]:
         (q, v), = item["fixed"].items()
-        pretty = f"{text(q)} = {text(v)}"
+        condition = Formula(f"{latex(q)} = {latex(v)}", f"{text(q)} = {text(v)}")
+    else:
+        condition = Formula(f"{latex(item['factor'], joints)} = 0", f"{text(item['factor'], joints)} = 0")
     return make_step(f"singularity_{i}", Formula(rf"\text{{singularity {i}}}", f"singular {i}"), shown, {},
-                     formula=Formula(rf"\text{{{condition}}}", pretty), components=rows if len(rows) == len(shown) else (),
+                     formula=condition, components=rows if len(rows) == len(shown) else (),
                      note=f"{kind}; {check}; below: the lost direction")
 
 
