@@ -25,8 +25,6 @@ True
 """
 from __future__ import annotations
 
-import signal
-import threading
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, field
@@ -35,6 +33,7 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
+from . import alarm
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "time_budget"]
@@ -75,13 +74,7 @@ def time_budget(seconds: float):
 
 
 def _can_time(budget: _Budget | None) -> bool:
-    return (budget is not None and not budget.running and hasattr(signal, "setitimer")
-            and threading.current_thread() is threading.main_thread()
-            and signal.getitimer(signal.ITIMER_REAL)[0] == 0)
-
-
-def _on_alarm(signum, frame):
-    raise _OverBudget
+    return budget is not None and not budget.running and alarm.available()
 
 
 
@@ -277,19 +270,16 @@ def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
         if budget is not None:
             budget.memo[key] = budget.memo[(result, key[1])] = result
         return result
-    previous = signal.signal(signal.SIGALRM, _on_alarm)
     budget.running = True
     try:
-        signal.setitimer(signal.ITIMER_REAL, budget.seconds)
-        result = _compact(*key)
+        with alarm.deadline(budget.seconds, _OverBudget):
+            result = _compact(*key)
         budget.memo[key] = budget.memo[(result, key[1])] = result
         return result
     except _OverBudget:
         budget.fallbacks.append(expr)
         return sympy.sympify(expr)
     finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
         budget.running = False
 
 

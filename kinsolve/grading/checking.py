@@ -22,12 +22,12 @@ from __future__ import annotations
 import signal
 import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
 import sympy
 
+from .. import alarm
 from ..notation import number
 from ..problem import Tolerance
 from ..simplify import is_zero
@@ -72,10 +72,11 @@ class _OutOfTime(Exception):
 class Budget:
     """Time for exact confirmations: ``per_check`` seconds each, ``total`` for one submission.
 
-    A check runs under a real-time interval timer (``SIGALRM``) and is interrupted
-    when it overruns; where no such timer can be set (not the main thread, or no
-    ``setitimer``) exact checks are skipped and the numeric verdict stands.  A
-    check that does not return even then is the process pool's to kill.
+    A check runs under a real-time interval timer (``SIGALRM``, :mod:`kinsolve.alarm`) and
+    is interrupted when it overruns; where no such timer can be set (not the main thread,
+    no ``setitimer``, another deadline already running) exact checks are skipped and the
+    numeric verdict stands.  A check that does not return even then is the process pool's
+    to kill.
     """
 
     def __init__(self, per_check: float = 0.5, total: float = 3.0, enabled: bool = True) -> None:
@@ -85,29 +86,16 @@ class Budget:
 
     def run(self, function, *args):
         """``function(*args)``, or None when disabled, out of budget, or interrupted."""
-        if not self.enabled or self.left <= 0:
+        if not self.enabled or self.left <= 0 or not alarm.available():
             return None
         start = time.perf_counter()
         try:
-            with _alarm(min(self.per_check, self.left)):
+            with alarm.deadline(min(self.per_check, self.left), _OutOfTime):
                 return function(*args)
         except _OutOfTime:
             return None
         finally:
             self.left -= time.perf_counter() - start
-
-
-@contextmanager
-def _alarm(seconds: float):
-    def interrupt(signum, frame):
-        raise _OutOfTime()
-    previous = signal.signal(signal.SIGALRM, interrupt)
-    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
 
 
 _EXACT: dict = {}   # (answer, expected) -> bool, per process: the same formula is confirmed once
