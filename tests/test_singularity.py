@@ -172,6 +172,9 @@ def test_puma_position_rows_give_elbow_and_shoulder():
     assert len(angles) == 2 and abs(abs(angles[0] - angles[1]) - np.pi) < 1e-12
     for angle in angles:
         assert abs(0.0203 * np.sin(angle) + 0.4318 * np.cos(angle)) < 1e-12
+    # the wrist joints never move the wrist centre: they must not hide the stretched elbow's fold
+    kinds = {x["condition"]: x["kind"] for x in found}
+    assert kinds["theta3 = atan2(-d4, a3)"] == "boundary"
     # with all six rows, the elbow angle near -90 degrees stretches the arm (Craig's frames)
     full = solve_singularity(load_problem(ROOT / "problems/robots/puma560_singularity.yaml"))
     shapes = {x["condition"]: x["shape"] for x in dict(full.meta)["singularities"]}

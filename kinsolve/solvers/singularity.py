@@ -103,8 +103,8 @@ def classify(J_of, p_of, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]
     With $u$ the lost direction and $K$ a basis of the joint motions that do not move the
     end point to first order ($JK = 0$), the singularity is a fold of the workspace --
     its boundary, arm stretched or folded -- when the Hessian of $u\cdot p(q)$ restricted
-    to $K$ is definite; otherwise (indefinite or zero, e.g. the end point on a joint axis)
-    the arm is singular inside its workspace.
+    to $K$ is semi-definite and not zero; otherwise (indefinite or zero, e.g. the end point
+    on a joint axis) the arm is singular inside its workspace.
     """
     translational = [i for i, r in enumerate(rows) if r.startswith("v")]
     if not translational or np.linalg.norm(lost[translational]) < 1e-6:
@@ -127,7 +127,10 @@ def classify(J_of, p_of, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]
         return "interior"
     eig = np.linalg.eigvalsh(K.T @ ((H + H.T) / 2) @ K)
     tol = 1e-4 * max(1.0, float(np.abs(H).max()))
-    return "boundary" if eig.min() > tol or eig.max() < -tol else "interior"
+    # semi-definite and not zero: joints that never move the end point (a wrist, when only
+    # the position rows are analysed) add zero eigenvalues, not a second side
+    one_sided = (eig.min() > -tol and eig.max() > tol) or (eig.max() < tol and eig.min() < -tol)
+    return "boundary" if one_sided else "interior"
 
 
 def _shape(robot, p_of, values, fixed: dict, x: np.ndarray) -> str:
