@@ -28,6 +28,7 @@ from sympy.core.sorting import default_sort_key
 from sympy.polys.domains import QQ
 
 Poly = dict  # {exponents (one per generator): coefficient in QQ}, zero coefficients dropped
+MAX_MULTIPLE = 12   # sin(k*theta) for |k| up to this, by k - 1 angle sums; larger k goes to sympy
 
 
 class Unsupported(Exception):
@@ -78,7 +79,7 @@ class _Generators:
         elif isinstance(e, (sin, cos)):
             for term in sympy.Add.make_args(e.args[0]):
                 k, s = term.as_coeff_Mul()
-                if not (s.is_Symbol and k.is_Integer):
+                if not (s.is_Symbol and k.is_Integer and abs(k) <= MAX_MULTIPLE):
                     raise Unsupported(e)
                 self._add_atom(sin(s))
                 self._add_atom(cos(s))

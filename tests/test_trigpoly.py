@@ -56,7 +56,7 @@ def test_the_pythagorean_identity_and_double_angles_vanish():
 
 @pytest.mark.parametrize("expr", [
     sympy.sin(t1 + sympy.pi / 5), sympy.sin(t1 / 2), sympy.Float(0.5) * t1, 1 / l1, sympy.exp(t1),
-    sympy.sqrt(l1), sympy.cos(sympy.sin(t1)), sympy.I * t1, sympy.pi * l1,
+    sympy.sqrt(l1), sympy.cos(sympy.sin(t1)), sympy.I * t1, sympy.pi * l1, sympy.sin(13 * t1),
 ])
 def test_outside_the_class_it_refuses_and_trig_normal_falls_back(expr):
     with pytest.raises(Unsupported):

@@ -19,8 +19,6 @@ alone; when that runs out of time the entry is left for a person (``review``).
 """
 from __future__ import annotations
 
-import signal
-import threading
 import time
 from dataclasses import dataclass
 
@@ -80,9 +78,7 @@ class Budget:
     """
 
     def __init__(self, per_check: float = 0.5, total: float = 3.0, enabled: bool = True) -> None:
-        self.per_check, self.left = per_check, total
-        self.enabled = enabled and hasattr(signal, "setitimer") \
-            and threading.current_thread() is threading.main_thread()
+        self.per_check, self.left, self.enabled = per_check, total, enabled
 
     def run(self, function, *args):
         """``function(*args)``, or None when disabled, out of budget, or interrupted."""
