@@ -96,6 +96,19 @@ def test_terminal_rendering_golden():
     assert lines[-3:] == [" τ   │", "   1 │ a1·f2x·s2 + a1·f2y·c2 + a2·f2y", "   2 │ a2·f2y"]
 
 
+def test_the_jacobian_command_loads_only_what_it_needs():
+    """Start-up is most of a small exercise's run: no numpy, matplotlib or grading for ``jacobian``."""
+    code = ("import runpy, sys; sys.argv = ['kinsolve', 'jacobian', sys.argv[1], '--no-color']\n"
+            "try:\n    runpy.run_module('kinsolve', run_name='__main__')\n"
+            "except SystemExit:\n    pass\n"
+            "print(sorted(m for m in ('numpy', 'matplotlib', 'kinsolve.grading.grade', 'kinsolve.batch', "
+            "'kinsolve.report') if m in sys.modules), file=sys.stderr)")
+    proc = subprocess.run([sys.executable, "-c", code, str(ROOT / "problems/p02.yaml")],
+                          capture_output=True, text=True, timeout=120)
+    assert "give the same Jacobian" in proc.stdout
+    assert proc.stderr.strip().splitlines()[-1] == "[]"
+
+
 def test_console_script_entry_point_runs():
     proc = subprocess.run([sys.executable, "-m", "kinsolve", "statics", str(ROOT / "missing.yaml")],
                           capture_output=True, text=True)
