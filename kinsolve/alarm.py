@@ -1,10 +1,17 @@
-"""A deadline for a computation: a timer signal that raises an exception in the main thread.
+"""Deadlines for a computation: a timer signal that raises an exception in the main thread.
 
-Used by the simplifier's time budget and by grading's exact checks. Python discards an
-exception raised by a signal handler while a finalizer runs (``__del__``, a generator's
-``close``, a weakref callback -- the garbage collector can start one anywhere), so a single
-timer expiry can be lost and the computation run on without limit. The timer therefore
-fires again every 50 ms until the block ends.
+Used by the command-line time limit, the simplifier's time budget, grading's budget per
+submission and its exact checks. Deadlines nest: an inner block (one simplification) may
+have its own, shorter or longer, deadline inside an outer one (the whole command); the
+timer is always set for the soonest, and when several have passed the outermost one's
+exception is raised, so that an inner handler (``except`` of the simplifier) cannot
+swallow the end of the outer block.
+
+Python discards an exception raised by a signal handler while a finalizer runs (``__del__``,
+a generator's ``close``, a weakref callback -- the garbage collector can start one anywhere),
+so a single timer expiry can be lost and the computation run on without limit. The timer
+therefore fires again every 50 ms until the block ends. The handler never raises while this
+module's own bookkeeping runs (entering or leaving a block); the next expiry does.
 
 >>> class Late(Exception): pass
 >>> import time
@@ -20,31 +27,73 @@ from __future__ import annotations
 
 import signal
 import threading
-from contextlib import contextmanager
+import time
 
 REPEAT = 0.05   # seconds between expiries once the deadline has passed
 
 
+class _Entry:
+    __slots__ = ("end", "error", "open")
+
+    def __init__(self, end: float, error: type[BaseException]) -> None:
+        self.end, self.error, self.open = end, error, True
+
+
+_active: list[_Entry] = []     # the deadlines of the blocks being run, outermost first (main thread)
+_previous: list = []           # the SIGALRM handler to restore when the outermost block ends
+
+
 def available() -> bool:
-    """Whether :func:`deadline` can work here: ``setitimer``, the main thread, no deadline running."""
+    """Whether :func:`deadline` can work here: ``setitimer``, the main thread, and the timer
+    free or already ours (someone else's running timer is never overridden)."""
     return (hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
-            and signal.getitimer(signal.ITIMER_REAL)[0] == 0)
+            and (bool(_active) or signal.getitimer(signal.ITIMER_REAL)[0] == 0))
 
 
-@contextmanager
-def deadline(seconds: float, error: type[BaseException]):
+def _arm() -> None:
+    """Set the timer for the soonest open deadline."""
+    ends = [e.end for e in _active if e.open]
+    if ends:
+        signal.setitimer(signal.ITIMER_REAL, max(min(ends) - time.monotonic(), 1e-6), REPEAT)
+
+
+def _interrupt(signum, frame) -> None:
+    now = time.monotonic()
+    due = next((e for e in _active if e.open and now >= e.end), None)   # outermost first: it wins
+    if due is None:
+        _arm()                           # early (timer and clock differ slightly): wait for the rest
+    elif frame is not None and frame.f_code.co_filename == __file__:
+        signal.setitimer(signal.ITIMER_REAL, 0.001, REPEAT)   # inside enter/exit: again in 1 ms
+    else:
+        raise due.error()
+
+
+class deadline:
     """Raise ``error`` inside this block once ``seconds`` have passed (check :func:`available` first)."""
-    armed = [True]
 
-    def interrupt(signum, frame):
-        if armed[0]:
-            raise error()
+    def __init__(self, seconds: float, error: type[BaseException]) -> None:
+        self.seconds, self.error = seconds, error
+        self.entry: _Entry | None = None
 
-    previous = signal.signal(signal.SIGALRM, interrupt)
-    try:                                 # an expiry right after arming still finds the finally below
-        signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-6), REPEAT)   # 0 would mean no timer
-        yield
-    finally:
-        armed[0] = False                 # first, so that a late expiry raises nothing
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
+    def __enter__(self) -> "deadline":
+        if not _active:
+            _previous.append(signal.signal(signal.SIGALRM, _interrupt))
+        self.entry = _Entry(time.monotonic() + max(self.seconds, 0.0), self.error)
+        _active.append(self.entry)
+        _arm()
+        now = time.monotonic()
+        due = next((e for e in _active if now >= e.end), None)
+        if due is not None:              # already over (a zero budget, or an outer one ran out)
+            self.__exit__()
+            raise due.error()
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        self.entry.open = False          # first, so that a late expiry raises nothing for it
+        _active.remove(self.entry)
+        if _active:
+            _arm()
+        else:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, _previous.pop())
+        return False

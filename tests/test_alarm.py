@@ -1,4 +1,4 @@
-"""Deadlines by timer signal: an expiry that Python discards is followed by another."""
+"""Deadlines by timer signal: an expiry that Python discards is followed by another; deadlines nest."""
 import time
 
 import pytest
@@ -35,8 +35,64 @@ def test_nothing_fires_after_the_block():
     assert available()
 
 
-def test_a_block_that_ends_in_time_is_not_interrupted_and_deadlines_do_not_nest():
+def test_a_block_that_ends_in_time_is_not_interrupted():
     with deadline(1, Late):
-        assert not available()           # a second deadline would cancel this one's timer
         total = sum(range(1000))
     assert total == 499500 and available()
+
+
+class Outer(Exception):
+    pass
+
+
+def _spin(seconds: float) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        pass
+
+
+def test_deadlines_nest_and_the_inner_one_ends_first():
+    with deadline(2, Outer):
+        assert available()               # nesting is allowed inside our own deadline
+        start = time.monotonic()
+        with pytest.raises(Late):
+            with deadline(0.05, Late):
+                _spin(5)
+        assert time.monotonic() - start < 1
+        _spin(0.2)                       # the outer deadline is still armed, and not yet due
+    assert available()
+
+
+def test_an_outer_deadline_that_passes_inside_an_inner_block_wins():
+    start = time.monotonic()
+    with pytest.raises(Outer):
+        with deadline(0.1, Outer):
+            try:
+                with deadline(30, Late):
+                    _spin(5)
+            except Late:                 # an inner handler cannot swallow the outer deadline
+                pytest.fail("the inner deadline fired")
+    assert time.monotonic() - start < 1
+    time.sleep(0.15)                     # nothing left armed
+    assert available()
+
+
+def test_an_outer_deadline_caught_inside_fires_again():
+    start = time.monotonic()
+    with pytest.raises(Outer):
+        with deadline(0.05, Outer):
+            try:
+                _spin(5)
+            except Outer:                # swallowed once: the timer repeats every 50 ms
+                _spin(5)
+    assert time.monotonic() - start < 1
+
+
+def test_someone_elses_timer_is_left_alone():
+    import signal
+    signal.setitimer(signal.ITIMER_REAL, 100)
+    try:
+        assert not available()
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    assert available()
