@@ -16,7 +16,9 @@ import typer
 from rich.console import Console
 
 from .errors import InputError, KinsolveError
+from .escape import terminal_text
 from .grading.cli import register as register_grading
+from .timelimit import DEFAULT_SECONDS, within
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Step-by-step solutions of serial-manipulator kinematics exercises.")
@@ -27,6 +29,8 @@ ColorOption = typer.Option(False, "--no-color", help="Plain output without colou
 FileArgument = typer.Argument(..., help="A problem YAML file.", show_default=False)
 FilesArgument = typer.Argument(..., help="Problem YAML files.", show_default=False)
 FrameOption = typer.Option(None, "--frame", "-f", help="Express the result in this frame (default: the file's).")
+TimeoutOption = typer.Option(DEFAULT_SECONDS, "--timeout", min=0,
+                             help="Seconds one problem may take to derive, then it is stopped (0: no limit).")
 
 
 def _console(no_color: bool, stderr: bool = False) -> Console:
@@ -36,26 +40,33 @@ def _console(no_color: bool, stderr: bool = False) -> Console:
 
 
 def _fail(exc: KinsolveError) -> None:
-    Console(stderr=True, highlight=False, soft_wrap=True).print(f"error: {exc.message()}", markup=False)
+    Console(stderr=True, highlight=False, soft_wrap=True).print(f"error: {terminal_text(exc.message())}",
+                                                                markup=False)
     raise typer.Exit(exc.exit_code)
 
 
-def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, samples: int = 0,
-              **overrides) -> None:
-    """Load one problem, apply command-line overrides, solve, check the answer key, render."""
+def _derive(path: Path, task: str, samples: int, overrides: dict) -> tuple:
+    """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
     from .answers import check_answers
     from .loading import apply_overrides, load_problem, retask
     from .tasks import solve
+    problem = apply_overrides(load_problem(path), **overrides)
+    if problem.task != task:
+        problem = retask(problem, task)
+    derivation = solve(problem)
+    checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
+    survey = None
+    if samples:
+        from .batch import jacobian_survey
+        survey = jacobian_survey(problem, derivation.quantity("J").expression, samples)
+    return derivation, checks, survey
+
+
+def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, samples: int = 0,
+              timeout: float = DEFAULT_SECONDS, **overrides) -> None:
+    """Derive one problem within ``timeout`` seconds, then render it."""
     try:
-        problem = apply_overrides(load_problem(path), **overrides)
-        if problem.task != task:
-            problem = retask(problem, task)
-        derivation = solve(problem)
-        checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
-        survey = None
-        if samples:
-            from .batch import jacobian_survey
-            survey = jacobian_survey(problem, derivation.quantity("J").expression, samples)
+        derivation, checks, survey = within(timeout, str(path), _derive, path, task, samples, overrides)
     except KinsolveError as exc:
         _fail(exc)
     if as_json:
@@ -76,23 +87,23 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
 
 @app.command()
 def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-            no_color: bool = ColorOption) -> None:
+            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Static force/moment propagation from a wrench to the base, and the joint torques."""
-    _run_task(file, "statics", as_json, steps, no_color)
+    _run_task(file, "statics", as_json, steps, no_color, timeout=timeout)
 
 
 @app.command()
 def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-       no_color: bool = ColorOption) -> None:
+       no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Forward kinematics: every link transform and the end frame in the base."""
-    _run_task(file, "fk", as_json, steps, no_color)
+    _run_task(file, "fk", as_json, steps, no_color, timeout=timeout)
 
 
 @app.command()
 def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
-             steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+             steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Outward velocity propagation, link by link; the end twist in a frame and in the base."""
-    _run_task(file, "velocity", as_json, steps, no_color, frame=frame)
+    _run_task(file, "velocity", as_json, steps, no_color, timeout=timeout, frame=frame)
 
 
 @app.command()
@@ -101,9 +112,11 @@ def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption,
                                                   help="How to derive J (default: the file's, else all three)."),
              samples: int = typer.Option(0, "--samples", min=0, max=10_000_000,
                                          help="Also evaluate J at N random configurations: a manipulability survey."),
-             as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+             as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption,
+             timeout: float = TimeoutOption) -> None:
     """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
-    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, frame=frame, method=method)
+    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, timeout=timeout, frame=frame,
+              method=method)
 
 
 RowsOption = typer.Option(None, "--rows", "-r", metavar="vx,vy,...",
@@ -114,25 +127,29 @@ ThresholdOption = typer.Option(None, "--threshold", help="Near-singular when σ_
 @app.command()
 def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
                 threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-                steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+                steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Where the arm loses a degree of freedom: det J factored, each singular configuration classified."""
-    _run_task(file, "singularity", as_json, steps, no_color, frame=frame, rows=rows, threshold=threshold)
+    _run_task(file, "singularity", as_json, steps, no_color, timeout=timeout, frame=frame, rows=rows,
+              threshold=threshold)
 
 
 @app.command()
 def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
             threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-            steps: bool = StepsOption, no_color: bool = ColorOption) -> None:
+            steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped."""
-    _run_task(file, "inverse", as_json, steps, no_color, frame=frame, rows=rows, threshold=threshold)
+    _run_task(file, "inverse", as_json, steps, no_color, timeout=timeout, frame=frame, rows=rows,
+              threshold=threshold)
 
 
-def _solved(files: list[Path], no_color: bool) -> list:
-    """Every part of every file, solved in order (progress shown on a terminal); bad input stops here."""
+def _solved(files: list[Path], no_color: bool, timeout: float) -> list:
+    """Every part of every file, solved in order (progress shown on a terminal); bad input stops here.
+    Each file is derived within ``timeout`` seconds."""
     from .render.terminal import progress
     from .report import solve_file
     try:
-        return [s for f in progress(files, "solving", _console(no_color, stderr=True)) for s in solve_file(f)]
+        return [s for f in progress(files, "solving", _console(no_color, stderr=True))
+                for s in within(timeout, str(f), solve_file, f)]
     except KinsolveError as exc:
         _fail(exc)
 
@@ -148,9 +165,9 @@ def _exit_on_findings(solutions) -> None:
 
 @app.command()
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-          no_color: bool = ColorOption) -> None:
+          no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
-    solutions = _solved(files, no_color)
+    solutions = _solved(files, no_color, timeout)
     if as_json:
         from .render.json import derivation_json
         typer.echo(json.dumps([{"file": s.problem.path, "part": s.problem.part,
@@ -162,7 +179,8 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
         console = _console(no_color)
         for s in solutions:
             if s.problem.part:
-                console.rule(Text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}"), align="left")
+                title = terminal_text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}")
+                console.rule(Text(title), align="left")
             render_terminal(s.derivation, console, s.checks, steps=steps)
     _exit_on_findings(solutions)
 
@@ -176,7 +194,7 @@ def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for the reports (created)."),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown instead; no pictures."),
-           no_color: bool = ColorOption) -> None:
+           no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """One Markdown report per problem file, with pictures of the arm, and an index.md."""
     from .render.terminal import progress
     from .report import INDEX, build_report, write_reports
@@ -184,7 +202,7 @@ def report(files: list[Path] = FilesArgument,
         if stdout == (output is not None):
             raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
         folder = Path.cwd() if stdout else output
-        reports = [build_report(f, folder, pictures=not stdout)
+        reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]
         if not stdout:
             write_reports(reports, output)
@@ -215,7 +233,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
     for name, r in found.items():
         if robot is None or name == robot:
             from rich.text import Text
-            console.print(Text.assemble((name, "bold"), f" — {r.source}" if r.source else ""))
+            console.print(Text.assemble((terminal_text(name), "bold"),
+                                        terminal_text(f" — {r.source}") if r.source else ""))
             console.print(dh_table(r))
 
 

@@ -39,6 +39,10 @@ class InputError(KinsolveError):
         return ": ".join(parts + [self.what])
 
 
+class TimeLimitError(InputError):
+    """A computation that did not finish within its time limit (``--timeout``); says what it was doing."""
+
+
 class ExpressionError(KinsolveError):
     """Text that is not an admissible expression.
 

@@ -1,14 +1,23 @@
 """YAML files read safely, with the line of every value kept for error messages.
 
+Files are opened without following a symbolic link, checked to be regular files no
+larger than the limit on the opened descriptor (``fstat``) and read with a bounded read,
+so a huge or sparse file, a pipe or a device is refused before anything is read.
 ``yaml.safe_load`` constructs only plain data (no Python objects); a second,
 equally safe pass over the node tree records where each value stands, so that
 an error can name the file, the field and the line.  Duplicate keys, which
-``safe_load`` would silently collapse, are refused.
+``safe_load`` would silently collapse, are refused, as are aliases (``*a``, of any
+value: they multiply what a small file costs) and keys that are lists or mappings.
+Messages never quote the content of a file beyond a short, escaped excerpt of the
+offending value.
 """
 from __future__ import annotations
 
+import errno
+import os
 import re
-from dataclasses import dataclass
+import stat
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,6 +26,8 @@ import yaml
 from .errors import InputError
 
 MAX_FILE_BYTES = 2_000_000
+MAX_MESSAGE = 160       # characters of a parser's own message that are shown
+STR_TAG = "tag:yaml.org,2002:str"
 # one pass: compose the node tree (for lines, duplicates, aliases), then construct plain data
 # from it -- the safe constructor only; libyaml's parser when PyYAML has it
 SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -40,6 +51,7 @@ class Source:
     file: str
     data: Any
     lines: dict
+    scalars: dict = field(default_factory=dict)   # path -> (tag, text as written), where asked for
 
     def line(self, path: FieldPath) -> int | None:
         while path:
@@ -73,9 +85,10 @@ class Node:
         return Node(self.source, self.path + (key,), self.value[key])
 
     def mapping(self, *, required=(), optional=(), what="a mapping") -> dict:
-        """The keys of a mapping node, checked against the allowed ones."""
+        """The keys of a mapping node, checked against the allowed ones (a whole file that is
+        not a mapping is described without quoting it)."""
         if not isinstance(self.value, dict):
-            raise self.error(f"expected {what}, got {describe(self.value)}")
+            raise self.error(f"expected {what}, got {describe(self.value, excerpt=bool(self.path))}")
         allowed = tuple(required) + tuple(optional)
         for key in self.value:
             if key not in allowed:
@@ -115,69 +128,154 @@ class Node:
         return float(value)
 
 
-def describe(value: Any) -> str:
-    """A short description of a YAML value for messages."""
+def describe(value: Any, excerpt: bool = True) -> str:
+    """A short description of a YAML value for messages: its kind and, with ``excerpt``, at most
+    40 characters of it (``repr``: quotes and control characters escaped)."""
     if value is None:
         return "nothing (null)"
     kind = {bool: "true/false", int: "a number", float: "a number", str: "the text",
             list: "a list", dict: "a mapping"}.get(type(value), type(value).__name__)
+    if not excerpt:
+        return {"the text": "a text"}.get(kind, kind)
     if isinstance(value, (str, int, float)) and not isinstance(value, bool):
+        if isinstance(value, int) and abs(value).bit_length() > 200:
+            return f"a number of about {int(abs(value).bit_length() * 0.30103)} digits"
         shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
         return f"{kind} {shown}"
     return kind
 
 
-def _walk(node: yaml.Node, path: FieldPath, lines: dict, file: str, seen_nodes: set) -> None:
-    lines[path] = node.start_mark.line + 1
-    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
-        if id(node) in seen_nodes:   # an alias: refused, it could multiply the document's size
-            raise InputError("YAML aliases (*name) are not supported; write the value out",
-                             file=file, field=field_name(path) or None, line=lines[path])
-        seen_nodes.add(id(node))
-    if isinstance(node, yaml.MappingNode):
-        seen = set()
-        for key_node, value_node in node.value:
-            key = key_node.value
-            if key in seen:
-                raise InputError(f"duplicate key {key!r}", file=file,
-                                 field=field_name(path + (key,)), line=key_node.start_mark.line + 1)
-            seen.add(key)
-            _walk(value_node, path + (key,), lines, file, seen_nodes)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, item in enumerate(node.value):
-            _walk(item, path + (i,), lines, file, seen_nodes)
+def _short(text: str) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= MAX_MESSAGE else text[:MAX_MESSAGE - 3] + "..."
+
+
+def _alias(file: str, path: FieldPath, line: int) -> InputError:
+    return InputError("YAML aliases (*name) are not supported; write the value out",
+                      file=file, field=field_name(path) or None, line=line)
+
+
+def _key(loader, key_node: yaml.Node, path: FieldPath, file: str):
+    """The key a mapping entry will have: its text, or for a number (``0x1F``, ``1:30``) its value."""
+    line = key_node.start_mark.line + 1
+    if not isinstance(key_node, yaml.ScalarNode):
+        raise InputError("a key must be a plain value (text or a number), not a list or a mapping",
+                         file=file, field=field_name(path) or None, line=line)
+    if key_node.tag == STR_TAG:
+        return key_node.value
+    return loader.construct_object(key_node)
+
+
+class _Walk:
+    """The pass over the node tree: lines, duplicate keys, aliases, raw texts of chosen scalars."""
+
+    def __init__(self, loader, file: str, wanted: tuple) -> None:
+        self.loader, self.file, self.wanted = loader, file, wanted
+        self.lines: dict = {}
+        self.scalars: dict = {}
+        self.seen: set[int] = set()          # ids of the nodes met: an alias is a node met twice
+
+    def visit(self, node: yaml.Node, path: FieldPath, near: int | None = None) -> None:
+        """``near``: the line of the key or list that holds the node (an alias has its anchor's marks)."""
+        line = self.lines[path] = node.start_mark.line + 1
+        if id(node) in self.seen:
+            raise _alias(self.file, path, near or line)
+        self.seen.add(id(node))
+        if isinstance(node, yaml.ScalarNode):
+            if path in self.wanted:
+                self.scalars[path] = (node.tag, node.value)
+        elif isinstance(node, yaml.MappingNode):
+            keys = set()
+            for key_node, value_node in node.value:
+                if id(key_node) in self.seen:
+                    raise _alias(self.file, path, key_node.start_mark.line + 1)
+                self.seen.add(id(key_node))
+                key = _key(self.loader, key_node, path, self.file)
+                if key in keys:
+                    raise InputError(f"duplicate key {_short(repr(key))}", file=self.file,
+                                     field=_short(field_name(path + (key,))), line=key_node.start_mark.line + 1)
+                keys.add(key)
+                self.visit(value_node, path + (key,), key_node.start_mark.line + 1)
+        else:
+            for i, item in enumerate(node.value):
+                self.visit(item, path + (i,), line)
+                line = item.end_mark.line + 1
+
+
+def read_limited(path: str | Path, limit: int, *, single_link: bool = False) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes, opened without following a link.
+
+    The checks run on the opened descriptor (``fstat``), before anything is read, and the
+    read itself stops after ``limit + 1`` bytes (a file that grows meanwhile). With
+    ``single_link``, a file with several names (hard links) is refused as well. A pipe is
+    opened without blocking and refused. Every failure is an InputError naming the file.
+    """
+    file = str(path)
+    nofollow = getattr(os, "O_NOFOLLOW", 0)
+    if not nofollow and os.path.islink(path):
+        raise InputError("is a symbolic link; links are not followed (name the file it points to)", file=file)
+    flags = os.O_RDONLY | nofollow | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) \
+        | getattr(os, "O_BINARY", 0)
+    try:
+        fd = os.open(path, flags)
+    except FileNotFoundError:
+        raise InputError("no such file", file=file) from None
+    except OSError as exc:
+        if exc.errno in (errno.ELOOP, getattr(errno, "EMLINK", -1), getattr(errno, "EFTYPE", -1)):
+            raise InputError("is a symbolic link; links are not followed (name the file it points to)",
+                             file=file) from None
+        raise InputError(f"cannot read: {exc.strerror or exc}", file=file) from None
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise InputError("not a file (a folder)", file=file)
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError("not a regular file (a pipe, device or socket is not read)", file=file)
+        if single_link and info.st_nlink > 1:
+            raise InputError(f"has {info.st_nlink} names (hard links); a file with several names is not read",
+                             file=file)
+        if info.st_size > limit:
+            raise InputError(f"file of {info.st_size} bytes is larger than the limit of {limit // 1000} kB",
+                             file=file)
+        chunks, left = [], limit + 1
+        while left > 0:
+            chunk = os.read(fd, min(left, 1 << 20))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            left -= len(chunk)
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror or exc}", file=file) from None
+    finally:
+        os.close(fd)
+    data = b"".join(chunks)
+    if len(data) > limit:
+        raise InputError(f"file is larger than the limit of {limit // 1000} kB", file=file)
+    return data
 
 
 def load(path: str | Path) -> Source:
-    """Read and parse a YAML file safely; every failure is an InputError naming the file."""
+    """Read and parse a YAML file safely (:func:`read_limited`, :func:`loads`); every failure is an
+    InputError naming the file."""
     file = str(path)
-    p = Path(path)
-    if not p.exists():
-        raise InputError("no such file", file=file)
-    if not p.is_file():
-        raise InputError("not a file", file=file)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", file=file) from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"file is larger than {MAX_FILE_BYTES // 1000} kB", file=file)
+    raw = read_limited(path, MAX_FILE_BYTES)
     try:
         text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError("not UTF-8 text", file=file) from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"not UTF-8 text (byte {raw[exc.start]:#04x} at offset {exc.start})", file=file) from None
     return loads(text, file)
 
 
-def loads(text: str, file: str = "<text>") -> Source:
-    """Parse YAML text safely (see :func:`load`)."""
-    lines: dict = {}
+def loads(text: str, file: str = "<text>", raw: tuple = ()) -> Source:
+    """Parse YAML text safely (see :func:`load`). ``raw``: paths of scalars whose text as written
+    (and resolved tag) the source keeps, in ``scalars`` -- ``0x1F`` stays ``0x1F``."""
     loader = SAFE_LOADER(text)
+    walk = _Walk(loader, file, tuple(raw))
     try:
         root = loader.get_single_node()
         data = None
         if root is not None:
-            _walk(root, (), lines, file, set())
+            walk.visit(root, ())
             data = loader.construct_document(root)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
@@ -185,11 +283,15 @@ def loads(text: str, file: str = "<text>") -> Source:
         problem = exc.problem or exc.context or ""
         if "nesting depth" in problem:
             problem = "nested too deeply"
-        raise InputError(f"invalid YAML: {problem}", file=file, line=line) from None
+        raise InputError(f"invalid YAML: {_short(problem)}", file=file, line=line) from None
     except yaml.YAMLError as exc:
-        raise InputError(f"invalid YAML: {exc}", file=file) from None
+        raise InputError(f"invalid YAML: {_short(exc)}", file=file) from None
     except RecursionError:
         raise InputError("invalid YAML: nested too deeply", file=file) from None
+    except ValueError as exc:            # int() of 5,000 digits, a date that does not exist ...
+        what = "a number with too many digits" if "digits" in str(exc) else \
+            f"a value that cannot be read ({_short(exc)})"
+        raise InputError(f"invalid YAML: {what}", file=file) from None
     finally:
         loader.dispose()
-    return Source(file, data, lines)
+    return Source(file, data, walk.lines, walk.scalars)

@@ -9,14 +9,16 @@ from rich.table import Table
 from rich.text import Text
 
 from ..answers import Check
+from ..escape import terminal_text
 from ..derivation import Derivation, Step
 from ..model import Robot
 from ..notation import angle_text, length_text, number, text
 
 
 def plain(*cells: str) -> list[Text]:
-    """Table cells as plain text: nothing from a file is read as rich markup (``[red]``)."""
-    return [Text(c) for c in cells]
+    """Table cells as plain text: nothing from a file is read as rich markup (``[red]``), and
+    control characters are shown as escapes (:func:`kinsolve.escape.terminal_text`)."""
+    return [Text(terminal_text(c)) for c in cells]
 
 
 def component_names(step: Step) -> list[str]:
@@ -50,7 +52,7 @@ def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
 
 def dh_table(robot: Robot) -> Table:
     """The robot's DH table as printed on a sheet, in its convention's column order."""
-    table = Table(title=Text(f"{robot.title} — {robot.convention.title}"), title_justify="left")
+    table = Table(title=Text(terminal_text(f"{robot.title} — {robot.convention.title}")), title_justify="left")
     columns = robot.convention.columns
     table.add_column("i", justify="right")
     table.add_column("joint")
@@ -95,7 +97,7 @@ def checks_table(checks: tuple[Check, ...]) -> Table:
     for c in checks:
         verdict = Text("skipped", style="dim") if c.skipped else \
             Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
-        table.add_row(Text(c.name), verdict, Text(c.detail))
+        table.add_row(Text(terminal_text(c.name)), verdict, Text(terminal_text(c.detail)))
     return table
 
 
@@ -113,8 +115,9 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
                     steps: bool = True) -> None:
     robot = derivation.robot
     joints = robot.joint_variables
-    head = Text.assemble((derivation.title, "bold"), "\n",
-                         f"{derivation.task} · robot {robot.name} ({robot.title}) · {robot.convention.title}")
+    head = Text.assemble((terminal_text(derivation.title), "bold"), "\n",
+                         terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
+                                       f"{robot.convention.title}"))
     if derivation.values:
         head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
                                          for s, v in derivation.values))
@@ -127,9 +130,9 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     parts.append(step_table([r for r in derivation.result if not (steps and r.secondary)],
                             joints, "result", numeric))
     for failure in derivation.failures:
-        parts.append(Text(f"FAILED: {failure}", style="bold red"))
+        parts.append(Text(terminal_text(f"FAILED: {failure}"), style="bold red"))
     for note in derivation.notes:
-        parts.append(Text(f"note: {note}", style="yellow"))
+        parts.append(Text(terminal_text(f"note: {note}"), style="yellow"))
     if checks:
         parts.append(checks_table(checks))
     console.print(Group(*parts))
