@@ -6,6 +6,7 @@ import builtins
 import json
 import multiprocessing
 import os
+import signal
 import time
 from functools import lru_cache
 
@@ -175,28 +176,58 @@ def test_a_folder_of_broken_files_is_graded_and_each_one_reported(tmp_path):
 
 # --- the process pool ---------------------------------------------------------------------------
 
-def _slow_for_some(key, path, display, exact=True):
-    if "hang" in display:
+def _slow_for_some(key, submission, budget=None):
+    """Grading that hangs for the files named hang*: in Python (a timer can stop it), or with the
+    timer signal blocked, as in C code that a signal cannot interrupt."""
+    if "hang" in submission.file:
+        if "blocked" in submission.file:
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
         time.sleep(60)
-    return ORIGINAL_GRADE_ONE(key, path, display, exact)
+    return ORIGINAL_GRADE(key, submission, budget)
 
 
-ORIGINAL_GRADE_ONE = runner_module.grade_one
+ORIGINAL_GRADE = runner_module.grade_submission
+
+
+def _hanging_course(tmp_path, monkeypatch, *names):
+    for name in names:
+        (tmp_path / name).write_text(f"student: {name[:-5]}\nanswers: {{p1: {{tool_force: [0, 6, 0]}}}}\n")
+    monkeypatch.setattr(runner_module, "grade_submission", _slow_for_some)
+    monkeypatch.setattr(runner_module, "_context", lambda: multiprocessing.get_context("fork"))
+    return find_submissions(tmp_path)[0]
 
 
 @pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="needs fork")
-def test_a_hanging_submission_is_killed_and_the_batch_goes_on(tmp_path, monkeypatch):
-    for name in ("a.yaml", "hang.yaml", "b.yaml"):
-        (tmp_path / name).write_text(f"student: {name[:-5]}\nanswers: {{p1: {{tool_force: [0, 6, 0]}}}}\n")
-    monkeypatch.setattr(runner_module, "grade_one", _slow_for_some)
-    monkeypatch.setattr(runner_module, "_context", lambda: multiprocessing.get_context("fork"))
-    files, _ = find_submissions(tmp_path)
+def test_a_hanging_submission_is_stopped_in_its_worker_and_the_batch_goes_on(tmp_path, monkeypatch):
+    files = _hanging_course(tmp_path, monkeypatch, "a.yaml", "hang.yaml", "b.yaml")
     start = time.perf_counter()
     results = grade_files(key(), files, workers=2, timeout=1.0)
-    assert time.perf_counter() - start < 15
+    assert time.perf_counter() - start < 5                 # stopped at 1 s, not retried
     assert [r.file for r in results] == ["a.yaml", "b.yaml", "hang.yaml"]
     assert results[0].total == 1 and results[1].total == 1
-    assert "took longer than 1 s" in results[2].error
+    assert "took longer than 1 s" in results[2].error and results[2].student == "hang"
+
+
+@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods() or not hasattr(signal, "pthread_sigmask"),
+                    reason="needs fork and pthread_sigmask")
+def test_a_submission_a_timer_cannot_stop_has_its_worker_killed_and_keeps_its_id(tmp_path, monkeypatch):
+    monkeypatch.setattr(runner_module, "GRACE", 0.5)
+    files = _hanging_course(tmp_path, monkeypatch, "a.yaml", "hang-blocked.yaml", "b.yaml")
+    start = time.perf_counter()
+    results = grade_files(key(), files, workers=2, timeout=1.0)
+    assert time.perf_counter() - start < 10                # killed after 1.5 s, retried once, killed again
+    assert [r.total for r in results[:2]] == [1, 1]
+    assert "took longer than 1 s" in results[2].error and results[2].student == "hang-blocked"
+
+
+@pytest.mark.skipif(not hasattr(signal, "setitimer"), reason="needs setitimer")
+def test_without_workers_a_submission_still_has_its_time_budget(tmp_path, monkeypatch):
+    files = _hanging_course(tmp_path, monkeypatch, "a.yaml", "hang.yaml")
+    start = time.perf_counter()
+    results = grade_files(key(), files, workers=0, timeout=0.5)
+    assert time.perf_counter() - start < 3
+    assert results[0].total == 1 and "took longer than 0.5 s" in results[1].error
+    assert results[1].student == "hang"
 
 
 def test_workers_started_fresh_give_the_same_results(tmp_path, monkeypatch):

@@ -1,8 +1,9 @@
 """The ``kinsolve grade`` command: arguments, the run, what is printed and written, exit status.
 
 Exit status: 0 the run completed (unreadable submissions are reported, not fatal);
-2 bad input -- the sheet, a path that does not exist, an output folder that cannot
-be written, or, for a single submission file, a file that cannot be graded.
+2 bad input -- the sheet, a problem that takes longer than ``--key-timeout`` to derive,
+a path that does not exist, an output folder that cannot be written, or, for a single
+submission file, a file that cannot be graded.
 """
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ from pathlib import Path
 from typing import Optional
 
 import typer
+
+from ..timelimit import DEFAULT_SECONDS
 
 LMS_CHOICES = ("moodle", "canvas")
 
@@ -29,9 +32,13 @@ def register(app: typer.Typer) -> None:
                                                     help="Grading processes (default: the machine's cores; "
                                                          "0: grade in this process)."),
               timeout: float = typer.Option(20.0, "--timeout", min=0.1,
-                                            help="Seconds one submission may take before it is stopped."),
+                                            help="Seconds one submission may take to read and check, then it "
+                                                 "is stopped and reported."),
+              key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0,
+                                                help="Seconds each problem of the sheet may take to derive "
+                                                     "(0: no limit)."),
               no_color: bool = typer.Option(False, "--no-color", help="Plain output without colour.")) -> None:
         """Grade students' submissions of a sheet: scores, feedback, a gradebook file, a summary."""
         from .run import run
         raise typer.Exit(run(sheet, submissions, out, lms=lms, workers=workers, timeout=timeout,
-                             no_color=no_color))
+                             key_timeout=key_timeout, no_color=no_color))

@@ -21,6 +21,7 @@ from ..derivation import Derivation, Step
 from ..errors import GradingError
 from ..notation import text
 from ..tasks import solve
+from ..timelimit import within
 from .followthrough import Relation, consistent, statics_relations
 from .numeric import Unsupported, Values, matrix_values
 from .sheet import Sheet, SheetItem, SheetProblem, sheet_error
@@ -153,6 +154,8 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
                       references, relations, expected)
 
 
-def prepare(sheet: Sheet) -> AnswerKey:
-    """Solve every problem of the sheet once and build its answer key."""
-    return AnswerKey(sheet, tuple(_problem_key(sheet, sp) for sp in sheet.problems))
+def prepare(sheet: Sheet, seconds: float | None = None) -> AnswerKey:
+    """Solve every problem of the sheet once and build its answer key, each problem within
+    ``seconds`` (None or 0: no limit; an overrun is a TimeLimitError naming the problem file)."""
+    return AnswerKey(sheet, tuple(within(seconds, sp.problem.path, _problem_key, sheet, sp)
+                                  for sp in sheet.problems))

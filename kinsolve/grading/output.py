@@ -1,18 +1,37 @@
-"""Writing a grading run's files: each atomically (a temporary file, then ``os.replace``).
+"""Writing a grading run's files: the whole set replaces the previous one, or nothing does.
 
-A reader never sees half a file, and an interrupted run leaves every file either
-as it was or complete.  ``feedback/`` belongs to the run: Markdown files there
-that this run did not write (students no longer in the folder) are removed, so
-re-running over the same submissions gives the same files.
+A run's outputs (``grades.csv``, ``summary.md``, the picture, ``feedback/``) belong
+together: new feedback beside an old gradebook would look current and be wrong. So the
+new set is first written in full into ``.kinsolve-staging/`` inside the output folder;
+only then is a marker written there (the set is complete) and the files are moved into
+place, each by an atomic ``os.replace``, with SIGINT, SIGTERM and SIGHUP held back until
+the last one is in place. An interruption while the set is being written leaves the
+previous outputs as they were (the next run removes the half-written staging folder);
+a kill in the moment of moving (only SIGKILL or a power cut can do that) leaves the
+marker, and the next run into the folder completes the move before anything else.
+``feedback/`` belongs to the run: Markdown files there that this run did not write
+(students no longer in the folder) are removed, so re-running over the same submissions
+gives the same files; so are temporary files an older, interrupted write left behind.
+One run at a time writes to a folder (a lock, where the system has ``flock``).
 """
 from __future__ import annotations
 
 import os
+import re
+import shutil
+import signal
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Mapping
 
 from ..errors import GradingError
+
+STAGING = ".kinsolve-staging"
+COMPLETE = ".complete"           # in the staging folder: the list of the set's files
+LOCK = ".kinsolve-lock"
+TEMPORARY_RE = re.compile(r"\..+\.[A-Za-z0-9_]{8}\.tmp")   # names write_atomic's temporary files have
+HELD = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
 def _file_mode() -> int:
@@ -40,17 +59,103 @@ def write_atomic(path: Path, text: str) -> None:
         raise
 
 
-def write_outputs(folder: Path, files: Mapping[str, str], owned: str = "feedback") -> None:
-    """Write ``files`` (relative path -> text) under ``folder``; prune stale ``owned/**/*.md``."""
+@contextmanager
+def _locked(folder: Path):
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        for relative, text in sorted(files.items()):
-            write_atomic(folder / relative, text)
-        mine = folder / owned
+        import fcntl
+    except ImportError:                  # no flock here: runs into one folder are not kept apart
+        yield
+        return
+    with open(folder / LOCK, "a") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            raise GradingError(f"another grading run is writing to {folder}; wait for it to finish") from None
+        yield
+
+
+@contextmanager
+def _signals_held():
+    """SIGINT, SIGTERM and SIGHUP wait until the block ends (then they act as usual)."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def _stage(staging: Path, files: Mapping[str, str]) -> None:
+    """The whole new set in the staging folder, then the marker that says it is complete."""
+    mode = _file_mode()
+    for relative, text in sorted(files.items()):
+        path = staging / relative
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with open(path, "w", encoding="utf-8", newline="") as out:
+            out.write(text)
+        os.chmod(path, mode)
+    write_atomic(staging / COMPLETE, "".join(f"{relative}\n" for relative in sorted(files)))
+
+
+def _order(relative: str) -> tuple:
+    """Feedback first, the summary next, the gradebook last (what is imported changes last)."""
+    return (relative == "grades.csv", not relative.startswith("feedback/"), relative)
+
+
+def _commit(folder: Path, staging: Path, owned: str) -> None:
+    """Move a complete staged set into place, prune stale feedback, remove the staging folder."""
+    names = (staging / COMPLETE).read_text(encoding="utf-8").splitlines()
+    with _signals_held():
+        for relative in sorted(names, key=_order):
+            source = staging / relative
+            if source.exists():          # not yet moved (a completed move is not repeated)
+                (folder / relative).parent.mkdir(parents=True, exist_ok=True)
+                os.replace(source, folder / relative)
+        mine, keep = folder / owned, {folder / r for r in names}
         if mine.is_dir():
-            keep = {folder / r for r in files}
             for stale in sorted(mine.rglob("*.md")):
                 if stale not in keep and stale.is_file() and not stale.is_symlink():
                     stale.unlink()
+        shutil.rmtree(staging)
+
+
+def _clean(folder: Path, owned: str) -> bool:
+    """Finish or discard what an interrupted run left; True if it had to finish a move."""
+    staging, finished = folder / STAGING, False
+    if staging.is_dir() and not staging.is_symlink():
+        if (staging / COMPLETE).is_file():
+            _commit(folder, staging, owned)
+            finished = True
+        else:
+            shutil.rmtree(staging)
+    mine = folder / owned
+    for place in (folder, *((mine, *mine.rglob("*")) if mine.is_dir() and not mine.is_symlink() else ())):
+        if place.is_dir() and not place.is_symlink():
+            for leftover in place.iterdir():
+                if TEMPORARY_RE.fullmatch(leftover.name) and leftover.is_file() and not leftover.is_symlink():
+                    leftover.unlink()
+    return finished
+
+
+def write_outputs(folder: Path, files: Mapping[str, str], owned: str = "feedback") -> bool:
+    """Replace the outputs in ``folder`` by ``files`` (relative path -> text), as one set.
+
+    Returns True when an earlier run had been interrupted while moving its outputs into
+    place and this call completed that first.
+    """
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with _locked(folder):
+            finished = _clean(folder, owned)
+            staging = folder / STAGING
+            try:
+                _stage(staging, files)
+            except BaseException:
+                shutil.rmtree(staging, ignore_errors=True)
+                raise
+            _commit(folder, staging, owned)
+            return finished
     except OSError as exc:
         raise GradingError(f"cannot write the results to {folder}: {exc.strerror or exc}") from None

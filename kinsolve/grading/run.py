@@ -7,12 +7,17 @@ The data flows one way: the sheet and its problems are loaded and solved once
 """
 from __future__ import annotations
 
+import signal
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..errors import InputError, KinsolveError
+from ..escape import terminal_text
+from ..timelimit import DEFAULT_SECONDS
 from .export import LMS, grades_csv
 from .feedback import feedback_files
 from .key import prepare
@@ -55,34 +60,58 @@ def _grade(key, files, workers, timeout, console: Console, show_progress: bool):
         return grade_files(key, files, workers=workers, timeout=timeout, progress=advance)
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+@contextmanager
+def _terminate_as_interrupt():
+    """SIGTERM stops a run the way Ctrl-C does: workers stopped, nothing half written."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
-        timeout: float = 20.0, no_color: bool = False) -> int:
+        timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False) -> int:
     """The whole run; returns the exit status (messages for bad input go to stderr)."""
     console = Console(no_color=no_color, highlight=False, soft_wrap=False)
     errors = Console(stderr=True, no_color=no_color, highlight=False, soft_wrap=True)
+    finished_earlier = False
     try:
-        if lms not in LMS:
-            raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
-        files, skipped = collect(submissions)
-        sheet = load_sheet(sheet_path)
-        key = prepare(sheet)
-        single = not submissions.is_dir()
-        results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
-        course = CourseResult(tuple(results), tuple(skipped))
-        if out is not None:
-            write_outputs(out, outputs(sheet, course, lms))
+        with _terminate_as_interrupt():
+            if lms not in LMS:
+                raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
+            files, skipped = collect(submissions)
+            sheet = load_sheet(sheet_path)
+            key = prepare(sheet, key_timeout)
+            single = not submissions.is_dir()
+            results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
+            course = CourseResult(tuple(results), tuple(skipped))
+            if out is not None:
+                finished_earlier = write_outputs(out, outputs(sheet, course, lms))
     except KinsolveError as exc:
-        errors.print(f"error: {exc.message()}", markup=False)
+        errors.print(f"error: {terminal_text(exc.message())}", markup=False)
         return exc.exit_code
+    if finished_earlier:
+        errors.print(terminal_text(f"note: an earlier run into {out} was interrupted while it replaced its "
+                                   "outputs; that was completed before this run's outputs were written"),
+                     markup=False)
     if single:
         console.print(student_view(sheet, course.results[0]))
         return 2 if course.results[0].error is not None else 0
     if not files:
-        errors.print(f"note: no .yaml, .yml or .json files in {submissions}", markup=False)
+        errors.print(terminal_text(f"note: no .yaml, .yml or .json files in {submissions}"), markup=False)
     console.print(course_overview(sheet, course))
     if out is not None:
-        console.print(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'} and "
-                      f"{len(feedback_files(sheet, course))} feedback file(s) in {out / 'feedback'}", markup=False)
+        console.print(terminal_text(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'} and "
+                                    f"{len(feedback_files(sheet, course))} feedback file(s) in {out / 'feedback'}"),
+                      markup=False)
     else:
         console.print("(no --out folder given: nothing was written)", markup=False)
     return 0

@@ -1,18 +1,29 @@
-"""Grading many submissions: worker processes, a time limit per submission, and nothing lost.
+"""Grading many submissions: worker processes, a time budget per submission, and nothing lost.
 
 The answer key is prepared once, in the parent, and handed to every worker.
-Each worker reads and grades one submission at a time.  A submission that takes
-longer than ``timeout`` seconds (a check that hangs in a way the in-process timer
-cannot interrupt) has its worker killed and replaced; it is graded once more with
-the numbers alone (no exact confirmations), and if that too runs out of time it
-is reported as not graded.  A worker that dies is treated the same way.  Results
-come back in the order of the files, whatever order the workers finish in.
+Each worker reads and grades one submission at a time, under a deadline of ``timeout``
+seconds for the whole read-and-check (:mod:`kinsolve.alarm`; the same deadline applies
+with ``workers=0``, in the command's own process): a submission that overruns is reported
+as not graded, under its student id when the file could be read. A worker whose
+submission does not stop even then (stuck where a timer signal cannot interrupt it) is
+killed ``GRACE`` seconds later and replaced; that submission is graded once more with the
+numbers alone (no exact confirmations), and if that too runs out of time it is reported
+as not graded. A worker that dies is treated the same way. Results come back in the order
+of the files, whatever order the workers finish in.
+
+Workers never outlive the command: each closes the pipe ends it inherited (so it sees the
+end of its pipe when the parent is gone), asks the kernel to kill it when its parent dies
+(``PR_SET_PDEATHSIG`` on Linux) and watches its parent's id as well (elsewhere), and writes
+nothing to the command's standard output or error, so a program waiting for those to close
+is not kept waiting.
 """
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
 from collections import deque
@@ -21,13 +32,16 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Callable, Sequence
 
+from .. import alarm
 from .checking import Budget
 from .grade import grade_submission
 from .key import AnswerKey
 from .results import SubmissionResult
-from .submission import read_submission
+from .submission import Submission, read_submission
 
 DEFAULT_TIMEOUT = 20.0
+GRACE = 5.0          # seconds past the deadline before a worker that did not stop is killed
+WATCH = 0.5          # seconds between a worker's checks that its parent is alive
 
 
 def default_workers() -> int:
@@ -38,14 +52,49 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def grade_one(key: AnswerKey, path: Path, display: str, exact: bool = True) -> SubmissionResult:
-    """Read and grade one file; an unexpected failure becomes that submission's error."""
+class _OverTime(BaseException):
+    """A submission's deadline; a BaseException, so that no ``except Exception`` swallows it."""
+
+
+def _stopped(display: str, read: list[Submission], why: str) -> SubmissionResult:
+    """The result of a submission that was stopped: its id, name and notes if it had been read."""
+    if not read or read[0].student is None:
+        return SubmissionResult(display, None, error=why)
+    s = read[0]
+    return SubmissionResult(display, s.student, s.name, s.email, notes=s.notes, error=why)
+
+
+def overtime(seconds: float) -> str:
+    return f"grading took longer than {seconds:g} s and was stopped"
+
+
+def grade_one(key: AnswerKey, path: Path, display: str, exact: bool = True, seconds: float | None = None,
+              on_read: Callable[[Submission], None] | None = None) -> SubmissionResult:
+    """Read and grade one file within ``seconds`` (None: no deadline); never raises.
+
+    ``on_read`` is told the submission as soon as it has been read (the id for a result
+    that a kill might cut short). An unexpected failure becomes that submission's error.
+    """
+    read: list[Submission] = []
+
+    def work() -> SubmissionResult:
+        read.append(read_submission(path, display))
+        if on_read is not None:
+            on_read(read[0])
+        return grade_submission(key, read[0], Budget(enabled=exact))
+
     try:
-        return grade_submission(key, read_submission(path, display), Budget(enabled=exact))
+        if seconds and alarm.available():
+            try:
+                with alarm.deadline(seconds, _OverTime):
+                    return work()
+            except _OverTime:
+                return _stopped(display, read, overtime(seconds))
+        return work()
     except (RecursionError, MemoryError):
-        return SubmissionResult(display, None, error="the submission is too large or too deeply nested to grade")
+        return _stopped(display, read, "the submission is too large or too deeply nested to grade")
     except Exception as exc:  # a defect must not stop the batch; it is reported for that file
-        return SubmissionResult(display, None, error=f"internal error while grading ({type(exc).__name__})")
+        return _stopped(display, read, f"internal error while grading ({type(exc).__name__})")
 
 
 @dataclass
@@ -56,27 +105,71 @@ class _Task:
     exact: bool = True
 
 
-def _serve(conn, key: AnswerKey) -> None:
-    """A worker: grade tasks from the pipe until told to stop."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def _watch_parent(parent: int) -> None:
     while True:
-        task = conn.recv()
+        time.sleep(WATCH)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _die_with_parent(parent: int) -> None:
+    """Be killed when the parent dies: by the kernel where it can, by a watching thread anyway."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)   # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:           # it died before the line above took effect
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
+
+
+def _quiet() -> None:
+    """Standard input, output and error to the null device: nothing of the caller's is held open."""
+    null = os.open(os.devnull, os.O_RDWR)
+    for fd in (0, 1, 2):
+        os.dup2(null, fd)
+    os.close(null)
+
+
+def _serve(conn, key: AnswerKey, parent: int, inherited: tuple, seconds: float) -> None:
+    """A worker: grade tasks from the pipe until told to stop, or until the pipe ends."""
+    for other in inherited:              # the parent's ends of pipes, inherited through fork
+        other.close()
+    _die_with_parent(parent)
+    _quiet()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    while True:
+        try:
+            task = conn.recv()
+        except (EOFError, OSError):
+            return
         if task is None:
             return
-        conn.send((task.index, grade_one(key, task.path, task.display, task.exact)))
+
+        def tell(submission: Submission, index=task.index) -> None:
+            conn.send(("read", index, dataclasses.replace(submission, answers={})))
+        result = grade_one(key, task.path, task.display, task.exact, seconds, on_read=tell)
+        conn.send(("done", task.index, result))
 
 
 class _Worker:
-    def __init__(self, context, key: AnswerKey) -> None:
+    def __init__(self, context, key: AnswerKey, seconds: float, others: Sequence["_Worker"]) -> None:
         self.conn, child = context.Pipe()
-        self.process = context.Process(target=_serve, args=(child, key), daemon=True)
+        forked = context.get_start_method() == "fork"
+        inherited = tuple(w.conn for w in others) + (self.conn,) if forked else ()
+        self.process = context.Process(target=_serve, args=(child, key, os.getpid(), inherited, seconds),
+                                       daemon=True)
         self.process.start()
         child.close()
         self.task: _Task | None = None
+        self.read: Submission | None = None
         self.started = 0.0
 
     def give(self, task: _Task) -> None:
-        self.task, self.started = task, time.monotonic()
+        self.task, self.read, self.started = task, None, time.monotonic()
         self.conn.send(task)
 
     def stop(self, kill: bool = False) -> None:
@@ -110,7 +203,7 @@ def grade_files(key: AnswerKey, files: Sequence[tuple[Path, str]], *, workers: i
     if workers == 0 or not files:
         results = []
         for path, display in files:
-            results.append(grade_one(key, path, display))
+            results.append(grade_one(key, path, display, seconds=timeout))
             tell(results[-1])
         return results
     return _Pool(key, min(workers, len(files)), timeout, tell).run(
@@ -121,43 +214,54 @@ class _Pool:
     def __init__(self, key: AnswerKey, size: int, timeout: float, tell) -> None:
         self.key, self.size, self.timeout, self.tell = key, size, timeout, tell
         self.context = _context()
+        self.workers: list[_Worker] = []
+
+    def _new_worker(self, instead: _Worker | None = None) -> _Worker:
+        """A new worker (it closes the pipe ends of the others that fork hands it)."""
+        return _Worker(self.context, self.key, self.timeout, [w for w in self.workers if w is not instead])
 
     def run(self, tasks: list[_Task]) -> list[SubmissionResult]:
         pending, results = deque(tasks), [None] * len(tasks)
-        workers = [_Worker(self.context, self.key) for _ in range(self.size)]
         try:
+            for _ in range(self.size):
+                self.workers.append(self._new_worker())
             while any(r is None for r in results):
-                for w in workers:
-                    if w.task is None and pending:
-                        w.give(pending.popleft())
-                busy = {w.conn: w for w in workers if w.task is not None}
-                for conn in wait(list(busy), timeout=0.05):
-                    w = busy[conn]
-                    try:
-                        index, result = conn.recv()
-                    except (EOFError, OSError):
-                        workers[workers.index(w)] = self._fail(w, "the grading process stopped unexpectedly",
-                                                               pending, results)
-                        continue
-                    results[index], w.task = result, None
-                    self.tell(result)
-                now = time.monotonic()
-                for k, w in enumerate(workers):
-                    if w.task is not None and now - w.started > self.timeout:
-                        workers[k] = self._fail(w, f"grading took longer than {self.timeout:g} s and was stopped",
-                                                pending, results)
+                self._step(pending, results)
         finally:
-            for w in workers:
+            for w in self.workers:
                 w.stop(kill=w.task is not None)
         return results
 
-    def _fail(self, worker: _Worker, why: str, pending: deque, results: list) -> _Worker:
-        """Kill a worker; retry its task without exact checks once, else record ``why``."""
-        task = worker.task
+    def _step(self, pending: deque, results: list) -> None:
+        workers = self.workers
+        for w in workers:
+            if w.task is None and pending:
+                w.give(pending.popleft())
+        busy = {w.conn: w for w in workers if w.task is not None}
+        for conn in wait(list(busy), timeout=0.05):
+            w = busy[conn]
+            try:
+                kind, index, payload = conn.recv()
+            except (EOFError, OSError):
+                self._fail(w, "the grading process stopped unexpectedly", pending, results)
+                continue
+            if kind == "read":
+                w.read = payload
+                continue
+            results[index], w.task = payload, None
+            self.tell(payload)
+        now = time.monotonic()
+        for w in list(workers):
+            if w.task is not None and now - w.started > self.timeout + GRACE:
+                self._fail(w, overtime(self.timeout), pending, results)
+
+    def _fail(self, worker: _Worker, why: str, pending: deque, results: list) -> None:
+        """Kill and replace a worker; retry its task without exact checks once, else record ``why``."""
+        task, read = worker.task, worker.read
         worker.stop(kill=True)
         if task.exact:
             pending.appendleft(_Task(task.index, task.path, task.display, exact=False))
         else:
-            results[task.index] = SubmissionResult(task.display, None, error=why)
+            results[task.index] = _stopped(task.display, [read] if read else [], why)
             self.tell(results[task.index])
-        return _Worker(self.context, self.key)
+        self.workers[self.workers.index(worker)] = self._new_worker(instead=worker)
