@@ -101,14 +101,15 @@ def test_values_of_the_wrong_kind_are_refused(value, fragment):
 
 
 def test_a_slow_exact_check_is_interrupted_and_the_numbers_decide():
-    """Zero at every point, but the exact test would expand two 40th powers of 8 terms."""
+    """Zero at every point, but the exact test would expand two 40th powers of 8 terms: the numeric
+    verdict stands, marked as not confirmed exactly."""
     x = "+".join(f"s{j} + c{j}" for j in (1, 2, 3, 4))
     y = x.replace("c1", "c1*(s1^2 + c1^2)")          # the same function, another expression
     bomb = f"(({x})/8)^40 - (({y})/8)^40"
     start = time.perf_counter()
     item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + {bomb}"], budget=Budget(per_check=0.3, total=1))
     assert time.perf_counter() - start < 5
-    assert (item.status, item.code) == ("correct", "numeric")
+    assert (item.status, item.code) == ("correct", "unconfirmed")
 
 
 # --- hostile and broken files -------------------------------------------------------------------
@@ -269,4 +270,4 @@ def test_any_file_text_gives_a_submission(text):
 
 
 def test_reading_a_file_that_vanished(tmp_path):
-    assert "cannot read" in read_submission(tmp_path / "gone.yaml").error
+    assert read_submission(tmp_path / "gone.yaml").error == "no such file"

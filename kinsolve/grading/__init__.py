@@ -10,7 +10,8 @@ Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
 (reading untrusted files), ``numeric`` (evaluation at random points),
 ``checking`` (entry verdicts, time-limited exact confirmation), ``followthrough``
 (recomputing propagation steps from a student's own values), ``grade`` (one
-submission), ``runner`` (worker processes with time limits), ``results``,
-``export``, ``feedback``, ``summary``, ``terminal``, ``output`` (atomic writes),
-``run`` and ``cli`` (the ``kinsolve grade`` command).  Only ``output`` writes files.
+submission), ``runner`` (worker processes and a time budget per submission), ``results``,
+``export``, ``feedback``, ``summary``, ``terminal`` (every piece of text through
+:mod:`kinsolve.escape`), ``output`` (the outputs replaced as one set), ``run`` and ``cli``
+(the ``kinsolve grade`` command).  Only ``output`` writes files.
 """

@@ -6,9 +6,13 @@ values at the answer key's seeded random points and at the problem's
 configuration.  The rules (``docs/grading.md``):
 
 * a **formula** is compared at the random points (:func:`numeric.agree`); when the
-  points agree it is confirmed exactly, where that is cheap, by
-  :func:`kinsolve.simplify.is_zero` under a time limit -- the verdict then reads
-  ``exact``, otherwise ``numeric`` (equal within tolerance, e.g. rounded coefficients);
+  points agree it is checked exactly under a time limit (:func:`compare`): equal
+  (:func:`kinsolve.simplify.is_zero`, verdict ``exact``); not equal, but every
+  coefficient of its canonical trigonometric form within tolerance of the expected one
+  (rounded coefficients such as ``8.4853*c4``: ``numeric``); or not equal -- then it is
+  wrong, whatever the random points say (``0.001*l1`` added is a different formula).
+  Only when the exact check cannot finish does the numeric agreement stand
+  (``unconfirmed``, and the feedback says so);
 * a **number** is compared with the target's value at the configuration:
   $|a - b| \le \max(r\cdot\max(|a|,|b|), t)$; for an item that accepts only formulas a
   number counts only where the expected entry is itself a constant;
@@ -26,9 +30,10 @@ import numpy as np
 import sympy
 
 from .. import alarm
+from ..answers import close
 from ..notation import number
 from ..problem import Tolerance
-from ..simplify import is_zero
+from ..simplify import is_zero, trig_normal
 from .numeric import agree, close_value
 
 __all__ = ["Entry", "Target", "Verdict", "Budget", "check_entry", "show_number"]
@@ -81,7 +86,8 @@ class Budget:
         self.per_check, self.left, self.enabled = per_check, total, enabled
 
     def run(self, function, *args):
-        """``function(*args)``, or None when disabled, out of budget, or interrupted."""
+        """``function(*args)``, or None when disabled, out of budget, or interrupted (nested
+        inside the submission's own deadline, which, when it passes first, wins)."""
         if not self.enabled or self.left <= 0 or not alarm.available():
             return None
         start = time.perf_counter()
@@ -94,19 +100,99 @@ class Budget:
             self.left -= time.perf_counter() - start
 
 
-_EXACT: dict = {}   # (answer, expected) -> bool, per process: the same formula is confirmed once
+def _coefficients(expr: sympy.Expr) -> dict | None:
+    """An expanded sum as {symbolic monomial: numeric coefficient} (None: a coefficient is not a number)."""
+    out: dict = {}
+    for term in sympy.Add.make_args(expr):
+        numeric, symbolic = [], []
+        for factor in sympy.Mul.make_args(term):
+            (symbolic if factor.free_symbols else numeric).append(factor)
+        try:
+            value = complex(sympy.Mul(*numeric))
+        except (TypeError, ValueError, OverflowError):
+            return None
+        monomial = sympy.Mul(*symbolic)
+        out[monomial] = out.get(monomial, 0) + value
+    return out
 
 
-def _exact(answer: sympy.Expr, expected: sympy.Expr, budget: Budget) -> bool | None:
-    key = (answer, expected)
+def _has_denominator(expr: sympy.Expr) -> bool:
+    return any(p.exp.is_negative and p.base.free_symbols for p in expr.atoms(sympy.Pow))
+
+
+def _angle(arg: sympy.Expr) -> bool:
+    """An integer combination of symbols plus a rational multiple of pi (not sin(1): sympy would not
+    see that sin(2) = 2 sin(1) cos(1))."""
+    for term in sympy.Add.make_args(arg):
+        coeff, rest = term.as_coeff_Mul()
+        if not (coeff.is_Rational and (rest.is_Symbol and coeff.is_Integer or rest is sympy.pi)):
+            return False
+    return True
+
+
+def decidable(expr: sympy.Expr) -> bool:
+    r"""Whether the exact zero test is complete for ``expr``: a rational function of symbols and of
+    sines and cosines of integer combinations of them, with rational numbers, $\pi$ and square
+    roots of rationals. Then "not zero" is a proof; elsewhere (half angles, ``atan2``, ``sqrt``
+    of a symbol, nested radicals) it may only mean "not recognised".
+
+    >>> t = sympy.Symbol("theta2")
+    >>> decidable(sympy.sin(2*t) + sympy.sqrt(2)), decidable(sympy.sin(t/2)), decidable(sympy.sqrt(t))
+    (True, False, False)
+    """
+    for node in sympy.preorder_traversal(expr):
+        if isinstance(node, (sympy.sin, sympy.cos)):
+            if not _angle(node.args[0]):
+                return False
+        elif node.is_Pow:
+            if not (node.exp.is_Integer or node.base.is_Rational and node.exp == sympy.S.Half):
+                return False
+        elif not (node.is_Add or node.is_Mul or node.is_Symbol or node.is_Rational or node is sympy.pi):
+            return False
+    return True
+
+
+def compare(answer: sympy.Expr, expected: sympy.Expr, tol: Tolerance) -> str:
+    """The exact check of a formula against the expected one (slow: run it under a time limit).
+
+    ``equal``; ``rounded`` -- not equal, but both are polynomials in the joint sines and cosines
+    and the parameters whose canonical forms have every coefficient within ``tol`` (someone
+    wrote 8.4853 for 6·√2); ``differs``; ``review`` -- not equal, and no coefficients to compare
+    (a symbolic denominator); ``unknown`` -- the exact test cannot decide (see :func:`decidable`).
+    """
+    if is_zero(answer - expected):
+        return "equal"
+    if not (decidable(answer) and decidable(expected)):
+        return "unknown"
+    if _has_denominator(answer) or _has_denominator(expected):
+        return "review"
+    mine, theirs = _coefficients(trig_normal(answer)), _coefficients(trig_normal(expected))
+    if mine is None or theirs is None:
+        return "review"
+    within = all(close(mine.get(m, 0), theirs.get(m, 0), tol) for m in mine.keys() | theirs.keys())
+    return "rounded" if within else "differs"
+
+
+_EXACT: dict = {}   # (answer, expected, tolerance) -> compare(), per process: each pair is checked once
+
+
+def _exact(answer: sympy.Expr, expected: sympy.Expr, tol: Tolerance, budget: Budget) -> str | None:
+    key = (answer, expected, tol)
     if key not in _EXACT:
-        result = budget.run(is_zero, answer - expected)
+        try:
+            result = budget.run(compare, answer, expected, tol)
+        except Exception:                 # sympy failed on it: as if out of time (the feedback says so)
+            return None
         if result is None:
             return None
         if len(_EXACT) > 5_000:
             _EXACT.clear()
-        _EXACT[key] = bool(result)
+        _EXACT[key] = result
     return _EXACT[key]
+
+
+ROUNDED_BUT_DIFFERENT = ("agrees within tolerance at the random points, but is not the expected formula "
+                         "(checked exactly)")
 
 
 def show_number(value: complex | None) -> str:
@@ -145,9 +231,15 @@ def check_entry(a: Entry, t: Target, accept: str, tol: Tolerance, budget: Budget
         if a.config is not None and t.config is not None and close_value(a.config, t.config, tol):
             return Verdict(False, "differs", "right at the configuration, but not as a formula")
         return Verdict(False, "differs", "formula differs")
-    exact = _exact(a.expr, t.expr, budget) if t.expr is not None else None
-    if decided:
-        return Verdict(True, "exact" if exact else "numeric")
-    if exact is None:
-        return Verdict(None, "undecided", "could not be checked automatically")
-    return Verdict(exact, "exact" if exact else "differs", "" if exact else "formula differs")
+    exact = _exact(a.expr, t.expr, tol, budget) if t.expr is not None else None
+    if exact == "equal":
+        return Verdict(True, "exact")
+    if exact == "rounded":
+        return Verdict(True, "numeric")
+    if exact == "differs":
+        return Verdict(False, "differs", ROUNDED_BUT_DIFFERENT if decided else "formula differs")
+    if exact == "review" or not decided:
+        return Verdict(None, "undecided", "agrees within tolerance at the random points but is not exactly "
+                       "equal, and its coefficients cannot be compared" if decided else
+                       "could not be checked automatically")
+    return Verdict(True, "unconfirmed")   # the exact check did not finish, or cannot decide: the numbers stand

@@ -11,14 +11,17 @@
   takes an optional second row ``Points Possible``.  The submission's ``student``
   goes into the identifier column the sheet names (default ``SIS User ID``).
 
-Rows are sorted by student id; points have at most two decimals, with a point.  Names
-and emails that would start a spreadsheet formula get a leading apostrophe.
+Rows are sorted by student id; points have at most two decimals, with a point.  Every
+text cell goes through :func:`kinsolve.escape.csv_cell`: a cell (or a piece of one after a
+``,`` or ``;``) that would start a spreadsheet formula gets a leading apostrophe, and
+control characters are written as visible escapes.
 """
 from __future__ import annotations
 
 import csv
 import io
 
+from ..escape import csv_cell
 from .results import CourseResult, SubmissionResult, rounded
 from .sheet import Sheet
 
@@ -26,20 +29,11 @@ LMS = ("moodle", "canvas")
 CANVAS_STUDENT_COLUMNS = ("Student", "ID", "SIS User ID", "SIS Login ID", "Section")
 
 
-def _cell(text: str) -> str:
-    """Free text from a submission, defused for spreadsheets: a leading = + - @ starts no formula.
-
-    >>> _cell("=HYPERLINK(1)"), _cell("Alice")
-    ("'=HYPERLINK(1)", 'Alice')
-    """
-    return "'" + text if text[:1] in ("=", "+", "-", "@", "\t", "\r") else text
-
-
 def _grade_columns(sheet: Sheet, lms: str) -> list[str]:
     def name(title: str, ident: int | None) -> str:
         return f"{title} ({ident})" if lms == "canvas" and ident is not None else title
-    return [name(p.column, p.canvas_id) for p in sheet.problems] + \
-        [name(sheet.export.total_column, sheet.export.canvas_total_id)]
+    return [csv_cell(name(p.column, p.canvas_id)) for p in sheet.problems] + \
+        [csv_cell(name(sheet.export.total_column, sheet.export.canvas_total_id))]
 
 
 def _grades(sheet: Sheet, r: SubmissionResult) -> list[str]:
@@ -57,7 +51,7 @@ def grades_csv(sheet: Sheet, course: CourseResult, lms: str = "moodle") -> str:
     if lms == "moodle":
         writer.writerow(["ID number", "Email address", *columns])
         for r in rows:
-            writer.writerow([r.student, _cell(r.email), *_grades(sheet, r)])
+            writer.writerow([csv_cell(r.student), csv_cell(r.email), *_grades(sheet, r)])
         return out.getvalue()
     identifier = CANVAS_STUDENT_COLUMNS.index(sheet.export.canvas_identifier)
     writer.writerow([*CANVAS_STUDENT_COLUMNS, *columns])
@@ -65,7 +59,7 @@ def grades_csv(sheet: Sheet, course: CourseResult, lms: str = "moodle") -> str:
     writer.writerow(["Points Possible", "", "", "", "", *possible])
     for r in rows:
         student = ["", "", "", "", ""]
-        student[0] = _cell(r.name) or r.student
-        student[identifier] = r.student
+        student[0] = csv_cell(r.name or r.student)
+        student[identifier] = csv_cell(r.student)
         writer.writerow([*student, *_grades(sheet, r)])
     return out.getvalue()

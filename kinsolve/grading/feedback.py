@@ -1,13 +1,20 @@
 """``feedback/<student>.md``: per item what was given, what was expected, the verdict and the points.
 
-Text a student wrote appears only inside code spans, with table pipes escaped, so
-that no submission can inject Markdown or HTML into what its reader renders.
-A file that could not be read is reported under ``feedback/unidentified/``.
+Every piece of text goes out through :mod:`kinsolve.escape`: what a submission holds --
+answers, ids, names, file names, and messages that quote them (parser errors, unknown
+items) -- only inside code spans (:func:`~kinsolve.escape.code_span`); the sheet's and the
+derivation's own text as escaped Markdown (:func:`~kinsolve.escape.markdown_text`). No
+submission can inject Markdown or HTML, break out of a table cell or a code span, or put a
+control character into the file. File names are derived from the student id (letters,
+digits and ``. _ - + @``, at most 64) or, for a file without a usable id, from its name,
+made safe and bounded (``unidentified/``; a long name is cut and given a hash).
 """
 from __future__ import annotations
 
+import hashlib
 import re
 
+from ..escape import code_span, markdown_text
 from .results import CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
 
@@ -16,36 +23,39 @@ VERDICTS = {
     "partial": "partly right", "wrong": "wrong", "invalid": "could not be read",
     "missing": "no answer", "review": "left for a person to check",
 }
-HOW = {"exact": "exactly equal", "numeric": "equal within tolerance", "at_configuration": "at the configuration"}
+HOW = {"exact": "exactly equal", "numeric": "equal within tolerance", "at_configuration": "at the configuration",
+       "unconfirmed": "equal at the random points; the exact check did not finish, so this is not confirmed"}
+MAX_NAME = 100      # characters of a feedback file name made from a submission's file name
 
 
 def code(text: str) -> str:
-    """``text`` as a Markdown code span that survives a table cell.
+    """``text`` as a Markdown code span that survives a table cell (:func:`kinsolve.escape.code_span`).
 
     >>> code("a|b"), code("x`y")
     ('`a\\\\|b`', '`` x`y ``')
     """
-    if not text:
-        return ""
-    text = text.replace("|", "\\|")
-    fence = "`" * (max((len(run) for run in re.findall(r"`+", text)), default=0) + 1)
-    pad = " " if fence != "`" else ""
-    return f"{fence}{pad}{text}{pad}{fence}"
+    return code_span(text)
 
 
-def plain(text: str) -> str:
-    """Our own text in a table cell (pipes escaped, one line)."""
-    return " ".join(text.replace("|", "\\|").split())
-
-
-def verdict(item: ItemResult) -> str:
-    """The verdict column: what happened and why."""
+def verdict_words(item: ItemResult) -> str:
+    """What happened, in our words: the status and, when right, how it was found right."""
     words = VERDICTS[item.status]
     if item.status == "correct" and item.code in HOW:
         words += f" ({HOW[item.code]})"
+    return words
+
+
+def verdict(item: ItemResult) -> str:
+    """The verdict as plain text: what happened and why (the why may quote the submission)."""
+    words = verdict_words(item)
     if item.detail and item.status not in ("correct",):
         words += ": " + item.detail
     return words
+
+
+def _verdict_cell(item: ItemResult) -> str:
+    detail = f": {code(item.detail)}" if item.detail and item.status != "correct" else ""
+    return markdown_text(verdict_words(item)) + detail
 
 
 def _points(points, maximum) -> str:
@@ -53,10 +63,10 @@ def _points(points, maximum) -> str:
 
 
 def _head(sheet: Sheet, r: SubmissionResult) -> list[str]:
-    who = r.student or "unknown student"
+    who = code(r.student) if r.student else "unknown student"
     if r.name:
-        who += f" ({r.name})"
-    return [f"# {plain(sheet.title)} — feedback", "", f"Student: {code(who)}  ", f"File: {code(r.file)}", ""]
+        who += f" ({code(r.name)})"
+    return [f"# {markdown_text(sheet.title)} — feedback", "", f"Student: {who}  ", f"File: {code(r.file)}", ""]
 
 
 def _body(sheet: Sheet, r: SubmissionResult) -> list[str]:
@@ -65,19 +75,20 @@ def _body(sheet: Sheet, r: SubmissionResult) -> list[str]:
                  "No points were recorded for it. Fix the file and submit it again, or ask the teaching team."]
         return lines + _notes(r)
     lines = [f"**Total: {_points(r.total, sheet.points)} points**", "", "| problem | points |", "|---|---:|"]
-    lines += [f"| {plain(p.id)} — {plain(p.title)} | {_points(r.problem_points(p.id), p.points)} |"
+    lines += [f"| {markdown_text(p.id)} — {markdown_text(p.title)} | {_points(r.problem_points(p.id), p.points)} |"
               for p in sheet.problems]
     lines.append("")
     for fw in r.first_wrong:
-        why = f" ({plain(fw.detail)})" if fw.detail else ""
-        lines.append(f"**First wrong step** in {plain(fw.problem)}: {plain(fw.label)} (`{fw.item}`){why} — you gave "
-                     f"{code(fw.given)}; correct: {plain(fw.expected)}.  ")
+        why = f" ({code(fw.detail)})" if fw.detail else ""
+        lines.append(f"**First wrong step** in {markdown_text(fw.problem)}: {markdown_text(fw.label)} "
+                     f"({code(fw.item)}){why} — you gave {code(fw.given)}; correct: {markdown_text(fw.expected)}.  ")
     for p in sheet.problems:
-        lines += ["", f"## {plain(p.id)} — {plain(p.title)}", "",
+        lines += ["", f"## {markdown_text(p.id)} — {markdown_text(p.title)}", "",
                   "| item | given | expected | verdict | points |", "|---|---|---|---|---:|"]
         for item in (i for i in r.items if i.problem == p.id):
-            lines.append(f"| {plain(item.label)} (`{item.item}`) | {code(item.given)} | {plain(item.expected)} "
-                         f"| {plain(verdict(item))} | {_points(item.points, item.max_points)} |")
+            lines.append(f"| {markdown_text(item.label)} ({code(item.item)}) | {code(item.given)} | "
+                         f"{markdown_text(item.expected)} | {_verdict_cell(item)} | "
+                         f"{_points(item.points, item.max_points)} |")
     return lines + _notes(r)
 
 
@@ -103,24 +114,42 @@ def render_feedback(sheet: Sheet, results: list[SubmissionResult]) -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
-def _safe_name(file: str) -> str:
-    return re.sub(r"[^A-Za-z0-9._-]", "_", file).strip(".") or "file"
+def safe_name(file: str) -> str:
+    """A file name made from a submission's name: safe characters only, at most ``MAX_NAME``
+    characters (a longer one is cut and ends in a hash of the whole name, so names stay apart).
+
+    >>> safe_name("a b/c.yaml"), len(safe_name("x" * 300))
+    ('a_b_c.yaml', 100)
+    """
+    name = re.sub(r"[^A-Za-z0-9._-]", "_", file).strip(".") or "file"
+    if len(name) > MAX_NAME:
+        digest = hashlib.sha256(file.encode("utf-8", "surrogateescape")).hexdigest()[:16]
+        name = name[:MAX_NAME - 17] + "-" + digest
+    return name
+
+
+def _rendered(sheet: Sheet, results: list[SubmissionResult]) -> str:
+    """The feedback, or -- should rendering one file ever fail -- a page that says so: one
+    student's file never stops the others, the summary or the gradebook."""
+    try:
+        return render_feedback(sheet, results)
+    except Exception as exc:  # a defect, reported in that file only
+        return (f"# {markdown_text(sheet.title)} — feedback\n\nFile: {code(results[0].file)}\n\n"
+                f"**This feedback could not be written** (internal error: {code(type(exc).__name__)}). "
+                "Your points are in the gradebook; ask the teaching team for the details.\n")
 
 
 def feedback_files(sheet: Sheet, course: CourseResult) -> dict[str, str]:
     """Relative path -> Markdown, for every submission: ``<student>.md`` or ``unidentified/<file>.md``."""
-    by_student: dict[str, list[SubmissionResult]] = {}
     files: dict[str, str] = {}
     for r in course.results:
         if r.student is None:
-            name = _safe_name(r.file)
+            name = safe_name(r.file)
             path, k = f"unidentified/{name}.md", 1
             while path in files:
                 k += 1
                 path = f"unidentified/{name}-{k}.md"
-            files[path] = render_feedback(sheet, [r])
-        else:
-            by_student.setdefault(r.student, []).append(r)
-    for student, results in by_student.items():
-        files[f"{student}.md"] = render_feedback(sheet, results)
+            files[path] = _rendered(sheet, [r])
+    for student, results in course.claimants().items():
+        files[f"{student}.md"] = _rendered(sheet, list(results))
     return dict(sorted(files.items()))

@@ -22,11 +22,12 @@ from .followthrough import apply
 from .key import POINTS, AnswerKey, ProblemKey, Reference
 from .numeric import Unsupported, Values, evaluate
 from .results import ItemResult, SubmissionResult
-from .submission import Submission
+from .submission import Submission, names_note
 
 MAX_ENTRIES = 100
 MAX_GIVEN = 160
-MAX_MEMO_TEXT = 300
+MAX_MEMO_TEXT = 300     # longer texts go to a small memo of their own
+MAX_LONG_MEMO = 500
 
 
 class _Invalid(Exception):
@@ -61,18 +62,20 @@ def _layout(raw: Any) -> list[list[Any]]:
 
 
 def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
-    """An entry parsed and evaluated (cached: many students write the same text)."""
-    memo, key = pk.parsed, (type(value).__name__, value)
+    """An entry parsed and evaluated (cached: many students write the same text, and one file
+    may repeat a long formula in every entry; long texts have a small memo of their own)."""
+    long = isinstance(value, str) and len(value) > MAX_MEMO_TEXT
+    memo = pk.parsed.setdefault("long", {}) if long else pk.parsed
+    key = (type(value).__name__, value)
     found = memo.get(key)
     if found is None:
         try:
             found = _entry(pk, parse_expression(value, pk.names, joint_angles=pk.joint_angles))
         except ExpressionError as exc:
             found = exc
-        if isinstance(value, (int, float)) or len(value) <= MAX_MEMO_TEXT:   # long texts are not kept
-            if len(memo) > 50_000:
-                memo.clear()
-            memo[key] = found
+        if len(memo) > (MAX_LONG_MEMO if long else 50_000):
+            memo.clear()
+        memo[key] = found
     if isinstance(found, ExpressionError):
         raise found
     return found
@@ -162,8 +165,8 @@ def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
 
 def _code(verdicts: list[Verdict]) -> str:
     """The weakest reason among the entries: what the item's verdict rests on."""
-    for code in ("undecided", "differs", "formula_expected", "no_value", "follow_through", "at_configuration",
-                 "numeric", "exact", "number"):
+    for code in ("undecided", "differs", "formula_expected", "no_value", "unconfirmed", "follow_through",
+                 "at_configuration", "numeric", "exact", "number"):
         if any(v.code == code for v in verdicts):
             return code
     return verdicts[0].code
@@ -278,15 +281,15 @@ def grade_submission(key: AnswerKey, submission: Submission, budget: Budget | No
     budget = budget or Budget()
     notes = list(submission.notes)
     items: list[ItemResult] = []
-    for pid, answers in submission.answers.items():
-        if key.problem(pid) is None:
-            notes.append(f"unknown problem {pid[:40]!r} ignored; this sheet has: "
-                         + ", ".join(p.problem.id for p in key.problems))
+    unknown = [pid for pid in submission.answers if key.problem(pid) is None]
+    if unknown:
+        notes.append(names_note("unknown problem", unknown,
+                                "this sheet has: " + ", ".join(p.problem.id for p in key.problems)))
     for pk in key.problems:
         answers = submission.answers.get(pk.problem.id, {})
-        for name in answers:
-            if name not in pk.references:
-                notes.append(f"unknown item {pk.problem.id}.{name[:40]} ignored; problem {pk.problem.id} has: "
-                             + ", ".join(pk.references))
+        unknown = [name for name in answers if name not in pk.references]
+        if unknown:
+            notes.append(names_note("unknown item", unknown, f"problem {pk.problem.id} has: "
+                                    + ", ".join(pk.references), quote=lambda n, p=pk.problem.id: f"{p}.{n[:40]}"))
         items += _grade_problem(pk, answers, budget)
     return SubmissionResult(items=tuple(items), notes=tuple(notes), **head)

@@ -92,24 +92,37 @@ class CourseResult:
     skipped: tuple[str, ...] = ()   # files in the folder that are not submissions
 
     @cached_property
-    def _claims(self) -> dict[str, tuple[str, ...]]:
-        """Student id -> the files that claim it, for ids claimed by more than one file (once)."""
-        files: dict[str, list[str]] = {}
+    def _groups(self) -> dict[str, tuple[SubmissionResult, ...]]:
+        """Identity (:func:`identity`) -> the results that claim it, in file order."""
+        groups: dict[str, list[SubmissionResult]] = {}
         for r in self.results:
             if r.student is not None:
-                files.setdefault(r.student, []).append(r.file)
-        return {s: tuple(f) for s, f in sorted(files.items()) if len(f) > 1}
+                groups.setdefault(identity(r.student), []).append(r)
+        return {k: tuple(v) for k, v in groups.items()}
+
+    @cached_property
+    def _claims(self) -> dict[str, tuple[SubmissionResult, ...]]:
+        """Identity -> its results, for identities claimed by more than one file."""
+        return {k: v for k, v in self._groups.items() if len(v) > 1}
+
+    def claimants(self) -> dict[str, tuple[SubmissionResult, ...]]:
+        """The student id (as its first file in sorted order writes it) -> every result claiming it:
+        ids that differ only in case or spaces are one student."""
+        named = {min(r.student for r in group): group for group in self._groups.values()}
+        return dict(sorted(named.items()))
 
     def duplicates(self) -> dict[str, tuple[str, ...]]:
-        """Student id -> the files that claim it, for ids claimed by more than one file."""
-        return dict(self._claims)
+        """Student id -> the files that claim it, for ids claimed by more than one file (ids
+        compared without regard to case or spaces: ``Carol`` and ``carol`` are one id)."""
+        return {student: tuple(r.file for r in group) for student, group in self.claimants().items()
+                if len(group) > 1}
 
     def exported(self) -> tuple[SubmissionResult, ...]:
         """The results that go to the gradebook, sorted by id: a file that could be graded, whose
         student id no other file claims.  (A broken file exports nothing rather than a 0 that
         would overwrite a grade entered by hand; the summary lists it.)"""
         keep = [r for r in self.results
-                if r.error is None and r.student is not None and r.student not in self._claims]
+                if r.error is None and r.student is not None and identity(r.student) not in self._claims]
         return tuple(sorted(keep, key=lambda r: r.student))
 
     def problems(self) -> tuple[SubmissionResult, ...]:
@@ -119,10 +132,10 @@ class CourseResult:
     def attention(self, r: SubmissionResult) -> list[str]:
         """Why a submission needs a person's attention (empty: it does not)."""
         why = [r.error] if r.error else []
-        claimed = self._claims.get(r.student or "", ())
+        claimed = self._claims.get(identity(r.student or ""), ())
         if len(claimed) > 1:
-            why.append(f"student id {r.student!r} is claimed by {len(claimed)} files "
-                       f"({', '.join(claimed)}); none is exported")
+            files = ", ".join(c.file if c.student == r.student else f"{c.file} as {c.student!r}" for c in claimed)
+            why.append(f"student id {r.student!r} is claimed by {len(claimed)} files ({files}); none is exported")
         if r.needs_review:
             why.append("an answer could not be checked automatically")
         return why + list(r.notes)
@@ -139,6 +152,15 @@ class CourseResult:
     def first_wrong_counts(self) -> Counter:
         """(problem, item) -> how many students went wrong first at that step."""
         return Counter((fw.problem, fw.item) for r in self.results if r.error is None for fw in r.first_wrong)
+
+
+def identity(student: str) -> str:
+    """What makes two student ids the same student: case and spaces do not count.
+
+    >>> identity("Carol") == identity("carol ") == identity("CAROL")
+    True
+    """
+    return "".join(student.split()).casefold()
 
 
 def rounded(points: Fraction) -> str:

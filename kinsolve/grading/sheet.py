@@ -166,6 +166,8 @@ def _load_problem(fields: dict, sheet_path: Path, where: Node) -> Problem:
         return loading._problem(node, inline, sheet_path)  # the loader's own validation, no file
     file_node = fields["file"]
     path = sheet_path.parent / file_node.string()
+    if path.suffix.lower() not in (".yaml", ".yml"):
+        raise file_node.error("a problem file is a .yaml or .yml file")
     if not path.is_file():
         raise file_node.error(f"no problem file {str(path)!r}")
     problems = loading.load_problems(path)

@@ -1,11 +1,17 @@
 """A student's submission file -> :class:`Submission`, whatever the file holds.
 
 Submissions are untrusted.  Reading one never raises: a file that cannot be used
-(missing, a link, too large, empty, binary, not UTF-8, broken YAML or JSON, no
-student id) becomes a Submission whose ``error`` says why, and the batch goes on.
-YAML goes through :mod:`kinsolve.yamlsource` (safe, no aliases, no duplicate
-keys); JSON through :mod:`json` with duplicate keys refused.  Values stay plain
-data here; they are parsed, with the whitelist parser, when they are graded.
+(missing, a link, several names, too large, empty, binary, not UTF-8, broken YAML or
+JSON, no valid student id) becomes a Submission whose ``error`` says why, and the batch
+goes on.  Files are opened without following links and checked on the opened
+descriptor before a bounded read (:func:`kinsolve.yamlsource.read_limited`).  YAML goes
+through :mod:`kinsolve.yamlsource` (safe, no aliases, no duplicate or complex keys);
+JSON through :mod:`json` with duplicate keys refused.  Values stay plain data here;
+they are parsed, with the whitelist parser, when they are graded.
+
+The student id is text, checked the same way whatever YAML or JSON made of it: the
+characters as written (``0x1F`` stays ``0x1F``, ``0123`` stays ``0123``; ``1:30``, which
+YAML reads as 90, is refused for its colon), never trimmed.
 
 A submission::
 
@@ -22,10 +28,9 @@ from __future__ import annotations
 import json
 import os
 import re
-import stat
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Iterable, Mapping
 
 from .. import yamlsource
 from ..errors import InputError
@@ -34,7 +39,10 @@ MAX_BYTES = 256_000
 SUFFIXES = (".yaml", ".yml", ".json")
 FIELDS = ("student", "name", "email", "answers")
 STUDENT_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+@-]{0,63}")
-_CONTROL_RE = re.compile(r"[\x00-\x1f\x7f]")
+NULL_TAG = "tag:yaml.org,2002:null"
+EMAIL_RE = re.compile(r"[A-Za-z0-9._%+-]+@[A-Za-z0-9-]+(\.[A-Za-z0-9-]+)+")
+MARKUP_CHARACTERS = set("<>[]{}|`\\")   # no name has them; markup and links need them
+MAX_LISTED = 5          # names a note lists before "and N more"
 
 
 @dataclass(frozen=True)
@@ -50,40 +58,62 @@ class Submission:
     error: str | None = None
 
 
+def short(text: str, limit: int = 300) -> str:
+    """One line of at most ``limit`` characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 1] + "…"
+
+
+def quoted(name: Any) -> str:
+    """A name from a file, for a message: ``repr``, at most 40 characters."""
+    text = repr(str(name))
+    return text if len(text) <= 40 else text[:36] + "...'"
+
+
+def names_note(what: str, names: Iterable[Any], tail: str, quote=quoted) -> str:
+    """One note for every name of a kind: "unknown items 'a', 'b', … (12 in all) ignored; …"."""
+    names = list(names)
+    shown = ", ".join(quote(n) for n in names[:MAX_LISTED])
+    if len(names) > MAX_LISTED:
+        shown += f", … ({len(names)} in all)"
+    return f"{what}{'s' if len(names) > 1 else ''} {shown} ignored; {tail}"
+
+
 def _refuse(file: str, why: str, **known) -> Submission:
     """A submission that cannot be graded; ``why`` is made one line of at most 300 characters."""
-    why = " ".join(why.split())
-    return Submission(file, error=why if len(why) <= 300 else why[:299] + "…", **known)
+    return Submission(file, error=short(why), **known)
 
 
 def _read_bytes(path: Path) -> bytes | str:
-    """The file's bytes, or the reason it cannot be used."""
+    """The file's bytes, or the reason it cannot be used (a link, several names, too large ...)."""
     try:
-        info = path.lstat()
-    except OSError as exc:
-        return f"cannot read: {exc.strerror or exc}"
-    if stat.S_ISLNK(info.st_mode):
-        return "is a symbolic link; links are not followed"
-    if not stat.S_ISREG(info.st_mode):
-        return "is not a regular file"
-    if info.st_size > MAX_BYTES:
-        return f"file of {info.st_size} bytes is larger than the limit of {MAX_BYTES // 1000} kB"
-    try:
-        with open(path, "rb") as handle:
-            return handle.read(MAX_BYTES + 1)
-    except OSError as exc:
-        return f"cannot read: {exc.strerror or exc}"
+        return yamlsource.read_limited(path, MAX_BYTES, single_link=True)
+    except InputError as exc:
+        return exc.what
+
+
+class _JsonFloat(float):
+    """A JSON number with a fraction or exponent, remembering its text (an id ``1e3`` stays ``1e3``)."""
+
+    def __new__(cls, text: str) -> "_JsonFloat":
+        value = super().__new__(cls, text)
+        value.text = text
+        return value
+
+    def __repr__(self) -> str:
+        return float.__repr__(self)
 
 
 def _json(text: str, file: str) -> Any:
     def pairs(items):
-        keys = [k for k, _ in items]
-        duplicate = next((k for k in keys if keys.count(k) > 1), None)
-        if duplicate is not None:
-            raise InputError(f"duplicate key {duplicate!r}", file=file)
-        return dict(items)
+        found = dict(items)
+        if len(found) < len(items):            # a duplicate: find the first, in one pass
+            seen = set()
+            duplicate = next(k for k, _ in items if k in seen or seen.add(k))
+            raise InputError(f"duplicate key {quoted(duplicate)}", file=file)
+        return found
     try:
-        return json.loads(text, object_pairs_hook=pairs)
+        return json.loads(text, object_pairs_hook=pairs, parse_float=_JsonFloat)
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON: {exc.msg}", file=file, line=exc.lineno) from None
     except RecursionError:
@@ -104,33 +134,63 @@ def _decode(raw: bytes, file: str) -> tuple[str | None, str | None]:
         return None, f"not UTF-8 text (byte {raw[exc.start]:#04x} at offset {exc.start})"
 
 
-def _student_id(value: Any, source: yamlsource.Source | None, lines: list[str]) -> str:
-    """The id as written; a YAML number keeps its digits (``0123`` would read as octal 83)."""
+def _id_text(data: dict, source: yamlsource.Source | None) -> str | None:
+    """The id's characters as written: a YAML scalar's text whatever its type, a JSON value's."""
+    if source is not None and ("student",) in source.scalars:
+        tag, text = source.scalars[("student",)]
+        return None if tag == NULL_TAG else text
+    value = data.get("student")
     if value is None:
+        return None
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, _JsonFloat):
+        return value.text
+    if isinstance(value, (str, int)):
+        return str(value)
+    raise ValueError(f"'student' must be an id (text), got {yamlsource.describe(value)}")
+
+
+def _student_id(data: dict, source: yamlsource.Source | None) -> str:
+    ident = _id_text(data, source)
+    if ident is None:
         raise ValueError("missing field 'student' (the student's id)")
-    if isinstance(value, int) and not isinstance(value, bool) and source is not None:
-        line = source.line(("student",))
-        text = lines[line - 1] if line is not None and 0 < line <= len(lines) else ""
-        match = re.search(r"student\s*:\s*([0-9][0-9_]*)\s*(#.*)?$", text)
-        if match:
-            return match.group(1)
-    if isinstance(value, bool) or not isinstance(value, (str, int)):
-        raise ValueError(f"'student' must be an id (text), got {yamlsource.describe(value)}")
-    ident = str(value).strip()
     if not STUDENT_RE.fullmatch(ident):
-        shown = ident if len(ident) <= 40 else ident[:37] + "..."
-        raise ValueError(f"'student' id {shown!r} is not allowed: use up to 64 letters, digits "
-                         "and . _ - + @, starting with a letter or digit")
+        raise ValueError(f"'student' id {quoted(ident)} is not allowed: use up to 64 letters, digits "
+                         "and . _ - + @, starting with a letter or digit (no spaces)")
     return ident
 
 
-def _optional_text(data: dict, key: str, limit: int = 200) -> tuple[str, str | None]:
-    value = data.get(key)
+def _name(data: dict) -> tuple[str, str | None]:
+    """The optional name: one line of at most 200 characters, none of ``< > [ ] { } | ` \\``."""
+    value = data.get("name")
     if value is None:
         return "", None
-    if not isinstance(value, str) or _CONTROL_RE.search(value) or len(value) > limit:
-        return "", f"field {key!r} ignored: expected a line of text of at most {limit} characters"
+    if not isinstance(value, str) or not value.isprintable() or len(value) > 200 or MARKUP_CHARACTERS & set(value):
+        return "", ("field 'name' ignored: expected a line of text of at most 200 characters, without "
+                    "< > [ ] { } | ` \\")
     return value.strip(), None
+
+
+def _email(data: dict) -> tuple[str, str | None]:
+    """The optional email address: local@domain, ASCII, at most 254 characters."""
+    value = data.get("email")
+    if value is None:
+        return "", None
+    if not isinstance(value, str) or len(value) > 254 or not EMAIL_RE.fullmatch(value.strip()):
+        return "", "field 'email' ignored: expected an email address such as name@example.org"
+    return value.strip(), None
+
+
+def _answers(answers: dict) -> tuple[dict, list[str]]:
+    clean, refused = {}, []
+    for pid, items in answers.items():
+        if isinstance(items, dict):
+            clean[str(pid)] = {str(k): v for k, v in items.items()}
+        else:
+            refused.append(pid)
+    notes = [names_note("answers of problem", refused, "expected a mapping item -> value")] if refused else []
+    return clean, notes
 
 
 def parse_submission(text: str, file: str) -> Submission:
@@ -140,31 +200,28 @@ def parse_submission(text: str, file: str) -> Submission:
         if file.lower().endswith(".json"):
             data = _json(text, file)
         else:
-            source = yamlsource.loads(text, file)
+            source = yamlsource.loads(text, file, raw=(("student",),))
             data = source.data
     except InputError as exc:
         return _refuse(file, exc.what + (f" (line {exc.line})" if exc.line else ""))
     if not isinstance(data, dict):
-        return _refuse(file, f"expected a mapping with 'student' and 'answers', got {yamlsource.describe(data)}")
+        return _refuse(file, "expected a mapping with 'student' and 'answers', got "
+                       + yamlsource.describe(data, excerpt=False))
     try:
-        student = _student_id(data.get("student"), source, text.splitlines())
+        student = _student_id(data, source)
     except ValueError as exc:
         return _refuse(file, str(exc))
-    notes = [f"unknown field {k!r} ignored (fields: {', '.join(FIELDS)})" for k in data if k not in FIELDS]
-    name, note = _optional_text(data, "name")
-    email, note2 = _optional_text(data, "email", 254)
+    unknown = [k for k in data if k not in FIELDS]
+    notes = [names_note("unknown field", unknown, "the fields are: " + ", ".join(FIELDS))] if unknown else []
+    name, note = _name(data)
+    email, note2 = _email(data)
     notes += [n for n in (note, note2) if n]
     answers = data.get("answers")
     if not isinstance(answers, dict):
         return _refuse(file, f"'answers' must be a mapping problem -> item -> value, got "
                        f"{yamlsource.describe(answers)}", student=student, name=name, email=email,
                        notes=tuple(notes))
-    clean, problems = {}, []
-    for pid, items in answers.items():
-        if isinstance(items, dict):
-            clean[str(pid)] = {str(k): v for k, v in items.items()}
-        else:
-            problems.append(f"answers of problem {str(pid)[:40]!r} ignored: expected a mapping item -> value")
+    clean, problems = _answers(answers)
     return Submission(file, student, name, email, clean, tuple(notes + problems))
 
 
@@ -175,8 +232,6 @@ def read_submission(path: str | Path, display: str | None = None) -> Submission:
     raw = _read_bytes(path)
     if isinstance(raw, str):
         return _refuse(file, raw)
-    if len(raw) > MAX_BYTES:
-        return _refuse(file, f"file is larger than the limit of {MAX_BYTES // 1000} kB")
     text, why = _decode(raw, file)
     if text is None:
         return _refuse(file, why)
@@ -187,18 +242,25 @@ def find_submissions(root: Path) -> tuple[list[tuple[Path, str]], list[str]]:
     """Submission files under a folder, and the names of its other files.
 
     The folder is walked recursively without following links to folders; names that
-    start with a dot are skipped; both lists are sorted by the name relative to ``root``
-    (a link to a file is listed, and refused when read).
+    start with a dot are skipped; both lists are sorted by the name relative to ``root``.
+    A link (to a file or a folder) and a folder that cannot be read are listed with the
+    submissions, so that each is reported (as not read, and why) rather than passed over.
     """
     found, others = [], []
-    for folder, subfolders, names in os.walk(root, followlinks=False):
-        subfolders[:] = sorted(d for d in subfolders if not d.startswith("."))
-        for name in names:
+
+    def unreadable(error: OSError) -> None:
+        if error.filename and Path(error.filename) != root:
+            found.append((Path(error.filename), Path(error.filename).relative_to(root).as_posix()))
+
+    for folder, subfolders, names in os.walk(root, onerror=unreadable, followlinks=False):
+        links = [d for d in subfolders if os.path.islink(os.path.join(folder, d))]
+        subfolders[:] = sorted(d for d in subfolders if not d.startswith(".") and d not in links)
+        for name in names + [d for d in links if not d.startswith(".")]:
             if name.startswith("."):
                 continue
             path = Path(folder) / name
             relative = path.relative_to(root).as_posix()
-            if path.suffix.lower() in SUFFIXES:
+            if path.suffix.lower() in SUFFIXES or name in links:
                 found.append((path, relative))
             else:
                 others.append(relative)

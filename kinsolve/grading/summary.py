@@ -4,14 +4,16 @@ The distribution counts the students exported to the gradebook, in ten bins of e
 includes the full score).  Per item it counts each verdict; it lists where
 students first went wrong, and every submission that needs a person's attention.
 The picture is plain SVG written here (no plotting library, no dates inside), so
-a re-run produces the same bytes.
+a re-run produces the same bytes. Text goes out through :mod:`kinsolve.escape`: what came
+from a submission (file names, ids, the reasons that quote them) only in code spans.
 """
 from __future__ import annotations
 
 import statistics
 from fractions import Fraction
 
-from .feedback import code, plain
+from ..escape import markdown_text, xml_text
+from .feedback import code
 from .results import STATUSES, CourseResult, rounded
 from .sheet import Sheet
 
@@ -39,7 +41,7 @@ def score_svg(sheet: Sheet, course: CourseResult) -> str:
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" '
              'font-family="sans-serif" font-size="11">',
              f'<text x="{w // 2}" y="16" text-anchor="middle" font-size="13">'
-             f'{_xml(sheet.title)}: points of {rounded(sheet.points)} (students per bin)</text>',
+             f'{xml_text(sheet.title)}: points of {rounded(sheet.points)} (students per bin)</text>',
              f'<line x1="{left}" y1="{h - bottom}" x2="{left + BINS * bar}" y2="{h - bottom}" stroke="black"/>']
     for k, (low, high, count) in enumerate(bins):
         height = round((h - bottom - 40) * count / most)
@@ -54,10 +56,6 @@ def score_svg(sheet: Sheet, course: CourseResult) -> str:
     return "\n".join(parts) + "\n"
 
 
-def _xml(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
-
-
 def _overview(sheet: Sheet, course: CourseResult) -> list[str]:
     results = course.results
     unreadable = sum(1 for r in results if r.error is not None)
@@ -69,7 +67,7 @@ def _overview(sheet: Sheet, course: CourseResult) -> list[str]:
     if duplicates:
         line += f"; {len(duplicates)} student id{'s' if len(duplicates) != 1 else ''} claimed by several files " \
                 "(not exported)"
-    return [f"# {plain(sheet.title)} — summary", "", line + ".", ""]
+    return [f"# {markdown_text(sheet.title)} — summary", "", line + ".", ""]
 
 
 def _scores(sheet: Sheet, course: CourseResult) -> list[str]:
@@ -94,7 +92,7 @@ def _items(sheet: Sheet, course: CourseResult) -> list[str]:
     for p in sheet.problems:
         for item in p.items:
             c = counts.get((p.id, item.name), {})
-            lines.append(f"| {plain(p.id)} | `{item.name}` | {rounded(item.points)} | "
+            lines.append(f"| {markdown_text(p.id)} | {code(item.name)} | {rounded(item.points)} | "
                          + " | ".join(str(c.get(s, 0)) for s in STATUSES) + " |")
     first = course.first_wrong_counts()
     lines += ["", "## Where students first went wrong", ""]
@@ -102,12 +100,12 @@ def _items(sheet: Sheet, course: CourseResult) -> list[str]:
         return lines + ["Nobody went wrong.", ""]
     lines += ["| problem | step | students |", "|---|---|---:|"]
     for (pid, name), n in sorted(first.items(), key=lambda kv: (-kv[1], kv[0])):
-        lines.append(f"| {plain(pid)} | `{name}` | {n} |")
+        lines.append(f"| {markdown_text(pid)} | {code(name)} | {n} |")
     return lines + [""]
 
 
 def _attention(course: CourseResult) -> list[str]:
-    rows = [f"| {code(r.file)} | {code(r.student or '')} | {plain('; '.join(course.attention(r)))} |"
+    rows = [f"| {code(r.file)} | {code(r.student or '')} | {code('; '.join(course.attention(r)))} |"
             for r in course.problems()]
     lines = ["## Submissions that need attention", ""]
     if not rows:

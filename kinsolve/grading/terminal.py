@@ -1,4 +1,8 @@
-"""Grading in the terminal with rich: the course summary table and one student's result."""
+"""Grading in the terminal with rich: the course summary table and one student's result.
+
+Text is printed as rich ``Text`` (never read as markup) and goes through
+:func:`kinsolve.escape.terminal_text` first, so no escape sequence from a file reaches the
+terminal."""
 from __future__ import annotations
 
 from rich import box
@@ -6,6 +10,7 @@ from rich.console import Group
 from rich.table import Table
 from rich.text import Text
 
+from ..escape import terminal_text as shown
 from .feedback import verdict
 from .results import STATUSES, CourseResult, SubmissionResult, rounded
 from .sheet import Sheet
@@ -19,7 +24,7 @@ STYLES = {"correct": "green", "follow_through": "green", "partial": "yellow", "w
 def course_table(sheet: Sheet, course: CourseResult) -> Table:
     """Per item: how many submissions got each verdict."""
     counts = course.item_counts()
-    table = Table(title=Text(f"{sheet.title}: verdicts per item"), title_justify="left", box=box.SIMPLE_HEAD,
+    table = Table(title=Text(shown(f"{sheet.title}: verdicts per item")), title_justify="left", box=box.SIMPLE_HEAD,
                   padding=(0, 1), pad_edge=False)
     table.add_column("item", no_wrap=True)
     table.add_column("pts", justify="right")
@@ -28,7 +33,8 @@ def course_table(sheet: Sheet, course: CourseResult) -> Table:
     for p in sheet.problems:
         for item in p.items:
             c = counts.get((p.id, item.name), {})
-            table.add_row(Text(f"{p.id}.{item.name}"), rounded(item.points), *(str(c.get(s, 0)) for s in STATUSES))
+            table.add_row(Text(shown(f"{p.id}.{item.name}")), rounded(item.points),
+                          *(str(c.get(s, 0)) for s in STATUSES))
     return table
 
 
@@ -43,7 +49,7 @@ def course_overview(sheet: Sheet, course: CourseResult) -> Group:
     if attention:
         parts.append(Text(f"{len(attention)} submission(s) need attention (see summary.md):", style="yellow"))
         for r in attention[:10]:
-            parts.append(Text(f"  {r.file}: {course.attention(r)[0]}", style="yellow"))
+            parts.append(Text(shown(f"  {r.file}: {course.attention(r)[0]}"), style="yellow"))
         if len(attention) > 10:
             parts.append(Text(f"  … and {len(attention) - 10} more", style="yellow"))
     return Group(*parts)
@@ -52,21 +58,22 @@ def course_overview(sheet: Sheet, course: CourseResult) -> Group:
 def student_view(sheet: Sheet, r: SubmissionResult) -> Group:
     """One submission: each item's given value, expected value, verdict and points."""
     who = r.student or "unknown student"
-    head = Text.assemble((f"{sheet.title} — {who}", "bold"), f" ({r.name})" if r.name else "", f"  {r.file}")
+    head = Text.assemble((shown(f"{sheet.title} — {who}"), "bold"), shown(f" ({r.name})") if r.name else "",
+                         shown(f"  {r.file}"))
     if r.error is not None:
-        return Group(head, Text(f"not graded: {r.error}", style="bold red"))
+        return Group(head, Text(shown(f"not graded: {r.error}"), style="bold red"))
     table = Table(show_lines=False)
     for name, kw in (("item", {}), ("given", {"overflow": "fold"}), ("expected", {"overflow": "fold"}),
                      ("verdict", {"overflow": "fold"}), ("points", {"justify": "right"})):
         table.add_column(name, **kw)
     for item in r.items:
-        table.add_row(Text(f"{item.problem}.{item.item}"), Text(item.given), Text(item.expected),
-                      Text(verdict(item), style=STYLES[item.status]),
+        table.add_row(Text(shown(f"{item.problem}.{item.item}")), Text(shown(item.given)), Text(shown(item.expected)),
+                      Text(shown(verdict(item)), style=STYLES[item.status]),
                       f"{rounded(item.points)} / {rounded(item.max_points)}")
     parts: list = [head, table, Text(f"total {rounded(r.total)} / {rounded(sheet.points)} points", style="bold")]
     for fw in r.first_wrong:
-        parts.append(Text(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}); correct: {fw.expected}",
+        parts.append(Text(shown(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}); correct: {fw.expected}"),
                           style="yellow"))
     for note in r.notes:
-        parts.append(Text(f"note: {note}", style="yellow"))
+        parts.append(Text(shown(f"note: {note}"), style="yellow"))
     return Group(*parts)
