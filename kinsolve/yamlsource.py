@@ -220,6 +220,8 @@ def read_limited(path: str | Path, limit: int, *, single_link: bool = False) -> 
         fd = os.open(path, flags)
     except FileNotFoundError:
         raise InputError("no such file", file=file) from None
+    except ValueError:                   # a NUL character in the name
+        raise InputError("no such file (the name holds a NUL character)", file=file) from None
     except OSError as exc:
         if exc.errno in (errno.ELOOP, getattr(errno, "EMLINK", -1), getattr(errno, "EFTYPE", -1)):
             raise InputError("is a symbolic link; links are not followed (name the file it points to)",

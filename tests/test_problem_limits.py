@@ -111,3 +111,11 @@ def test_control_characters_from_files_and_names_never_reach_the_terminal(tmp_pa
     missing = run("statics", tmp_path / "gone\x1b[2J\u202e.yaml")
     assert missing.exit_code == 2 and "\x1b" not in missing.output and "\u202e" not in missing.output
     assert "gone\\x1b[2J\\u202e.yaml" in missing.output
+
+
+def test_a_name_no_file_can_have_is_a_message():
+    from kinsolve.errors import InputError
+    from kinsolve.yamlsource import load
+    with pytest.raises(InputError, match="NUL character"):
+        load("a\x00b.yaml")
+
