@@ -1,8 +1,8 @@
 """YAML files read safely, with the line of every value kept for error messages.
 
-Files are opened without following a symbolic link, checked to be regular files no
-larger than the limit on the opened descriptor (``fstat``) and read with a bounded read,
-so a huge or sparse file, a pipe or a device is refused before anything is read.
+Files are checked to be regular files no larger than the limit on the opened descriptor (``fstat``) and read with a bounded read,
+so a huge or sparse file, a pipe or a device is refused before anything is read;
+untrusted files (submissions) are also opened without following a symbolic link.
 ``yaml.safe_load`` constructs only plain data (no Python objects); a second,
 equally safe pass over the node tree records where each value stands, so that
 an error can name the file, the field and the line.  Duplicate keys, which
@@ -202,17 +202,20 @@ class _Walk:
                 line = item.end_mark.line + 1
 
 
-def read_limited(path: str | Path, limit: int, *, single_link: bool = False) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes, opened without following a link.
+def read_limited(path: str | Path, limit: int, *, follow_links: bool = False,
+                 single_link: bool = False) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes.
 
+    Untrusted files (submissions) are opened without following a symbolic link; a file
+    the user named (a problem, ``robots.yaml``, a sheet) may be one (``follow_links``).
     The checks run on the opened descriptor (``fstat``), before anything is read, and the
     read itself stops after ``limit + 1`` bytes (a file that grows meanwhile). With
     ``single_link``, a file with several names (hard links) is refused as well. A pipe is
     opened without blocking and refused. Every failure is an InputError naming the file.
     """
     file = str(path)
-    nofollow = getattr(os, "O_NOFOLLOW", 0)
-    if not nofollow and os.path.islink(path):
+    nofollow = 0 if follow_links else getattr(os, "O_NOFOLLOW", 0)
+    if not follow_links and not nofollow and os.path.islink(path):
         raise InputError("is a symbolic link; links are not followed (name the file it points to)", file=file)
     flags = os.O_RDONLY | nofollow | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) \
         | getattr(os, "O_BINARY", 0)
@@ -257,10 +260,10 @@ def read_limited(path: str | Path, limit: int, *, single_link: bool = False) -> 
 
 
 def load(path: str | Path) -> Source:
-    """Read and parse a YAML file safely (:func:`read_limited`, :func:`loads`); every failure is an
-    InputError naming the file."""
+    """Read and parse a YAML file the user named safely (:func:`read_limited`, :func:`loads`);
+    every failure is an InputError naming the file."""
     file = str(path)
-    raw = read_limited(path, MAX_FILE_BYTES)
+    raw = read_limited(path, MAX_FILE_BYTES, follow_links=True)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

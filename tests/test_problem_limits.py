@@ -78,13 +78,20 @@ def test_a_pipe_is_refused_without_being_opened_for_reading(tmp_path):
     assert proc.returncode == 2 and "not a regular file" in proc.stderr
 
 
-def test_links_are_not_followed(tmp_path):
+def test_a_problem_file_the_user_names_may_be_a_link(tmp_path):
     (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
     (tmp_path / "real.yaml").write_text((ROOT / "problems/p01.yaml").read_text())
     (tmp_path / "link.yaml").symlink_to(tmp_path / "real.yaml")
     assert run("statics", tmp_path / "real.yaml").exit_code == 0
     result = run("statics", tmp_path / "link.yaml")
-    assert result.exit_code == 2 and "is a symbolic link" in result.output
+    assert result.exit_code == 0 and "18.7071" in result.output
+
+
+def test_a_link_to_something_that_is_not_a_file_is_refused(tmp_path):
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "link.yaml").symlink_to(tmp_path / "folder")
+    result = run("statics", tmp_path / "link.yaml")
+    assert result.exit_code == 2 and "not a file" in result.output
 
 
 @pytest.mark.parametrize("content", [
