@@ -49,6 +49,8 @@ def build(robot: Robot) -> tuple["pin.Model", int]:
         if not link.movable:
             pending = pending * sympy.Matrix(link.T).subs(values)
             continue
+        if link.rate_scale != 1:
+            raise ValueError(f"row {link.index}: only joint fields q + c are modelled here, not k*q + c")
         A, kind, B = _split(row, link.q, robot.convention.name)
         parent = model.addJoint(parent, kind, _se3(pending * A, values), f"joint{link.index}")
         pending = B

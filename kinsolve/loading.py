@@ -18,7 +18,7 @@ from sympy import ImmutableMatrix
 from . import yamlsource
 from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
-from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_variable
+from .model import CONVENTIONS, JOINT_TYPES, DHRow, JointFieldError, Robot, joint_variable, rate_scale
 from .problem import Expected, Problem, Tolerance, Tool, Wrench
 from .tasks import SOLVER_SYMBOLS, TASKS
 from .yamlsource import Node
@@ -95,6 +95,13 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) ->
     if q is not None and q not in values[own].free_symbols:
         raise fields[own].error(f"row {index} is {joint}: this field must contain its joint variable "
                                 f"{q.name} (optionally with an offset, e.g. '{q.name} - 90 deg')")
+    if q is not None:
+        try:
+            rate_scale(values[own], q)
+        except JointFieldError as exc:
+            raise fields[own].error(f"row {index} is {joint}: {exc.what}; write its {own} as k*{q.name} + c "
+                                    f"with a non-zero number k and a constant c (e.g. '{q.name}', "
+                                    f"'-{q.name}', '2*{q.name} + 90 deg')") from None
     return DHRow(joint, **values)
 
 

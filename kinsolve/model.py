@@ -8,7 +8,11 @@ convention-free form, so the algorithms never ask which convention they run on:
   ($i$ in the modified convention, $i-1$ in the standard one);
 * ``axis`` -- that axis expressed in frame $i$;
 * ``lever`` -- the vector from a point of the axis to the origin of frame $i$,
-  expressed in frame $i$ (zero in the modified convention).
+  expressed in frame $i$ (zero in the modified convention);
+* ``rate_scale`` -- $k$ of the joint field $\theta_i = k\,q_i + c$ (or $d_i = k\,q_i + c$):
+  the joint turns (or slides) at $k\dot q_i$, and its torque is $k$ times the moment
+  (or force) about its axis.  Anything not affine in $q_i$ is refused
+  (:class:`JointFieldError`).
 
 >>> import sympy
 >>> t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
@@ -129,6 +133,7 @@ class Link:
     axis_frame: int
     axis: ImmutableMatrix
     lever: ImmutableMatrix
+    rate_scale: sympy.Expr = sympy.Integer(1)
 
     @property
     def R(self) -> ImmutableMatrix:
@@ -156,7 +161,61 @@ def joint_rate(q: sympy.Symbol) -> sympy.Symbol:
     return sympy.Symbol(f"d{q.name}")
 
 
-def _resolve(index: int, row: DHRow, convention: Convention) -> Link:
+class JointFieldError(ValueError):
+    r"""A DH row whose joint variable is not $k\,q + c$ in its own field, or stands elsewhere.
+
+    ``field`` names the row's field at fault (theta, d, a, alpha).
+    """
+
+    def __init__(self, what: str, field: str = ""):
+        super().__init__(what)
+        self.what = what
+        self.field = field
+
+
+JOINT_FIELDS = {"revolute": "theta", "prismatic": "d"}
+
+
+def rate_scale(expr: sympy.Expr, q: sympy.Symbol) -> sympy.Expr:
+    r"""$k$ of a joint field $k\,q + c$: a number, not zero, free of $q$.
+
+    >>> t2 = sympy.Symbol("theta2")
+    >>> rate_scale(-t2 + sympy.pi / 2, t2), rate_scale(2 * t2, t2)
+    (-1, 2)
+    >>> rate_scale(t2 ** 2, t2)
+    Traceback (most recent call last):
+    ...
+    kinsolve.model.JointFieldError: theta2**2 is not of the form k*theta2 + c
+    """
+    k = sympy.diff(expr, q)
+    if k.has(q):
+        raise JointFieldError(f"{sympy.sstr(expr)} is not of the form k*{q} + c")
+    if k.free_symbols:
+        raise JointFieldError(f"the coefficient k of {q} is {sympy.sstr(k)}; it must be a number")
+    if k == 0:
+        raise JointFieldError(f"it does not depend on {q}")
+    return k
+
+
+def _check_fields(row: DHRow, q: sympy.Symbol | None, others: frozenset) -> sympy.Expr:
+    """The row's rate scale, after checking that only its own field holds its own variable."""
+    own = JOINT_FIELDS.get(row.joint)
+    for name in ("theta", "d", "a", "alpha"):
+        value = getattr(row, name)
+        foreign = sorted(s.name for s in value.free_symbols & others)
+        if foreign:
+            raise JointFieldError(f"{', '.join(foreign)} is another row's joint variable", name)
+        if q is not None and name != own and value.has(q):
+            raise JointFieldError(f"the joint variable {q} belongs in the {own} field", name)
+    if q is None:
+        return sympy.Integer(1)
+    try:
+        return rate_scale(getattr(row, own), q)
+    except JointFieldError as exc:
+        raise JointFieldError(exc.what, own) from None
+
+
+def _resolve(index: int, row: DHRow, convention: Convention, k: sympy.Expr) -> Link:
     T = ImmutableMatrix(compact_matrix(convention.link_transform(row.theta, row.d, row.a, row.alpha)))
     R, P = T[:3, :3], T[:3, 3]
     if convention.axis_offset == 0:
@@ -165,7 +224,7 @@ def _resolve(index: int, row: DHRow, convention: Convention) -> Link:
         axis = ImmutableMatrix(compact_matrix(R.T * Z))
         lever = ImmutableMatrix(compact_matrix(R.T * P))
     return Link(index, row.joint, joint_variable(index, row.joint), T,
-                index - convention.axis_offset, axis, lever)
+                index - convention.axis_offset, axis, lever, k)
 
 
 @dataclass(frozen=True)
@@ -187,8 +246,17 @@ class Robot:
                   source: str = "") -> "Robot":
         conv = CONVENTIONS[convention]
         rows = tuple(rows)
-        links = tuple(_resolve(i, row, conv) for i, row in enumerate(rows, start=1))
-        variables = {link.q for link in links if link.q is not None}
+        variables = {q for i, row in enumerate(rows, start=1)
+                     for q in [joint_variable(i, row.joint)] if q is not None}
+        links = []
+        for i, row in enumerate(rows, start=1):
+            q = joint_variable(i, row.joint)
+            try:
+                k = _check_fields(row, q, frozenset(variables - {q}))
+            except JointFieldError as exc:
+                raise JointFieldError(f"row {i}, field {exc.field}: {exc.what}", exc.field) from None
+            links.append(_resolve(i, row, conv, k))
+        links = tuple(links)
         free = set().union(*(r.theta.free_symbols | r.d.free_symbols | r.a.free_symbols
                              | r.alpha.free_symbols for r in rows)) - variables
         return cls(name, title or name, conv, rows, links,

@@ -181,6 +181,20 @@ def frame_label(symbol: str, frame: int | str, index: int | str | None = None) -
     return tex, txt
 
 
+def coefficient(k) -> tuple[str, str]:
+    r"""A number written in front of a quantity, as (LaTeX, text): nothing for 1, a sign for -1.
+
+    >>> coefficient(1), coefficient(-1), coefficient(2), coefficient(sympy.Rational(-1, 2))
+    (('', ''), ('-', '-'), ('2\\,', '2·'), ('- \\frac{1}{2}\\,', '-1/2·'))
+    """
+    k = sympy.sympify(k)
+    if k == 1:
+        return "", ""
+    if k == -1:
+        return "-", "-"
+    return latex(k) + r"\,", text(k) + "·"
+
+
 def angle_text(angle) -> str:
     """An angle for display: constant multiples of pi in degrees (``90°``), else as text.
 

@@ -32,15 +32,17 @@ def _t(x=0.0, y=0.0, z=0.0):
     return m
 
 
-def numeric_frames(rows, convention, q):
-    """[0T0, 0T1, ..., 0Tn] for rows of floats (joint, theta, d, a, alpha); q fills the joint fields."""
+def numeric_frames(rows, convention, q, scales=None):
+    """[0T0, 0T1, ..., 0Tn] for rows of floats (joint, theta, d, a, alpha); q fills the joint fields,
+    each as scale * q + the row's value (``scales``: one per row, default 1)."""
     frames = [np.eye(4)]
     k = 0
-    for joint, theta, d, a, alpha in rows:
+    for i, (joint, theta, d, a, alpha) in enumerate(rows):
+        scale = 1.0 if scales is None else float(scales[i])
         if joint == "revolute":
-            theta = theta + q[k]
+            theta = theta + scale * q[k]
         if joint == "prismatic":
-            d = d + q[k]
+            d = d + scale * q[k]
         k += joint != "fixed"
         if convention == "standard":
             link = _rz(theta) @ _t(z=d) @ _t(x=a) @ _rx(alpha)
@@ -50,18 +52,20 @@ def numeric_frames(rows, convention, q):
     return frames
 
 
-def numeric_jacobian(rows, convention, q, frame=None, h=1e-6):
-    """6xn base-frame Jacobian of the origin of ``frame`` (default: the last), rows (v, ω)."""
+def numeric_jacobian(rows, convention, q, frame=None, h=1e-6, scales=None, point=None):
+    """6xn base-frame Jacobian of the origin of ``frame`` (default: the last), rows (v, ω);
+    with ``point`` (coordinates in that frame), of that point fixed to the frame instead."""
     q = np.asarray(q, dtype=float)
     frame = len(rows) if frame is None else frame
+    local = np.r_[np.zeros(3) if point is None else np.asarray(point, dtype=float).ravel(), 1.0]
     J = np.zeros((6, len(q)))
-    R = numeric_frames(rows, convention, q)[frame][:3, :3]
+    R = numeric_frames(rows, convention, q, scales)[frame][:3, :3]
     for j in range(len(q)):
         dq = np.zeros(len(q))
         dq[j] = h
-        Tp = numeric_frames(rows, convention, q + dq)[frame]
-        Tm = numeric_frames(rows, convention, q - dq)[frame]
-        J[:3, j] = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
+        Tp = numeric_frames(rows, convention, q + dq, scales)[frame]
+        Tm = numeric_frames(rows, convention, q - dq, scales)[frame]
+        J[:3, j] = ((Tp @ local)[:3] - (Tm @ local)[:3]) / (2 * h)
         W = (Tp[:3, :3] - Tm[:3, :3]) / (2 * h) @ R.T
         J[3:, j] = (W[2, 1] - W[1, 2]) / 2, (W[0, 2] - W[2, 0]) / 2, (W[1, 0] - W[0, 1]) / 2
     return J
@@ -82,14 +86,16 @@ def random_rows(rng: random.Random, n: int, *, prismatic=True, fixed=False):
     return rows
 
 
-def robot_from(rows, convention, name="random"):
-    """A kinsolve Robot from random_rows (joint variables added to their fields)."""
+def robot_from(rows, convention, name="random", scales=None):
+    """A kinsolve Robot from random_rows (joint variables added to their fields, times ``scales``:
+    one number per row, default 1)."""
     from kinsolve.model import DHRow, Robot, joint_variable
     dh = []
     for i, (joint, theta, d, a, alpha) in enumerate(rows, start=1):
         q = joint_variable(i, joint)
-        dh.append(DHRow(joint, theta + q if joint == "revolute" else theta,
-                        d + q if joint == "prismatic" else d, a, alpha))
+        kq = q * (1 if scales is None else scales[i - 1]) if q is not None else 0
+        dh.append(DHRow(joint, theta + kq if joint == "revolute" else theta,
+                        d + kq if joint == "prismatic" else d, a, alpha))
     return Robot.from_rows(name, convention, dh)
 
 
@@ -97,6 +103,45 @@ def float_rows(rows):
     return [(j, float(t), float(d), float(a), float(al)) for j, t, d, a, al in rows]
 
 
+def float_table(robot):
+    """A robot's DH table as float rows for the functions above: the numbers of its table (joint
+    variables at 0, its parameter values) -- data only, none of kinsolve's kinematics."""
+    zero = {**{q: 0 for q in robot.joint_variables}, **robot.parameter_values}
+    return [(r.joint, *(float(getattr(r, f).xreplace(zero)) for f in ("theta", "d", "a", "alpha"))) for r in robot.rows]
+
+
 @pytest.fixture
 def root() -> Path:
     return ROOT
+
+
+def fold_kind(rows, convention, q0, selected, frame=None, point=None, eps=1e-3, tol=1e-5):
+    """'boundary' or 'interior' of a singular configuration ``q0``, from the FK above alone.
+
+    ``selected`` are row indices 0..5 of the base-frame Jacobian (v, ω) of ``point`` on ``frame``.
+    $u$: the lost direction (left null vector of the selected rows), its translational part in
+    base axes; $K$: the joint motions the selected rows do not see. A fold (the boundary) when
+    $u\\cdot p$ curves to one side only along $K$ (second differences of the position), else interior.
+    """
+    q0 = np.asarray(q0, dtype=float)
+    J = numeric_jacobian(rows, convention, q0, frame=frame, point=point)[list(selected)]
+    U, S, Vt = np.linalg.svd(J)
+    u = U[:, -1]
+    u_v = np.zeros(3)
+    for index, row in enumerate(selected):
+        if row < 3:
+            u_v[row] = u[index]
+    if np.linalg.norm(u_v) < 1e-6:
+        return "interior"
+    S = np.concatenate([S, np.zeros(len(q0) - len(S))])
+    K = Vt.T[:, S < 1e-6 * S.max()]
+    local = np.r_[np.zeros(3) if point is None else np.asarray(point, dtype=float), 1.0]
+
+    def phi(x):
+        return u_v @ (numeric_frames(rows, convention, x)[len(rows) if frame is None else frame] @ local)[:3]
+
+    H = np.array([[(phi(q0 + eps * (a + b)) - phi(q0 + eps * (a - b)) - phi(q0 - eps * (a - b))
+                    + phi(q0 - eps * (a + b))) / (4 * eps * eps) for b in K.T] for a in K.T])
+    eig = np.linalg.eigvalsh((H + H.T) / 2)
+    one_sided = (eig.min() > -tol and eig.max() > tol) or (eig.max() < tol and eig.min() < -tol)
+    return "boundary" if one_sided else "interior"

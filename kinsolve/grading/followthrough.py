@@ -32,7 +32,8 @@ __all__ = ["Relation", "statics_relations", "apply", "consistent"]
 @dataclass(frozen=True)
 class Relation:
     """``output`` from ``inputs`` by ``kind``: rotate (R·a), moment (R·a + P × b), moment_next
-    (R·a + P × R·b), or pick (rows ``rows`` of the inputs, (input index, row) pairs; -1: zero)."""
+    (R·a + P × R·b), or pick (rows ``rows`` of the inputs, (input index, row) pairs; -1: zero),
+    each picked row times its entry of ``scales`` when given (a joint's rate scale k: τ = k·n·ẑ)."""
 
     output: str
     inputs: tuple[str, ...]
@@ -40,6 +41,7 @@ class Relation:
     R: Values | None = None
     P: Values | None = None
     rows: tuple[tuple[int, int], ...] = ()
+    scales: tuple[float, ...] = ()
 
 
 def _link_values(problem: Problem, i: int, env, env_config, size) -> tuple[Values, Values]:
@@ -62,19 +64,21 @@ def statics_relations(problem: Problem, derivation: Derivation, env: Mapping, en
                 Relation(f"n_{i}", (f"n_{j}", f"f_{i}"), "moment", R, P),
                 Relation(f"n_{i}", (f"n_{j}", f"f_{j}"), "moment_next", R, P)])
     torques, from_joints = [], []
-    for link in problem.robot.joints:
+    scales = tuple(float(link.rate_scale) for link in problem.robot.joints)
+    for link, k in zip(problem.robot.joints, scales):
         source = f"{'n' if link.joint == 'revolute' else 'f'}_{link.axis_frame}"
         torque = f"tau_{link.index}"
         if source in names and torque in names:
-            relations.setdefault(torque, []).append(Relation(torque, (source,), "pick", rows=((0, 2),)))
+            relations.setdefault(torque, []).append(Relation(torque, (source,), "pick", rows=((0, 2),),
+                                                             scales=(k,)))
         torques.append(source if source in names else None)
         from_joints.append(torque if torque in names else None)
     if "tau" in names:
-        for sources, row in ((torques, 2), (from_joints, 0)):
+        for sources, row, scaled in ((torques, 2, scales), (from_joints, 0, ())):
             inputs = tuple(dict.fromkeys(s for s in sources if s))
             rows = tuple((inputs.index(s), row) if s else (-1, 0) for s in sources)
             if inputs:
-                relations.setdefault("tau", []).append(Relation("tau", inputs, "pick", rows=rows))
+                relations.setdefault("tau", []).append(Relation("tau", inputs, "pick", rows=rows, scales=scaled))
     for axis in ("force", "moment"):
         z, whole = f"tool_{axis}_z", f"tool_{axis}"
         if z in names and whole in names:
@@ -94,7 +98,9 @@ def _combine(relation: Relation, inputs: list[np.ndarray | None], points: bool) 
     if relation.kind == "pick":
         template = inputs[0]
         zero = np.zeros_like(template[0:1, 0:1])
-        return np.concatenate([zero if k < 0 else inputs[k][r:r + 1, 0:1] for k, r in relation.rows])
+        scales = relation.scales or (1.0,) * len(relation.rows)
+        return np.concatenate([zero if k < 0 else scale * inputs[k][r:r + 1, 0:1]
+                               for (k, r), scale in zip(relation.rows, scales)])
     R = relation.R.points if points else relation.R.config
     if relation.kind == "rotate":
         return _product(R, inputs[0], points)

@@ -6,8 +6,9 @@ $$ {}^if_i = {}^i_{i+1}R\,{}^{i+1}f_{i+1}, \qquad
    {}^in_i = {}^i_{i+1}R\,{}^{i+1}n_{i+1} + {}^iP_{i+1}\times{}^if_i $$
 
 and the torque of joint $j$ is the moment about its axis, the $z$ axis of its
-``axis_frame`` $a$: $\tau_j = {}^an_a\cdot\hat z$ (revolute) or
-$\tau_j = {}^af_a\cdot\hat z$ (prismatic).  Sign: ``f, n`` is the wrench the
+``axis_frame`` $a$: $\tau_j = k_j\,{}^an_a\cdot\hat z$ (revolute) or
+$\tau_j = k_j\,{}^af_a\cdot\hat z$ (prismatic), with $k_j$ the joint's ``rate_scale``
+(its field is $k_jq_j + c$; usually $k_j = 1$).  Sign: ``f, n`` is the wrench the
 robot exerts on its environment (what a wrist sensor reports); then
 $\tau = J^T\mathcal F$, the torques the joints must supply to hold it.
 """
@@ -18,7 +19,7 @@ from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
 from ..model import Robot
-from ..notation import SUBSCRIPT, frame_label
+from ..notation import SUBSCRIPT, coefficient, frame_label
 from ..problem import Problem, Tool
 from ..simplify import compact_matrix
 
@@ -55,7 +56,7 @@ def joint_torques(robot: Robot, frame: int, wrenches: dict[int, tuple]) -> Immut
             tau.append(sympy.Integer(0))
         else:
             f, n = wrenches[link.axis_frame]
-            tau.append((n if link.joint == "revolute" else f)[2])
+            tau.append(link.rate_scale * (n if link.joint == "revolute" else f)[2])
     return ImmutableMatrix(tau)
 
 
@@ -85,8 +86,9 @@ def _recursion_formulas(i: int, offset: str) -> tuple[Formula, Formula]:
 def _torque_formula(link) -> Formula:
     a, j = link.axis_frame, link.index
     q = "n" if link.joint == "revolute" else "f"
-    return Formula(rf"\tau_{{{j}}} = {{}}^{{{a}}}{q}_{{{a}}}\cdot{{}}^{{{a}}}\hat z_{{{a}}}",
-                   f"τ{str(j).translate(SUBSCRIPT)} = {frame_label(q, a)[1]} · ẑ")
+    k_tex, k_txt = coefficient(link.rate_scale)
+    return Formula(rf"\tau_{{{j}}} = {k_tex}{{}}^{{{a}}}{q}_{{{a}}}\cdot{{}}^{{{a}}}\hat z_{{{a}}}",
+                   f"τ{str(j).translate(SUBSCRIPT)} = {k_txt}{frame_label(q, a)[1]} · ẑ")
 
 
 GIVEN = Formula("given", "given")

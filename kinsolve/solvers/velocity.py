@@ -101,11 +101,11 @@ def propagate_velocity(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO,
         new_omega = Rt * omega
         new_v = Rt * (v + omega.cross(link.P))
         if link.joint == "revolute":
-            rate = rates[link.q]
+            rate = link.rate_scale * rates[link.q]
             new_omega = new_omega + rate * link.axis
             new_v = new_v + rate * link.axis.cross(link.lever)
         elif link.joint == "prismatic":
-            new_v = new_v + rates[link.q] * link.axis
+            new_v = new_v + link.rate_scale * rates[link.q] * link.axis
         twists[link.index] = (compact_matrix(new_omega, collect_on), compact_matrix(new_v, collect_on))
     return twists
 
