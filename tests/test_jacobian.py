@@ -1,5 +1,6 @@
 """Velocities and Jacobians: the seeds' results, three methods against each other, and
 finite differences of an independent forward kinematics."""
+import json
 import random
 
 import numpy as np
@@ -8,9 +9,9 @@ import sympy
 
 from kinsolve.loading import load_problem
 from kinsolve.problem import Problem, Tool
-from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, change_frame, solve_jacobian
+from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
-from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, robot_from
+from tests.conftest import ROOT, float_rows, float_table, numeric_frames, numeric_jacobian, robot_from
 
 c, s = sympy.cos, sympy.sin
 
@@ -143,11 +144,59 @@ def test_tool_point_jacobian(convention):
     np.testing.assert_allclose(numeric[3:], numeric_jacobian(float_rows(rows), convention, q)[3:], atol=1e-6)
 
 
-def test_frame_change_round_trips():
-    rng = random.Random(3)
-    a, b = sympy.Rational(rng.randint(1, 9), 10), sympy.Rational(rng.randint(1, 9), 10)
-    R = sympy.Matrix(sympy.rot_axis3(a) * sympy.rot_axis2(b))
-    J = sympy.Matrix(6, 3, lambda i, j: sympy.Rational(rng.randint(-9, 9), 7))
-    there = change_frame(J, R)
-    assert _zero(change_frame(there, R.T) - J)
-    assert not _zero(there - J)
+# --- a tool on an inner frame: only the joints before it move the tool ----------------------------
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("k", [1, 2])
+def test_tool_on_an_inner_frame_moves_with_the_joints_before_it_only(convention, k):
+    rows = [("revolute", 0, sympy.Rational(1, 2), 1, sympy.pi / 2), ("prismatic", 0, 0, sympy.Rational(3, 10), 0),
+            ("revolute", 0, 0, 1, -sympy.pi / 2), ("revolute", 0, sympy.Rational(1, 5), 1, 0)]
+    robot = robot_from(rows, convention)
+    P = sympy.ImmutableMatrix([sympy.Rational(1, 2), sympy.Rational(-1, 4), 1])
+    tool = Tool(k, P, sympy.ImmutableMatrix(sympy.rot_axis1(sympy.pi / 2)))
+    q = np.array([0.4, -0.3, 1.1, -0.6])
+    expected = numeric_jacobian(float_rows(rows), convention, q, frame=k, point=[float(x) for x in P])
+    assert np.abs(expected[:, k:]).max() < 1e-9          # the reference: joints beyond frame k do nothing
+    for frame in (0, 3):
+        R = numeric_frames(float_rows(rows), convention, q)[frame][:3, :3]
+        for method in (by_geometry, by_velocity, by_force):
+            J, _ = method(robot, frame, tool, {})
+            numeric = np.array(J.xreplace(dict(zip(robot.joint_variables, q))).evalf(), dtype=float)
+            np.testing.assert_allclose(numeric, np.vstack([R.T @ expected[:3], R.T @ expected[3:]]), atol=1e-6,
+                                       err_msg=f"{method.__name__}, frame {frame}")
+
+
+def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
+    """The geometric method's ωz row is [1, 0] (joint 2 lies beyond frame 1) and all methods agree."""
+    from typer.testing import CliRunner
+
+    from kinsolve.cli import app
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "p.yaml").write_text("robot: planar_2r\ntask: jacobian\ntool: {frame: 1, position: [0.5, 0, 0]}\n")
+    for method in ("geometric", "all"):
+        result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", method, "--json"])
+        assert result.exit_code == 0, result.output
+        J = json.loads(result.output)["result"]["J"]["expression"]
+        assert J[5] == ["1", "0"]
+    q = [0.8, -1.3]
+    reference = numeric_jacobian([("revolute", 0, 0, 1.0, 0), ("revolute", 0, 0, 1.0, 0)], "standard", q,
+                                 frame=1, point=[0.5, 0, 0])
+    a1 = sympy.Symbol("a1")
+    numeric = np.array(sympy.Matrix([[sympy.sympify(x) for x in row] for row in J])
+                       .xreplace({a1: 1, **dict(zip(sympy.symbols("theta1 theta2"), q))}).evalf(), dtype=float)
+    np.testing.assert_allclose(numeric, reference, atol=1e-6)
+
+
+def test_puma_tool_fixed_to_frame_3():
+    from kinsolve.loading import load_robots
+    puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
+    values = puma.parameter_values
+    rows = float_table(puma)
+    tool = Tool(3, sympy.ImmutableMatrix([sympy.Rational(1, 10), 0, sympy.Rational(2, 10)]))
+    d = solve_jacobian(Problem("t", "t.yaml", puma, "jacobian", frame=0, tool=tool, method="geometric"))
+    q = np.array([0.3, -0.8, 0.5, 1.2, -0.4, 0.9])
+    numeric = np.array(d.quantity("J").expression.xreplace({**values, **dict(zip(puma.joint_variables, q))}).evalf(),
+                       dtype=float)
+    reference = numeric_jacobian(rows, "modified", q, frame=3, point=[0.1, 0, 0.2])
+    np.testing.assert_allclose(numeric, reference, atol=1e-6)
+    assert np.abs(numeric[:, 3:]).max() == 0

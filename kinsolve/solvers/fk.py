@@ -11,6 +11,11 @@ def transform_label(i: int, j: int) -> Formula:
     return Formula(rf"{{}}^{{{i}}}_{{{j}}}T", f"{str(i).translate(SUPERSCRIPT)}{str(j).translate(SUBSCRIPT)}T")
 
 
+def rotation_label(i: int, j: int) -> Formula:
+    r"""Label of ${}^{i}_{j}R$ (the axes of frame j in frame i)."""
+    return Formula(rf"{{}}^{{{i}}}_{{{j}}}R", f"{str(i).translate(SUPERSCRIPT)}{str(j).translate(SUBSCRIPT)}R")
+
+
 def solve_fk(problem: Problem) -> Derivation:
     """Link transforms from the DH rows, then ${}^0T_n = \\prod {}^{i-1}T_i$."""
     robot, values = problem.robot, problem.values

@@ -9,9 +9,15 @@ reference point is always the end point; $m$ only chooses the axes).
 * ``force`` -- propagate a symbolic wrench $\mathcal F = (F_1, F_2, F_3, N_1, N_2, N_3)$,
   given in frame $m$ at the end point, inward; $\tau = {}^mJ^T\mathcal F$ gives $J^T$
   (virtual work);
-* ``geometric`` -- ${}^0J_v = \partial\,{}^0p/\partial q$ from the forward kinematics,
-  ${}^0J_\omega$ stacks the joint axes ${}^0\hat z$ (zero for prismatic joints), then
-  ${}^mJ = \operatorname{diag}({}^mR_0, {}^mR_0)\,{}^0J$.
+* ``geometric`` -- ${}^0J_v = \partial\,{}^0p/\partial q$ from the forward kinematics
+  ${}^0_eT$, ${}^0J_\omega$ stacks the joint axes $k_j\,{}^0\hat z_{a_j}$ of the revolute
+  joints that precede the end point's frame (zero for prismatic joints and joints beyond
+  it), then each block is turned into frame $m$: ${}^mJ_v = {}^m_0R\,{}^0J_v$,
+  ${}^mJ_\omega = {}^m_0R\,{}^0J_\omega$.
+
+A joint whose field is $k\,q + c$ turns at $k\dot q$: the velocity method propagates that
+rate, the force method reads $\tau = k\,n\cdot\hat z$, the geometric one scales the axis
+(and $\partial p/\partial q$ carries $k$ by itself).
 """
 from __future__ import annotations
 
@@ -22,28 +28,17 @@ from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
 from ..model import Robot
-from ..notation import SUPERSCRIPT
+from ..notation import SUBSCRIPT, SUPERSCRIPT
 from ..problem import Problem, Tool
 from ..simplify import compact_matrix, is_zero
 from ..tasks import SOLVER_SYMBOLS
+from .fk import rotation_label, transform_label
 from .statics import joint_numbers, joint_torques, propagate_wrench, shift_wrench, wrench_steps
 from .velocity import in_frame, propagate_velocity, rates_of, tool_twist, velocity_steps
 
 METHODS = ("velocity", "force", "geometric")
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 WRENCH = sympy.symbols(SOLVER_SYMBOLS["jacobian"])
-
-
-def change_frame(M, R) -> ImmutableMatrix:
-    r"""A Jacobian (6xn) or twist (6x1) in frame a, expressed in frame b: $\operatorname{diag}({}^bR_a, {}^bR_a)\,M$.
-
-    >>> R = sympy.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
-    >>> change_frame(sympy.Matrix([1, 0, 0, 0, 0, 1]), R).T
-    Matrix([[0, 1, 0, 0, 0, 1]])
-    """
-    R = sympy.Matrix(R)
-    block = sympy.diag(R, R)
-    return compact_matrix(block * sympy.Matrix(M))
 
 
 def _label(frame: int, method: str = "") -> Formula:
@@ -56,22 +51,34 @@ def _end_frame(robot: Robot, tool: Tool | None) -> int:
     return robot.n + 1 if tool is not None else robot.n
 
 
-def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
-    """Columns of J = coefficients of the joint rates in the propagated end twist."""
+def end_transform(robot: Robot, tool: Tool | None, frames=None) -> ImmutableMatrix:
+    r"""${}^0T_e$ of the end point's frame: the tool frame when there is a tool, else frame n."""
+    frames = frames or robot.frames()
+    return compact_matrix(frames[tool.frame] * tool.T) if tool else frames[robot.n]
+
+
+def by_velocity(robot: Robot, frame: int, tool: Tool | None, values, *,
+                with_steps: bool = True) -> tuple[ImmutableMatrix, list[Step]]:
+    """Columns of J = coefficients of the joint rates in the propagated end twist
+    (without the steps, which cost simplifications of their own, when ``with_steps`` is off)."""
     group = "velocity propagation"
     rates = robot.joint_rates
     twists = propagate_velocity(robot, rates_of(robot), collect_on=rates)
-    steps = velocity_steps(robot, twists, values, group)
     omega, v, end = tool_twist(robot, twists, tool, rates)
     twist = sympy.Matrix(in_frame(robot, v, end, frame, tool)).col_join(
         sympy.Matrix(in_frame(robot, omega, end, frame, tool)))
+    J = compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
+    if not with_steps:
+        return J, []
+    steps = velocity_steps(robot, twists, values, group)
     sup = str(frame).translate(SUPERSCRIPT)
+    turned = Formula(rf"{{}}^{{{frame}}}_{{{end}}}R \text{{ applied to }} {{}}^{{{end}}}v_{{{end}}}, {{}}^{{{end}}}\omega_{{{end}}}",
+                     f"the end twist in frame {frame}") if frame != end else \
+        Formula(rf"\begin{{pmatrix}}{{}}^{{{end}}}v_{{{end}}}\\{{}}^{{{end}}}\omega_{{{end}}}\end{{pmatrix}}",
+                f"({sup}v{str(end).translate(SUBSCRIPT)}, {sup}ω{str(end).translate(SUBSCRIPT)})")
     steps.append(make_step("twist", Formula(rf"\begin{{pmatrix}}{{}}^{{{frame}}}v\\{{}}^{{{frame}}}\omega\end{{pmatrix}}",
                                             f"({sup}v, {sup}ω)"),
-                           twist, values, frame=frame, group=group,
-                           formula=Formula(rf"{{}}^{{{frame}}}_{{{end}}}R \text{{ applied to }} {{}}^{{{end}}}v_{{{end}}}, {{}}^{{{end}}}\omega_{{{end}}}",
-                                           f"the end twist in frame {frame}")))
-    J = compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
+                           twist, values, frame=frame, group=group, formula=turned))
     steps.append(make_step("J", _label(frame, "velocity"), J, values, frame=frame, group=group,
                            formula=Formula(r"J_{rj} = \partial\,\dot y_r / \partial \dot q_j",
                                            "J[r, j] = coefficient of q̇_j in row r")))
@@ -114,37 +121,71 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Immut
 
 
 def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
-    """J_v from differentiating the FK position, J_w from the joint axes, then a frame change."""
+    r"""${}^0J_v$ from differentiating the FK position, ${}^0J_\omega$ from the axes of the joints that
+    precede the end point's frame, then both blocks turned into ``frame``."""
     group = "geometric"
     frames = robot.frames()
-    T = frames[tool.frame] * tool.T if tool else frames[robot.n]
-    p = compact_matrix(sympy.Matrix(T[:3, 3]))
+    k = tool.frame if tool else robot.n                 # the frame the end point is fixed to
+    end = _end_frame(robot, tool)
+    T = end_transform(robot, tool, frames)
+    p = T[:3, 3]
     q = robot.joint_variables
     Jv = compact_matrix(p.jacobian(q))
-    axes = [frames[link.axis_frame][:3, 2] if link.joint == "revolute" else sympy.zeros(3, 1)
-            for link in robot.joints]
-    Jw = compact_matrix(sympy.Matrix.hstack(*axes))
-    J0 = ImmutableMatrix(sympy.Matrix(Jv).col_join(sympy.Matrix(Jw)))
-    steps = [
-        make_step("p", Formula("{}^{0}p", "⁰p"), p, values, frame=0, group=group,
-                  formula=Formula(r"\text{translation of } {}^{0}T_{e}", "the end point from the FK")),
-        make_step("J_v", Formula("{}^{0}J_v", "⁰J_v"), Jv, values, frame=0, group=group,
-                  formula=Formula(r"\partial\,{}^{0}p / \partial q", "∂⁰p/∂q")),
-        make_step("J_w", Formula(r"{}^{0}J_\omega", "⁰J_ω"), Jw, values, frame=0, group=group,
-                  formula=Formula(r"({}^{0}\hat z_{a_1}\;\cdots\;{}^{0}\hat z_{a_n})",
-                                  "the joint axes ⁰ẑ of revolute joints, 0 for prismatic")),
-    ]
-    if frame == 0:
-        J = J0
-    else:
-        J = change_frame(J0, frames[frame][:3, :3].T)
-        steps.append(make_step("J_0", _label(0, ""), J0, values, frame=0, group=group,
-                               formula=Formula(r"\begin{pmatrix}{}^{0}J_v\\{}^{0}J_\omega\end{pmatrix}", "(⁰J_v; ⁰J_ω)")))
+    Jw = compact_matrix(sympy.Matrix.hstack(*(joint_axis(frames, link, k) for link in robot.joints)))
+    steps = [make_step(f"T_0_{end}", transform_label(0, end), T, values, frame=0, group=group,
+                       formula=_end_transform_formula(robot, tool)),
+             make_step("p", Formula("{}^{0}p", "⁰p"), p, values, frame=0, group=group,
+                       formula=Formula(rf"\text{{translation of }} {{}}^{{0}}_{{{end}}}T",
+                                       f"the translation of {transform_label(0, end).text}")),
+             make_step("J_v", Formula("{}^{0}J_v", "⁰J_v"), Jv, values, frame=0, group=group,
+                       formula=Formula(r"\partial\,{}^{0}p / \partial q", "∂⁰p/∂q")),
+             make_step("J_w", Formula(r"{}^{0}J_\omega", "⁰J_ω"), Jw, values, frame=0, group=group,
+                       formula=_axes_formula(robot))]
+    sup = str(frame).translate(SUPERSCRIPT)
+    if frame != 0:
+        R = ImmutableMatrix(frames[frame][:3, :3].T)
+        Jv, Jw = compact_matrix(R * Jv), compact_matrix(R * Jw)
+        steps += [
+            make_step(f"R_{frame}_0", rotation_label(frame, 0), R, values, frame=frame, group=group,
+                      formula=Formula(rf"({{}}^{{0}}_{{{frame}}}R)^T", f"({rotation_label(0, frame).text})ᵀ")),
+            make_step(f"J_v_{frame}", Formula(rf"{{}}^{{{frame}}}J_v", f"{sup}J_v"), Jv, values, frame=frame,
+                      group=group, formula=Formula(rf"{{}}^{{{frame}}}_{{0}}R\,{{}}^{{0}}J_v",
+                                                   f"{rotation_label(frame, 0).text}·⁰J_v")),
+            make_step(f"J_w_{frame}", Formula(rf"{{}}^{{{frame}}}J_\omega", f"{sup}J_ω"), Jw, values,
+                      frame=frame, group=group, formula=Formula(rf"{{}}^{{{frame}}}_{{0}}R\,{{}}^{{0}}J_\omega",
+                                                                f"{rotation_label(frame, 0).text}·⁰J_ω"))]
+    J = ImmutableMatrix(sympy.Matrix(Jv).col_join(sympy.Matrix(Jw)))
     steps.append(make_step("J", _label(frame, "geometric"), J, values, frame=frame, group=group,
-                           formula=Formula(rf"\operatorname{{diag}}({{}}^{{{frame}}}_{{0}}R, {{}}^{{{frame}}}_{{0}}R)\,{{}}^{{0}}J",
-                                           f"diag({str(frame).translate(SUPERSCRIPT)}R₀, "
-                                           f"{str(frame).translate(SUPERSCRIPT)}R₀)·⁰J")))
+                           formula=Formula(rf"\begin{{pmatrix}}{{}}^{{{frame}}}J_v\\{{}}^{{{frame}}}J_\omega\end{{pmatrix}}",
+                                           f"({sup}J_v; {sup}J_ω)")))
     return J, steps
+
+
+def joint_axis(frames, link, end: int) -> ImmutableMatrix:
+    r"""The column of ${}^0J_\omega$ of a joint: $k\,{}^0\hat z_a$ for a revolute joint that precedes
+    frame ``end`` (the one the end point is fixed to); zero for a prismatic joint or one beyond it."""
+    if link.joint != "revolute" or link.index > end:
+        return ImmutableMatrix.zeros(3, 1)
+    return ImmutableMatrix(link.rate_scale * frames[link.axis_frame][:3, 2])
+
+
+def _axes_formula(robot: Robot) -> Formula:
+    """How the columns of ⁰J_ω are made (with the rate scales k when a joint has one)."""
+    if all(link.rate_scale == 1 for link in robot.joints):
+        return Formula(r"({}^{0}\hat z_{a_1}\;\cdots\;{}^{0}\hat z_{a_n})",
+                       "the axes ⁰ẑ of the revolute joints before the end point, 0 for the others")
+    return Formula(r"(k_1\,{}^{0}\hat z_{a_1}\;\cdots\;k_n\,{}^{0}\hat z_{a_n})",
+                   "the axes k·⁰ẑ of the revolute joints before the end point (k: the rate scale "
+                   "of a field k·q + c), 0 for the others")
+
+
+def _end_transform_formula(robot: Robot, tool: Tool | None) -> Formula:
+    """The product of link transforms that gives the end point's frame."""
+    k = tool.frame if tool else robot.n
+    factors = [transform_label(i - 1, i) for i in range(1, k + 1)]
+    if tool:
+        factors.append(transform_label(k, robot.n + 1))
+    return Formula(r"\,".join(f.latex for f in factors) or "I", "·".join(f.text for f in factors) or "I")
 
 
 BY_METHOD = {"velocity": by_velocity, "force": by_force, "geometric": by_geometry}
