@@ -24,6 +24,16 @@ class Formula:
 
 
 @dataclass(frozen=True)
+class Factored:
+    """A matrix written as a scalar times a matrix, ``factor · matrix``, with both values."""
+
+    factor: sympy.Expr
+    matrix: ImmutableMatrix
+    factor_value: float | None = None
+    matrix_value: tuple[tuple[float | None, ...], ...] | None = None
+
+
+@dataclass(frozen=True)
 class Step:
     """One named quantity: ``expression`` is always a matrix (a column for a vector, 1x1 for a scalar)."""
 
@@ -37,6 +47,8 @@ class Step:
     group: str = ""
     secondary: bool = False   # a result also shown among the steps (the terminal lists it once)
     components: tuple[str, ...] = ()   # names of a vector's entries, when not x, y, z
+    same_as: str = ""         # a result that is another result under a second name: shown once
+    factored: Factored | None = None   # the same matrix with a common factor in front, shown so
 
     @property
     def is_scalar(self) -> bool:
@@ -116,11 +128,18 @@ def _to_float(entry: sympy.Expr) -> float | None:
 
 def make_step(name: str, label: Formula, expression, values: Mapping | None, *,
               formula: Formula | None = None, frame: int | None = None, note: str = "",
-              group: str = "", secondary: bool = False, components: tuple[str, ...] = ()) -> Step:
-    """Build a step, computing its numeric value from ``expression`` at ``values``."""
+              group: str = "", secondary: bool = False, components: tuple[str, ...] = (),
+              same_as: str = "", factored: tuple | None = None) -> Step:
+    """Build a step, computing its numeric value from ``expression`` at ``values``;
+    ``factored`` is (c, N) with ``expression`` = c·N, the form to show it in."""
     matrix = as_matrix(expression)
-    return Step(name, label, matrix, evaluate(matrix, values or {}), formula, frame, note, group,
-                secondary, tuple(components))
+    values = values or {}
+    if factored is not None:
+        factor, inner = factored
+        value = evaluate(as_matrix(factor), values)
+        factored = Factored(factor, ImmutableMatrix(inner), value[0][0] if value else None, evaluate(inner, values))
+    return Step(name, label, matrix, evaluate(matrix, values), formula, frame, note, group,
+                secondary, tuple(components), same_as, factored)
 
 
 def flat(values: Iterable) -> list:

@@ -32,7 +32,15 @@ def step_json(step: Step) -> dict:
             **({"group": step.group} if step.group else {}),
             "formula": step.formula.latex if step.formula else None,
             "expression": _expression(step), "value": _value(step),
-            **({"note": step.note} if step.note else {})}
+            **({"note": step.note} if step.note else {}),
+            **({"factored": _factored(step)} if step.factored is not None else {})}
+
+
+def _factored(step: Step) -> dict:
+    """The factored form c·N of a matrix step: c and N as sympify-able strings."""
+    inner = step.factored.matrix
+    return {"factor": sympy.sstr(step.factored.factor),
+            "matrix": flat([[sympy.sstr(inner[i, j]) for j in range(inner.cols)] for i in range(inner.rows)])}
 
 
 def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,

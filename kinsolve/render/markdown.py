@@ -105,8 +105,11 @@ def _pmatrix(rows: Sequence[Sequence[str]]) -> str:
 
 
 def symbolic_latex(step: Step, joints) -> str:
-    """The step's symbolic value: a scalar, or a matrix or column vector as ``pmatrix``."""
+    """The step's symbolic value: a scalar, or a matrix or column vector as ``pmatrix``
+    (with its common factor in front, where the step has one)."""
     e = step.expression
+    if step.factored is not None:
+        return f"{latex(step.factored.factor, joints)} {latex(step.factored.matrix, joints)}"
     return latex(e[0, 0], joints) if step.is_scalar else latex(e, joints)
 
 
@@ -194,7 +197,7 @@ def result_section(derivation: Derivation, level: int) -> list[str]:
     joints, lead_in = derivation.robot.joint_variables, _lead_in(derivation)
     lines = [heading(level, "Result")]
     for step in derivation.result:
-        if not step.secondary:
+        if not (step.secondary or step.same_as):
             lines += step_lines(step, joints, None, lead_in)
     for failure in derivation.failures:
         lines += ["", f"> **FAILED:** {escape(failure)}"]

@@ -40,10 +40,14 @@ def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
         values = [v[0] for v in step.value] if step.value else [None] * e.rows
         return [(name, text(x, joints), number(v) if step.value else "")
                 for name, x, v in zip(component_names(step), e, values)]
-    rows = []
+    rows, value = [], step.value
+    if step.factored is not None:      # c · N: the factor on a line of its own, then N's rows
+        e, value = step.factored.matrix, step.factored.matrix_value
+        rows.append(("", text(step.factored.factor, joints) + " ·",
+                     number(step.factored.factor_value) if step.value else ""))
     for i in range(e.rows):
         symbolic = "[ " + ",  ".join(text(e[i, j], joints) for j in range(e.cols)) + " ]"
-        numeric = "[ " + ",  ".join(number(v) for v in step.value[i]) + " ]" if step.value else ""
+        numeric = "[ " + ",  ".join(number(v) for v in value[i]) + " ]" if value else ""
         rows.append((f"row {i + 1}", symbolic, numeric))
     return rows
 
@@ -124,7 +128,7 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     if steps:
         for group, group_steps in grouped(derivation.steps):
             parts.append(step_table(group_steps, joints, group or "steps", numeric))
-    parts.append(step_table([r for r in derivation.result if not (steps and r.secondary)],
+    parts.append(step_table([r for r in derivation.result if not (steps and r.secondary or r.same_as)],
                             joints, "result", numeric))
     for failure in derivation.failures:
         parts.append(Text(f"FAILED: {failure}", style="bold red"))

@@ -16,7 +16,7 @@ import sympy
 
 from ..derivation import Derivation, Formula, make_step
 from ..problem import Problem
-from ..simplify import compact, compact_matrix
+from ..simplify import common_factor, compact, compact_matrix
 from .jacobian import by_velocity
 from .statics import joint_numbers
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
@@ -42,7 +42,7 @@ def solve_inverse(problem: Problem) -> Derivation:
     """Joint rates for the problem's ``cartesian_velocity`` on the selected rows."""
     robot, values = problem.robot, problem.values
     frame = problem.frame if problem.frame is not None else 0
-    J6, _ = by_velocity(robot, frame, problem.tool, {})
+    J6, _ = by_velocity(robot, frame, problem.tool, {}, with_steps=False)
     selection = select_rows(J6, problem.rows)
     J, rows = selection.J, selection.rows
     y = sympy.ImmutableMatrix(problem.cartesian_velocity)
@@ -60,7 +60,8 @@ def solve_inverse(problem: Problem) -> Derivation:
     if square:
         det, adj = symbolic_inverse(J)
         steps.append(make_step("det", Formula(r"\det J", "det J"), det, values))
-        steps.append(make_step("J_inv", Formula(r"J^{-1}", "J⁻¹"), compact_matrix(adj / det), values,
+        inverse = compact_matrix(adj / det)
+        steps.append(make_step("J_inv", Formula(r"J^{-1}", "J⁻¹"), inverse, values, factored=common_factor(inverse),
                                formula=Formula(r"J^{-1} = \frac{1}{\det J}\operatorname{adj}J",
                                                "J⁻¹ = adj J / det J"), note=""))
     Jn, yn = numeric(J, values), numeric(y, values)
