@@ -386,7 +386,7 @@ def _rows(node: Node, *context) -> tuple[str, ...]:
         rows.append(ROW_NAMES[child.value])
     if not rows:
         raise node.error("expected at least one row")
-    return tuple(sorted(rows, key=list(ROW_NAMES).index))
+    return tuple(rows)                   # in the user's order: cartesian_velocity follows it
 
 
 def _positive(node: Node, *context) -> float:
@@ -437,10 +437,10 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     if "rows" in changes:
         names = [r.strip() for r in changes["rows"].split(",") if r.strip()]
         bad = [r for r in names if r not in ROW_NAMES]
-        if bad or not names or len(set(names)) != len(names):
+        if bad or not names or len({ROW_NAMES[r] for r in names}) != len(names):
             raise InputError(f"expected distinct rows from vx, vy, vz, wx, wy, wz separated by commas, "
                              f"got {changes['rows']!r}", field="--rows", **where)
-        changes["rows"] = tuple(sorted({ROW_NAMES[r] for r in names}, key=list(ROW_NAMES).index))
+        changes["rows"] = tuple(ROW_NAMES[r] for r in names)
     if "threshold" in changes and not changes["threshold"] > 0:
         raise InputError(f"expected a positive number, got {changes['threshold']}", field="--threshold", **where)
     if "frame" in changes and not 0 <= changes["frame"] <= problem.robot.n:

@@ -1,5 +1,6 @@
 """Singularities and inverse velocities: the lecture's results, and every claim checked numerically."""
 import dataclasses
+import json
 import random
 
 import numpy as np
@@ -7,11 +8,11 @@ import pytest
 import sympy
 
 from kinsolve.loading import load_problem
-from kinsolve.problem import Problem
+from kinsolve.problem import Problem, Tool
 from kinsolve.solvers.inverse import solve_inverse
 from kinsolve.solvers.singularity import sample_values, solve_singularity
 from kinsolve.solvers.taskspace import conditioning
-from tests.conftest import ROOT, float_rows, numeric_jacobian, robot_from
+from tests.conftest import ROOT, float_rows, float_table, fold_kind, numeric_frames, numeric_jacobian, robot_from
 
 
 def test_lecture_planar_2r_singularities():
@@ -179,3 +180,134 @@ def test_puma_position_rows_give_elbow_and_shoulder():
     full = solve_singularity(load_problem(ROOT / "problems/robots/puma560_singularity.yaml"))
     shapes = {x["condition"]: x["shape"] for x in dict(full.meta)["singularities"]}
     assert shapes["theta3 = atan2(-d4, a3)"] == "stretched" and shapes["theta3 = atan2(d4, -a3)"] == "folded"
+
+
+# --- classification in one frame, at the tool point, checked against the forward kinematics -------
+
+def _library(name):
+    from kinsolve.loading import load_robots
+    return load_robots(ROOT / "robots.yaml", only=name)[name]
+
+
+LIBRARY_CASES = {   # robot -> (joint, angle, kind by the kinematics)
+    "ur5": [(5, 0.0, "interior"), (5, np.pi, "interior")],
+    "puma560": [(5, 0.0, "interior"), (5, np.pi, "interior"),
+                (3, float(np.arctan2(-0.4318, 0.0203)), "boundary")],     # the elbow stretched
+    "stanford": [(5, 0.0, "interior"), (5, np.pi, "interior"), (2, 0.0, "boundary")],
+}
+
+
+@pytest.mark.parametrize("frame", ["base", "end"])
+@pytest.mark.parametrize("name", sorted(LIBRARY_CASES))
+def test_library_singularities_are_classified_as_the_kinematics_say(name, frame):
+    """Wrist singularities inside the workspace, a stretched arm on its boundary, whatever frame
+    the file asks for (the lost direction is found there and turned into the base)."""
+    robot = _library(name)
+    frame = 0 if frame == "base" else robot.n
+    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=frame))
+    found = dict(d.meta)["singularities"]
+    for joint, angle, kind in LIBRARY_CASES[name]:
+        item = next(v for v in found if v["condition"].startswith(f"theta{joint} = ") and abs(float(
+            sympy.sympify(v["condition"].split(" = ")[1]).xreplace(robot.parameter_values)) - angle) < 1e-9)
+        # the reference: finite differences of an independent FK at configurations on the same set
+        rng = np.random.default_rng(joint)
+        for _ in range(2):
+            q0 = rng.uniform(-3, 3, len(robot.joints))
+            q0[joint - 1] = angle
+            assert fold_kind(float_table(robot), robot.convention.name, q0, range(6)) == kind
+        assert (item["kind"], item["verified"]) == (kind, True), (item["condition"], frame)
+        if (name, joint) == ("puma560", 3):
+            assert item["shape"] == "stretched"
+
+
+def test_the_pumas_folded_elbow_is_a_shallow_fold():
+    """The wrist centre comes within 0.5 mm of joint 2's axis: the fold curves by about 7e-7 only."""
+    robot = _library("puma560")
+    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=0))
+    item = next(v for v in dict(d.meta)["singularities"] if v["condition"] == "theta3 = atan2(d4, -a3)")
+    q0 = np.array([0.4, -1.1, float(np.arctan2(0.4318, -0.0203)), 0.3, 0.9, -0.2])
+    assert fold_kind(float_table(robot), "modified", q0, range(6), eps=1e-2, tol=1e-8) == "boundary"
+    assert (item["kind"], item["shape"]) == ("boundary", "folded")
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_a_tool_point_is_what_is_classified_and_directions_come_in_the_asked_frame(convention):
+    rows = [("revolute", 0, 0, 1, 0), ("revolute", 0, 0, sympy.Rational(4, 5), 0)]
+    robot = robot_from(rows, convention)
+    tool = Tool(2, sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, 0]))
+    for frame in (0, 2):
+        d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=frame, tool=tool, rows=("vy", "vx")))
+        meta = dict(d.meta)
+        assert meta["frame"] == frame and meta["rows"] == ["vy", "vx"]
+        found = {item["condition"]: item for item in meta["singularities"]}
+        assert (found["theta2 = 0"]["kind"], found["theta2 = 0"]["shape"]) == ("boundary", "stretched")
+        assert (found["theta2 = pi"]["kind"], found["theta2 = pi"]["shape"]) == ("boundary", "folded")
+        # the reference lost direction: the left null vector of the finite-difference J in that frame
+        q = np.array([0.7, 0.0])
+        J0 = numeric_jacobian(float_rows(rows), convention, q, frame=2, point=[0.5, 0, 0])
+        R = numeric_frames(float_rows(rows), convention, q)[frame][:3, :3]
+        J = (R.T @ J0[:3])[[1, 0]]
+        step = d.quantity("singularity_1")
+        u = np.array(step.expression.xreplace({robot.joint_variables[0]: q[0]}).evalf(), dtype=float).ravel()
+        np.testing.assert_allclose(J.T @ u, 0, atol=1e-6)
+        assert np.linalg.norm(u) > 0.5
+        assert fold_kind(float_rows(rows), convention, q, (0, 1), frame=2, point=[0.5, 0, 0]) == "boundary"
+
+
+# --- rows: in the user's order -------------------------------------------------------------------
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_rows_keep_their_order_in_the_inverse(convention):
+    rows = [("revolute", 0, sympy.Rational(3, 10), 1, sympy.pi / 2),
+            ("prismatic", sympy.pi / 2, 0, sympy.Rational(1, 2), 0)]
+    robot = robot_from(rows, convention)
+    q = [sympy.Rational(3, 10), sympy.Rational(2, 5)]
+    d = solve_inverse(_inverse_problem(robot, ("vy", "vx"), [1, 0], q))
+    assert dict(d.meta)["method"] == "inverse"
+    J = numeric_jacobian(float_rows(rows), convention, [float(x) for x in q])
+    qd = np.array([v[0] for v in d.quantity("joint_rates").value])
+    np.testing.assert_allclose(J[1] @ qd, 1, atol=1e-9)      # vy = 1
+    np.testing.assert_allclose(J[0] @ qd, 0, atol=1e-9)      # vx = 0
+    assert dict(d.meta)["rows"] == ["vy", "vx"]
+    assert d.quantity("y").components == ("vy", "vx")
+
+
+def test_rows_keep_their_order_from_the_file_and_the_command_line(tmp_path):
+    from typer.testing import CliRunner
+
+    from kinsolve.cli import app
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    text = (ROOT / "problems/planar_2r_inverse.yaml").read_text()
+    text = text[:text.index("expected:")].replace("rows: [vx, vy]", "rows: [vy, vx]")
+    (tmp_path / "p.yaml").write_text(text)
+    q = [np.pi / 6, np.pi / 3]
+    J = numeric_jacobian([("revolute", 0, 0, 1.0, 0), ("revolute", 0, 0, 1.0, 0)], "standard", q)
+    for extra, wanted in (((), [0, 1]), (("--rows", "vy,vx"), [0, 1]), (("--rows", "vx,vy"), [1, 0])):
+        result = CliRunner().invoke(app, ["inverse", str(tmp_path / "p.yaml"), "--json", *extra])
+        assert result.exit_code == 0, result.output
+        data = json.loads(result.output)
+        assert data["result"]["rows"] == (["vx", "vy"] if wanted == [1, 0] else ["vy", "vx"])
+        qd = np.array(data["result"]["joint_rates"]["value"], dtype=float)
+        np.testing.assert_allclose(J[:2] @ qd, wanted, atol=1e-9)   # cartesian_velocity [1, 0] on those rows
+
+
+def test_a_symbolic_lost_direction_is_turned_into_the_asked_frame():
+    """Sheet 03's arm, rows vx, vy, vz in the base: the measure is taken in a frame with more zeros,
+    the lost direction at θ3 = 0 comes back in base axes (the reference: ⁰J_vᵀu = 0 by finite
+    differences of the FK)."""
+    p = dataclasses.replace(load_problem(ROOT / "problems/p02.yaml"), task="singularity", expected=(),
+                            frame=0, rows=("vx", "vy", "vz"))
+    d = solve_singularity(p)
+    meta = dict(d.meta)
+    assert meta["frame"] == 0 and meta["measure_frame"] != 0
+    item = next(v for v in meta["singularities"] if v["condition"] == "theta3 = 0")
+    t1, t2, _ = p.robot.joint_variables
+    rows = [("revolute", 0, 0, 0, 0), ("revolute", 0, 0, 0.7, np.pi / 2), ("revolute", 0, 0, 1.1, 0),
+            ("fixed", 0, 0, 0.9, 0)]
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        q = np.array([rng.uniform(-3, 3), rng.uniform(-3, 3), 0.0])
+        u = np.array([float(sympy.sympify(x).xreplace({t1: q[0], t2: q[1]})) for x in item["lost_direction"]])
+        J = numeric_jacobian(rows, "modified", q)[:3]
+        np.testing.assert_allclose(J.T @ u, 0, atol=1e-6)
+        assert np.linalg.norm(u) == pytest.approx(1)

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 import random
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import sympy
@@ -22,7 +24,7 @@ from ..derivation import Derivation, Formula, Step, make_step
 from ..notation import latex, text
 from ..problem import Problem
 from ..simplify import compact_det, compact_matrix
-from .jacobian import by_velocity
+from .jacobian import by_velocity, end_transform
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 
 SINGULAR_SIGMA = 1e-9
@@ -88,45 +90,60 @@ def sample_values(problem: Problem, seed: int = 0) -> dict:
     return values
 
 
-def _lambdify(robot, J, values):
-    """Numeric J(q) and end point p(q) for the analysis (parameters fixed at ``values``)."""
-    q = robot.joint_variables
+@dataclass(frozen=True)
+class NumericArm:
+    r"""What the analysis evaluates at many configurations, compiled once (parameters fixed):
+    ``J`` the selected rows of ${}^mJ$, ``p`` the end point (the tool point when there is a
+    tool) in the base, ``dp`` its derivative $\partial p/\partial q$ and ``R`` ${}^0_mR$, the
+    axes of the frame $m$ that $J$ is expressed in."""
+
+    J: Callable
+    p: Callable
+    dp: Callable
+    R: Callable
+
+
+def numeric_arm(problem: Problem, J, frame: int, values) -> NumericArm:
+    q = problem.robot.joint_variables
     fixed = {k: v for k, v in values.items() if k not in q}
-    p = robot.transform(0, robot.n)[:3, 3]
-    return (sympy.lambdify([q], sympy.Matrix(J).xreplace(fixed), "numpy"),
-            sympy.lambdify([q], p.xreplace(fixed), "numpy"))
+    p = sympy.Matrix(end_transform(problem.robot, problem.tool)[:3, 3])
+    compiled = [sympy.lambdify([q], sympy.Matrix(M).xreplace(fixed), "numpy") for M in
+                (J, p, p.jacobian(q), problem.robot.rotation(0, frame))]
+    return NumericArm(*compiled)
 
 
-def classify(J_of, p_of, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]) -> str:
+def classify(arm: NumericArm, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]) -> str:
     r"""'boundary' (a fold: the end point stays on one side) or 'interior'.
 
     With $u$ the lost direction and $K$ a basis of the joint motions that do not move the
     end point to first order ($JK = 0$), the singularity is a fold of the workspace --
     its boundary, arm stretched or folded -- when the Hessian of $u\cdot p(q)$ restricted
     to $K$ is semi-definite and not zero; otherwise (indefinite or zero, e.g. the end point
-    on a joint axis) the arm is singular inside its workspace.
+    on a joint axis) the arm is singular inside its workspace. $u$ is found in the frame
+    of $J$ and turned into the base, where $p$ is: ${}^0u = {}^0_mR(q_0)\,{}^mu$. The
+    Hessian along $K$ is the central difference of the exact gradient $(\partial p/\partial q)^Tu$,
+    so that a shallow fold (the PUMA's folded elbow) is told from a flat one.
     """
     translational = [i for i, r in enumerate(rows) if r.startswith("v")]
     if not translational or np.linalg.norm(lost[translational]) < 1e-6:
         return "interior"
     axes = {"vx": 0, "vy": 1, "vz": 2}
-    u = np.zeros(3)
+    u_m = np.zeros(3)
     for i in translational:
-        u[axes[rows[i]]] = lost[i]
-    phi = lambda x: float(u @ np.ravel(p_of(x)))  # noqa: E731
-    n, h = len(q0), 1e-4
-    H = np.zeros((n, n))
-    for i in range(n):
-        for j in range(n):
-            ei, ej = np.eye(n)[i] * h, np.eye(n)[j] * h
-            H[i, j] = (phi(q0 + ei + ej) - phi(q0 + ei - ej) - phi(q0 - ei + ej) + phi(q0 - ei - ej)) / (4 * h * h)
-    _, sigma, vt = np.linalg.svd(np.array(J_of(q0), dtype=float))
+        u_m[axes[rows[i]]] = lost[i]
+    u = np.array(arm.R(q0), dtype=float) @ u_m
+    n = len(q0)
+    _, sigma, vt = np.linalg.svd(np.array(arm.J(q0), dtype=float))
     sigma = np.concatenate([sigma, np.zeros(n - len(sigma))])
     K = vt.T[:, sigma < 1e-6 * max(1.0, sigma.max())]
     if K.shape[1] == 0:
         return "interior"
-    eig = np.linalg.eigvalsh(K.T @ ((H + H.T) / 2) @ K)
-    tol = 1e-4 * max(1.0, float(np.abs(H).max()))
+    gradient = lambda x: np.array(arm.dp(x), dtype=float).T @ u  # noqa: E731  the gradient of u·p
+    h = 1e-5
+    HK = np.column_stack([(gradient(q0 + h * d) - gradient(q0 - h * d)) / (2 * h) for d in K.T])
+    M = K.T @ HK
+    eig = np.linalg.eigvalsh((M + M.T) / 2)
+    tol = 1e-8 * max(1.0, float(np.abs(np.array(arm.dp(q0), dtype=float)).max()))
     # semi-definite and not zero: joints that never move the end point (a wrist, when only
     # the position rows are analysed) add zero eigenvalues, not a second side
     one_sided = (eig.min() > -tol and eig.max() > tol) or (eig.max() < tol and eig.min() < -tol)
@@ -206,10 +223,17 @@ def _point_on(problem, factor, fixed: dict, values, rng) -> np.ndarray | None:
     return None
 
 
-def analyse(problem: Problem, selection, factors, values, seed: int = 0):
-    """Every singular configuration: condition, kind, lost direction, and the check sigma_min < 1e-9."""
+def analyse(problem: Problem, selection, frame: int, factors, values, measured=None, seed: int = 0):
+    """Every singular configuration: condition, kind, lost direction, and the check sigma_min < 1e-9.
+
+    ``selection`` holds the rows of $J$ in ``frame``, the frame the lost directions are given in;
+    ``measured`` (frame, selection) the same rows in the frame of the rank measure, where a
+    symbolic lost direction is cheapest to find (it is then turned into ``frame``).
+    """
     robot = problem.robot
-    J_of, p_of = _lambdify(robot, selection.J, values)
+    measured = measured or (frame, selection)
+    turn = robot.rotation(frame, measured[0]) if measured[0] != frame else None
+    arm = numeric_arm(problem, selection.J, frame, values)
     rng = random.Random(seed)
     found, parameter_notes = [], []
     for factor, _ in factors:
@@ -222,20 +246,21 @@ def analyse(problem: Problem, selection, factors, values, seed: int = 0):
                 found.append({"condition": condition, "kind": "unknown", "shape": "", "lost_direction": [],
                               "verified": False, "factor": factor, "fixed": fixed})
                 continue
-            Jn = np.array(J_of(x), dtype=float)
+            Jn = np.array(arm.J(x), dtype=float)
             sigma = np.linalg.svd(Jn, compute_uv=False)
             lost = _lost_direction(Jn)
-            kind = classify(J_of, p_of, x, lost, selection.rows)
-            shape = _shape(robot, p_of, values, fixed, x) if kind == "boundary" else ""
+            kind = classify(arm, x, lost, selection.rows)
+            shape = _shape(robot, arm.p, values, fixed, x) if kind == "boundary" else ""
             found.append({"condition": condition, "kind": kind, "shape": shape,
-                          "lost_direction": _symbolic_direction(selection, fixed, lost),
+                          "lost_direction": _symbolic_direction(measured[1], turn, fixed, lost),
                           "verified": bool(sigma.min() < SINGULAR_SIGMA), "factor": factor, "fixed": fixed})
     return found, parameter_notes
 
 
-def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
-    """The lost direction: a symbolic null vector of J^T with the singular value put in, when small;
-    else the numeric one (entries near whole numbers shown as such)."""
+def _symbolic_direction(selection, turn, fixed: dict, lost: np.ndarray) -> list:
+    """The lost direction: a symbolic null vector of J^T with the singular value put in, when small,
+    turned by ``turn`` (a rotation, or None) into the frame of ``lost``; else ``lost``, the numeric
+    one (entries near whole numbers shown as such)."""
     if fixed and selection.J.rows <= 3:
         M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
         try:
@@ -246,37 +271,46 @@ def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
             entries = [sympy.together(x) for x in null[0]]
             denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
             v = compact_matrix(sympy.Matrix(entries) * denominator)
+            if turn is not None:
+                v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
             if sum(sympy.count_ops(x) for x in v) <= 40:
                 return list(v)
     return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else sympy.Float(x, 4) for x in lost]
 
+
+def _turn_rows(v, rows, R) -> sympy.ImmutableMatrix:
+    """A direction on whole-block rows (in any order, such as vz, vx, vy) rotated by R."""
+    block = rows[0][0]                       # v or w: one block of three rows
+    turned = R * sympy.Matrix([v[rows.index(block + axis)] for axis in "xyz"])
+    return compact_matrix([turned["xyz".index(r[1])] for r in rows])
+
 def solve_singularity(problem: Problem) -> Derivation:
     """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is."""
     robot = problem.robot
-    frame = problem.frame if problem.frame is not None else 0
+    frame = problem.frame if problem.frame is not None else 0    # lost directions are given here
     values = problem.values
-    J6, _ = by_velocity(robot, frame, problem.tool, {})
+    J6, _ = by_velocity(robot, frame, problem.tool, {}, with_steps=False)
     selection = select_rows(J6, problem.rows)
-    frame, J6, selection = _simplest_frame(problem, frame, J6, selection)
-    rows_tex = ", ".join(ROW_LATEX[r] for r in selection.rows)
-    steps = [make_step("J", Formula(rf"{{}}^{{{frame}}}J_{{{rows_tex}}}", f"J ({', '.join(selection.rows)})"),
-                       selection.J, values, frame=frame, note=selection.note,
-                       formula=Formula(rf"\text{{rows }} {rows_tex} \text{{ of }} {{}}^{{{frame}}}J",
-                                       f"rows {', '.join(selection.rows)} of {frame}J"))]
-    measure, label = rank_measure(selection.J)
+    shown, measured = _simplest_frame(problem, frame, selection)
+    rows_tex = ", ".join(ROW_LATEX[r] for r in measured.rows)
+    steps = [make_step("J", Formula(rf"{{}}^{{{shown}}}J_{{{rows_tex}}}", f"J ({', '.join(measured.rows)})"),
+                       measured.J, values, frame=shown, note=measured.note,
+                       formula=Formula(rf"\text{{rows }} {rows_tex} \text{{ of }} {{}}^{{{shown}}}J",
+                                       f"rows {', '.join(measured.rows)} of {shown}J"))]
+    measure, label = rank_measure(measured.J)
     coeff, factors = sympy.factor_list(measure)
     factored = sympy.Mul(coeff, *(f ** m for f, m in factors), evaluate=False) if factors else measure
     steps.append(make_step("det", label, measure, values, formula=Formula(
         label.latex + " = " + sympy.latex(factored), label.text + " = " + text(factored, robot.joint_variables))))
-    found, parameter_notes = analyse(problem, selection, factors, sample_values(problem))
-    singular = [_singular_step(i, item, robot, selection.rows) for i, item in enumerate(found, start=1)]
-    meta = [("frame", frame), ("rows", list(selection.rows)),
+    found, parameter_notes = analyse(problem, selection, frame, factors, sample_values(problem), (shown, measured))
+    singular = [_singular_step(i, item, robot, selection.rows, frame) for i, item in enumerate(found, start=1)]
+    meta = [("frame", frame), ("measure_frame", shown), ("rows", list(selection.rows)),
             ("factors", [sympy.sstr(f) for f, _ in factors]),
             ("singularities", [{"condition": item["condition"], "kind": item["kind"], "shape": item["shape"],
                                 "lost_direction": [sympy.sstr(x) if x.free_symbols else round(float(x), 6)
                                                    for x in item["lost_direction"]],
                                 "verified": item["verified"]} for item in found])]
-    notes = [n for n in (selection.note,) if n] + parameter_notes
+    notes = [n for n in (measured.note,) if n] + parameter_notes
     if not found:
         notes.append("no configuration makes the selected rows lose rank")
     meta += _at_configuration(problem, selection, notes)
@@ -285,32 +319,34 @@ def solve_singularity(problem: Problem) -> Derivation:
                       notes=tuple(notes), meta=tuple(meta))
 
 
-def _simplest_frame(problem: Problem, frame: int, J6, selection):
-    r"""When the rows are whole blocks ($v$ and/or $\omega$), the rank measure does not depend on
-    the frame ($\det\operatorname{diag}(R, R) = 1$): use the frame whose J has the most zeros,
-    where the determinant falls apart into its factors."""
+def _simplest_frame(problem: Problem, frame: int, selection):
+    r"""(frame, selection) to compute the rank measure in. When the rows are whole blocks
+    ($v$ and/or $\omega$), the measure does not depend on the frame
+    ($\det\operatorname{diag}(R, R) = 1$): the frame whose J has the most zeros, where the
+    determinant falls apart into its factors; otherwise ``frame`` itself."""
     blocks = {r[0] for r in selection.rows}
     whole = all(sum(r[0] == b for r in selection.rows) == 3 for b in blocks)
     if not whole or problem.rows is None and len(selection.rows) < 3:
-        return frame, J6, selection
-    best = (sum(1 for x in selection.J if x == 0), frame, J6, selection)
+        return frame, selection
+    best = (sum(1 for x in selection.J if x == 0), frame, selection)
     for candidate in range(problem.robot.n + 1):
         if candidate == frame:
             continue
-        J, _ = by_velocity(problem.robot, candidate, problem.tool, {})
+        J, _ = by_velocity(problem.robot, candidate, problem.tool, {}, with_steps=False)
         sel = select_rows(J, selection.rows)
         zeros = sum(1 for x in sel.J if x == 0)
         if zeros > best[0]:
-            best = (zeros, candidate, J, sel)
-    _, frame, J6, chosen = best
+            best = (zeros, candidate, sel)
+    _, chosen_frame, chosen = best
     if chosen is not selection:
-        note = "; ".join(n for n in (selection.note, f"J in frame {frame}, where it has the most zeros "
-                                     "(the rank measure does not depend on the frame)") if n)
+        note = "; ".join(n for n in (selection.note, f"J in frame {chosen_frame}, where it has the most "
+                                     "zeros (the rank measure does not depend on the frame); the lost "
+                                     f"directions are given in frame {frame}") if n)
         chosen = dataclasses.replace(chosen, note=note)
-    return frame, J6, chosen
+    return chosen_frame, chosen
 
 
-def _singular_step(i: int, item: dict, robot, rows) -> Step:
+def _singular_step(i: int, item: dict, robot, rows, frame: int) -> Step:
     kind = {"boundary": "workspace boundary", "interior": "inside the workspace",
             "unknown": "no point found to classify"}[item["kind"]]
     if item.get("shape"):
@@ -325,7 +361,7 @@ def _singular_step(i: int, item: dict, robot, rows) -> Step:
         condition = Formula(f"{latex(item['factor'], joints)} = 0", f"{text(item['factor'], joints)} = 0")
     return make_step(f"singularity_{i}", Formula(rf"\text{{singularity {i}}}", f"singular {i}"), shown, {},
                      formula=condition, components=rows if len(rows) == len(shown) else (),
-                     note=f"{kind}; {check}; below: the lost direction")
+                     frame=frame, note=f"{kind}; {check}; below: the lost direction in frame {frame}")
 
 
 def _at_configuration(problem: Problem, selection, notes: list) -> list:
