@@ -13,10 +13,9 @@ from kinsolve.problem import Problem, Tool, Wrench
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
 from kinsolve.solvers.velocity import solve_velocity
-from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, robot_from
+from tests.conftest import float_rows, numeric_frames, numeric_jacobian, robot_from
 
 runner = CliRunner()
-ROBOTS = (ROOT / "robots.yaml").read_text()
 
 
 def _numbers(M, subs) -> np.ndarray:
@@ -31,7 +30,7 @@ def _planar(convention: str, k2):
 
 @pytest.mark.parametrize("convention", ["standard", "modified"])
 def test_the_negative_second_joint_of_the_planar_arm(convention):
-    """The issue's arm: theta2 written -theta2. ⁰ω₂z = θ̇1 − θ̇2 and τ2 = −a2·fy (standard DH)."""
+    """The planar arm with theta2 written -theta2: ⁰ω₂z = θ̇1 − θ̇2 and τ2 = −a2·fy (standard DH)."""
     rows, robot = _planar(convention, -1)
     rng = np.random.default_rng(1)
     q, qd = rng.uniform(-3, 3, 2), rng.uniform(-2, 2, 2)
@@ -48,7 +47,7 @@ def test_the_negative_second_joint_of_the_planar_arm(convention):
     tau = solve_statics(Problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
     R = numeric_frames(float_rows(rows), convention, q, scales=[1, -1])[-1][:3, :3]
     np.testing.assert_allclose(_numbers(tau, subs).ravel(), J.T @ np.r_[R @ f, 0, 0, 0], atol=1e-8)
-    if convention == "standard":   # the issue's closed forms: tau2 = -a2·fy (fy in frame 2)
+    if convention == "standard":   # in closed form: tau2 = -a2·fy (fy in frame 2)
         assert sympy.simplify(tau[1] + sympy.Rational(7, 10) * sympy.Rational(-6, 5)) == 0
 
 
@@ -135,8 +134,7 @@ task: velocity
     ("prismatic, theta: 0, d: d2*d2, a: a2, alpha: 0", "d", "d2**2 is not of the form k*d2 + c"),
 ])
 def test_fields_not_affine_in_the_joint_variable_are_refused(tmp_path, row, field, words):
-    (tmp_path / "p.yaml").write_text(PLANAR.replace("revolute, theta: theta1", "revolute, theta: theta1")
-                                     .replace("joint: ROW2", "joint: " + row))
+    (tmp_path / "p.yaml").write_text(PLANAR.replace("joint: ROW2", "joint: " + row))
     result = runner.invoke(app, ["velocity", str(tmp_path / "p.yaml")])
     assert result.exit_code == 2, result.output
     message = result.output

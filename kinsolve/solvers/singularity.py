@@ -284,6 +284,7 @@ def _turn_rows(v, rows, R) -> sympy.ImmutableMatrix:
     turned = R * sympy.Matrix([v[rows.index(block + axis)] for axis in "xyz"])
     return compact_matrix([turned["xyz".index(r[1])] for r in rows])
 
+
 def solve_singularity(problem: Problem) -> Derivation:
     """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is."""
     robot = problem.robot
