@@ -18,7 +18,7 @@ from sympy import ImmutableMatrix
 from . import yamlsource
 from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
-from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_variable
+from .model import CONVENTIONS, JOINT_TYPES, DHRow, JointFieldError, Robot, joint_variable, rate_scale
 from .problem import Expected, Problem, Tolerance, Tool, Wrench
 from .tasks import SOLVER_SYMBOLS, TASKS
 from .yamlsource import Node
@@ -95,6 +95,13 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) ->
     if q is not None and q not in values[own].free_symbols:
         raise fields[own].error(f"row {index} is {joint}: this field must contain its joint variable "
                                 f"{q.name} (optionally with an offset, e.g. '{q.name} - 90 deg')")
+    if q is not None:
+        try:
+            rate_scale(values[own], q)
+        except JointFieldError as exc:
+            raise fields[own].error(f"row {index} is {joint}: {exc.what}; write its {own} as k*{q.name} + c "
+                                    f"with a non-zero number k and a constant c (e.g. '{q.name}', "
+                                    f"'-{q.name}', '2*{q.name} + 90 deg')") from None
     return DHRow(joint, **values)
 
 
@@ -379,7 +386,7 @@ def _rows(node: Node, *context) -> tuple[str, ...]:
         rows.append(ROW_NAMES[child.value])
     if not rows:
         raise node.error("expected at least one row")
-    return tuple(sorted(rows, key=list(ROW_NAMES).index))
+    return tuple(rows)                   # in the user's order: cartesian_velocity follows it
 
 
 def _positive(node: Node, *context) -> float:
@@ -430,10 +437,10 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     if "rows" in changes:
         names = [r.strip() for r in changes["rows"].split(",") if r.strip()]
         bad = [r for r in names if r not in ROW_NAMES]
-        if bad or not names or len(set(names)) != len(names):
+        if bad or not names or len({ROW_NAMES[r] for r in names}) != len(names):
             raise InputError(f"expected distinct rows from vx, vy, vz, wx, wy, wz separated by commas, "
                              f"got {changes['rows']!r}", field="--rows", **where)
-        changes["rows"] = tuple(sorted({ROW_NAMES[r] for r in names}, key=list(ROW_NAMES).index))
+        changes["rows"] = tuple(ROW_NAMES[r] for r in names)
     if "threshold" in changes and not changes["threshold"] > 0:
         raise InputError(f"expected a positive number, got {changes['threshold']}", field="--threshold", **where)
     if "frame" in changes and not 0 <= changes["frame"] <= problem.robot.n:
