@@ -25,11 +25,11 @@ import yaml
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from kinsolve.grading.key import prepare  # noqa: E402
-from kinsolve.grading.results import CourseResult  # noqa: E402
-from kinsolve.grading.runner import default_workers, grade_files  # noqa: E402
-from kinsolve.grading.sheet import load_sheet  # noqa: E402
-from kinsolve.grading.submission import find_submissions  # noqa: E402
+from kinsolve.grading.key import prepare# noqa: E402
+from kinsolve.grading.results import CourseResult# noqa: E402
+from kinsolve.grading.runner import default_workers, grade_files# noqa: E402
+from kinsolve.grading.sheet import load_sheet# noqa: E402
+from kinsolve.grading.submission import find_submissions# noqa: E402
 
 EXAMPLES = ROOT / "examples" / "submissions"
 MALFORMED = ["student: x\nanswers: [unclosed\n", "", "\xff\xfe garbage", "- a list\n"]

@@ -15,7 +15,7 @@ import numpy as np
 import pinocchio as pin
 import sympy
 
-from kinsolve.model import Robot, rot_x, rot_z, trans
+from kinsolve.model.robot import Robot, rot_x, rot_z, trans
 
 
 def _split(row, q, convention: str):

@@ -26,18 +26,18 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import numpy as np  # noqa: E402
 import sympy  # noqa: E402
 
-from kinsolve.batch import compile_matrix, random_configurations  # noqa: E402
-from kinsolve.loading import load_robots  # noqa: E402
-from kinsolve.problem import Problem  # noqa: E402
-from kinsolve.simplify import compact_det  # noqa: E402
-from kinsolve.solvers.jacobian import solve_jacobian  # noqa: E402
+from kinsolve.kinematics.batch import compile_matrix, random_configurations# noqa: E402
+from kinsolve.io.loading import load_robots# noqa: E402
+from kinsolve.model.problem import Problem# noqa: E402
+from kinsolve.symbolic.simplify import compact_det# noqa: E402
+from kinsolve.solvers.jacobian import solve_jacobian# noqa: E402
 
 NAIVE_LIMIT = 300  # seconds the naive baseline may take before it is reported as unfinished
 
 NAIVE = r'''
 import sys, time, sympy
 sys.path.insert(0, {root!r})
-from kinsolve.loading import load_robots
+from kinsolve.io.loading import load_robots
 robot = load_robots({robots!r}, only={name!r})[{name!r}]
 frame = {frame}
 start = time.perf_counter()

@@ -1,4 +1,4 @@
 """``python -m kinsolve``: the same as the ``kinsolve`` command."""
-from .cli import main
+from .cli.commands import main
 
 main()

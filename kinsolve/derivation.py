@@ -61,7 +61,7 @@ class Derivation:
 
     task: str
     title: str
-    robot: object  # kinsolve.model.Robot (kept loose to avoid an import cycle)
+    robot: object  # kinsolve.model.robot.Robot (kept loose to avoid an import cycle)
     steps: tuple[Step, ...]
     result: tuple[Step, ...]
     values: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()

@@ -89,7 +89,7 @@ def random_rows(rng: random.Random, n: int, *, prismatic=True, fixed=False):
 def robot_from(rows, convention, name="random", scales=None):
     """A kinsolve Robot from random_rows (joint variables added to their fields, times ``scales``:
     one number per row, default 1)."""
-    from kinsolve.model import DHRow, Robot, joint_variable
+    from kinsolve.model.robot import DHRow, Robot, joint_variable
     dh = []
     for i, (joint, theta, d, a, alpha) in enumerate(rows, start=1):
         q = joint_variable(i, joint)

@@ -3,7 +3,7 @@ import time
 
 import pytest
 
-from kinsolve.alarm import available, deadline
+from kinsolve.symbolic.deadline import available, deadline
 
 
 class Late(Exception):

@@ -5,9 +5,9 @@ import numpy as np
 import sympy
 from typer.testing import CliRunner
 
-from kinsolve.batch import compile_matrix, random_configurations, survey
-from kinsolve.cli import app
-from kinsolve.problem import Problem
+from kinsolve.kinematics.batch import compile_matrix, random_configurations, survey
+from kinsolve.cli.commands import app
+from kinsolve.model.problem import Problem
 from kinsolve.solvers.jacobian import solve_jacobian
 from tests.conftest import ROOT, float_rows, numeric_jacobian, robot_from
 

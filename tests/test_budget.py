@@ -2,9 +2,9 @@
 import numpy as np
 import sympy
 
-from kinsolve.loading import load_problem
-from kinsolve.simplify import compact, time_budget
-from kinsolve.tasks import solve
+from kinsolve.io.loading import load_problem
+from kinsolve.symbolic.simplify import compact, time_budget
+from kinsolve.solvers.registry import solve
 from tests.conftest import ROOT
 
 

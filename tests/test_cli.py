@@ -10,9 +10,9 @@ import sympy
 from rich.console import Console
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
-from kinsolve.loading import load_problem
-from kinsolve.render.terminal import render_terminal
+from kinsolve.cli.commands import app
+from kinsolve.io.loading import load_problem
+from kinsolve.present.terminal import render_terminal
 from kinsolve.solvers.statics import solve_statics
 from tests.conftest import ROOT
 
@@ -101,8 +101,8 @@ def test_the_jacobian_command_loads_only_what_it_needs():
     code = ("import runpy, sys; sys.argv = ['kinsolve', 'jacobian', sys.argv[1], '--no-color']\n"
             "try:\n    runpy.run_module('kinsolve', run_name='__main__')\n"
             "except SystemExit:\n    pass\n"
-            "print(sorted(m for m in ('numpy', 'matplotlib', 'kinsolve.grading.grade', 'kinsolve.batch', "
-            "'kinsolve.report') if m in sys.modules), file=sys.stderr)")
+            "print(sorted(m for m in ('numpy', 'matplotlib', 'kinsolve.grading.grade', 'kinsolve.kinematics.batch', "
+            "'kinsolve.app.report') if m in sys.modules), file=sys.stderr)")
     proc = subprocess.run([sys.executable, "-c", code, str(ROOT / "problems/p02.yaml")],
                           capture_output=True, text=True, timeout=120)
     assert "give the same Jacobian" in proc.stdout

@@ -1,4 +1,4 @@
-"""Tests of the whitelist expression parser (kinsolve.expressions)."""
+"""Tests of the whitelist expression parser (kinsolve.io.expressions)."""
 from __future__ import annotations
 
 import builtins
@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from kinsolve.errors import ExpressionError
-from kinsolve.expressions import (DEFAULT_LIMITS, FUNCTIONS, Limits, identifiers, parse_angle,
+from kinsolve.io.expressions import (DEFAULT_LIMITS, FUNCTIONS, Limits, identifiers, parse_angle,
                                   parse_expression)
 
 pi = sympy.pi

@@ -18,9 +18,9 @@ import sympy
 from sympy import Matrix, cos, pi, sin, sqrt
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
+from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
-from kinsolve.expressions import parse_expression
+from kinsolve.io.expressions import parse_expression
 from kinsolve.grading.export import grades_csv
 from kinsolve.grading.grade import grade_submission
 from kinsolve.grading.key import prepare

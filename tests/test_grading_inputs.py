@@ -19,9 +19,9 @@ from markdown_it import MarkdownIt
 
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
+from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
-from kinsolve.escape import code_span, csv_cell, markdown_text, terminal_text, visible, xml_text
+from kinsolve.present.escape import code_span, csv_cell, markdown_text, terminal_text, visible, xml_text
 from kinsolve.grading.export import grades_csv
 from kinsolve.grading.feedback import feedback_files, safe_name
 from kinsolve.grading.grade import grade_submission
@@ -29,7 +29,7 @@ from kinsolve.grading.key import prepare
 from kinsolve.grading.results import CourseResult, SubmissionResult
 from kinsolve.grading.sheet import load_sheet
 from kinsolve.grading.submission import parse_submission, read_submission
-from kinsolve.yamlsource import loads
+from kinsolve.io.yamlsource import loads
 from tests.conftest import ROOT
 from tests.test_problem_limits import big_arm
 

@@ -40,7 +40,7 @@ def deadly(*args, **kwargs):
     return original(*args, **kwargs)
 setattr(owner, name, deadly)
 sys.argv[0] = "kinsolve"
-from kinsolve.cli import main
+from kinsolve.cli.commands import main
 main()
 """
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.loading import load_problem
-from kinsolve.problem import Problem, Tool
+from kinsolve.io.loading import load_problem
+from kinsolve.model.problem import Problem, Tool
 from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
 from tests.conftest import ROOT, float_rows, float_table, numeric_frames, numeric_jacobian, robot_from
@@ -170,7 +170,7 @@ def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
     """The geometric method's ωz row is [1, 0] (joint 2 lies beyond frame 1) and all methods agree."""
     from typer.testing import CliRunner
 
-    from kinsolve.cli import app
+    from kinsolve.cli.commands import app
     (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
     (tmp_path / "p.yaml").write_text("robot: planar_2r\ntask: jacobian\ntool: {frame: 1, position: [0.5, 0, 0]}\n")
     for method in ("geometric", "all"):
@@ -188,7 +188,7 @@ def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
 
 
 def test_puma_tool_fixed_to_frame_3():
-    from kinsolve.loading import load_robots
+    from kinsolve.io.loading import load_robots
     puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
     values = puma.parameter_values
     rows = float_table(puma)

@@ -7,9 +7,9 @@ import pytest
 import sympy
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
-from kinsolve.model import DHRow, JointFieldError, Robot
-from kinsolve.problem import Problem, Tool, Wrench
+from kinsolve.cli.commands import app
+from kinsolve.model.robot import DHRow, JointFieldError, Robot
+from kinsolve.model.problem import Problem, Tool, Wrench
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
 from kinsolve.solvers.velocity import solve_velocity

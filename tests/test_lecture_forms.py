@@ -11,12 +11,12 @@ import sympy
 from rich.console import Console
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
-from kinsolve.loading import load_problem
-from kinsolve.notation import text
-from kinsolve.problem import Problem
-from kinsolve.render.markdown import Part, render_report
-from kinsolve.render.terminal import render_terminal
+from kinsolve.cli.commands import app
+from kinsolve.io.loading import load_problem
+from kinsolve.present.notation import text
+from kinsolve.model.problem import Problem
+from kinsolve.present.markdown import Part, render_report
+from kinsolve.present.terminal import render_terminal
 from kinsolve.solvers.inverse import solve_inverse
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity

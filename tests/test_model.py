@@ -6,8 +6,8 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from kinsolve.loading import load_robots
-from kinsolve.model import DHRow, Robot
+from kinsolve.io.loading import load_robots
+from kinsolve.model.robot import DHRow, Robot
 from tests.conftest import ROOT, float_rows, numeric_frames, random_rows, robot_from
 
 

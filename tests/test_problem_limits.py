@@ -12,8 +12,8 @@ import time
 import pytest
 from typer.testing import CliRunner
 
-from kinsolve.cli import app
-from kinsolve.timelimit import DEFAULT_SECONDS
+from kinsolve.cli.commands import app
+from kinsolve.solvers.timelimit import DEFAULT_SECONDS
 from tests.conftest import ROOT
 
 # A deadline that expires inside a finalizer (here: hypothesis's garbage-collector callback) is
@@ -122,7 +122,7 @@ def test_control_characters_from_files_and_names_never_reach_the_terminal(tmp_pa
 
 def test_a_name_no_file_can_have_is_a_message():
     from kinsolve.errors import InputError
-    from kinsolve.yamlsource import load
+    from kinsolve.io.yamlsource import load
     with pytest.raises(InputError, match="NUL character"):
         load("a\x00b.yaml")
 

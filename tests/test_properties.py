@@ -6,8 +6,8 @@ import sympy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from kinsolve.problem import Problem, Tool, Wrench
-from kinsolve.simplify import is_zero
+from kinsolve.model.problem import Problem, Tool, Wrench
+from kinsolve.symbolic.simplify import is_zero
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
 from tests.conftest import float_rows, numeric_frames, numeric_jacobian, robot_from

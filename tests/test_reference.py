@@ -17,9 +17,9 @@ import pytest
 import sympy
 from sympy import ImmutableMatrix
 
-from kinsolve.answers import check_answers
-from kinsolve.loading import load_problem, load_robots
-from kinsolve.problem import Problem, Tool, Wrench
+from kinsolve.checking.answer_key import check_answers
+from kinsolve.io.loading import load_problem, load_robots
+from kinsolve.model.problem import Problem, Tool, Wrench
 from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.singularity import solve_singularity
 from kinsolve.solvers.statics import solve_statics

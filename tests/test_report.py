@@ -20,8 +20,8 @@ import pytest
 import sympy
 from sympy.parsing.sympy_parser import implicit_multiplication, parse_expr, standard_transformations
 
-from kinsolve.render.markdown import angle_latex, dh_table, read_meta
-from kinsolve.report import build_report, write_reports
+from kinsolve.present.markdown import angle_latex, dh_table, read_meta
+from kinsolve.app.report import build_report, write_reports
 from tests.conftest import ROOT
 
 REGENERATE = "kinsolve report problems/*.yaml -o reports/"
@@ -271,7 +271,7 @@ def test_lecture_notation_only(generated):
 
 
 def test_dh_table_in_degrees_and_convention_order():
-    from kinsolve.loading import load_robots
+    from kinsolve.io.loading import load_robots
     robots = load_robots(ROOT / "robots.yaml")
     table = dh_table(robots["tum_4r"])
     assert table[0] == r"| $i$ | joint | $\alpha_{i-1}$ | $a_{i-1}$ | $d_i$ | $\theta_i$ |"

@@ -11,9 +11,9 @@ import pytest
 from rich.console import Console
 from typer.testing import CliRunner
 
-import kinsolve.report
-from kinsolve.cli import app
-from kinsolve.render.terminal import progress
+import kinsolve.app.report
+from kinsolve.cli.commands import app
+from kinsolve.present.terminal import progress
 from tests.conftest import ROOT
 
 runner = CliRunner()
@@ -163,7 +163,7 @@ def test_an_existing_report_is_replaced_only_by_a_complete_one(here, monkeypatch
 
     def broken_replace(src, dst):
         raise OSError(28, "No space left on device", str(dst))
-    monkeypatch.setattr(kinsolve.report.os, "replace", broken_replace)
+    monkeypatch.setattr(kinsolve.app.report.os, "replace", broken_replace)
     result = run("report", "sheet.yaml", "-o", "out")
     assert result.exit_code == 2 and "No space left on device" in result.stderr
     after = {p: p.read_bytes() for p in (here / "out").rglob("*") if p.is_file()}

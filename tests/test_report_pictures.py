@@ -9,10 +9,10 @@ import pytest
 import sympy
 
 from kinsolve.derivation import Derivation, Formula, make_step
-from kinsolve.loading import load_problems, load_robots
-from kinsolve.render.pictures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, drawing_values, pictures,
+from kinsolve.io.loading import load_problems, load_robots
+from kinsolve.present.pictures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, drawing_values, pictures,
                                       plotted_origins, png_bytes, singular_curves, singularity_map)
-from kinsolve.tasks import solve
+from kinsolve.solvers.registry import solve
 from tests.conftest import ROOT, numeric_frames
 
 PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))

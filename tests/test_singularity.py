@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.loading import load_problem
-from kinsolve.problem import Problem, Tool
+from kinsolve.io.loading import load_problem
+from kinsolve.model.problem import Problem, Tool
 from kinsolve.solvers.inverse import solve_inverse
 from kinsolve.solvers.singularity import sample_values, solve_singularity
 from kinsolve.solvers.taskspace import conditioning
@@ -155,7 +155,7 @@ def test_sample_values_use_the_problems_numbers():
 
 def test_puma_position_rows_give_elbow_and_shoulder():
     """Wrist joints do not move the wrist centre: their zero columns are left out of det."""
-    from kinsolve.loading import load_robots
+    from kinsolve.io.loading import load_robots
     puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
     d = solve_singularity(Problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
     t2, t3 = sympy.symbols("theta2 theta3")
@@ -185,7 +185,7 @@ def test_puma_position_rows_give_elbow_and_shoulder():
 # --- classification in one frame, at the tool point, checked against the forward kinematics -------
 
 def _library(name):
-    from kinsolve.loading import load_robots
+    from kinsolve.io.loading import load_robots
     return load_robots(ROOT / "robots.yaml", only=name)[name]
 
 
@@ -275,7 +275,7 @@ def test_rows_keep_their_order_in_the_inverse(convention):
 def test_rows_keep_their_order_from_the_file_and_the_command_line(tmp_path):
     from typer.testing import CliRunner
 
-    from kinsolve.cli import app
+    from kinsolve.cli.commands import app
     (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
     text = (ROOT / "problems/planar_2r_inverse.yaml").read_text()
     text = text[:text.index("expected:")].replace("rows: [vx, vy]", "rows: [vy, vx]")

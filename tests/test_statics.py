@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.loading import load_problem
-from kinsolve.problem import Problem, Tool, Wrench
+from kinsolve.io.loading import load_problem
+from kinsolve.model.problem import Problem, Tool, Wrench
 from kinsolve.solvers.statics import propagate_wrench, shift_wrench, solve_statics, to_tool
 from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, random_rows, robot_from
 

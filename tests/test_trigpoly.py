@@ -6,8 +6,8 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinsolve.simplify import compact, is_zero, trig_normal, trig_normal_sympy
-from kinsolve.trigpoly import Unsupported, trig_expand
+from kinsolve.symbolic.simplify import compact, is_zero, trig_normal, trig_normal_sympy
+from kinsolve.symbolic.trigpoly import Unsupported, trig_expand
 
 t1, t2, t3, l1, l2 = sympy.symbols("theta1 theta2 theta3 l1 l2")
 ANGLES = [t1, t2, t3, t1 + t2, t2 + t3, t1 + t2 + t3, 2 * t1, t2 - t3, -t1, 3 * t2 - t1]

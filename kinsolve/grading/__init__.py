@@ -12,6 +12,6 @@ Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
 (recomputing propagation steps from a student's own values), ``grade`` (one
 submission), ``runner`` (worker processes and a time budget per submission), ``results``,
 ``export``, ``feedback``, ``summary``, ``terminal`` (every piece of text through
-:mod:`kinsolve.escape`), ``output`` (the outputs replaced as one set), ``run`` and ``cli``
+:mod:`kinsolve.present.escape`), ``output`` (the outputs replaced as one set), ``run`` and ``cli``
 (the ``kinsolve grade`` command).  Only ``output`` writes files.
 """

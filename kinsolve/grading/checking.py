@@ -7,7 +7,7 @@ configuration.  The rules (``docs/grading.md``):
 
 * a **formula** is compared at the random points (:func:`numeric.agree`); when the
   points agree it is checked exactly under a time limit (:func:`compare`): equal
-  (:func:`kinsolve.simplify.is_zero`, verdict ``exact``); not equal, but every
+  (:func:`kinsolve.symbolic.simplify.is_zero`, verdict ``exact``); not equal, but every
   coefficient of its canonical trigonometric form within tolerance of the expected one
   (rounded coefficients such as ``8.4853*c4``: ``numeric``); or not equal -- then it is
   wrong, whatever the random points say (``0.001*l1`` added is a different formula).
@@ -29,11 +29,11 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from .. import alarm
-from ..answers import close
-from ..notation import number
-from ..problem import Tolerance
-from ..simplify import is_zero, trig_normal
+from ..symbolic import deadline
+from ..checking.answer_key import close
+from ..present.notation import number
+from ..model.problem import Tolerance
+from ..symbolic.simplify import is_zero, trig_normal
 from .numeric import agree, close_value
 
 __all__ = ["Entry", "Target", "Verdict", "Budget", "check_entry", "show_number"]
@@ -75,7 +75,7 @@ class _OutOfTime(Exception):
 class Budget:
     """Time for exact confirmations: ``per_check`` seconds each, ``total`` for one submission.
 
-    A check runs under a real-time interval timer (``SIGALRM``, :mod:`kinsolve.alarm`) and
+    A check runs under a real-time interval timer (``SIGALRM``, :mod:`kinsolve.symbolic.deadline`) and
     is interrupted when it overruns; where no such timer can be set (not the main thread,
     no ``setitimer``, another deadline already running) exact checks are skipped and the
     numeric verdict stands.  A check that does not return even then is the process pool's
@@ -88,11 +88,11 @@ class Budget:
     def run(self, function, *args):
         """``function(*args)``, or None when disabled, out of budget, or interrupted (nested
         inside the submission's own deadline, which, when it passes first, wins)."""
-        if not self.enabled or self.left <= 0 or not alarm.available():
+        if not self.enabled or self.left <= 0 or not deadline.available():
             return None
         start = time.perf_counter()
         try:
-            with alarm.deadline(min(self.per_check, self.left), _OutOfTime):
+            with deadline.deadline(min(self.per_check, self.left), _OutOfTime):
                 return function(*args)
         except _OutOfTime:
             return None

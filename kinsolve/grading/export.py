@@ -12,7 +12,7 @@
   goes into the identifier column the sheet names (default ``SIS User ID``).
 
 Rows are sorted by student id; points have at most two decimals, with a point.  Every
-text cell goes through :func:`kinsolve.escape.csv_cell`: a cell (or a piece of one after a
+text cell goes through :func:`kinsolve.present.escape.csv_cell`: a cell (or a piece of one after a
 ``,`` or ``;``) that would start a spreadsheet formula gets a leading apostrophe, and
 control characters are written as visible escapes.
 """
@@ -21,7 +21,7 @@ from __future__ import annotations
 import csv
 import io
 
-from ..escape import csv_cell
+from ..present.escape import csv_cell
 from .results import CourseResult, SubmissionResult, rounded
 from .sheet import Sheet
 

@@ -1,9 +1,9 @@
 """``feedback/<student>.md``: per item what was given, what was expected, the verdict and the points.
 
-Every piece of text goes out through :mod:`kinsolve.escape`: what a submission holds --
+Every piece of text goes out through :mod:`kinsolve.present.escape`: what a submission holds --
 answers, ids, names, file names, and messages that quote them (parser errors, unknown
-items) -- only inside code spans (:func:`~kinsolve.escape.code_span`); the sheet's and the
-derivation's own text as escaped Markdown (:func:`~kinsolve.escape.markdown_text`). No
+items) -- only inside code spans (:func:`~kinsolve.present.escape.code_span`); the sheet's and the
+derivation's own text as escaped Markdown (:func:`~kinsolve.present.escape.markdown_text`). No
 submission can inject Markdown or HTML, break out of a table cell or a code span, or put a
 control character into the file. File names are derived from the student id (letters,
 digits and ``. _ - + @``, at most 64) or, for a file without a usable id, from its name,
@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 import re
 
-from ..escape import code_span, markdown_text
+from ..present.escape import code_span, markdown_text
 from .results import CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
 
@@ -29,7 +29,7 @@ MAX_NAME = 100      # characters of a feedback file name made from a submission'
 
 
 def code(text: str) -> str:
-    """``text`` as a Markdown code span that survives a table cell (:func:`kinsolve.escape.code_span`).
+    """``text`` as a Markdown code span that survives a table cell (:func:`kinsolve.present.escape.code_span`).
 
     >>> code("a|b"), code("x`y")
     ('`a\\\\|b`', '`` x`y ``')

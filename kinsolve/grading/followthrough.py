@@ -23,7 +23,7 @@ from typing import Mapping
 import numpy as np
 
 from ..derivation import Derivation
-from ..problem import Problem, Tolerance
+from ..model.problem import Problem, Tolerance
 from .numeric import Values, agree, matrix_values
 
 __all__ = ["Relation", "statics_relations", "apply", "consistent"]

@@ -16,7 +16,7 @@ import numpy as np
 import sympy
 
 from ..errors import ExpressionError
-from ..expressions import parse_expression
+from ..io.expressions import parse_expression
 from .checking import Budget, Entry, Target, Verdict, check_entry, show_number
 from .followthrough import apply
 from .key import POINTS, AnswerKey, ProblemKey, Reference

@@ -19,9 +19,9 @@ import sympy
 
 from ..derivation import Derivation, Step
 from ..errors import GradingError
-from ..notation import text
-from ..tasks import solve
-from ..timelimit import within
+from ..present.notation import text
+from ..solvers.registry import solve
+from ..solvers.timelimit import within
 from .followthrough import Relation, consistent, statics_relations
 from .numeric import Unsupported, Values, matrix_values
 from .sheet import Sheet, SheetItem, SheetProblem, sheet_error

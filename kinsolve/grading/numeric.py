@@ -23,8 +23,8 @@ from typing import Mapping
 import numpy as np
 import sympy
 
-from ..answers import close
-from ..problem import Tolerance
+from ..checking.answer_key import close
+from ..model.problem import Tolerance
 
 __all__ = ["Unsupported", "Values", "evaluate", "agree", "close_value", "matrix_values", "MIN_POINTS"]
 
@@ -133,7 +133,7 @@ def agree(a: np.ndarray, b: np.ndarray, tol: Tolerance) -> bool | None:
 
 
 def close_value(a: complex, b: complex, tol: Tolerance) -> bool:
-    """Two finite numbers within tolerance, by :func:`kinsolve.answers.close` (complex values too).
+    """Two finite numbers within tolerance, by :func:`kinsolve.checking.answer_key.close` (complex values too).
 
     >>> close_value(18.7071, 18.707, Tolerance()), close_value(12.5, 12.707, Tolerance())
     (True, False)

@@ -16,8 +16,8 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from ..errors import InputError, KinsolveError
-from ..escape import terminal_text
-from ..timelimit import DEFAULT_SECONDS
+from ..present.escape import terminal_text
+from ..solvers.timelimit import DEFAULT_SECONDS
 from .export import LMS, grades_csv
 from .feedback import feedback_files
 from .key import prepare

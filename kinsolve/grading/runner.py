@@ -2,7 +2,7 @@
 
 The answer key is prepared once, in the parent, and handed to every worker.
 Each worker reads and grades one submission at a time, under a deadline of ``timeout``
-seconds for the whole read-and-check (:mod:`kinsolve.alarm`; the same deadline applies
+seconds for the whole read-and-check (:mod:`kinsolve.symbolic.deadline`; the same deadline applies
 with ``workers=0``, in the command's own process): a submission that overruns is reported
 as not graded, under its student id when the file could be read. A worker whose
 submission does not stop even then (stuck where a timer signal cannot interrupt it) is
@@ -32,7 +32,7 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Callable, Sequence
 
-from .. import alarm
+from ..symbolic import deadline
 from .checking import Budget
 from .grade import grade_submission
 from .key import AnswerKey
@@ -84,9 +84,9 @@ def grade_one(key: AnswerKey, path: Path, display: str, exact: bool = True, seco
         return grade_submission(key, read[0], Budget(enabled=exact))
 
     try:
-        if seconds and alarm.available():
+        if seconds and deadline.available():
             try:
-                with alarm.deadline(seconds, _OverTime):
+                with deadline.deadline(seconds, _OverTime):
                     return work()
             except _OverTime:
                 return _stopped(display, read, overtime(seconds))

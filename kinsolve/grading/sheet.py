@@ -13,10 +13,11 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
-from .. import loading, yamlsource
+from ..io import loading
+from ..io import yamlsource
 from ..errors import InputError
-from ..problem import Problem, Tolerance
-from ..yamlsource import Node
+from ..model.problem import Problem, Tolerance
+from ..io.yamlsource import Node
 
 SHEET_FIELDS = ("title", "source", "description", "tolerance", "problems", "export")
 PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "items", "column", "canvas_id")

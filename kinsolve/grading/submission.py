@@ -4,8 +4,8 @@ Submissions are untrusted.  Reading one never raises: a file that cannot be used
 (missing, a link, several names, too large, empty, binary, not UTF-8, broken YAML or
 JSON, no valid student id) becomes a Submission whose ``error`` says why, and the batch
 goes on.  Files are opened without following links and checked on the opened
-descriptor before a bounded read (:func:`kinsolve.yamlsource.read_limited`).  YAML goes
-through :mod:`kinsolve.yamlsource` (safe, no aliases, no duplicate or complex keys);
+descriptor before a bounded read (:func:`kinsolve.io.yamlsource.read_limited`).  YAML goes
+through :mod:`kinsolve.io.yamlsource` (safe, no aliases, no duplicate or complex keys);
 JSON through :mod:`json` with duplicate keys refused.  Values stay plain data here;
 they are parsed, with the whitelist parser, when they are graded.
 
@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Mapping
 
-from .. import yamlsource
+from ..io import yamlsource
 from ..errors import InputError
 
 MAX_BYTES = 256_000

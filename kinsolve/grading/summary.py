@@ -4,7 +4,7 @@ The distribution counts the students exported to the gradebook, in ten bins of e
 includes the full score).  Per item it counts each verdict; it lists where
 students first went wrong, and every submission that needs a person's attention.
 The picture is plain SVG written here (no plotting library, no dates inside), so
-a re-run produces the same bytes. Text goes out through :mod:`kinsolve.escape`: what came
+a re-run produces the same bytes. Text goes out through :mod:`kinsolve.present.escape`: what came
 from a submission (file names, ids, the reasons that quote them) only in code spans.
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import statistics
 from fractions import Fraction
 
-from ..escape import markdown_text, xml_text
+from ..present.escape import markdown_text, xml_text
 from .feedback import code
 from .results import STATUSES, CourseResult, rounded
 from .sheet import Sheet

@@ -1,7 +1,7 @@
 """Grading in the terminal with rich: the course summary table and one student's result.
 
 Text is printed as rich ``Text`` (never read as markup) and goes through
-:func:`kinsolve.escape.terminal_text` first, so no escape sequence from a file reaches the
+:func:`kinsolve.present.escape.terminal_text` first, so no escape sequence from a file reaches the
 terminal."""
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from rich.console import Group
 from rich.table import Table
 from rich.text import Text
 
-from ..escape import terminal_text as shown
+from ..present.escape import terminal_text as shown
 from .feedback import verdict
 from .results import STATUSES, CourseResult, SubmissionResult, rounded
 from .sheet import Sheet

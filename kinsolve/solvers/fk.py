@@ -2,8 +2,8 @@ r"""Forward kinematics: every ${}^{i-1}T_i$ and their product ${}^0T_n$."""
 from __future__ import annotations
 
 from ..derivation import Derivation, Formula, make_step
-from ..notation import SUBSCRIPT, SUPERSCRIPT
-from ..problem import Problem
+from ..present.notation import SUBSCRIPT, SUPERSCRIPT
+from ..model.problem import Problem
 
 
 def transform_label(i: int, j: int) -> Formula:

@@ -15,8 +15,8 @@ import numpy as np
 import sympy
 
 from ..derivation import Derivation, Formula, make_step
-from ..problem import Problem
-from ..simplify import common_factor, compact, compact_matrix
+from ..model.problem import Problem
+from ..symbolic.simplify import common_factor, compact, compact_matrix
 from .jacobian import by_velocity
 from .statics import joint_numbers
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows

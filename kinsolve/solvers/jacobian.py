@@ -27,11 +27,11 @@ import sympy
 from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
-from ..model import Robot
-from ..notation import SUBSCRIPT, SUPERSCRIPT
-from ..problem import Problem, Tool
-from ..simplify import compact_matrix, is_zero
-from ..tasks import SOLVER_SYMBOLS
+from ..model.robot import Robot
+from ..present.notation import SUBSCRIPT, SUPERSCRIPT
+from ..model.problem import Problem, Tool
+from ..symbolic.simplify import compact_matrix, is_zero
+from .registry import SOLVER_SYMBOLS
 from .fk import rotation_label, transform_label
 from .statics import joint_numbers, joint_torques, propagate_wrench, shift_wrench, wrench_steps
 from .velocity import in_frame, propagate_velocity, rates_of, tool_twist, velocity_steps

@@ -21,9 +21,9 @@ import numpy as np
 import sympy
 
 from ..derivation import Derivation, Formula, Step, make_step
-from ..notation import latex, text
-from ..problem import Problem
-from ..simplify import compact_det, compact_matrix
+from ..present.notation import latex, text
+from ..model.problem import Problem
+from ..symbolic.simplify import compact_det, compact_matrix
 from .jacobian import by_velocity, end_transform
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 

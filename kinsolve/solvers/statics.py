@@ -18,10 +18,10 @@ import sympy
 from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
-from ..model import Robot
-from ..notation import SUBSCRIPT, coefficient, frame_label
-from ..problem import Problem, Tool
-from ..simplify import compact_matrix
+from ..model.robot import Robot
+from ..present.notation import SUBSCRIPT, coefficient, frame_label
+from ..model.problem import Problem, Tool
+from ..symbolic.simplify import compact_matrix
 
 
 def shift_wrench(T, f, n, collect_on=()) -> tuple[ImmutableMatrix, ImmutableMatrix]:
@@ -29,7 +29,7 @@ def shift_wrench(T, f, n, collect_on=()) -> tuple[ImmutableMatrix, ImmutableMatr
 
     $f_A = R f_B$, $n_A = R n_B + P\times f_A$ (3x1 each, expressed in A).
 
-    >>> from kinsolve.model import trans
+    >>> from kinsolve.model.robot import trans
     >>> shift_wrench(trans(0, 0, -9), sympy.Matrix([0, 6, 0]), sympy.Matrix([7, 0, 8]))[1].T
     Matrix([[61, 0, 8]])
     """

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from ..simplify import is_zero
+from ..symbolic.simplify import is_zero
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 ROW_LATEX = {"vx": "v_x", "vy": "v_y", "vz": "v_z", "wx": r"\omega_x", "wy": r"\omega_y", "wz": r"\omega_z"}

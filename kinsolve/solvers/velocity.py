@@ -22,10 +22,10 @@ import sympy  # noqa: F401 (used by the doctests)
 from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Formula, Step, make_step
-from ..model import Robot
-from ..notation import SUBSCRIPT, SUPERSCRIPT, coefficient, frame_label
-from ..problem import Problem, Tool
-from ..simplify import compact_matrix, group_matrix_on_sums
+from ..model.robot import Robot
+from ..present.notation import SUBSCRIPT, SUPERSCRIPT, coefficient, frame_label
+from ..model.problem import Problem, Tool
+from ..symbolic.simplify import compact_matrix, group_matrix_on_sums
 
 ZERO = ImmutableMatrix.zeros(3, 1)
 Z = ImmutableMatrix([0, 0, 1])
@@ -104,7 +104,7 @@ def propagate_velocity(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO,
 
     ``rates`` maps each joint variable to its rate (a symbol such as ``dtheta1`` or a number).
 
-    >>> from kinsolve.model import DHRow, Robot
+    >>> from kinsolve.model.robot import DHRow, Robot
     >>> t1, a1 = sympy.symbols("theta1 a1")
     >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0)])
     >>> w, v = propagate_velocity(arm, {t1: sympy.Symbol("dtheta1")})[1]

@@ -15,10 +15,10 @@ from typing import Optional
 import typer
 from rich.console import Console
 
-from .errors import InputError, KinsolveError
-from .escape import terminal_text
-from .grading.cli import register as register_grading
-from .timelimit import DEFAULT_SECONDS, within
+from ..errors import InputError, KinsolveError
+from ..present.escape import terminal_text
+from .grading import register as register_grading
+from ..solvers.timelimit import DEFAULT_SECONDS, within
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Step-by-step solutions of serial-manipulator kinematics exercises.")
@@ -47,9 +47,9 @@ def _fail(exc: KinsolveError) -> None:
 
 def _derive(path: Path, task: str, samples: int, overrides: dict) -> tuple:
     """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
-    from .answers import check_answers
-    from .loading import apply_overrides, load_problem, retask
-    from .tasks import solve
+    from ..checking.answer_key import check_answers
+    from ..io.loading import apply_overrides, load_problem, retask
+    from ..solvers.registry import solve
     problem = apply_overrides(load_problem(path), **overrides)
     if problem.task != task:
         problem = retask(problem, task)
@@ -57,7 +57,7 @@ def _derive(path: Path, task: str, samples: int, overrides: dict) -> tuple:
     checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
     survey = None
     if samples:
-        from .batch import jacobian_survey
+        from ..kinematics.batch import jacobian_survey
         survey = jacobian_survey(problem, derivation.quantity("J").expression, samples)
     return derivation, checks, survey
 
@@ -70,13 +70,13 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
     except KinsolveError as exc:
         _fail(exc)
     if as_json:
-        from .render.json import derivation_json
+        from ..present.json import derivation_json
         out = derivation_json(derivation, checks, steps=steps)
         if survey:
             out["survey"] = {"rows": list(survey[1]), **dataclasses.asdict(survey[0])}
         typer.echo(json.dumps(out, indent=2, ensure_ascii=False))
     else:
-        from .render.terminal import render_terminal, survey_table
+        from ..present.terminal import render_terminal, survey_table
         console = _console(no_color)
         render_terminal(derivation, console, checks, steps=steps)
         if survey:
@@ -145,8 +145,8 @@ def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows:
 def _solved(files: list[Path], no_color: bool, timeout: float) -> list:
     """Every part of every file, solved in order (progress shown on a terminal); bad input stops here.
     Each file is derived within ``timeout`` seconds."""
-    from .render.terminal import progress
-    from .report import solve_file
+    from ..present.terminal import progress
+    from ..app.report import solve_file
     try:
         return [s for f in progress(files, "solving", _console(no_color, stderr=True))
                 for s in within(timeout, str(f), solve_file, f)]
@@ -169,13 +169,13 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
     solutions = _solved(files, no_color, timeout)
     if as_json:
-        from .render.json import derivation_json
+        from ..present.json import derivation_json
         typer.echo(json.dumps([{"file": s.problem.path, "part": s.problem.part,
                                 **derivation_json(s.derivation, s.checks, steps=steps)} for s in solutions],
                               indent=2, ensure_ascii=False))
     else:
         from rich.text import Text
-        from .render.terminal import render_terminal
+        from ..present.terminal import render_terminal
         console = _console(no_color)
         for s in solutions:
             if s.problem.part:
@@ -196,8 +196,8 @@ def report(files: list[Path] = FilesArgument,
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown instead; no pictures."),
            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """One Markdown report per problem file, with pictures of the arm, and an index.md."""
-    from .render.terminal import progress
-    from .report import INDEX, build_report, write_reports
+    from ..present.terminal import progress
+    from ..app.report import INDEX, build_report, write_reports
     try:
         if stdout == (output is not None):
             raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
@@ -220,8 +220,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            robot: Optional[str] = typer.Option(None, "--robot", "-r", help="Show only this robot."),
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
-    from .loading import load_robots
-    from .render.terminal import dh_table
+    from ..io.loading import load_robots
+    from ..present.terminal import dh_table
     try:
         path = file or _find_robots_file()
         found = load_robots(path, only=robot)

@@ -38,7 +38,7 @@ from typing import NamedTuple, NoReturn
 
 import sympy
 
-from kinsolve.errors import ExpressionError
+from ..errors import ExpressionError
 
 __all__ = ["DEFAULT_LIMITS", "FUNCTIONS", "Function", "Limits", "RESERVED_NAMES",
            "identifiers", "parse_angle", "parse_expression"]

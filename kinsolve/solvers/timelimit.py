@@ -1,7 +1,7 @@
 """A time limit for one problem's derivation, and a message that says where it stopped.
 
 A large arm can make a symbolic derivation run for minutes (a 12-joint Jacobian) or for
-ever (200 joints). :func:`within` runs a computation under a deadline (:mod:`kinsolve.alarm`,
+ever (200 joints). :func:`within` runs a computation under a deadline (:mod:`kinsolve.symbolic.deadline`,
 so it nests with the simplifier's own budget) and turns an overrun into a
 :class:`~kinsolve.errors.TimeLimitError` that names what was being computed when the time
 ran out -- read from the interrupted call stack: the method, the propagation and the link it
@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from typing import Callable, TypeVar
 
-from . import alarm
-from .errors import TimeLimitError
+from ..symbolic import deadline
+from ..errors import TimeLimitError
 
 DEFAULT_SECONDS = 60.0   # per problem; documented in docs/formats.md and README.md
 T = TypeVar("T")
@@ -24,10 +24,10 @@ class _OutOfTime(BaseException):
 
 # (module, function) -> what it computes; function None: anything in that module
 ACTIVITIES = {
-    ("kinsolve.loading", None): "reading the problem file",
-    ("kinsolve.yamlsource", None): "reading the problem file",
+    ("kinsolve.io.loading", None): "reading the problem file",
+    ("kinsolve.io.yamlsource", None): "reading the problem file",
     ("kinsolve.solvers.fk", "solve_fk"): "the forward kinematics",
-    ("kinsolve.model", "frames"): "the frames of the forward kinematics",
+    ("kinsolve.model.robot", "frames"): "the frames of the forward kinematics",
     ("kinsolve.solvers.velocity", "solve_velocity"): "the velocities",
     ("kinsolve.solvers.velocity", "propagate_velocity"): "the outward velocity propagation",
     ("kinsolve.solvers.statics", "solve_statics"): "the statics",
@@ -40,12 +40,12 @@ ACTIVITIES = {
     ("kinsolve.solvers.singularity", "rank_measure"): "the determinant of the Jacobian",
     ("kinsolve.solvers.singularity", "analyse"): "the singular configurations",
     ("kinsolve.solvers.inverse", "solve_inverse"): "the joint rates from the Cartesian velocity",
-    ("kinsolve.simplify", "compact"): "simplifying an expression",
-    ("kinsolve.simplify", "compact_det"): "a determinant",
-    ("kinsolve.simplify", "is_zero"): "an exact zero test",
-    ("kinsolve.answers", "check_answers"): "checking the answer key",
-    ("kinsolve.batch", None): "the survey at random configurations",
-    ("kinsolve.report", None): "the report",
+    ("kinsolve.symbolic.simplify", "compact"): "simplifying an expression",
+    ("kinsolve.symbolic.simplify", "compact_det"): "a determinant",
+    ("kinsolve.symbolic.simplify", "is_zero"): "an exact zero test",
+    ("kinsolve.checking.answer_key", "check_answers"): "checking the answer key",
+    ("kinsolve.kinematics.batch", None): "the survey at random configurations",
+    ("kinsolve.app.report", None): "the report",
 }
 
 
@@ -85,10 +85,10 @@ def activity(tb) -> str:
 
 def within(seconds: float | None, file: str | None, function: Callable[..., T], *args) -> T:
     """``function(*args)``, stopped after ``seconds`` (None or 0: no limit) with a TimeLimitError."""
-    if not seconds or not alarm.available():
+    if not seconds or not deadline.available():
         return function(*args)
     try:
-        with alarm.deadline(seconds, _OutOfTime):
+        with deadline.deadline(seconds, _OutOfTime):
             return function(*args)
     except _OutOfTime as exc:
         where = activity(exc.__traceback__)

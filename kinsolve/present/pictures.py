@@ -22,7 +22,7 @@ maps $|\det J|$ over two varying joints from a scalar result named ``det``
 
 >>> import sympy
 >>> from kinsolve.derivation import Derivation
->>> from kinsolve.model import DHRow, Robot
+>>> from kinsolve.model.robot import DHRow, Robot
 >>> t1, t2 = sympy.symbols("theta1 theta2")
 >>> arm = Robot.from_rows("r2", "standard", [DHRow("revolute", t1, 0, 1, 0), DHRow("revolute", t2, 0, 1, 0)])
 >>> geo = arm_geometry(Derivation("fk", "t", arm, (), (), ((t1, sympy.pi / 2), (t2, 0))))
@@ -41,7 +41,7 @@ import numpy as np
 import sympy
 
 from ..derivation import Derivation
-from ..notation import angle_text, latex, number, text
+from .notation import angle_text, latex, number, text
 
 DEFAULT_PARAMETER = 1
 FIGSIZE = (6.4, 5.2)          # inches; with DPI fixed, every PNG has the same pixel size
@@ -89,7 +89,7 @@ def drawing_values(derivation: Derivation) -> tuple[dict, tuple[str, ...]]:
     """The derivation's values, completed for drawing, and sentences naming what was filled in.
 
     >>> t1, l1 = sympy.symbols("theta1 l1")
-    >>> from kinsolve.model import DHRow, Robot
+    >>> from kinsolve.model.robot import DHRow, Robot
     >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", t1, 0, l1, 0)])
     >>> drawing_values(Derivation("fk", "t", arm, (), ()))[1]
     ('No configuration given: drawn at the zero configuration.', 'Parameters without a value, drawn as 1: l1.')

@@ -23,7 +23,7 @@ from typing import Any
 
 import yaml
 
-from .errors import InputError
+from ..errors import InputError
 
 MAX_FILE_BYTES = 2_000_000
 MAX_MESSAGE = 160       # characters of a parser's own message that are shown

@@ -87,8 +87,8 @@ def jacobian_survey(problem, J, samples: int, seed: int = 0) -> tuple[Survey, tu
     """
     import time
 
-    from .errors import InputError
-    from .solvers.taskspace import select_rows
+    from ..errors import InputError
+    from ..solvers.taskspace import select_rows
     robot = problem.robot
     selection = select_rows(J, problem.rows)
     constants = {k: v for k, v in problem.values.items() if k not in robot.joint_variables}

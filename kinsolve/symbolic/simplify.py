@@ -34,7 +34,7 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
-from . import alarm
+from . import deadline
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "common_factor", "group_on_sums",
@@ -76,7 +76,7 @@ def time_budget(seconds: float):
 
 
 def _can_time(budget: _Budget | None) -> bool:
-    return budget is not None and not budget.running and alarm.available()
+    return budget is not None and not budget.running and deadline.available()
 
 
 
@@ -274,7 +274,7 @@ def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
         return result
     budget.running = True
     try:
-        with alarm.deadline(budget.seconds, _OverBudget):
+        with deadline.deadline(budget.seconds, _OverBudget):
             result = _compact(*key)
         budget.memo[key] = budget.memo[(result, key[1])] = result
         return result

@@ -12,7 +12,7 @@ from typing import Optional
 
 import typer
 
-from ..timelimit import DEFAULT_SECONDS
+from ..solvers.timelimit import DEFAULT_SECONDS
 
 LMS_CHOICES = ("moodle", "canvas")
 
@@ -39,6 +39,6 @@ def register(app: typer.Typer) -> None:
                                                      "(0: no limit)."),
               no_color: bool = typer.Option(False, "--no-color", help="Plain output without colour.")) -> None:
         """Grade students' submissions of a sheet: scores, feedback, a gradebook file, a summary."""
-        from .run import run
+        from ..grading.run import run
         raise typer.Exit(run(sheet, submissions, out, lms=lms, workers=workers, timeout=timeout,
                              key_timeout=key_timeout, no_color=no_color))

@@ -1,7 +1,7 @@
 r"""The expanded normal form of a trigonometric polynomial, computed on coefficient dictionaries.
 
 The same normal form as ``expand_trig`` + ``expand`` + replacing $c_i^2$ by
-$1 - s_i^2$ (see :mod:`kinsolve.simplify`), but without building sympy
+$1 - s_i^2$ (see :mod:`kinsolve.symbolic.simplify`), but without building sympy
 expressions for the intermediate terms: a polynomial is a dictionary
 {exponent tuple: rational coefficient} over the expression's generators --
 symbols, $\sin\theta_i$, $\cos\theta_i$ and square roots of integers -- and only

@@ -2,7 +2,7 @@
 
 Every failure is an :class:`~kinsolve.errors.InputError` that names the file,
 the field and the line.  Expression text goes through the project's own
-whitelist parser (:mod:`kinsolve.expressions`), never through ``eval`` or
+whitelist parser (:mod:`kinsolve.io.expressions`), never through ``eval`` or
 ``sympify``.
 """
 from __future__ import annotations
@@ -16,11 +16,11 @@ import sympy
 from sympy import ImmutableMatrix
 
 from . import yamlsource
-from .errors import ExpressionError, InputError
+from ..errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
-from .model import CONVENTIONS, JOINT_TYPES, DHRow, JointFieldError, Robot, joint_variable, rate_scale
-from .problem import Expected, Problem, Tolerance, Tool, Wrench
-from .tasks import SOLVER_SYMBOLS, TASKS
+from ..model.robot import CONVENTIONS, JOINT_TYPES, DHRow, JointFieldError, Robot, joint_variable, rate_scale
+from ..model.problem import Expected, Problem, Tolerance, Tool, Wrench
+from ..solvers.registry import SOLVER_SYMBOLS, TASKS
 from .yamlsource import Node
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")

@@ -2,7 +2,7 @@
 
 Numbers are compared with the numeric value (relative tolerance, with an
 absolute floor near zero); formulas by exact equivalence (the canonical
-trigonometric normal form of :mod:`kinsolve.simplify`), with evaluation at
+trigonometric normal form of :mod:`kinsolve.symbolic.simplify`), with evaluation at
 seeded random points as a second opinion for forms outside its reach.
 """
 from __future__ import annotations
@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import sympy
 
-from .derivation import Derivation, Step
-from .errors import InputError
-from .problem import Expected, Problem, Tolerance
-from .simplify import is_zero
+from ..derivation import Derivation, Step
+from ..errors import InputError
+from ..model.problem import Expected, Problem, Tolerance
+from ..symbolic.simplify import is_zero
 
 
 @dataclass(frozen=True)

@@ -8,16 +8,16 @@ from rich.panel import Panel
 from rich.table import Table
 from rich.text import Text
 
-from ..answers import Check
-from ..escape import terminal_text
+from ..checking.answer_key import Check
+from .escape import terminal_text
 from ..derivation import Derivation, Step
-from ..model import Robot
-from ..notation import angle_text, length_text, number, text
+from ..model.robot import Robot
+from .notation import angle_text, length_text, number, text
 
 
 def plain(*cells: str) -> list[Text]:
     """Table cells as plain text: nothing from a file is read as rich markup (``[red]``), and
-    control characters are shown as escapes (:func:`kinsolve.escape.terminal_text`)."""
+    control characters are shown as escapes (:func:`kinsolve.present.escape.terminal_text`)."""
     return [Text(terminal_text(c)) for c in cells]
 
 

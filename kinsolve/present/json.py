@@ -9,7 +9,7 @@ import json
 
 import sympy
 
-from ..answers import Check
+from ..checking.answer_key import Check
 from ..derivation import Derivation, Step, flat
 
 

@@ -20,11 +20,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
-from .answers import Check, check_answers
-from .derivation import Derivation
-from .errors import InputError
-from .problem import Problem
-from .render.markdown import Figure, Part, read_meta, render_index, render_report
+from ..checking.answer_key import Check, check_answers
+from ..derivation import Derivation
+from ..errors import InputError
+from ..model.problem import Problem
+from ..present.markdown import Figure, Part, read_meta, render_index, render_report
 
 INDEX = "index.md"
 
@@ -46,8 +46,8 @@ class Solution:
 
 def solve_file(path: str | Path) -> tuple[Solution, ...]:
     """Load a problem file and solve every part of it, in order, through its task's solver."""
-    from .loading import load_problems
-    from .tasks import solve
+    from ..io.loading import load_problems
+    from ..solvers.registry import solve
     solutions = []
     for problem in load_problems(path):
         derivation = solve(problem)
@@ -82,7 +82,7 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True)
 
     Without ``pictures`` nothing is drawn and the report says where each picture would be.
     """
-    from .render.pictures import pictures as pictures_of, png_bytes
+    from ..present.pictures import pictures as pictures_of, png_bytes
     solutions = solve_file(path)
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}

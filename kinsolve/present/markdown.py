@@ -2,7 +2,7 @@ r"""Markdown reports: the worked solution of a problem file, step by step, in th
 
 The report reads the same :class:`~kinsolve.derivation.Derivation` objects the
 terminal shows and never computes kinematics itself.  Math is LaTeX from
-:func:`kinsolve.notation.latex` (${}^{3}f_{3}$, $s_{23}$, $\dot{\theta}_{1}$), inline
+:func:`kinsolve.present.notation.latex` (${}^{3}f_{3}$, $s_{23}$, $\dot{\theta}_{1}$), inline
 as ``$…$`` and displayed as ``$$…$$`` on lines of their own, which GitHub and
 the usual Markdown viewers with KaTeX or MathJax render.  A step reads
 
@@ -25,10 +25,10 @@ from typing import Sequence
 
 import sympy
 
-from ..answers import Check
+from ..checking.answer_key import Check
 from ..derivation import Derivation, Step
-from ..notation import latex, number
-from ..problem import Problem
+from .notation import latex, number
+from ..model.problem import Problem
 
 MARKER = "kinsolve report"
 

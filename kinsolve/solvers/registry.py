@@ -8,8 +8,8 @@ from importlib import import_module
 from typing import TYPE_CHECKING, Callable
 
 if TYPE_CHECKING:
-    from .derivation import Derivation
-    from .problem import Problem
+    from ..derivation import Derivation
+    from ..model.problem import Problem
 
 # task -> (module, function), both under kinsolve.solvers
 SOLVERS: dict[str, tuple[str, str]] = {
@@ -46,7 +46,7 @@ def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation"
     """
     import dataclasses
 
-    from .simplify import time_budget
+    from ..symbolic.simplify import time_budget
     with time_budget(seconds) as fallbacks:
         derivation = solver(problem.task)(problem)
     if fallbacks:

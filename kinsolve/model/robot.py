@@ -33,7 +33,7 @@ from typing import Callable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
-from .simplify import compact_matrix
+from ..symbolic.simplify import compact_matrix
 
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
 Z = ImmutableMatrix([0, 0, 1])
@@ -185,7 +185,7 @@ def rate_scale(expr: sympy.Expr, q: sympy.Symbol) -> sympy.Expr:
     >>> rate_scale(t2 ** 2, t2)
     Traceback (most recent call last):
     ...
-    kinsolve.model.JointFieldError: theta2**2 is not of the form k*theta2 + c
+    kinsolve.model.robot.JointFieldError: theta2**2 is not of the form k*theta2 + c
     """
     k = sympy.diff(expr, q)
     if k.has(q):

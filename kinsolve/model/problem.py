@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import sympy
 from sympy import ImmutableMatrix
 
-from .model import Robot
+from .robot import Robot
 
 @dataclass(frozen=True)
 class Wrench:

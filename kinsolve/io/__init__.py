@@ -1,0 +1,5 @@
+"""Files in, validated model out: YAML sources, the safe expression parser, robots, problems.
+
+May import: ``kinsolve.solvers`` (the task registry), ``kinsolve.checking``, ``kinsolve.model``,
+``kinsolve.symbolic``, ``kinsolve.errors``.
+"""

@@ -1,1 +1,0 @@
-"""Renderers: they read a Derivation and never compute kinematics themselves."""

@@ -1,0 +1,4 @@
+"""Symbolic helpers on sympy alone: trigonometric normal forms, simplification, deadlines.
+
+May import: nothing of kinsolve but ``kinsolve.errors``.
+"""
