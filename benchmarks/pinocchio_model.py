@@ -15,12 +15,12 @@ import numpy as np
 import pinocchio as pin
 import sympy
 
-from kinsolve.model.robot import Robot, rot_x, rot_z, trans
+from kinsolve.model.robot import Joint, Robot, rot_x, rot_z, trans
 
 
 def _split(row, q, convention: str):
     """(A, J-kind, B) of one movable DH row, with the joint variable's offset moved into B."""
-    if row.joint == "revolute":
+    if row.joint is Joint.REVOLUTE:
         offset = row.theta.subs(q, 0)
         middle = rot_z(offset) * trans(z=row.d)
         kind = pin.JointModelRZ()
@@ -29,9 +29,9 @@ def _split(row, q, convention: str):
         middle = trans(z=offset)
         kind = pin.JointModelPZ()
     if convention == "modified":
-        A = rot_x(row.alpha) * trans(x=row.a) * (sympy.eye(4) if row.joint == "revolute" else rot_z(row.theta))
+        A = rot_x(row.alpha) * trans(x=row.a) * (sympy.eye(4) if row.joint is Joint.REVOLUTE else rot_z(row.theta))
         return A, kind, middle
-    A = sympy.eye(4) if row.joint == "revolute" else rot_z(row.theta)
+    A = sympy.eye(4) if row.joint is Joint.REVOLUTE else rot_z(row.theta)
     return A, kind, middle * trans(x=row.a) * rot_x(row.alpha)
 
 

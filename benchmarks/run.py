@@ -27,17 +27,17 @@ import numpy as np  # noqa: E402
 import sympy  # noqa: E402
 
 from kinsolve.kinematics.batch import compile_matrix, random_configurations# noqa: E402
-from kinsolve.io.loading import load_robots# noqa: E402
-from kinsolve.model.problem import Problem# noqa: E402
+from kinsolve.io.robots import load_robots# noqa: E402
 from kinsolve.symbolic.simplify import compact_det# noqa: E402
 from kinsolve.solvers.jacobian import solve_jacobian# noqa: E402
+from kinsolve.solvers.registry import make_problem# noqa: E402
 
 NAIVE_LIMIT = 300  # seconds the naive baseline may take before it is reported as unfinished
 
 NAIVE = r'''
 import sys, time, sympy
 sys.path.insert(0, {root!r})
-from kinsolve.io.loading import load_robots
+from kinsolve.io.robots import load_robots
 robot = load_robots({robots!r}, only={name!r})[{name!r}]
 frame = {frame}
 start = time.perf_counter()
@@ -83,7 +83,7 @@ def symbolic(robots, quick: bool) -> None:
     puma = robots["puma560"]
     print(f"{'robot':10} {'frame':>5} {'method':>10} {'kinsolve s':>10} {'ops':>6} {'naive s':>10} {'ops':>6} {'ratio':>7}")
     for frame, method in ((6, "velocity"), (0, "geometric"), (6, "all"), (0, "all")):
-        problem = Problem("b", "b", puma, "jacobian", frame=frame, method=method)
+        problem = make_problem("b", "b", puma, "jacobian", frame=frame, method=method)
         seconds, d = timed(solve_jacobian, problem)
         J = d.quantity("J").expression
         base, base_ops = (None, None) if quick or method == "all" else naive("puma560", frame)
@@ -91,14 +91,14 @@ def symbolic(robots, quick: bool) -> None:
         shown = f"{base:10.2f}" if base else (f"{'>' + str(NAIVE_LIMIT):>10}" if not quick and method != "all" else f"{'-':>10}")
         print(f"{'puma560':10} {frame:5d} {method:>10} {seconds:10.2f} {size(J):6d} {shown} "
               f"{base_ops if base_ops else '-':>6} {ratio}")
-    problem = Problem("b", "b", puma, "jacobian", frame=3, method="velocity")
+    problem = make_problem("b", "b", puma, "jacobian", frame=3, method="velocity")
     J = solve_jacobian(problem).quantity("J").expression
     seconds, det = timed(compact_det, J)
     factors = [f for f, _ in sympy.factor_list(det)[1] if f.has(*puma.joint_variables)]
     print(f"puma560 det J (frame 3): {seconds:.2f} s, {len(factors)} singularity factors: "
           + "; ".join(sympy.sstr(f) for f in factors))
     panda = robots["panda"]
-    seconds, d = timed(solve_jacobian, Problem("b", "b", panda, "jacobian", frame=0, method="geometric"))
+    seconds, d = timed(solve_jacobian, make_problem("b", "b", panda, "jacobian", frame=0, method="geometric"))
     print(f"panda 6x7 J (frame 0, geometric): {seconds:.2f} s, {size(d.quantity('J').expression)} ops")
 
 
@@ -124,7 +124,7 @@ def cold_start(runs: int = 9) -> None:
 def numeric(robots, n: int = 100_000, rounds: int = 5) -> None:
     print(f"\n## Numeric batch: PUMA 560 Jacobian (frame 0) at {n:,} configurations (best of {rounds} rounds)")
     puma = robots["puma560"]
-    J = solve_jacobian(Problem("b", "b", puma, "jacobian", frame=0, method="geometric")).quantity("J").expression
+    J = solve_jacobian(make_problem("b", "b", puma, "jacobian", frame=0, method="geometric")).quantity("J").expression
     constants = dict(puma.parameters)
     seconds, f = timed(compile_matrix, J, puma.joint_variables, constants)
     Q = random_configurations(puma.joints, n, seed=0)

@@ -110,6 +110,18 @@ def float_table(robot):
     return [(r.joint, *(float(getattr(r, f).xreplace(zero)) for f in ("theta", "d", "a", "alpha"))) for r in robot.rows]
 
 
+def result_json(derivation) -> dict:
+    """A derivation's result as ``--json`` writes it: its quantities and its data (frame, rows, ...)."""
+    from kinsolve.present.json import derivation_json
+    return derivation_json(derivation, steps=False)["result"]
+
+
+def note_texts(derivation) -> list[str]:
+    """A derivation's notes in words, as every renderer shows them."""
+    from kinsolve.present.labels import note_text
+    return [note_text(n, derivation.robot) for n in derivation.notes]
+
+
 @pytest.fixture
 def root() -> Path:
     return ROOT

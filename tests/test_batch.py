@@ -7,8 +7,8 @@ from typer.testing import CliRunner
 
 from kinsolve.kinematics.batch import compile_matrix, random_configurations, survey
 from kinsolve.cli.commands import app
-from kinsolve.model.problem import Problem
 from kinsolve.solvers.jacobian import solve_jacobian
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import ROOT, float_rows, numeric_jacobian, robot_from
 
 
@@ -17,7 +17,7 @@ def test_batch_equals_substitution_and_finite_differences():
     rows = [("revolute", 0, sympy.Rational(1, 3), sympy.Rational(1, 2), sympy.pi / 2),
             ("prismatic", 0, 0, sympy.Rational(2, 5), -sympy.pi / 2), ("revolute", 0, 0, 1, sympy.pi / 4)]
     robot = robot_from(rows, "modified")
-    J = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0, method="geometric")).quantity("J").expression
+    J = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=0, method="geometric")).quantity("J").expression
     f = compile_matrix(J, robot.joint_variables)
     Q = random_configurations(robot.joints, 50, seed=1)
     batch = f(Q)

@@ -2,18 +2,18 @@
 import numpy as np
 import sympy
 
-from kinsolve.io.loading import load_problem
+from kinsolve.io.problems import load_problem
 from kinsolve.symbolic.simplify import compact, time_budget
 from kinsolve.solvers.registry import solve
-from tests.conftest import ROOT
+from tests.conftest import ROOT, note_texts
 
 
 def test_fallback_is_reported_and_numerically_equal():
     problem = load_problem(ROOT / "problems/p02.yaml")
     full = solve(problem)
     hurried = solve(problem, seconds=1e-6)
-    assert any("took longer than" in n and "exact, not simplified" in n for n in hurried.notes)
-    assert not any("took longer than" in n for n in full.notes)
+    assert any("took longer than" in n and "exact, not simplified" in n for n in note_texts(hurried))
+    assert not any("took longer than" in n for n in note_texts(full))
     assert not hurried.failures                      # the three methods still agree exactly
     a, b = full.quantity("J").expression, hurried.quantity("J").expression
     symbols = sorted(a.free_symbols | b.free_symbols, key=lambda s: s.name)

@@ -11,7 +11,7 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
-from kinsolve.io.loading import load_problem
+from kinsolve.io.problems import load_problem
 from kinsolve.present.terminal import render_terminal
 from kinsolve.solvers.statics import solve_statics
 from tests.conftest import ROOT

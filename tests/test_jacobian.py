@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.io.loading import load_problem
-from kinsolve.model.problem import Problem, Tool
+from kinsolve.io.problems import load_problem
+from kinsolve.model.problem import Tool
 from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import ROOT, float_rows, float_table, numeric_frames, numeric_jacobian, robot_from
 
 c, s = sympy.cos, sympy.sin
@@ -31,7 +32,7 @@ def test_sheet03_p02_jacobian_by_each_method():
         J, _ = method(problem.robot, 4, None, {})
         assert _zero(J - sheet), method.__name__
     d = solve_jacobian(problem)
-    assert dict(d.meta)["methods_agree"] is True and not d.failures
+    assert d.result.methods_agree is True and not d.failures
 
 
 def test_sheet03_p02_geometric_steps_match_the_sheet():
@@ -96,7 +97,7 @@ def test_three_methods_agree_and_match_finite_differences(n, convention, seed):
     rows = _random_rows(rng, n)
     robot = robot_from(rows, convention)
     frame = rng.choice([0, robot.n])
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=frame))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=frame))
     assert not d.failures, d.failures
     J = d.quantity("J").expression
     for _ in range(2):
@@ -115,7 +116,7 @@ def test_generic_twists_in_radians(convention):
             ("prismatic", sympy.Rational(-1, 2), 0, sympy.Rational(2, 5), sympy.Rational(-6, 5)),
             ("revolute", 0, sympy.Rational(1, 5), 1, sympy.Rational(3, 10))]
     robot = robot_from(rows, convention)
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=0))
     assert not d.failures
     q = [0.3, 0.25, -1.1]
     numeric = np.array(d.quantity("J").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
@@ -130,7 +131,7 @@ def test_tool_point_jacobian(convention):
     P = sympy.Matrix([sympy.Rational(1, 2), 0, 2])
     R = sympy.Matrix(sympy.rot_axis1(sympy.pi / 2)).T
     tool = Tool(robot.n, sympy.ImmutableMatrix(P), sympy.ImmutableMatrix(R))
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0, tool=tool))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=0, tool=tool))
     assert not d.failures
     q = np.array([0.4, -0.7, 0.3])
     numeric = np.array(d.quantity("J").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
@@ -188,12 +189,12 @@ def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
 
 
 def test_puma_tool_fixed_to_frame_3():
-    from kinsolve.io.loading import load_robots
+    from kinsolve.io.robots import load_robots
     puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
     values = puma.parameter_values
     rows = float_table(puma)
     tool = Tool(3, sympy.ImmutableMatrix([sympy.Rational(1, 10), 0, sympy.Rational(2, 10)]))
-    d = solve_jacobian(Problem("t", "t.yaml", puma, "jacobian", frame=0, tool=tool, method="geometric"))
+    d = solve_jacobian(make_problem("t", "t.yaml", puma, "jacobian", frame=0, tool=tool, method="geometric"))
     q = np.array([0.3, -0.8, 0.5, 1.2, -0.4, 0.9])
     numeric = np.array(d.quantity("J").expression.xreplace({**values, **dict(zip(puma.joint_variables, q))}).evalf(),
                        dtype=float)

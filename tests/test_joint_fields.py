@@ -9,10 +9,12 @@ from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
 from kinsolve.model.robot import DHRow, JointFieldError, Robot
-from kinsolve.model.problem import Problem, Tool, Wrench
+from kinsolve.model.problem import Tool, Wrench
+from kinsolve.present.formulas import formula
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
 from kinsolve.solvers.velocity import solve_velocity
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import float_rows, numeric_frames, numeric_jacobian, robot_from
 
 runner = CliRunner()
@@ -36,7 +38,7 @@ def test_the_negative_second_joint_of_the_planar_arm(convention):
     q, qd = rng.uniform(-3, 3, 2), rng.uniform(-2, 2, 2)
     subs = {**dict(zip(robot.joint_variables, q)), **dict(zip(robot.joint_rates, qd))}
     J = numeric_jacobian(float_rows(rows), convention, q, scales=[1, -1])
-    velocity = solve_velocity(Problem("t", "t.yaml", robot, "velocity", frame=0))
+    velocity = solve_velocity(make_problem("t", "t.yaml", robot, "velocity", frame=0))
     np.testing.assert_allclose(_numbers(velocity.quantity("omega").expression, subs).ravel(), J[3:] @ qd, atol=1e-8)
     np.testing.assert_allclose(_numbers(velocity.quantity("v").expression, subs).ravel(), J[:3] @ qd, atol=1e-8)
     assert J[5].tolist() == pytest.approx([1, -1])
@@ -44,7 +46,7 @@ def test_the_negative_second_joint_of_the_planar_arm(convention):
     f = np.array([0.3, -1.2, 0.0])
     wrench = Wrench(robot.n, sympy.ImmutableMatrix([sympy.Rational(3, 10), sympy.Rational(-6, 5), 0]),
                     sympy.ImmutableMatrix([0, 0, 0]))
-    tau = solve_statics(Problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
+    tau = solve_statics(make_problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
     R = numeric_frames(float_rows(rows), convention, q, scales=[1, -1])[-1][:3, :3]
     np.testing.assert_allclose(_numbers(tau, subs).ravel(), J.T @ np.r_[R @ f, 0, 0, 0], atol=1e-8)
     if convention == "standard":   # in closed form: tau2 = -a2·fy (fy in frame 2)
@@ -73,7 +75,7 @@ def test_scaled_fields_give_the_jacobian_and_torques_of_the_finite_differences(c
     k = rng.randint(1, robot.n)                                   # the tool's frame: maybe an inner one
     P = [sympy.Rational(rng.randint(-5, 5), 5) for _ in range(3)]
     tool = Tool(k, sympy.ImmutableMatrix(P))
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0, tool=tool))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=0, tool=tool))
     assert not d.failures, d.failures
     q = np.array([rng.uniform(-3, 3) for _ in robot.joint_variables])
     subs = dict(zip(robot.joint_variables, q))
@@ -83,7 +85,7 @@ def test_scaled_fields_give_the_jacobian_and_torques_of_the_finite_differences(c
     f = [sympy.Rational(rng.randint(-9, 9), 3) for _ in range(3)]
     n = [sympy.Rational(rng.randint(-9, 9), 3) for _ in range(3)]
     wrench = Wrench(k, sympy.ImmutableMatrix(f), sympy.ImmutableMatrix(n))
-    tau = solve_statics(Problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
+    tau = solve_statics(make_problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
     R = numeric_frames(float_rows(rows), convention, q, scales)[k][:3, :3]
     F = np.r_[R @ np.array(f, float), R @ np.array(n, float)]
     J_k = numeric_jacobian(float_rows(rows), convention, q, frame=k, scales=scales)
@@ -94,7 +96,7 @@ def test_a_half_rate_field_goes_through_the_general_simplifier():
     rows = [("revolute", 0, 0, 1, sympy.pi / 2), ("prismatic", 0, sympy.Rational(1, 2), 0, 0)]
     scales = [sympy.Rational(1, 2), sympy.Rational(-3, 2)]
     robot = robot_from(rows, "modified", scales=scales)
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=0))
     assert not d.failures
     q = np.array([0.7, -0.4])
     np.testing.assert_allclose(_numbers(d.quantity("J").expression, dict(zip(robot.joint_variables, q))),
@@ -103,12 +105,12 @@ def test_a_half_rate_field_goes_through_the_general_simplifier():
 
 def test_the_step_formulas_carry_the_rate_scale():
     _, robot = _planar("standard", -1)
-    velocity = solve_velocity(Problem("t", "t.yaml", robot, "velocity"))
-    assert velocity.quantity("omega_1_2").formula.text == "¹ω₂ = ¹ω₁ - θ̇₂·¹ẑ₁"
-    assert velocity.quantity("omega_1_2").formula.latex.endswith(r"- \dot\theta_{2}\,{}^{1}\hat z_{1}")
+    velocity = solve_velocity(make_problem("t", "t.yaml", robot, "velocity"))
+    assert formula(velocity.quantity("omega_1_2"), velocity).text == "¹ω₂ = ¹ω₁ - θ̇₂·¹ẑ₁"
+    assert formula(velocity.quantity("omega_1_2"), velocity).latex.endswith(r"- \dot\theta_{2}\,{}^{1}\hat z_{1}")
     wrench = Wrench(2, sympy.ImmutableMatrix([1, 0, 0]), sympy.ImmutableMatrix([0, 0, 0]))
-    statics = solve_statics(Problem("t", "t.yaml", robot, "statics", wrench=wrench))
-    assert statics.quantity("tau_2").formula.text == "τ₂ = -¹n₁ · ẑ"
+    statics = solve_statics(make_problem("t", "t.yaml", robot, "statics", wrench=wrench))
+    assert formula(statics.quantity("tau_2"), statics).text == "τ₂ = -¹n₁ · ẑ"
 
 
 # --- refused: anything not affine in the joint variable -------------------------------------------
@@ -171,7 +173,7 @@ def test_follow_through_credit_reads_the_torque_with_its_rate_scale():
     for convention in ("standard", "modified"):
         robot = robot_from(rows, convention, scales=[-1, 2, -3])
         wrench = Wrench(3, sympy.ImmutableMatrix([1, -2, 3]), sympy.ImmutableMatrix([0, 1, -1]))
-        problem = Problem("t", "t.yaml", robot, "statics", wrench=wrench)
+        problem = make_problem("t", "t.yaml", robot, "statics", wrench=wrench)
         derivation = solve_statics(problem)
         rng = np.random.default_rng(0)
         env = {q: rng.uniform(-3, 3, 8).astype(complex) for q in robot.joint_variables}

@@ -12,14 +12,16 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
-from kinsolve.io.loading import load_problem
+from kinsolve.io.problems import load_problem
+from kinsolve.present.formulas import formula
+from kinsolve.present.labels import group_title, label
 from kinsolve.present.notation import text
-from kinsolve.model.problem import Problem
 from kinsolve.present.markdown import Part, render_report
 from kinsolve.present.terminal import render_terminal
 from kinsolve.solvers.inverse import solve_inverse
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, robot_from
 
 
@@ -37,7 +39,7 @@ def _terminal(derivation, steps=True) -> str:
 def test_the_lectures_velocities_keep_the_rate_sum():
     problem = load_problem(ROOT / "problems/planar_2r_velocity.yaml")
     d = solve_velocity(problem)
-    joints = problem.robot.joint_variables
+    joints = problem.robot
     assert text(d.quantity("v").expression[1], joints) == "a1·θ̇1·c2 + a2·(θ̇1 + θ̇2)"
     assert [text(x, joints) for x in d.quantity("v_0").expression[:2]] == [
         "-a1·θ̇1·s1 - a2·s12·(θ̇1 + θ̇2)", "a1·θ̇1·c1 + a2·c12·(θ̇1 + θ̇2)"]
@@ -51,10 +53,10 @@ def test_the_standard_bracket_comes_before_the_rotation():
     assert names == ["omega_0", "v_0", "omega_0_1", "omega_1", "v_0_1", "v_1",
                      "omega_1_2", "omega_2", "v_1_2", "v_2"]
     by_name = {s.name: s for s in d.steps}
-    assert by_name["v_1_2"].formula.text == "¹v₂ = ¹v₁ + ¹ω₂ × ¹u₂"
-    assert by_name["omega_1_2"].formula.text == "¹ω₂ = ¹ω₁ + θ̇₂·¹ẑ₁"
-    assert by_name["v_2"].formula.text == "²v₂ = ²R₁·¹v₂"
-    joints = problem.robot.joint_variables
+    assert formula(by_name["v_1_2"], d).text == "¹v₂ = ¹v₁ + ¹ω₂ × ¹u₂"
+    assert formula(by_name["omega_1_2"], d).text == "¹ω₂ = ¹ω₁ + θ̇₂·¹ẑ₁"
+    assert formula(by_name["v_2"], d).text == "²v₂ = ²₁R·¹v₂"
+    joints = problem.robot
     assert [text(x, joints) for x in by_name["v_1_2"].expression] == [
         "-a2·s2·(θ̇1 + θ̇2)", "a1·θ̇1 + a2·c2·(θ̇1 + θ̇2)", "0"]
 
@@ -68,7 +70,7 @@ def test_the_bracket_is_the_velocity_of_the_next_origin_in_the_previous_frame(se
              sympy.Rational(rng.randint(-9, 9), 10), sympy.pi * rng.choice([0, 1, -1]) / 2) for i in range(4)]
     rows = [(j, 0 if j == "revolute" else t, d, a, al) for j, t, d, a, al in rows]
     robot = robot_from(rows, "standard")
-    d = solve_velocity(Problem("t", "t.yaml", robot, "velocity"))
+    d = solve_velocity(make_problem("t", "t.yaml", robot, "velocity"))
     q = np.array([rng.uniform(-3, 3) for _ in robot.joint_variables])
     qd = np.array([rng.uniform(-2, 2) for _ in robot.joint_variables])
     subs = {**dict(zip(robot.joint_variables, q)), **dict(zip(robot.joint_rates, qd))}
@@ -110,9 +112,9 @@ def test_the_inverse_jacobian_has_the_lectures_factor_in_front():
 def test_the_geometric_route_shows_the_sheets_blocks():
     problem = load_problem(ROOT / "problems/p02.yaml")
     d = solve_jacobian(problem)
-    by_name = {s.name: s for s in d.steps if s.group == "geometric"}
+    by_name = {s.name: s for s in d.steps if group_title(s.method) == "geometric"}
     assert list(by_name) == ["T_0_4", "p", "J_v", "J_w", "R_4_0", "J_v_4", "J_w_4", "J"]
-    assert by_name["T_0_4"].label.text == "⁰₄T" and by_name["R_4_0"].label.text == "⁴₀R"
+    assert label(by_name["T_0_4"]).text == "⁰₄T" and label(by_name["R_4_0"]).text == "⁴₀R"
     lengths = dict(zip(sympy.symbols("l1 l2 l3"), (0.7, 1.1, 0.9)))
     rows = [("revolute", 0, 0, 0, 0), ("revolute", 0, 0, 0.7, np.pi / 2), ("revolute", 0, 0, 1.1, 0),
             ("fixed", 0, 0, 0.9, 0)]

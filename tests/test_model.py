@@ -6,7 +6,7 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from kinsolve.io.loading import load_robots
+from kinsolve.io.robots import load_robots
 from kinsolve.model.robot import DHRow, Robot
 from tests.conftest import ROOT, float_rows, numeric_frames, random_rows, robot_from
 

@@ -6,10 +6,11 @@ import sympy
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from kinsolve.model.problem import Problem, Tool, Wrench
+from kinsolve.model.problem import Tool, Wrench
 from kinsolve.symbolic.simplify import is_zero
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import float_rows, numeric_frames, numeric_jacobian, robot_from
 
 pi = sympy.pi
@@ -43,7 +44,7 @@ def test_methods_agree_match_the_kinematics_and_torques_are_jacobian_transpose_t
         k, position, turn = tool_spec
         rotation = sympy.ImmutableMatrix(sympy.rot_axis1(pi / 2)).T if turn else sympy.ImmutableMatrix.eye(3)
         tool = Tool(k, sympy.ImmutableMatrix(position), rotation)
-    d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=frame, tool=tool))
+    d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=frame, tool=tool))
     assert not d.failures, d.failures
     J = d.quantity("J").expression
 
@@ -65,7 +66,7 @@ def test_methods_agree_match_the_kinematics_and_torques_are_jacobian_transpose_t
     P = tool.position if tool else sympy.zeros(3, 1)
     f_k = R_t * f_t
     wrench = Wrench(end, sympy.ImmutableMatrix(f_k), sympy.ImmutableMatrix(R_t * n_t + P.cross(f_k)))
-    tau = solve_statics(Problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
+    tau = solve_statics(make_problem("t", "t.yaml", robot, "statics", wrench=wrench)).quantity("tau").expression
     R0 = frames[end][:3, :3] @ np.array(R_t, dtype=float)
     F0 = np.r_[R0 @ np.array(f_t, dtype=float).ravel(), R0 @ np.array(n_t, dtype=float).ravel()]
     np.testing.assert_allclose(np.array(tau.xreplace(subs).evalf(), dtype=float).ravel(), reference.T @ F0, atol=1e-6)

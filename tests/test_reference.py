@@ -18,12 +18,15 @@ import sympy
 from sympy import ImmutableMatrix
 
 from kinsolve.checking.answer_key import check_answers
-from kinsolve.io.loading import load_problem, load_robots
-from kinsolve.model.problem import Problem, Tool, Wrench
+from kinsolve.io.problems import load_problem
+from kinsolve.io.robots import load_robots
+from kinsolve.model.problem import Tool, Wrench
+from kinsolve.model.tasks import Method
 from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.singularity import solve_singularity
 from kinsolve.solvers.statics import solve_statics
-from tests.conftest import ROOT
+from kinsolve.solvers.registry import make_problem
+from tests.conftest import ROOT, result_json
 
 REFERENCE = json.loads((ROOT / "tests/data/reference.json").read_text(encoding="utf-8"))
 LIBRARY = tuple(REFERENCE["robots"])
@@ -58,7 +61,7 @@ def _function(name: str, what: str):
         M, _ = by_force(robot, n, None, {})
     elif what == "tau":
         force, moment = ImmutableMatrix(WRENCH[:3]), ImmutableMatrix(WRENCH[3:])
-        problem = Problem("reference", "reference.yaml", robot, "statics", wrench=Wrench(n, force, moment),
+        problem = make_problem("reference", "reference.yaml", robot, "statics", wrench=Wrench(n, force, moment),
                           symbols=WRENCH)
         M = solve_statics(problem).quantity("tau").expression
     else:
@@ -171,15 +174,15 @@ def test_jacobian_problem_keys_are_the_toolbox_values(file):
     configuration, to 6 decimals, and kinsolve's Jacobian passes it."""
     key = REFERENCE["problems"][file]
     problem = load_problem(ROOT / "problems/robots" / file)
-    assert problem.robot.name == key["robot"] and problem.frame == key["frame"]
+    assert problem.robot.name == key["robot"] and problem.spec.frame == key["frame"]
     assert key["toolbox"] == ("jacob0" if key["frame"] == 0 else "jacobe")
     q = [float(v) for _, v in problem.configuration]
     np.testing.assert_allclose(q, key["q"], rtol=0, atol=1e-15)
     (item,) = problem.expected
     np.testing.assert_allclose(np.array(item.value, dtype=float), np.array(key["J"]), rtol=0, atol=5.1e-7)
     # one method here (the cheaper one for the frame); the command runs all three
-    method = "geometric" if problem.frame == 0 else "velocity"
-    derivation = solve_jacobian(dataclasses.replace(problem, method=method))
+    method = Method.GEOMETRIC if problem.spec.frame == 0 else Method.VELOCITY
+    derivation = solve_jacobian(dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, method=method)))
     checks = check_answers(problem, derivation)
     assert checks and all(c.passed for c in checks), [c.detail for c in checks]
 
@@ -196,7 +199,7 @@ def test_singularity_keys_are_the_toolbox_determinants(file):
     name = SINGULARITY_PROBLEMS[file]
     problem = load_problem(ROOT / "problems/robots" / file)
     (item,) = problem.expected
-    rows = [ROWS.index(r) for r in (problem.rows or ROWS)]
+    rows = [ROWS.index(r) for r in (problem.spec.rows or ROWS)]
     det = item.value[0, 0].xreplace(_parameters(name))
     f = sympy.lambdify([problem.robot.joint_variables], det, "numpy")
     for case in _cases(name):
@@ -211,5 +214,5 @@ def test_singularity_problems_pass_their_keys(file):
     derivation = solve_singularity(problem)
     checks = check_answers(problem, derivation)
     assert checks and all(c.passed for c in checks), [c.detail for c in checks]
-    found = [s for s in dict(derivation.meta)["singularities"] if s["verified"]]
+    found = [s for s in result_json(derivation)["singularities"] if s["verified"]]
     assert len(found) >= SINGULAR_SETS[file], found

@@ -270,8 +270,34 @@ def test_lecture_notation_only(generated):
             assert r"\sin" not in value and r"\cos" not in value and "dtheta" not in value, (path.name, tex)
 
 
+JOINT_TRIG = re.compile(r"\\(?:sin|cos)\{\\left\((?:[^()]|\([^()]*\))*?\\theta")   # \sin{\left(\theta_{2} ...
+UNIT_COEFFICIENT = re.compile(r"(?<![\w.{}^])1\s*(?:\\,)?\s+(?=[A-Za-z(]|\\(?!\\|end\b|right\b))")   # 1 a_{1}
+
+
+def test_every_latex_block_writes_the_lecture_notation(generated):
+    """In every math block of every report -- formulas as well as values, inline as well as
+    displayed: no sine or cosine of a joint angle written out, no coefficient 1 in front of a
+    product (the lecture writes a_1 a_2 s_2, not 1 a_1 a_2 sin(theta_2))."""
+    snippets = [(path.name, tex) for path in sorted(generated.glob("*.md"))
+                for tex, _ in math_snippets(path.read_text())]
+    assert len(snippets) > 100
+    for name, tex in snippets:
+        assert not JOINT_TRIG.search(tex), (name, tex)
+        assert not UNIT_COEFFICIENT.search(tex), (name, tex)
+
+
+def test_the_lecture_notation_check_has_teeth():
+    assert JOINT_TRIG.search(r"\det J = 1 a_{1} a_{2} \sin{\left(\theta_{2} \right)}")
+    assert JOINT_TRIG.search(r"x = \cos{\left(\theta_{2} + \theta_{3} \right)}")
+    assert UNIT_COEFFICIENT.search(r"\det J = 1 a_{1} a_{2} s_{2}") and UNIT_COEFFICIENT.search(r"= - 1 \left(a\right)")
+    for fine in (r"\dot{\theta}_{1} s_{2}", r"\begin{pmatrix}1 & 0\\0 & 1\end{pmatrix}", r"\frac{1}{2} l_{1}",
+                 r"0.1 a_{1}", r"{}^{1}_{2}R", r"10 a_{1}", r"x = 1 \\ y"):
+        assert not UNIT_COEFFICIENT.search(fine), fine
+    assert not JOINT_TRIG.search(r"s_{23} c_{1}")
+
+
 def test_dh_table_in_degrees_and_convention_order():
-    from kinsolve.io.loading import load_robots
+    from kinsolve.io.robots import load_robots
     robots = load_robots(ROOT / "robots.yaml")
     table = dh_table(robots["tum_4r"])
     assert table[0] == r"| $i$ | joint | $\alpha_{i-1}$ | $a_{i-1}$ | $d_i$ | $\theta_i$ |"

@@ -8,10 +8,13 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.derivation import Derivation, Formula, make_step
-from kinsolve.io.loading import load_problems, load_robots
-from kinsolve.present.pictures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, drawing_values, pictures,
-                                      plotted_origins, png_bytes, singular_curves, singularity_map)
+from kinsolve.derivation import Derivation, Product, Quantity, Recursion, make_step
+from kinsolve.derivation.results import SingularityResult
+from kinsolve.io.problems import load_problems
+from kinsolve.io.robots import load_robots
+from kinsolve.present.figures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, pictures, plotted_origins, png_bytes,
+                                      singular_curves)
+from kinsolve.present.scene import drawing_values, singularity_map
 from kinsolve.solvers.registry import solve
 from tests.conftest import ROOT, numeric_frames
 
@@ -86,14 +89,16 @@ def test_captions_name_what_the_picture_assumes():
 
 # --- the singularity hook, on a synthetic derivation with the lecture's det J --------------------------
 
-def _planar_singularity(measure="det", values=None):
+def _planar_singularity(measure=Recursion.DET, values=None):
+    """A singularity derivation whose rank measure is the lecture's det J = a1·a2·sin θ2 (singular at
+    θ2 = 0 and θ2 = π); ``measure`` DET_JJT: the same numbers as a measure that only touches zero."""
     robot = load_robots(ROOT / "robots.yaml")["planar_2r"]
     t1, t2 = robot.joint_variables
     a1, a2 = sympy.symbols("a1 a2")
     values = {t1: sympy.pi / 6, t2: sympy.pi / 3, a1: 1, a2: sympy.Rational(1, 2)} if values is None else values
-    # the lecture: det J = a1·a2·sin θ2 (singular at θ2 = 0 and θ2 = π)
-    step = make_step(measure, Formula(r"\det J", "det J"), a1 * a2 * sympy.sin(t2), values)
-    return Derivation("singularity", "planar 2R singularities", robot, (), (step,), tuple(values.items()))
+    step = make_step("det", Quantity.DET, a1 * a2 * sympy.sin(t2), values, recursion=measure)
+    result = SingularityResult(step, (), 0, 0, ("vx", "vy"), Product(sympy.Integer(1), ()), ())
+    return Derivation("singularity", "planar 2R singularities", robot, (), result, tuple(values.items()))
 
 
 def test_singularity_hook_maps_det_j_and_marks_the_lectures_singular_curves():
@@ -116,13 +121,13 @@ def test_singularity_hook_without_values_and_for_other_tasks():
     m = singularity_map(d)
     assert m.at is None and any("a1, a2" in n for n in m.assumptions)
     assert PICTURE_HOOKS["singularity"](d)[0].caption.endswith("drawn as 1: a1, a2.")
-    fk = Derivation("fk", "t", d.robot, (), (), ())
+    fk = Derivation("fk", "t", d.robot, (), None, ())
     assert [p.name for p in pictures(fk)] == ["arm"]
-    no_measure = Derivation("singularity", "t", d.robot, (), (), ())
+    no_measure = Derivation("singularity", "t", d.robot, (), None, ())
     assert [p.name for p in pictures(no_measure)] == ["arm"]
 
 
-def test_singularity_map_of_the_manipulability_marks_near_zero():
-    d = _planar_singularity("manipulability")
+def test_singularity_map_of_a_measure_that_only_touches_zero_marks_near_zero():
+    d = _planar_singularity(Recursion.DET_JJT)
     points = singular_curves(PICTURE_HOOKS["singularity"](d)[0].draw())
     assert np.abs(np.sin(np.radians(points[:, 1]))).max() < 0.05

@@ -7,26 +7,29 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.io.loading import load_problem
-from kinsolve.model.problem import Problem, Tool
+from kinsolve.io.problems import load_problem
+from kinsolve.model.problem import Tool
 from kinsolve.solvers.inverse import solve_inverse
-from kinsolve.solvers.singularity import sample_values, solve_singularity
-from kinsolve.solvers.taskspace import conditioning
-from tests.conftest import ROOT, float_rows, float_table, fold_kind, numeric_frames, numeric_jacobian, robot_from
+from kinsolve.kinematics.singular import sample_values
+from kinsolve.solvers.singularity import solve_singularity
+from kinsolve.kinematics.taskspace import conditioning
+from kinsolve.solvers.registry import make_problem
+from tests.conftest import (ROOT, float_rows, float_table, fold_kind, note_texts, numeric_frames, numeric_jacobian,
+                            result_json, robot_from)
 
 
 def test_lecture_planar_2r_singularities():
     d = solve_singularity(load_problem(ROOT / "problems/planar_2r_singularity.yaml"))
     a1, a2, t2 = sympy.symbols("a1 a2 theta2")
     assert sympy.simplify(d.quantity("det").expression[0] - a1 * a2 * sympy.sin(t2)) == 0
-    meta = dict(d.meta)
+    meta = result_json(d)
     found = {s["condition"]: s for s in meta["singularities"]}
     assert set(found) == {"theta2 = 0", "theta2 = pi"}
     assert found["theta2 = 0"]["kind"] == "boundary" and found["theta2 = 0"]["shape"] == "stretched"
     assert found["theta2 = pi"]["shape"] == "folded"
     assert all(s["verified"] for s in meta["singularities"])
     # a1 = 0 and a2 = 0 are parameter conditions, not configurations
-    assert any("a1 = 0" in n for n in d.notes) and not any("a1" in c for c in found)
+    assert any("a1 = 0" in n for n in note_texts(d)) and not any("a1" in c for c in found)
 
 
 def test_lecture_planar_2r_inverse_equals_the_slide():
@@ -37,16 +40,16 @@ def test_lecture_planar_2r_inverse_equals_the_slide():
     slide = sympy.Matrix([[a2 * c(t1 + t2), a2 * s(t1 + t2)],
                           [-a1 * c(t1) - a2 * c(t1 + t2), -a1 * s(t1) - a2 * s(t1 + t2)]]) / (a1 * a2 * s(t2))
     assert (d.quantity("J_inv").expression - slide).applyfunc(sympy.simplify) == sympy.zeros(2, 2)
-    assert dict(d.meta)["method"] == "inverse"
+    assert result_json(d)["method"] == "inverse"
 
 
 def test_tum_3r_singularities_each_drop_the_rank():
-    p = dataclasses.replace(load_problem(ROOT / "problems/p02.yaml"), task="singularity", expected=())
+    p = load_problem(ROOT / "problems/p02.yaml", task="singularity")
     d = solve_singularity(p)
-    conditions = [s["condition"] for s in dict(d.meta)["singularities"]]
+    conditions = [s["condition"] for s in result_json(d)["singularities"]]
     assert "theta3 = 0" in conditions and "theta3 = pi" in conditions
     assert any("l1 + l2*cos(theta2)" in c for c in conditions)
-    kinds = {s["condition"]: s["kind"] for s in dict(d.meta)["singularities"]}
+    kinds = {s["condition"]: s["kind"] for s in result_json(d)["singularities"]}
     assert kinds["theta3 = 0"] == "boundary"
     assert kinds[next(c for c in conditions if c.startswith("l1"))] == "interior"
     # substitute back: theta3 = 0 and pi make the position Jacobian rank-deficient for any theta1, theta2
@@ -68,11 +71,11 @@ def test_random_arms_reported_singularities_drop_rank_and_random_points_do_not(s
     rows = [(rng.choice(["revolute", "revolute", "prismatic"]), 0, sympy.Rational(rng.randint(1, 9), 10),
              sympy.Rational(rng.randint(1, 9), 10), sympy.pi * rng.choice([0, 1, -1]) / 2) for _ in range(n)]
     robot = robot_from(rows, rng.choice(["standard", "modified"]))
-    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", rows=("vx", "vy", "vz")[:n]
+    d = solve_singularity(make_problem("t", "t.yaml", robot, "singularity", rows=("vx", "vy", "vz")[:n]
                                   if n == 3 else ("vx", "vy")))
     J = d.steps[0].expression
     q = robot.joint_variables
-    for item in dict(d.meta)["singularities"]:
+    for item in result_json(d)["singularities"]:
         assert item["verified"], item
         cond = item["condition"]
         if "=" in cond and cond.split(" = ")[0] in {v.name for v in q}:
@@ -91,12 +94,12 @@ def test_random_arms_reported_singularities_drop_rank_and_random_points_do_not(s
             regular += 1
             sigma = np.linalg.svd(np.array(J.xreplace(dict(zip(q, x))).evalf(), dtype=float), compute_uv=False)
             assert sigma.min() > 1e-9
-    if dict(d.meta)["factors"]:
+    if result_json(d)["factors"]:
         assert regular > 0
 
 
 def _inverse_problem(robot, rows, y, configuration):
-    return Problem("t", "t.yaml", robot, "inverse", rows=rows, cartesian_velocity=sympy.ImmutableMatrix(y),
+    return make_problem("t", "t.yaml", robot, "inverse", rows=rows, cartesian_velocity=sympy.ImmutableMatrix(y),
                    configuration=tuple(zip(robot.joint_variables, configuration)))
 
 
@@ -111,23 +114,23 @@ def test_inverse_solutions_satisfy_the_equations(seed):
     d = solve_inverse(_inverse_problem(robot_from(arm3, "standard"), ("vx", "vy", "wz"), y, q))
     J = numeric_jacobian(float_rows(arm3), "standard", [float(v) for v in q])[[0, 1, 5]]
     qd = np.array([v[0] for v in d.quantity("joint_rates").value])
-    assert dict(d.meta)["method"] == "inverse"
+    assert result_json(d)["method"] == "inverse"
     np.testing.assert_allclose(J @ qd, np.array(y, float), atol=1e-9)
     # wide: vx, vy of the same arm -> minimum norm: J qd = y and qd = pinv(J) y
     d = solve_inverse(_inverse_problem(robot_from(arm3, "standard"), ("vx", "vy"), y[:2], q))
     qd = np.array([v[0] for v in d.quantity("joint_rates").value])
-    assert dict(d.meta)["method"] == "minimum norm"
+    assert result_json(d)["method"] == "minimum norm"
     np.testing.assert_allclose(J[:2] @ qd, np.array(y[:2], float), atol=1e-9)
     np.testing.assert_allclose(qd, np.linalg.pinv(J[:2]) @ np.array(y[:2], float), atol=1e-9)
-    assert any("null space" in n for n in d.notes)
+    assert any("null space" in n for n in note_texts(d))
     # tall: vx, vy, wz of a planar 2R -> least squares: the normal equations hold
     arm2 = arm3[:2]
     d = solve_inverse(_inverse_problem(robot_from(arm2, "standard"), ("vx", "vy", "wz"), y, q[:2]))
     qd = np.array([v[0] for v in d.quantity("joint_rates").value])
     J2 = numeric_jacobian(float_rows(arm2), "standard", [float(v) for v in q[:2]])[[0, 1, 5]]
-    assert dict(d.meta)["method"] == "least squares"
+    assert result_json(d)["method"] == "least squares"
     np.testing.assert_allclose(J2.T @ (J2 @ qd - np.array(y, float)), 0, atol=1e-9)
-    assert dict(d.meta)["residual"] == pytest.approx(np.linalg.norm(J2 @ qd - np.array(y, float)), abs=1e-8)
+    assert result_json(d)["residual"] == pytest.approx(np.linalg.norm(J2 @ qd - np.array(y, float)), abs=1e-8)
 
 
 def test_near_singular_request_warns_and_stays_finite():
@@ -135,8 +138,8 @@ def test_near_singular_request_warns_and_stays_finite():
     robot = robot_from(rows, "standard")
     for theta2 in (0, sympy.Rational(1, 10**8)):
         d = solve_inverse(_inverse_problem(robot, ("vx", "vy"), [1, 0], [sympy.Rational(3, 10), theta2]))
-        assert dict(d.meta)["method"] == "damped least squares"
-        assert any("refused the plain inverse" in n and "λ" in n for n in d.notes)
+        assert result_json(d)["method"] == "damped least squares"
+        assert any("refused the plain inverse" in n and "λ" in n for n in note_texts(d))
         values = [v[0] for v in d.quantity("joint_rates").value]
         assert all(v is not None and np.isfinite(v) for v in values)
 
@@ -144,27 +147,27 @@ def test_near_singular_request_warns_and_stays_finite():
 def test_conditioning_numbers():
     c = conditioning(np.array([[2.0, 0.0], [0.0, 0.5]]), 1e-2)
     assert (c.rank, c.sigma_min, c.sigma_max, c.condition_number) == (2, 0.5, 2.0, 4.0)
-    assert c.manipulability == pytest.approx(1.0) and c.det == pytest.approx(1.0) and not c.near_singular
+    assert c.manipulability == pytest.approx(1.0) and c.det_value == pytest.approx(1.0) and not c.near_singular
 
 
 def test_sample_values_use_the_problems_numbers():
     p = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
-    values = sample_values(p)
+    values = sample_values(p.robot, p.values)
     assert values[sympy.Symbol("a1")] == 1
 
 
 def test_puma_position_rows_give_elbow_and_shoulder():
     """Wrist joints do not move the wrist centre: their zero columns are left out of det."""
-    from kinsolve.io.loading import load_robots
+    from kinsolve.io.robots import load_robots
     puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
-    d = solve_singularity(Problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
+    d = solve_singularity(make_problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
     t2, t3 = sympy.symbols("theta2 theta3")
     a2, a3, d4 = sympy.symbols("a2 a3 d4")
     s, c = sympy.sin, sympy.cos
     expected = a2 * (a3 * s(t3) + d4 * c(t3)) * (a2 * c(t2) + a3 * c(t2 + t3) - d4 * s(t2 + t3))
     det = d.quantity("det").expression[0]
     assert sympy.simplify(det - expected) == 0 or sympy.simplify(det + expected) == 0
-    found = dict(d.meta)["singularities"]
+    found = result_json(d)["singularities"]
     assert len(found) == 3 and all(x["verified"] for x in found)
     # the elbow in closed form: two angles half a turn apart where a3 s3 + d4 c3 vanishes
     numbers = {a3: 0.0203, d4: 0.4318}
@@ -178,14 +181,14 @@ def test_puma_position_rows_give_elbow_and_shoulder():
     assert kinds["theta3 = atan2(-d4, a3)"] == "boundary"
     # with all six rows, the elbow angle near -90 degrees stretches the arm (Craig's frames)
     full = solve_singularity(load_problem(ROOT / "problems/robots/puma560_singularity.yaml"))
-    shapes = {x["condition"]: x["shape"] for x in dict(full.meta)["singularities"]}
+    shapes = {x["condition"]: x["shape"] for x in result_json(full)["singularities"]}
     assert shapes["theta3 = atan2(-d4, a3)"] == "stretched" and shapes["theta3 = atan2(d4, -a3)"] == "folded"
 
 
 # --- classification in one frame, at the tool point, checked against the forward kinematics -------
 
 def _library(name):
-    from kinsolve.io.loading import load_robots
+    from kinsolve.io.robots import load_robots
     return load_robots(ROOT / "robots.yaml", only=name)[name]
 
 
@@ -204,8 +207,8 @@ def test_library_singularities_are_classified_as_the_kinematics_say(name, frame)
     the file asks for (the lost direction is found there and turned into the base)."""
     robot = _library(name)
     frame = 0 if frame == "base" else robot.n
-    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=frame))
-    found = dict(d.meta)["singularities"]
+    d = solve_singularity(make_problem("t", "t.yaml", robot, "singularity", frame=frame))
+    found = result_json(d)["singularities"]
     for joint, angle, kind in LIBRARY_CASES[name]:
         item = next(v for v in found if v["condition"].startswith(f"theta{joint} = ") and abs(float(
             sympy.sympify(v["condition"].split(" = ")[1]).xreplace(robot.parameter_values)) - angle) < 1e-9)
@@ -223,8 +226,8 @@ def test_library_singularities_are_classified_as_the_kinematics_say(name, frame)
 def test_the_pumas_folded_elbow_is_a_shallow_fold():
     """The wrist centre comes within 0.5 mm of joint 2's axis: the fold curves by about 7e-7 only."""
     robot = _library("puma560")
-    d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=0))
-    item = next(v for v in dict(d.meta)["singularities"] if v["condition"] == "theta3 = atan2(d4, -a3)")
+    d = solve_singularity(make_problem("t", "t.yaml", robot, "singularity", frame=0))
+    item = next(v for v in result_json(d)["singularities"] if v["condition"] == "theta3 = atan2(d4, -a3)")
     q0 = np.array([0.4, -1.1, float(np.arctan2(0.4318, -0.0203)), 0.3, 0.9, -0.2])
     assert fold_kind(float_table(robot), "modified", q0, range(6), eps=1e-2, tol=1e-8) == "boundary"
     assert (item["kind"], item["shape"]) == ("boundary", "folded")
@@ -236,8 +239,8 @@ def test_a_tool_point_is_what_is_classified_and_directions_come_in_the_asked_fra
     robot = robot_from(rows, convention)
     tool = Tool(2, sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, 0]))
     for frame in (0, 2):
-        d = solve_singularity(Problem("t", "t.yaml", robot, "singularity", frame=frame, tool=tool, rows=("vy", "vx")))
-        meta = dict(d.meta)
+        d = solve_singularity(make_problem("t", "t.yaml", robot, "singularity", frame=frame, tool=tool, rows=("vy", "vx")))
+        meta = result_json(d)
         assert meta["frame"] == frame and meta["rows"] == ["vy", "vx"]
         found = {item["condition"]: item for item in meta["singularities"]}
         assert (found["theta2 = 0"]["kind"], found["theta2 = 0"]["shape"]) == ("boundary", "stretched")
@@ -263,12 +266,12 @@ def test_rows_keep_their_order_in_the_inverse(convention):
     robot = robot_from(rows, convention)
     q = [sympy.Rational(3, 10), sympy.Rational(2, 5)]
     d = solve_inverse(_inverse_problem(robot, ("vy", "vx"), [1, 0], q))
-    assert dict(d.meta)["method"] == "inverse"
+    assert result_json(d)["method"] == "inverse"
     J = numeric_jacobian(float_rows(rows), convention, [float(x) for x in q])
     qd = np.array([v[0] for v in d.quantity("joint_rates").value])
     np.testing.assert_allclose(J[1] @ qd, 1, atol=1e-9)      # vy = 1
     np.testing.assert_allclose(J[0] @ qd, 0, atol=1e-9)      # vx = 0
-    assert dict(d.meta)["rows"] == ["vy", "vx"]
+    assert result_json(d)["rows"] == ["vy", "vx"]
     assert d.quantity("y").components == ("vy", "vx")
 
 
@@ -295,10 +298,10 @@ def test_a_symbolic_lost_direction_is_turned_into_the_asked_frame():
     """Sheet 03's arm, rows vx, vy, vz in the base: the measure is taken in a frame with more zeros,
     the lost direction at θ3 = 0 comes back in base axes (the reference: ⁰J_vᵀu = 0 by finite
     differences of the FK)."""
-    p = dataclasses.replace(load_problem(ROOT / "problems/p02.yaml"), task="singularity", expected=(),
-                            frame=0, rows=("vx", "vy", "vz"))
+    p = load_problem(ROOT / "problems/p02.yaml", task="singularity")
+    p = dataclasses.replace(p, spec=dataclasses.replace(p.spec, frame=0, rows=("vx", "vy", "vz")))
     d = solve_singularity(p)
-    meta = dict(d.meta)
+    meta = result_json(d)
     assert meta["frame"] == 0 and meta["measure_frame"] != 0
     item = next(v for v in meta["singularities"] if v["condition"] == "theta3 = 0")
     t1, t2, _ = p.robot.joint_variables

@@ -5,9 +5,11 @@ import numpy as np
 import pytest
 import sympy
 
-from kinsolve.io.loading import load_problem
-from kinsolve.model.problem import Problem, Tool, Wrench
-from kinsolve.solvers.statics import propagate_wrench, shift_wrench, solve_statics, to_tool
+from kinsolve.io.problems import load_problem
+from kinsolve.model.problem import Tool, Wrench
+from kinsolve.kinematics.statics import propagate_wrench, shift_wrench, to_tool
+from kinsolve.solvers.statics import solve_statics
+from kinsolve.solvers.registry import make_problem
 from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, random_rows, robot_from
 
 
@@ -50,7 +52,7 @@ def test_lecture_planar_2r_statics():
 
 
 def _problem(robot, frame, f, n, tool=None):
-    return Problem("t", "t.yaml", robot, "statics", wrench=Wrench(frame, sympy.ImmutableMatrix(f),
+    return make_problem("t", "t.yaml", robot, "statics", wrench=Wrench(frame, sympy.ImmutableMatrix(f),
                                                                    sympy.ImmutableMatrix(n)), tool=tool)
 
 

@@ -20,39 +20,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
-from ..checking.answer_key import Check, check_answers
-from ..derivation import Derivation
 from ..errors import InputError
-from ..model.problem import Problem
 from ..present.markdown import Figure, Part, read_meta, render_index, render_report
+from .pipeline import Solution, solve_file
 
 INDEX = "index.md"
-
-
-@dataclass(frozen=True)
-class Solution:
-    """A solved problem (one part of a file): the derivation and its answer-key checks."""
-
-    problem: Problem
-    derivation: Derivation
-    checks: tuple[Check, ...]
-
-    def findings(self) -> list[str]:
-        """Every answer-key mismatch and every failure, each naming the problem, part and item."""
-        where = self.problem.path + (f", part {self.problem.part} ({self.problem.task})" if self.problem.part else "")
-        found = [f"{where}: {c.name}: MISMATCH: {c.detail}" for c in self.checks if not c.passed]
-        return found + [f"{where}: FAILED: {f}" for f in self.derivation.failures]
-
-
-def solve_file(path: str | Path) -> tuple[Solution, ...]:
-    """Load a problem file and solve every part of it, in order, through its task's solver."""
-    from ..io.loading import load_problems
-    from ..solvers.registry import solve
-    solutions = []
-    for problem in load_problems(path):
-        derivation = solve(problem)
-        solutions.append(Solution(problem, derivation, check_answers(problem, derivation)))
-    return tuple(solutions)
 
 
 @dataclass(frozen=True)
@@ -82,7 +54,7 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True)
 
     Without ``pictures`` nothing is drawn and the report says where each picture would be.
     """
-    from ..present.pictures import pictures as pictures_of, png_bytes
+    from ..present.figures import pictures as pictures_of, png_bytes
     solutions = solve_file(path)
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}

@@ -47,19 +47,13 @@ def _fail(exc: KinsolveError) -> None:
 
 def _derive(path: Path, task: str, samples: int, overrides: dict) -> tuple:
     """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
-    from ..checking.answer_key import check_answers
-    from ..io.loading import apply_overrides, load_problem, retask
-    from ..solvers.registry import solve
-    problem = apply_overrides(load_problem(path), **overrides)
-    if problem.task != task:
-        problem = retask(problem, task)
-    derivation = solve(problem)
-    checks = check_answers(problem, derivation, strict=overrides.get("method") is None)
+    from ..app.pipeline import solve_task
+    solution = solve_task(path, task, **overrides)
     survey = None
     if samples:
         from ..kinematics.batch import jacobian_survey
-        survey = jacobian_survey(problem, derivation.quantity("J").expression, samples)
-    return derivation, checks, survey
+        survey = jacobian_survey(solution.problem, solution.derivation.quantity("J").expression, samples)
+    return solution.derivation, solution.checks, survey
 
 
 def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, samples: int = 0,
@@ -145,8 +139,8 @@ def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows:
 def _solved(files: list[Path], no_color: bool, timeout: float) -> list:
     """Every part of every file, solved in order (progress shown on a terminal); bad input stops here.
     Each file is derived within ``timeout`` seconds."""
+    from ..app.pipeline import solve_file
     from ..present.terminal import progress
-    from ..app.report import solve_file
     try:
         return [s for f in progress(files, "solving", _console(no_color, stderr=True))
                 for s in within(timeout, str(f), solve_file, f)]
@@ -220,10 +214,10 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            robot: Optional[str] = typer.Option(None, "--robot", "-r", help="Show only this robot."),
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
-    from ..io.loading import load_robots
+    from ..io.robots import find_robots_file, load_robots
     from ..present.terminal import dh_table
     try:
-        path = file or _find_robots_file()
+        path = file or find_robots_file(Path.cwd())
         found = load_robots(path, only=robot)
         if robot is not None and robot not in found:
             raise InputError(f"unknown robot {robot!r}; known robots: {', '.join(sorted(found))}", file=str(path))
@@ -239,13 +233,6 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
-
-
-def _find_robots_file() -> Path:
-    for folder in [Path.cwd(), *Path.cwd().parents]:
-        if (folder / "robots.yaml").is_file():
-            return folder / "robots.yaml"
-    raise InputError("no robots.yaml here or in a parent folder; name one", file="robots.yaml")
 
 
 def main() -> None:  # console-script entry point

@@ -66,7 +66,7 @@ def statics_relations(problem: Problem, derivation: Derivation, env: Mapping, en
     torques, from_joints = [], []
     scales = tuple(float(link.rate_scale) for link in problem.robot.joints)
     for link, k in zip(problem.robot.joints, scales):
-        source = f"{'n' if link.joint == 'revolute' else 'f'}_{link.axis_frame}"
+        source = f"{'n' if link.revolute else 'f'}_{link.axis_frame}"
         torque = f"tau_{link.index}"
         if source in names and torque in names:
             relations.setdefault(torque, []).append(Relation(torque, (source,), "pick", rows=((0, 2),),

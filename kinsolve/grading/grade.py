@@ -17,6 +17,7 @@ import sympy
 
 from ..errors import ExpressionError
 from ..io.expressions import parse_expression
+from ..present.labels import label
 from .checking import Budget, Entry, Target, Verdict, check_entry, show_number
 from .followthrough import apply
 from .key import POINTS, AnswerKey, ProblemKey, Reference
@@ -241,7 +242,7 @@ def _checked(pk: ProblemKey, ref: Reference, entries, answered: dict, budget: Bu
     score = _score(ref, verdicts)
     status, detail, code = _status(ref, score, verdicts), _detail(ref, verdicts), _code(verdicts)
     if follows:
-        labels = {r.item.key: r.step.label.text for r in pk.references.values()}
+        labels = {r.item.key: label(r.step).text for r in pk.references.values()}
         status = "follow_through" if status == "correct" else status
         code = "follow_through"
         detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows), detail]))
@@ -260,7 +261,7 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                 parsed[name] = exc
     results = []
     for name, ref in pk.references.items():
-        base = dict(problem=pk.problem.id, item=name, label=ref.item.title or ref.step.label.text,
+        base = dict(problem=pk.problem.id, item=name, label=ref.item.title or label(ref.step).text,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
         if name not in answers:
             results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))

@@ -93,7 +93,7 @@ def _environment(sp: SheetProblem, title: str) -> tuple[dict, dict | None, list]
     rng = random.Random(f"{title}/{sp.id}")
     env = {}
     for s in symbols:
-        low, high = (-np.pi, np.pi) if s.name.startswith("theta") else \
+        low, high = (-np.pi, np.pi) if robot.is_angle(s) else \
             (0.5, 2.0) if s in robot.symbols else (-2.0, 2.0)
         env[s] = np.array([rng.uniform(low, high) for _ in range(POINTS)], dtype=complex)
     env_config = None
@@ -102,7 +102,7 @@ def _environment(sp: SheetProblem, title: str) -> tuple[dict, dict | None, list]
     return env, env_config, symbols
 
 
-def _reference(item: SheetItem, step: Step, order: int, env, env_config, joints) -> Reference:
+def _reference(item: SheetItem, step: Step, order: int, env, env_config, robot) -> Reference:
     try:
         values = matrix_values(step.expression, env, env_config, POINTS)
     except Unsupported as exc:
@@ -114,7 +114,7 @@ def _reference(item: SheetItem, step: Step, order: int, env, env_config, joints)
                     values.config[i, j] = v
     symbolic = np.array([[bool(step.expression[i, j].free_symbols) for j in range(step.expression.cols)]
                          for i in range(step.expression.rows)])
-    expected = tuple(text(step.expression[i, j], joints) for i in range(step.expression.rows)
+    expected = tuple(text(step.expression[i, j], robot) for i in range(step.expression.rows)
                      for j in range(step.expression.cols))
     return Reference(item, step, values, symbolic, entry_names(step), expected, order)
 
@@ -123,7 +123,7 @@ def _order(derivation: Derivation, key: str) -> int:
     steps = [s.name for s in derivation.steps]
     if key in steps:
         return steps.index(key)
-    return len(steps) + [r.name for r in derivation.result].index(key)
+    return len(steps) + [r.name for r in derivation.results].index(key)
 
 
 def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
@@ -137,7 +137,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
         if step is None:
             raise sheet_error(sheet, f"unknown result or step {item.key!r} for a {problem.task} problem; "
                               f"it gives: {', '.join(derivation.names())}", item.field, item.line)
-        ref = _reference(item, step, _order(derivation, item.key), env, env_config, joints)
+        ref = _reference(item, step, _order(derivation, item.key), env, env_config, problem.robot)
         if item.accept == "number" and (ref.values.config is None or not np.all(np.isfinite(ref.values.config))):
             raise sheet_error(sheet, f"accept: number needs a value at the configuration, and {item.key!r} "
                               "has none (give the problem a configuration, or accept formulas)",
@@ -149,8 +149,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     needed = {n for found in chosen.values() for r in found for n in (r.output, *r.inputs)}
     expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
     relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
-    joint_angles = {int(q.name[5:]): q for q in joints if q.name.startswith("theta")}
-    return ProblemKey(sp, {s.name: s for s in symbols}, joint_angles, joints, env, env_config,
+    return ProblemKey(sp, {s.name: s for s in symbols}, problem.robot.angles, joints, env, env_config,
                       references, relations, expected)
 
 

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 
-from ..io import loading
+from ..io import problems as loading
 from ..io import yamlsource
+from ..io.fields import expression
 from ..errors import InputError
 from ..model.problem import Problem, Tolerance
 from ..io.yamlsource import Node
@@ -101,7 +102,7 @@ def _tolerance(node: Node, default: Tolerance) -> Tolerance:
 def _number(node: Node) -> float:
     """A number, also written as text (YAML reads ``1e-3`` as text): ``1e-3``, ``1/2``."""
     if isinstance(node.value, str):
-        value = loading.expression(node, {})
+        value = expression(node, {})
         if not value.is_number:
             raise node.error(f"expected a number, got {yamlsource.describe(node.value)}")
         return float(value)

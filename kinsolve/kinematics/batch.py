@@ -53,7 +53,7 @@ def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | No
 def random_configurations(joints: Sequence, n: int, seed: int = 0, reach: float = 1.0) -> np.ndarray:
     """n configurations: revolute angles uniform in [-pi, pi), prismatic offsets in [-reach, reach)."""
     rng = np.random.default_rng(seed)
-    span = np.array([np.pi if link.joint == "revolute" else reach for link in joints])
+    span = np.array([np.pi if link.revolute else reach for link in joints])
     return (rng.random((n, len(joints))) * 2 - 1) * span
 
 
@@ -88,9 +88,9 @@ def jacobian_survey(problem, J, samples: int, seed: int = 0) -> tuple[Survey, tu
     import time
 
     from ..errors import InputError
-    from ..solvers.taskspace import select_rows
+    from .taskspace import select_rows
     robot = problem.robot
-    selection = select_rows(J, problem.rows)
+    selection = select_rows(J, problem.spec.rows)
     constants = {k: v for k, v in problem.values.items() if k not in robot.joint_variables}
     missing = (sympy.Matrix(selection.J).xreplace(constants).free_symbols - set(robot.joint_variables))
     if missing:
@@ -101,4 +101,4 @@ def jacobian_survey(problem, J, samples: int, seed: int = 0) -> tuple[Survey, tu
     start = time.perf_counter()
     batch = f(Q)
     seconds = time.perf_counter() - start
-    return survey(batch, problem.threshold, seconds), selection.rows
+    return survey(batch, problem.spec.threshold, seconds), selection.rows

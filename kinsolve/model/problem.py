@@ -1,4 +1,4 @@
-"""A validated exercise problem: the robot, the task, its data and the answer key."""
+"""A validated exercise problem: the robot, the task and its spec, the configuration and the answer key."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -7,6 +7,7 @@ import sympy
 from sympy import ImmutableMatrix
 
 from .robot import Robot
+
 
 @dataclass(frozen=True)
 class Wrench:
@@ -50,29 +51,24 @@ class Tolerance:
 
 @dataclass(frozen=True)
 class Problem:
-    """Everything a solver needs, validated; ``values`` substitutes configuration and parameters."""
+    """Everything a solver needs, validated; ``values`` substitutes configuration and parameters.
+
+    ``spec`` is what the task asks (:mod:`kinsolve.model.tasks`: a ``StaticsSpec`` for
+    ``statics`` ...); the task registry pairs ``task`` with its spec type.
+    """
 
     title: str
     path: str
     robot: Robot
     task: str
+    spec: object                      # the task's spec (kinsolve.model.tasks)
     configuration: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     symbols: tuple[sympy.Symbol, ...] = ()
-    wrench: Wrench | None = None
-    tool: Tool | None = None
     expected: tuple[Expected, ...] = ()
     tolerance: Tolerance = Tolerance()
     source: str = ""
     part: str = ""
-    frame: int | None = None          # the frame results are expressed in (velocity, jacobian)
-    joint_velocities: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # rate symbol -> value
-    base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None  # (omega_0, v_0) in frame 0
-    method: str = "all"               # jacobian: all, velocity, force or geometric
-    rows: tuple[str, ...] | None = None   # task-space rows (vx, vy, vz, wx, wy, wz); None: automatic
-    cartesian_velocity: ImmutableMatrix | None = None   # wanted twist on the selected rows (inverse)
-    threshold: float = 1e-2           # near-singular when sigma_min <= threshold * sigma_max
-    damping: float | None = None      # damped least squares lambda (inverse); None: chosen
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

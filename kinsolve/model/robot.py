@@ -7,12 +7,13 @@ convention-free form, so the algorithms never ask which convention they run on:
 * ``axis_frame`` -- the frame whose $z$ axis is the joint's axis
   ($i$ in the modified convention, $i-1$ in the standard one);
 * ``axis`` -- that axis expressed in frame $i$;
-* ``lever`` -- the vector from a point of the axis to the origin of frame $i$,
-  expressed in frame $i$ (zero in the modified convention);
 * ``rate_scale`` -- $k$ of the joint field $\theta_i = k\,q_i + c$ (or $d_i = k\,q_i + c$):
   the joint turns (or slides) at $k\dot q_i$, and its torque is $k$ times the moment
   (or force) about its axis.  Anything not affine in $q_i$ is refused
   (:class:`JointFieldError`).
+
+What kind a joint is, is its :class:`Joint` -- never read off a symbol's name.  Each
+convention names the formulas it propagates with (:class:`Convention`, ``recursions``).
 
 >>> import sympy
 >>> t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
@@ -27,6 +28,7 @@ a1*cos(theta1) + a2*cos(theta1 + theta2)
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
 
@@ -34,8 +36,23 @@ import sympy
 from sympy import ImmutableMatrix
 
 from ..symbolic.simplify import compact_matrix
+from .formulas import Identifier, Recursion
 
-JOINT_TYPES = ("revolute", "prismatic", "fixed")
+
+class Joint(Identifier):
+    """What a table row's joint does: turns (``theta`` varies), slides (``d`` varies) or nothing."""
+
+    REVOLUTE = "revolute"
+    PRISMATIC = "prismatic"
+    FIXED = "fixed"
+
+    @property
+    def field(self) -> str | None:
+        """The row field that holds the joint variable: ``theta``, ``d``, or none for a fixed row."""
+        return {Joint.REVOLUTE: "theta", Joint.PRISMATIC: "d"}.get(self)
+
+
+JOINT_TYPES = tuple(j.value for j in Joint)
 Z = ImmutableMatrix([0, 0, 1])
 
 
@@ -77,8 +94,25 @@ def modified_transform(theta, d, a, alpha) -> ImmutableMatrix:
 
 
 @dataclass(frozen=True)
+class Outward:
+    r"""The recursions that carry the twist over one link, for one kind of joint.
+
+    In the standard convention the lecture first writes link $i+1$'s quantities in frame $i$
+    (``omega_before``, ``v_before``; none for $\omega$ when the joint does not turn) and then
+    turns them into frame $i+1$ (``omega``, ``v``: ``ROTATE``); in the modified convention one
+    recursion goes straight into frame $i+1$.
+    """
+
+    omega_before: Recursion | None
+    v_before: Recursion | None
+    omega: Recursion
+    v: Recursion
+
+
+@dataclass(frozen=True)
 class Convention:
-    """How one DH convention turns a row into a transform and where its joint axes lie.
+    """How one DH convention turns a row into a transform, where its joint axes lie, and which
+    recursions it propagates with.
 
     ``axis_offset`` is 0 when joint i turns about $z_i$ (modified) and 1 when it
     turns about $z_{i-1}$ (standard).
@@ -88,20 +122,26 @@ class Convention:
     title: str
     link_transform: Callable[..., ImmutableMatrix]
     axis_offset: int
-    columns: tuple[tuple[str, str, str], ...]  # (row field, text head, LaTeX head) in printed order
-    transform_formula: str                 # LaTeX of the link transform
-    offset_symbol: str                     # the lecture's letter for the link offset: u or P
+    columns: tuple[str, ...]               # the row's fields in printed order
+    transform: Recursion                   # the formula of a row's transform
+    moment: Recursion                      # the inward moment recursion (offset u or P)
+    outward: Mapping[Joint, Outward]       # the outward velocity recursions, per kind of joint
 
 
+_R = Recursion
 CONVENTIONS: Mapping[str, Convention] = {
-    "standard": Convention("standard", "standard (distal) DH", standard_transform, 1,
-                           (("theta", "θᵢ", r"\theta_i"), ("d", "dᵢ", "d_i"), ("a", "aᵢ", "a_i"),
-                            ("alpha", "αᵢ", r"\alpha_i")),
-                           r"R_z(\theta_i)\,T_z(d_i)\,T_x(a_i)\,R_x(\alpha_i)", "u"),
-    "modified": Convention("modified", "modified (proximal, Craig) DH", modified_transform, 0,
-                           (("alpha", "αᵢ₋₁", r"\alpha_{i-1}"), ("a", "aᵢ₋₁", "a_{i-1}"),
-                            ("d", "dᵢ", "d_i"), ("theta", "θᵢ", r"\theta_i")),
-                           r"R_x(\alpha_{i-1})\,T_x(a_{i-1})\,R_z(\theta_i)\,T_z(d_i)", "P"),
+    "standard": Convention(
+        "standard", "standard (distal) DH", standard_transform, 1, ("theta", "d", "a", "alpha"),
+        _R.LINK_TRANSFORM_STANDARD, _R.MOMENT_U,
+        {Joint.REVOLUTE: Outward(_R.ANGULAR_RATE, _R.LEVER_U, _R.ROTATE, _R.ROTATE),
+         Joint.PRISMATIC: Outward(None, _R.LEVER_U_SLIDE, _R.ROTATE, _R.ROTATE),
+         Joint.FIXED: Outward(None, _R.LEVER_U, _R.ROTATE, _R.ROTATE)}),
+    "modified": Convention(
+        "modified", "modified (proximal, Craig) DH", modified_transform, 0, ("alpha", "a", "d", "theta"),
+        _R.LINK_TRANSFORM_MODIFIED, _R.MOMENT_P,
+        {Joint.REVOLUTE: Outward(None, None, _R.ROTATE_RATE, _R.ROTATE_LEVER),
+         Joint.PRISMATIC: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER_SLIDE),
+         Joint.FIXED: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER)}),
 }
 
 
@@ -109,7 +149,7 @@ CONVENTIONS: Mapping[str, Convention] = {
 class DHRow:
     """One table row as printed, whatever the convention (angles in radians)."""
 
-    joint: str
+    joint: Joint
     theta: sympy.Expr
     d: sympy.Expr
     a: sympy.Expr
@@ -118,6 +158,7 @@ class DHRow:
     def __post_init__(self) -> None:
         if self.joint not in JOINT_TYPES:
             raise ValueError(f"joint type {self.joint!r} is not one of {JOINT_TYPES}")
+        object.__setattr__(self, "joint", Joint(self.joint))
         for name in ("theta", "d", "a", "alpha"):
             object.__setattr__(self, name, sympy.sympify(getattr(self, name)))
 
@@ -127,12 +168,11 @@ class Link:
     r"""Frame ``index`` relative to frame ``index - 1``: ${}^{i-1}T_i$ and joint ``index``."""
 
     index: int
-    joint: str
+    joint: Joint
     q: sympy.Symbol | None
     T: ImmutableMatrix
     axis_frame: int
     axis: ImmutableMatrix
-    lever: ImmutableMatrix
     rate_scale: sympy.Expr = sympy.Integer(1)
 
     @property
@@ -147,13 +187,32 @@ class Link:
 
     @property
     def movable(self) -> bool:
-        return self.joint != "fixed"
+        return self.joint is not Joint.FIXED
+
+    @property
+    def revolute(self) -> bool:
+        return self.joint is Joint.REVOLUTE
 
 
-def joint_variable(index: int, joint: str) -> sympy.Symbol | None:
+def joint_variable(index: int, joint: Joint | str) -> sympy.Symbol | None:
     """The variable of joint ``index``: ``theta<i>`` (revolute), ``d<i>`` (prismatic), none (fixed)."""
-    return {"revolute": sympy.Symbol(f"theta{index}"),
-            "prismatic": sympy.Symbol(f"d{index}")}.get(joint)
+    if joint not in JOINT_TYPES:
+        return None
+    field = Joint(joint).field
+    return sympy.Symbol(f"{field}{index}") if field else None
+
+
+_ANGLE_NAME = re.compile(r"theta\d+")
+
+
+def is_angle_name(name: str) -> bool:
+    """Whether ``name`` is the name kinsolve gives a joint angle (``theta<i>``): no parameter may
+    take it.
+
+    >>> is_angle_name("theta12"), is_angle_name("thetas")
+    (True, False)
+    """
+    return bool(_ANGLE_NAME.fullmatch(name))
 
 
 def joint_rate(q: sympy.Symbol) -> sympy.Symbol:
@@ -171,9 +230,6 @@ class JointFieldError(ValueError):
         super().__init__(what)
         self.what = what
         self.field = field
-
-
-JOINT_FIELDS = {"revolute": "theta", "prismatic": "d"}
 
 
 def rate_scale(expr: sympy.Expr, q: sympy.Symbol) -> sympy.Expr:
@@ -199,7 +255,7 @@ def rate_scale(expr: sympy.Expr, q: sympy.Symbol) -> sympy.Expr:
 
 def _check_fields(row: DHRow, q: sympy.Symbol | None, others: frozenset) -> sympy.Expr:
     """The row's rate scale, after checking that only its own field holds its own variable."""
-    own = JOINT_FIELDS.get(row.joint)
+    own = row.joint.field
     for name in ("theta", "d", "a", "alpha"):
         value = getattr(row, name)
         foreign = sorted(s.name for s in value.free_symbols & others)
@@ -217,14 +273,9 @@ def _check_fields(row: DHRow, q: sympy.Symbol | None, others: frozenset) -> symp
 
 def _resolve(index: int, row: DHRow, convention: Convention, k: sympy.Expr) -> Link:
     T = ImmutableMatrix(compact_matrix(convention.link_transform(row.theta, row.d, row.a, row.alpha)))
-    R, P = T[:3, :3], T[:3, 3]
-    if convention.axis_offset == 0:
-        axis, lever = Z, ImmutableMatrix.zeros(3, 1)
-    else:
-        axis = ImmutableMatrix(compact_matrix(R.T * Z))
-        lever = ImmutableMatrix(compact_matrix(R.T * P))
-    return Link(index, row.joint, joint_variable(index, row.joint), T,
-                index - convention.axis_offset, axis, lever, k)
+    R = T[:3, :3]
+    axis = Z if convention.axis_offset == 0 else ImmutableMatrix(compact_matrix(R.T * Z))
+    return Link(index, row.joint, joint_variable(index, row.joint), T, index - convention.axis_offset, axis, k)
 
 
 @dataclass(frozen=True)
@@ -280,6 +331,15 @@ class Robot:
     @property
     def joint_rates(self) -> tuple[sympy.Symbol, ...]:
         return tuple(joint_rate(q) for q in self.joint_variables)
+
+    @property
+    def angles(self) -> dict[int, sympy.Symbol]:
+        """{joint number: angle} of the revolute joints: what ``s23``, ``c4`` abbreviate."""
+        return {link.index: link.q for link in self.joints if link.revolute}
+
+    def is_angle(self, symbol: sympy.Symbol) -> bool:
+        """Whether ``symbol`` is the angle of one of the robot's revolute joints."""
+        return any(link.q == symbol for link in self.joints if link.revolute)
 
     @property
     def parameter_values(self) -> dict[sympy.Symbol, sympy.Expr]:

@@ -1,16 +1,23 @@
-"""The derivation as one JSON object.
+"""The derivation as one JSON object: steps, the typed result, notes and checks.
 
 Every entry of ``expression`` is a string that ``sympy.sympify`` reads back;
-``value`` holds floats, or ``null`` where symbols remain.
+``value`` holds floats, or ``null`` where symbols remain.  A result is serialised from
+its dataclass (:mod:`kinsolve.derivation.results`): its quantities first, under their
+names, then its other fields under theirs (a nested record such as the conditioning
+numbers is merged in; a field that is None is left out).
 """
 from __future__ import annotations
 
-import json
+from dataclasses import fields, is_dataclass
+from enum import Enum
 
 import sympy
 
 from ..checking.answer_key import Check
-from ..derivation import Derivation, Step, flat
+from ..derivation import Derivation, Factored, Product, Step, flat
+from ..derivation.results import Singularity
+from .formulas import formula
+from .labels import group_title, label, note_text, step_note
 
 
 def _expression(step: Step):
@@ -27,13 +34,15 @@ def _value(step: Step):
     return rows[0][0] if step.is_scalar else flat(rows)
 
 
-def step_json(step: Step) -> dict:
-    return {"name": step.name, "latex": step.label.latex, "frame": step.frame,
-            **({"group": step.group} if step.group else {}),
-            "formula": step.formula.latex if step.formula else None,
+def step_json(step: Step, derivation: Derivation) -> dict:
+    applied, note, group = formula(step, derivation), step_note(step, derivation), group_title(step.method)
+    return {"name": step.name, "latex": label(step).latex, "frame": step.frame,
+            **({"group": group} if group else {}),
+            "formula": applied.latex if applied else None,
+            "recursion": step.recursion.value if step.recursion else None, "inputs": list(step.inputs),
             "expression": _expression(step), "value": _value(step),
-            **({"note": step.note} if step.note else {}),
-            **({"factored": _factored(step)} if step.factored is not None else {})}
+            **({"note": note} if note else {}),
+            **({"factored": _factored(step)} if isinstance(step.factored, Factored) else {})}
 
 
 def _factored(step: Step) -> dict:
@@ -43,23 +52,64 @@ def _factored(step: Step) -> dict:
             "matrix": flat([[sympy.sstr(inner[i, j]) for j in range(inner.cols)] for i in range(inner.rows)])}
 
 
+def _singularity(item: Singularity) -> dict:
+    if item.fixed:
+        (q, v), = item.fixed
+        condition = f"{q.name} = {sympy.sstr(v)}"
+    else:
+        condition = f"{sympy.sstr(item.factor)} = 0"
+    return {"condition": condition, "kind": str(item.kind), "shape": item.shape,
+            "lost_direction": [sympy.sstr(x) if x.free_symbols else round(float(x), 6) for x in item.lost_direction],
+            "verified": item.verified}
+
+
+CONVERTED = (Enum, Singularity, Product, sympy.Basic, tuple)
+
+
+def _data(value):
+    """A result field's value as JSON data."""
+    if isinstance(value, Enum):
+        return value.value
+    if isinstance(value, Singularity):
+        return _singularity(value)
+    if isinstance(value, Product):
+        return [sympy.sstr(f) for f, _ in value.factors]
+    if isinstance(value, sympy.Basic):
+        return sympy.sstr(value)
+    if isinstance(value, tuple):
+        return [_data(v) for v in value]
+    return value
+
+
+def result_json(result) -> dict:
+    """A typed result: {name: {expression, value}} for its quantities, then its data fields."""
+    out = {step.name: {"expression": _expression(step), "value": _value(step)} for step in result.steps()}
+    for f in fields(result):
+        value = getattr(result, f.name)
+        if value is None or isinstance(value, Step) or (isinstance(value, tuple) and value
+                                                          and all(isinstance(v, Step) for v in value)):
+            continue
+        if value == () and f.type.startswith("tuple[Step"):
+            continue
+        if is_dataclass(value) and not isinstance(value, CONVERTED):     # a record: its fields merged in
+            out.update({g.name: _data(getattr(value, g.name)) for g in fields(value)})
+        else:
+            out[f.name] = _data(value)
+    return out
+
+
 def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
                     steps: bool = True) -> dict:
     robot = derivation.robot
     out = {"task": derivation.task, "title": derivation.title, "robot": robot.name,
            "convention": robot.convention.name,
-           "steps": [step_json(s) for s in derivation.steps] if steps else [],
-           "result": {r.name: {"expression": _expression(r), "value": _value(r)} for r in derivation.result}}
-    out["result"].update(dict(derivation.meta))
+           "steps": [step_json(s, derivation) for s in derivation.steps] if steps else [],
+           "result": result_json(derivation.result)}
     if derivation.failures:
-        out["failures"] = list(derivation.failures)
+        out["failures"] = [note_text(f, robot) for f in derivation.failures]
     if derivation.notes:
-        out["notes"] = list(derivation.notes)
+        out["notes"] = [note_text(n, robot) for n in derivation.notes]
     if checks:
         out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail,
                           **({"skipped": True} if c.skipped else {})} for c in checks]
     return out
-
-
-def render_json(derivation: Derivation, checks: tuple[Check, ...] = (), *, steps: bool = True) -> str:
-    return json.dumps(derivation_json(derivation, checks, steps=steps), indent=2, ensure_ascii=False)

@@ -26,9 +26,11 @@ from typing import Sequence
 import sympy
 
 from ..checking.answer_key import Check
-from ..derivation import Derivation, Step
-from .notation import latex, number
+from ..derivation import Derivation, Factored, Step
 from ..model.problem import Problem
+from .formulas import formula as formula_of
+from .labels import dh_columns, group_title, label, link_transform, note_text, step_note
+from .notation import latex, number
 
 MARKER = "kinsolve report"
 
@@ -104,13 +106,13 @@ def _pmatrix(rows: Sequence[Sequence[str]]) -> str:
     return r"\begin{pmatrix} " + r" \\ ".join(" & ".join(r) for r in rows) + r" \end{pmatrix}"
 
 
-def symbolic_latex(step: Step, joints) -> str:
+def symbolic_latex(step: Step, robot) -> str:
     """The step's symbolic value: a scalar, or a matrix or column vector as ``pmatrix``
     (with its common factor in front, where the step has one)."""
     e = step.expression
-    if step.factored is not None:
-        return f"{latex(step.factored.factor, joints)} {latex(step.factored.matrix, joints)}"
-    return latex(e[0, 0], joints) if step.is_scalar else latex(e, joints)
+    if isinstance(step.factored, Factored):
+        return f"{latex(step.factored.factor, robot)} {latex(step.factored.matrix, robot)}"
+    return latex(e[0, 0], robot) if step.is_scalar else latex(e, robot)
 
 
 def numeric_latex(step: Step) -> str | None:
@@ -138,7 +140,7 @@ def _squeeze(tex: str) -> str:
 
 # --- steps ----------------------------------------------------------------------------------------
 
-def step_lines(step: Step, joints, head: str | None, lead_in: str) -> list[str]:
+def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: str) -> list[str]:
     r"""A step: a head line, the formula applied with the symbolic value, then the numeric value.
 
     Without ``head`` (results) the head line appears only to carry a note or a word.
@@ -148,29 +150,32 @@ def step_lines(step: Step, joints, head: str | None, lead_in: str) -> list[str]:
     ``label =``, the formula on its own line when it is another equation, and a
     word after the head (*given*) when it is prose.
     """
-    label, formula = step.label.latex, step.formula.latex if step.formula else ""
-    symbolic = symbolic_latex(step, joints)
-    words = [f"{head} {inline(label)}" if head else ""]
+    applied = formula_of(step, derivation, result=head is None)
+    label_, formula, note = label(step).latex, applied.latex if applied else "", step_note(step, derivation)
+    symbolic = symbolic_latex(step, derivation.robot)
+    words = [f"{head} {inline(label_)}" if head else ""]
     blocks: list[str] = []
-    if not formula or _squeeze(formula) == _squeeze(label):
-        equation = f"{label} = {symbolic}"
+    if not formula or _squeeze(formula) == _squeeze(label_):
+        equation = f"{label_} = {symbolic}"
     elif _is_prose(formula):
         words.append(f"*{escape(formula)}*")
-        equation = f"{label} = {symbolic}"
-    elif _squeeze(formula).startswith(_squeeze(label) + "="):
+        equation = f"{label_} = {symbolic}"
+    elif _squeeze(formula) == _squeeze(f"{label_} = {symbolic}"):       # the formula is the value itself
+        equation = formula
+    elif _squeeze(formula).startswith(_squeeze(label_) + "="):
         equation = f"{formula} = {symbolic}"
     elif "=" in formula or r"\Rightarrow" in formula:
         blocks = display(formula)
-        equation = f"{label} = {symbolic}"
+        equation = f"{label_} = {symbolic}"
     else:
-        equation = f"{label} = {formula} = {symbolic}"
-    if step.note:
-        words[0] = words[0] + f" ({escape(step.note)})" if head else f"{inline(label)}: {escape(step.note)}"
+        equation = f"{label_} = {formula} = {symbolic}"
+    if note:
+        words[0] = words[0] + f" ({escape(note)})" if head else f"{inline(label_)}: {escape(note)}"
     line = " — ".join(w for w in words if w)
     lines = ["", line.strip(), *blocks, *display(equation)]
     numeric = numeric_latex(step)
     if numeric is not None:
-        lines += [lead_in, *display(f"{label} = {numeric}")]
+        lines += [lead_in, *display(f"{label_} = {numeric}")]
     return lines
 
 
@@ -181,28 +186,29 @@ def _lead_in(derivation: Derivation) -> str:
 
 def steps_section(derivation: Derivation, level: int) -> list[str]:
     """Every step, numbered, under one heading per group of steps (velocity propagation, ...)."""
-    joints, lead_in = derivation.robot.joint_variables, _lead_in(derivation)
+    lead_in = _lead_in(derivation)
     lines = [heading(level, "Solution step by step")]
     n = 0
-    for group, steps in itertools.groupby(derivation.steps, key=lambda s: s.group):
+    for method, steps in itertools.groupby(derivation.steps, key=lambda s: s.method):
+        group = group_title(method)
         if group:
             lines += [heading(level + 1, group[0].upper() + group[1:])]
         for step in steps:
             n += 1
-            lines += step_lines(step, joints, f"**{n}.**", lead_in)
+            lines += step_lines(step, derivation, f"**{n}.**", lead_in)
     return lines
 
 
 def result_section(derivation: Derivation, level: int) -> list[str]:
-    joints, lead_in = derivation.robot.joint_variables, _lead_in(derivation)
+    lead_in = _lead_in(derivation)
     lines = [heading(level, "Result")]
-    for step in derivation.result:
+    for step in derivation.results:
         if not (step.secondary or step.same_as):
-            lines += step_lines(step, joints, None, lead_in)
+            lines += step_lines(step, derivation, None, lead_in)
     for failure in derivation.failures:
-        lines += ["", f"> **FAILED:** {escape(failure)}"]
+        lines += ["", f"> **FAILED:** {escape(note_text(failure, derivation.robot))}"]
     for note in derivation.notes:
-        lines += ["", f"> Note: {escape(note)}"]
+        lines += ["", f"> Note: {escape(note_text(note, derivation.robot))}"]
     return lines
 
 
@@ -211,7 +217,7 @@ def checks_section(part: Part, level: int) -> list[str]:
     lines = [heading(level, "Answer key"), "", "| item | line | verdict | detail |", "|---|---|---|---|"]
     for c in part.checks:
         quantity = part.derivation.quantity(c.name)
-        item = f"`{c.name}`" + (f" {inline(quantity.label.latex)}" if quantity else "")
+        item = f"`{c.name}`" + (f" {inline(label(quantity).latex)}" if quantity else "")
         verdict = "skipped" if c.skipped else "pass" if c.passed else "**MISMATCH**"
         line = str(c.line) if c.line is not None else ""
         lines.append(f"| {item} | {line} | {verdict} | {escape(c.detail)} |")
@@ -226,12 +232,11 @@ def heading(level: int, text: str) -> str:
 
 def dh_table(robot) -> list[str]:
     """The DH table as on the sheet, in the convention's column order; angles in degrees."""
-    columns = robot.convention.columns
-    joints = robot.joint_variables
+    columns = dh_columns(robot.convention)
     lines = ["| $i$ | joint | " + " | ".join(inline(tex) for _, _, tex in columns) + " |",
              "|---:|---|" + "---|" * len(columns)]
     for i, row in enumerate(robot.rows, start=1):
-        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else latex(getattr(row, name), joints)
+        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else latex(getattr(row, name), robot)
                  for name, _, _ in columns]
         lines.append(f"| {i} | {row.joint} | " + " | ".join(inline(c) for c in cells) + " |")
     return lines
@@ -242,20 +247,21 @@ def robot_section(robot, derivation: Derivation, level: int) -> list[str]:
     about = f"**{escape(robot.name)}** — {escape(robot.title)}; {escape(robot.convention.title)}"
     lines = [heading(level, "Robot"), about + (f" (source: {escape(robot.source)})" if robot.source else "") + ".",
              "", *dh_table(robot), "",
-             f"Each row gives {inline('{}^{i-1}_{i}T = ' + robot.convention.transform_formula)}."]
+             f"Each row gives {inline('{}^{i-1}_{i}T = ' + link_transform(robot.convention))}."]
     listed = {s.name for s in derivation.steps}
     links = [link for link in robot.links if f"T_{link.index - 1}_{link.index}" not in listed]
     if links:
         lines += [heading(level + 1, "Link transforms")]
         for link in links:
-            lines += display(f"{{}}^{{{link.index - 1}}}_{{{link.index}}}T = {latex(link.T, robot.joint_variables)}")
+            lines += display(f"{{}}^{{{link.index - 1}}}_{{{link.index}}}T = {latex(link.T, robot)}")
     return lines
 
 
 def values_lines(derivation: Derivation) -> list[str]:
     """The configuration and the other values substituted, or a sentence saying there are none."""
-    joints = derivation.robot.joint_variables
-    config = [f"{latex(s)} = {angle_latex(v) if s.name.startswith('theta') else latex(v)}"
+    robot = derivation.robot
+    joints = robot.joint_variables
+    config = [f"{latex(s)} = {angle_latex(v) if robot.is_angle(s) else latex(v)}"
               for s, v in derivation.values if s in joints]
     other = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values if s not in joints]
     lines = []

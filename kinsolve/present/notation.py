@@ -1,21 +1,23 @@
 r"""The lecture's notation for printing: $s_{23}$, $c_{12}$, $\dot\theta_1$, ${}^if_i$.
 
-Printing is kept apart from the objects: these functions take sympy
-expressions and return strings, LaTeX for reports and plain Unicode text for
-the terminal.
+This is the one place that calls a LaTeX printer: these functions take sympy expressions
+and return strings, LaTeX for reports and JSON and plain Unicode text for the terminal and
+feedback.  Sines and cosines of joint angles are abbreviated ($s_{23}$) for the angles the
+robot's revolute joints have -- pass the robot, or a mapping {joint number: angle}.
+Labels and formulas of steps are built from these in :mod:`kinsolve.present.labels`.
 
 >>> import sympy
 >>> t2, t3 = sympy.symbols("theta2 theta3")
->>> joints = (sympy.Symbol("theta1"), t2, t3)
->>> text(sympy.sin(t2 + t3) * 3 + sympy.cos(t2), joints)
+>>> angles = {1: sympy.Symbol("theta1"), 2: t2, 3: t3}
+>>> text(sympy.sin(t2 + t3) * 3 + sympy.cos(t2), angles)
 '3·s23 + c2'
->>> latex(sympy.sin(t2 + t3) * 3, joints)
+>>> latex(sympy.sin(t2 + t3) * 3, angles)
 '3 s_{23}'
 """
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from typing import Mapping, NamedTuple
 
 import sympy
 from sympy.printing.latex import LatexPrinter
@@ -28,8 +30,28 @@ GREEK = {"theta": "θ", "alpha": "α", "omega": "ω", "tau": "τ", "phi": "φ", 
          "beta": "β", "gamma": "γ", "delta": "δ"}
 
 
-def _joint_number(q: sympy.Symbol) -> str:
-    return "".join(ch for ch in q.name if ch.isdigit())
+class Formula(NamedTuple):
+    """A formula (or label) in two spellings: LaTeX for reports and JSON, Unicode text for the terminal."""
+
+    latex: str
+    text: str
+
+
+def sup(n) -> str:
+    """A frame number as a Unicode superscript: ``sup(12)`` is ``¹²``."""
+    return str(n).translate(SUPERSCRIPT)
+
+
+def sub(n) -> str:
+    """A frame or joint number as a Unicode subscript."""
+    return str(n).translate(SUBSCRIPT)
+
+
+def _angle_numbers(angles) -> dict:
+    """{angle symbol: its joint number as text} from a robot or a mapping {joint number: angle}."""
+    if hasattr(angles, "angles"):
+        angles = angles.angles
+    return {q: str(i) for i, q in (angles or {}).items()}
 
 
 def _split_name(name: str) -> tuple[str, str, str]:
@@ -139,21 +161,22 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
         return core + (f"_{{{index}}}" if index else "")
 
 
-def _printer(cls, joint_angles: Sequence[sympy.Symbol], settings: dict):
+def _printer(cls, angles, settings: dict):
     printer = cls(settings)
-    printer.joint_numbers = {q: _joint_number(q) for q in joint_angles if q.name.startswith("theta")}
+    printer.joint_numbers = _angle_numbers(angles)
     return printer
 
 
-def text(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
-    """One-line Unicode text of an expression in lecture notation (``·`` for products)."""
-    s = _printer(_TextPrinter, joint_angles, {"order": None}).doprint(sympy.sympify(expr))
+def text(expr, angles: "Mapping[int, sympy.Symbol] | object" = None) -> str:
+    """One-line Unicode text of an expression in lecture notation (``·`` for products); ``angles``:
+    the robot, or {joint number: angle}, whose sines and cosines are abbreviated."""
+    s = _printer(_TextPrinter, angles, {"order": None}).doprint(sympy.sympify(expr))
     return s.replace("**", "^").replace("*", "·")
 
 
-def latex(expr, joint_angles: Sequence[sympy.Symbol] = ()) -> str:
+def latex(expr, angles: "Mapping[int, sympy.Symbol] | object" = None) -> str:
     r"""LaTeX of an expression or matrix in lecture notation (matrices as ``pmatrix``)."""
-    printer = _printer(_LatexPrinter, joint_angles, {"mat_delim": "(", "mat_str": "matrix"})
+    printer = _printer(_LatexPrinter, angles, {"mat_delim": "(", "mat_str": "matrix"})
     return printer.doprint(expr).replace(r"\left(\begin{matrix}", r"\begin{pmatrix}") \
         .replace(r"\end{matrix}\right)", r"\end{pmatrix}")
 

@@ -9,9 +9,12 @@ from rich.table import Table
 from rich.text import Text
 
 from ..checking.answer_key import Check
-from .escape import terminal_text
-from ..derivation import Derivation, Step
+from ..derivation import Derivation, Factored, Step
 from ..model.robot import Robot
+from ..model.tasks import TASK_ROWS
+from .escape import terminal_text
+from .formulas import formula
+from .labels import ROW_TEXT, dh_columns, group_title, label, note_text, step_note
 from .notation import angle_text, length_text, number, text
 
 
@@ -29,26 +32,26 @@ def component_names(step: Step) -> list[str]:
     if n == 3:
         return ["x", "y", "z"]
     if n == 6:
-        return ["vx", "vy", "vz", "ωx", "ωy", "ωz"]
+        return [ROW_TEXT[r] for r in TASK_ROWS]
     return [str(i) for i in range(1, n + 1)]
 
 
-def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
+def _rows(step: Step, robot: Robot) -> list[tuple[str, str, str]]:
     """(component, symbolic, numeric) lines of a step: one per vector entry or matrix row."""
     e = step.expression
     if step.is_scalar:
-        return [("", text(e[0, 0], joints), number(step.value[0][0]) if step.value else "")]
+        return [("", text(e[0, 0], robot), number(step.value[0][0]) if step.value else "")]
     if e.cols == 1:
         values = [v[0] for v in step.value] if step.value else [None] * e.rows
-        return [(name, text(x, joints), number(v) if step.value else "")
+        return [(name, text(x, robot), number(v) if step.value else "")
                 for name, x, v in zip(component_names(step), e, values)]
     rows, value = [], step.value
-    if step.factored is not None:      # c · N: the factor on a line of its own, then N's rows
+    if isinstance(step.factored, Factored):      # c · N: the factor on a line of its own, then N's rows
         e, value = step.factored.matrix, step.factored.matrix_value
-        rows.append(("", text(step.factored.factor, joints) + " ·",
+        rows.append(("", text(step.factored.factor, robot) + " ·",
                      number(step.factored.factor_value) if step.value else ""))
     for i in range(e.rows):
-        symbolic = "[ " + ",  ".join(text(e[i, j], joints) for j in range(e.cols)) + " ]"
+        symbolic = "[ " + ",  ".join(text(e[i, j], robot) for j in range(e.cols)) + " ]"
         numeric = "[ " + ",  ".join(number(v) for v in value[i]) + " ]" if value else ""
         rows.append((f"row {i + 1}", symbolic, numeric))
     return rows
@@ -57,7 +60,7 @@ def _rows(step: Step, joints) -> list[tuple[str, str, str]]:
 def dh_table(robot: Robot) -> Table:
     """The robot's DH table as printed on a sheet, in its convention's column order."""
     table = Table(title=Text(terminal_text(f"{robot.title} — {robot.convention.title}")), title_justify="left")
-    columns = robot.convention.columns
+    columns = dh_columns(robot.convention)
     table.add_column("i", justify="right")
     table.add_column("joint")
     for _, head, _ in columns:
@@ -69,7 +72,7 @@ def dh_table(robot: Robot) -> Table:
     return table
 
 
-def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
+def step_table(steps, derivation: Derivation, title: str, numeric: bool = True, *, result: bool = False) -> Table:
     """Each step as a head line (its label and formula) and one line per entry."""
     numeric = numeric and any(step.value is not None for step in steps)
     table = Table(title=Text(title), title_justify="left", expand=False, show_edge=False)
@@ -78,17 +81,18 @@ def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
     if numeric:
         table.add_column("numeric", justify="right", no_wrap=True)
     for step in steps:
-        head = step.formula.text if step.formula and step.formula.text != step.label.text else ""
-        if step.note:
-            head = f"{head}  ({step.note})" if head else f"({step.note})"
-        rows = _rows(step, joints)
+        name, applied, note = label(step).text, formula(step, derivation, result=result), step_note(step, derivation)
+        head = applied.text if applied and applied.text != name else ""
+        if note:
+            head = f"{head}  ({note})" if head else f"({note})"
+        rows = _rows(step, derivation.robot)
         if head or len(rows) > 1:
-            table.add_row(Text(step.label.text, style="bold"), Text(head, style="italic"), *([""] if numeric else []))
-            for name, symbolic, value in rows:
-                table.add_row(*plain(f"  {name}", symbolic, *([value] if numeric else [])))
+            table.add_row(Text(name, style="bold"), Text(head, style="italic"), *([""] if numeric else []))
+            for entry, symbolic, value in rows:
+                table.add_row(*plain(f"  {entry}", symbolic, *([value] if numeric else [])))
         else:
             _, symbolic, value = rows[0]
-            table.add_row(Text(step.label.text, style="bold"), *plain(symbolic, *([value] if numeric else [])))
+            table.add_row(Text(name, style="bold"), *plain(symbolic, *([value] if numeric else [])))
         table.rows[-1].end_section = True
     return table
 
@@ -106,37 +110,36 @@ def checks_table(checks: tuple[Check, ...]) -> Table:
 
 
 def grouped(steps) -> list[tuple[str, list[Step]]]:
-    """Consecutive steps of the same group, in order."""
-    groups: list[tuple[str, list[Step]]] = []
+    """Consecutive steps of the same group (a Jacobian method), in order, with the group's title."""
+    groups: list[tuple[object, list[Step]]] = []
     for step in steps:
-        if not groups or groups[-1][0] != step.group:
-            groups.append((step.group, []))
+        if not groups or groups[-1][0] != step.method:
+            groups.append((step.method, []))
         groups[-1][1].append(step)
-    return groups
+    return [(group_title(method), members) for method, members in groups]
 
 
 def render_terminal(derivation: Derivation, console: Console, checks: tuple[Check, ...] = (), *,
                     steps: bool = True) -> None:
     robot = derivation.robot
-    joints = robot.joint_variables
     head = Text.assemble((terminal_text(derivation.title), "bold"), "\n",
                          terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
                                        f"{robot.convention.title}"))
     if derivation.values:
-        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
+        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if robot.is_angle(s) else text(v)}"
                                          for s, v in derivation.values))
     console.print(Panel(head, expand=False))
     numeric = bool(derivation.values)
     parts = []
     if steps:
         for group, group_steps in grouped(derivation.steps):
-            parts.append(step_table(group_steps, joints, group or "steps", numeric))
-    parts.append(step_table([r for r in derivation.result if not (steps and r.secondary or r.same_as)],
-                            joints, "result", numeric))
+            parts.append(step_table(group_steps, derivation, group or "steps", numeric))
+    parts.append(step_table([r for r in derivation.results if not (steps and r.secondary or r.same_as)],
+                            derivation, "result", numeric, result=True))
     for failure in derivation.failures:
-        parts.append(Text(terminal_text(f"FAILED: {failure}"), style="bold red"))
+        parts.append(Text(terminal_text(f"FAILED: {note_text(failure, robot)}"), style="bold red"))
     for note in derivation.notes:
-        parts.append(Text(terminal_text(f"note: {note}"), style="yellow"))
+        parts.append(Text(terminal_text(f"note: {note_text(note, robot)}"), style="yellow"))
     if checks:
         parts.append(checks_table(checks))
     console.print(Group(*parts))

@@ -9,24 +9,41 @@ arm's $v_x, v_y, v_z$).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 import sympy
 
+from ..derivation.ids import Note, NoteCode
+from ..derivation.results import Conditioning
+from ..model.tasks import TASK_ROWS as ROWS
 from ..symbolic.simplify import is_zero
-
-ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
-ROW_LATEX = {"vx": "v_x", "vy": "v_y", "vz": "v_z", "wx": r"\omega_x", "wy": r"\omega_y", "wz": r"\omega_z"}
 
 
 @dataclass(frozen=True)
 class Selection:
-    """Rows picked from a 6xn Jacobian, and why."""
+    """Rows picked from a 6xn Jacobian, and why: the rows dropped as identically zero, the
+    translational rows chosen for a positioning arm (``reduced``), the frame the J was taken in
+    when another one has more zeros (``measure_frame``, with ``frame`` the one asked)."""
 
     rows: tuple[str, ...]
     J: sympy.ImmutableMatrix
-    note: str = ""
+    dropped: tuple[str, ...] = ()
+    reduced: tuple[int, int] | None = None       # (rows before, joints) when the translational rows were chosen
+    measure_frame: tuple[int, int] | None = None  # (frame taken, frame asked)
+
+    @property
+    def note(self) -> Note | None:
+        """The coded note on the choice, None when there is nothing to say."""
+        if not (self.dropped or self.reduced or self.measure_frame):
+            return None
+        return Note.of(NoteCode.ROW_SELECTION, dropped=self.dropped, reduced=self.reduced, rows=self.rows,
+                       measure_frame=self.measure_frame)
+
+    def in_frame(self, taken: int, asked: int) -> "Selection":
+        """The same choice, noted as taken in frame ``taken`` (the asked one: ``asked``)."""
+        return dataclasses.replace(self, measure_frame=(taken, asked))
 
 
 def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
@@ -38,22 +55,18 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
     >>> select_rows(J).rows
     ('vx', 'vy')
     """
+    dropped, reduced = (), None
     if rows:
         chosen = tuple(rows)
-        note = ""
     else:
-        nonzero = [r for i, r in enumerate(ROWS) if not all(is_zero(x) for x in J.row(i))]
-        dropped = [r for r in ROWS if r not in nonzero]
-        chosen, note = tuple(nonzero), (f"rows {', '.join(dropped)} are identically zero and left out"
-                                        if dropped else "")
-        translational = tuple(r for r in chosen if r.startswith("v"))
+        chosen = tuple(r for i, r in enumerate(ROWS) if not all(is_zero(x) for x in J.row(i)))
+        dropped = tuple(r for r in ROWS if r not in chosen)
+        translational = tuple(r for r in chosen if r in ROWS[:3])
         if len(chosen) > J.cols and len(translational) == J.cols:
-            note = (note + "; " if note else "") + (
-                f"{len(chosen)} rows for {J.cols} joints: analysing the translational rows "
-                f"{', '.join(translational)} (name others with rows:)")
+            reduced = (len(chosen), J.cols)
             chosen = translational
     picked = sympy.ImmutableMatrix.vstack(*(J.row(ROWS.index(r)) for r in chosen))
-    return Selection(chosen, picked, note)
+    return Selection(chosen, picked, dropped, reduced)
 
 
 def numeric(M, values) -> np.ndarray | None:
@@ -62,19 +75,6 @@ def numeric(M, values) -> np.ndarray | None:
     if M.free_symbols:
         return None
     return np.array(M.evalf(), dtype=float)
-
-
-@dataclass(frozen=True)
-class Conditioning:
-    """Numbers that tell how close a Jacobian is to losing rank."""
-
-    rank: int
-    sigma_min: float
-    sigma_max: float
-    condition_number: float | None     # None when singular (infinite)
-    manipulability: float              # Yoshikawa: sqrt(det(J J^T)), or sqrt(det(J^T J)) for tall J
-    det: float | None                  # square J only
-    near_singular: bool
 
 
 def conditioning(J: np.ndarray, threshold: float) -> Conditioning:

@@ -1,0 +1,199 @@
+r"""Steps and derivations: what was computed, from what, by which formula -- and its values.
+
+A :class:`Step` records *what* it is -- its quantity, the frame it is expressed in and the
+frame (pair) or joint it belongs to, the formula it applied (a
+:class:`~kinsolve.model.formulas.Recursion`), the names of the steps it was computed from and
+the constants the formula used -- and its symbolic value with, where the configuration is
+known, the numeric value computed from that same expression, so the symbolic and the numeric
+answer cannot disagree.  Labels, formulas and notes are worded by the notation layer
+(:mod:`kinsolve.present.labels`); nothing here is text for a reader.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import sympy
+from sympy import ImmutableMatrix
+
+from ..model.formulas import Recursion
+from ..model.tasks import Method
+from .ids import Note, Quantity
+
+Operands = tuple[tuple[str, ImmutableMatrix], ...]
+Numbers = tuple[tuple[float | None, ...], ...]
+
+
+@dataclass(frozen=True)
+class Factored:
+    """A matrix written as a scalar times a matrix, ``factor · matrix``, with both values."""
+
+    factor: sympy.Expr
+    matrix: ImmutableMatrix
+    factor_value: float | None = None
+    matrix_value: Numbers | None = None
+
+
+@dataclass(frozen=True)
+class Product:
+    """A scalar as ``coefficient`` times its ``factors`` (each with its multiplicity)."""
+
+    coefficient: sympy.Expr
+    factors: tuple[tuple[sympy.Expr, int], ...]
+
+    @property
+    def expression(self) -> sympy.Expr:
+        """The product, unevaluated (the factors as found)."""
+        if not self.factors:
+            return self.coefficient
+        return sympy.Mul(self.coefficient, *(f ** m for f, m in self.factors), evaluate=False)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One named quantity: ``expression`` is always a matrix (a column for a vector, 1x1 for a scalar).
+
+    ``frame`` is the frame the quantity is expressed in (its superscript), ``of`` the frame,
+    frame pair ``(i, j)`` or joint it belongs to (its subscript), ``chain`` the frames a
+    product of transforms runs through.  ``recursion`` is the formula applied (None: given),
+    ``inputs`` the steps it read, ``operands`` the constants it used: applying
+    :data:`kinsolve.kinematics.recursions.RECURSIONS` ``[recursion]`` to the inputs' values and
+    the operands gives the step again.
+    """
+
+    name: str
+    quantity: Quantity
+    expression: ImmutableMatrix
+    value: Numbers | None = None
+    frame: int | None = None
+    of: int | tuple[int, int] | None = None
+    recursion: Recursion | None = None
+    inputs: tuple[str, ...] = ()
+    operands: Operands = ()
+    chain: tuple[int, ...] = ()
+    method: Method | None = None          # the Jacobian method whose steps these are
+    components: tuple[str, ...] = ()      # names of a vector's entries (joint numbers, rows), or a J's rows
+    note: Note | None = None
+    secondary: bool = False               # a result also shown among the steps (shown once)
+    same_as: str = ""                     # a result that is another result under a second name
+    factored: Factored | Product | None = None   # the same value as c·N, or as a product of factors
+
+    @property
+    def is_scalar(self) -> bool:
+        return self.expression.shape == (1, 1)
+
+    def operand(self, name: str) -> ImmutableMatrix:
+        return dict(self.operands)[name]
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """The whole worked solution of one task on one robot.
+
+    ``result`` is the task's typed result (:mod:`kinsolve.derivation.results`); ``notes``
+    and ``failures`` are coded (:class:`~kinsolve.derivation.ids.Note`); a failure makes
+    the command fail (exit status 1).
+    """
+
+    task: str
+    title: str
+    robot: object  # kinsolve.model.robot.Robot (kept loose: a derivation only carries it)
+    steps: tuple[Step, ...]
+    result: object  # the task's result dataclass (kinsolve.derivation.results)
+    values: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    notes: tuple[Note, ...] = ()
+    failures: tuple[Note, ...] = ()
+
+    @property
+    def results(self) -> tuple[Step, ...]:
+        """The result's quantities, in order."""
+        return self.result.steps() if self.result is not None else ()
+
+    def quantity(self, name: str) -> Step | None:
+        """A result quantity by name, else a step by name (the last one of that name)."""
+        for item in self.results:
+            if item.name == name:
+                return item
+        for item in reversed(self.steps):
+            if item.name == name:
+                return item
+        return None
+
+    def step(self, name: str) -> Step | None:
+        """A step by name (the last one of that name), else a result quantity."""
+        for item in reversed(self.steps):
+            if item.name == name:
+                return item
+        return self.quantity(name)
+
+    def names(self) -> tuple[str, ...]:
+        seen = dict.fromkeys([r.name for r in self.results] + [s.name for s in self.steps])
+        return tuple(seen)
+
+
+def as_matrix(value) -> ImmutableMatrix:
+    """A scalar, vector or matrix as an ImmutableMatrix (scalars become 1x1)."""
+    if isinstance(value, sympy.MatrixBase):
+        return ImmutableMatrix(value)
+    if isinstance(value, (list, tuple)):
+        return ImmutableMatrix(value)
+    return ImmutableMatrix([[sympy.sympify(value)]])
+
+
+def evaluate(expression: ImmutableMatrix, values: Mapping[sympy.Symbol, sympy.Expr]) -> Numbers | None:
+    """Each entry at ``values`` as a float, ``None`` where symbols remain; ``None`` if nothing is numeric.
+
+    >>> x = sympy.Symbol("x")
+    >>> evaluate(ImmutableMatrix([x + 1, sympy.Symbol("y")]), {x: 2})
+    ((3.0,), (None,))
+    """
+    rows = []
+    any_number = False
+    for i in range(expression.rows):
+        row = []
+        for j in range(expression.cols):
+            entry = expression[i, j].xreplace(dict(values)) if values else expression[i, j]
+            number = _to_float(entry)
+            any_number = any_number or number is not None
+            row.append(number)
+        rows.append(tuple(row))
+    return tuple(rows) if any_number else None
+
+
+def _to_float(entry: sympy.Expr) -> float | None:
+    if entry.free_symbols or entry.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
+        return None
+    try:
+        x = complex(sympy.N(entry, 17))
+    except (TypeError, ValueError, ZeroDivisionError):
+        return None
+    if abs(x.imag) > 1e-12 * max(1.0, abs(x.real)) or not math.isfinite(x.real):
+        return None
+    return x.real + 0.0
+
+
+def make_step(name: str, quantity: Quantity, expression, values: Mapping | None, *,
+              operands: Iterable[tuple[str, object]] = (), factored=None, **fields) -> Step:
+    """Build a step, computing its numeric value from ``expression`` at ``values``.
+
+    ``operands`` are (name, constant) pairs (each made a matrix); ``factored`` is (c, N) with
+    ``expression`` = c·N, the form to show it in, or a :class:`Product`; the other keyword
+    arguments are :class:`Step` fields.
+    """
+    matrix = as_matrix(expression)
+    values = values or {}
+    if isinstance(factored, tuple):
+        factor, inner = factored
+        value = evaluate(as_matrix(factor), values)
+        factored = Factored(factor, ImmutableMatrix(inner), value[0][0] if value else None, evaluate(inner, values))
+    return Step(name, quantity, matrix, evaluate(matrix, values),
+                operands=tuple((k, as_matrix(v)) for k, v in operands), factored=factored, **fields)
+
+
+def flat(values: Iterable) -> list:
+    """Rows of a column vector flattened to a list (matrices keep their rows)."""
+    rows = [list(r) for r in values]
+    if rows and all(len(r) == 1 for r in rows):
+        return [r[0] for r in rows]
+    return rows

@@ -1,0 +1,72 @@
+"""Field values of YAML nodes: expressions, matrices and numeric mappings, with errors that name the field.
+
+Expression text goes through the project's own whitelist parser
+(:mod:`kinsolve.io.expressions`), never through ``eval`` or ``sympify``.
+"""
+from __future__ import annotations
+
+import re
+from typing import Mapping
+
+import sympy
+from sympy import ImmutableMatrix
+
+from . import yamlsource
+from ..errors import ExpressionError
+from .expressions import identifiers, parse_angle, parse_expression
+from .yamlsource import Node
+
+NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
+def expression(node: Node, names: Mapping[str, sympy.Basic], *, angle: bool = False,
+               joint_angles: Mapping[int, sympy.Symbol] | None = None) -> sympy.Expr:
+    """Parse one field's value as an (angle) expression; errors name the field."""
+    parse = parse_angle if angle else parse_expression
+    try:
+        return parse(node.value, names, joint_angles=joint_angles)
+    except ExpressionError as exc:
+        raise node.error(exc.what) from None
+
+
+def matrix(node: Node, names, shape: tuple[int, int] | None = None, **kw) -> ImmutableMatrix:
+    """A scalar, list or list of lists of expressions; ``shape`` (rows, cols) is enforced if given."""
+    value = node.value
+    if isinstance(value, list) and value and all(isinstance(v, list) for v in value):
+        rows = [[expression(c, names, **kw) for c in r.items()] for r in node.items()]
+        if len({len(r) for r in rows}) != 1:
+            raise node.error("rows of a matrix must have the same length")
+        m = ImmutableMatrix(rows)
+    elif isinstance(value, list):
+        m = ImmutableMatrix([expression(c, names, **kw) for c in node.items()])
+    else:
+        m = ImmutableMatrix([[expression(node, names, **kw)]])
+    if shape is not None and m.shape != shape:
+        want = f"a vector of {shape[0]} entries" if shape[1] == 1 else f"a {shape[0]}x{shape[1]} matrix"
+        raise node.error(f"expected {want}, got shape {m.shape[0]}x{m.shape[1]}")
+    if not m:
+        raise node.error("expected at least one entry")
+    return m
+
+
+def identifiers_of(node: Node) -> tuple[str, ...]:
+    if not isinstance(node.value, str):
+        return ()
+    try:
+        return identifiers(node.value)
+    except ExpressionError as exc:
+        raise node.error(exc.what) from None
+
+
+def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> dict:
+    """{symbol: exact number} from a mapping name -> number or constant expression."""
+    if not isinstance(node.value, dict):
+        raise node.error(f"expected a mapping name -> value, got {yamlsource.describe(node.value)}")
+    result = {}
+    for key in node.value:
+        child = node.child(key)
+        if key not in known:
+            choices = ", ".join(sorted(known)) or "none"
+            raise child.error(f"unknown symbol {key!r}: expected {what} ({choices})")
+        result[known[key]] = expression(child, {})
+    return result

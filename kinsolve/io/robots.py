@@ -1,0 +1,142 @@
+"""``robots.yaml`` -> robots: DH rows validated and resolved, and the one lookup of the file upward.
+
+Every failure is an :class:`~kinsolve.errors.InputError` that names the file, the field and
+the line.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import sympy
+
+from . import yamlsource
+from ..errors import InputError
+from .expressions import RESERVED_NAMES
+from .fields import NAME_RE, expression, identifiers_of, numeric_values
+from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
+                           joint_variable, rate_scale)
+from .yamlsource import Node
+
+ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
+ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
+ROBOTS_FILE = "robots.yaml"
+
+
+def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) -> DHRow:
+    """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>)."""
+    fields = node.mapping(required=ROW_FIELDS, what="a DH row {joint, theta, d, a, alpha}")
+    joint = fields["joint"].value
+    if joint not in JOINT_TYPES:
+        raise fields["joint"].error(f"expected one of {', '.join(JOINT_TYPES)}, got {yamlsource.describe(joint)}")
+    q = joint_variable(index, joint)
+    own = Joint(joint).field
+    values = {}
+    for name in ("theta", "d", "a", "alpha"):
+        field = fields[name]
+        names = dict(parameter_names)
+        for ident in identifiers_of(field):
+            if ident in names or ident in RESERVED_NAMES:
+                continue
+            if q is not None and ident == q.name:
+                if name != own:
+                    raise field.error(f"the joint variable {q.name} belongs in the {own} field")
+                names[ident] = q
+            elif ident in variables or is_angle_name(ident):
+                raise field.error(f"{ident!r} is " + ("another row's joint variable" if ident in variables
+                                                       else "the name of a joint angle") + f"; row {index} is "
+                                  f"{joint}" + (f" with variable {q.name}" if q else ""))
+            else:
+                parameter_names[ident] = names[ident] = sympy.Symbol(ident)
+        values[name] = expression(field, names, angle=name in ("theta", "alpha"))
+    if q is not None and q not in values[own].free_symbols:
+        raise fields[own].error(f"row {index} is {joint}: this field must contain its joint variable "
+                                f"{q.name} (optionally with an offset, e.g. '{q.name} - 90 deg')")
+    if q is not None:
+        try:
+            rate_scale(values[own], q)
+        except JointFieldError as exc:
+            raise fields[own].error(f"row {index} is {joint}: {exc.what}; write its {own} as k*{q.name} + c "
+                                    f"with a non-zero number k and a constant c (e.g. '{q.name}', "
+                                    f"'-{q.name}', '2*{q.name} + 90 deg')") from None
+    return DHRow(joint, **values)
+
+
+def robot_from_node(name: str, node: Node) -> Robot:
+    """One robot mapping -> Robot (the name is its key in robots.yaml, or 'inline')."""
+    rows, convention, options = _robot_spec(name, node)
+    return Robot.from_rows(name, convention, rows, **options)
+
+
+def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
+    """A robot mapping validated and parsed: (rows, convention, options), nothing resolved yet."""
+    fields = node.mapping(required=("convention", "links"), optional=ROBOT_FIELDS,
+                          what="a robot mapping {title, convention, links, parameters}")
+    convention = fields["convention"].value
+    if convention not in CONVENTIONS:
+        raise fields["convention"].error(f"expected one of {', '.join(CONVENTIONS)}, got "
+                                         f"{yamlsource.describe(convention)}")
+    rows_nodes = fields["links"].items(what="a list of DH rows")
+    if not rows_nodes:
+        raise fields["links"].error("a robot needs at least one row")
+    parameter_names: dict = {}
+    variables = frozenset(q.name for i, r in enumerate(rows_nodes, start=1) if isinstance(r.value, dict)
+                          for q in [joint_variable(i, r.value.get("joint"))] if q is not None)
+    rows = [_row(r, i, parameter_names, variables) for i, r in enumerate(rows_nodes, start=1)]
+    if not any(r.joint is not Joint.FIXED for r in rows):
+        raise fields["links"].error("a robot needs at least one revolute or prismatic joint")
+    parameters = {}
+    if "parameters" in fields:
+        parameters = numeric_values(fields["parameters"], parameter_names, "a parameter of this robot")
+    title = fields["title"].string() if "title" in fields else name
+    source = fields["source"].string() if "source" in fields else ""
+    return rows, convention, dict(title=title, parameters=parameters, source=source)
+
+
+def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
+    """The robots of a robots.yaml file; with ``only``, just that one is read (the others map to None).
+
+    The file as a whole is always valid YAML without duplicate keys; a broken entry of
+    another robot is reported when that robot is used (or listed with ``kinsolve robots``).
+    """
+    source = yamlsource.load(path)
+    root = source.node()
+    if not isinstance(root.value, dict) or not root.value:
+        raise root.error("expected a mapping of robot names to robots")
+    robots = {}
+    for name, node in root.mapping(optional=tuple(root.value)).items():
+        if not isinstance(name, str) or not NAME_RE.fullmatch(name):
+            raise node.error(f"robot name {name!r} must be a word (letters, digits, _)")
+        if only is None or name == only:
+            rows, convention, options = _robot_spec(name, node)
+            robots[name] = Robot.from_rows(name, convention, rows, **options)
+        else:
+            robots[name] = None
+    return robots
+
+
+def robots_files(folder: Path) -> list[Path]:
+    """Every ``robots.yaml`` in ``folder`` and the folders above it, the nearest first."""
+    folder = folder.resolve()
+    return [f / ROBOTS_FILE for f in (folder, *folder.parents) if (f / ROBOTS_FILE).is_file()]
+
+
+def find_robots_file(folder: Path) -> Path:
+    """The nearest ``robots.yaml`` in ``folder`` or above it."""
+    found = robots_files(folder)
+    if not found:
+        raise InputError(f"no {ROBOTS_FILE} here or in a parent folder; name one", file=ROBOTS_FILE)
+    return found[0]
+
+
+def find_robot(name: str, problem_file: Path, node: Node) -> Robot:
+    """The robot called ``name`` in the robots.yaml next to the problem or in a parent folder."""
+    searched = []
+    for candidate in robots_files(problem_file.resolve().parent):
+        robots = load_robots(candidate, only=name)
+        searched.append((candidate, robots))
+        if name in robots:
+            return robots[name]
+    if not searched:
+        raise node.error(f"unknown robot {name!r}: no robots.yaml next to the problem or above it")
+    known = sorted({n for _, r in searched for n in r})
+    raise node.error(f"unknown robot {name!r}; known robots: {', '.join(known)}")

@@ -1,0 +1,85 @@
+r"""The Jacobian ${}^mJ$ of the end point: the pieces of the three methods that check each other.
+
+Rows are $(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)$, one column per movable joint;
+${}^mJ$ maps joint rates to the end point's twist expressed in frame $m$ (the reference
+point is always the end point; $m$ only chooses the axes).
+
+* velocities: column $j$ is the coefficient of $\dot q_j$ in the propagated end twist;
+* forces: for a symbolic wrench $\mathcal F = (F_1, F_2, F_3, N_1, N_2, N_3)$ at the end
+  point, given in frame $m$, $\tau = {}^mJ^T\mathcal F$ (virtual work);
+* geometry: ${}^0J_v = \partial\,{}^0p/\partial q$ and ${}^0J_\omega$ stacks the joint axes
+  $k_j\,{}^0\hat z_{a_j}$ of the revolute joints that precede the end point's frame.
+
+A joint whose field is $k\,q + c$ turns at $k\dot q$: the velocity method propagates that
+rate, the force method reads $\tau = k\,n\cdot\hat z$, the geometric one scales the axis
+(and $\partial p/\partial q$ carries $k$ by itself).
+"""
+from __future__ import annotations
+
+import sympy
+from sympy import ImmutableMatrix
+
+from ..model.problem import Tool
+from ..model.robot import Joint, Link, Robot
+from ..model.tasks import FORCE_METHOD_SYMBOLS
+from ..symbolic.simplify import compact_matrix, is_zero
+from .velocity import end_twist, outward, rates_of
+
+WRENCH = sympy.symbols(FORCE_METHOD_SYMBOLS)
+
+
+def twist_jacobian(twist, rates) -> ImmutableMatrix:
+    r"""$J_{rj} = \partial\,\dot y_r/\partial\dot q_j$: the columns of J from a twist linear in the
+    joint rates. Shapes: twist (6, 1), n rates -> (6, n)."""
+    return compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
+
+
+def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
+    r"""$J$ from $\tau = J^T\mathcal F$: $J^T_{jr} = \partial\tau_j/\partial\mathcal F_r$.
+    Shapes: tau (n, 1) -> (6, n)."""
+    JT = sympy.Matrix(len(tau), 6, lambda j, r: sympy.diff(tau[j], wrench[r]))
+    return compact_matrix(JT.T)
+
+
+def velocity_jacobian(robot: Robot, frame: int, tool: Tool | None) -> ImmutableMatrix:
+    """${}^mJ$ by the velocity method, without the steps (for the analyses that need J only)."""
+    rates = robot.joint_rates
+    twists = {0: (ImmutableMatrix.zeros(3, 1), ImmutableMatrix.zeros(3, 1))}
+    for j, link in outward(robot, rates_of(robot), collect_on=rates, shown=False).items():
+        twists[j] = (link.omega.value, link.v.value)
+    return twist_jacobian(end_twist(robot, twists, frame, tool, rates).value, rates)
+
+
+def end_transform(robot: Robot, tool: Tool | None, frames=None) -> ImmutableMatrix:
+    r"""${}^0T_e$ of the end point's frame: the tool frame when there is a tool, else frame n."""
+    frames = frames or robot.frames()
+    return compact_matrix(frames[tool.frame] * tool.T) if tool else frames[robot.n]
+
+
+def joint_axis(frames, link: Link, end: int) -> ImmutableMatrix:
+    r"""The column of ${}^0J_\omega$ of a joint: $k\,{}^0\hat z_a$ for a revolute joint that precedes
+    frame ``end`` (the one the end point is fixed to); zero for a prismatic joint or one beyond it.
+    Shapes: (3, 1)."""
+    if link.joint is not Joint.REVOLUTE or link.index > end:
+        return ImmutableMatrix.zeros(3, 1)
+    return ImmutableMatrix(link.rate_scale * frames[link.axis_frame][:3, 2])
+
+
+def axes_jacobian(robot: Robot, frames, end: int) -> ImmutableMatrix:
+    r"""${}^0J_\omega$: the axis columns of every movable joint (:func:`joint_axis`). Shapes: (3, n)."""
+    return compact_matrix(sympy.Matrix.hstack(*(joint_axis(frames, link, end) for link in robot.joints)))
+
+
+def position_jacobian(p, q) -> ImmutableMatrix:
+    r"""${}^0J_v = \partial\,{}^0p/\partial q$. Shapes: p (3, 1), n variables -> (3, n)."""
+    return compact_matrix(sympy.Matrix(p).jacobian(q))
+
+
+def differences(A, B) -> list[tuple[int, int]]:
+    """Entries (row, column) where two Jacobians are not identically equal.
+
+    >>> t = sympy.Symbol("theta1")
+    >>> differences(sympy.Matrix([[sympy.sin(2*t), 1]]), sympy.Matrix([[2*sympy.sin(t)*sympy.cos(t), 0]]))
+    [(0, 1)]
+    """
+    return [(r, c) for r in range(A.rows) for c in range(A.cols) if not is_zero(A[r, c] - B[r, c])]

@@ -1,0 +1,140 @@
+r"""Outward velocity propagation, link by link from the base, with each convention's recursions.
+
+For joint $j = i+1$ between frames $i$ and $j$ (``rate`` $= k\dot q_j$, the joint's rate times
+its ``rate_scale``, a field $k\,q + c$):
+
+* standard DH (the lecture): link $j$'s quantities in frame $i$ first,
+  ${}^i\omega_j = {}^i\omega_i + k\dot\theta_j\,{}^i\hat z_i$ and
+  ${}^iv_j = {}^iv_i + {}^i\omega_j\times{}^iu_j$ ($+\,k\dot d_j\,{}^i\hat z_i$ prismatic), then
+  turned into frame $j$: ${}^j\omega_j = {}^j_iR\,{}^i\omega_j$, ${}^jv_j = {}^j_iR\,{}^iv_j$;
+* modified DH (Craig): ${}^j\omega_j = {}^j_iR\,{}^i\omega_i + k\dot\theta_j\,\hat z$,
+  ${}^jv_j = {}^j_iR\,({}^iv_i + {}^i\omega_i\times{}^iP_j) + k\dot d_j\,\hat z$.
+
+The convention names the recursions (:attr:`~kinsolve.model.robot.Convention.outward`); this
+module only supplies each one's constants and chains them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy
+from sympy import ImmutableMatrix
+
+from ..model.formulas import Recursion
+from ..model.problem import Tool
+from ..model.robot import Z, Link, Robot
+from .applied import Applied, apply
+
+ZERO = ImmutableMatrix.zeros(3, 1)
+
+
+@dataclass(frozen=True)
+class OutwardLink:
+    """The recursions applied over one link: in frame i first (standard DH), then into frame j."""
+
+    link: Link
+    omega_before: Applied | None
+    v_before: Applied | None
+    omega: Applied
+    v: Applied
+
+
+def rates_of(robot: Robot) -> dict:
+    """{joint variable: rate symbol} — ``theta1 -> dtheta1``, ``d3 -> dd3``."""
+    return dict(zip(robot.joint_variables, robot.joint_rates))
+
+
+def operands(recursion: Recursion, link: Link, rate) -> dict:
+    """The constants of an outward recursion over ``link``: the rotation ${}^j_iR$, the offset
+    ${}^iP_j$ (the lecture's ${}^iu_j$), the rate $k\\dot q_j$ and the axis $\\hat z$."""
+    R, P, scaled = link.R.T, link.P, [[rate]]
+    return {Recursion.ROTATE: {"R": R},
+            Recursion.ANGULAR_RATE: {"rate": scaled, "axis": Z},
+            Recursion.LEVER_U: {"u": P},
+            Recursion.LEVER_U_SLIDE: {"u": P, "rate": scaled, "axis": Z},
+            Recursion.ROTATE_RATE: {"R": R, "rate": scaled, "axis": Z},
+            Recursion.ROTATE_LEVER: {"R": R, "P": P},
+            Recursion.ROTATE_LEVER_SLIDE: {"R": R, "P": P, "rate": scaled, "axis": Z}}[recursion]
+
+
+def outward_link(robot: Robot, link: Link, omega, v, rate, collect_on=(), *, shown: bool = True) -> OutwardLink:
+    """The twist of frame ``link.index`` from ${}^i\\omega_i$, ${}^iv_i$ (``omega``, ``v``) and the
+    joint's ``rate`` (its rate symbol or number; anything for a fixed row). Quantities in frame i
+    are simplified only when ``shown``."""
+    steps = robot.convention.outward[link.joint]
+    rate = link.rate_scale * rate if link.movable else 0
+    omega_before = v_before = None
+    omega_in = omega
+    if steps.omega_before is not None:
+        omega_before = apply(steps.omega_before, (omega,), operands(steps.omega_before, link, rate), collect_on,
+                             simplify=shown)
+        omega_in = omega_before.value
+    v_in = v
+    if steps.v_before is not None:
+        v_before = apply(steps.v_before, (v, omega_in), operands(steps.v_before, link, rate), collect_on,
+                         simplify=shown)
+        v_in = v_before.value
+    new_omega = apply(steps.omega, (omega_in,), operands(steps.omega, link, rate), collect_on)
+    v_inputs = (v_in,) if steps.v_before is not None else (v, omega)
+    new_v = apply(steps.v, v_inputs, operands(steps.v, link, rate), collect_on)
+    return OutwardLink(link, omega_before, v_before, new_omega, new_v)
+
+
+def outward(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO, collect_on=(), *,
+            shown: bool = True) -> dict[int, OutwardLink]:
+    """{j: the recursions over link j} for every link, from the base twist (``omega0``, ``v0``)."""
+    links: dict[int, OutwardLink] = {}
+    omega, v = ImmutableMatrix(omega0), ImmutableMatrix(v0)
+    for link in robot.links:
+        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown)
+        omega, v = links[link.index].omega.value, links[link.index].v.value
+    return links
+
+
+def propagate_velocity(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO,
+                       collect_on=()) -> dict[int, tuple[ImmutableMatrix, ImmutableMatrix]]:
+    r"""{i: (${}^i\omega_i$, ${}^iv_i$)} for every frame 0..n, each in its own frame.
+
+    ``rates`` maps each joint variable to its rate (a symbol such as ``dtheta1`` or a number).
+
+    >>> from kinsolve.model.robot import DHRow
+    >>> t1, a1 = sympy.symbols("theta1 a1")
+    >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0)])
+    >>> w, v = propagate_velocity(arm, {t1: sympy.Symbol("dtheta1")})[1]
+    >>> list(w), list(v)
+    ([0, 0, dtheta1], [0, a1*dtheta1, 0])
+    """
+    twists = {0: (ImmutableMatrix(omega0), ImmutableMatrix(v0))}
+    for j, step in outward(robot, rates, omega0, v0, collect_on, shown=False).items():
+        twists[j] = (step.omega.value, step.v.value)
+    return twists
+
+
+def end_frame(robot: Robot, tool: Tool | None) -> int:
+    """The end point's frame: the tool frame n+1 when there is a tool, else frame n."""
+    return robot.n + 1 if tool is not None else robot.n
+
+
+def end_twist(robot: Robot, twists: dict, frame: int, tool: Tool | None, collect_on=()) -> Applied:
+    r"""$({}^mv;\ {}^m\omega)$ of the end point (the tool point, else the origin of frame n) in
+    ``frame`` $m$, from the twist of the frame it is fixed to."""
+    k = tool.frame if tool else robot.n
+    omega, v = twists[k]
+    P = tool.position if tool else ZERO
+    return apply(Recursion.END_TWIST, (v, omega), {"R": robot.rotation(frame, k), "P": P}, collect_on)
+
+
+def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, collect_on=()
+                   ) -> tuple[Applied, Applied, int]:
+    r"""(${}^t\omega$, ${}^tv$, the frame read) of the end point in ``target`` $t$ (which may be the
+    end frame itself): a result that is the end frame's own twist is ``SAME``."""
+    k = tool.frame if tool else robot.n
+    omega, v = twists[k]
+    if tool is None and target == robot.n:
+        return (apply(Recursion.SAME, (omega,), {}, simplify=False),
+                apply(Recursion.SAME, (v,), {}, simplify=False), k)
+    R = tool.rotation.T if target == end_frame(robot, tool) else robot.rotation(target, k)
+    w = apply(Recursion.ROTATE, (omega,), {"R": R}, collect_on)
+    if tool is None:
+        return w, apply(Recursion.ROTATE, (v,), {"R": R}, collect_on), k
+    return w, apply(Recursion.END_VELOCITY, (v, omega), {"R": R, "P": tool.position}, collect_on), k

@@ -1,0 +1,115 @@
+r"""What each task is asked: one frozen dataclass per task (its *spec*), with the fields it reads.
+
+A :class:`~kinsolve.model.problem.Problem` holds the robot, the configuration and the answer
+key, and the spec of its task.  The task registry (:mod:`kinsolve.solvers.registry`) ties each
+spec type to its task's solver and result type; the loader reads a problem file's task fields
+into the spec (a field without a default is required).
+
+>>> JacobianSpec().frame is None, [str(m) for m in JacobianSpec().methods]
+(True, ['velocity', 'force', 'geometric'])
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+from sympy import ImmutableMatrix
+
+from .formulas import Identifier
+from .problem import Tool, Wrench
+
+TASK_ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")   # the rows of a Jacobian and of a twist, in order
+FORCE_METHOD_SYMBOLS = ("F1", "F2", "F3", "N1", "N2", "N3")   # the force method's wrench (F; N)
+DEFAULT_THRESHOLD = 1e-2          # near-singular when sigma_min <= threshold * sigma_max
+
+
+class Method(Identifier):
+    """A way to the Jacobian: propagated velocities, propagated forces, or the forward kinematics."""
+
+    VELOCITY = "velocity"
+    FORCE = "force"
+    GEOMETRIC = "geometric"
+
+
+@dataclass(frozen=True)
+class FkSpec:
+    """Forward kinematics: nothing to choose."""
+
+
+@dataclass(frozen=True)
+class StaticsSpec:
+    """Propagate ``wrench`` (at the origin of its frame) to the base; ``tool``: the wrench also at a tool point."""
+
+    wrench: Wrench
+    tool: Tool | None = None
+
+
+@dataclass(frozen=True)
+class VelocitySpec:
+    r"""Propagate the joint rates outward; the end twist in ``frame`` (None: the end frame) and the base.
+
+    ``joint_velocities`` gives rates numbers (rate symbol -> value); ``base_velocity`` is
+    $({}^0\omega_0, {}^0v_0)$ of a moving base.
+    """
+
+    frame: int | None = None
+    joint_velocities: tuple[tuple[object, object], ...] = ()
+    base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None
+    tool: Tool | None = None
+
+
+@dataclass(frozen=True)
+class JacobianSpec:
+    r"""${}^mJ$ with ``frame`` $m$ (None: the base) by ``method`` (None: all three, which must
+    agree); ``rows`` and ``threshold`` are those of the ``--samples`` survey."""
+
+    frame: int | None = None
+    method: Method | None = None
+    tool: Tool | None = None
+    rows: tuple[str, ...] | None = None
+    threshold: float = DEFAULT_THRESHOLD
+
+    @property
+    def methods(self) -> tuple[Method, ...]:
+        return tuple(Method) if self.method is None else (self.method,)
+
+
+@dataclass(frozen=True)
+class SingularitySpec:
+    """Singularities on ``rows`` (None: automatic) with lost directions in ``frame`` (None: the base)."""
+
+    frame: int | None = None
+    rows: tuple[str, ...] | None = None
+    threshold: float = DEFAULT_THRESHOLD
+    tool: Tool | None = None
+
+
+@dataclass(frozen=True)
+class InverseSpec:
+    """Joint rates for ``cartesian_velocity`` on ``rows``; ``damping``: the damped least-squares
+    $\\lambda$ (None: chosen)."""
+
+    cartesian_velocity: ImmutableMatrix
+    frame: int | None = None
+    rows: tuple[str, ...] | None = None
+    threshold: float = DEFAULT_THRESHOLD
+    damping: float | None = None
+    tool: Tool | None = None
+
+
+def field_names(spec_type: type) -> tuple[str, ...]:
+    """The fields of a spec type, in order.
+
+    >>> field_names(StaticsSpec)
+    ('wrench', 'tool')
+    """
+    return tuple(f.name for f in fields(spec_type))
+
+
+def required_fields(spec_type: type) -> tuple[str, ...]:
+    """The fields a problem of this task cannot do without (those without a default).
+
+    >>> required_fields(InverseSpec), required_fields(VelocitySpec)
+    (('cartesian_velocity',), ())
+    """
+    from dataclasses import MISSING
+    return tuple(f.name for f in fields(spec_type) if f.default is MISSING and f.default_factory is MISSING)

@@ -1,0 +1,181 @@
+r"""Labels and notes in the lecture's notation: a step's quantity and frames -> ${}^3f_3$, ``³f₃``.
+
+Every renderer (terminal, JSON ``latex`` fields, Markdown, grading feedback) names a step with
+:func:`label`, words its notes with :func:`note_text` and its group with :func:`group_title`,
+so the same quantity has the same symbol everywhere: ${}^i_jR$ and ${}^i_jT$ (``ⁱⱼR``) for a
+rotation and a transform, ${}^if_i$ for a quantity in a frame.  The formula a step applied is
+written by :mod:`kinsolve.present.formulas`.
+
+>>> from kinsolve.derivation import Quantity, make_step
+>>> label(make_step("n_3", Quantity.N, [0, 0, 0], {}, frame=3, of=3))
+Formula(latex='{}^{3}n_{3}', text='³n₃')
+>>> label(make_step("R_4_0", Quantity.R, [[1]], {}, frame=4, of=(4, 0))).text
+'⁴₀R'
+"""
+from __future__ import annotations
+
+from ..derivation import Note, NoteCode, Quantity, Recursion, Step
+from ..model.robot import Convention
+from ..model.tasks import TASK_ROWS, Method
+from .notation import Formula, frame_label, sub, sup, text
+
+# the task-space rows as the notation writes them
+ROW_LATEX = dict(zip(TASK_ROWS, ("v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z")))
+ROW_TEXT = dict(zip(TASK_ROWS, ("vx", "vy", "vz", "ωx", "ωy", "ωz")))
+GROUP_TITLES = {Method.VELOCITY: "velocity propagation", Method.FORCE: "force propagation",
+                Method.GEOMETRIC: "geometric"}
+METHOD_SUFFIX = {Method.VELOCITY: " (velocities)", Method.FORCE: " (forces)", Method.GEOMETRIC: " (geometric)"}
+DET_LABELS = {Recursion.DET: Formula(r"\det J", "det J"), Recursion.DET_JTJ: Formula(r"\det(J^TJ)", "det(JᵀJ)"),
+              Recursion.DET_JJT: Formula(r"\det(JJ^T)", "det(JJᵀ)")}
+FIXED = {Quantity.TWIST_RATE: Formula(r"\dot y", "ẏ"), Quantity.JOINT_RATES: Formula(r"\dot q", "q̇"),
+         Quantity.J_INV: Formula(r"J^{-1}", "J⁻¹")}
+# the DH table's columns and a row's transform, per convention (keyed by its transform's formula)
+DH_COLUMNS = {Recursion.LINK_TRANSFORM_STANDARD: {"theta": ("θᵢ", r"\theta_i"), "d": ("dᵢ", "d_i"),
+                                                  "a": ("aᵢ", "a_i"), "alpha": ("αᵢ", r"\alpha_i")},
+              Recursion.LINK_TRANSFORM_MODIFIED: {"alpha": ("αᵢ₋₁", r"\alpha_{i-1}"), "a": ("aᵢ₋₁", "a_{i-1}"),
+                                                  "d": ("dᵢ", "d_i"), "theta": ("θᵢ", r"\theta_i")}}
+LINK_TRANSFORMS = {Recursion.LINK_TRANSFORM_STANDARD: r"R_z(\theta_i)\,T_z(d_i)\,T_x(a_i)\,R_x(\alpha_i)",
+                   Recursion.LINK_TRANSFORM_MODIFIED: r"R_x(\alpha_{i-1})\,T_x(a_{i-1})\,R_z(\theta_i)\,T_z(d_i)"}
+
+
+def pair(letter: str, i: int, j: int) -> Formula:
+    r"""A quantity between two frames, ${}^i_jR$ or ${}^i_jT$ (frame j seen from frame i).
+
+    >>> pair("T", 0, 4)
+    Formula(latex='{}^{0}_{4}T', text='⁰₄T')
+    """
+    return Formula(f"{{}}^{{{i}}}_{{{j}}}{letter}", f"{sup(i)}{sub(j)}{letter}")
+
+
+def in_frame(symbol: str, frame, of=None) -> Formula:
+    r"""A quantity of ``of`` in ``frame``: ${}^3f_3$, ${}^1\omega_2$ (``symbol``: f, n, omega, v, u, P ...)."""
+    return Formula(*frame_label(symbol, frame, of))
+
+
+def label(step: Step) -> Formula:
+    """The step's symbol: its quantity with its frame (superscript) and what it belongs to (subscript)."""
+    q, m = step.quantity, step.frame
+    if q in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V):
+        return in_frame({Quantity.F: "f", Quantity.N: "n", Quantity.OMEGA: "omega", Quantity.V: "v"}[q], m, step.of)
+    if q in (Quantity.F_Z, Quantity.N_Z):
+        letter = "f" if q is Quantity.F_Z else "n"
+        base = in_frame(letter, m, step.of)
+        return Formula(f"{{}}^{{{m}}}{letter}_{{{step.of}z}}", base.text + "z")
+    if q is Quantity.TAU:
+        return Formula(r"\tau", "τ") if step.of is None else Formula(rf"\tau_{{{step.of}}}", "τ" + sub(step.of))
+    if q in (Quantity.T, Quantity.R):
+        return pair(q.value, *step.of)
+    if q is Quantity.P:
+        return in_frame("P", m, step.of)
+    if q is Quantity.POINT:
+        return Formula(f"{{}}^{{{m}}}p", f"{sup(m)}p")
+    if q is Quantity.J:
+        return _jacobian_label(step)
+    if q in (Quantity.J_V, Quantity.J_W):
+        tex, txt = ("J_v", "J_v") if q is Quantity.J_V else (r"J_\omega", "J_ω")
+        return Formula(f"{{}}^{{{m}}}{tex}", f"{sup(m)}{txt}")
+    if q is Quantity.TWIST:
+        return Formula(rf"\begin{{pmatrix}}{{}}^{{{m}}}v\\{{}}^{{{m}}}\omega\end{{pmatrix}}", f"({sup(m)}v, {sup(m)}ω)")
+    if q is Quantity.WRENCH:
+        return Formula(rf"{{}}^{{{m}}}\mathcal{{F}}", f"{sup(m)}F")
+    if q is Quantity.DET:
+        return DET_LABELS.get(step.recursion, DET_LABELS[Recursion.DET])
+    if q is Quantity.LOST_DIRECTION:
+        return Formula(rf"\text{{singularity {step.of}}}", f"singular {step.of}")
+    return FIXED[q]
+
+
+def _jacobian_label(step: Step) -> Formula:
+    """ᵐJ; on selected rows ${}^mJ_{v_x, v_y}$ (``J (vx, vy)``); a method's own J says which method."""
+    m = step.frame
+    if step.components:
+        rows = ", ".join(ROW_LATEX[r] for r in step.components)
+        return Formula(rf"{{}}^{{{m}}}J_{{{rows}}}", f"J ({', '.join(step.components)})")
+    return Formula(rf"{{}}^{{{m}}}J", f"{sup(m)}J{METHOD_SUFFIX.get(step.method, '')}")
+
+
+def group_title(method: Method | None) -> str:
+    """The heading of a group of steps (a Jacobian method's), '' for the ungrouped."""
+    return GROUP_TITLES.get(method, "")
+
+
+def dh_columns(convention: Convention) -> tuple[tuple[str, str, str], ...]:
+    """(row field, text head, LaTeX head) of the DH table, in the convention's printed order."""
+    heads = DH_COLUMNS[convention.transform]
+    return tuple((name, *heads[name]) for name in convention.columns)
+
+
+def link_transform(convention: Convention) -> str:
+    """The LaTeX of a row's transform ${}^{i-1}T_i$ in the convention."""
+    return LINK_TRANSFORMS[convention.transform]
+
+
+# --- notes --------------------------------------------------------------------------------------------
+
+def _selection(note: Note) -> str:
+    parts = []
+    if note["dropped"]:
+        parts.append(f"rows {', '.join(note['dropped'])} are identically zero and left out")
+    if note["reduced"]:
+        count, joints = note["reduced"]
+        parts.append(f"{count} rows for {joints} joints: analysing the translational rows "
+                     f"{', '.join(note['rows'])} (name others with rows:)")
+    if note["measure_frame"]:
+        taken, asked = note["measure_frame"]
+        parts.append(f"J in frame {taken}, where it has the most zeros (the rank measure does not depend on the "
+                     f"frame); the lost directions are given in frame {asked}")
+    return "; ".join(parts)
+
+
+def _disagree(note: Note) -> str:
+    cells = ", ".join(f"({TASK_ROWS[r]}, q{c + 1})" for r, c in note["cells"])
+    return f"the {note['method']} method disagrees with the {note['reference']} method at {cells}"
+
+
+def _refused(note: Note) -> str:
+    where = "singular" if note["singular"] else "near a singularity"
+    return (f"refused the plain inverse: the configuration is {where} (σ_min = {note['sigma_min']:.3g}, "
+            f"σ_max = {note['sigma_max']:.3g}); damped least squares with λ = {note['damping']:.3g}")
+
+
+NOTES = {
+    NoteCode.BEYOND_WRENCH: lambda n: f"joint {n['joint']} lies beyond frame {n['frame']}",
+    NoteCode.TOOL_FORCE_Z: lambda n: "force along the tool's z axis",
+    NoteCode.TOOL_MOMENT_Z: lambda n: "moment about the tool's z axis",
+    NoteCode.ROW_SELECTION: _selection,
+    NoteCode.METHODS_AGREE: lambda n: f"the {', '.join(map(str, n['methods']))} methods give the same Jacobian",
+    NoteCode.METHODS_DISAGREE: _disagree,
+    NoteCode.PARAMETER_SINGULAR: lambda n: f"J is singular for every configuration when {text(n['factor'])} = 0",
+    NoteCode.NO_SINGULARITY: lambda n: "no configuration makes the selected rows lose rank",
+    NoteCode.SYMBOLS_IN_J: lambda n: "the configuration leaves symbols in J: give numeric parameters for the numbers",
+    NoteCode.NEAR_SINGULAR: lambda n: f"near a singularity: σ_min = {n['sigma_min']:.3g} ≤ {n['threshold']:g}·σ_max",
+    NoteCode.INVERSE_REFUSED: _refused,
+    NoteCode.NULL_SPACE: lambda n: (f"{n['count']} joint motion(s) leave the end point still (the null space of J); "
+                                    "any of them may be added"),
+    NoteCode.NEEDS_VALUES: lambda n: "symbols remain in J or ẏ: the numeric solution needs a configuration and values",
+    NoteCode.NOT_SIMPLIFIED: lambda n: (f"{n['count']} expression(s) took longer than {n['seconds']:g} s to simplify "
+                                        "and are shown as derived: exact, not simplified"),
+}
+
+
+def note_text(note: Note, robot=None) -> str:
+    """A coded note in words.
+
+    >>> note_text(Note.of(NoteCode.BEYOND_WRENCH, joint=3, frame=2))
+    'joint 3 lies beyond frame 2'
+    """
+    return NOTES[note.code](note)
+
+
+KINDS = {"boundary": "workspace boundary", "interior": "inside the workspace", "unknown": "no point found to classify"}
+
+
+def step_note(step: Step, derivation) -> str:
+    """What a renderer says beside a step ('' for nothing): its coded note, or for a lost direction
+    the kind of its singularity and whether the rank drop was confirmed."""
+    if step.quantity is Quantity.LOST_DIRECTION:
+        item = derivation.result.singularities[step.of - 1]
+        kind = KINDS[str(item.kind)] + (f" (arm {item.shape})" if item.shape else "")
+        check = "rank drops there (σ_min < 1e-9)" if item.verified else "not confirmed numerically"
+        return f"{kind}; {check}; below: the lost direction in frame {step.frame}"
+    return note_text(step.note, derivation.robot) if step.note is not None else ""

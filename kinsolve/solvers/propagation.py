@@ -1,0 +1,103 @@
+"""The propagations as steps, shared by the solvers: velocities outward, wrenches inward.
+
+Every step names the steps it was computed from (``inputs``) and keeps the formula's
+identifier and constants (``recursion``, ``operands``) from the kinematics.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from sympy import ImmutableMatrix
+
+from ..derivation import Quantity, Step, make_step
+from ..kinematics.applied import Applied
+from ..kinematics.velocity import OutwardLink
+from ..model.robot import Robot
+from ..model.tasks import Method
+
+
+def joint_numbers(robot: Robot) -> tuple[str, ...]:
+    """Entry names of a per-joint vector such as τ or q̇: the joints' row numbers."""
+    return tuple(str(link.index) for link in robot.joints)
+
+
+def applied_step(name: str, quantity: Quantity, applied: Applied, inputs: tuple[str, ...], values, *,
+                 shown: Callable | None = None, **fields) -> Step:
+    """A step from an applied recursion (its value shown as ``shown`` makes it, when given)."""
+    value = applied.value if shown is None else shown(applied.value)
+    return make_step(name, quantity, value, values, recursion=applied.recursion, inputs=inputs,
+                     operands=applied.operands, **fields)
+
+
+def base_steps(omega0, v0, values, method: Method | None = None) -> list[Step]:
+    """The base's twist, given (at rest unless the problem moves it)."""
+    return [make_step(f"{name}_0", quantity, vec, values, frame=0, of=0, method=method)
+            for name, quantity, vec in (("omega", Quantity.OMEGA, omega0), ("v", Quantity.V, v0))]
+
+
+def velocity_steps(links: dict[int, OutwardLink], values, method: Method | None = None,
+                   shown: Callable | None = None) -> list[Step]:
+    """The outward propagation as steps, frame 1 to n; for standard DH each link's quantities in
+    frame i before the rotation into frame i+1 come first, as in the lecture.
+
+    ``shown`` (a function of a vector) gives the form each vector is shown in; by default as
+    propagated, collected on each joint rate (the Jacobian's columns).
+    """
+    steps = []
+    for j, out in sorted(links.items()):
+        i = j - 1
+        omega_in, v_in = f"omega_{i}", f"v_{i}"
+        if out.omega_before is not None:
+            steps.append(applied_step(f"omega_{i}_{j}", Quantity.OMEGA, out.omega_before, (omega_in,), values,
+                                      shown=shown, frame=i, of=j, method=method))
+        omega_j_in = f"omega_{i}_{j}" if out.omega_before is not None else omega_in
+        steps.append(applied_step(f"omega_{j}", Quantity.OMEGA, out.omega, (omega_j_in,), values,
+                                  shown=shown, frame=j, of=j, method=method))
+        if out.v_before is not None:
+            steps.append(applied_step(f"v_{i}_{j}", Quantity.V, out.v_before, (v_in, omega_j_in), values,
+                                      shown=shown, frame=i, of=j, method=method))
+            v_inputs = (f"v_{i}_{j}",)
+        else:
+            v_inputs = (v_in, omega_in)
+        steps.append(applied_step(f"v_{j}", Quantity.V, out.v, v_inputs, values, shown=shown,
+                                  frame=j, of=j, method=method))
+    return steps
+
+
+def given_wrench(frame: int, f, n, values, method: Method | None = None, *, source: Step | None = None,
+                 applied: tuple[Applied, Applied] | None = None) -> list[Step]:
+    """The wrench the propagation starts from, at the origin of ``frame``: given, or (``applied``)
+    computed from the wrench step ``source``."""
+    if applied is None:
+        return [make_step(f"f_{frame}", Quantity.F, f, values, frame=frame, of=frame, method=method),
+                make_step(f"n_{frame}", Quantity.N, n, values, frame=frame, of=frame, method=method)]
+    return [applied_step(f"{name}_{frame}", quantity, a, (source.name,), values, frame=frame, of=frame,
+                         method=method)
+            for name, quantity, a in (("f", Quantity.F, applied[0]), ("n", Quantity.N, applied[1]))]
+
+
+def wrench_steps(frame: int, source: int, applied: tuple[Applied, Applied], values,
+                 method: Method | None = None) -> list[Step]:
+    r"""${}^if_i$ and ${}^in_i$ of ``frame`` $i$ from the wrench at frame ``source``."""
+    f, n = applied
+    return [applied_step(f"f_{frame}", Quantity.F, f, (f"f_{source}",), values, frame=frame, of=frame,
+                         method=method),
+            applied_step(f"n_{frame}", Quantity.N, n, (f"n_{source}", f"f_{frame}"), values, frame=frame,
+                         of=frame, method=method)]
+
+
+def inward_steps(inward: dict[int, tuple[Applied, Applied]], start: int, values,
+                 method: Method | None = None) -> list[Step]:
+    """The inward propagation from frame ``start`` as steps, outermost first."""
+    steps, source = [], start
+    for i in sorted(inward, reverse=True):
+        steps += wrench_steps(i, source, inward[i], values, method)
+        source = i
+    return steps
+
+
+def values_of(inward: dict[int, tuple[Applied, Applied]], frame: int, f, n) -> dict[int, tuple]:
+    """{frame: (f, n)} values: the given wrench at ``frame`` and every propagated one."""
+    out = {frame: (ImmutableMatrix(f), ImmutableMatrix(n))}
+    out.update({i: (fa.value, na.value) for i, (fa, na) in inward.items()})
+    return out
