@@ -15,7 +15,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kinsolve.grading import runner as runner_module
-from kinsolve.grading.checking import Budget
+from kinsolve.checking.exact import Budget
 from kinsolve.grading.grade import grade_submission
 from kinsolve.grading.key import prepare
 from kinsolve.grading.results import STATUSES, CourseResult

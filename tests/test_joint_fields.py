@@ -165,7 +165,7 @@ def test_follow_through_credit_reads_the_torque_with_its_rate_scale():
     """The relations τ_j = k·n·ẑ reproduce the expected torques, so a scaled joint keeps its
     follow-through credit (a relation that does not is dropped)."""
     from kinsolve.grading.followthrough import consistent, statics_relations
-    from kinsolve.grading.numeric import matrix_values
+    from kinsolve.checking.numeric import matrix_values
     rows = [("revolute", 0, 0, 1, sympy.pi / 2), ("revolute", 0, 0, sympy.Rational(7, 10), 0),
             ("prismatic", 0, 0, sympy.Rational(1, 2), 0)]
     for convention in ("standard", "modified"):

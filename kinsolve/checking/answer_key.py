@@ -1,13 +1,13 @@
-"""The answer-key check: a problem's ``expected:`` items against a derivation.
+"""The answer-key check: a problem's ``expected:`` items against its derivation.
 
-Numbers are compared with the numeric value (relative tolerance, with an
-absolute floor near zero); formulas by exact equivalence (the canonical
-trigonometric normal form of :mod:`kinsolve.symbolic.simplify`), with evaluation at
-seeded random points as a second opinion for forms outside its reach.
+Every entry of an item is checked by the rules of the checking core (``docs/grading.md``,
+*Checking*) as a student's answer with ``accept: either`` is graded: a number against the
+derived value at the configuration, a formula against the derived formula -- the exact
+test first, the problem's random points (:mod:`.points`) where that does not prove them
+equal -- with the problem's ``tolerance`` and one time :class:`~.exact.Budget` per problem.
 """
 from __future__ import annotations
 
-import random
 from dataclasses import dataclass
 
 import sympy
@@ -15,82 +15,87 @@ import sympy
 from ..derivation import Derivation, Step
 from ..errors import InputError
 from ..model.problem import Expected, Problem, Tolerance
-from ..symbolic.simplify import is_zero
+from .exact import Budget
+from .entries import Entry, Target, check_expected
+from .verdicts import HOW, Reason, Verdict, shape_error, weakest
+
+__all__ = ["Check", "check_answers", "check_item"]
 
 
 @dataclass(frozen=True)
 class Check:
-    """The verdict on one answer-key item."""
+    """The verdict on one answer-key item: ``reason`` is the weakest entry's reason code
+    (:class:`~.verdicts.Reason`), ``mismatches`` the (row, column) of every entry that is not
+    right, counted from 0."""
 
     name: str
     passed: bool
     detail: str
     line: int | None = None
     skipped: bool = False
+    reason: str = ""
+    mismatches: tuple[tuple[int, int], ...] = ()
 
 
-def close(a: float, b: float, tol: Tolerance) -> bool:
-    """|a - b| <= max(relative * max(|a|, |b|), absolute).
+class _Lazy:
+    """The problem's random points, drawn the first time a formula needs them (numpy is imported
+    only then: a command whose key the exact test confirms never loads it)."""
 
-    >>> close(18.7071, 18.707, Tolerance())
-    True
-    >>> close(1.0, 1.01, Tolerance())
-    False
-    """
-    return abs(a - b) <= max(tol.relative * max(abs(a), abs(b)), tol.absolute)
+    def __init__(self, problem: Problem, symbols: set) -> None:
+        self.problem, self.symbols, self.points = problem, symbols, None
 
-
-def equivalent(a: sympy.Expr, b: sympy.Expr, seed: int = 0, points: int = 6) -> bool:
-    """True when two formulas are equal: exactly, or at seeded random points to 1e-9.
-
-    >>> t = sympy.Symbol("theta1")
-    >>> equivalent(sympy.sin(2*t), 2*sympy.sin(t)*sympy.cos(t))
-    True
-    """
-    difference = sympy.sympify(a) - sympy.sympify(b)
-    if is_zero(difference):
-        return True
-    symbols = sorted(difference.free_symbols, key=lambda s: s.name)
-    rng = random.Random(seed)
-    f = sympy.lambdify(symbols, difference, "math")
-    g = sympy.lambdify(symbols, abs(sympy.sympify(a)) + abs(sympy.sympify(b)) + 1, "math")
-    try:
-        for _ in range(points):
-            x = [rng.uniform(-2, 2) for _ in symbols]
-            if abs(f(*x)) > 1e-9 * g(*x):
-                return False
-    except (ValueError, ZeroDivisionError, OverflowError, TypeError):
-        return False
-    return True
+    def __call__(self):
+        if self.points is None:
+            from .points import problem_points
+            self.points = problem_points(self.problem, f"{self.problem.title}/{self.problem.part}", self.symbols)
+        return self.points
 
 
-def _entry_verdict(expected, expression, value, tol: Tolerance) -> str | None:
-    """None when the entry matches, else a short reason."""
-    if expected.free_symbols:
-        return None if equivalent(expression, expected) else "formula differs"
-    target = float(sympy.N(expected))
-    if value is None:
-        if expression.free_symbols:
-            return "the result is symbolic here (no configuration); the key gives a number"
-        value = float(sympy.N(expression))
-    return None if close(value, target, tol) else f"{value:.6g} ≠ {target:.6g}"
+def _entry_verdict(key: sympy.Expr, step: Step, i: int, j: int, tol: Tolerance, budget: Budget,
+                   points: _Lazy) -> Verdict:
+    expr = step.expression[i, j]
+    config = step.value[i][j] if step.value is not None else None
+    if config is None and not expr.free_symbols:
+        config = complex(sympy.N(expr, 17))
+    target = Target(None, config, bool(expr.free_symbols), expr)
+
+    def evaluated() -> tuple[Entry, Target]:
+        from .numeric import Unsupported, entry, evaluate
+        at = points()
+        try:
+            values = evaluate(expr, at.env, at.size)
+        except Unsupported:               # the exact test decides alone
+            values = None
+        return entry(key, at), Target(values, config, target.symbolic, expr)
+
+    return check_expected(key, target, tol, budget, evaluated)
 
 
-def check_item(item: Expected, quantity: Step, tol: Tolerance) -> Check:
-    """Compare one answer-key item entry by entry."""
-    if item.value.shape != quantity.expression.shape:
-        shape = item.value.shape if item.value.shape[1] != 1 else item.value.shape[0]
-        real = quantity.expression.shape if quantity.expression.shape[1] != 1 else quantity.expression.shape[0]
-        raise InputError(f"the key has shape {shape}, the result {item.name!r} has shape {real}",
+def _words(verdict: Verdict) -> str:
+    if verdict.reason is Reason.FORMULA_EXPECTED:
+        return "the result is symbolic here (no configuration); the key gives a number"
+    return verdict.detail or verdict.reason.value
+
+
+def check_item(item: Expected, quantity: Step, tol: Tolerance, budget: Budget, points: _Lazy) -> Check:
+    """Compare one answer-key item entry by entry (a key of the wrong shape is an input error)."""
+    wrong = shape_error(item.value.shape, quantity.expression.shape)
+    if wrong:
+        raise InputError(f"the key of {item.name!r} does not have the result's shape: {wrong}",
                          field=item.field, line=item.line)
-    problems = []
+    verdicts, problems, right = [], [], []
     for index in range(len(item.value)):
         i, j = divmod(index, item.value.cols)
-        value = quantity.value[i][j] if quantity.value is not None else None
-        reason = _entry_verdict(item.value[i, j], quantity.expression[i, j], value, tol)
-        if reason:
-            problems.append(f"entry {index + 1}: {reason}")
-    return Check(item.name, not problems, "; ".join(problems) or "matches", item.line)
+        verdict = _entry_verdict(item.value[i, j], quantity, i, j, tol, budget, points)
+        verdicts.append(((i, j), verdict))
+        if not verdict.ok:
+            problems.append(f"entry {index + 1}: {_words(verdict)}")
+        elif verdict.reason in (Reason.NUMERIC, Reason.UNCONFIRMED):
+            right.append(f"entry {index + 1}: {HOW[verdict.reason]}")
+    reason = weakest(v.reason for _, v in verdicts).value if verdicts else ""
+    detail = "; ".join(problems) or "matches" + (f" ({'; '.join(right)})" if right else "")
+    return Check(item.name, not problems, detail, item.line, reason=reason,
+                 mismatches=tuple(at for at, v in verdicts if not v.ok))
 
 
 def check_answers(problem: Problem, derivation: Derivation, strict: bool = True) -> tuple[Check, ...]:
@@ -99,9 +104,12 @@ def check_answers(problem: Problem, derivation: Derivation, strict: bool = True)
     An unknown name is an input error -- unless ``strict`` is off (the command line chose
     a narrower derivation than the file's, e.g. one Jacobian method): then it is skipped.
     """
-    checks = []
+    found = {item.name: derivation.quantity(item.name) for item in problem.expected}
+    symbols = set().union(*(item.value.free_symbols for item in problem.expected),
+                          *(q.expression.free_symbols for q in found.values() if q is not None))
+    checks, budget, points = [], Budget(), _Lazy(problem, symbols)
     for item in problem.expected:
-        quantity = derivation.quantity(item.name)
+        quantity = found[item.name]
         if quantity is None and not strict:
             checks.append(Check(item.name, True, "not derived here, not checked", item.line, skipped=True))
             continue
@@ -110,7 +118,7 @@ def check_answers(problem: Problem, derivation: Derivation, strict: bool = True)
                              + ", ".join(derivation.names()), file=problem.path, field=item.field,
                              line=item.line)
         try:
-            checks.append(check_item(item, quantity, problem.tolerance))
+            checks.append(check_item(item, quantity, problem.tolerance, budget, points))
         except InputError as exc:
             exc.file = problem.path
             raise

@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import re
 
+from ..checking.verdicts import HOW
 from ..present.escape import code_span, markdown_text
 from .results import CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
@@ -23,8 +24,6 @@ VERDICTS = {
     "partial": "partly right", "wrong": "wrong", "invalid": "could not be read",
     "missing": "no answer", "review": "left for a person to check",
 }
-HOW = {"exact": "exactly equal", "numeric": "equal within tolerance", "at_configuration": "at the configuration",
-       "unconfirmed": "equal at the random points; the exact check did not finish, so this is not confirmed"}
 MAX_NAME = 100      # characters of a feedback file name made from a submission's file name
 
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..derivation import Derivation
 from ..model.problem import Problem, Tolerance
-from .numeric import Values, agree, matrix_values
+from ..checking.numeric import Values, agree, matrix_values
 
 __all__ = ["Relation", "statics_relations", "apply", "consistent"]
 

@@ -13,14 +13,15 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
-import sympy
 
 from ..errors import ExpressionError
 from ..io.expressions import parse_expression
-from .checking import Budget, Entry, Target, Verdict, check_entry, show_number
+from ..checking.entries import Entry, Target, check_entry
+from ..checking.exact import Budget
+from ..checking.numeric import Values, entry
+from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
 from .followthrough import apply
-from .key import POINTS, AnswerKey, ProblemKey, Reference
-from .numeric import Unsupported, Values, evaluate
+from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, SubmissionResult
 from .submission import Submission, names_note
 
@@ -70,7 +71,7 @@ def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
     found = memo.get(key)
     if found is None:
         try:
-            found = _entry(pk, parse_expression(value, pk.names, joint_angles=pk.joint_angles))
+            found = entry(parse_expression(value, pk.names, joint_angles=pk.joint_angles), pk.points)
         except ExpressionError as exc:
             found = exc
         if len(memo) > (MAX_LONG_MEMO if long else 50_000):
@@ -81,31 +82,6 @@ def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
     return found
 
 
-def _entry(pk: ProblemKey, expr: sympy.Expr) -> Entry:
-    try:
-        points = evaluate(expr, pk.env, POINTS)
-    except Unsupported:
-        points = None
-    config = None
-    if not expr.free_symbols or (pk.env_config is not None and expr.free_symbols <= set(pk.env_config)):
-        try:
-            value = evaluate(expr, pk.env_config or {}, 1)[0]
-            config = complex(value) if np.isfinite(value) else None
-        except Unsupported:
-            config = None
-    return Entry(expr, bool(expr.free_symbols), points, config)
-
-
-def _shape_message(got: tuple[int, int], want: tuple[int, int]) -> str:
-    def describe(shape):
-        rows, cols = shape
-        if shape == (1, 1):
-            return "a single value"
-        return f"a vector of {rows} entries" if cols == 1 else f"a {rows}x{cols} matrix"
-    hint = " (it looks transposed)" if got == want[::-1] and got != want else ""
-    return f"expected {describe(want)}, got {describe(got)}{hint}"
-
-
 def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
     """The student's value as rows of entries of the reference's shape (else ``_Invalid``)."""
     rows = _layout(raw)
@@ -113,8 +89,9 @@ def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
     if shape == (1, ref.shape[0]) and ref.shape[1] == 1 and shape != ref.shape:
         rows = [[v] for v in rows[0]]
         shape = ref.shape
-    if shape != ref.shape:
-        raise _Invalid(_shape_message(shape, ref.shape), "shape")
+    wrong = shape_error(shape, ref.shape)
+    if wrong:
+        raise _Invalid(wrong, Reason.SHAPE.value)
     entries = []
     for i, row in enumerate(rows):
         out = []
@@ -165,11 +142,7 @@ def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
 
 def _code(verdicts: list[Verdict]) -> str:
     """The weakest reason among the entries: what the item's verdict rests on."""
-    for code in ("undecided", "differs", "formula_expected", "no_value", "unconfirmed", "follow_through",
-                 "at_configuration", "numeric", "exact", "number"):
-        if any(v.code == code for v in verdicts):
-            return code
-    return verdicts[0].code
+    return weakest(v.reason for v in verdicts).value
 
 
 def _follow_through(pk, ref, entries, answered: dict[str, Values], budget) -> list[tuple[list, tuple]]:
@@ -191,7 +164,7 @@ def _credit(direct: list[Verdict], alternatives: list[tuple[list, tuple]]) -> tu
             continue
         for others, own in alternatives:
             if others[k].ok:
-                verdicts[k] = Verdict(True, "follow_through")
+                verdicts[k] = Verdict(True, Reason.FOLLOW_THROUGH)
                 used.extend(own)
                 break
     return verdicts, tuple(dict.fromkeys(used))
@@ -243,7 +216,7 @@ def _checked(pk: ProblemKey, ref: Reference, entries, answered: dict, budget: Bu
     if follows:
         labels = {r.item.key: r.step.label.text for r in pk.references.values()}
         status = "follow_through" if status == "correct" else status
-        code = "follow_through"
+        code = Reason.FOLLOW_THROUGH.value
         detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows), detail]))
     return dict(points=score, status=status, detail=detail, code=code, follows_from=follows)
 

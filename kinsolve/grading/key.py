@@ -2,15 +2,12 @@
 
 :func:`prepare` runs each problem's solver once per grading run (not once per
 student) and turns every item's expected quantity into :class:`Values` at the
-key's random points and at the configuration.  The points are seeded from the
-sheet's title and the problem id, so a run is reproducible and every student is
-checked at the same points.  Joint angles are drawn from (-π, π), the robot's
-parameters (lengths) from (0.5, 2), every other symbol (rates, wrench components,
-prismatic joint variables) from (-2, 2).
+key's random points (:mod:`kinsolve.checking.points`, seeded from the sheet's title and
+the problem id, so a run is reproducible and every student is checked at the same
+points) and at the configuration.
 """
 from __future__ import annotations
 
-import random
 from dataclasses import dataclass, field
 from typing import Mapping
 
@@ -22,11 +19,10 @@ from ..errors import GradingError
 from ..present.notation import text
 from ..solvers.registry import solve
 from ..solvers.timelimit import within
+from ..checking.numeric import Unsupported, Values, matrix_values, step_values
+from ..checking.points import POINTS, Points, problem_points, variables
 from .followthrough import Relation, consistent, statics_relations
-from .numeric import Unsupported, Values, matrix_values
 from .sheet import Sheet, SheetItem, SheetProblem, sheet_error
-
-POINTS = 10   # random points per problem
 
 
 @dataclass(frozen=True)
@@ -52,8 +48,7 @@ class ProblemKey:
     names: Mapping[str, sympy.Symbol]        # what a student's formula may name
     joint_angles: Mapping[int, sympy.Symbol]  # for the abbreviations s2, c23, ...
     joint_variables: tuple[sympy.Symbol, ...]
-    env: Mapping[sympy.Symbol, np.ndarray]   # symbol -> its values at the random points
-    env_config: Mapping[sympy.Symbol, np.ndarray] | None
+    points: Points                            # every symbol's values at the random points, the configuration
     references: Mapping[str, Reference]       # item name -> reference
     relations: Mapping[str, tuple[Relation, ...]]  # derivation name -> follow-through relations
     expected: Mapping[str, Values]            # derivation name -> values, for what relations read
@@ -86,32 +81,11 @@ def entry_names(step: Step) -> tuple[str, ...]:
     return tuple(f"row {i + 1}, column {j + 1}" for i in range(rows) for j in range(cols))
 
 
-def _environment(sp: SheetProblem, title: str) -> tuple[dict, dict | None, list]:
-    problem = sp.problem
-    robot = problem.robot
-    symbols = list(dict.fromkeys((*robot.joint_variables, *robot.joint_rates, *robot.symbols, *problem.symbols)))
-    rng = random.Random(f"{title}/{sp.id}")
-    env = {}
-    for s in symbols:
-        low, high = (-np.pi, np.pi) if s.name.startswith("theta") else \
-            (0.5, 2.0) if s in robot.symbols else (-2.0, 2.0)
-        env[s] = np.array([rng.uniform(low, high) for _ in range(POINTS)], dtype=complex)
-    env_config = None
-    if problem.has_configuration:
-        env_config = {s: np.array([complex(sympy.N(v, 17))]) for s, v in problem.values.items()}
-    return env, env_config, symbols
-
-
-def _reference(item: SheetItem, step: Step, order: int, env, env_config, joints) -> Reference:
+def _reference(item: SheetItem, step: Step, order: int, points: Points, joints) -> Reference:
     try:
-        values = matrix_values(step.expression, env, env_config, POINTS)
+        values = step_values(step, points)
     except Unsupported as exc:
         raise GradingError(f"the expected {item.key!r} cannot be evaluated: {exc}") from None
-    if step.value is not None and values.config is not None:   # the solver's own numbers, exactly rounded
-        for i, row in enumerate(step.value):
-            for j, v in enumerate(row):
-                if v is not None:
-                    values.config[i, j] = v
     symbolic = np.array([[bool(step.expression[i, j].free_symbols) for j in range(step.expression.cols)]
                          for i in range(step.expression.rows)])
     expected = tuple(text(step.expression[i, j], joints) for i in range(step.expression.rows)
@@ -129,7 +103,8 @@ def _order(derivation: Derivation, key: str) -> int:
 def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     problem = sp.problem
     derivation = solve(problem)
-    env, env_config, symbols = _environment(sp, sheet.title)
+    points = problem_points(problem, f"{sheet.title}/{sp.id}")
+    env, env_config, symbols = points.env, points.config, variables(problem)
     joints = problem.robot.joint_variables
     references = {}
     for item in sp.items:
@@ -137,7 +112,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
         if step is None:
             raise sheet_error(sheet, f"unknown result or step {item.key!r} for a {problem.task} problem; "
                               f"it gives: {', '.join(derivation.names())}", item.field, item.line)
-        ref = _reference(item, step, _order(derivation, item.key), env, env_config, joints)
+        ref = _reference(item, step, _order(derivation, item.key), points, joints)
         if item.accept == "number" and (ref.values.config is None or not np.all(np.isfinite(ref.values.config))):
             raise sheet_error(sheet, f"accept: number needs a value at the configuration, and {item.key!r} "
                               "has none (give the problem a configuration, or accept formulas)",
@@ -149,8 +124,8 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     needed = {n for found in chosen.values() for r in found for n in (r.output, *r.inputs)}
     expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
     relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
-    joint_angles = {int(q.name[5:]): q for q in joints if q.name.startswith("theta")}
-    return ProblemKey(sp, {s.name: s for s in symbols}, joint_angles, joints, env, env_config,
+    joint_angles = {link.index: link.q for link in problem.robot.joints if link.joint == "revolute"}
+    return ProblemKey(sp, {s.name: s for s in symbols}, joint_angles, joints, points,
                       references, relations, expected)
 
 

@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from ..symbolic import deadline
-from .checking import Budget
+from ..checking.exact import Budget
 from .grade import grade_submission
 from .key import AnswerKey
 from .results import SubmissionResult

@@ -16,7 +16,7 @@ from pathlib import Path
 from ..io import loading
 from ..io import yamlsource
 from ..errors import InputError
-from ..model.problem import Problem, Tolerance
+from ..model.problem import DEFAULT_TOLERANCE, Problem, Tolerance
 from ..io.yamlsource import Node
 
 SHEET_FIELDS = ("title", "source", "description", "tolerance", "problems", "export")
@@ -25,7 +25,6 @@ ITEM_FIELDS = ("points", "key", "accept", "tolerance", "partial", "follow_throug
 EXPORT_FIELDS = ("total_column", "canvas_total_id", "canvas_identifier")
 ACCEPT = ("formula", "number", "either")
 CANVAS_IDENTIFIERS = ("SIS User ID", "SIS Login ID", "ID")
-DEFAULT_TOLERANCE = Tolerance(relative=1e-3, absolute=1e-6)
 WORD_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 

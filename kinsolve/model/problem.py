@@ -44,8 +44,17 @@ class Expected:
 
 @dataclass(frozen=True)
 class Tolerance:
+    r"""How close two numbers must be: $|a - b| \le \max(relative\cdot\max(|a|, |b|), absolute)$.
+
+    One default for answer keys and grading (``docs/grading.md``, *Checking*): three
+    significant digits, and values below 10^-6 count as zero.
+    """
+
     relative: float = 1e-3
-    absolute: float = 1e-9
+    absolute: float = 1e-6
+
+
+DEFAULT_TOLERANCE = Tolerance()
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,12 @@
-r"""Fast numeric evaluation of parsed expressions at many points at once, and closeness.
+r"""Fast numeric evaluation of expressions at many points at once, and agreement at the points.
 
-Student formulas are compared by evaluating both sides at seeded random points
-(the way WeBWorK and Numbas do).  ``sympy.lambdify`` generates and compiles
-code for every expression, which costs milliseconds; here the sympy tree the
-whitelist parser built is walked once with numpy, all points in one array, in
-complex arithmetic (so ``sqrt`` of a negative number or ``log`` of one is a
-value, not an error).  Only the node types the parser can produce are known;
-any other raises :class:`Unsupported`, and the caller decides by other means.
+Formulas are compared by evaluating both sides at seeded random points (:mod:`.points`;
+the way WeBWorK and Numbas do).  ``sympy.lambdify`` generates and compiles code for
+every expression, which costs milliseconds; here the sympy tree (of the whitelist parser,
+or of a derivation) is walked once with numpy, all points in one array, in complex
+arithmetic (so ``sqrt`` of a negative number or ``log`` of one is a value, not an error).
+Only the node types the parser and the solvers produce are known; any other raises
+:class:`Unsupported`, and the caller decides by other means.
 
 >>> import sympy
 >>> x = sympy.Symbol("x")
@@ -23,10 +23,12 @@ from typing import Mapping
 import numpy as np
 import sympy
 
-from ..checking.answer_key import close
+from ..derivation import Step
 from ..model.problem import Tolerance
+from .entries import Entry
+from .points import Points
 
-__all__ = ["Unsupported", "Values", "evaluate", "agree", "close_value", "matrix_values", "MIN_POINTS"]
+__all__ = ["Unsupported", "Values", "evaluate", "agree", "matrix_values", "step_values", "entry", "MIN_POINTS"]
 
 MIN_POINTS = 5   # finite points needed before the numbers may decide
 
@@ -132,15 +134,6 @@ def agree(a: np.ndarray, b: np.ndarray, tol: Tolerance) -> bool | None:
     return bool(np.all(np.abs(a - b) <= bound))
 
 
-def close_value(a: complex, b: complex, tol: Tolerance) -> bool:
-    """Two finite numbers within tolerance, by :func:`kinsolve.checking.answer_key.close` (complex values too).
-
-    >>> close_value(18.7071, 18.707, Tolerance()), close_value(12.5, 12.707, Tolerance())
-    (True, False)
-    """
-    return bool(np.isfinite(a) and np.isfinite(b)) and close(a, b, tol)
-
-
 @dataclass(frozen=True)
 class Values:
     """A quantity (rows x cols) known by its values: at the random points and at the configuration.
@@ -173,3 +166,31 @@ def matrix_values(matrix, env: Mapping, env_config: Mapping | None, size: int) -
                 except Unsupported:
                     pass
     return Values(points, config)
+
+
+def step_values(step: Step, points: Points) -> Values:
+    """A derived quantity's :class:`Values`; at the configuration the solver's own numbers where it
+    has them (computed exactly, then rounded once)."""
+    values = matrix_values(step.expression, points.env, points.config, points.size)
+    if step.value is not None and values.config is not None:
+        for i, row in enumerate(step.value):
+            for j, v in enumerate(row):
+                if v is not None:
+                    values.config[i, j] = v
+    return values
+
+
+def entry(expr: sympy.Expr, points: Points) -> Entry:
+    """An answer's entry evaluated at the points (None where it cannot be) and at the configuration."""
+    try:
+        at_points = evaluate(expr, points.env, points.size)
+    except Unsupported:
+        at_points = None
+    config = None
+    if not expr.free_symbols or (points.config is not None and expr.free_symbols <= set(points.config)):
+        try:
+            value = evaluate(expr, points.config or {}, 1)[0]
+            config = complex(value) if np.isfinite(value) else None
+        except Unsupported:
+            config = None
+    return Entry(expr, bool(expr.free_symbols), at_points, config)

@@ -1,0 +1,144 @@
+r"""The verdict on one entry: numbers within tolerance, formulas by equivalence.
+
+An entry of an answer (a student's, or an ``expected:`` item of a problem file) and of
+its target (the derived value, or the value recomputed from the student's own earlier
+steps) are known by their values at seeded random points (:mod:`.points`) and at the
+problem's configuration, and by their expressions.  The rules, described once in
+``docs/grading.md`` (*Checking*):
+
+* a **formula** is equal to its target when the exact zero test says so (:mod:`.exact`),
+  equal within tolerance when only rounded coefficients differ, and not equal when the
+  exact test says so -- whatever the random points say.  A counterexample, a random point
+  where the two differ by more than the tolerance, is a proof of "not equal" too.  Where
+  the exact test cannot decide (forms outside its reach) or runs out of time, agreement at
+  the points stands (``unconfirmed``); when neither decides, the entry is for a person;
+* a **number** is compared with the target's value at the configuration (or with the
+  target itself where that is a constant): $|a - b| \le \max(r\cdot\max(|a|,|b|), t)$;
+* ``accept`` (grading): ``number`` evaluates a formula at the configuration first;
+  ``formula`` lets a number count only where the target is itself a constant.
+
+Which of the two proofs is looked for first is the caller's choice of cost, not of
+verdict: grading evaluates at the points first (:func:`check_entry`: many answers are
+wrong, and a counterexample costs microseconds), the answer key tests exactly first
+(:func:`check_expected`: keys are right, and a command that checks a right key needs no
+numeric library).  The two could only disagree where rounding ruins the evaluation
+(an answer that cancels a term of 10^15 against another), and there the first proof found stands.
+This module imports no numpy: the points are evaluated only when a formula needs them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import sympy
+
+from ..model.problem import Tolerance
+from .exact import Budget, Exact, exact
+from .verdicts import Reason, Verdict, close_value, show_number
+
+__all__ = ["Entry", "Target", "check_entry", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One entry of an answer: the parsed expression and its values."""
+
+    expr: sympy.Expr
+    is_formula: bool              # has symbols (else a constant, known exactly)
+    points: object | None         # values at the random points (a numpy array); None: could not evaluate
+    config: complex | None        # value at the problem's configuration; None: not numeric there
+
+
+@dataclass(frozen=True)
+class Target:
+    """One entry of what an answer is compared with."""
+
+    points: object | None         # values at the random points; None: known at the configuration only
+    config: complex | None
+    symbolic: bool                # the target depends on the variables
+    expr: sympy.Expr | None = None  # for the exact test (derived values only, not recomputed ones)
+
+
+ROUNDED_BUT_DIFFERENT = ("agrees within tolerance at the random points, but is not the expected formula "
+                         "(checked exactly)")
+
+
+def _numbers(a: complex | None, b: complex | None, tol: Tolerance, reason: Reason) -> Verdict:
+    if a is None or b is None:
+        return Verdict(False, Reason.NO_VALUE, "cannot be evaluated at the configuration")
+    if close_value(a, b, tol):
+        return Verdict(True, reason)
+    return Verdict(False, Reason.DIFFERS, f"{show_number(a)} ≠ {show_number(b)}")
+
+
+def _number(a: Entry, t: Target, accept: str, tol: Tolerance) -> Verdict:
+    """A constant answer."""
+    if not t.symbolic:
+        reference = t.config if t.config is not None else (t.points[0] if t.points is not None else None)
+        return _numbers(a.config, reference, tol, Reason.NUMBER)
+    if accept == "formula":
+        return Verdict(False, Reason.FORMULA_EXPECTED, "a formula is asked for, not a number")
+    if t.config is None:
+        return Verdict(False, Reason.FORMULA_EXPECTED,
+                       "a formula is asked for (there is no configuration to check a number at)")
+    return _numbers(a.config, t.config, tol, Reason.AT_CONFIGURATION)
+
+
+def _agree(a: Entry, t: Target, tol: Tolerance) -> bool | None:
+    if a.points is None or t.points is None:
+        return None
+    from .numeric import agree        # numpy, only when formulas are compared at the points
+    return agree(a.points, t.points, tol)
+
+
+def _counterexample(a: Entry, t: Target, tol: Tolerance) -> Verdict:
+    if close_value(a.config, t.config, tol):
+        return Verdict(False, Reason.DIFFERS, "right at the configuration, but not as a formula")
+    return Verdict(False, Reason.DIFFERS, "formula differs")
+
+
+def settle(found: Exact | None, agreed: bool | None) -> Verdict:
+    """The verdict on a formula from the exact test (None: not run) and the points (None: too
+    few finite values to decide), for a formula without a counterexample (see :func:`check_entry`)."""
+    if found is Exact.EQUAL:
+        return Verdict(True, Reason.EXACT)
+    if found is Exact.ROUNDED:
+        return Verdict(True, Reason.NUMERIC)
+    if found is Exact.DIFFERS:
+        return Verdict(False, Reason.DIFFERS, ROUNDED_BUT_DIFFERENT if agreed else "formula differs")
+    if found is Exact.REVIEW and agreed:
+        return Verdict(None, Reason.UNDECIDED, "agrees within tolerance at the random points but is not "
+                       "exactly equal, and its coefficients cannot be compared")
+    if not agreed:
+        return Verdict(None, Reason.TIMEOUT if found is Exact.TIMEOUT else Reason.UNDECIDED,
+                       "could not be checked automatically")
+    return Verdict(True, Reason.UNCONFIRMED)   # the exact test did not finish, or cannot decide: the numbers stand
+
+
+def check_entry(a: Entry, t: Target, accept: str, tol: Tolerance, budget: Budget) -> Verdict:
+    """The verdict on one entry, the points first (see the module docstring for the rules)."""
+    if a.is_formula and accept == "number":
+        return _numbers(a.config, t.config, tol, Reason.AT_CONFIGURATION)
+    if not a.is_formula:
+        return _number(a, t, accept, tol)
+    agreed = _agree(a, t, tol)
+    if agreed is False:
+        return _counterexample(a, t, tol)
+    return settle(exact(a.expr, t.expr, tol, budget) if t.expr is not None else None, agreed)
+
+
+def check_expected(key: sympy.Expr, t: Target, tol: Tolerance, budget: Budget,
+                   evaluated: Callable[[], tuple[Entry, Target]]) -> Verdict:
+    """The verdict on one entry of an answer key (``accept: either``), the exact test first;
+    ``evaluated()`` gives the key's entry and the target with their values at the points,
+    for when they are needed."""
+    if not key.free_symbols:
+        return _number(Entry(key, False, None, complex(sympy.N(key, 17))), t, "either", tol)
+    found = exact(key, t.expr, tol, budget)
+    if found is Exact.EQUAL:
+        return settle(found, None)
+    a, t = evaluated()
+    agreed = _agree(a, t, tol)
+    if agreed is False:
+        return _counterexample(a, t, tol)
+    return settle(found, agreed)

@@ -1,0 +1,74 @@
+"""The seeded random points formulas are compared at: which symbol gets which values.
+
+One scheme for the answer key and for grading.  Joint angles (the variables of revolute
+joints) are drawn from (-π, π), a whole turn; the robot's parameters (lengths, offsets)
+from (0.5, 2), positive and of the size of a link, so that no length is near zero where
+terms would vanish and a wrong formula could look right; every other symbol (joint rates,
+wrench components, prismatic joint variables, the problem's own symbols) from (-2, 2), as
+WeBWorK does.  The points are seeded from a text (grading: the sheet's title and the
+problem id; the answer key: the problem's title and part), so a re-run gives the same
+verdicts and every student is checked at the same points.
+
+>>> import sympy
+>>> x = sympy.Symbol("x")
+>>> p = sample([x], {}, "seed")
+>>> p.size, bool(((-2 <= p.env[x].real) & (p.env[x].real <= 2)).all())
+(10, True)
+"""
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+from typing import Iterable, Mapping
+
+import numpy as np
+import sympy
+
+from ..model.problem import Problem
+
+__all__ = ["POINTS", "ANGLES", "LENGTHS", "OTHERS", "Points", "sample", "problem_points", "variables"]
+
+POINTS = 10                   # random points per problem
+ANGLES = (-math.pi, math.pi)  # joint angles
+LENGTHS = (0.5, 2.0)          # the robot's parameters
+OTHERS = (-2.0, 2.0)          # every other symbol
+
+
+@dataclass(frozen=True)
+class Points:
+    """Every symbol's values at the random points, and at the configuration (None: there is none)."""
+
+    env: Mapping[sympy.Symbol, np.ndarray]
+    config: Mapping[sympy.Symbol, np.ndarray] | None
+    size: int = POINTS
+
+
+def sample(symbols: Iterable[sympy.Symbol], ranges: Mapping[sympy.Symbol, tuple[float, float]], seed: str,
+           config: Mapping[sympy.Symbol, np.ndarray] | None = None, size: int = POINTS) -> Points:
+    """``size`` points: each symbol in turn drawn from its range (default ``OTHERS``), seeded by ``seed``."""
+    rng = random.Random(seed)
+    env = {}
+    for s in symbols:
+        low, high = ranges.get(s, OTHERS)
+        env[s] = np.array([rng.uniform(low, high) for _ in range(size)], dtype=complex)
+    return Points(env, config, size)
+
+
+def variables(problem: Problem) -> tuple[sympy.Symbol, ...]:
+    """The symbols a problem's quantities depend on, in the order they are drawn."""
+    robot = problem.robot
+    return tuple(dict.fromkeys((*robot.joint_variables, *robot.joint_rates, *robot.symbols, *problem.symbols)))
+
+
+def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = ()) -> Points:
+    """The random points of a problem (and of ``extra`` symbols, drawn after the problem's own)."""
+    robot = problem.robot
+    ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
+    ranges.update({s: LENGTHS for s in robot.symbols})
+    own = variables(problem)
+    symbols = own + tuple(sorted(set(extra) - set(own), key=lambda s: s.name))
+    config = None
+    if problem.has_configuration:
+        config = {s: np.array([complex(sympy.N(v, 17))]) for s, v in problem.values.items()}
+    return sample(symbols, ranges, seed, config)

@@ -1,0 +1,129 @@
+"""Verdicts of the checking core: a yes/no/undecided with a reason code, and closeness of numbers.
+
+The reason codes are the "answer notes" of STACK: short, stable words for statistics
+and scripts (grading's ``ItemResult.code``, the answer key's ``Check.reason``).  The
+rules that lead to each are described once, in ``docs/grading.md`` (*Checking*).
+
+>>> weakest([Reason.EXACT, Reason.UNCONFIRMED, Reason.NUMBER]).value
+'unconfirmed'
+"""
+from __future__ import annotations
+
+import cmath
+from dataclasses import dataclass
+from enum import Enum
+from typing import Iterable
+
+from ..model.problem import Tolerance
+
+__all__ = ["Reason", "Verdict", "HOW", "weakest", "close", "close_value", "show_number", "shape_error"]
+
+
+class Reason(str, Enum):
+    """Why an entry was found right, wrong or undecided (the values are the codes written out)."""
+
+    EXACT = "exact"                        # equal: the exact zero test proved it
+    NUMERIC = "numeric"                    # not equal exactly, but every coefficient within tolerance
+    UNCONFIRMED = "unconfirmed"            # equal at the random points; the exact test could not decide
+    NUMBER = "number"                      # a number within tolerance of a constant
+    AT_CONFIGURATION = "at_configuration"  # a number within tolerance of the value at the configuration
+    FOLLOW_THROUGH = "follow_through"      # right from the student's own earlier values (grading)
+    DIFFERS = "differs"                    # not equal: a counterexample, or the exact test
+    FORMULA_EXPECTED = "formula_expected"  # a number where the quantity is a formula here
+    NO_VALUE = "no_value"                  # not numeric at the configuration (the answer)
+    SHAPE = "shape"                        # not the quantity's shape
+    TIMEOUT = "timeout"                    # the exact test ran out of time and the points cannot decide
+    UNDECIDED = "undecided"                # for a person: neither the numbers nor the exact test decide
+
+
+# weakest first: what an item's verdict rests on when its entries were decided differently
+ORDER = (Reason.UNDECIDED, Reason.TIMEOUT, Reason.SHAPE, Reason.DIFFERS, Reason.FORMULA_EXPECTED,
+         Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.FOLLOW_THROUGH, Reason.AT_CONFIGURATION, Reason.NUMERIC,
+         Reason.EXACT, Reason.NUMBER)
+
+# how a right entry was found right, where that is worth saying
+HOW = {Reason.EXACT: "exactly equal", Reason.NUMERIC: "equal within tolerance",
+       Reason.AT_CONFIGURATION: "at the configuration",
+       Reason.UNCONFIRMED: "equal at the random points; the exact check did not finish, so this is not confirmed"}
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """``ok`` True (right), False (wrong) or None (undecided: for a person to review)."""
+
+    ok: bool | None
+    reason: Reason
+    detail: str = ""
+
+    @property
+    def code(self) -> str:
+        """The reason code as text."""
+        return self.reason.value
+
+
+def weakest(reasons: Iterable[Reason]) -> Reason:
+    """The weakest of the reasons (see ``ORDER``): what a verdict over several entries rests on."""
+    found = set(reasons)
+    return next(r for r in ORDER if r in found)
+
+
+def close(a: complex, b: complex, tol: Tolerance) -> bool:
+    """|a - b| <= max(relative * max(|a|, |b|), absolute).
+
+    >>> close(18.7071, 18.707, Tolerance()), close(1.0, 1.01, Tolerance()), close(0, 5e-7, Tolerance())
+    (True, False, True)
+    """
+    return abs(a - b) <= max(tol.relative * max(abs(a), abs(b)), tol.absolute)
+
+
+def close_value(a: complex | None, b: complex | None, tol: Tolerance) -> bool:
+    """Two finite numbers (complex too) within tolerance, by :func:`close`.
+
+    >>> close_value(18.7071, 18.707, Tolerance()), close_value(12.5, 12.707, Tolerance()), close_value(None, 1, Tolerance())
+    (True, False, False)
+    """
+    return a is not None and b is not None and cmath.isfinite(a) and cmath.isfinite(b) and close(a, b, tol)
+
+
+def _real(x: float) -> str:
+    """Up to 6 significant digits, no ``-0`` (the way the terminal shows numbers)."""
+    if abs(x) < 1e-9:
+        x = 0.0
+    s = f"{x:.6g}"
+    return "0" if s in ("-0", "0") else s
+
+
+def show_number(value: complex | None) -> str:
+    """A value for messages: 6 significant digits, the imaginary part only when there is one.
+
+    >>> show_number(18.70710678), show_number(-1e-12), show_number(1 + 2j), show_number(None)
+    ('18.7071', '0', '1 + 2i', '—')
+    """
+    if value is None or not cmath.isfinite(value):
+        return "—"
+    value = complex(value)
+    if abs(value.imag) <= 1e-12 * max(1.0, abs(value.real)):
+        return _real(value.real)
+    return f"{_real(value.real)} + {_real(value.imag)}i"
+
+
+def _describe(shape: tuple[int, int]) -> str:
+    rows, cols = shape
+    if shape == (1, 1):
+        return "a single value"
+    return f"a vector of {rows} entries" if cols == 1 else f"a {rows}x{cols} matrix"
+
+
+def shape_error(got: tuple[int, int], want: tuple[int, int]) -> str | None:
+    """Why an answer of shape ``got`` does not fit a quantity of shape ``want`` (None: it does);
+    the reason code of such an answer is :attr:`Reason.SHAPE`.
+
+    >>> shape_error((3, 1), (3, 1)), shape_error((2, 1), (3, 1))
+    (None, 'expected a vector of 3 entries, got a vector of 2 entries')
+    >>> shape_error((3, 2), (2, 3))
+    'expected a 2x3 matrix, got a 3x2 matrix (it looks transposed)'
+    """
+    if got == want:
+        return None
+    hint = " (it looks transposed)" if got == want[::-1] else ""
+    return f"expected {_describe(want)}, got {_describe(got)}{hint}"
