@@ -58,11 +58,5 @@ class ExpressionError(KinsolveError):
         self.position = position
 
 
-class SingularError(KinsolveError):
-    """A computation that needs a regular configuration met a singular one."""
-
-    exit_code = 1
-
-
 class GradingError(KinsolveError):
     """A grading run that cannot go on (a broken sheet, not a broken submission)."""

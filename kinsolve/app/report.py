@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -23,6 +22,7 @@ from typing import Iterable, Sequence
 from ..checking.answer_key import Check, check_answers
 from ..derivation import Derivation
 from ..errors import InputError
+from ..io.files import write_atomic
 from ..model.problem import Problem
 from ..present.markdown import Figure, Part, read_meta, render_index, render_report
 
@@ -160,32 +160,3 @@ def index_markdown(folder: Path) -> str:
         if meta is not None:
             entries.append((path.name, meta))
     return render_index(entries)
-
-
-def write_atomic(path: Path, data: bytes) -> Path:
-    """Replace ``path`` by ``data`` all at once (temporary file + ``os.replace``); unchanged files stay."""
-    if path.is_file() and path.read_bytes() == data:
-        return path
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(temporary, _mode(path))
-        os.replace(temporary, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        raise
-    return path
-
-
-def _mode(path: Path) -> int:
-    """The permissions of the file being replaced, or those a new file gets under the umask."""
-    if path.exists():
-        return path.stat().st_mode & 0o7777
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask

@@ -14,8 +14,6 @@ import typer
 
 from ..solvers.timelimit import DEFAULT_SECONDS
 
-LMS_CHOICES = ("moodle", "canvas")
-
 
 def register(app: typer.Typer) -> None:
     """Add the ``grade`` command to the kinsolve application."""

@@ -7,11 +7,12 @@ The data flows one way, as in the rest of kinsolve::
     CourseResult --> grades.csv (export), feedback/*.md (feedback), summary.md (summary), terminal
 
 Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
-(reading untrusted files), ``numeric`` (evaluation at random points),
-``checking`` (entry verdicts, time-limited exact confirmation), ``followthrough``
-(recomputing propagation steps from a student's own values), ``grade`` (one
-submission), ``runner`` (worker processes and a time budget per submission), ``results``,
-``export``, ``feedback``, ``summary``, ``terminal`` (every piece of text through
-:mod:`kinsolve.present.escape`), ``output`` (the outputs replaced as one set), ``run`` and ``cli``
-(the ``kinsolve grade`` command).  Only ``output`` writes files.
+(reading untrusted files), ``followthrough`` (recomputing propagation steps from a
+student's own values), ``grade`` (one submission), ``runner`` (worker processes and a
+time budget per submission), ``results``, ``export``, ``feedback``, ``summary``,
+``terminal`` (every piece of text through :mod:`kinsolve.present.escape`), ``output`` (the
+outputs replaced as one set), ``run`` (the ``kinsolve grade`` command).  Only ``output``
+writes files.  Every comparison -- random points, tolerance, the exact test, verdicts --
+is the checking core's (:mod:`kinsolve.checking`), the one the answer key of a problem
+file uses too.
 """

@@ -120,11 +120,11 @@ def student_values(ref: Reference, entries: list[list[Entry]]) -> Values:
 def _verdicts(entries, targets: Values, ref: Reference, budget: Budget, exact: bool) -> list[Verdict]:
     out = []
     for i, row in enumerate(entries):
-        for j, entry in enumerate(row):
+        for j, given in enumerate(row):
             points, config = targets.entry(i, j)
             target = Target(points, config, bool(ref.symbolic[i, j]),
                             ref.step.expression[i, j] if exact else None)
-            out.append(check_entry(entry, target, ref.item.accept, ref.item.tolerance, budget))
+            out.append(check_entry(given, target, ref.item.accept, ref.item.tolerance, budget))
     return out
 
 

@@ -17,46 +17,19 @@ One run at a time writes to a folder (a lock, where the system has ``flock``).
 from __future__ import annotations
 
 import os
-import re
 import shutil
 import signal
-import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Mapping
 
 from ..errors import GradingError
+from ..io.files import TEMPORARY_RE, new_file_mode, write_atomic
 
 STAGING = ".kinsolve-staging"
 COMPLETE = ".complete"           # in the staging folder: the list of the set's files
 LOCK = ".kinsolve-lock"
-TEMPORARY_RE = re.compile(r"\..+\.[A-Za-z0-9_]{8}\.tmp")   # names write_atomic's temporary files have
 HELD = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
-
-
-def _file_mode() -> int:
-    """The mode an ordinary new file gets here (0666 less the umask), not mkstemp's 0600."""
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return 0o666 & ~mask
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` (UTF-8) to ``path`` through a temporary file in the same folder."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        if hasattr(os, "fchmod"):
-            os.fchmod(handle, _file_mode())
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as out:
-            out.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        try:
-            os.unlink(temporary)
-        except OSError:
-            pass
-        raise
 
 
 @contextmanager
@@ -89,7 +62,7 @@ def _signals_held():
 
 def _stage(staging: Path, files: Mapping[str, str]) -> None:
     """The whole new set in the staging folder, then the marker that says it is complete."""
-    mode = _file_mode()
+    mode = new_file_mode()
     for relative, text in sorted(files.items()):
         path = staging / relative
         path.parent.mkdir(parents=True, exist_ok=True)

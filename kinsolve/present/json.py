@@ -5,8 +5,6 @@ Every entry of ``expression`` is a string that ``sympy.sympify`` reads back;
 """
 from __future__ import annotations
 
-import json
-
 import sympy
 
 from ..checking.answer_key import Check
@@ -60,6 +58,3 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
                           **({"skipped": True} if c.skipped else {})} for c in checks]
     return out
 
-
-def render_json(derivation: Derivation, checks: tuple[Check, ...] = (), *, steps: bool = True) -> str:
-    return json.dumps(derivation_json(derivation, checks, steps=steps), indent=2, ensure_ascii=False)
