@@ -34,38 +34,26 @@ def _check(tmp_path, entry: str, text: str = JACOBIAN):
     return check
 
 
-def test_a_right_key_matches_exactly(tmp_path):
-    check = _check(tmp_path, "c1*a1 + c12*a2")
-    assert (check.passed, check.detail, check.reason, check.mismatches) == (True, "matches", "exact", ())
+HALF_ANGLE = "a2*(1 - 2*sin((theta1 + theta2)/2)^2)"      # c12*a2 outside the exact test
 
 
-def test_a_key_off_by_a_small_term_is_another_formula(tmp_path):
-    """Within the tolerance at every random point, but the exact test proves it differs."""
-    check = _check(tmp_path, "c1*a1 + c12*a2 + 1e-4*a1")
-    assert not check.passed and check.reason == "differs" and check.mismatches == ((1, 0),)
-    assert check.detail == ("entry 3: agrees within tolerance at the random points, but is not the expected "
-                            "formula (checked exactly)")
-
-
-def test_a_key_with_a_wrong_term_differs(tmp_path):
-    check = _check(tmp_path, "c1*a1 + s12*a2")
-    assert (check.passed, check.detail, check.reason) == (False, "entry 3: formula differs", "differs")
-
-
-def test_a_rounded_coefficient_in_a_key_is_equal_within_tolerance(tmp_path):
-    check = _check(tmp_path, "c1*a1 + 1.0004*c12*a2")
-    assert (check.passed, check.reason) == (True, "numeric")
-    assert check.detail == "matches (entry 3: equal within tolerance)"
-    check = _check(tmp_path, "c1*a1 + c12*a2 + 1e-7*a1")      # a coefficient below the absolute tolerance
-    assert (check.passed, check.reason) == (True, "numeric")
-
-
-def test_a_key_outside_the_exact_test_is_checked_at_the_random_points(tmp_path):
-    check = _check(tmp_path, "c1*a1 + a2*(1 - 2*sin((theta1 + theta2)/2)^2)")
-    assert (check.passed, check.reason) == (True, "unconfirmed")
-    assert "not confirmed" in check.detail
-    check = _check(tmp_path, "c1*a1 + a2*(1 - 2*sin((theta1 + theta2)/2)^2) + a1/100")
-    assert (check.passed, check.reason, check.detail) == (False, "differs", "entry 3: formula differs")
+@pytest.mark.parametrize("entry, passed, reason, detail", [
+    ("c1*a1 + c12*a2", True, "exact", "matches"),
+    ("c1*a1 + s12*a2", False, "differs", "entry 3: formula differs"),
+    # within the tolerance at every random point, but the exact test proves it is another formula
+    ("c1*a1 + c12*a2 + 1e-4*a1", False, "differs",
+     "entry 3: agrees within tolerance at the random points, but is not the expected formula (checked exactly)"),
+    # rounded coefficients; a coefficient below the absolute tolerance
+    ("c1*a1 + 1.0004*c12*a2", True, "numeric", "matches (entry 3: equal within tolerance)"),
+    ("c1*a1 + c12*a2 + 1e-7*a1", True, "numeric", "matches (entry 3: equal within tolerance)"),
+    ("c1*a1 + " + HALF_ANGLE, True, "unconfirmed", "matches (entry 3: equal at the random points; the exact "
+     "check did not finish, so this is not confirmed)"),
+    ("c1*a1 + a1/100 + " + HALF_ANGLE, False, "differs", "entry 3: formula differs"),
+])
+def test_a_formula_in_a_key_is_checked_by_the_core_rules(tmp_path, entry, passed, reason, detail):
+    check = _check(tmp_path, entry)
+    assert (check.passed, check.reason, check.detail) == (passed, reason, detail)
+    assert check.mismatches == (() if passed else ((1, 0),))
 
 
 def test_a_number_for_a_symbolic_result_needs_a_configuration(tmp_path):
