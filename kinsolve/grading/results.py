@@ -26,7 +26,8 @@ class ItemResult:
     given: str              # the answer as written (shortened)
     expected: str           # the expected value in the lecture's notation
     detail: str = ""        # which entries differ and why, or why the answer could not be read
-    code: str = ""          # a reason code for statistics: exact, numeric, differs, syntax, too_large ...
+    code: str = ""          # a reason code for statistics: the checking core's (exact, numeric, differs ...,
+                            # kinsolve.checking.verdicts.Reason) or why it could not be read (syntax, too_large ...)
     order: int = 0          # position of the quantity in the derivation
     follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
 
