@@ -28,7 +28,7 @@ coefficients = st.integers(-5, 5).filter(bool).map(sympy.Integer) | \
 trig = st.builds(lambda f, a: f(a), st.sampled_from([sympy.sin, sympy.cos]), st.sampled_from(ANGLE_SUMS))
 terms = st.builds(lambda c, lengths, factors: c * sympy.Mul(*lengths) * sympy.Mul(*factors), coefficients,
                   st.lists(st.sampled_from([L1, L2]), max_size=2), st.lists(trig, min_size=1, max_size=2))
-formulas = st.lists(terms, min_size=1, max_size=4).map(lambda ts: sympy.Add(*ts))
+formulas = st.lists(terms, min_size=1, max_size=4).map(lambda ts: sympy.Add(*ts)).filter(lambda e: e != 0)
 
 
 def _pythagoras(e, t):
@@ -48,7 +48,7 @@ REWRITES = {
 
 
 def _extra_term(e, size):
-    return e + sympy.Rational(size) * L1 * sympy.cos(T3)
+    return e + sympy.Rational(size) * L1 * L2 ** 2 * sympy.cos(T3)    # a monomial no formula above has
 
 
 def _changed_coefficient(e, k):
@@ -100,8 +100,9 @@ def test_a_changed_coefficient_is_not_equal(e, k):
         return
     values = [evaluate(x, POINTS_HERE.env, POINTS_HERE.size) for x in (other, e)]
     assert agree(*values, TOL) is False              # off by a whole unit: a counterexample at the points
+    why = Reason.DIFFERS if other.free_symbols else Reason.FORMULA_EXPECTED   # sin(theta1) - sin(theta1): a number
     for verdict in _both(other, e):
-        assert (verdict.ok, verdict.reason) == (False, Reason.DIFFERS), verdict
+        assert (verdict.ok, verdict.reason) == (False, why), verdict
 
 
 perturbed = st.one_of(
