@@ -45,8 +45,17 @@ class Expected:
 
 @dataclass(frozen=True)
 class Tolerance:
+    r"""How close two numbers must be: $|a - b| \le \max(relative\cdot\max(|a|, |b|), absolute)$.
+
+    One default for answer keys and grading (``docs/grading.md``, *Checking*): three
+    significant digits, and values below 10^-6 count as zero.
+    """
+
     relative: float = 1e-3
-    absolute: float = 1e-9
+    absolute: float = 1e-6
+
+
+DEFAULT_TOLERANCE = Tolerance()
 
 
 @dataclass(frozen=True)
@@ -54,14 +63,16 @@ class Problem:
     """Everything a solver needs, validated; ``values`` substitutes configuration and parameters.
 
     ``spec`` is what the task asks (:mod:`kinsolve.model.tasks`: a ``StaticsSpec`` for
-    ``statics`` ...); the task registry pairs ``task`` with its spec type.
+    ``statics`` ...); the task registry pairs ``task`` with its spec type.  A problem without
+    one carries only the robot and the values (enough to draw random points for it); the loader
+    and :func:`kinsolve.solvers.registry.make_problem` always give one.
     """
 
     title: str
     path: str
     robot: Robot
     task: str
-    spec: object                      # the task's spec (kinsolve.model.tasks)
+    spec: object = None               # the task's spec (kinsolve.model.tasks)
     configuration: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     symbols: tuple[sympy.Symbol, ...] = ()
