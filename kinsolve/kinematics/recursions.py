@@ -99,6 +99,12 @@ def joint_loads(*wrenches, M):
     r"""$\tau = M\,(x_{1z}, \dots, x_{mz})^T$: every joint's torque from the $z$ entries of the
     moments (forces) at the axis frames, ``M`` (joints x m) holding each joint's rate scale in
     the column of its frame (zero rows for joints beyond the wrench). Shapes: m x (3, 1) -> (joints, 1)."""
+    if not wrenches:                          # every joint beyond the wrench: no load anywhere
+        if _symbolic(M):
+            import sympy
+            return sympy.ImmutableMatrix.zeros(M.rows, 1)
+        import numpy as np
+        return np.zeros(M.shape[:-1] + (1,))
     return M @ _stack([_rows(w, 2, 3) for w in wrenches])
 
 
