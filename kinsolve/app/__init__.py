@@ -1,4 +1,6 @@
-"""Use cases that tie the layers together: solve a file, build and write reports.
+"""Use cases that tie the layers together: the load -> solve -> check pipeline (``pipeline``) and
+the reports on disk (``report``).
 
-May import: every layer below it (``present``, ``io``, ``checking``, ``solvers`` ...); not ``grading`` or ``cli``.
+May import: ``present``, ``io``, ``checking``, ``solvers`` and every layer below them; not
+``grading`` (a sibling) or ``cli``.
 """

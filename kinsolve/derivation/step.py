@@ -120,13 +120,6 @@ class Derivation:
                 return item
         return None
 
-    def step(self, name: str) -> Step | None:
-        """A step by name (the last one of that name), else a result quantity."""
-        for item in reversed(self.steps):
-            if item.name == name:
-                return item
-        return self.quantity(name)
-
     def names(self) -> tuple[str, ...]:
         seen = dict.fromkeys([r.name for r in self.results] + [s.name for s in self.steps])
         return tuple(seen)

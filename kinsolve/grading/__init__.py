@@ -15,4 +15,7 @@ outputs replaced as one set), ``run`` (the ``kinsolve grade`` command).  Only ``
 writes files.  Every comparison -- random points, tolerance, the exact test, verdicts --
 is the checking core's (:mod:`kinsolve.checking`), the one the answer key of a problem
 file uses too.
+
+May import: ``present``, ``io``, ``checking``, ``solvers`` and every layer below them; not
+``app`` (a sibling) or ``cli``.
 """

@@ -1,6 +1,11 @@
 """Files in, validated model out: YAML sources, the safe expression parser, robots, problems;
 files out, written atomically (``files``).
 
-May import: ``kinsolve.solvers`` (the task registry), ``kinsolve.checking``, ``kinsolve.model``,
-``kinsolve.symbolic``, ``kinsolve.errors``.
+``yamlsource``, ``expressions``, ``fields`` (field values of YAML nodes), ``robots``
+(robots.yaml and the one lookup of it upward), ``problems`` (the loader: the task fields come
+from the registry's specs), ``files``.
+
+May import: ``kinsolve.solvers`` (the task registry), ``kinsolve.checking``, ``kinsolve.kinematics``,
+``kinsolve.derivation``, ``kinsolve.model``, ``kinsolve.symbolic``, ``kinsolve.errors``; not
+``present`` (a sibling).
 """

@@ -9,7 +9,6 @@ arm's $v_x, v_y, v_z$).
 """
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,9 +40,6 @@ class Selection:
         return Note.of(NoteCode.ROW_SELECTION, dropped=self.dropped, reduced=self.reduced, rows=self.rows,
                        measure_frame=self.measure_frame)
 
-    def in_frame(self, taken: int, asked: int) -> "Selection":
-        """The same choice, noted as taken in frame ``taken`` (the asked one: ``asked``)."""
-        return dataclasses.replace(self, measure_frame=(taken, asked))
 
 
 def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:

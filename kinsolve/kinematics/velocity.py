@@ -82,32 +82,24 @@ def outward_link(robot: Robot, link: Link, omega, v, rate, collect_on=(), *, sho
 
 def outward(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO, collect_on=(), *,
             shown: bool = True) -> dict[int, OutwardLink]:
-    """{j: the recursions over link j} for every link, from the base twist (``omega0``, ``v0``)."""
-    links: dict[int, OutwardLink] = {}
-    omega, v = ImmutableMatrix(omega0), ImmutableMatrix(v0)
-    for link in robot.links:
-        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown)
-        omega, v = links[link.index].omega.value, links[link.index].v.value
-    return links
-
-
-def propagate_velocity(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO,
-                       collect_on=()) -> dict[int, tuple[ImmutableMatrix, ImmutableMatrix]]:
-    r"""{i: (${}^i\omega_i$, ${}^iv_i$)} for every frame 0..n, each in its own frame.
+    r"""{j: the recursions over link j} for every link, from the base twist (``omega0``, ``v0``):
+    ``links[j].omega.value``, ``links[j].v.value`` are ${}^j\omega_j$, ${}^jv_j$ (3x1, in frame j).
 
     ``rates`` maps each joint variable to its rate (a symbol such as ``dtheta1`` or a number).
 
     >>> from kinsolve.model.robot import DHRow
     >>> t1, a1 = sympy.symbols("theta1 a1")
     >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0)])
-    >>> w, v = propagate_velocity(arm, {t1: sympy.Symbol("dtheta1")})[1]
-    >>> list(w), list(v)
-    ([0, 0, dtheta1], [0, a1*dtheta1, 0])
+    >>> link = outward(arm, {t1: sympy.Symbol("dtheta1")})[1]
+    >>> list(link.omega.value), list(link.v.value), str(link.v_before.recursion)
+    ([0, 0, dtheta1], [0, a1*dtheta1, 0], 'lever_u')
     """
-    twists = {0: (ImmutableMatrix(omega0), ImmutableMatrix(v0))}
-    for j, step in outward(robot, rates, omega0, v0, collect_on, shown=False).items():
-        twists[j] = (step.omega.value, step.v.value)
-    return twists
+    links: dict[int, OutwardLink] = {}
+    omega, v = ImmutableMatrix(omega0), ImmutableMatrix(v0)
+    for link in robot.links:
+        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown)
+        omega, v = links[link.index].omega.value, links[link.index].v.value
+    return links
 
 
 def end_frame(robot: Robot, tool: Tool | None) -> int:

@@ -1,5 +1,11 @@
-"""Presenters: the one notation layer and every output format (terminal, JSON, Markdown, pictures).
+"""Presenters: the one notation layer and every output format.
 
-May import: ``kinsolve.checking``, ``kinsolve.derivation``, ``kinsolve.model``, ``kinsolve.symbolic``,
-``kinsolve.errors``; never a solver or a loader.
+``notation`` (the one LaTeX and Unicode printer), ``labels`` (a step's symbol, notes, group
+titles), ``formulas`` (the formula a step applied, written out), ``escape``, ``terminal``,
+``json``, ``markdown``, ``scene`` (figure data computed from the model) and ``figures``
+(matplotlib: draws a scene, computes nothing).
+
+May import: ``kinsolve.checking``, ``kinsolve.kinematics``, ``kinsolve.derivation``,
+``kinsolve.model``, ``kinsolve.symbolic``, ``kinsolve.errors``; never a solver, never ``io``
+(a sibling).
 """

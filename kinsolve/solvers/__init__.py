@@ -1,4 +1,10 @@
-"""Solvers: pure functions from a validated model to a :class:`~kinsolve.derivation.Derivation`.
+"""Solvers: pure functions from a validated problem to a :class:`~kinsolve.derivation.Derivation`.
 
-One module per routine; none prints or touches a file.
+One module per task (``statics``, ``fk``, ``velocity``, ``jacobian``, ``singularity``,
+``inverse``), independent of each other; what they share is ``propagation`` (the propagations
+as steps). ``registry`` is the one task registry, ``timelimit`` the time limit per problem.
+None prints or touches a file.
+
+May import: ``kinsolve.kinematics``, ``kinsolve.derivation``, ``kinsolve.model``,
+``kinsolve.symbolic``, ``kinsolve.errors``; not ``checking`` (a sibling).
 """
