@@ -30,19 +30,36 @@ WRENCH = sympy.symbols(FORCE_METHOD_SYMBOLS)
 
 def twist_jacobian(twist, rates) -> ImmutableMatrix:
     r"""$J_{rj} = \partial\,\dot y_r/\partial\dot q_j$: the columns of J from a twist linear in the
-    joint rates. Shapes: twist (6, 1), n rates -> (6, n)."""
+    joint rates. Shapes: twist (6, 1), n rates -> (6, n).
+
+    >>> w1, w2 = sympy.symbols("dtheta1 dtheta2")
+    >>> twist_jacobian(sympy.Matrix([2*w1 + w2, 0, 0, 0, 0, w1]), (w1, w2))[:, 0].T
+    Matrix([[2, 0, 0, 0, 0, 1]])
+    """
     return compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
 
 
 def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
     r"""$J$ from $\tau = J^T\mathcal F$: $J^T_{jr} = \partial\tau_j/\partial\mathcal F_r$.
-    Shapes: tau (n, 1) -> (6, n)."""
+    Shapes: tau (n, 1) -> (6, n).
+
+    >>> F1, F2, F3, N1, N2, N3 = WRENCH
+    >>> torques_jacobian(sympy.Matrix([2*F2 + N3])).T
+    Matrix([[0, 2, 0, 0, 0, 1]])
+    """
     JT = sympy.Matrix(len(tau), 6, lambda j, r: sympy.diff(tau[j], wrench[r]))
     return compact_matrix(JT.T)
 
 
 def velocity_jacobian(robot: Robot, frame: int, tool: Tool | None) -> ImmutableMatrix:
-    """${}^mJ$ by the velocity method, without the steps (for the analyses that need J only)."""
+    r"""${}^mJ$ by the velocity method, without the steps (for the analyses that need J only). Shapes: (6, n).
+
+    >>> from kinsolve.model.robot import DHRow
+    >>> t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
+    >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0), DHRow("revolute", t2, 0, a2, 0)])
+    >>> list(velocity_jacobian(arm, 2, None)[:2, :])    # the lecture's planar arm, in its end frame
+    [a1*sin(theta2), 0, a1*cos(theta2) + a2, a2]
+    """
     rates = robot.joint_rates
     twists = {0: (ImmutableMatrix.zeros(3, 1), ImmutableMatrix.zeros(3, 1))}
     for j, link in outward(robot, rates_of(robot), collect_on=rates, shown=False).items():
@@ -71,7 +88,12 @@ def axes_jacobian(robot: Robot, frames, end: int) -> ImmutableMatrix:
 
 
 def position_jacobian(p, q) -> ImmutableMatrix:
-    r"""${}^0J_v = \partial\,{}^0p/\partial q$. Shapes: p (3, 1), n variables -> (3, n)."""
+    r"""${}^0J_v = \partial\,{}^0p/\partial q$. Shapes: p (3, 1), n variables -> (3, n).
+
+    >>> t = sympy.Symbol("theta1")
+    >>> position_jacobian(sympy.Matrix([sympy.cos(t), sympy.sin(t), 0]), (t,)).T
+    Matrix([[-sin(theta1), cos(theta1), 0]])
+    """
     return compact_matrix(sympy.Matrix(p).jacobian(q))
 
 

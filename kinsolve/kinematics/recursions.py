@@ -86,19 +86,35 @@ def tool_moment(n, f, *, R, P):
 def joint_load(x, *, k):
     r"""$\tau_j = k\,{}^an_a\cdot\hat z$ (revolute; ${}^af_a\cdot\hat z$ prismatic): the $z$ entry
     of the moment (force) in the joint's axis frame $a$, times the rate scale $k$ (1x1).
-    Shapes: x (3, 1) -> (1, 1)."""
+    Shapes: x (3, 1) -> (1, 1).
+
+    >>> import numpy as np
+    >>> joint_load(np.array([[7.0], [0.0], [8.0]]), k=np.array([[-1.0]])).tolist()
+    [[-8.0]]
+    """
     return _scalar(k) * _rows(x, 2, 3)
 
 
 def no_load(*, value):
-    r"""$\tau_j = 0$: a joint beyond the frame the wrench acts in carries none (``value`` is 0, 1x1)."""
+    r"""$\tau_j = 0$: a joint beyond the frame the wrench acts in carries none (``value`` is 0, 1x1).
+
+    >>> import sympy
+    >>> no_load(value=sympy.Matrix([[0]]))
+    Matrix([[0]])
+    """
     return value
 
 
 def joint_loads(*wrenches, M):
     r"""$\tau = M\,(x_{1z}, \dots, x_{mz})^T$: every joint's torque from the $z$ entries of the
     moments (forces) at the axis frames, ``M`` (joints x m) holding each joint's rate scale in
-    the column of its frame (zero rows for joints beyond the wrench). Shapes: m x (3, 1) -> (joints, 1)."""
+    the column of its frame (zero rows for joints beyond the wrench). Shapes: m x (3, 1) -> (joints, 1).
+
+    >>> import sympy
+    >>> n1, n2 = sympy.Matrix([0, 0, 5]), sympy.Matrix([0, 0, 3])
+    >>> joint_loads(n1, n2, M=sympy.Matrix([[1, 0], [0, 2], [0, 0]])).T    # k = 2 for joint 2; joint 3 beyond
+    Matrix([[5, 6, 0]])
+    """
     if not wrenches:                          # every joint beyond the wrench: no load anywhere
         if _symbolic(M):
             import sympy
@@ -109,17 +125,31 @@ def joint_loads(*wrenches, M):
 
 
 def stack(*entries):
-    """A vector of scalar steps, in order: (1, 1) each -> (m, 1)."""
+    """A vector of scalar steps, in order: (1, 1) each -> (m, 1).
+
+    >>> import numpy as np
+    >>> stack(np.array([[1.0]]), np.array([[2.0]])).ravel().tolist()
+    [1.0, 2.0]
+    """
     return _stack(list(entries))
 
 
 def z_component(x):
-    """The $z$ entry of a vector: (3, 1) -> (1, 1)."""
+    """The $z$ entry of a vector: (3, 1) -> (1, 1); batches (N, 3, 1) -> (N, 1, 1).
+
+    >>> import numpy as np
+    >>> z_component(np.arange(6.0).reshape(2, 3, 1)).ravel().tolist()
+    [2.0, 5.0]
+    """
     return _rows(x, 2, 3)
 
 
 def same(x):
-    """A result that is an earlier step, unchanged."""
+    """A result that is an earlier step, unchanged.
+
+    >>> same(3)
+    3
+    """
     return x
 
 
@@ -150,13 +180,24 @@ def lever(v, w, *, u):
 
 def lever_slide(v, w, *, u, rate, axis):
     r"""${}^iv_{i+1} = {}^iv_i + {}^i\omega_{i+1}\times{}^iu_{i+1} + k\dot d_{i+1}\,{}^i\hat z_i$
-    (standard DH, a prismatic joint; ${}^i\omega_{i+1} = {}^i\omega_i$). Shapes: (3, 1)."""
+    (standard DH, a prismatic joint; ${}^i\omega_{i+1} = {}^i\omega_i$). Shapes: (3, 1).
+
+    >>> import sympy
+    >>> z = sympy.Matrix([0, 0, 1])
+    >>> lever_slide(sympy.zeros(3, 1), sympy.zeros(3, 1), u=sympy.Matrix([1, 0, 0]), rate=sympy.Matrix([[3]]), axis=z).T
+    Matrix([[0, 0, 3]])
+    """
     return v + _cross(w, u) + _scalar(rate) * axis
 
 
 def rotate_rate(w, *, R, rate, axis):
     r"""${}^{i+1}\omega_{i+1} = {}^{i+1}_iR\,{}^i\omega_i + k\dot\theta_{i+1}\,\hat z$ (modified DH):
-    ``R`` $= {}^{i+1}_iR$, ``axis`` $= \hat z$ of frame $i+1$. Shapes: (3, 1)."""
+    ``R`` $= {}^{i+1}_iR$, ``axis`` $= \hat z$ of frame $i+1$. Shapes: (3, 1).
+
+    >>> import sympy
+    >>> rotate_rate(sympy.Matrix([1, 0, 0]), R=sympy.eye(3), rate=sympy.Matrix([[2]]), axis=sympy.Matrix([0, 0, 1])).T
+    Matrix([[1, 0, 2]])
+    """
     return R @ w + _scalar(rate) * axis
 
 
@@ -173,32 +214,59 @@ def rotate_lever(v, w, *, R, P):
 
 def rotate_lever_slide(v, w, *, R, P, rate, axis):
     r"""${}^{i+1}v_{i+1} = {}^{i+1}_iR\,({}^iv_i + {}^i\omega_i\times{}^iP_{i+1}) + k\dot d_{i+1}\,\hat z$
-    (modified DH, a prismatic joint). Shapes: (3, 1)."""
+    (modified DH, a prismatic joint). Shapes: (3, 1).
+
+    >>> import sympy
+    >>> z = sympy.Matrix([0, 0, 1])
+    >>> rotate_lever_slide(z, sympy.zeros(3, 1), R=sympy.eye(3), P=z, rate=sympy.Matrix([[2]]), axis=z).T
+    Matrix([[0, 0, 3]])
+    """
     return R @ (v + _cross(w, P)) + _scalar(rate) * axis
 
 
 def end_twist(v, w, *, R, P):
     r"""$({}^mv;\ {}^m\omega) = ({}^m_kR\,({}^kv_k + {}^k\omega_k\times{}^kP);\ {}^m_kR\,{}^k\omega_k)$:
     the twist of the end point $P$ (fixed to frame $k$; $P = 0$ without a tool) in frame $m$.
-    Shapes: (3, 1), (3, 1) -> (6, 1)."""
+    Shapes: (3, 1), (3, 1) -> (6, 1).
+
+    >>> import sympy
+    >>> end_twist(sympy.zeros(3, 1), sympy.Matrix([0, 0, 1]), R=sympy.eye(3), P=sympy.Matrix([2, 0, 0])).T
+    Matrix([[0, 2, 0, 0, 0, 1]])
+    """
     return _stack([R @ (v + _cross(w, P)), R @ w])
 
 
 def wrench_force(F, *, R):
     r"""${}^ef_e = {}^e_mR\,(F_1, F_2, F_3)^T$: the force part of a wrench $(F;\,N)$ given in frame $m$.
-    Shapes: (6, 1) -> (3, 1)."""
+    Shapes: (6, 1) -> (3, 1).
+
+    >>> import sympy
+    >>> wrench_force(sympy.Matrix([1, 2, 3, 4, 5, 6]), R=sympy.eye(3)).T
+    Matrix([[1, 2, 3]])
+    """
     return R @ _rows(F, 0, 3)
 
 
 def wrench_moment(F, *, R):
-    r"""${}^en_e = {}^e_mR\,(N_1, N_2, N_3)^T$: the moment part. Shapes: (6, 1) -> (3, 1)."""
+    r"""${}^en_e = {}^e_mR\,(N_1, N_2, N_3)^T$: the moment part. Shapes: (6, 1) -> (3, 1).
+
+    >>> import sympy
+    >>> wrench_moment(sympy.Matrix([1, 2, 3, 4, 5, 6]), R=sympy.eye(3)).T
+    Matrix([[4, 5, 6]])
+    """
     return R @ _rows(F, 3, 6)
 
 
 # --- transforms and the Jacobian's blocks ----------------------------------------------------------
 
 def transform_product(*transforms, **factors):
-    r"""${}^0T_e = {}^0T_1\,{}^1T_2\cdots$: the transforms read, then the constant ones, in order (4x4)."""
+    r"""${}^0T_e = {}^0T_1\,{}^1T_2\cdots$: the transforms read, then the constant ones, in order (4x4).
+
+    >>> import numpy as np
+    >>> T = np.eye(4); T[0, 3] = 1.0
+    >>> float(transform_product(T, tool=T)[0, 3])
+    2.0
+    """
     parts = list(transforms) + list(factors.values())
     out = parts[0]
     for T in parts[1:]:
@@ -207,22 +275,42 @@ def transform_product(*transforms, **factors):
 
 
 def translation(T):
-    """The translation of a homogeneous transform: (4, 4) -> (3, 1)."""
+    """The translation of a homogeneous transform: (4, 4) -> (3, 1).
+
+    >>> import numpy as np
+    >>> translation(np.eye(4)).ravel().tolist()
+    [0.0, 0.0, 0.0]
+    """
     return T[:3, 3:4] if _symbolic(T) else T[..., :3, 3:4]
 
 
 def transpose(*, R):
-    r"""${}^m_0R = ({}^0_mR)^T$ (3x3)."""
+    r"""${}^m_0R = ({}^0_mR)^T$ (3x3).
+
+    >>> import sympy
+    >>> transpose(R=sympy.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]))[0, 1]
+    1
+    """
     return R.T if _symbolic(R) else R.swapaxes(-1, -2)
 
 
 def stack_blocks(Jv, Jw):
-    r"""$J = (J_v;\ J_\omega)$: (3, n), (3, n) -> (6, n)."""
+    r"""$J = (J_v;\ J_\omega)$: (3, n), (3, n) -> (6, n).
+
+    >>> import numpy as np
+    >>> stack_blocks(np.zeros((3, 2)), np.ones((3, 2))).shape
+    (6, 2)
+    """
     return _stack([Jv, Jw])
 
 
 def inverse_rates(J_inv, y):
-    r"""$\dot q = J^{-1}\dot y$: (n, n), (n, 1) -> (n, 1)."""
+    r"""$\dot q = J^{-1}\dot y$: (n, n), (n, 1) -> (n, 1).
+
+    >>> import numpy as np
+    >>> inverse_rates(np.diag([0.5, 2.0]), np.array([[2.0], [1.0]])).ravel().tolist()
+    [1.0, 2.0]
+    """
     return J_inv @ y
 
 
