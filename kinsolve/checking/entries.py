@@ -28,7 +28,7 @@ This module imports no numpy: the points are evaluated only when a formula needs
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Sequence
 
 import sympy
 
@@ -36,7 +36,7 @@ from ..model.problem import Tolerance
 from .exact import Budget, Exact, exact
 from .verdicts import Reason, Verdict, close_value, show_number
 
-__all__ = ["Entry", "Target", "check_entry", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
+__all__ = ["Entry", "Target", "check_entry", "right_against", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
 
 
 @dataclass(frozen=True)
@@ -115,16 +115,32 @@ def settle(found: Exact | None, agreed: bool | None) -> Verdict:
     return Verdict(True, Reason.UNCONFIRMED)   # the exact test did not finish, or cannot decide: the numbers stand
 
 
+def _formula(a: Entry, t: Target, agreed: bool | None, tol: Tolerance, budget: Budget) -> Verdict:
+    if agreed is False:
+        return _counterexample(a, t, tol)
+    return settle(exact(a.expr, t.expr, tol, budget) if t.expr is not None else None, agreed)
+
+
 def check_entry(a: Entry, t: Target, accept: str, tol: Tolerance, budget: Budget) -> Verdict:
     """The verdict on one entry, the points first (see the module docstring for the rules)."""
     if a.is_formula and accept == "number":
         return _numbers(a.config, t.config, tol, Reason.AT_CONFIGURATION)
     if not a.is_formula:
         return _number(a, t, accept, tol)
-    agreed = _agree(a, t, tol)
-    if agreed is False:
-        return _counterexample(a, t, tol)
-    return settle(exact(a.expr, t.expr, tol, budget) if t.expr is not None else None, agreed)
+    return _formula(a, t, _agree(a, t, tol), tol, budget)
+
+
+def right_against(a: Entry, targets: Sequence[Target], accept: str, tol: Tolerance,
+                  budget: Budget) -> list[bool | None]:
+    """``[check_entry(a, t, ...).ok for t in targets]``, a formula's random points compared with
+    every target's at once (for comparing one answer with many others)."""
+    usable = [t.points is not None for t in targets]
+    if not (a.is_formula and accept != "number" and a.points is not None and any(usable)):
+        return [check_entry(a, t, accept, tol, budget).ok for t in targets]
+    from .numeric import agree_rows
+    rows = iter(agree_rows(a.points, [t.points for t, u in zip(targets, usable) if u], tol))
+    agreed = [next(rows) if u else None for u in usable]
+    return [False if ag is False else _formula(a, t, ag, tol, budget).ok for t, ag in zip(targets, agreed)]
 
 
 def check_expected(key: sympy.Expr, t: Target, tol: Tolerance, budget: Budget,

@@ -28,7 +28,7 @@ from ..model.problem import Tolerance
 from .entries import Entry
 from .points import Points
 
-__all__ = ["Unsupported", "Values", "evaluate", "agree", "matrix_values", "step_values", "entry", "MIN_POINTS"]
+__all__ = ["Unsupported", "Values", "evaluate", "agree", "agree_rows", "matrix_values", "step_values", "entry", "MIN_POINTS"]
 
 MIN_POINTS = 5   # finite points needed before the numbers may decide
 
@@ -129,9 +129,30 @@ def agree(a: np.ndarray, b: np.ndarray, tol: Tolerance) -> bool | None:
         return None
     a, b = a[finite], b[finite]
     scale = math.sqrt(float(np.mean(np.abs(b) ** 2)))
-    bound = np.maximum(tol.relative * np.maximum(np.abs(a), np.abs(b)),
-                       max(tol.relative * scale, tol.absolute))
-    return bool(np.all(np.abs(a - b) <= bound))
+    return bool(np.all(_within(a, b, scale, tol)))
+
+
+def _within(a: np.ndarray, b: np.ndarray, scale, tol: Tolerance) -> np.ndarray:
+    """Point by point, the rule of :func:`agree` (``scale``: the root mean square of ``|b|``)."""
+    floor = np.maximum(tol.relative * scale, tol.absolute)
+    return np.abs(a - b) <= np.maximum(tol.relative * np.maximum(np.abs(a), np.abs(b)), floor)
+
+
+def agree_rows(a: np.ndarray, rows, tol: Tolerance) -> list[bool | None]:
+    """:func:`agree` of ``a`` (N points) with each of ``rows`` (arrays of N points) at once.
+
+    >>> agree_rows(np.array([1.0, 2, 3, 4, 5]), [np.array([1.0005, 2, 3, 4, 5]), np.array([1.1, 2, 3, 4, 5])],
+    ...            Tolerance(1e-3))
+    [True, False]
+    """
+    b = np.stack(rows)
+    finite = np.isfinite(a) & np.isfinite(b)
+    counts = finite.sum(axis=1)
+    with np.errstate(all="ignore"):
+        squares = np.where(finite, np.abs(b) ** 2, 0.0).sum(axis=1)
+        scale = np.sqrt(squares / np.maximum(counts, 1))[:, None]
+        ok = np.where(finite, _within(a, b, scale, tol), True).all(axis=1)
+    return [None if n < MIN_POINTS else bool(k) for n, k in zip(counts, ok)]
 
 
 @dataclass(frozen=True)
