@@ -14,8 +14,11 @@ from __future__ import annotations
 import hashlib
 import re
 
+from functools import lru_cache
+
 from ..checking.verdicts import HOW
-from ..present.escape import code_span, markdown_text
+from ..present.escape import code_span
+from ..present.escape import markdown_text as _markdown_text
 from .results import CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
 
@@ -25,6 +28,10 @@ VERDICTS = {
     "missing": "no answer", "review": "left for a person to check",
 }
 MAX_NAME = 100      # characters of a feedback file name made from a submission's file name
+
+# The sheet's and the derivation's texts (titles, labels, expected values, verdicts) recur in every
+# student's feedback: escaped once each (a pure function, so the memo cannot go stale).
+markdown_text = lru_cache(maxsize=4096)(_markdown_text)
 
 
 def code(text: str) -> str:

@@ -8,7 +8,8 @@ exactly one of these on its way out:
 * :func:`markdown_text` -- running Markdown text, also safe where the Markdown becomes HTML;
 * :func:`code_span` -- a Markdown code span, also inside a table cell;
 * :func:`csv_cell` -- a cell of a CSV file that a spreadsheet may open;
-* :func:`xml_text` -- text content of an XML/SVG element.
+* :func:`xml_text` -- text content of an XML/SVG element;
+* :func:`plot_text` -- a label of a matplotlib picture.
 
 All of them first make control characters visible (:func:`visible`): every character
 Python does not call printable -- C0 and C1 controls with ESC and CSI, DEL, bidirectional
@@ -29,7 +30,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["visible", "terminal_text", "markdown_text", "code_span", "csv_cell", "xml_text"]
+__all__ = ["visible", "terminal_text", "markdown_text", "code_span", "csv_cell", "xml_text", "plot_text"]
 
 _NAMED = {"\n": "\\n", "\t": "\\t", "\r": "\\r"}
 
@@ -59,7 +60,7 @@ def terminal_text(text: str) -> str:
 # Markdown: HTML's three, and the ASCII punctuation that can start markup inline --
 # emphasis, code, links and images, tables, strikethrough, headings, maths, autolinks
 # (``https://``, ``www.``, ``a@b.c``; escaping ``:``, ``.`` after ``www`` and ``@`` breaks them).
-_ENTITIES = {"&": "&amp;", "<": "&lt;", ">": "&gt;"}
+_ENTITIES = str.maketrans({"&": "&amp;", "<": "&lt;", ">": "&gt;"})
 _MARKDOWN_RE = re.compile(r"[\\`*_\[\]|~#!$:@{}]|(?<=www)\.", re.IGNORECASE)
 
 
@@ -69,8 +70,7 @@ def markdown_text(text: str) -> str:
     One line: a line break becomes ``\\n``, so the text cannot end a table row or start a block.
     """
     text = visible(text)
-    text = "".join(_ENTITIES.get(c, c) for c in text)
-    return _MARKDOWN_RE.sub(lambda m: "\\" + m.group(), text)
+    return _MARKDOWN_RE.sub(r"\\\g<0>", text.translate(_ENTITIES))
 
 
 def code_span(text: str) -> str:
@@ -110,3 +110,13 @@ def xml_text(text: str) -> str:
     """Text content of an XML or SVG element (and a double-quoted attribute)."""
     text = visible(text)
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
+
+
+def plot_text(text: str) -> str:
+    r"""A label for matplotlib: control characters visible, and every ``$`` escaped, so that no
+    part of it is read as mathematics (matplotlib's mathtext) -- it shows as written.
+
+    >>> plot_text("Costs $5 and $6\x07")
+    'Costs \\$5 and \\$6\\x07'
+    """
+    return visible(text).replace("$", r"\$")
