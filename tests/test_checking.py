@@ -200,3 +200,21 @@ def arm():
     a1 = sympy.Symbol("a1")
     robot = Robot.from_rows("rp", "standard", [DHRow("revolute", t1, 0, a1, 0), DHRow("prismatic", 0, d2, 0, 0)])
     return Problem("t", "t.yaml", robot, "statics", symbols=(sympy.Symbol("F1"),))
+
+
+@settings(max_examples=60, deadline=None, database=None)
+@given(formulas, st.lists(st.tuples(st.sampled_from(["same", "rounded", "other", "number", "unknown"]), formulas),
+                          min_size=1, max_size=6), st.sampled_from(["formula", "number", "either"]))
+def test_one_entry_against_many_targets_gives_each_targets_own_verdict(e, targets, accept):
+    """right_against is check_entry against each target, however the targets differ."""
+    from kinsolve.checking.entries import right_against
+
+    def target(how, other):
+        expr = {"same": e, "rounded": e * 1.0001, "other": other, "number": sympy.Integer(3), "unknown": e}[how]
+        values = entry(expr, POINTS_HERE)
+        points = None if how == "unknown" else values.points
+        return Target(points, values.config, bool(expr.free_symbols))
+    answer = entry(e, POINTS_HERE)
+    made = [target(how, other) for how, other in targets]
+    assert right_against(answer, made, accept, TOL, Budget(enabled=False)) == \
+        [check_entry(answer, t, accept, TOL, Budget(enabled=False)).ok for t in made]

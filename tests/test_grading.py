@@ -21,7 +21,7 @@ from typer.testing import CliRunner
 from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
 from kinsolve.io.expressions import parse_expression
-from kinsolve.grading.export import grades_csv
+from kinsolve.grading.export import gradebook, grades_csv
 from kinsolve.grading.grade import grade_submission
 from kinsolve.grading.key import prepare
 from kinsolve.grading.results import CourseResult
@@ -204,6 +204,50 @@ def test_follow_through_can_be_switched_off(tmp_path):
     assert (n2.status, n2.points) == ("partial", F(2, 3))     # only x, which does not depend on 3n3z
 
 
+def _bob_items(tmp_path, sheet_text: str) -> dict:
+    r = _grade_with_sheet(tmp_path, sheet_text, (EXAMPLES / "bob.yaml").read_text())
+    return {i.item: i for i in r.items}
+
+
+def test_follow_through_earns_the_share_the_sheet_gives(tmp_path):
+    """Bob's 2n2: x right as given, y and z follow from his 3n3; tau: tau_4 = 8 right, tau_1..3 follow."""
+    got = _bob_items(tmp_path, SHEET.read_text().replace(
+        "n_2: {points: 2, accept: formula}", "n_2: {points: 2, accept: formula, follow_through: 0.5}"))
+    assert (got["n_2"].status, got["n_2"].points) == ("follow_through", 2 * (1 + F(1, 2) + F(1, 2)) / 3)
+    assert "follow-through earns 50 % of the credit" in got["n_2"].detail
+    assert got["tau"].points == 2                 # other items keep the default: full credit
+    # a sheet-wide share, and an item that overrides it
+    text = SHEET.read_text().replace("tolerance: {relative", "follow_through: 1/4\ntolerance: {relative", 1)
+    text = text.replace("tau: {points: 2, accept: formula}", "tau: {points: 2, accept: formula, follow_through: true}")
+    got = _bob_items(tmp_path, text)
+    assert got["n_2"].points == 2 * (1 + F(1, 4) + F(1, 4)) / 3
+    assert got["tau"].points == 2
+    assert got["tau_value"].points == 2 * (1 + 3 * F(1, 4)) / 4      # tau_4 = 8 is right as given
+    assert got["n_3"].points == F(2, 3)          # wrong as given and nothing before it to follow from
+
+
+def test_follow_through_share_of_a_problem_and_all_or_nothing(tmp_path):
+    text = SHEET.read_text().replace("    file: ../problems/p01.yaml\n", "    file: ../problems/p01.yaml\n"
+                                     "    follow_through: 0.5\n")
+    text = text.replace("n_1: {points: 2, accept: formula}", "n_1: {points: 2, accept: formula, partial: false}")
+    got = _bob_items(tmp_path, text)
+    assert got["n_1"].points == 1                  # every entry right or following: all of it, at half
+    assert got["n_2"].points == 2 * (1 + F(1, 2) + F(1, 2)) / 3
+    zero = _bob_items(tmp_path, SHEET.read_text().replace("n_2: {points: 2, accept: formula}",
+                                                          "n_2: {points: 2, accept: formula, follow_through: 0}"))
+    assert (zero["n_2"].status, zero["n_2"].points) == ("partial", F(2, 3))     # 0 is the same as false
+
+
+@pytest.mark.parametrize("value, message", [("1.5", "follow_through must be true, false or a number in [0, 1], got a number 1.5"),
+                                            ("half", "follow_through must be true, false or a number in [0, 1], got the text 'half'")])
+def test_a_follow_through_share_outside_0_to_1_is_refused(tmp_path, value, message):
+    text = SHEET.read_text().replace("n_2: {points: 2, accept: formula}",
+                                     f"n_2: {{points: 2, accept: formula, follow_through: {value}}}")
+    with pytest.raises(InputError) as info:
+        load_sheet(_sheet_file(tmp_path, text))
+    assert message in info.value.message() and "sheet.yaml" in info.value.message()
+
+
 def _sheet_file(tmp_path, sheet_text: str):
     """A sheet next to copies of the bundled problems and robots."""
     (tmp_path / "sheets").mkdir(exist_ok=True)
@@ -273,19 +317,63 @@ def test_moodle_csv_headers_and_rows():
     assert [r[0] for r in rows[1:]] == ["alice", "bob", "carol", "dave", "erin", "mallory"]
 
 
-def test_canvas_csv_headers_points_possible_and_ids(tmp_path):
+CANVAS_STUDENT_HEADERS = ["Student", "ID", "SIS User ID", "SIS Login ID", "Section"]   # DESIGN.md, section 4
+
+
+def test_canvas_csv_headers_points_possible_ids_and_no_total_by_default(tmp_path):
     rows = _rows(grades_csv(key().sheet, course(), "canvas"))
-    assert rows[0] == ["Student", "ID", "SIS User ID", "SIS Login ID", "Section",
-                       "Sheet 03 p1", "Sheet 03 p2", "Sheet 03 total"]
-    assert rows[1] == ["Points Possible", "", "", "", "", "16", "6", "22"]
-    assert rows[2] == ["Alice Adams", "", "alice", "", "", "16", "6", "22"]
+    # Canvas computes its own totals: by default no total column (it would become a new assignment)
+    assert rows[0] == CANVAS_STUDENT_HEADERS + ["Sheet 03 p1", "Sheet 03 p2"]
+    assert rows[1] == ["Points Possible", "", "", "", "", "16", "6"]
+    # ID is Canvas's user id, from the submission's lms_id (alice, bob and carol give one); the student
+    # id goes to SIS User ID
+    assert rows[2] == ["Alice Adams", "52017", "alice", "", "", "16", "6"]
+    assert rows[3] == ["Bob Brown", "52018", "bob", "", "", "15.67", "5.67"]
+    assert rows[5] == ["Dave Diaz", "", "dave", "", "", "8.5", "0"]
     sheet = SHEET.read_text().replace("    file: ../problems/p01.yaml\n",
                                       "    file: ../problems/p01.yaml\n    canvas_id: 4711\n    column: Statics\n")
-    sheet += "export: {canvas_identifier: SIS Login ID, canvas_total_id: 99, total_column: Sheet 3}\n"
+    sheet += "export: {canvas_identifier: SIS Login ID, canvas_total_id: 99, total_column: Sheet 3, total: true}\n"
     loaded = load_sheet(_sheet_file(tmp_path, sheet))
     rows = _rows(grades_csv(loaded, course(), "canvas"))
     assert rows[0][5:] == ["Statics (4711)", "Sheet 03 p2", "Sheet 3 (99)"]
-    assert rows[2][:5] == ["Alice Adams", "", "", "alice", ""]
+    assert rows[1][5:] == ["16", "6", "22"]
+    assert rows[2][:5] == ["Alice Adams", "52017", "", "alice", ""]
+
+
+def test_canvas_ids_can_be_the_student_ids_and_a_shared_lms_id_is_left_out(tmp_path):
+    sheet = load_sheet(_sheet_file(tmp_path, SHEET.read_text() + "export: {canvas_identifier: ID}\n"))
+    rows = _rows(grades_csv(sheet, course(), "canvas"))
+    assert rows[2][:5] == ["Alice Adams", "alice", "", "", ""]
+    twice = [grade_submission(key(), parse_submission(f"student: {s}\nlms_id: 7\nanswers: {{}}\n", f"{s}.yaml"))
+             for s in ("u1", "u2")] + [grade_submission(key(), parse_submission("student: u3\nanswers: {}\n", "u3.yaml"))]
+    shared = CourseResult(tuple(twice))
+    book = gradebook(key().sheet, shared, "canvas")
+    assert [r.student for r in book.rows] == ["u3"]
+    assert "lms_id '7' is given by 2 students" in book.left_out["u1.yaml"]
+    summary = outputs(key(), shared, "canvas")["summary.md"]
+    assert "`u1.yaml` | `u1` | `lms_id '7' is given by 2 students" in summary
+
+
+def test_moodle_can_key_on_username_or_email(tmp_path):
+    def export(identifier):
+        text = SHEET.read_text() + f"export: {{moodle_identifier: {identifier}}}\n"
+        return load_sheet(_sheet_file(tmp_path, text))
+    rows = _rows(grades_csv(export("Username"), course(), "moodle"))
+    assert rows[0] == ["Username", "Email address", "Sheet 03 p1", "Sheet 03 p2", "Sheet 03 total"]
+    assert [r[0] for r in rows[1:]] == ["alice", "bob", "carol", "dave", "erin", "mallory"]
+    by_email = export("Email address")
+    rows = _rows(grades_csv(by_email, course(), "moodle"))
+    assert rows[0][:2] == ["ID number", "Email address"]
+    assert [r[1] for r in rows[1:]] == ["alice@example.org", "bob@example.org", "carol@example.org"]
+    left = gradebook(by_email, course(), "moodle").left_out
+    assert set(left) == {"dave.yaml", "erin.yaml", "mallory.yaml"}
+    assert "no email address" in left["dave.yaml"]
+    same = [grade_submission(key(), parse_submission(f"student: {s}\nemail: A@x.org\nanswers: {{}}\n", f"{s}.yaml"))
+            for s in ("v1", "v2")]
+    assert gradebook(by_email, CourseResult(tuple(same)), "moodle").rows == ()     # one address, two students
+    with pytest.raises(InputError) as info:
+        export("Matrikel")
+    assert "expected one of ID number, Username, Email address" in info.value.message()
 
 
 def test_names_that_would_start_a_spreadsheet_formula_are_defused():
@@ -310,17 +398,16 @@ def test_outputs_are_identical_on_a_rerun_and_stale_feedback_is_removed(tmp_path
 
 
 def test_feedback_names_the_first_wrong_step_and_escapes_student_text():
-    files = outputs(key().sheet, course(), "moodle")
+    files = outputs(key(), course(), "moodle")
     bob = files["feedback/bob.md"]
     assert "**First wrong step** in p1: ³n₃ (`n_3`)" in bob and "correct: (7·c4, 7·s4, 6·√2·c4 + 8)" in bob
     assert "follows from your ³n₃" in bob
     frank = files["feedback/frank.md"]
     assert "2 files claim this student id" in frank
     summary = files["summary.md"]
-    assert "| p1 | `n_2` | 2 | 2 | 1 |" in summary and "frank" in summary and "README.txt" in summary
-    assert files["score_distribution.svg"].startswith("<svg")
+    assert "frank" in summary and "README.txt" in summary
     r = grade_submission(key(), parse_submission('student: z2\nanswers: {p1: {f_3: "<script>|x`"}}\n', "z.yaml"))
-    md = outputs(key().sheet, CourseResult((r,)), "moodle")["feedback/z2.md"]
+    md = outputs(key(), CourseResult((r,)), "moodle")["feedback/z2.md"]
     assert "`` <script>\\|x` ``" in md
 
 

@@ -8,7 +8,7 @@ The run must write the gradebook and the summary, give every good student the po
 clean run of the same answers gives, let nothing of the markup, the escapes or a
 spreadsheet formula through to any output or the terminal -- judged by rendering the
 Markdown with markdown-it (CommonMark and tables) and reading the HTML, the CSV with a CSV
-reader, the SVG with an XML parser -- and finish well within its budget.
+reader, the SVG with an XML parser (nothing in it that runs or loads) -- and finish well within its budget.
 """
 from __future__ import annotations
 
@@ -171,6 +171,20 @@ def assert_safe_markdown(name: str, text: str) -> None:
             assert set(attrs) <= {"style"} and all(v.startswith("text-align") for v in attrs.values()), (name, attrs)
 
 
+def assert_inert_svg(name: str, text: str) -> None:
+    """An SVG that runs nothing and loads nothing: no script, foreign content, link or image, no event
+    attribute, and references only to its own elements (``#id``)."""
+    for element in ET.fromstring(text).iter():
+        tag = element.tag.split("}")[-1]
+        assert tag not in {"script", "foreignObject", "a", "image", "iframe"}, (name, tag)
+        for attribute, value in element.attrib.items():
+            local = attribute.split("}")[-1]
+            assert not local.lower().startswith("on"), (name, tag, attribute)
+            if local == "href":
+                assert value.startswith("#"), (name, tag, value)
+            assert "javascript:" not in value.lower() and "url(http" not in value.lower(), (name, tag, value)
+
+
 CODE_SPAN_RE = re.compile(r"(?<!`)(`+)(?!`)(.*?)(?<!`)\1(?!`)")   # CommonMark: n backticks to the next n
 
 
@@ -240,8 +254,10 @@ def test_the_gradebook_and_summary_are_written_and_every_good_student_keeps_the_
             continue
         assert by_id.get(student) == points, student
     summary = (out / "summary.md").read_text(encoding="utf-8")
-    assert "students exported to grades.csv" in summary
+    assert "students in grades.csv" in summary
     assert (out / "score_distribution.svg").is_file()
+    assert (out / "score_distribution.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    assert (out / "summary.csv").is_file()
 
 
 def test_the_course_finishes_within_its_budget(hostile_run):
@@ -254,6 +270,8 @@ def test_no_markup_escape_or_formula_reaches_any_output_or_the_terminal(hostile_
     assert len(files) > GOOD
     for path in files:
         name = path.relative_to(out).as_posix()
+        if path.suffix == ".png":               # drawn from the scores and the sheet's title only
+            continue
         text = path.read_text(encoding="utf-8")
         if path.suffix == ".md":
             assert_printable(name, text)
@@ -266,7 +284,7 @@ def test_no_markup_escape_or_formula_reaches_any_output_or_the_terminal(hostile_
             assert_no_formula(name, text)
         elif path.suffix == ".svg":
             assert_printable(name, text)
-            assert {e.tag.split("}")[1] for e in ET.fromstring(text).iter()} <= {"svg", "text", "line", "rect"}
+            assert_inert_svg(name, text)
     terminal = proc.stdout.decode() + proc.stderr.decode()
     assert_printable("terminal", terminal)
     for bad in ESCAPES:

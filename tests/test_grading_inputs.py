@@ -167,6 +167,26 @@ def test_json_ids_keep_their_text_too():
     assert "is not allowed" in parse_submission('{"student": -1.5, "answers": {}}', "x.json").error
 
 
+@pytest.mark.parametrize("written, lms_id", [("52017", "52017"), ("0123", "0123"), ('"0042"', "0042"),
+                                             ("~", ""), ("1" * 20, "1" * 20)])
+def test_a_platform_user_id_is_digits_as_written(written, lms_id):
+    s = parse_submission(f"student: x\nlms_id: {written}\nanswers: {{}}\n", "x.yaml")
+    assert (s.lms_id, s.notes, s.error) == (lms_id, (), None)
+
+
+def test_a_platform_user_id_in_json_keeps_its_text():
+    assert parse_submission('{"student": "x", "lms_id": 52017, "answers": {}}', "x.json").lms_id == "52017"
+    assert parse_submission('{"student": "x", "lms_id": "0042", "answers": {}}', "x.json").lms_id == "0042"
+    assert parse_submission('{"student": "x", "lms_id": 1e3, "answers": {}}', "x.json").lms_id == ""
+
+
+@pytest.mark.parametrize("written", ["abc", "12a", "-5", "1" * 21, "[1]", "1.5", '"=1+1"'])
+def test_anything_else_as_a_platform_user_id_is_ignored_with_a_note(written):
+    s = parse_submission(f"student: x\nlms_id: {written}\nanswers: {{}}\n", "x.yaml")
+    assert s.error is None and s.lms_id == ""
+    assert [n.kind for n in s.notes] == ["field 'lms_id'"] and "lms_id' ignored" in s.notes[0]
+
+
 def test_ids_that_differ_only_in_case_are_one_student_and_none_is_exported():
     results = tuple(grade_submission(key(), parse_submission(f"student: {s}\nanswers: {{}}\n", f"{n}.yaml"))
                     for s, n in (("Carol", "a"), ("carol", "b"), ("dave", "c")))

@@ -2,6 +2,7 @@
 student: alice
 name: Alice Adams
 email: alice@example.org
+lms_id: 52017                # Canvas's user id: grades.csv for Canvas puts it in the ID column
 answers:
   p1:
     f_3: [-6*s4, 6*c4, 0]

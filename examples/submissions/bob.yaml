@@ -3,6 +3,7 @@
 student: bob
 name: Bob Brown
 email: bob@example.org
+lms_id: 52018
 answers:
   p1:
     f_3: [-6*s4, 6*c4, 0]

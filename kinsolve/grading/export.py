@@ -1,43 +1,117 @@
 """``grades.csv`` in the shape a learning platform imports.
 
-* **Moodle** (Grades → Import → CSV file) imports the shape it exports: a column
-  that identifies the student -- ``ID number`` (here the submission's
-  ``student``) or ``Email address`` -- and one column per grade item.  On import
-  choose *Map from* ``ID number``, *Map to* "useridnumber" (or the email pair),
-  and map each grade column to its grade item.
-* **Canvas** (Grades → Import) needs ``Student``, ``ID``, ``SIS User ID``,
-  ``SIS Login ID``, ``Section`` in that order, then one column per assignment
-  named ``Title (id)`` (``Title`` alone makes Canvas offer a new assignment), and
-  takes an optional second row ``Points Possible``.  The submission's ``student``
-  goes into the identifier column the sheet names (default ``SIS User ID``).
+* **Moodle** (Grades → Import → CSV file) imports the shape it exports: a column that
+  identifies the student, then one column per grade item.  The sheet's
+  ``export.moodle_identifier`` says which: ``ID number`` (the submission's ``student``;
+  the default), ``Username`` (the ``student`` is the login name) or ``Email address`` (the
+  submission's ``email``).  The header is ``ID number,Email address,...`` for the first and
+  the last, ``Username,Email address,...`` for the second; on import *Map from* that
+  column to "useridnumber", "username" or "useremail".
+* **Canvas** (Grades → Import) reads ``Student``, ``ID``, then optionally ``SIS User ID``
+  and ``SIS Login ID`` (both, in that order), then ``Section``, then one column per
+  assignment named ``Title (id)`` (``Title`` alone makes Canvas offer a new assignment),
+  and an optional second row ``Points Possible``.  It finds a row's student by ``ID``
+  first (Canvas's own user id), then by the SIS columns, then by the name.  So ``ID``
+  holds the submission's ``lms_id`` (Canvas's user id, digits) -- never another id, which
+  Canvas would take for a user id -- and the ``student`` goes into the column the sheet's
+  ``export.canvas_identifier`` names (``SIS User ID`` by default; ``ID`` when the ids are
+  Canvas's own).  Canvas computes its own totals, so the total column is written only when
+  the sheet asks (``export.total: true``); Moodle's gradebook file has it unless
+  ``export.total: false``.
 
-Rows are sorted by student id; points have at most two decimals, with a point.  Every
-text cell goes through :func:`kinsolve.present.escape.csv_cell`: a cell (or a piece of one after a
-``,`` or ``;``) that would start a spreadsheet formula gets a leading apostrophe, and
-control characters are written as visible escapes.
+A row is written for each exported submission (:meth:`CourseResult.exported`) whose key --
+the column the platform matches on -- is there and no other row has: a submission without
+an email address when Moodle matches on email, or two rows with one email address or one
+``lms_id``, are left out, and the summary lists them.  Rows are sorted by student id;
+points have at most two decimals, with a point.  Every text cell goes through
+:func:`kinsolve.present.escape.csv_cell`: a cell (or a piece of one after a ``,`` or ``;``)
+that would start a spreadsheet formula gets a leading apostrophe, and control characters
+are written as visible escapes.
 """
 from __future__ import annotations
 
 import csv
 import io
+from dataclasses import dataclass
 
 from ..present.escape import csv_cell
 from .results import CourseResult, SubmissionResult, rounded
 from .sheet import Sheet
+from .submission import quoted
 
 LMS = ("moodle", "canvas")
 CANVAS_STUDENT_COLUMNS = ("Student", "ID", "SIS User ID", "SIS Login ID", "Section")
 
 
+@dataclass(frozen=True)
+class Gradebook:
+    """The rows of ``grades.csv`` and the exported submissions left out of it (file -> why)."""
+
+    rows: tuple[SubmissionResult, ...]
+    left_out: dict[str, str]
+
+
+def _key(sheet: Sheet, lms: str, r: SubmissionResult) -> tuple[str, str] | None:
+    """(what the platform matches the row on, its value) where that is not the student id itself."""
+    if lms == "moodle" and sheet.export.moodle_identifier == "Email address":
+        return ("email address", r.email.casefold())
+    if lms == "canvas" and sheet.export.canvas_identifier != "ID" and r.lms_id:
+        return ("lms_id", r.lms_id)
+    return None
+
+
+def gradebook(sheet: Sheet, course: CourseResult, lms: str) -> Gradebook:
+    """The exported submissions that can be matched in ``lms``'s gradebook, and those that cannot."""
+    exported = course.exported()
+    keys = {r.file: _key(sheet, lms, r) for r in exported}
+    claims: dict[tuple[str, str], int] = {}
+    for key in keys.values():
+        if key is not None:
+            claims[key] = claims.get(key, 0) + 1
+    rows, left_out = [], {}
+    for r in exported:
+        key = keys[r.file]
+        if key is not None and not key[1]:
+            left_out[r.file] = f"no {key[0]}, which the gradebook file is matched on: not in grades.csv"
+        elif key is not None and claims[key] > 1:
+            left_out[r.file] = (f"{key[0]} {quoted(key[1])} is given by {claims[key]} students: none of them is in "
+                                "grades.csv")
+        else:
+            rows.append(r)
+    return Gradebook(tuple(rows), left_out)
+
+
 def _grade_columns(sheet: Sheet, lms: str) -> list[str]:
     def name(title: str, ident: int | None) -> str:
         return f"{title} ({ident})" if lms == "canvas" and ident is not None else title
-    return [csv_cell(name(p.column, p.canvas_id)) for p in sheet.problems] + \
-        [csv_cell(name(sheet.export.total_column, sheet.export.canvas_total_id))]
+    columns = [name(p.column, p.canvas_id) for p in sheet.problems]
+    if sheet.export.has_total(lms):
+        columns.append(name(sheet.export.total_column, sheet.export.canvas_total_id))
+    return [csv_cell(c) for c in columns]
 
 
-def _grades(sheet: Sheet, r: SubmissionResult) -> list[str]:
-    return [rounded(r.problem_points(p.id)) for p in sheet.problems] + [rounded(r.total)]
+def _grades(sheet: Sheet, lms: str, r: SubmissionResult) -> list[str]:
+    return [rounded(r.problem_points(p.id)) for p in sheet.problems] + \
+        ([rounded(r.total)] if sheet.export.has_total(lms) else [])
+
+
+def _moodle(sheet: Sheet, rows, writer) -> None:
+    identifier = "Username" if sheet.export.moodle_identifier == "Username" else "ID number"
+    writer.writerow([identifier, "Email address", *_grade_columns(sheet, "moodle")])
+    for r in rows:
+        writer.writerow([csv_cell(r.student), csv_cell(r.email), *_grades(sheet, "moodle", r)])
+
+
+def _canvas(sheet: Sheet, rows, writer) -> None:
+    identifier = CANVAS_STUDENT_COLUMNS.index(sheet.export.canvas_identifier)
+    writer.writerow([*CANVAS_STUDENT_COLUMNS, *_grade_columns(sheet, "canvas")])
+    possible = [rounded(p.points) for p in sheet.problems] + \
+        ([rounded(sheet.points)] if sheet.export.has_total("canvas") else [])
+    writer.writerow(["Points Possible", "", "", "", "", *possible])
+    for r in rows:
+        student = [csv_cell(r.name or r.student), csv_cell(r.lms_id), "", "", ""]
+        student[identifier] = csv_cell(r.student)
+        writer.writerow([*student, *_grades(sheet, "canvas", r)])
 
 
 def grades_csv(sheet: Sheet, course: CourseResult, lms: str = "moodle") -> str:
@@ -46,20 +120,6 @@ def grades_csv(sheet: Sheet, course: CourseResult, lms: str = "moodle") -> str:
         raise ValueError(f"lms must be one of {LMS}")
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\r\n")
-    columns = _grade_columns(sheet, lms)
-    rows = course.exported()
-    if lms == "moodle":
-        writer.writerow(["ID number", "Email address", *columns])
-        for r in rows:
-            writer.writerow([csv_cell(r.student), csv_cell(r.email), *_grades(sheet, r)])
-        return out.getvalue()
-    identifier = CANVAS_STUDENT_COLUMNS.index(sheet.export.canvas_identifier)
-    writer.writerow([*CANVAS_STUDENT_COLUMNS, *columns])
-    possible = [rounded(p.points) for p in sheet.problems] + [rounded(sheet.points)]
-    writer.writerow(["Points Possible", "", "", "", "", *possible])
-    for r in rows:
-        student = ["", "", "", "", ""]
-        student[0] = csv_cell(r.name or r.student)
-        student[identifier] = csv_cell(r.student)
-        writer.writerow([*student, *_grades(sheet, r)])
+    rows = gradebook(sheet, course, lms).rows
+    (_moodle if lms == "moodle" else _canvas)(sheet, rows, writer)
     return out.getvalue()

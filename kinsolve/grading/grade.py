@@ -3,8 +3,10 @@
 Rules (``docs/grading.md``): an item of *n* entries earns ``points · k/n`` for *k*
 right entries (``partial: false``: all or nothing).  An item that is not fully
 right directly, and whose quantity is a propagation step, is recomputed from the
-student's own earlier answers (:mod:`.followthrough`); when that gives more, the
-item earns it as follow-through credit.  Unknown problems and items are noted and
+student's own earlier answers (:mod:`.followthrough`); an entry that matches the
+recomputed value earns the item's ``follow_through`` share of its credit (1 unless the
+sheet says otherwise).  An answer that is read but not right as given keeps, per entry,
+what the checking core knows of the wrong entries (for the summary's wrong answers).  Unknown problems and items are noted and
 ignored; an answer that cannot be parsed earns nothing and says why.
 """
 from __future__ import annotations
@@ -22,7 +24,7 @@ from ..checking.numeric import Values, entry
 from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
 from .followthrough import apply
 from .key import AnswerKey, ProblemKey, Reference
-from .results import ItemResult, SubmissionResult
+from .results import ItemResult, SubmissionResult, WrongEntry, rounded
 from .submission import Submission, names_note
 
 MAX_ENTRIES = 100
@@ -62,7 +64,7 @@ def _layout(raw: Any) -> list[list[Any]]:
     return rows
 
 
-def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
+def parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
     """An entry parsed and evaluated (cached: many students write the same text, and one file
     may repeat a long formula in every entry; long texts have a small memo of their own)."""
     long = isinstance(value, str) and len(value) > MAX_MEMO_TEXT
@@ -82,8 +84,8 @@ def _parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
     return found
 
 
-def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
-    """The student's value as rows of entries of the reference's shape (else ``_Invalid``)."""
+def _rows(ref: Reference, raw: Any) -> list[list[Any]]:
+    """The student's plain value as rows of the reference's shape (a row list counts as the column)."""
     rows = _layout(raw)
     shape = (len(rows), len(rows[0]))
     if shape == (1, ref.shape[0]) and ref.shape[1] == 1 and shape != ref.shape:
@@ -92,12 +94,19 @@ def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
     wrong = shape_error(shape, ref.shape)
     if wrong:
         raise _Invalid(wrong, Reason.SHAPE.value)
+    return rows
+
+
+def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
+    """The student's value as rows of entries of the reference's shape (else ``_Invalid``)."""
+    rows = _rows(ref, raw)
+    shape = (len(rows), len(rows[0]))
     entries = []
     for i, row in enumerate(rows):
         out = []
         for j, value in enumerate(row):
             try:
-                out.append(_parsed_entry(pk, value))
+                out.append(parsed_entry(pk, value))
             except ExpressionError as exc:
                 name = ref.entries[i * shape[1] + j]
                 raise _Invalid((f"{name}: " if name else "") + exc.what, exc.reason) from None
@@ -129,10 +138,16 @@ def _verdicts(entries, targets: Values, ref: Reference, budget: Budget, exact: b
 
 
 def _score(ref: Reference, verdicts: list[Verdict]) -> Fraction:
-    right = sum(1 for v in verdicts if v.ok)
+    """Credit per entry: 1 when right, the item's follow-through share when it follows from the
+    student's own values, else 0; partial credit is their mean, all or nothing their least."""
+    followed = sum(1 for v in verdicts if v.ok and v.reason is Reason.FOLLOW_THROUGH)
+    right = sum(1 for v in verdicts if v.ok) - followed
+    share = ref.item.follow_through if followed else 1
     if not ref.item.partial:
-        return ref.item.points if right == len(verdicts) else Fraction(0)
-    return ref.item.points * Fraction(right, len(verdicts))
+        return ref.item.points * share if right + followed == len(verdicts) else Fraction(0)
+    if not followed:
+        return ref.item.points * Fraction(right, len(verdicts))
+    return ref.item.points * (right + share * followed) / len(verdicts)
 
 
 def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
@@ -196,29 +211,42 @@ def expected_text(ref: Reference) -> str:
     return "[" + "; ".join(", ".join(parts[i * cols:(i + 1) * cols]) for i in range(rows)) + "]"
 
 
-def _status(ref: Reference, score: Fraction, verdicts: list[Verdict]) -> str:
+def _status(score: Fraction, verdicts: list[Verdict]) -> str:
     if any(v.ok is None for v in verdicts):
         return "review"
-    if score == ref.item.points:
+    if all(v.ok for v in verdicts):
         return "correct"
     return "partial" if score > 0 else "wrong"
 
 
-def _checked(pk: ProblemKey, ref: Reference, entries, answered: dict, budget: Budget) -> dict:
+def _wrong_entries(ref: Reference, raw: Any, entries, direct: list[Verdict]) -> tuple[WrongEntry | None, ...]:
+    """Per entry of an answer not right as given: None where the entry is right, else the entry."""
+    values = [v for row in _rows(ref, raw) for v in row]
+    flat = [e for row in entries for e in row]
+    return tuple(None if v.ok else WrongEntry.of(value, e) for value, e, v in zip(values, flat, direct))
+
+
+def _share_words(share: Fraction) -> str:
+    return "" if share == 1 else f" (follow-through earns {rounded(100 * share)} % of the credit)"
+
+
+def _checked(pk: ProblemKey, ref: Reference, raw: Any, entries, answered: dict, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
-    verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
+    direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
     follows: tuple = ()
     if ref.item.follow_through and not all(v.ok for v in verdicts):
         mine = {k: v for k, v in answered.items() if k != ref.item.key}
         verdicts, follows = _credit(verdicts, _follow_through(pk, ref, entries, mine, budget))
     score = _score(ref, verdicts)
-    status, detail, code = _status(ref, score, verdicts), _detail(ref, verdicts), _code(verdicts)
+    status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
     if follows:
         labels = {r.item.key: r.step.label.text for r in pk.references.values()}
         status = "follow_through" if status == "correct" else status
         code = Reason.FOLLOW_THROUGH.value
-        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows), detail]))
-    return dict(points=score, status=status, detail=detail, code=code, follows_from=follows)
+        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows)
+                                         + _share_words(ref.item.follow_through), detail]))
+    wrong = _wrong_entries(ref, raw, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
+    return dict(points=score, status=status, detail=detail, code=code, follows_from=follows, wrong=wrong)
 
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
@@ -242,13 +270,14 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                                       detail=parsed[name].detail, code=parsed[name].code, **base))
         else:
             results.append(ItemResult(given=show_value(answers[name]),
-                                      **_checked(pk, ref, parsed[name], answered, budget), **base))
+                                      **_checked(pk, ref, answers[name], parsed[name], answered, budget), **base))
     return results
 
 
 def grade_submission(key: AnswerKey, submission: Submission, budget: Budget | None = None) -> SubmissionResult:
     """Grade one read submission (pure: no files, no printing)."""
-    head = dict(file=submission.file, student=submission.student, name=submission.name, email=submission.email)
+    head = dict(file=submission.file, student=submission.student, name=submission.name, email=submission.email,
+                lms_id=submission.lms_id)
     if submission.error is not None:
         return SubmissionResult(notes=submission.notes, error=submission.error, **head)
     budget = budget or Budget()

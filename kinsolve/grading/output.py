@@ -1,6 +1,6 @@
 """Writing a grading run's files: the whole set replaces the previous one, or nothing does.
 
-A run's outputs (``grades.csv``, ``summary.md``, the picture, ``feedback/``) belong
+A run's outputs (``grades.csv``, ``summary.md``, ``summary.csv``, the pictures, ``feedback/``) belong
 together: new feedback beside an old gradebook would look current and be wrong. So the
 new set is first written in full into ``.kinsolve-staging/`` inside the output folder;
 only then is a marker written there (the set is complete) and the files are moved into
@@ -60,14 +60,14 @@ def _signals_held():
         signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
-def _stage(staging: Path, files: Mapping[str, str]) -> None:
+def _stage(staging: Path, files: Mapping[str, str | bytes]) -> None:
     """The whole new set in the staging folder, then the marker that says it is complete."""
     mode = new_file_mode()
-    for relative, text in sorted(files.items()):
+    for relative, data in sorted(files.items()):
         path = staging / relative
         path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "w", encoding="utf-8", newline="") as out:
-            out.write(text)
+        with open(path, "wb") as out:
+            out.write(data.encode("utf-8") if isinstance(data, str) else data)
         os.chmod(path, mode)
     write_atomic(staging / COMPLETE, "".join(f"{relative}\n" for relative in sorted(files)))
 
@@ -112,8 +112,9 @@ def _clean(folder: Path, owned: str) -> bool:
     return finished
 
 
-def write_outputs(folder: Path, files: Mapping[str, str], owned: str = "feedback") -> bool:
-    """Replace the outputs in ``folder`` by ``files`` (relative path -> text), as one set.
+def write_outputs(folder: Path, files: Mapping[str, str | bytes], owned: str = "feedback") -> bool:
+    """Replace the outputs in ``folder`` by ``files`` (relative path -> text, written as UTF-8, or
+    bytes), as one set.
 
     Returns True when an earlier run had been interrupted while moving its outputs into
     place and this call completed that first.

@@ -9,8 +9,35 @@ from collections import Counter
 from dataclasses import dataclass
 from functools import cached_property
 from fractions import Fraction
+from typing import TYPE_CHECKING, NamedTuple
+
+if TYPE_CHECKING:
+    from ..checking.entries import Entry
 
 STATUSES = ("correct", "follow_through", "partial", "wrong", "invalid", "missing", "review")
+
+
+class WrongEntry(NamedTuple):
+    """One entry of an answer that is not right as given: as written, and as the checking core knows it
+    -- its values at the random points (complex, as bytes: cheap to send from a worker) and at the
+    configuration; the expression is not sent along (see :mod:`.analytics`)."""
+
+    value: int | float | str
+    formula: bool
+    points: bytes | None
+    config: complex | None
+
+    @classmethod
+    def of(cls, value: int | float | str, entry: "Entry") -> "WrongEntry":
+        points = None if entry.points is None else entry.points.tobytes()
+        return cls(value, entry.is_formula, points, entry.config)
+
+    def entry(self, expr=None) -> "Entry":
+        """The checking core's entry (``expr``: its expression, where it is known)."""
+        import numpy as np
+        from ..checking.entries import Entry
+        points = None if self.points is None else np.frombuffer(self.points, dtype=complex)
+        return Entry(expr, self.formula, points, self.config)
 
 
 @dataclass(frozen=True)
@@ -30,6 +57,8 @@ class ItemResult:
                             # kinsolve.checking.verdicts.Reason) or why it could not be read (syntax, too_large ...)
     order: int = 0          # position of the quantity in the derivation
     follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
+    wrong: tuple[WrongEntry | None, ...] = ()  # an answer read but not right as given: per entry, None where
+                                               # that entry is right as given (for the summary's statistics)
 
 
 @dataclass(frozen=True)
@@ -52,6 +81,7 @@ class SubmissionResult:
     student: str | None
     name: str = ""
     email: str = ""
+    lms_id: str = ""
     items: tuple[ItemResult, ...] = ()
     notes: tuple[str, ...] = ()
     error: str | None = None
@@ -127,11 +157,16 @@ class CourseResult:
         return tuple(sorted(keep, key=lambda r: r.student))
 
     def problems(self) -> tuple[SubmissionResult, ...]:
-        """Submissions that need a person's attention: unreadable, duplicate id, notes, review."""
+        """Submissions that need a person: unreadable, duplicate id, an answer left for review.
+        (Notes -- an unknown item ignored, a name field ignored -- are not a reason: see ``noted``.)"""
         return tuple(r for r in self.results if self.attention(r))
 
+    def noted(self) -> tuple[SubmissionResult, ...]:
+        """Submissions with notes (names that were ignored), whether or not they need a person too."""
+        return tuple(r for r in self.results if r.notes)
+
     def attention(self, r: SubmissionResult) -> list[str]:
-        """Why a submission needs a person's attention (empty: it does not)."""
+        """Why a submission needs a person (empty: it does not); its notes are no such reason."""
         why = [r.error] if r.error else []
         claimed = self._claims.get(identity(r.student or ""), ())
         if len(claimed) > 1:
@@ -139,7 +174,7 @@ class CourseResult:
             why.append(f"student id {r.student!r} is claimed by {len(claimed)} files ({files}); none is exported")
         if r.needs_review:
             why.append("an answer could not be checked automatically")
-        return why + list(r.notes)
+        return why
 
     def item_counts(self) -> dict[tuple[str, str], Counter]:
         """(problem, item) -> how many submissions had each status (graded submissions only)."""
@@ -170,7 +205,21 @@ def rounded(points: Fraction) -> str:
     >>> rounded(Fraction(1, 3)), rounded(Fraction(5, 2)), rounded(Fraction(22)), rounded(Fraction(2, 3))
     ('0.33', '2.5', '22', '0.67')
     """
-    n, d = Fraction(points).numerator, Fraction(points).denominator
+    if not isinstance(points, (int, Fraction)):
+        points = Fraction(points)
+    n, d = points.numerator, points.denominator
     hundredths = (200 * n + d) // (2 * d)            # half-way cases round up
     whole, cents = divmod(hundredths, 100)
     return f"{whole}.{cents:02d}".rstrip("0").rstrip(".") if cents else str(whole)
+
+
+def percent(share: Fraction, sign: bool = True) -> str:
+    """A share as a percentage with one decimal (half-way cases round up).
+
+    >>> percent(Fraction(1, 3)), percent(Fraction(1)), percent(Fraction(1, 8), sign=False)
+    ('33.3 %', '100 %', '12.5')
+    """
+    share = Fraction(share)
+    whole, tenth = divmod((2000 * share.numerator + share.denominator) // (2 * share.denominator), 10)
+    number = f"{whole}.{tenth}" if tenth else str(whole)
+    return f"{number} %" if sign else number

@@ -13,27 +13,32 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from ..errors import InputError, KinsolveError
 from ..present.escape import terminal_text
 from ..solvers.timelimit import DEFAULT_SECONDS
-from .export import LMS, grades_csv
+from .analytics import analyse
+from .export import LMS, gradebook, grades_csv
 from .feedback import feedback_files
-from .key import prepare
+from .histogram import score_pictures
+from .key import AnswerKey, prepare
 from .output import write_outputs
 from .results import CourseResult
 from .runner import grade_files
-from .sheet import Sheet, load_sheet
+from .sheet import load_sheet
 from .submission import find_submissions
-from .summary import SVG_NAME, score_svg, summary_markdown
+from .summary import summary_csv, summary_markdown
 from .terminal import course_overview, student_view
 
 
-def outputs(sheet: Sheet, course: CourseResult, lms: str) -> dict[str, str]:
-    """Every file of a run: relative path -> text."""
-    files = {"grades.csv": grades_csv(sheet, course, lms), "summary.md": summary_markdown(sheet, course),
-             SVG_NAME: score_svg(sheet, course)}
+def outputs(key: AnswerKey, course: CourseResult, lms: str) -> dict[str, str | bytes]:
+    """Every file of a run: relative path -> text (or bytes, for the PNG picture)."""
+    sheet, analysis = key.sheet, analyse(key, course)
+    files: dict[str, str | bytes] = {
+        "grades.csv": grades_csv(sheet, course, lms),
+        "summary.md": summary_markdown(sheet, course, analysis, gradebook(sheet, course, lms)),
+        "summary.csv": summary_csv(analysis), **score_pictures(sheet, course)}
     files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course).items()})
     return files
 
@@ -50,7 +55,8 @@ def collect(submissions: Path) -> tuple[list[tuple[Path, str]], list[str]]:
 def _grade(key, files, workers, timeout, console: Console, show_progress: bool):
     if not show_progress:
         return grade_files(key, files, workers=workers, timeout=timeout)
-    columns = (TextColumn("grading"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    columns = (TextColumn("grading"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TextColumn("eta"),
+               TimeRemainingColumn())
     with Progress(*columns, console=console, auto_refresh=False, transient=True) as progress:
         task = progress.add_task("grading", total=len(files))
 
@@ -94,7 +100,7 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
             results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
             if out is not None:
-                finished_earlier = write_outputs(out, outputs(sheet, course, lms))
+                finished_earlier = write_outputs(out, outputs(key, course, lms))
     except KinsolveError as exc:
         errors.print(f"error: {terminal_text(exc.message())}", markup=False)
         return exc.exit_code
@@ -109,7 +115,8 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
         errors.print(terminal_text(f"note: no .yaml, .yml or .json files in {submissions}"), markup=False)
     console.print(course_overview(sheet, course))
     if out is not None:
-        console.print(terminal_text(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'} and "
+        console.print(terminal_text(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'}, "
+                                    f"{out / 'summary.csv'}, the score histogram and "
                                     f"{len(feedback_files(sheet, course))} feedback file(s) in {out / 'feedback'}"),
                       markup=False)
     else:

@@ -61,7 +61,7 @@ def _stopped(display: str, read: list[Submission], why: str) -> SubmissionResult
     if not read or read[0].student is None:
         return SubmissionResult(display, None, error=why)
     s = read[0]
-    return SubmissionResult(display, s.student, s.name, s.email, notes=s.notes, error=why)
+    return SubmissionResult(display, s.student, s.name, s.email, s.lms_id, notes=s.notes, error=why)
 
 
 def overtime(seconds: float) -> str:

@@ -19,12 +19,14 @@ from ..errors import InputError
 from ..model.problem import DEFAULT_TOLERANCE, Problem, Tolerance
 from ..io.yamlsource import Node
 
-SHEET_FIELDS = ("title", "source", "description", "tolerance", "problems", "export")
-PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "items", "column", "canvas_id")
+SHEET_FIELDS = ("title", "source", "description", "tolerance", "follow_through", "problems", "export")
+PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "follow_through", "items", "column", "canvas_id")
 ITEM_FIELDS = ("points", "key", "accept", "tolerance", "partial", "follow_through", "title")
-EXPORT_FIELDS = ("total_column", "canvas_total_id", "canvas_identifier")
+EXPORT_FIELDS = ("total", "total_column", "canvas_total_id", "canvas_identifier", "moodle_identifier")
 ACCEPT = ("formula", "number", "either")
 CANVAS_IDENTIFIERS = ("SIS User ID", "SIS Login ID", "ID")
+MOODLE_IDENTIFIERS = ("ID number", "Username", "Email address")
+FULL_CREDIT = Fraction(1)     # what follow-through earns unless the sheet says otherwise
 WORD_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 
@@ -38,7 +40,7 @@ class SheetItem:
     accept: str = "either"
     tolerance: Tolerance = DEFAULT_TOLERANCE
     partial: bool = True
-    follow_through: bool = True
+    follow_through: Fraction = FULL_CREDIT   # the share of an entry's credit follow-through earns (0: none)
     title: str = ""
     field: str = ""
     line: int | None = None
@@ -64,11 +66,16 @@ class SheetProblem:
 
 @dataclass(frozen=True)
 class Export:
-    """Gradebook column conventions: the total's column and Canvas's student identifier."""
+    """Gradebook column conventions: the total's column, which column holds the student id."""
 
     total_column: str
     canvas_total_id: int | None = None
     canvas_identifier: str = "SIS User ID"
+    moodle_identifier: str = "ID number"
+    total: bool | None = None        # a total column; None: Moodle yes, Canvas no (it computes its own)
+
+    def has_total(self, lms: str) -> bool:
+        return self.total if self.total is not None else lms == "moodle"
 
 
 @dataclass(frozen=True)
@@ -120,6 +127,20 @@ def _boolean(node: Node) -> bool:
     return node.value
 
 
+def _share(node: Node) -> Fraction:
+    """``follow_through``: ``true`` (full credit), ``false`` (none) or the share of it, a number in [0, 1]."""
+    if isinstance(node.value, bool):
+        return FULL_CREDIT if node.value else Fraction(0)
+    wrong = f"follow_through must be true, false or a number in [0, 1], got {yamlsource.describe(node.value)}"
+    try:
+        value = _number(node)
+    except InputError:
+        raise node.error(wrong) from None
+    if not 0 <= value <= 1:
+        raise node.error(wrong)
+    return Fraction(value).limit_denominator(1000)
+
+
 def _word(node: Node, what: str) -> str:
     if not isinstance(node.value, str) or not WORD_RE.fullmatch(node.value):
         raise node.error(f"expected {what} (a word: letters, digits, _), got {yamlsource.describe(node.value)}")
@@ -139,7 +160,7 @@ def _named(node: Node, what: str, build) -> list:
     return built
 
 
-def _item(name: str, node: Node, tolerance: Tolerance) -> SheetItem:
+def _item(name: str, node: Node, tolerance: Tolerance, follow_through: Fraction) -> SheetItem:
     fields = node.mapping(required=("points",), optional=ITEM_FIELDS,
                           what="an item {points, key, accept, tolerance}")
     accept = fields["accept"].value if "accept" in fields else "either"
@@ -150,7 +171,7 @@ def _item(name: str, node: Node, tolerance: Tolerance) -> SheetItem:
         points=_points(fields["points"]), accept=accept,
         tolerance=_tolerance(fields["tolerance"], tolerance) if "tolerance" in fields else tolerance,
         partial=_boolean(fields["partial"]) if "partial" in fields else True,
-        follow_through=_boolean(fields["follow_through"]) if "follow_through" in fields else True,
+        follow_through=_share(fields["follow_through"]) if "follow_through" in fields else follow_through,
         title=fields["title"].string() if "title" in fields else "",
         field=yamlsource.field_name(node.path), line=node.source.line(node.path))
 
@@ -183,14 +204,17 @@ def _load_problem(fields: dict, sheet_path: Path, where: Node) -> Problem:
     return problems[0]
 
 
-def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance: Tolerance) -> SheetProblem:
+def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance: Tolerance,
+             follow_through: Fraction) -> SheetProblem:
     fields = node.mapping(required=("items",), optional=PROBLEM_FIELDS,
                           what="a sheet problem {file or problem, items}")
     problem = _load_problem(fields, sheet_path, node)
     if "tolerance" in fields:
         tolerance = _tolerance(fields["tolerance"], tolerance)
+    if "follow_through" in fields:
+        follow_through = _share(fields["follow_through"])
     items = _named(fields["items"], "item name -> {points, ...}",
-                   lambda name, child: _item(name, child, tolerance))
+                   lambda name, child: _item(name, child, tolerance, follow_through))
     return SheetProblem(
         id=pid, title=fields["title"].string() if "title" in fields else problem.title, problem=problem,
         items=tuple(items), column=fields["column"].string() if "column" in fields else f"{sheet_title} {pid}",
@@ -201,16 +225,24 @@ def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance
 def _export(node: Node | None, title: str) -> Export:
     if node is None:
         return Export(total_column=f"{title} total")
-    fields = node.mapping(optional=EXPORT_FIELDS, what="export settings {total_column, canvas_identifier}")
-    identifier = fields["canvas_identifier"].value if "canvas_identifier" in fields else "SIS User ID"
-    if identifier not in CANVAS_IDENTIFIERS:
-        raise fields["canvas_identifier"].error(f"expected one of {', '.join(CANVAS_IDENTIFIERS)}, "
-                                                f"got {yamlsource.describe(identifier)}")
+    fields = node.mapping(optional=EXPORT_FIELDS, what="export settings {total, total_column, canvas_identifier, "
+                                                        "moodle_identifier}")
     return Export(
         total_column=fields["total_column"].string() if "total_column" in fields else f"{title} total",
         canvas_total_id=fields["canvas_total_id"].integer(1, 10 ** 12, "an assignment id")
         if "canvas_total_id" in fields else None,
-        canvas_identifier=identifier)
+        canvas_identifier=_choice(fields.get("canvas_identifier"), CANVAS_IDENTIFIERS),
+        moodle_identifier=_choice(fields.get("moodle_identifier"), MOODLE_IDENTIFIERS),
+        total=_boolean(fields["total"]) if "total" in fields else None)
+
+
+def _choice(node: Node | None, choices: tuple[str, ...]) -> str:
+    """One of ``choices`` (the first when the field is not given)."""
+    if node is None:
+        return choices[0]
+    if node.value not in choices:
+        raise node.error(f"expected one of {', '.join(choices)}, got {yamlsource.describe(node.value)}")
+    return node.value
 
 
 def load_sheet(path: str | Path) -> Sheet:
@@ -223,8 +255,9 @@ def load_sheet(path: str | Path) -> Sheet:
     title = fields["title"].string()
     tolerance = _tolerance(fields["tolerance"], DEFAULT_TOLERANCE) if "tolerance" in fields else DEFAULT_TOLERANCE
     problems_node = fields["problems"]
+    follow_through = _share(fields["follow_through"]) if "follow_through" in fields else FULL_CREDIT
     problems = _named(problems_node, "problem id -> problem",
-                      lambda pid, child: _problem(pid, child, path, title, tolerance))
+                      lambda pid, child: _problem(pid, child, path, title, tolerance, follow_through))
     columns = [p.column for p in problems]
     if len(set(columns)) != len(columns):
         raise problems_node.error("two problems have the same gradebook column name")

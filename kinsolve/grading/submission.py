@@ -18,6 +18,7 @@ A submission::
     student: s1234567            # required: letters, digits and . _ - + @ (up to 64)
     name: Alice Example          # optional
     email: alice@example.org     # optional
+    lms_id: 52017                # optional: the student's user id in the learning platform (Canvas's ID)
     answers:                     # problem id -> item -> value
       p1:
         n_3: [7*c4, 7*s4, 8 + 6*sqrt(2)*c4]
@@ -37,12 +38,28 @@ from ..errors import InputError
 
 MAX_BYTES = 256_000
 SUFFIXES = (".yaml", ".yml", ".json")
-FIELDS = ("student", "name", "email", "answers")
+FIELDS = ("student", "name", "email", "lms_id", "answers")
+LMS_ID_RE = re.compile(r"[0-9]{1,20}")
 STUDENT_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9._+@-]{0,63}")
 NULL_TAG = "tag:yaml.org,2002:null"
 EMAIL_RE = re.compile(r"[A-Za-z0-9._%+-]+@[A-Za-z0-9-]+(\.[A-Za-z0-9-]+)+")
 MARKUP_CHARACTERS = set("<>[]{}|`\\")   # no name has them; markup and links need them
 MAX_LISTED = 5          # names a note lists before "and N more"
+
+
+class Note(str):
+    """A note on a submission (a name that was ignored): its text, and its ``kind`` for counting
+    ("unknown item", "field 'name'" ...).  A note never makes a submission need a person."""
+
+    kind: str
+
+    def __new__(cls, text: str, kind: str) -> "Note":
+        note = super().__new__(cls, text)
+        note.kind = kind
+        return note
+
+    def __reduce__(self):
+        return Note, (str(self), self.kind)
 
 
 @dataclass(frozen=True)
@@ -53,6 +70,7 @@ class Submission:
     student: str | None = None
     name: str = ""
     email: str = ""
+    lms_id: str = ""
     answers: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
     error: str | None = None
@@ -70,13 +88,13 @@ def quoted(name: Any) -> str:
     return text if len(text) <= 40 else text[:36] + "...'"
 
 
-def names_note(what: str, names: Iterable[Any], tail: str, quote=quoted) -> str:
+def names_note(what: str, names: Iterable[Any], tail: str, quote=quoted) -> Note:
     """One note for every name of a kind: "unknown items 'a', 'b', … (12 in all) ignored; …"."""
     names = list(names)
     shown = ", ".join(quote(n) for n in names[:MAX_LISTED])
     if len(names) > MAX_LISTED:
         shown += f", … ({len(names)} in all)"
-    return f"{what}{'s' if len(names) > 1 else ''} {shown} ignored; {tail}"
+    return Note(f"{what}{'s' if len(names) > 1 else ''} {shown} ignored; {tail}", what)
 
 
 def _refuse(file: str, why: str, **known) -> Submission:
@@ -134,12 +152,12 @@ def _decode(raw: bytes, file: str) -> tuple[str | None, str | None]:
         return None, f"not UTF-8 text (byte {raw[exc.start]:#04x} at offset {exc.start})"
 
 
-def _id_text(data: dict, source: yamlsource.Source | None) -> str | None:
-    """The id's characters as written: a YAML scalar's text whatever its type, a JSON value's."""
-    if source is not None and ("student",) in source.scalars:
-        tag, text = source.scalars[("student",)]
+def _id_text(data: dict, source: yamlsource.Source | None, name: str = "student") -> str | None:
+    """An id's characters as written: a YAML scalar's text whatever its type, a JSON value's."""
+    if source is not None and (name,) in source.scalars:
+        tag, text = source.scalars[(name,)]
         return None if tag == NULL_TAG else text
-    value = data.get("student")
+    value = data.get(name)
     if value is None:
         return None
     if isinstance(value, bool):
@@ -148,7 +166,7 @@ def _id_text(data: dict, source: yamlsource.Source | None) -> str | None:
         return value.text
     if isinstance(value, (str, int)):
         return str(value)
-    raise ValueError(f"'student' must be an id (text), got {yamlsource.describe(value)}")
+    raise ValueError(f"'{name}' must be an id (text), got {yamlsource.describe(value)}")
 
 
 def _student_id(data: dict, source: yamlsource.Source | None) -> str:
@@ -161,25 +179,39 @@ def _student_id(data: dict, source: yamlsource.Source | None) -> str:
     return ident
 
 
-def _name(data: dict) -> tuple[str, str | None]:
+def _name(data: dict) -> tuple[str, Note | None]:
     """The optional name: one line of at most 200 characters, none of ``< > [ ] { } | ` \\``."""
     value = data.get("name")
     if value is None:
         return "", None
     if not isinstance(value, str) or not value.isprintable() or len(value) > 200 or MARKUP_CHARACTERS & set(value):
-        return "", ("field 'name' ignored: expected a line of text of at most 200 characters, without "
-                    "< > [ ] { } | ` \\")
+        return "", Note("field 'name' ignored: expected a line of text of at most 200 characters, without "
+                        "< > [ ] { } | ` \\", "field 'name'")
     return value.strip(), None
 
 
-def _email(data: dict) -> tuple[str, str | None]:
+def _email(data: dict) -> tuple[str, Note | None]:
     """The optional email address: local@domain, ASCII, at most 254 characters."""
     value = data.get("email")
     if value is None:
         return "", None
     if not isinstance(value, str) or len(value) > 254 or not EMAIL_RE.fullmatch(value.strip()):
-        return "", "field 'email' ignored: expected an email address such as name@example.org"
+        return "", Note("field 'email' ignored: expected an email address such as name@example.org", "field 'email'")
     return value.strip(), None
+
+
+def _lms_id(data: dict, source: yamlsource.Source | None) -> tuple[str, Note | None]:
+    """The optional user id in the learning platform: digits as written (``0123`` stays ``0123``)."""
+    try:
+        ident = _id_text(data, source, "lms_id")
+    except ValueError:
+        ident = ""
+    if ident is None:
+        return "", None
+    if not LMS_ID_RE.fullmatch(ident):
+        return "", Note("field 'lms_id' ignored: expected the student's user id in the learning platform "
+                        "(up to 20 digits)", "field 'lms_id'")
+    return ident, None
 
 
 def _answers(answers: dict) -> tuple[dict, list[str]]:
@@ -200,7 +232,7 @@ def parse_submission(text: str, file: str) -> Submission:
         if file.lower().endswith(".json"):
             data = _json(text, file)
         else:
-            source = yamlsource.loads(text, file, raw=(("student",),))
+            source = yamlsource.loads(text, file, raw=(("student",), ("lms_id",)))
             data = source.data
     except InputError as exc:
         return _refuse(file, exc.what + (f" (line {exc.line})" if exc.line else ""))
@@ -215,14 +247,15 @@ def parse_submission(text: str, file: str) -> Submission:
     notes = [names_note("unknown field", unknown, "the fields are: " + ", ".join(FIELDS))] if unknown else []
     name, note = _name(data)
     email, note2 = _email(data)
-    notes += [n for n in (note, note2) if n]
+    lms_id, note3 = _lms_id(data, source)
+    notes += [n for n in (note, note2, note3) if n]
     answers = data.get("answers")
     if not isinstance(answers, dict):
         return _refuse(file, f"'answers' must be a mapping problem -> item -> value, got "
                        f"{yamlsource.describe(answers)}", student=student, name=name, email=email,
-                       notes=tuple(notes))
+                       lms_id=lms_id, notes=tuple(notes))
     clean, problems = _answers(answers)
-    return Submission(file, student, name, email, clean, tuple(notes + problems))
+    return Submission(file, student, name, email, lms_id, clean, tuple(notes + problems))
 
 
 def read_submission(path: str | Path, display: str | None = None) -> Submission:

@@ -1,122 +1,169 @@
-"""``summary.md`` and ``score_distribution.svg``: how the course did, item by item.
+"""``summary.md`` and ``summary.csv``: how the course did, item by item, and what needs a person.
 
-The distribution counts the students exported to the gradebook, in ten bins of equal width from 0 to the sheet's points (the top bin
-includes the full score).  Per item it counts each verdict; it lists where
-students first went wrong, and every submission that needs a person's attention.
-The picture is plain SVG written here (no plotting library, no dates inside), so
-a re-run produces the same bytes. Text goes out through :mod:`kinsolve.present.escape`: what came
-from a submission (file names, ids, the reasons that quote them) only in code spans.
+``summary.md`` is meant to be read at a glance, whatever the size of the course: the hardest
+item and its most common wrong answer first, the scores and their histogram
+(:mod:`.histogram`), one line per item -- hardest first -- with its mean, its share of full
+marks, its verdicts and how many students first went wrong there, one line per item with
+its three most common wrong answers (:mod:`.analytics`), the submissions that need a person
+(unreadable, a student id claimed twice, an answer left for review, a row the gradebook
+cannot match) and, apart from them, one line per kind of note (names that were ignored).
+``summary.csv`` holds the item figures for a spreadsheet, one row per item in the sheet's
+order.  Text goes out through :mod:`kinsolve.present.escape`: what came from a submission
+(file names, ids, wrong answers, the reasons that quote them) only in code spans, and
+through :func:`~kinsolve.present.escape.csv_cell` in the CSV.
 """
 from __future__ import annotations
 
+import csv
+import io
 import statistics
 from fractions import Fraction
 
-from ..present.escape import markdown_text, xml_text
+from ..present.escape import csv_cell, markdown_text
+from .analytics import SHOWN, Analysis, ItemStats
+from .export import Gradebook
 from .feedback import code
-from .results import STATUSES, CourseResult, rounded
+from .histogram import BINS, SVG_NAME, distribution
+from .results import STATUSES, CourseResult, percent, rounded
 from .sheet import Sheet
 
-BINS = 10
-SVG_NAME = "score_distribution.svg"
 HEADS = {"correct": "right", "follow_through": "follow-through", "partial": "partly", "wrong": "wrong",
          "invalid": "unreadable", "missing": "no answer", "review": "to review"}
+FILES_LISTED = 3        # file names a line of notes names
 
 
-def distribution(sheet: Sheet, course: CourseResult) -> list[tuple[Fraction, Fraction, int]]:
-    """(low, high, students) per bin, over the exported submissions."""
-    top = sheet.points
-    width = top / BINS
-    counts = [0] * BINS
-    for r in course.exported():
-        counts[min(int(r.total / width), BINS - 1)] += 1
-    return [(width * k, width * (k + 1), counts[k]) for k in range(BINS)]
+def _plural(n: int, word: str) -> str:
+    return f"{n} {word}{'' if n == 1 else 's'}"
 
 
-def score_svg(sheet: Sheet, course: CourseResult) -> str:
-    """A bar chart of the distribution, as SVG text."""
-    bins = distribution(sheet, course)
-    most = max([c for _, _, c in bins] + [1])
-    w, h, left, bottom, bar = 520, 240, 40, 40, 44
-    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" '
-             'font-family="sans-serif" font-size="11">',
-             f'<text x="{w // 2}" y="16" text-anchor="middle" font-size="13">'
-             f'{xml_text(sheet.title)}: points of {rounded(sheet.points)} (students per bin)</text>',
-             f'<line x1="{left}" y1="{h - bottom}" x2="{left + BINS * bar}" y2="{h - bottom}" stroke="black"/>']
-    for k, (low, high, count) in enumerate(bins):
-        height = round((h - bottom - 40) * count / most)
-        x = left + k * bar
-        parts.append(f'<rect x="{x + 4}" y="{h - bottom - height}" width="{bar - 8}" height="{height}" '
-                     'fill="#4a7ab5"/>')
-        parts.append(f'<text x="{x + bar // 2}" y="{h - bottom - height - 4}" text-anchor="middle">{count}</text>')
-        parts.append(f'<text x="{x + bar // 2}" y="{h - bottom + 14}" text-anchor="middle">{rounded(low)}</text>')
-    parts.append(f'<text x="{left + BINS * bar}" y="{h - bottom + 14}" text-anchor="middle">'
-                 f'{rounded(sheet.points)}</text>')
-    parts.append("</svg>")
-    return "\n".join(parts) + "\n"
+def _item_name(s: ItemStats) -> str:
+    return f"{markdown_text(s.problem)} {code(s.item)}"
 
 
-def _overview(sheet: Sheet, course: CourseResult) -> list[str]:
+def _overview(sheet: Sheet, course: CourseResult, book: Gradebook) -> list[str]:
     results = course.results
     unreadable = sum(1 for r in results if r.error is not None)
-    exported = course.exported()
-    line = (f"{len(results)} submission file{'s' if len(results) != 1 else ''}: "
-            f"{len(results) - unreadable} graded, {unreadable} could not be graded; "
-            f"{len(exported)} student{'s' if len(exported) != 1 else ''} exported to grades.csv")
+    line = (f"{_plural(len(results), 'submission file')}: {len(results) - unreadable} graded, "
+            f"{unreadable} could not be graded; {_plural(len(book.rows), 'student')} in grades.csv")
     duplicates = course.duplicates()
     if duplicates:
-        line += f"; {len(duplicates)} student id{'s' if len(duplicates) != 1 else ''} claimed by several files " \
-                "(not exported)"
+        line += f"; {_plural(len(duplicates), 'student id')} claimed by several files (not exported)"
+    if book.left_out:
+        line += f"; {len(book.left_out)} left out of the gradebook file (below)"
     return [f"# {markdown_text(sheet.title)} — summary", "", line + ".", ""]
+
+
+def _hardest(analysis: Analysis) -> list[str]:
+    ranked = [s for s in analysis.hardest_first() if s.graded]
+    if not ranked:
+        return []
+    s = ranked[0]
+    line = (f"**Hardest item:** {_item_name(s)} ({markdown_text(s.label)}): {rounded(s.mean)} of "
+            f"{rounded(s.points)} points on average ({percent(s.mean_share)}), full marks "
+            f"{percent(s.full_share)}")
+    if s.wrong:
+        w = s.wrong[0]
+        line += f"; its most common wrong answer, given by {_plural(w.students, 'student')}: {code(w.given)}"
+    return [line + ".", ""]
 
 
 def _scores(sheet: Sheet, course: CourseResult) -> list[str]:
     totals = [r.total for r in course.exported()]
     lines = ["## Scores", ""]
     if totals:
-        lines.append(f"Mean {rounded(Fraction(statistics.mean(totals)))}, median "
-                     f"{rounded(Fraction(statistics.median(totals)))}, lowest {rounded(min(totals))}, highest "
-                     f"{rounded(max(totals))}, of {rounded(sheet.points)} points ({len(totals)} students).")
-    lines += ["", f"![Score distribution]({SVG_NAME})", "", "| points | students | |", "|---|---:|---|"]
-    for k, (low, high, count) in enumerate(distribution(sheet, course)):
-        closing = "]" if k == BINS - 1 else ")"
-        lines.append(f"| [{rounded(low)}, {rounded(high)}{closing} | {count} | {'█' * count if count <= 60 else '█' * 60 + '…'} |")
+        lines += [f"Mean {rounded(Fraction(statistics.mean(totals)))}, median "
+                  f"{rounded(Fraction(statistics.median(totals)))}, lowest {rounded(min(totals))}, highest "
+                  f"{rounded(max(totals))}, of {rounded(sheet.points)} points ({_plural(len(totals), 'student')}).",
+                  ""]
+    bins = distribution(sheet, course)
+    heads = [f"[{rounded(low)}, {rounded(high)}{']' if k == BINS - 1 else ')'}" for k, (low, high, _) in
+             enumerate(bins)]
+    return lines + [f"![Score distribution]({SVG_NAME})", "", "| points | " + " | ".join(heads) + " |",
+                    "|---|" + "---:|" * BINS, "| students | " + " | ".join(str(c) for _, _, c in bins) + " |", ""]
+
+
+def _items(analysis: Analysis) -> list[str]:
+    lines = ["## Items, hardest first", "",
+             "Per item over the graded submissions (an answer left out counts as 0): the mean points, the share "
+             "with full marks, how many got each verdict, and how many students first went wrong at that step.", "",
+             "| rank | item | points | mean | full marks | " + " | ".join(HEADS[s] for s in STATUSES)
+             + " | first wrong here |", "|---:|---|---:|---:|---:|" + "---:|" * (len(STATUSES) + 1)]
+    for s in analysis.hardest_first():
+        lines.append(f"| {s.rank} | {_item_name(s)} {markdown_text(s.label)} | {rounded(s.points)} | "
+                     f"{rounded(s.mean)} ({percent(s.mean_share)}) | {percent(s.full_share)} | "
+                     + " | ".join(str(s.counts.get(st, 0)) for st in STATUSES) + f" | {s.first_wrong} |")
     return lines + [""]
 
 
-def _items(sheet: Sheet, course: CourseResult) -> list[str]:
-    counts = course.item_counts()
-    lines = ["## Items", "", "How many graded submissions got each verdict.", "",
-             "| problem | item | points | " + " | ".join(HEADS[s] for s in STATUSES) + " |",
-             "|---|---|---:|" + "---:|" * len(STATUSES)]
-    for p in sheet.problems:
-        for item in p.items:
-            c = counts.get((p.id, item.name), {})
-            lines.append(f"| {markdown_text(p.id)} | {code(item.name)} | {rounded(item.points)} | "
-                         + " | ".join(str(c.get(s, 0)) for s in STATUSES) + " |")
-    first = course.first_wrong_counts()
-    lines += ["", "## Where students first went wrong", ""]
-    if not first:
-        return lines + ["Nobody went wrong.", ""]
-    lines += ["| problem | step | students |", "|---|---|---:|"]
-    for (pid, name), n in sorted(first.items(), key=lambda kv: (-kv[1], kv[0])):
-        lines.append(f"| {markdown_text(pid)} | {code(name)} | {n} |")
+def _wrong(analysis: Analysis) -> list[str]:
+    rows = [s for s in analysis.hardest_first() if s.wrong]
+    lines = ["## Most common wrong answers", ""]
+    if not rows:
+        return lines + ["Every answer that was read was right.", ""]
+    lines += ["Answers that were read but are not right as given, grouped by equivalence (the checking rules: "
+              "`0` and `0.0`, `c4` and `cos(theta4)` are one answer), each shown by its most common spelling "
+              "with the number of students who gave it.", ""]
+    if analysis.out_of_time:
+        lines += ["Comparing them took too long: the later ones were grouped by their text only.", ""]
+    ordinals = ("most common", "second", "third", "fourth", "fifth")[:SHOWN]
+    lines += ["| item | not right as given | " + " | ".join(ordinals) + " |", "|---|---:|" + "---|" * SHOWN]
+    for s in rows:
+        cells = [f"{code(w.given)} ({w.students})" for w in s.wrong] + [""] * (SHOWN - len(s.wrong))
+        lines.append(f"| {_item_name(s)} | {s.wrong_given} | " + " | ".join(cells) + " |")
     return lines + [""]
 
 
-def _attention(course: CourseResult) -> list[str]:
-    rows = [f"| {code(r.file)} | {code(r.student or '')} | {code('; '.join(course.attention(r)))} |"
-            for r in course.problems()]
-    lines = ["## Submissions that need attention", ""]
+def _attention(course: CourseResult, book: Gradebook) -> list[str]:
+    rows = []
+    for r in course.results:
+        why = course.attention(r) + ([book.left_out[r.file]] if r.file in book.left_out else [])
+        if why:
+            rows.append(f"| {code(r.file)} | {code(r.student or '')} | {code('; '.join(why))} |")
+    lines = ["## Submissions that need a person", ""]
     if not rows:
         return lines + ["None.", ""]
-    return lines + ["| file | student | what |", "|---|---|---|", *rows, ""]
+    return lines + ["| file | student | why |", "|---|---|---|", *rows, ""]
 
 
-def summary_markdown(sheet: Sheet, course: CourseResult) -> str:
+def _notes(course: CourseResult) -> list[str]:
+    kinds: dict[str, list[str]] = {}
+    for r in course.noted():
+        for kind in dict.fromkeys(getattr(n, "kind", "note") for n in r.notes):
+            kinds.setdefault(kind, []).append(r.file)
+    if not kinds:
+        return []
+    lines = ["## Notes", "", "Harmless: what a submission holds beyond its answers was ignored, and its feedback "
+             "says so. They need no one's attention.", ""]
+    for kind, files in sorted(kinds.items()):
+        shown = ", ".join(code(f) for f in files[:FILES_LISTED]) + (", …" if len(files) > FILES_LISTED else "")
+        lines.append(f"- {markdown_text(kind)} ignored: {_plural(len(files), 'submission')} ({shown})")
+    return lines + [""]
+
+
+def summary_markdown(sheet: Sheet, course: CourseResult, analysis: Analysis, book: Gradebook) -> str:
     """The whole summary page."""
-    lines = _overview(sheet, course) + _scores(sheet, course) + _items(sheet, course) + _attention(course)
+    lines = (_overview(sheet, course, book) + _hardest(analysis) + _scores(sheet, course) + _items(analysis)
+             + _wrong(analysis) + _attention(course, book) + _notes(course))
     if course.skipped:
         lines += ["## Other files", "", "Not read (not .yaml, .yml or .json): "
                   + ", ".join(code(f) for f in course.skipped), ""]
     return "\n".join(lines).rstrip() + "\n"
+
+
+CSV_COLUMNS = ("rank", "problem", "item", "quantity", "points", "graded", "mean_points", "mean_percent",
+               "full_marks", "full_marks_percent", *STATUSES, "first_wrong_here", "not_right_as_given",
+               *(f"{what}_{k + 1}" for k in range(SHOWN) for what in ("wrong_answer", "students")))
+
+
+def summary_csv(analysis: Analysis) -> str:
+    """One row per item, in the sheet's order (columns: ``CSV_COLUMNS``)."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\r\n")
+    writer.writerow(CSV_COLUMNS)
+    for s in analysis.items:
+        wrong = [cell for w in s.wrong for cell in (csv_cell(w.given), str(w.students))]
+        writer.writerow([s.rank, csv_cell(s.problem), csv_cell(s.item), csv_cell(s.label), rounded(s.points),
+                         s.graded, rounded(s.mean), percent(s.mean_share, sign=False), s.full,
+                         percent(s.full_share, sign=False), *(s.counts.get(st, 0) for st in STATUSES), s.first_wrong,
+                         s.wrong_given, *wrong, *[""] * (2 * SHOWN - len(wrong))])
+    return out.getvalue()

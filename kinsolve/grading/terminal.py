@@ -12,7 +12,7 @@ from rich.text import Text
 
 from ..present.escape import terminal_text as shown
 from .feedback import verdict
-from .results import STATUSES, CourseResult, SubmissionResult, rounded
+from .results import STATUSES, CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
 
 SHORT = {"correct": "right", "follow_through": "follow", "partial": "part", "wrong": "wrong",
@@ -47,29 +47,44 @@ def course_overview(sheet: Sheet, course: CourseResult) -> Group:
                           f"highest {rounded(totals[-1])} of {rounded(sheet.points)} points"))
     attention = course.problems()
     if attention:
-        parts.append(Text(f"{len(attention)} submission(s) need attention (see summary.md):", style="yellow"))
+        parts.append(Text(f"{len(attention)} submission(s) need a person (see summary.md):", style="yellow"))
         for r in attention[:10]:
             parts.append(Text(shown(f"  {r.file}: {course.attention(r)[0]}"), style="yellow"))
         if len(attention) > 10:
             parts.append(Text(f"  … and {len(attention) - 10} more", style="yellow"))
+    noted = course.noted()
+    if noted:
+        parts.append(Text(f"{len(noted)} submission(s) with notes: names that were ignored (see summary.md)"))
     return Group(*parts)
 
 
+def _item_rows(item: ItemResult) -> list[tuple]:
+    """The verdict on one item, then -- unless it is right -- what was given and what was expected."""
+    points = f"{rounded(item.points)} / {rounded(item.max_points)}"
+    rows = [(Text(shown(f"{item.problem}.{item.item}")),
+             Text.assemble((shown(f"{item.label}: "), "bold"), (shown(verdict(item)), STYLES[item.status])), points)]
+    if item.status != "correct":
+        rows += [("", Text.assemble(("given: ", "dim"), shown(item.given or "—")), ""),
+                 ("", Text.assemble(("expected: ", "dim"), shown(item.expected)), "")]
+    return rows
+
+
 def student_view(sheet: Sheet, r: SubmissionResult) -> Group:
-    """One submission: each item's given value, expected value, verdict and points."""
+    """One submission, readable in 80 columns: per item the verdict and the points, and what was given
+    and expected where it is not right (words wrap between words; only a word longer than the
+    line is folded)."""
     who = r.student or "unknown student"
     head = Text.assemble((shown(f"{sheet.title} — {who}"), "bold"), shown(f" ({r.name})") if r.name else "",
                          shown(f"  {r.file}"))
     if r.error is not None:
         return Group(head, Text(shown(f"not graded: {r.error}"), style="bold red"))
-    table = Table(show_lines=False)
-    for name, kw in (("item", {}), ("given", {"overflow": "fold"}), ("expected", {"overflow": "fold"}),
-                     ("verdict", {"overflow": "fold"}), ("points", {"justify": "right"})):
-        table.add_column(name, **kw)
+    table = Table(box=box.SIMPLE_HEAD, padding=(0, 1), pad_edge=False, show_edge=False)
+    table.add_column("item", no_wrap=True)
+    table.add_column("verdict", overflow="fold", ratio=1)
+    table.add_column("points", justify="right", no_wrap=True)
     for item in r.items:
-        table.add_row(Text(shown(f"{item.problem}.{item.item}")), Text(shown(item.given)), Text(shown(item.expected)),
-                      Text(shown(verdict(item)), style=STYLES[item.status]),
-                      f"{rounded(item.points)} / {rounded(item.max_points)}")
+        for row in _item_rows(item):
+            table.add_row(*row)
     parts: list = [head, table, Text(f"total {rounded(r.total)} / {rounded(sheet.points)} points", style="bold")]
     for fw in r.first_wrong:
         parts.append(Text(shown(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}); correct: {fw.expected}"),
