@@ -129,12 +129,12 @@ def agree(a: np.ndarray, b: np.ndarray, tol: Tolerance) -> bool | None:
         return None
     a, b = a[finite], b[finite]
     scale = math.sqrt(float(np.mean(np.abs(b) ** 2)))
-    return bool(np.all(_within(a, b, scale, tol)))
+    return bool(np.all(_within(a, b, max(tol.relative * scale, tol.absolute), tol)))
 
 
-def _within(a: np.ndarray, b: np.ndarray, scale, tol: Tolerance) -> np.ndarray:
-    """Point by point, the rule of :func:`agree` (``scale``: the root mean square of ``|b|``)."""
-    floor = np.maximum(tol.relative * scale, tol.absolute)
+def _within(a: np.ndarray, b: np.ndarray, floor, tol: Tolerance) -> np.ndarray:
+    """Point by point, the rule of :func:`agree` (``floor``: the larger of the relative tolerance times the
+    root mean square of ``|b|``, and the absolute tolerance)."""
     return np.abs(a - b) <= np.maximum(tol.relative * np.maximum(np.abs(a), np.abs(b)), floor)
 
 
@@ -151,7 +151,7 @@ def agree_rows(a: np.ndarray, rows, tol: Tolerance) -> list[bool | None]:
     with np.errstate(all="ignore"):
         squares = np.where(finite, np.abs(b) ** 2, 0.0).sum(axis=1)
         scale = np.sqrt(squares / np.maximum(counts, 1))[:, None]
-        ok = np.where(finite, _within(a, b, scale, tol), True).all(axis=1)
+        ok = np.where(finite, _within(a, b, np.maximum(tol.relative * scale, tol.absolute), tol), True).all(axis=1)
     return [None if n < MIN_POINTS else bool(k) for n, k in zip(counts, ok)]
 
 

@@ -163,10 +163,10 @@ def _wrong_answers(pk: ProblemKey, item: SheetItem, answers: list, budget: Budge
     one item's answers all have its shape)."""
     size = len(answers[0].wrong)
     grouping = _Grouping(pk, item, budget, clock)
-    positions = [grouping.classes([a.wrong[k] for a in answers if a.wrong[k]]) for k in range(size)]
+    positions = [grouping.classes([WrongEntry(*a.wrong[k]) for a in answers if a.wrong[k]]) for k in range(size)]
     groups: dict[tuple, Counter] = {}
     for a in answers:
-        signature = tuple(-1 if e is None else positions[k][_text_key(e.value)] for k, e in enumerate(a.wrong))
+        signature = tuple(-1 if e is None else positions[k][_text_key(e[0])] for k, e in enumerate(a.wrong))
         groups.setdefault(signature, Counter())[a.given] += 1
     shown = [WrongAnswer(min(c, key=lambda g: (-c[g], g)), sum(c.values())) for c in groups.values()]
     return tuple(sorted(shown, key=lambda w: (-w.students, w.given))[:SHOWN])

@@ -99,7 +99,10 @@ def _rows(ref: Reference, raw: Any) -> list[list[Any]]:
 
 def parse_answer(pk: ProblemKey, ref: Reference, raw: Any) -> list[list[Entry]]:
     """The student's value as rows of entries of the reference's shape (else ``_Invalid``)."""
-    rows = _rows(ref, raw)
+    return _parsed_rows(pk, ref, _rows(ref, raw))
+
+
+def _parsed_rows(pk: ProblemKey, ref: Reference, rows: list[list[Any]]) -> list[list[Entry]]:
     shape = (len(rows), len(rows[0]))
     entries = []
     for i, row in enumerate(rows):
@@ -219,18 +222,18 @@ def _status(score: Fraction, verdicts: list[Verdict]) -> str:
     return "partial" if score > 0 else "wrong"
 
 
-def _wrong_entries(ref: Reference, raw: Any, entries, direct: list[Verdict]) -> tuple[WrongEntry | None, ...]:
+def _wrong_entries(rows: list[list[Any]], entries, direct: list[Verdict]) -> tuple[tuple | None, ...]:
     """Per entry of an answer not right as given: None where the entry is right, else the entry."""
-    values = [v for row in _rows(ref, raw) for v in row]
+    values = [v for row in rows for v in row]
     flat = [e for row in entries for e in row]
-    return tuple(None if v.ok else WrongEntry.of(value, e) for value, e, v in zip(values, flat, direct))
+    return tuple(None if v.ok else WrongEntry.sent(value, e) for value, e, v in zip(values, flat, direct))
 
 
 def _share_words(share: Fraction) -> str:
     return "" if share == 1 else f" (follow-through earns {rounded(100 * share)} % of the credit)"
 
 
-def _checked(pk: ProblemKey, ref: Reference, raw: Any, entries, answered: dict, budget: Budget) -> dict:
+def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, answered: dict, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
     direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
     follows: tuple = ()
@@ -245,7 +248,7 @@ def _checked(pk: ProblemKey, ref: Reference, raw: Any, entries, answered: dict, 
         code = Reason.FOLLOW_THROUGH.value
         detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows)
                                          + _share_words(ref.item.follow_through), detail]))
-    wrong = _wrong_entries(ref, raw, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
+    wrong = _wrong_entries(rows, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
     return dict(points=score, status=status, detail=detail, code=code, follows_from=follows, wrong=wrong)
 
 
@@ -255,8 +258,9 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
     for name, ref in pk.references.items():
         if name in answers:
             try:
-                parsed[name] = parse_answer(pk, ref, answers[name])
-                answered.setdefault(ref.item.key, student_values(ref, parsed[name]))
+                rows = _rows(ref, answers[name])
+                parsed[name] = (rows, _parsed_rows(pk, ref, rows))
+                answered.setdefault(ref.item.key, student_values(ref, parsed[name][1]))
             except _Invalid as exc:
                 parsed[name] = exc
     results = []
@@ -270,7 +274,7 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                                       detail=parsed[name].detail, code=parsed[name].code, **base))
         else:
             results.append(ItemResult(given=show_value(answers[name]),
-                                      **_checked(pk, ref, answers[name], parsed[name], answered, budget), **base))
+                                      **_checked(pk, ref, *parsed[name], answered, budget), **base))
     return results
 
 

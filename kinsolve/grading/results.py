@@ -19,18 +19,19 @@ STATUSES = ("correct", "follow_through", "partial", "wrong", "invalid", "missing
 
 class WrongEntry(NamedTuple):
     """One entry of an answer that is not right as given: as written, and as the checking core knows it
-    -- its values at the random points (complex, as bytes: cheap to send from a worker) and at the
-    configuration; the expression is not sent along (see :mod:`.analytics`)."""
+    -- its values at the random points (complex, as bytes) and at the configuration; the expression
+    is not sent along (see :mod:`.analytics`).  An :class:`ItemResult` holds it as a plain tuple
+    (:meth:`sent`), which a worker sends and the parent reads many times faster than this class."""
 
     value: int | float | str
     formula: bool
     points: bytes | None
     config: complex | None
 
-    @classmethod
-    def of(cls, value: int | float | str, entry: "Entry") -> "WrongEntry":
-        points = None if entry.points is None else entry.points.tobytes()
-        return cls(value, entry.is_formula, points, entry.config)
+    @staticmethod
+    def sent(value: int | float | str, entry: "Entry") -> tuple:
+        """The plain tuple of the entry ``value`` parsed into: ``WrongEntry(*sent(...))`` reads it."""
+        return (value, entry.is_formula, None if entry.points is None else entry.points.tobytes(), entry.config)
 
     def entry(self, expr=None) -> "Entry":
         """The checking core's entry (``expr``: its expression, where it is known)."""
@@ -57,8 +58,8 @@ class ItemResult:
                             # kinsolve.checking.verdicts.Reason) or why it could not be read (syntax, too_large ...)
     order: int = 0          # position of the quantity in the derivation
     follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
-    wrong: tuple[WrongEntry | None, ...] = ()  # an answer read but not right as given: per entry, None where
-                                               # that entry is right as given (for the summary's statistics)
+    wrong: tuple[tuple | None, ...] = ()  # an answer read but not right as given: per entry, None where that
+                                          # entry is right as given, else WrongEntry.sent (for the summary)
 
 
 @dataclass(frozen=True)
