@@ -1,4 +1,5 @@
-"""A grading run that is killed or interrupted: no orphan workers, never a mix of two runs' outputs.
+"""A grading run that is killed or interrupted: no orphan workers, never a mix of two runs' outputs;
+work done meanwhile in a child process comes back, or is done in the parent, and the child is gone.
 
 Each case runs ``kinsolve grade`` in a child process. Where a kill must land at an exact
 moment (in the middle of writing the outputs), the child replaces one function of the
@@ -202,3 +203,32 @@ def test_sigterm_stops_the_run_its_workers_and_writes_nothing(previous):
     time.sleep(0.2)
     assert not any(_alive(w) for w in workers)
     assert _snapshot(out) == before and not (out / ".kinsolve-staging").exists()
+
+
+# --- work done meanwhile in a child process (the histogram) ----------------------------------------------
+
+def _in_child_only(parent: int, pid_file: str, sleep: float) -> str:
+    if os.getpid() == parent:
+        return "here"
+    with open(pid_file, "w") as f:
+        f.write(str(os.getpid()))
+    time.sleep(sleep)
+    if sleep == 0:
+        raise RuntimeError("a failure in the child")
+    return "child"
+
+
+def test_work_in_a_child_comes_back_and_else_is_done_here(tmp_path):
+    from kinsolve.grading.runner import fork_context, in_background
+    if fork_context() is None:
+        pytest.skip("no fork here: the work is done in this process")
+    pid_file = tmp_path / "pid"
+    with in_background(_in_child_only, os.getpid(), str(pid_file), 0.01) as result:
+        assert result() == "child"
+    with in_background(_in_child_only, os.getpid(), str(pid_file), 0) as result:   # it fails there
+        assert result() == "here"
+    with in_background(_in_child_only, os.getpid(), str(pid_file), 30, seconds=0.5) as result:
+        assert result() == "here"                                # it takes too long there
+    child = int(pid_file.read_text())
+    with pytest.raises(ProcessLookupError):                      # and it is gone, not left running
+        os.kill(child, 0)

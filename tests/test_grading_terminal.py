@@ -56,3 +56,4 @@ def test_the_progress_bar_shows_the_time_remaining():
     frames = console.file.getvalue()
     assert "grading" in frames and "eta" in frames
     assert re.search(r"eta \d+:\d\d:\d\d|eta -:--:--", frames)
+

@@ -25,7 +25,7 @@ from .histogram import score_pictures
 from .key import AnswerKey, prepare
 from .output import write_outputs
 from .results import CourseResult
-from .runner import grade_files
+from .runner import grade_files, in_background
 from .sheet import load_sheet
 from .submission import find_submissions
 from .summary import summary_csv, summary_markdown
@@ -33,13 +33,17 @@ from .terminal import course_overview, student_view
 
 
 def outputs(key: AnswerKey, course: CourseResult, lms: str) -> dict[str, str | bytes]:
-    """Every file of a run: relative path -> text (or bytes, for the PNG picture)."""
-    sheet, analysis = key.sheet, analyse(key, course)
-    files: dict[str, str | bytes] = {
-        "grades.csv": grades_csv(sheet, course, lms),
-        "summary.md": summary_markdown(sheet, course, analysis, gradebook(sheet, course, lms)),
-        "summary.csv": summary_csv(analysis), **score_pictures(sheet, course)}
-    files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course).items()})
+    """Every file of a run: relative path -> text (or bytes, for the PNG picture).  The histogram is
+    drawn in a child process meanwhile, where one can be forked (matplotlib's import is most of it)."""
+    sheet = key.sheet
+    with in_background(score_pictures, sheet, course) as pictures:
+        analysis = analyse(key, course)
+        files: dict[str, str | bytes] = {
+            "grades.csv": grades_csv(sheet, course, lms),
+            "summary.md": summary_markdown(sheet, course, analysis, gradebook(sheet, course, lms)),
+            "summary.csv": summary_csv(analysis)}
+        files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course).items()})
+        files.update(pictures())
     return files
 
 

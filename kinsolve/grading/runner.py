@@ -16,10 +16,15 @@ end of its pipe when the parent is gone), asks the kernel to kill it when its pa
 (``PR_SET_PDEATHSIG`` on Linux) and watches its parent's id as well (elsewhere), and writes
 nothing to the command's standard output or error, so a program waiting for those to close
 is not kept waiting.
+
+:func:`in_background` runs one piece of work (the score histogram) in a forked child the
+same way -- quiet, dying with its parent, killed when its block ends -- while the parent
+does something else; where no child can be forked, or it fails, the parent does the work.
 """
 from __future__ import annotations
 
 import dataclasses
+import gc
 import multiprocessing
 import os
 import signal
@@ -27,6 +32,7 @@ import sys
 import threading
 import time
 from collections import deque
+from contextlib import contextmanager
 from dataclasses import dataclass
 from multiprocessing.connection import wait
 from pathlib import Path
@@ -112,7 +118,7 @@ def _watch_parent(parent: int) -> None:
             os._exit(1)
 
 
-def _die_with_parent(parent: int) -> None:
+def die_with_parent(parent: int) -> None:
     """Be killed when the parent dies: by the kernel where it can, by a watching thread anyway."""
     if sys.platform.startswith("linux"):
         try:
@@ -125,7 +131,7 @@ def _die_with_parent(parent: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
 
 
-def _quiet() -> None:
+def quiet() -> None:
     """Standard input, output and error to the null device: nothing of the caller's is held open."""
     null = os.open(os.devnull, os.O_RDWR)
     for fd in (0, 1, 2):
@@ -137,8 +143,8 @@ def _serve(conn, key: AnswerKey, parent: int, inherited: tuple, seconds: float) 
     """A worker: grade tasks from the pipe until told to stop, or until the pipe ends."""
     for other in inherited:              # the parent's ends of pipes, inherited through fork
         other.close()
-    _die_with_parent(parent)
-    _quiet()
+    die_with_parent(parent)
+    quiet()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     while True:
@@ -187,11 +193,71 @@ class _Worker:
         self.conn.close()
 
 
-def _context():
-    """fork where it is safe (no other threads), else spawn."""
+def fork_context():
+    """multiprocessing's fork context where forking is safe (no other threads), else None."""
     if "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1:
         return multiprocessing.get_context("fork")
-    return multiprocessing.get_context("spawn")
+    return None
+
+
+def _context():
+    """fork where it is safe, else spawn."""
+    return fork_context() or multiprocessing.get_context("spawn")
+
+
+def _background(conn, other, function: Callable, args: tuple, parent: int) -> None:
+    """A forked child: compute ``function(*args)``, send it, and end (quietly, never after its parent).
+    What it inherited is left out of its garbage collection, which would otherwise touch -- and so
+    copy -- every page of the parent's memory."""
+    gc.freeze()
+    other.close()                        # the parent's end of the pipe
+    die_with_parent(parent)
+    quiet()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        message = ("done", function(*args))
+    except BaseException:                # the parent computes it itself
+        message = ("failed", None)
+    conn.send(message)
+    conn.close()
+
+
+@contextmanager
+def in_background(function: Callable, *args, seconds: float = 60.0):
+    """``function(*args)`` computed in a forked child while the block runs (a second core does it while
+    this one does something else); the block gets a callable that returns the result.  Where no child
+    can be forked safely, or the child fails or takes longer than ``seconds``, the callable computes
+    it here instead.  The child is gone when the block ends, however it ends."""
+    context, process, receive = fork_context(), None, None
+    if context is not None:
+        receive, send = context.Pipe(duplex=False)
+        process = context.Process(target=_background, args=(send, receive, function, args, os.getpid()),
+                                  daemon=True)
+        try:
+            process.start()
+        except OSError:
+            process = None
+        send.close()
+
+    def result():
+        if process is not None:
+            try:
+                if receive.poll(seconds):
+                    kind, value = receive.recv()
+                    if kind == "done":
+                        return value
+            except (EOFError, OSError):
+                pass
+        return function(*args)
+    try:
+        yield result
+    finally:
+        if process is not None:
+            process.kill()
+            process.join()
+        if receive is not None:
+            receive.close()
 
 
 def grade_files(key: AnswerKey, files: Sequence[tuple[Path, str]], *, workers: int | None = None,
