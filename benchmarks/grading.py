@@ -1,4 +1,4 @@
-"""Grade a generated course of sheet 03 and print the time per submission.
+"""Grade a generated course of sheet 03 and print the time per submission, then write its outputs.
 
     python benchmarks/grading.py [--students 1000] [--workers N] [--no-compare]
 
@@ -8,7 +8,10 @@ coefficients, numbers rounded to 1-4 decimals or off, answers left out and about
 one file in a hundred malformed -- grades them with ``--workers`` processes
 (default: the machine's cores) and, unless ``--no-compare``, once more with one
 worker, and prints the times.  The answer key is prepared once and not timed
-with the grading (it is printed apart).
+with the grading (it is printed apart).  Then it renders and writes the outputs
+(gradebook, summary with the item analysis, histogram, feedback) into the folder,
+prints how long that took, how many lines ``summary.md`` has, and what it names as
+the hardest item and its most common wrong answer.
 """
 from __future__ import annotations
 
@@ -26,7 +29,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from kinsolve.grading.key import prepare# noqa: E402
+from kinsolve.grading.output import write_outputs# noqa: E402
 from kinsolve.grading.results import CourseResult# noqa: E402
+from kinsolve.grading.run import outputs# noqa: E402
 from kinsolve.grading.runner import default_workers, grade_files# noqa: E402
 from kinsolve.grading.sheet import load_sheet# noqa: E402
 from kinsolve.grading.submission import find_submissions# noqa: E402
@@ -110,6 +115,19 @@ def main() -> None:
             one, _ = timed(key, files, 1)
             print(f"1 worker: {one:.2f} s, {1000 * one / len(files):.1f} ms per submission; "
                   f"speed-up with {args.workers} workers: {one / seconds:.2f}x")
+        report(key, course, folder / "out")
+
+
+def report(key, course: CourseResult, out: Path) -> None:
+    """Write the run's outputs, time it, and say what the summary leads with."""
+    start = time.perf_counter()
+    write_outputs(out, outputs(key, course, "moodle"))
+    seconds = time.perf_counter() - start
+    summary = (out / "summary.md").read_text(encoding="utf-8").splitlines()
+    hardest = next((line for line in summary if line.startswith("**Hardest item:**")), "(none)")
+    print(f"outputs written (grades.csv, summary.md and .csv, histogram, feedback): {seconds:.2f} s; "
+          f"summary.md: {len(summary)} lines")
+    print(hardest if len(hardest) <= 300 else hardest[:299] + "…")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,56 @@
+"""Every grading command shown in docs/grading.md and in the README's Grading section runs, from a copy
+of the repository's files, with the exit status the text after it documents."""
+from __future__ import annotations
+
+import re
+import shlex
+import shutil
+
+import pytest
+from typer.testing import CliRunner
+
+from kinsolve.cli.commands import app
+from tests.conftest import ROOT
+
+BLOCK_RE = re.compile(r"```sh\n(.*?)```\n\n([^\n]*)", re.S)
+
+
+def _commands(text: str) -> list[tuple[str, int]]:
+    """(command, documented exit status) for each ``kinsolve grade`` line of each sh block."""
+    found = []
+    for block, after in BLOCK_RE.findall(text):
+        status = re.search(r"exit status `?(\d)`?", after)
+        for line in block.splitlines():
+            command = line.split("#")[0].strip()
+            if command.startswith("kinsolve grade"):
+                assert status, f"no exit status documented after: {command}"
+                found.append((command, int(status.group(1))))
+    return found
+
+
+def _readme_grading() -> str:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    return text[text.index("## Grading"):]
+
+
+DOCUMENTED = _commands((ROOT / "docs" / "grading.md").read_text(encoding="utf-8")) + _commands(_readme_grading())
+
+
+def test_the_documents_show_grading_commands():
+    assert len(DOCUMENTED) >= 6
+
+
+@pytest.mark.parametrize("command, status", DOCUMENTED)
+def test_a_documented_command_runs_with_its_documented_exit_status(command, status, tmp_path, monkeypatch):
+    for name in ("sheets", "problems"):
+        shutil.copytree(ROOT / name, tmp_path / name)
+    shutil.copytree(ROOT / "examples" / "submissions", tmp_path / "examples" / "submissions")
+    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    monkeypatch.chdir(tmp_path)
+    args = shlex.split(command)[1:]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == status, (command, result.output[-2000:])
+    if "-o" in args:
+        out = tmp_path / args[args.index("-o") + 1]
+        assert {"grades.csv", "summary.md", "summary.csv", "score_distribution.svg",
+                "score_distribution.png"} <= {p.name for p in out.iterdir()}
