@@ -176,7 +176,7 @@ def _item_stats(pk: ProblemKey, item: SheetItem, results: list, first: int, budg
                 clock: _Clock) -> ItemStats:
     wrong = [i for i in results if i.wrong]
     earned = Counter(i.points for i in results)         # few distinct values: cheap to add up
-    return ItemStats(pk.problem.id, item.name, results[0].label if results else item.title or item.name,
+    return ItemStats(pk.problem.id, item.name, pk.references[item.name].label,
                      item.points, len(results), sum((p * n for p, n in earned.items()), Fraction(0)),
                      sum(1 for i in results if i.points == item.points), Counter(i.status for i in results),
                      first, len(wrong), _wrong_answers(pk, item, wrong, budget, clock) if wrong else ())

@@ -265,7 +265,7 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                 parsed[name] = exc
     results = []
     for name, ref in pk.references.items():
-        base = dict(problem=pk.problem.id, item=name, label=ref.item.title or ref.step.label.text,
+        base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
         if name not in answers:
             results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))

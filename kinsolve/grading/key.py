@@ -41,6 +41,11 @@ class Reference:
     def shape(self) -> tuple[int, int]:
         return self.step.expression.shape
 
+    @property
+    def label(self) -> str:
+        """How feedback and the summary name the item: its title, else the quantity's label (³n₃)."""
+        return self.item.title or self.step.label.text
+
 
 @dataclass(frozen=True)
 class ProblemKey:
