@@ -54,3 +54,18 @@ def test_a_documented_command_runs_with_its_documented_exit_status(command, stat
         out = tmp_path / args[args.index("-o") + 1]
         assert {"grades.csv", "summary.md", "summary.csv", "score_distribution.svg",
                 "score_distribution.png"} <= {p.name for p in out.iterdir()}
+
+
+def test_the_sheet_shown_in_the_docs_loads_as_described(tmp_path):
+    from fractions import Fraction
+
+    from kinsolve.grading.sheet import load_sheet
+    text = (ROOT / "docs" / "grading.md").read_text(encoding="utf-8")
+    snippet = re.search(r"## The sheet file\n\n```yaml\n(.*?)```", text, re.S).group(1)
+    shutil.copytree(ROOT / "problems", tmp_path / "problems")
+    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    (tmp_path / "sheets").mkdir()
+    (tmp_path / "sheets" / "sheet.yaml").write_text(snippet, encoding="utf-8")
+    sheet = load_sheet(tmp_path / "sheets" / "sheet.yaml")
+    shares = {i.name: i.follow_through for p in sheet.problems for i in p.items}
+    assert shares == {"n_3": 1, "n_2": Fraction(1, 2), "tau_value": 1, "J": 1}
