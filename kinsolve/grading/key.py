@@ -16,6 +16,7 @@ import sympy
 
 from ..derivation import Derivation, Step
 from ..errors import GradingError
+from ..present.labels import label
 from ..present.notation import text
 from ..solvers.registry import solve
 from ..solvers.timelimit import within
@@ -40,6 +41,11 @@ class Reference:
     @property
     def shape(self) -> tuple[int, int]:
         return self.step.expression.shape
+
+    @property
+    def label(self) -> str:
+        """How feedback and the summary name the item: its title, else the quantity's label (³n₃)."""
+        return self.item.title or label(self.step).text
 
 
 @dataclass(frozen=True)
