@@ -17,7 +17,7 @@ from kinsolve.solvers.timelimit import DEFAULT_SECONDS
 from tests.conftest import ROOT
 
 # A deadline that expires inside a finalizer (here: hypothesis's garbage-collector callback) is
-# dropped by Python with a warning and fires again 50 ms later (kinsolve/alarm.py); not a failure.
+# dropped by Python with a warning and fires again 50 ms later (kinsolve/symbolic/deadline.py); not a failure.
 pytestmark = pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 runner = CliRunner()
 SECRET = "SECRET-TOKEN-8f3a hunter2"
