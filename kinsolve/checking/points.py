@@ -64,7 +64,7 @@ def variables(problem: Problem) -> tuple[sympy.Symbol, ...]:
 def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = ()) -> Points:
     """The random points of a problem (and of ``extra`` symbols, drawn after the problem's own)."""
     robot = problem.robot
-    ranges = {link.q: ANGLES for link in robot.joints if link.revolute}
+    ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
     ranges.update({s: LENGTHS for s in robot.symbols})
     own = variables(problem)
     symbols = own + tuple(sorted(set(extra) - set(own), key=lambda s: s.name))
