@@ -122,3 +122,29 @@ def test_propagation_reaches_frame_zero_only_in_the_standard_convention():
     mod = propagate_wrench(robot_from(rows, "modified"), 2, [1, 0, 0], [0, 0, 0])
     assert sorted(std) == [0, 1, 2]
     assert sorted(mod) == [1, 2]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_the_tool_wrench_on_any_frame_is_the_rigid_body_shift_of_the_sensed_one(seed):
+    """The wrench at a tool point of frame w, from a wrench sensed in frame k -- w below, at or above k --
+    against the rigid-body shift in the base with an independent numpy FK."""
+    rng = random.Random(seed)
+    rows = random_rows(rng, 3)
+    convention = rng.choice(["standard", "modified"])
+    robot = robot_from(rows, convention)
+    k, w = rng.randint(1, robot.n), rng.randint(0, robot.n)
+    f, n = [1, -2, 3], [0, 1, 2]
+    P, R = [0.5, 0.0, -1.0], sympy.rot_axis1(sympy.pi / 2).T          # the tool frame's axes in frame w
+    tool = Tool(w, sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, -1]), sympy.ImmutableMatrix(R))
+    d = solve_statics(_problem(robot, k, f, n, tool))
+    q = [rng.uniform(-2, 2) for _ in robot.joint_variables]
+    frames = numeric_frames(float_rows(rows), convention, q)
+    F0 = frames[k][:3, :3] @ np.array(f, float)
+    N0 = frames[k][:3, :3] @ np.array(n, float)
+    point = frames[w][:3, :3] @ np.array(P) + frames[w][:3, 3]            # the tool point in the base
+    axes = frames[w][:3, :3] @ np.array(R, dtype=float)
+    at = dict(zip(robot.joint_variables, q))
+    got_f = np.array(d.quantity("tool_force").expression.xreplace(at).evalf(), dtype=float).ravel()
+    got_n = np.array(d.quantity("tool_moment").expression.xreplace(at).evalf(), dtype=float).ravel()
+    np.testing.assert_allclose(got_f, axes.T @ F0, atol=1e-9)
+    np.testing.assert_allclose(got_n, axes.T @ (N0 - np.cross(point - frames[k][:3, 3], F0)), atol=1e-9)
