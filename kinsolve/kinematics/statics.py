@@ -16,7 +16,7 @@ $\tau = J^T\mathcal F$, the torques the joints must supply to hold it.
 """
 from __future__ import annotations
 
-import sympy
+import sympy  # noqa: F401 (used by the doctests)
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion

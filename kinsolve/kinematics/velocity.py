@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import sympy
+import sympy  # noqa: F401 (used by the doctests)
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion

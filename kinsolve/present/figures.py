@@ -19,7 +19,7 @@ import numpy as np
 
 from ..derivation import Derivation
 from ..model.robot import Joint
-from .scene import ArmScene, SingularityMap, arm_scene, singularity_map
+from .scene import ArmScene, FrameMark, SingularityMap, arm_scene, singularity_map
 
 FIGSIZE = (6.4, 5.2)          # inches; with DPI fixed, every PNG has the same pixel size
 DPI = 100

@@ -14,7 +14,7 @@ from typing import Callable
 from ..derivation import Quantity, Recursion, Step
 from ..model.robot import Joint
 from .labels import ROW_LATEX, in_frame, label, link_transform, pair
-from .notation import Formula, coefficient, latex, sup, text
+from .notation import Formula, coefficient, latex, sub, sup, text
 
 R_ = Recursion
 GIVEN = Formula("given", "given")
@@ -33,7 +33,6 @@ def _fill(template: tuple[str, str], i, j, k=1) -> Formula:
     >>> _fill((r"a + @k\\dot\\theta_{@j}", "a + @kθ̇_@j"), 1, 2, -2).text
     'a - 2·θ̇₂'
     """
-    from .notation import sub
     k_tex, k_txt = coefficient(k)
     tex = template[0].replace("@i", str(i)).replace("@j", str(j)).replace("@k", k_tex).replace("+ -", "- ")
     txt = template[1].replace("@k", k_txt).replace("+ -", "- ")
