@@ -14,6 +14,8 @@ from typing import Iterable, Mapping
 import sympy
 from sympy import ImmutableMatrix
 
+from .constants import has_atoms, value_at
+
 
 @dataclass(frozen=True)
 class Formula:
@@ -94,8 +96,11 @@ def evaluate(expression: ImmutableMatrix, values: Mapping[sympy.Symbol, sympy.Ex
     for i in range(expression.rows):
         row = []
         for j in range(expression.cols):
-            entry = expression[i, j].xreplace(dict(values)) if values else expression[i, j]
-            number = _to_float(entry)
+            entry = expression[i, j]
+            if values and has_atoms(entry):       # large expressions of constant angles: fast, 40 digits
+                number = value_at(entry, values)
+            else:
+                number = _to_float(entry.xreplace(dict(values)) if values else entry)
             any_number = any_number or number is not None
             row.append(number)
         rows.append(tuple(row))

@@ -29,6 +29,7 @@ from typing import Callable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
+from .constants import Constant, atomize_rows
 from .simplify import compact_matrix
 
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
@@ -180,20 +181,23 @@ class Robot:
     parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     source: str = ""
     symbols: tuple[sympy.Symbol, ...] = field(default=())
+    constants: tuple[Constant, ...] = ()   # the atoms standing for generic constant angles
 
     @classmethod
     def from_rows(cls, name: str, convention: str, rows: Sequence[DHRow], *, title: str = "",
                   parameters: Mapping[sympy.Symbol, sympy.Expr] | None = None,
-                  source: str = "") -> "Robot":
+                  source: str = "", atoms: bool = True) -> "Robot":
+        """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.constants`)."""
         conv = CONVENTIONS[convention]
         rows = tuple(rows)
-        links = tuple(_resolve(i, row, conv) for i, row in enumerate(rows, start=1))
-        variables = {link.q for link in links if link.q is not None}
+        variables = {joint_variable(i, r.joint) for i, r in enumerate(rows, start=1)} - {None}
         free = set().union(*(r.theta.free_symbols | r.d.free_symbols | r.a.free_symbols
                              | r.alpha.free_symbols for r in rows)) - variables
+        resolved, constants = atomize_rows(rows, convention, {s.name for s in free}) if atoms else (rows, ())
+        links = tuple(_resolve(i, row, conv) for i, row in enumerate(resolved, start=1))
         return cls(name, title or name, conv, rows, links,
                    tuple(sorted((parameters or {}).items(), key=lambda kv: kv[0].name)),
-                   source, tuple(sorted(free, key=lambda s: s.name)))
+                   source, tuple(sorted(free, key=lambda s: s.name)), constants)
 
     @property
     def n(self) -> int:
@@ -246,8 +250,13 @@ class Robot:
         return tuple(frames)
 
     def rotation(self, i: int, j: int) -> ImmutableMatrix:
-        r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$."""
-        return self.transform(i, j)[:3, :3]
+        r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$ (the product of the links' rotations only)."""
+        if i > j:
+            return ImmutableMatrix(self.rotation(j, i).T)
+        R = ImmutableMatrix.eye(3)
+        for link in self.links[i:j]:
+            R = ImmutableMatrix(compact_matrix(R * link.R))
+        return R
 
 
 def invert_transform(T) -> ImmutableMatrix:

@@ -22,6 +22,8 @@ from sympy.printing.latex import LatexPrinter
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
+from .constants import ConstantAngle
+
 SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 SUBSCRIPT = str.maketrans("0123456789-", "₀₁₂₃₄₅₆₇₈₉₋")
 GREEK = {"theta": "θ", "alpha": "α", "omega": "ω", "tau": "τ", "phi": "φ", "psi": "ψ",
@@ -74,6 +76,8 @@ class _LecturePrinter:
     joint_numbers: dict = {}
 
     def _abbreviation(self, f) -> str | None:
+        if isinstance(f.args[0], ConstantAngle):        # s_{alpha2}: an atom's sine, as the legend defines it
+            return self._print(f.args[0])
         terms = sympy.Add.make_args(f.args[0])
         if terms and all(t in self.joint_numbers for t in terms) and len(set(terms)) == len(terms):
             return "".join(sorted((self.joint_numbers[t] for t in terms), key=int))

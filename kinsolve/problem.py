@@ -76,8 +76,10 @@ class Problem:
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:
-        """Numeric values to substitute: the robot's parameters, the problem's, the configuration."""
-        values = dict(self.robot.parameters)
+        """Numeric values to substitute: the robot's constant angles and parameters, the problem's,
+        the configuration."""
+        values = {c.symbol: c.value for c in self.robot.constants}
+        values.update(self.robot.parameters)
         values.update(self.parameters)
         values.update(self.configuration)
         return values

@@ -34,6 +34,9 @@ import sympy
 from sympy import cos, sin
 
 from . import alarm
+from .constants import has_atoms, may_hide_zero, vanishes
+from .nesting import nested_sum
+from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "time_budget"]
@@ -138,7 +141,10 @@ def is_zero(expr) -> bool:
     expr = sympy.sympify(expr)
     if _has_symbolic_denominator(expr):
         expr, _ = sympy.fraction(sympy.together(expr))
-    return trig_normal(expr) == 0
+    normal = trig_normal(expr)
+    if normal == 0:
+        return True
+    return may_hide_zero(normal) and vanishes(expr)
 
 
 # --- recombination -------------------------------------------------------------------------
@@ -167,15 +173,27 @@ def _angle_rank(angle: sympy.Expr, order: Sequence[sympy.Symbol]) -> tuple:
     return (negative, gaps, len(syms), syms)
 
 
-def _candidates(factors: dict, order):
-    """Pairs (a, b) of single-power trig factors in one term, best combined angle first."""
-    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos))]
+def _candidates(factors: dict, order, ranks: dict | None = None):
+    """Pairs (a, b) of single-power trig factors in one term, best combined angle first.
+
+    Constant angles (atoms) are never combined: $s_{\alpha_2}$ stays an abbreviation of its own.
+    """
+    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos)) and not has_atoms(b)]
     pairs = []
     for i, f in enumerate(trig):
         for g in trig[i + 1:]:
             if f.args[0] != g.args[0]:
                 pairs.append((f, g))
-    return sorted(pairs, key=lambda fg: _angle_rank(fg[0].args[0] + fg[1].args[0], order))
+    if len(pairs) < 2:
+        return pairs
+    ranks = {} if ranks is None else ranks
+
+    def rank(fg):
+        angles = (fg[0].args[0], fg[1].args[0])
+        if angles not in ranks:
+            ranks[angles] = _angle_rank(angles[0] + angles[1], order)
+        return ranks[angles]
+    return sorted(pairs, key=rank)
 
 
 def _partner(f, g):
@@ -199,14 +217,14 @@ def _same(a, b) -> bool:
     return sympy.expand(a - b) == 0
 
 
-def _combine_pass(terms: dict, order) -> bool:
+def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
     """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
     changed = False
     for key in list(terms):
         if key not in terms:
             continue
         coeff, factors = terms[key]
-        for f, g in _candidates(factors, order):
+        for f, g in _candidates(factors, order, ranks):
             pf, pg, results = _partner(f, g)
             other = dict(factors)
             del other[f], other[g]
@@ -322,9 +340,12 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         terms: dict = {}
         for coeff, factors in normal:
             _add(terms, coeff, factors)
-        while _combine_pass(terms, order):
+        ranks: dict = {}
+        while _combine_pass(terms, order, ranks):
             pass
         normal = list(terms.values())
+    if any(has_atoms(b) for _, f in normal for b in f):
+        return nested_sum(normal, collect_on)
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]
     if collect_on:
@@ -382,7 +403,7 @@ def _group_by_joint_trig(split, expr):
     inside = [c * sympy.Mul(*(g ** e for g, e in f.items() if g != b)) for c, f in split if f.get(b) == 1]
     outside = [c * sympy.Mul(*(g ** e for g, e in f.items())) for c, f in split if f.get(b) != 1]
     grouped = _pull_common_factor(sympy.Add(*inside)) * b + sympy.Add(*outside)
-    if sympy.count_ops(grouped) >= sympy.count_ops(expr):
+    if count_ops(grouped) >= count_ops(expr):
         return expr
     return grouped
 

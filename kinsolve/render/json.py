@@ -10,11 +10,17 @@ import json
 import sympy
 
 from ..answers import Check
+from ..constants import has_atoms
 from ..derivation import Derivation, Step, flat
 
 
+def _sstr(e) -> str:
+    """sympify-able text; the large expressions of constant angles keep their terms' order (faster)."""
+    return sympy.sstr(e, order="none") if has_atoms(e) else sympy.sstr(e)
+
+
 def _expression(step: Step):
-    rows = [[sympy.sstr(step.expression[i, j]) for j in range(step.expression.cols)]
+    rows = [[_sstr(step.expression[i, j]) for j in range(step.expression.cols)]
             for i in range(step.expression.rows)]
     return rows[0][0] if step.is_scalar else flat(rows)
 

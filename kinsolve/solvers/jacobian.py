@@ -52,6 +52,28 @@ def _label(frame: int, method: str = "") -> Formula:
     return Formula(rf"{{}}^{{{frame}}}J", f"{sup}J{suffix}")
 
 
+def linear_coefficients(expr, symbols) -> list:
+    """The coefficients of ``symbols`` in an expression linear in them: $\partial e/\partial x_k$.
+
+    Read off the terms when each holds one of the symbols as a plain factor (the collected
+    form the propagation gives), else by differentiation.
+
+    >>> x, y, a = sympy.symbols("x y a")
+    >>> linear_coefficients(a*x - (a + 1)*y, (x, y))
+    [a, -a - 1]
+    """
+    found = {x: [] for x in symbols}
+    for term in sympy.Add.make_args(expr):
+        factors = sympy.Mul.make_args(term)
+        hits = [f for f in factors if f in found]
+        if len(hits) != 1 or any(f.has(*symbols) for f in factors if f is not hits[0]):
+            return [sympy.diff(expr, x) for x in symbols]
+        rest = list(factors)
+        rest.remove(hits[0])
+        found[hits[0]].append(sympy.Mul(*rest))
+    return [sympy.Add(*found[x]) for x in symbols]
+
+
 def _end_frame(robot: Robot, tool: Tool | None) -> int:
     return robot.n + 1 if tool is not None else robot.n
 
@@ -71,7 +93,7 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
                            twist, values, frame=frame, group=group,
                            formula=Formula(rf"{{}}^{{{frame}}}_{{{end}}}R \text{{ applied to }} {{}}^{{{end}}}v_{{{end}}}, {{}}^{{{end}}}\omega_{{{end}}}",
                                            f"the end twist in frame {frame}")))
-    J = compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
+    J = compact_matrix(sympy.Matrix([linear_coefficients(twist[r], rates) for r in range(6)]))
     steps.append(make_step("J", _label(frame, "velocity"), J, values, frame=frame, group=group,
                            formula=Formula(r"J_{rj} = \partial\,\dot y_r / \partial \dot q_j",
                                            "J[r, j] = coefficient of q̇_j in row r")))
@@ -105,7 +127,7 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Immut
     tau = joint_torques(robot, k, wrenches)
     steps.append(make_step("tau", Formula(r"\tau", "τ"), tau, values, group=group, components=joint_numbers(robot),
                            formula=Formula(r"\tau_j = {}^{a}n_{a}\cdot\hat z_{a}", "τ_j = n·ẑ (f·ẑ prismatic)")))
-    JT = sympy.Matrix(len(tau), 6, lambda j, r: sympy.diff(tau[j], WRENCH[r]))
+    JT = sympy.Matrix([linear_coefficients(t, WRENCH) for t in tau])
     J = compact_matrix(JT.T)
     steps.append(make_step("J", _label(frame, "force"), J, values, frame=frame, group=group,
                            formula=Formula(r"\tau = J^T \mathcal{F} \;\Rightarrow\; J^T_{jr} = \partial\tau_j/\partial\mathcal{F}_r",

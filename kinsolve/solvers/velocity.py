@@ -145,13 +145,17 @@ def velocity_steps(robot: Robot, twists: dict, values, group: str = "") -> list[
 def in_frame(robot: Robot, vector, source: int, target: int, tool: Tool | None = None) -> ImmutableMatrix:
     r"""A free vector expressed in frame ``source`` re-expressed in ``target``: ${}^tR_s\,{}^sx$.
 
-    ``source`` may be n+1, the tool frame.
+    ``source`` may be n+1, the tool frame.  Towards the base the vector is turned one link at
+    a time (each product small, each result compact), not by the whole chain's rotation.
     """
+    x = ImmutableMatrix(vector)
     if source == robot.n + 1:
-        R = robot.rotation(target, tool.frame) * tool.rotation
-    else:
-        R = robot.rotation(target, source)
-    return compact_matrix(R * ImmutableMatrix(vector), robot.joint_rates)
+        x, source = compact_matrix(tool.rotation * x, robot.joint_rates), tool.frame
+    if target > source:
+        return compact_matrix(robot.rotation(target, source) * x, robot.joint_rates)
+    for link in reversed(robot.links[target:source]):
+        x = compact_matrix(link.R * x, robot.joint_rates)
+    return x
 
 
 def solve_velocity(problem: Problem) -> Derivation:

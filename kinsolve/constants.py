@@ -1,0 +1,299 @@
+r"""Constant angles of a DH table that are not special angles, as atoms of their own.
+
+A twist such as $\alpha_2 = -29.195^\circ$ has no small closed form for its sine and
+cosine (sympy keeps ``cos(5839*pi/36000)``, or expands 3° into nested radicals), and
+carrying such numbers through a derivation makes it slow and unreadable.  So every
+constant angle that is not a multiple of 15° or 18° becomes a :class:`ConstantAngle`
+symbol -- ``alpha2``, printed $\alpha_2$, whose sine and cosine print as $s_{\alpha_2}$,
+$c_{\alpha_2}$ -- exactly as the lecture abbreviates $\sin\theta_2$ as $s_2$.  The
+canonical form treats $\sin\alpha_2$, $\cos\alpha_2$ like a joint angle's (reducing
+modulo $s^2 + c^2 - 1$), and numbers come from substituting the atom's exact value
+into the same expression at the very end.
+
+The atom carries its exact value, so any expression that holds it can be evaluated
+without further context (the zero test's numeric second opinion does so).
+
+>>> from kinsolve.model import DHRow
+>>> theta1, theta2 = sympy.symbols("theta1 theta2")
+>>> rows, table = atomize_rows([DHRow("revolute", theta1, 0, 1, -sympy.pi * 5839 / 36000),
+...                             DHRow("revolute", theta2 + sympy.pi * 5 / 72, 0, 1, sympy.pi / 2)], "standard")
+>>> rows[0].alpha, rows[1].theta, rows[1].alpha
+(alpha1, phi2 + theta2, pi/2)
+>>> [(c.symbol, c.degrees, c.role) for c in table]
+[(alpha1, -29.195, 'twist of row 1'), (phi2, 12.5, 'offset of joint 2')]
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Iterable, Sequence
+
+import sympy
+from sympy import cos, sin
+
+__all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
+           "has_atoms"]
+
+
+class ConstantAngle(sympy.Symbol):
+    """A constant angle of the table standing for its exact ``value`` (radians).
+
+    Two atoms are equal only when both name and value are; an atom never equals a plain
+    symbol of the same name.
+    """
+
+    __slots__ = ("value",)
+
+    def __new__(cls, name: str, value) -> "ConstantAngle":
+        obj = sympy.Symbol.__xnew__(cls, name, real=True)
+        obj.value = sympy.sympify(value)
+        return obj
+
+    def __getnewargs_ex__(self):
+        return ((self.name, self.value), {})
+
+    def _hashable_content(self):
+        return super()._hashable_content() + (self.value,)
+
+
+@dataclass(frozen=True)
+class Constant:
+    """One atom of a robot: the symbol, its exact value, and which table entry it comes from."""
+
+    symbol: ConstantAngle
+    role: str            # 'twist of row 2', 'offset of joint 3', 'angle of row 4'
+
+    @property
+    def value(self) -> sympy.Expr:
+        return self.symbol.value
+
+    @property
+    def degrees(self) -> float | None:
+        """The angle in degrees when it is a rational multiple of pi (``-29.195``), else None."""
+        ratio = self.value / sympy.pi
+        return float(ratio * 180) if ratio.is_Rational else None
+
+    def numbers(self) -> tuple[float, float]:
+        """(sin, cos) of the angle as floats."""
+        return float(sympy.sin(self.value).evalf(17)), float(sympy.cos(self.value).evalf(17))
+
+
+def is_special(angle) -> bool:
+    """True when the sine and cosine of a constant angle keep their closed form (no atom).
+
+    Multiples of 15° and 18° are special; so is an angle whose cosine sympy evaluates
+    outright (``acos(1/3)``).  Any other rational multiple of pi is not, even where sympy
+    would expand it into nested radicals (3°, 22.5°).
+
+    >>> is_special(sympy.pi / 4), is_special(sympy.pi / 5), is_special(sympy.pi * 5839 / 36000)
+    (True, True, False)
+    >>> is_special(sympy.pi / 60), is_special(sympy.Rational(13, 10)), is_special(sympy.acos(sympy.Rational(1, 3)))
+    (False, False, True)
+    """
+    angle = sympy.sympify(angle)
+    ratio = angle / sympy.pi
+    if ratio.is_Rational:
+        degrees = ratio * 180
+        return (degrees / 15).is_Integer or (degrees / 18).is_Integer
+    return not isinstance(cos(angle), cos)
+
+
+def _related(value, known: Sequence[ConstantAngle]):
+    """``sign * atom + r`` with r a multiple of 90° when ``value`` is such a shift of a known atom."""
+    for atom in known:
+        for sign in (1, -1):
+            rest = value - sign * atom.value
+            ratio = rest / (sympy.pi / 2)
+            if ratio.is_Integer:
+                return sign * atom + rest
+    return None
+
+
+def _atomized(angle, name: str, role: str, known: list[ConstantAngle], table: list[Constant],
+              taken: set[str]):
+    """The angle with its generic constant part replaced by an atom (a known one where related)."""
+    angle = sympy.sympify(angle)
+    const, var = angle.as_independent(*angle.free_symbols, as_Add=True) if angle.free_symbols else (angle, 0)
+    if const == 0 or is_special(const):
+        return angle
+    related = _related(const, known)
+    if related is not None:
+        return var + related
+    while name in taken:
+        name += "_"
+    atom = ConstantAngle(name, const)
+    taken.add(name)
+    known.append(atom)
+    table.append(Constant(atom, role))
+    return var + atom
+
+
+def atomize_rows(rows: Iterable, convention: str, taken: Iterable[str] = ()) -> tuple[list, tuple[Constant, ...]]:
+    r"""The rows with every generic constant angle replaced by an atom, and the table of atoms.
+
+    Twists are named as the convention numbers them ($\alpha_i$ in row *i* of the standard
+    table, $\alpha_{i-1}$ in the modified one); the constant part of a row's $\theta$
+    (a revolute joint's offset, the whole angle of a prismatic or fixed row) is $\varphi_i$.
+    An angle that equals $\pm$ an earlier atom up to a multiple of 90° reuses that atom.
+    ``taken`` are names already in use (the robot's parameters), never given to an atom.
+    """
+    known: list[ConstantAngle] = []
+    table: list[Constant] = []
+    used = set(taken)
+    out = []
+    for i, row in enumerate(rows, start=1):
+        k = i if convention == "standard" else i - 1
+        alpha = _atomized(row.alpha, f"alpha{k}", f"twist of row {i}", known, table, used)
+        role = f"offset of joint {i}" if row.joint == "revolute" else f"angle of row {i}"
+        theta = _atomized(row.theta, f"phi{i}", role, known, table, used)
+        out.append(replace(row, theta=theta, alpha=alpha))
+    return out, tuple(table)
+
+
+def has_atoms(expr) -> bool:
+    """True when an expression holds a :class:`ConstantAngle`."""
+    return any(isinstance(s, ConstantAngle) for s in sympy.sympify(expr).free_symbols)
+
+
+def atom_values(expr) -> dict:
+    """{atom: exact value} for every atom in ``expr``."""
+    return {s: s.value for s in sympy.sympify(expr).free_symbols if isinstance(s, ConstantAngle)}
+
+
+def with_atoms(expr, atoms: Iterable[ConstantAngle]):
+    r"""``expr`` with every $\sin c$, $\cos c$ of a constant that is $\pm$ an atom's angle up to a
+    multiple of 90° written with that atom -- so an answer key may write ``cos(-29.195 deg)``.
+
+    >>> a = ConstantAngle("alpha2", -sympy.pi * 5839 / 36000)
+    >>> with_atoms(sympy.cos(sympy.pi * 5839 / 36000) + sympy.sin(sympy.pi * 5839 / 36000 + sympy.pi / 2), [a])
+    2*cos(alpha2)
+    """
+    atoms = list(atoms)
+    if not atoms:
+        return expr
+
+    def generic(e):
+        return isinstance(e, (sin, cos)) and not e.args[0].free_symbols and not is_special(e.args[0])
+
+    def rewrite(e):
+        related = _related(e.args[0], atoms)
+        return e.func(related) if related is not None else e
+
+    return sympy.sympify(expr).replace(generic, rewrite)
+
+
+
+# --- the zero test's second opinion ---------------------------------------------------------
+
+def may_hide_zero(expr) -> bool:
+    """True when ``expr`` holds atoms or sines/cosines of generic constants: numbers whose
+    algebraic relations the canonical form does not know (it treats them as independent)."""
+    expr = sympy.sympify(expr)
+    return has_atoms(expr) or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos))
+
+
+def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
+    r"""True when ``expr`` (atoms at their values, other symbols at seeded random points in
+    $[-2, 2]$) is zero at every point to 45 of 60 significant digits, relative to the size of
+    its terms.
+
+    The canonical form proves a zero; a non-zero canonical form of atoms may still denote zero
+    through a relation between the constants ($\sin 2\alpha = 2 s_\alpha c_\alpha$ where both
+    $\alpha$ and $2\alpha$ are in the table, or a key that writes $\cos 29.195^\circ$ as a
+    radical).  Those are decided here: one point where the value is clearly not zero proves it
+    is not zero; a value below 1e-45 of its terms' size at every point is taken as zero.
+
+    >>> a = ConstantAngle("alpha1", sympy.pi / 60)            # 3 degrees
+    >>> vanishes(sympy.sin(2 * a) - 2 * sympy.sin(a) * sympy.cos(a)), vanishes(sympy.cos(a) - 1)
+    (True, False)
+    """
+    import random
+
+    import mpmath
+
+    expr = sympy.sympify(expr)
+    free = sorted((s for s in expr.free_symbols if not isinstance(s, ConstantAngle)), key=lambda s: s.name)
+    rng = random.Random(seed)
+    try:
+        for _ in range(points):
+            point = {s: rng.uniform(-2, 2) for s in free}
+            value, size = _evaluate(expr, point, exact=False)
+            if abs(value) > 1e-9 * size:
+                return False
+            with mpmath.workdps(60):
+                value, size = _evaluate(expr, {s: mpmath.mpf(v) for s, v in point.items()}, exact=True)
+                if abs(value) > mpmath.mpf(10) ** -45 * max(size, mpmath.mpf(10) ** -300):
+                    return False
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        return False          # not decidable by numbers: the canonical form's verdict stands
+    return True
+
+
+def value_at(expr, values) -> float | None:
+    """The float value of an expression holding atoms at ``values`` (exact numbers for every
+    other symbol), computed with 40 significant digits; None while symbols remain.
+
+    As exact as ``sympy.N(expr.xreplace(values), 17)`` wherever the terms do not cancel to
+    below 1e-23 of their size, and many times faster on large expressions.
+    """
+    import mpmath
+
+    expr = sympy.sympify(expr)
+    free = {s for s in expr.free_symbols if not isinstance(s, ConstantAngle)}
+    if not free <= set(values):
+        return None
+    with mpmath.workdps(40):
+        try:
+            point = {s: mpmath.mpmathify(sympy.N(values[s], 45)) for s in free}
+            value, _ = _evaluate(expr, point, exact=True)
+            value = complex(value)
+        except (TypeError, ValueError, ZeroDivisionError):
+            return None
+    return value.real + 0.0 if abs(value.imag) <= 1e-12 * max(1.0, abs(value.real)) else None
+
+
+def _evaluate(expr, point: dict, exact: bool):
+    """(value, size) of ``expr`` at ``point``, in floats or (``exact``) 60-digit mpmath numbers;
+    size adds and multiplies absolute values, a bound of what rounding can leave."""
+    import math
+
+    import mpmath
+    lib = mpmath if exact else math
+    atoms = {s: s.value for s in expr.free_symbols if isinstance(s, ConstantAngle)}
+    memo: dict = {}
+
+    def number(e):
+        if any(s in point for s in e.free_symbols):
+            raise TypeError(f"cannot evaluate {e.func.__name__} here")
+        v = sympy.N(e.xreplace(atoms), 70 if exact else 17)
+        return mpmath.mpmathify(v) if exact else float(v)
+
+    def walk(e):
+        if e in memo:
+            return memo[e]
+        if e.is_Symbol and e in point:
+            v = point[e]
+            out = (v, abs(v))
+        elif e.is_Add or e.is_Mul:
+            parts = [walk(a) for a in e.args]
+            if e.is_Add:
+                out = (sum(p[0] for p in parts), sum(p[1] for p in parts))
+            else:
+                out = parts[0]
+                for v, size in parts[1:]:
+                    out = (out[0] * v, out[1] * size)
+        elif e.is_Pow and e.exp.is_Integer:
+            v, size = walk(e.base)
+            out = (v ** int(e.exp), size ** int(e.exp))
+        elif e.is_Pow and e.exp.is_Rational and e.base.free_symbols and exact:
+            (v, size), k = walk(e.base), mpmath.mpf(int(e.exp.p)) / int(e.exp.q)
+            out = (v ** k, size ** k)
+        elif isinstance(e, (sin, cos)):
+            v = (lib.sin if isinstance(e, sin) else lib.cos)(walk(e.args[0])[0])
+            out = (v, abs(v))
+        else:                                   # numbers, atoms, anything else: by sympy
+            v = number(e)
+            out = (v, abs(v))
+        memo[e] = out
+        return out
+
+    return walk(expr)

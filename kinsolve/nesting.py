@@ -1,0 +1,104 @@
+r"""Nested (Horner) form of a long sum: the factor most terms share taken out first, recursively.
+
+The expressions of an arm with generic twists are sums of many products of $s_i$, $c_i$,
+$s_{\alpha_k}$, $c_{\alpha_k}$ and decimal lengths.  Written out they are long; nested by the
+factor that most terms share, then again inside and outside, they shrink to about half
+(as $c_1(a + b\,s_2) + s_1(\dots)$ does), and a common numeric factor
+($\tfrac{77}{125}(\dots)$) or minus sign is pulled out of each group.
+
+>>> x, y, z = sympy.symbols("x y z")
+>>> nested_sum([(sympy.Rational(3, 5), {x: 1, y: 1}), (sympy.Rational(6, 5), {x: 1, z: 1}),
+...             (sympy.Integer(1), {z: 1})], ())
+3*x*(y + 2*z)/5 + z
+"""
+from __future__ import annotations
+
+from typing import Iterable
+
+import sympy
+from sympy.core.sorting import default_sort_key
+
+Term = tuple  # (numeric coefficient, {factor: exponent})
+
+
+def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
+    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested."""
+    groups: dict = {}
+    for coeff, factors in terms:
+        keys = [k for k in collect_on if factors.get(k) == 1]
+        key = keys[0] if len(keys) == 1 else sympy.S.One
+        rest = {b: e for b, e in factors.items() if b != key}
+        groups.setdefault(key, []).append((coeff, rest))
+    return sympy.Add(*(nest(group) * key for key, group in groups.items()))
+
+
+def _term(coeff, factors: dict) -> sympy.Expr:
+    return coeff * sympy.Mul(*(b ** e for b, e in factors.items()))
+
+
+def _rational(coeff) -> sympy.Rational:
+    return coeff.as_coeff_Mul()[0]
+
+
+def nest(terms: list[Term]) -> sympy.Expr:
+    """``terms`` in nested form (see the module's description)."""
+    terms = [(c, {b: sympy.Integer(e) if isinstance(e, int) else e for b, e in f.items() if e != 0})
+             for c, f in terms if c != 0]
+    if not terms:
+        return sympy.Integer(0)
+    if len(terms) == 1:
+        return _term(*terms[0])
+    pulled = _pull(terms)
+    if pulled is not None:
+        return pulled
+    counts: dict = {}
+    for _, factors in terms:
+        for b, e in factors.items():
+            if e.is_Integer and e > 0:
+                counts[b] = counts.get(b, 0) + 1
+    shared = [b for b, k in counts.items() if k >= 2]
+    if not shared:
+        return sympy.Add(*(_term(c, f) for c, f in terms))
+    best = max(shared, key=lambda b: (counts[b], _Reverse(default_sort_key(b))))
+    inside, outside = [], []
+    for c, f in terms:
+        if f.get(best, 0) >= 1:
+            inside.append((c, {**f, best: f[best] - 1}))
+        else:
+            outside.append((c, f))
+    return best * nest(inside) + (nest(outside) if outside else 0)
+
+
+def _pull(terms: list[Term]) -> sympy.Expr | None:
+    """What every term shares -- factors, a minus sign, a rational factor -- taken out, or None."""
+    common = dict(terms[0][1])
+    for _, factors in terms[1:]:
+        common = {b: min(e, factors[b]) for b, e in common.items()
+                  if b in factors and e.is_Integer and factors[b].is_Integer}
+    common = {b: e for b, e in common.items() if e > 0}
+    rationals = [_rational(c) for c, _ in terms]
+    negative = all(r < 0 for r in rationals)
+    g = sympy.Rational(sympy.igcd(*(int(r.p) for r in rationals)), sympy.ilcm(*(int(r.q) for r in rationals)))
+    if not common and not negative and g == 1:
+        return None
+    g = -g if negative else g
+    inner = nest([(c / g, {b: e - common.get(b, 0) for b, e in f.items()}) for c, f in terms])
+    factors = sympy.Mul(*(b ** e for b, e in common.items()))
+    if g == 1:
+        return factors * inner
+    if g == -1:
+        return sympy.Mul(-1, factors * inner, evaluate=False)
+    return sympy.Mul(g, factors, inner, evaluate=False) if factors != 1 else sympy.Mul(g, inner, evaluate=False)
+
+
+class _Reverse:
+    """Reverses an ordering, so that ``max`` breaks ties by the smallest sort key."""
+
+    def __init__(self, key):
+        self.key = key
+
+    def __lt__(self, other):
+        return other.key < self.key
+
+    def __eq__(self, other):
+        return self.key == other.key
