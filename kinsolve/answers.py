@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import sympy
 
+from .constants import atom_values
 from .derivation import Derivation, Step
 from .errors import InputError
 from .problem import Expected, Problem, Tolerance
@@ -50,10 +51,12 @@ def equivalent(a: sympy.Expr, b: sympy.Expr, seed: int = 0, points: int = 6) -> 
     difference = sympy.sympify(a) - sympy.sympify(b)
     if is_zero(difference):
         return True
+    constants = atom_values(difference)          # constant angles stay at their values
+    difference = difference.xreplace(constants)
     symbols = sorted(difference.free_symbols, key=lambda s: s.name)
     rng = random.Random(seed)
     f = sympy.lambdify(symbols, difference, "math")
-    g = sympy.lambdify(symbols, abs(sympy.sympify(a)) + abs(sympy.sympify(b)) + 1, "math")
+    g = sympy.lambdify(symbols, (abs(sympy.sympify(a)) + abs(sympy.sympify(b)) + 1).xreplace(constants), "math")
     try:
         for _ in range(points):
             x = [rng.uniform(-2, 2) for _ in symbols]

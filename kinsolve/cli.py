@@ -203,7 +203,7 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
     from .loading import load_robots
-    from .render.terminal import dh_table
+    from .render.terminal import dh_table, legend
     try:
         path = file or _find_robots_file()
         found = load_robots(path, only=robot)
@@ -217,6 +217,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             from rich.text import Text
             console.print(Text.assemble((name, "bold"), f" — {r.source}" if r.source else ""))
             console.print(dh_table(r))
+            for line in legend(r):
+                console.print(Text(line))
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT

@@ -16,6 +16,7 @@ import sympy
 from sympy import ImmutableMatrix
 
 from . import yamlsource
+from .constants import ConstantAngle, with_atoms
 from .errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
 from .model import CONVENTIONS, JOINT_TYPES, DHRow, Robot, joint_variable
@@ -264,7 +265,8 @@ def _problem_robot(node: Node, path: Path) -> Robot:
 
 
 def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates,
+                                 *(c.symbol for c in robot.constants))}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -329,7 +331,8 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
                                    what="a mapping result name -> expected value").items():
         if not isinstance(key, str) or not NAME_RE.fullmatch(key):
             raise child.error(f"expected a result name, got {key!r}")
-        value = matrix(child, names, joint_angles=joint_angles)
+        value = ImmutableMatrix(with_atoms(matrix(child, names, joint_angles=joint_angles),
+                                           [s for s in names.values() if isinstance(s, ConstantAngle)]))
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
     return tuple(items)

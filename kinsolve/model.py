@@ -221,6 +221,11 @@ class Robot:
     def parameter_values(self) -> dict[sympy.Symbol, sympy.Expr]:
         return dict(self.parameters)
 
+    @property
+    def constant_values(self) -> dict[sympy.Symbol, sympy.Expr]:
+        """{atom: exact angle} of the constant angles (substitute them to get numbers)."""
+        return {c.symbol: c.value for c in self.constants}
+
     def link(self, i: int) -> Link:
         r"""The link whose transform is ${}^{i-1}T_i$ (1-based)."""
         return self.links[i - 1]

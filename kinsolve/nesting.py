@@ -9,7 +9,7 @@ factor that most terms share, then again inside and outside, they shrink to abou
 >>> x, y, z = sympy.symbols("x y z")
 >>> nested_sum([(sympy.Rational(3, 5), {x: 1, y: 1}), (sympy.Rational(6, 5), {x: 1, z: 1}),
 ...             (sympy.Integer(1), {z: 1})], ())
-3*x*(y + 2*z)/5 + z
+(3*x*(y + 2*z) + 5*z)/5
 """
 from __future__ import annotations
 

@@ -78,7 +78,7 @@ class Problem:
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:
         """Numeric values to substitute: the robot's constant angles and parameters, the problem's,
         the configuration."""
-        values = {c.symbol: c.value for c in self.robot.constants}
+        values = self.robot.constant_values
         values.update(self.robot.parameters)
         values.update(self.parameters)
         values.update(self.configuration)

@@ -100,7 +100,7 @@ def test_three_methods_agree_and_match_finite_differences(n, convention, seed):
     J = d.quantity("J").expression
     for _ in range(2):
         q = [rng.uniform(-3, 3) for _ in robot.joint_variables]
-        numeric = np.array(J.xreplace(dict(zip(robot.joint_variables, q))).evalf(), dtype=float)
+        numeric = np.array(J.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(), dtype=float)
         J0 = numeric_jacobian(float_rows(rows), convention, q)
         R = numeric_frames(float_rows(rows), convention, q)[frame][:3, :3]
         expected = np.vstack([R.T @ J0[:3], R.T @ J0[3:]])
@@ -117,7 +117,7 @@ def test_generic_twists_in_radians(convention):
     d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0))
     assert not d.failures
     q = [0.3, 0.25, -1.1]
-    numeric = np.array(d.quantity("J").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    numeric = np.array(d.quantity("J").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                        dtype=float)
     np.testing.assert_allclose(numeric, numeric_jacobian(float_rows(rows), convention, q), atol=1e-6)
 
@@ -132,7 +132,7 @@ def test_tool_point_jacobian(convention):
     d = solve_jacobian(Problem("t", "t.yaml", robot, "jacobian", frame=0, tool=tool))
     assert not d.failures
     q = np.array([0.4, -0.7, 0.3])
-    numeric = np.array(d.quantity("J").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    numeric = np.array(d.quantity("J").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                        dtype=float)
     fr = lambda x: numeric_frames(float_rows(rows), convention, x)[-1]  # noqa: E731
     h = 1e-6

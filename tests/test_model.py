@@ -12,7 +12,7 @@ from tests.conftest import ROOT, float_rows, numeric_frames, random_rows, robot_
 
 
 def _fk(robot, i, j, q):
-    subs = dict(zip(robot.joint_variables, q))
+    subs = {**robot.constant_values, **dict(zip(robot.joint_variables, q))}
     return np.array(robot.transform(i, j).xreplace(subs).evalf(), dtype=float)
 
 

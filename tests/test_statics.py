@@ -65,7 +65,7 @@ def test_torques_equal_jacobian_transpose_times_wrench(convention, seed):
     n = [sympy.Rational(rng.randint(-9, 9), 3) for _ in range(3)]
     d = solve_statics(_problem(robot, robot.n, f, n))
     q = [rng.uniform(-3, 3) for _ in robot.joint_variables]
-    tau = np.array(d.quantity("tau").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    tau = np.array(d.quantity("tau").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                    dtype=float).ravel()
     frames = numeric_frames(float_rows(rows), convention, q)
     R = frames[-1][:3, :3]
@@ -84,7 +84,7 @@ def test_wrench_at_an_inner_frame_loads_only_the_joints_before_it(convention):
     f, n = [1, -2, 3], [sympy.Rational(1, 2), 0, -1]
     d = solve_statics(_problem(robot, k, f, n))
     q = [rng.uniform(-3, 3) for _ in robot.joint_variables]
-    tau = np.array(d.quantity("tau").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    tau = np.array(d.quantity("tau").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                    dtype=float).ravel()
     frames = numeric_frames(float_rows(rows), convention, q)
     R = frames[k][:3, :3]

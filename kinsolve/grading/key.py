@@ -149,7 +149,8 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
     relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
     joint_angles = {int(q.name[5:]): q for q in joints if q.name.startswith("theta")}
-    return ProblemKey(sp, {s.name: s for s in symbols}, joint_angles, joints, env, env_config,
+    names = {s.name: s for s in (*symbols, *(c.symbol for c in problem.robot.constants))}
+    return ProblemKey(sp, names, joint_angles, joints, env, env_config,
                       references, relations, expected)
 
 

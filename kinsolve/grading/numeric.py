@@ -66,7 +66,9 @@ def _power(base: np.ndarray, exponent: sympy.Expr, env, memo) -> np.ndarray:
 def _eval(node: sympy.Basic, env: Mapping, memo: dict) -> np.ndarray | complex:
     if node in memo:
         return memo[node]
-    if node.is_Symbol:
+    if node.is_Symbol and node not in env and hasattr(node, "value"):   # a constant angle: its value
+        value = _eval(node.value, env, memo)
+    elif node.is_Symbol:
         if node not in env:
             raise Unsupported(f"no value for {node}")
         value = env[node]

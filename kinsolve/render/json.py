@@ -33,6 +33,14 @@ def _value(step: Step):
     return rows[0][0] if step.is_scalar else flat(rows)
 
 
+def constant_json(c) -> dict:
+    """An atom of the robot: its name in the expressions, exact angle, and its sine and cosine."""
+    s, co = c.numbers()
+    return {"name": c.symbol.name, "role": c.role, "angle": sympy.sstr(c.value), "degrees": c.degrees,
+            "sin": {"expression": f"sin({c.symbol.name})", "value": s},
+            "cos": {"expression": f"cos({c.symbol.name})", "value": co}}
+
+
 def step_json(step: Step) -> dict:
     return {"name": step.name, "latex": step.label.latex, "frame": step.frame,
             **({"group": step.group} if step.group else {}),
@@ -49,6 +57,8 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
            "steps": [step_json(s) for s in derivation.steps] if steps else [],
            "result": {r.name: {"expression": _expression(r), "value": _value(r)} for r in derivation.result}}
     out["result"].update(dict(derivation.meta))
+    if robot.constants:
+        out["constants"] = [constant_json(c) for c in robot.constants]
     if derivation.failures:
         out["failures"] = list(derivation.failures)
     if derivation.notes:

@@ -26,6 +26,7 @@ from typing import Sequence
 import sympy
 
 from ..answers import Check
+from ..constants import ConstantAngle
 from ..derivation import Derivation, Step
 from ..notation import latex, number
 from ..problem import Problem
@@ -234,11 +235,23 @@ def dh_table(robot) -> list[str]:
     return lines
 
 
+def legend_lines(robot) -> list[str]:
+    r"""The constant angles' abbreviations: $s_{\alpha_2} = \sin(-29.195^\circ) = -0.48774$, …"""
+    items = []
+    for c in robot.constants:
+        name, angle = latex(c.symbol), angle_latex(c.value)
+        values = c.numbers()
+        sin_cos = [f"{letter}_{{{name}}} = \\{f}({angle}) = {number_latex(v)}"
+                   for letter, f, v in (("s", "sin", values[0]), ("c", "cos", values[1]))]
+        items.append(f"- {inline(sin_cos[0])}, {inline(sin_cos[1])} ({escape(c.role)})")
+    return ["", "Constant angles, abbreviated like the joint angles:", "", *items] if items else []
+
+
 def robot_section(robot, derivation: Derivation, level: int) -> list[str]:
     """Name, convention, the DH table and the link transforms the derivation does not list itself."""
     about = f"**{escape(robot.name)}** — {escape(robot.title)}; {escape(robot.convention.title)}"
     lines = [heading(level, "Robot"), about + (f" (source: {escape(robot.source)})" if robot.source else "") + ".",
-             "", *dh_table(robot), "",
+             "", *dh_table(robot), *legend_lines(robot), "",
              f"Each row gives {inline('{}^{i-1}_{i}T = ' + robot.convention.transform_formula)}."]
     listed = {s.name for s in derivation.steps}
     links = [link for link in robot.links if f"T_{link.index - 1}_{link.index}" not in listed]
@@ -254,7 +267,8 @@ def values_lines(derivation: Derivation) -> list[str]:
     joints = derivation.robot.joint_variables
     config = [f"{latex(s)} = {angle_latex(v) if s.name.startswith('theta') else latex(v)}"
               for s, v in derivation.values if s in joints]
-    other = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values if s not in joints]
+    other = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values
+             if s not in joints and not isinstance(s, ConstantAngle)]
     lines = []
     if config:
         lines.append("Configuration: " + ", ".join(inline(c) for c in config) + ".")

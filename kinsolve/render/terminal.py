@@ -9,6 +9,7 @@ from rich.table import Table
 from rich.text import Text
 
 from ..answers import Check
+from ..constants import ConstantAngle
 from ..derivation import Derivation, Step
 from ..model import Robot
 from ..notation import angle_text, length_text, number, text
@@ -63,6 +64,17 @@ def dh_table(robot: Robot) -> Table:
     return table
 
 
+def legend(robot: Robot) -> list[str]:
+    """The constant angles' abbreviations, one line each: ``sα2 = sin(-29.195°) = -0.48774, …``."""
+    lines = []
+    for c in robot.constants:
+        angle = angle_text(c.value)
+        s, co = c.numbers()
+        lines.append(f"s{text(c.symbol)} = sin({angle}) = {number(s)}, c{text(c.symbol)} = cos({angle}) = "
+                     f"{number(co)}  ({text(c.symbol)}: {c.role})")
+    return lines
+
+
 def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
     """Each step as a head line (its label and formula) and one line per entry."""
     numeric = numeric and any(step.value is not None for step in steps)
@@ -115,9 +127,12 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     joints = robot.joint_variables
     head = Text.assemble((derivation.title, "bold"), "\n",
                          f"{derivation.task} · robot {robot.name} ({robot.title}) · {robot.convention.title}")
-    if derivation.values:
+    given = [(s, v) for s, v in derivation.values if not isinstance(s, ConstantAngle)]
+    if given:
         head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
-                                         for s, v in derivation.values))
+                                         for s, v in given))
+    for line in legend(robot):
+        head.append("\n" + line)
     console.print(Panel(head, expand=False))
     numeric = bool(derivation.values)
     parts = []

@@ -53,7 +53,7 @@ def _label(frame: int, method: str = "") -> Formula:
 
 
 def linear_coefficients(expr, symbols) -> list:
-    """The coefficients of ``symbols`` in an expression linear in them: $\partial e/\partial x_k$.
+    r"""The coefficients of ``symbols`` in an expression linear in them: $\partial e/\partial x_k$.
 
     Read off the terms when each holds one of the symbols as a plain factor (the collected
     form the propagation gives), else by differentiation.
