@@ -217,8 +217,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             from rich.text import Text
             console.print(Text.assemble((name, "bold"), f" — {r.source}" if r.source else ""))
             console.print(dh_table(r))
-            for line in legend(r):
-                console.print(Text(line))
+            if r.constants:
+                console.print(legend(r))
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT

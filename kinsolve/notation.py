@@ -85,13 +85,11 @@ class _LecturePrinter:
 
     def _print_sin(self, expr, exp=None):
         digits = self._abbreviation(expr)
-        return self._short("s", digits, exp) if digits else super()._print_Function(expr) \
-            if exp is None else super()._print_Function(expr, exp)
+        return self._short("s", digits, exp) if digits else self._function(expr, exp)
 
     def _print_cos(self, expr, exp=None):
         digits = self._abbreviation(expr)
-        return self._short("c", digits, exp) if digits else super()._print_Function(expr) \
-            if exp is None else super()._print_Function(expr, exp)
+        return self._short("c", digits, exp) if digits else self._function(expr, exp)
 
     def _print_Mul(self, expr):
         split = _split_coefficient(expr)
@@ -115,6 +113,9 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
     def _short(self, letter, digits, exp=None):
         return letter + digits
 
+    def _function(self, expr, exp=None):
+        return StrPrinter._print_Function(self, expr)
+
     def _print_Pi(self, expr):
         return "π"
 
@@ -135,6 +136,12 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
 
     def _short(self, letter, digits, exp=None):
         return f"{letter}_{{{digits}}}" + (f"^{{{exp}}}" if exp else "")
+
+    def _function(self, expr, exp=None):
+        r"""``\cos^{2}{\left(\theta_{2} - \theta_{4} \right)}`` (sympy's own form, without its
+        dispatch back to ``_print_cos``)."""
+        head = "\\" + expr.func.__name__ + (f"^{{{exp}}}" if exp else "")
+        return f"{head}{{\\left({self._print(expr.args[0])} \\right)}}"
 
     def _print_Symbol(self, expr, style="plain"):
         dot, base, index = _split_name(expr.name)
@@ -190,6 +197,8 @@ def angle_text(angle) -> str:
 
     >>> angle_text(sympy.pi/4), angle_text(sympy.Symbol("theta2") - sympy.pi/2), angle_text(0)
     ('45°', 'θ2 - 90°', '0')
+    >>> angle_text(-sympy.pi * 5839 / 36000), angle_text(sympy.pi / 7)
+    ('-29.195°', '180/7°')
     """
     angle = sympy.sympify(angle)
     if angle == 0:
@@ -202,7 +211,7 @@ def angle_text(angle) -> str:
         return f"{text(var)} {sign} {angle_text(abs(const))}"
     degrees = sympy.nsimplify(angle * 180 / sympy.pi)
     if degrees.is_Rational:
-        return f"{degrees}°"
+        return f"{length_text(degrees)}°"      # -29.195°, not -5839/200°
     return text(angle)
 
 

@@ -64,15 +64,17 @@ def dh_table(robot: Robot) -> Table:
     return table
 
 
-def legend(robot: Robot) -> list[str]:
-    """The constant angles' abbreviations, one line each: ``sα2 = sin(-29.195°) = -0.48774, …``."""
-    lines = []
+def legend(robot: Robot) -> Table | None:
+    """The constant angles' abbreviations: ``α1  -29.195° (twist of row 1)  sα1 = -0.487783  cα1 = 0.872965``."""
+    if not robot.constants:
+        return None
+    table = Table(title=Text("constant angles"), title_justify="left", show_header=False, show_edge=False)
     for c in robot.constants:
-        angle = angle_text(c.value)
         s, co = c.numbers()
-        lines.append(f"s{text(c.symbol)} = sin({angle}) = {number(s)}, c{text(c.symbol)} = cos({angle}) = "
-                     f"{number(co)}  ({text(c.symbol)}: {c.role})")
-    return lines
+        name = text(c.symbol)
+        table.add_row(*plain(name, f"{angle_text(c.value)} ({c.role})", f"s{name} = {number(s)}",
+                             f"c{name} = {number(co)}"))
+    return table
 
 
 def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
@@ -131,9 +133,9 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     if given:
         head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
                                          for s, v in given))
-    for line in legend(robot):
-        head.append("\n" + line)
     console.print(Panel(head, expand=False))
+    if robot.constants:
+        console.print(legend(robot))
     numeric = bool(derivation.values)
     parts = []
     if steps:

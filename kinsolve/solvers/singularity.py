@@ -21,7 +21,10 @@ import sympy
 from ..derivation import Derivation, Formula, Step, make_step
 from ..notation import latex, text
 from ..problem import Problem
+from .. import alarm
+from ..constants import has_atoms
 from ..simplify import compact_det, compact_matrix
+from ..sizes import count_ops
 from .jacobian import by_velocity
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 
@@ -45,6 +48,30 @@ def rank_measure(J) -> tuple[sympy.Expr, Formula]:
     if rows > cols:
         return compact_det(compact_matrix(J.T * J)), Formula(r"\det(J^TJ)", "det(JᵀJ)")
     return compact_det(compact_matrix(J * J.T)), Formula(r"\det(JJ^T)", "det(JJᵀ)")
+
+
+FACTOR_OPS = 400   # a measure of constant angles larger than this is split only where it is a product
+
+
+def factor_measure(measure) -> tuple[sympy.Expr, list]:
+    """(coefficient, [(factor, multiplicity)]) of the rank measure.
+
+    ``factor_list`` factors over the rationals; on the large measures of arms with generic
+    constant angles (polynomials in many more generators) it takes minutes, so those are split
+    only into the product :func:`compact_det` found -- still exact factors, fewer of them.
+    """
+    if not has_atoms(measure) or count_ops(measure) <= FACTOR_OPS:
+        return sympy.factor_list(measure)
+    coeff, factors = sympy.Integer(1), {}
+    for f in sympy.Mul.make_args(measure):
+        base, exp = f.as_base_exp()
+        if f.is_number:
+            coeff *= f
+        elif exp.is_Integer and exp > 0:
+            factors[base] = factors.get(base, 0) + int(exp)
+        else:
+            factors[f] = factors.get(f, 0) + 1
+    return coeff, list(factors.items())
 
 
 def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
@@ -190,7 +217,9 @@ def _point_on(problem, factor, fixed: dict, values, rng) -> np.ndarray | None:
                 y = x.copy()
                 y[k] = t
                 return float(f(y))
-            ys = np.array([g(t) for t in grid])
+            line = np.repeat(x[:, None], len(grid), axis=1)    # the whole grid in one call
+            line[k] = grid
+            ys = np.broadcast_to(np.asarray(f(line), dtype=float), grid.shape)
             change = np.where(np.sign(ys[:-1]) * np.sign(ys[1:]) < 0)[0]
             if len(change):
                 a, b = grid[change[0]], grid[change[0] + 1]
@@ -257,14 +286,18 @@ def solve_singularity(problem: Problem) -> Derivation:
     values = problem.values
     J6, _ = by_velocity(robot, frame, problem.tool, {})
     selection = select_rows(J6, problem.rows)
-    frame, J6, selection = _simplest_frame(problem, frame, J6, selection)
+    generic = has_atoms(selection.J)
+    if not generic:              # with constant angles every frame's J costs as much as this one
+        frame, J6, selection = _simplest_frame(problem, frame, J6, selection)
     rows_tex = ", ".join(ROW_LATEX[r] for r in selection.rows)
     steps = [make_step("J", Formula(rf"{{}}^{{{frame}}}J_{{{rows_tex}}}", f"J ({', '.join(selection.rows)})"),
                        selection.J, values, frame=frame, note=selection.note,
                        formula=Formula(rf"\text{{rows }} {rows_tex} \text{{ of }} {{}}^{{{frame}}}J",
                                        f"rows {', '.join(selection.rows)} of {frame}J"))]
-    measure, label = rank_measure(selection.J)
-    coeff, factors = sympy.factor_list(measure)
+    symbolic = _symbolic_measure(selection.J, generic)
+    if symbolic is None:
+        return _numeric_only(problem, frame, selection, steps)
+    (measure, label), (coeff, factors) = symbolic
     factored = sympy.Mul(coeff, *(f ** m for f, m in factors), evaluate=False) if factors else measure
     steps.append(make_step("det", label, measure, values, formula=Formula(
         label.latex + " = " + sympy.latex(factored), label.text + " = " + text(factored, robot.joint_variables))))
@@ -283,6 +316,41 @@ def solve_singularity(problem: Problem) -> Derivation:
     result = [make_step("det", label, measure, values), *singular]
     return Derivation("singularity", problem.title, robot, tuple(steps), tuple(result), tuple(values.items()),
                       notes=tuple(notes), meta=tuple(meta))
+
+
+MEASURE_SECONDS = 1.5   # the symbolic rank measure of an arm with constant angles may take this long
+
+
+class _TooLarge(Exception):
+    pass
+
+
+def _symbolic_measure(J, generic: bool):
+    """((measure, label), (coefficient, factors)), or None when an arm with generic constant
+    angles gives a measure too large to derive within :data:`MEASURE_SECONDS`."""
+    if not generic or not alarm.available():
+        measure, label = rank_measure(J)
+        return (measure, label), factor_measure(measure)
+    try:
+        with alarm.deadline(MEASURE_SECONDS, _TooLarge):
+            measure, label = rank_measure(J)
+            return (measure, label), factor_measure(measure)
+    except _TooLarge:
+        return None
+
+
+def _numeric_only(problem: Problem, frame: int, selection, steps: list) -> Derivation:
+    """The analysis at the configuration alone, saying why the symbolic part is missing."""
+    rows, cols = selection.J.shape
+    measure = "det J" if rows == cols else "det(JᵀJ)" if rows > cols else "det(JJᵀ)"
+    notes = [n for n in (selection.note,) if n]
+    notes.append(f"the symbolic {measure} of this arm (generic constant angles, {cols} joints) is too large "
+                 f"to derive within {MEASURE_SECONDS:g} s: singular configurations are not derived; "
+                 "the configuration is analysed numerically")
+    meta = [("frame", frame), ("rows", list(selection.rows)), ("factors", None), ("singularities", None)]
+    meta += _at_configuration(problem, selection, notes)
+    return Derivation("singularity", problem.title, problem.robot, tuple(steps), tuple(steps[:1]),
+                      tuple(problem.values.items()), notes=tuple(notes), meta=tuple(meta))
 
 
 def _simplest_frame(problem: Problem, frame: int, J6, selection):

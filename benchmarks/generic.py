@@ -1,0 +1,243 @@
+"""Arms with ordinary measured numbers: generic twists, offsets and decimal lengths.
+
+    python benchmarks/generic.py            # everything (a few minutes)
+    python benchmarks/generic.py --quick    # fewer arms, no baseline
+
+Figures, each beside a baseline measured in the same run:
+* 24 seeded random arms of 2-7 joints (both conventions; revolute, prismatic and fixed rows;
+  twists and offsets in degrees with three decimals, lengths with four): every task --
+  fk, the Jacobian in frames 0, k and n with all three methods, statics, velocity,
+  singularity at a configuration -- timed one by one; the baseline solves a subset with
+  the constant angles kept as numbers (``atoms=False``, the behaviour before atoms), each
+  task in a child process with a time limit;
+* generic 7- and 8-joint arms: 0J with all three methods, and its size (``count_ops``)
+  beside the same arm with every twist set to 90 degrees, and beside the same arm with the
+  lengths as named symbols;
+* the textbook arms (PUMA 560, Panda, sheet 03): their Jacobians' time and size with atoms
+  on and off (no generic angle: the two must agree).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import sympy  # noqa: E402
+
+from kinsolve.loading import load_problems, load_robots  # noqa: E402
+from kinsolve.model import DHRow, Robot, joint_variable  # noqa: E402
+from kinsolve.problem import Problem, Wrench  # noqa: E402
+from kinsolve.tasks import solve  # noqa: E402
+
+BASELINE_LIMIT = 60      # seconds a baseline task may take in its child process
+SPECIAL_TWISTS = (0, 90, -90, 180)
+
+
+def _degrees(x: float):
+    return sympy.Rational(str(x)) * sympy.pi / 180
+
+
+def _length(rng) -> sympy.Rational:
+    return sympy.Rational(str(round(rng.uniform(-0.8, 0.8), 4)))
+
+
+def arm_rows(seed: int, n: int | None = None, *, all_generic: bool = False, kinds=None):
+    """(rows, convention): a seeded random arm with generic constants."""
+    rng = random.Random(seed)
+    n = n or rng.randint(2, 7)
+    convention = rng.choice(["standard", "modified"])
+    rows = []
+    for i in range(1, n + 1):
+        joint = kinds[i - 1] if kinds else rng.choices(["revolute", "prismatic", "fixed"], [0.7, 0.2, 0.1])[0]
+        if i == 1 and joint == "fixed":
+            joint = "revolute"
+        twist = round(rng.uniform(-180, 180), 3) if all_generic or rng.random() < 0.6 else rng.choice(SPECIAL_TWISTS)
+        q = joint_variable(i, joint)
+        offset = _degrees(round(rng.uniform(-30, 30), 3)) if rng.random() < 0.3 else 0
+        if joint == "revolute":
+            theta, d = q + offset, _length(rng)
+        else:
+            theta = _degrees(round(rng.uniform(-180, 180), 3))
+            d = _length(rng) + (q if joint == "prismatic" else 0)
+        rows.append(DHRow(joint, theta, d, _length(rng), _degrees(twist)))
+    return rows, convention
+
+
+def robot_of(rows, convention, atoms=True, name="arm") -> Robot:
+    return Robot.from_rows(name, convention, rows, atoms=atoms)
+
+
+def twists_90(rows):
+    return [DHRow(r.joint, r.theta, r.d, r.a, sympy.pi / 2) for r in rows]
+
+
+def lengths_named(rows):
+    """The same rows with every non-zero constant length a named symbol, and their values."""
+    out, values = [], {}
+    for i, r in enumerate(rows, start=1):
+        fields = {}
+        for name in ("d", "a"):
+            value = getattr(r, name)
+            const, var = value.as_independent(*value.free_symbols, as_Add=True) if value.free_symbols else (value, 0)
+            if const != 0:
+                symbol = sympy.Symbol(f"{'l' if name == 'a' else 'h'}{i}")
+                values[symbol] = const
+                const = symbol
+            fields[name] = var + const
+        out.append(DHRow(r.joint, r.theta, fields["d"], fields["a"], r.alpha))
+    return out, values
+
+
+def configuration(robot: Robot, seed: int) -> tuple:
+    rng = random.Random(seed + 1000)
+    return tuple((q, _degrees(rng.randint(-170, 170)) if q.name.startswith("theta")
+                  else sympy.Rational(rng.randint(-50, 50), 100)) for q in robot.joint_variables)
+
+
+def tasks_of(robot: Robot, seed: int) -> list[tuple[str, Problem]]:
+    """Every task the benchmark times on one arm."""
+    config = configuration(robot, seed)
+    n = robot.n
+    k = max(1, n // 2)
+    wrench = Wrench(n, sympy.ImmutableMatrix([1, -2, sympy.Rational(1, 2)]),
+                    sympy.ImmutableMatrix([sympy.Rational(3, 10), 0, -1]))
+    rates = tuple((r, sympy.Rational(i + 1, 4)) for i, r in enumerate(robot.joint_rates))
+    out = [("fk", Problem("b", "b", robot, "fk", configuration=config))]
+    for frame in dict.fromkeys((0, k, n)):
+        out.append((f"J frame {frame}", Problem("b", "b", robot, "jacobian", configuration=config, frame=frame)))
+    out.append(("statics", Problem("b", "b", robot, "statics", configuration=config, wrench=wrench)))
+    out.append(("velocity", Problem("b", "b", robot, "velocity", configuration=config, joint_velocities=rates)))
+    out.append(("singularity", Problem("b", "b", robot, "singularity", configuration=config)))
+    return out
+
+
+def timed(problem: Problem) -> tuple[float, object]:
+    start = time.perf_counter()
+    d = solve(problem)
+    return time.perf_counter() - start, d
+
+
+def size(M) -> int:
+    return int(sum(sympy.count_ops(e) for e in M))
+
+
+BASELINE = r'''
+import sys, time
+sys.path.insert(0, {root!r}); sys.path.insert(0, {bench!r})
+from generic import arm_rows, robot_of, tasks_of
+from kinsolve.tasks import solve
+rows, convention = arm_rows({seed})
+robot = robot_of(rows, convention, atoms=False)
+problem = dict(tasks_of(robot, {seed}))[{task!r}]
+start = time.perf_counter()
+solve(problem)
+print(time.perf_counter() - start)
+'''
+
+
+def baseline(seed: int, task: str) -> float | None:
+    code = BASELINE.format(root=str(ROOT), bench=str(ROOT / "benchmarks"), seed=seed, task=task)
+    try:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=BASELINE_LIMIT)
+        return float(out.stdout.split()[-1])
+    except (subprocess.TimeoutExpired, IndexError, ValueError):
+        return None
+
+
+def random_arms(count: int, with_baseline: bool) -> None:
+    print(f"\n## {count} random arms of 2-7 joints: every task, seconds (baseline: constant angles as numbers, "
+          f"limit {BASELINE_LIMIT} s)")
+    times, slow = [], []
+    base_pairs = []
+    for seed in range(count):
+        rows, convention = arm_rows(seed)
+        robot = robot_of(rows, convention)
+        line = []
+        for name, problem in tasks_of(robot, seed):
+            seconds, d = timed(problem)
+            times.append(seconds)
+            if seconds > 3:
+                slow.append((seed, name, seconds))
+            if d.failures:
+                print(f"  arm {seed} {name}: FAILED {d.failures}")
+            shown = f"{name} {seconds:.2f}"
+            if with_baseline and seed < 6 and name in ("fk", "J frame 0"):
+                base = baseline(seed, name)
+                base_pairs.append((seconds, base))
+                shown += f" (baseline {base:.2f})" if base is not None else f" (baseline >{BASELINE_LIMIT})"
+            line.append(shown)
+        kinds = "".join({"revolute": "R", "prismatic": "P", "fixed": "F"}[r.joint] for r in rows)
+        print(f"arm {seed:2d} {kinds:8} {convention:9} {len(robot.constants)} atoms: " + ", ".join(line))
+    print(f"tasks: {len(times)}; median {statistics.median(times):.2f} s, max {max(times):.2f} s; "
+          f"over 3 s: {len(slow)} (target 0, median under 1 s)")
+    for seed, name, seconds in slow:
+        print(f"  over 3 s: arm {seed} {name}: {seconds:.2f} s")
+    if base_pairs:
+        done = [(a, b) for a, b in base_pairs if b is not None]
+        print(f"baseline subset: {len(base_pairs)} tasks, {len(base_pairs) - len(done)} over {BASELINE_LIMIT} s; "
+              f"kinsolve {sum(a for a, _ in base_pairs):.1f} s in all, baseline "
+              f"{'>' if len(done) < len(base_pairs) else ''}{sum(b for _, b in done) + BASELINE_LIMIT * (len(base_pairs) - len(done)):.1f} s")
+
+
+def big_arms() -> None:
+    print("\n## Generic 7- and 8-joint arms: 0J, all three methods")
+    cases = [("7R, every twist generic", 70, 7, ["revolute"] * 7),
+             ("6R + 2P, offsets, every twist generic", 80, 8,
+              ["revolute", "revolute", "prismatic", "revolute", "revolute", "prismatic", "revolute", "revolute"])]
+    for title, seed, n, kinds in cases:
+        rows, convention = arm_rows(seed, n, all_generic=True, kinds=kinds)
+        results = {}
+        for label, variant, atoms in (("generic", rows, True), ("twists 90°", twists_90(rows), True),
+                                      ("lengths named", lengths_named(rows)[0], True)):
+            robot = robot_of(variant, convention, atoms=atoms)
+            seconds, d = timed(Problem("b", "b", robot, "jacobian", frame=0))
+            results[label] = (seconds, size(d.quantity("J").expression), bool(d.failures))
+        g, r, named = results["generic"], results["twists 90°"], results["lengths named"]
+        print(f"{title} ({convention}): {g[0]:.2f} s, {g[1]} ops; twists 90°: {r[0]:.2f} s, {r[1]} ops "
+              f"(ratio {g[1] / r[1]:.1f}); lengths as named symbols: {named[0]:.2f} s, {named[1]} ops"
+              + ("; FAILED" if g[2] else ""))
+
+
+def textbook() -> None:
+    print("\n## Textbook arms (no generic angle): atoms on and off")
+    robots = load_robots(ROOT / "robots.yaml")
+    cases = [("PUMA 560 6J velocity", "puma560", dict(frame=6, method="velocity")),
+             ("PUMA 560 0J geometric", "puma560", dict(frame=0, method="geometric")),
+             ("PUMA 560 0J all", "puma560", dict(frame=0)),
+             ("Panda 0J geometric", "panda", dict(frame=0, method="geometric"))]
+    for title, name, options in cases:
+        row = []
+        for atoms in (True, False):
+            r = robots[name]
+            robot = Robot.from_rows(name, r.convention.name, r.rows, parameters=dict(r.parameters), atoms=atoms)
+            seconds, d = timed(Problem("b", "b", robot, "jacobian", **options))
+            row.append(f"{seconds:.2f} s, {size(d.quantity('J').expression)} ops")
+        print(f"{title}: atoms {row[0]}; without {row[1]}")
+    start = time.perf_counter()
+    for problem in load_problems(ROOT / "problems/p02.yaml") + load_problems(ROOT / "problems/p01.yaml"):
+        solve(problem)
+    print(f"sheet 03 P01 + P02 solved: {time.perf_counter() - start:.2f} s")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--arms", type=int, default=24)
+    args = parser.parse_args()
+    import gc
+    gc.freeze()
+    random_arms(6 if args.quick else args.arms, not args.quick)
+    big_arms()
+    textbook()
+
+
+if __name__ == "__main__":
+    main()
