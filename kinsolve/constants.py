@@ -31,7 +31,7 @@ import sympy
 from sympy import cos, sin
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms"]
+           "has_atoms", "holds_atom", "may_hide_zero", "vanishes", "value_at"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -147,6 +147,16 @@ def atomize_rows(rows: Iterable, convention: str, taken: Iterable[str] = ()) -> 
         theta = _atomized(row.theta, f"phi{i}", role, known, table, used)
         out.append(replace(row, theta=theta, alpha=alpha))
     return out, tuple(table)
+
+
+def holds_atom(factor) -> bool:
+    """True for a symbol-like factor that is an atom, or a sine/cosine of an angle holding one (fast)."""
+    if factor.is_Symbol:
+        return isinstance(factor, ConstantAngle)
+    if isinstance(factor, (sin, cos)):
+        arg = factor.args[0]
+        return isinstance(arg, ConstantAngle) if arg.is_Symbol else has_atoms(arg)
+    return has_atoms(factor)
 
 
 def has_atoms(expr) -> bool:

@@ -13,6 +13,7 @@ factor that most terms share, then again inside and outside, they shrink to abou
 """
 from __future__ import annotations
 
+import math
 from typing import Iterable
 
 import sympy
@@ -36,16 +37,23 @@ def _term(coeff, factors: dict) -> sympy.Expr:
     return coeff * sympy.Mul(*(b ** e for b, e in factors.items()))
 
 
-def _rational(coeff) -> sympy.Rational:
-    return coeff.as_coeff_Mul()[0]
+def _split_rational(coeff) -> tuple[int, int]:
+    """(p, q) of the rational part of a numeric coefficient."""
+    r = coeff if coeff.is_Rational else coeff.as_coeff_Mul()[0]
+    return int(r.p), int(r.q)
 
 
 def nest(terms: list[Term]) -> sympy.Expr:
     """``terms`` in nested form (see the module's description)."""
-    terms = [(c, {b: sympy.Integer(e) if isinstance(e, int) else e for b, e in f.items() if e != 0})
-             for c, f in terms if c != 0]
-    if not terms:
-        return sympy.Integer(0)
+    work = []
+    for c, f in terms:
+        if c != 0:
+            work.append((c, {b: int(e) for b, e in f.items() if e != 0}))
+    return _nest(work) if work else sympy.Integer(0)
+
+
+def _nest(terms: list) -> sympy.Expr:
+    """Terms with integer exponents (Python ints) in nested form."""
     if len(terms) == 1:
         return _term(*terms[0])
     pulled = _pull(terms)
@@ -54,51 +62,40 @@ def nest(terms: list[Term]) -> sympy.Expr:
     counts: dict = {}
     for _, factors in terms:
         for b, e in factors.items():
-            if e.is_Integer and e > 0:
+            if e > 0:
                 counts[b] = counts.get(b, 0) + 1
-    shared = [b for b, k in counts.items() if k >= 2]
-    if not shared:
+    top = max(counts.values(), default=0)
+    if top < 2:
         return sympy.Add(*(_term(c, f) for c, f in terms))
-    best = max(shared, key=lambda b: (counts[b], _Reverse(default_sort_key(b))))
+    best = min((b for b, k in counts.items() if k == top), key=default_sort_key)
     inside, outside = [], []
     for c, f in terms:
         if f.get(best, 0) >= 1:
-            inside.append((c, {**f, best: f[best] - 1}))
+            g = dict(f)
+            g[best] -= 1
+            inside.append((c, g))
         else:
             outside.append((c, f))
-    return best * nest(inside) + (nest(outside) if outside else 0)
+    return best * _nest(inside) + (_nest(outside) if outside else 0)
 
 
-def _pull(terms: list[Term]) -> sympy.Expr | None:
+def _pull(terms: list) -> sympy.Expr | None:
     """What every term shares -- factors, a minus sign, a rational factor -- taken out, or None."""
-    common = dict(terms[0][1])
+    common = {b: e for b, e in terms[0][1].items() if e > 0}
     for _, factors in terms[1:]:
-        common = {b: min(e, factors[b]) for b, e in common.items()
-                  if b in factors and e.is_Integer and factors[b].is_Integer}
-    common = {b: e for b, e in common.items() if e > 0}
-    rationals = [_rational(c) for c, _ in terms]
-    negative = all(r < 0 for r in rationals)
-    g = sympy.Rational(sympy.igcd(*(int(r.p) for r in rationals)), sympy.ilcm(*(int(r.q) for r in rationals)))
-    if not common and not negative and g == 1:
+        if not common:
+            break
+        common = {b: min(e, factors[b]) for b, e in common.items() if factors.get(b, 0) > 0}
+    rationals = [_split_rational(c) for c, _ in terms]
+    negative = all(p < 0 for p, _ in rationals)
+    p, q = math.gcd(*(p for p, _ in rationals)), math.lcm(*(q for _, q in rationals))
+    if not common and not negative and p == q:
         return None
-    g = -g if negative else g
-    inner = nest([(c / g, {b: e - common.get(b, 0) for b, e in f.items()}) for c, f in terms])
+    g = sympy.Rational(-p if negative else p, q)
+    inner = _nest([(c / g, {b: e - common.get(b, 0) for b, e in f.items()}) for c, f in terms])
     factors = sympy.Mul(*(b ** e for b, e in common.items()))
     if g == 1:
         return factors * inner
     if g == -1:
         return sympy.Mul(-1, factors * inner, evaluate=False)
     return sympy.Mul(g, factors, inner, evaluate=False) if factors != 1 else sympy.Mul(g, inner, evaluate=False)
-
-
-class _Reverse:
-    """Reverses an ordering, so that ``max`` breaks ties by the smallest sort key."""
-
-    def __init__(self, key):
-        self.key = key
-
-    def __lt__(self, other):
-        return other.key < self.key
-
-    def __eq__(self, other):
-        return self.key == other.key

@@ -34,7 +34,7 @@ import sympy
 from sympy import cos, sin
 
 from . import alarm
-from .constants import has_atoms, may_hide_zero, vanishes
+from .constants import holds_atom, may_hide_zero, vanishes
 from .nesting import nested_sum
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
@@ -50,6 +50,7 @@ class _Budget:
     fallbacks: list = field(default_factory=list)   # the expressions left as derived
     running: bool = False
     memo: dict = field(default_factory=dict)        # results within this block (expressions are immutable)
+    normal: dict = field(default_factory=dict)      # result -> its canonical terms, to expand it no more
 
 
 _BUDGET: ContextVar[_Budget | None] = ContextVar("kinsolve_simplify_budget", default=None)
@@ -178,7 +179,7 @@ def _candidates(factors: dict, order, ranks: dict | None = None):
 
     Constant angles (atoms) are never combined: $s_{\alpha_2}$ stays an abbreviation of its own.
     """
-    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos)) and not has_atoms(b)]
+    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos)) and not holds_atom(b)]
     pairs = []
     for i, f in enumerate(trig):
         for g in trig[i + 1:]:
@@ -194,6 +195,16 @@ def _candidates(factors: dict, order, ranks: dict | None = None):
             ranks[angles] = _angle_rank(angles[0] + angles[1], order)
         return ranks[angles]
     return sorted(pairs, key=rank)
+
+
+def _flip(f, memo: dict | None):
+    """cos of a sine's angle, sin of a cosine's (remembered in ``memo`` under the factor)."""
+    if memo is not None and ("flip", f) in memo:
+        return memo[("flip", f)]
+    flipped = cos(f.args[0]) if isinstance(f, sin) else sin(f.args[0])
+    if memo is not None:
+        memo[("flip", f)] = flipped
+    return flipped
 
 
 def _partner(f, g):
@@ -225,7 +236,7 @@ def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
             continue
         coeff, factors = terms[key]
         for f, g in _candidates(factors, order, ranks):
-            pf, pg, results = _partner(f, g)
+            pf, pg = _flip(f, ranks), _flip(g, ranks)
             other = dict(factors)
             del other[f], other[g]
             partner_factors = dict(other)
@@ -235,6 +246,7 @@ def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
             if pkey not in terms or pkey == key:
                 continue
             pcoeff = terms[pkey][0]
+            results = _partner(f, g)[2]
             match = next((sign for sign in results if _same(pcoeff, sign * coeff)), None)
             if match is None:
                 continue
@@ -327,14 +339,16 @@ def _compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
 
 def _normal_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
     """The terms of :func:`trig_normal` as (numeric coefficient, {factor: exponent}) pairs."""
+    budget = _BUDGET.get()
     try:
-        return trig_terms(expr)
+        return trig_terms(expr, budget.normal if budget is not None else None)
     except Unsupported:
         return [_split(term) for term in sympy.Add.make_args(trig_normal_sympy(expr))]
 
 
 def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
     normal = _normal_terms(expr)
+    canonical = normal if all(_is_generator(b) for _, f in normal for b in f) else None
     if any(isinstance(b, (sin, cos)) for _, f in normal for b in f):
         order = _angle_order(set().union(*(b.free_symbols for _, f in normal for b in f)))
         terms: dict = {}
@@ -344,14 +358,23 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         while _combine_pass(terms, order, ranks):
             pass
         normal = list(terms.values())
-    if any(has_atoms(b) for _, f in normal for b in f):
-        return nested_sum(normal, collect_on)
+    if any(holds_atom(b) for _, f in normal for b in f):
+        result = nested_sum(normal, collect_on)
+        budget = _BUDGET.get()
+        if budget is not None and canonical is not None:
+            budget.normal[result] = canonical           # the next product expands it no more
+        return result
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]
     if collect_on:
         collected = sympy.collect(result, collect_on, evaluate=False)
         return sympy.Add(*(_pull_common_factor(v) * k for k, v in collected.items()))
     return _pull_common_factor(result)
+
+
+def _is_generator(b) -> bool:
+    """A factor the dictionary expansion uses as it is: a symbol, or a sine/cosine of one."""
+    return b.is_Symbol or isinstance(b, (sin, cos)) and b.args[0].is_Symbol
 
 
 def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:

@@ -54,9 +54,10 @@ def _product(a: Poly, b: Poly) -> Poly:
 class _Generators:
     """The generators of one expression and the reduction rules between them."""
 
-    def __init__(self, expr: sympy.Expr):
+    def __init__(self, expr: sympy.Expr, known: dict | None = None):
         self.atoms: list[sympy.Expr] = []
         self.index: dict[sympy.Expr, int] = {}
+        self.known = known or {}        # {expression: its terms}, from earlier expansions
         self._collect(expr)
         self.atoms.sort(key=default_sort_key)          # a canonical order, whatever the route to expr
         self.index = {a: i for i, a in enumerate(self.atoms)}
@@ -73,6 +74,12 @@ class _Generators:
 
     def _collect(self, e) -> None:
         if e.is_Rational:
+            return
+        if e in self.known:
+            for coeff, factors in self.known[e]:
+                self._collect(coeff)
+                for b in factors:
+                    self._collect(b)
             return
         if e.is_Symbol:
             self._add_atom(e)
@@ -146,6 +153,8 @@ class _Generators:
             return {self.zero: QQ(int(e.p), int(e.q))} if e else {}
         if e in self.index:
             return self.unit(e)
+        if e in self.known:
+            return self._from_terms(self.known[e])
         if isinstance(e, (sin, cos)):
             return self.sin_cos(e.args[0])[0 if isinstance(e, sin) else 1]
         if e.is_Add:
@@ -159,6 +168,18 @@ class _Generators:
         for arg in e.args:
             out = self.reduce(_product(out, self.build(arg)))
         return out
+
+    def _from_terms(self, terms) -> Poly:
+        """A polynomial from its terms (coefficient, {generator: exponent}), as :meth:`terms` gives them."""
+        out: Poly = {}
+        for coeff, factors in terms:
+            m = list(self.zero)
+            for b, k in factors.items():
+                m[self.index[b]] += k
+            for cm, c in self.build(coeff).items():
+                key = tuple(x + y for x, y in zip(m, cm))
+                out[key] = out.get(key, QQ.zero) + c
+        return {m: c for m, c in out.items() if c}
 
     def power(self, P: Poly, k: int) -> Poly:
         """P**k by repeated squaring, reduced after every product."""
@@ -185,14 +206,17 @@ class _Generators:
         return out
 
 
-def trig_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
+def trig_terms(expr: sympy.Expr, known: dict | None = None) -> list[tuple[sympy.Expr, dict]]:
     """The terms of :func:`trig_expand` as (numeric coefficient, {factor: exponent}) pairs.
+
+    ``known`` maps subexpressions already expanded (earlier results) to their terms, which
+    are then taken as they are instead of being expanded again.
 
     >>> x = sympy.Symbol("x")
     >>> trig_terms(sympy.sqrt(2) * sympy.cos(x) ** 2)
     [(-sqrt(2), {sin(x): 2}), (sqrt(2), {})]
     """
-    gens = _Generators(expr)
+    gens = _Generators(expr, known)
     return gens.terms(gens.build(expr))
 
 

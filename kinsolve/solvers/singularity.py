@@ -265,7 +265,7 @@ def analyse(problem: Problem, selection, factors, values, seed: int = 0):
 def _symbolic_direction(selection, fixed: dict, lost: np.ndarray) -> list:
     """The lost direction: a symbolic null vector of J^T with the singular value put in, when small;
     else the numeric one (entries near whole numbers shown as such)."""
-    if fixed and selection.J.rows <= 3:
+    if fixed and selection.J.rows <= 3 and not has_atoms(selection.J):    # (simplify=True: slow with atoms)
         M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
         try:
             null = M.nullspace(simplify=True)
