@@ -19,7 +19,6 @@ Figures, each beside a baseline measured in the same run:
 from __future__ import annotations
 
 import argparse
-import json
 import random
 import statistics
 import subprocess
@@ -227,16 +226,57 @@ def textbook() -> None:
     print(f"sheet 03 P01 + P02 solved: {time.perf_counter() - start:.2f} s")
 
 
+TEXTBOOK = r'''
+import sys, time
+sys.path.insert(0, {tree!r})
+import sympy
+from kinsolve.loading import load_problems, load_robots
+from kinsolve.problem import Problem
+from kinsolve.tasks import solve
+robots = load_robots({robots!r})
+out = []
+for title, name, options in [("PUMA 6J velocity", "puma560", dict(frame=6, method="velocity")),
+                             ("PUMA 0J geometric", "puma560", dict(frame=0, method="geometric")),
+                             ("PUMA 0J all", "puma560", dict(frame=0)),
+                             ("Panda 0J geometric", "panda", dict(frame=0, method="geometric"))]:
+    start = time.perf_counter()
+    d = solve(Problem("b", "b", robots[name], "jacobian", **options))
+    seconds = time.perf_counter() - start
+    out.append(f"{{title}} {{seconds:.2f}} s {{sum(sympy.count_ops(e) for e in d.quantity('J').expression)}} ops")
+start = time.perf_counter()
+for name in ("p01", "p02"):
+    for problem in load_problems({problems!r} + f"/{{name}}.yaml"):
+        solve(problem)
+out.append(f"sheet 03 P01+P02 {{time.perf_counter() - start:.2f}} s")
+print("; ".join(out))
+'''
+
+
+def compare(tree: str, rounds: int = 2) -> None:
+    """The textbook arms with this tree's kinsolve and another checkout's (say, the main branch),
+    in alternating child processes."""
+    print(f"\n## Textbook arms: this tree against {tree} (alternating, {rounds} rounds)")
+    for _ in range(rounds):
+        for label, path in (("this tree", str(ROOT)), ("other", tree)):
+            code = TEXTBOOK.format(tree=path, robots=str(ROOT / "robots.yaml"), problems=str(ROOT / "problems"))
+            out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--arms", type=int, default=24)
+    parser.add_argument("--compare", metavar="TREE", help="also time the textbook arms with the kinsolve in TREE "
+                        "(e.g. a checkout of the main branch: git archive main | tar -x -C TREE)")
     args = parser.parse_args()
     import gc
     gc.freeze()
     random_arms(6 if args.quick else args.arms, not args.quick)
     big_arms()
     textbook()
+    if args.compare:
+        compare(args.compare)
 
 
 if __name__ == "__main__":

@@ -242,7 +242,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                    path=str(path), robot=robot, task=task,
                    source=fields["source"].string() if "source" in fields else "",
                    symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
-                                 | set(robot.joint_variables) | set(robot.joint_rates)))
+                                 | set(robot.joint_variables) | set(robot.joint_rates)
+                                 and not isinstance(s, ConstantAngle)))
     if part_node is not None:
         problem["part"] = str(fields["part"].value) if "part" in fields else str(number)
     for key, node in fields.items():

@@ -78,8 +78,12 @@ class _Generators:
         if e in self.known:
             for coeff, factors in self.known[e]:
                 self._collect(coeff)
-                for b in factors:
-                    self._collect(b)
+                for b in factors:              # generators: a symbol, or a sine or cosine of one
+                    if b.is_Symbol:
+                        self._add_atom(b)
+                    else:
+                        self._add_atom(sin(b.args[0]))
+                        self._add_atom(cos(b.args[0]))
             return
         if e.is_Symbol:
             self._add_atom(e)

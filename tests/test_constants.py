@@ -228,3 +228,23 @@ def test_nested_sum_is_the_same_polynomial(terms):
     flat = sympy.Add(*(sympy.sympify(c) * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in terms))
     nested = nested_sum([(sympy.sympify(c), dict(f)) for c, f in terms], (_z,))
     assert sympy.expand(nested - flat) == 0
+
+
+def test_grading_accepts_the_atom_or_the_angle_written_out(tmp_path):
+    from kinsolve.grading.key import prepare
+    from kinsolve.grading.sheet import load_sheet
+    from kinsolve.grading.grade import grade_submission
+    from kinsolve.grading.submission import parse_submission
+    (tmp_path / "problems").mkdir()
+    (tmp_path / "problems" / "g.yaml").write_text((ROOT / "problems/generic_3r.yaml").read_text())
+    (tmp_path / "sheet.yaml").write_text("title: t\nproblems:\n  g:\n    file: problems/g.yaml\n"
+                                         "    items:\n      T_0_1: {points: 4, accept: formula}\n")
+    key = prepare(load_sheet(tmp_path / "sheet.yaml"))
+    rows = ["[c1, -s1*cos(alpha1), s1*sin(alpha1), 0.0305*c1]",
+            "[s1, c1*cos(-29.195 deg), -c1*sin(-29.195 deg), 0.0305*s1]",
+            "[0, sin(alpha1), cos(alpha1), 0.2892]", "[0, 0, 0, 1]"]
+    right = "student: r\nanswers:\n  g:\n    T_0_1: [" + ", ".join(rows) + "]\n"
+    wrong = right.replace("cos(-29.195 deg)", "cos(29.95 deg)")
+    assert grade_submission(key, parse_submission(right, "r.yaml")).items[0].points == 4
+    got = grade_submission(key, parse_submission(wrong, "w.yaml")).items[0]
+    assert 0 < got.points < 4
