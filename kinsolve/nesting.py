@@ -22,19 +22,25 @@ from sympy.core.sorting import default_sort_key
 Term = tuple  # (numeric coefficient, {factor: exponent})
 
 
-def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
-    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested."""
+def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None) -> sympy.Expr:
+    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
+
+    ``parts``, when given, receives (nested part, its terms) for every collected part.
+    """
     groups: dict = {}
     for coeff, factors in terms:
         keys = [k for k in collect_on if factors.get(k) == 1]
         key = keys[0] if len(keys) == 1 else sympy.S.One
         rest = {b: e for b, e in factors.items() if b != key}
         groups.setdefault(key, []).append((coeff, rest))
-    return sympy.Add(*(nest(group) * key for key, group in groups.items()))
+    nested = {key: nest(group) for key, group in groups.items()}
+    if parts is not None:
+        parts.extend((nested[key], group) for key, group in groups.items())
+    return sympy.Add(*(part * key for key, part in nested.items()))
 
 
 def _term(coeff, factors: dict) -> sympy.Expr:
-    return coeff * sympy.Mul(*(b ** e for b, e in factors.items()))
+    return coeff * sympy.Mul(*(b if e == 1 else b ** e for b, e in factors.items()))
 
 
 def _split_rational(coeff) -> tuple[int, int]:

@@ -359,10 +359,14 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
             pass
         normal = list(terms.values())
     if any(holds_atom(b) for _, f in normal for b in f):
-        result = nested_sum(normal, collect_on)
+        parts: list = []
+        result = nested_sum(normal, collect_on, parts)
         budget = _BUDGET.get()
         if budget is not None and canonical is not None:
             budget.normal[result] = canonical           # the next product expands it no more
+            for part, terms in parts:                   # nor a rate's coefficient read off it
+                if all(_is_generator(b) for _, f in terms for b in f):
+                    budget.normal[part] = terms
         return result
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]

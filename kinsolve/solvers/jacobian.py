@@ -159,7 +159,7 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     if frame == 0:
         J = J0
     else:
-        J = change_frame(J0, frames[frame][:3, :3].T)
+        J = ImmutableMatrix(in_frame(robot, Jv, 0, frame).col_join(in_frame(robot, Jw, 0, frame)))   # link by link
         steps.append(make_step("J_0", _label(0, ""), J0, values, frame=0, group=group,
                                formula=Formula(r"\begin{pmatrix}{}^{0}J_v\\{}^{0}J_\omega\end{pmatrix}", "(⁰J_v; ⁰J_ω)")))
     steps.append(make_step("J", _label(frame, "geometric"), J, values, frame=frame, group=group,

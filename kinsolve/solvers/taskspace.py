@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
+from ..constants import has_atoms, value_at
 from ..simplify import is_zero
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -58,7 +59,11 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
 
 def numeric(M, values) -> np.ndarray | None:
     """A matrix at ``values`` as floats, or None while symbols remain."""
-    M = sympy.Matrix(M).xreplace(dict(values))
+    M = sympy.Matrix(M)
+    if has_atoms(M):               # large expressions of constant angles: 40-digit evaluation, fast
+        entries = [value_at(x, values) for x in M]
+        return None if None in entries else np.array(entries, dtype=float).reshape(M.shape)
+    M = M.xreplace(dict(values))
     if M.free_symbols:
         return None
     return np.array(M.evalf(), dtype=float)

@@ -145,16 +145,16 @@ def velocity_steps(robot: Robot, twists: dict, values, group: str = "") -> list[
 def in_frame(robot: Robot, vector, source: int, target: int, tool: Tool | None = None) -> ImmutableMatrix:
     r"""A free vector expressed in frame ``source`` re-expressed in ``target``: ${}^tR_s\,{}^sx$.
 
-    ``source`` may be n+1, the tool frame.  Towards the base the vector is turned one link at
-    a time (each product small, each result compact), not by the whole chain's rotation.
+    ``source`` may be n+1, the tool frame.  The vector is turned one link at a time (each
+    product small, each result compact), not by the whole chain's rotation.
     """
     x = ImmutableMatrix(vector)
     if source == robot.n + 1:
         x, source = compact_matrix(tool.rotation * x, robot.joint_rates), tool.frame
-    if target > source:
-        return compact_matrix(robot.rotation(target, source) * x, robot.joint_rates)
-    for link in reversed(robot.links[target:source]):
+    for link in reversed(robot.links[target:source]):      # towards the base
         x = compact_matrix(link.R * x, robot.joint_rates)
+    for link in robot.links[source:target]:                # away from it
+        x = compact_matrix(link.R.T * x, robot.joint_rates)
     return x
 
 
