@@ -81,10 +81,12 @@ def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
         return None
     q = involved[0]
     domain = TURN if q.name.startswith("theta") else sympy.S.Reals
-    try:
-        found = sympy.solveset(factor, q, domain)
-    except (NotImplementedError, ValueError, TypeError):
-        found = None
+    found = None
+    if not has_atoms(factor):          # solveset can run for minutes on sines of constant angles
+        try:
+            found = sympy.solveset(factor, q, domain)
+        except (NotImplementedError, ValueError, TypeError):
+            found = None
     if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
         return q, sorted(found, key=lambda v: float(sympy.N(v)))
     roots = harmonic_roots(factor, q) if domain is TURN else None
