@@ -365,7 +365,7 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         if budget is not None and canonical is not None:
             budget.normal[result] = canonical           # the next product expands it no more
             for part, terms in parts:                   # nor a rate's coefficient read off it
-                if all(_is_generator(b) for _, f in terms for b in f):
+                if not part.is_number and all(_is_generator(b) for _, f in terms for b in f):
                     budget.normal[part] = terms
         return result
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))

@@ -75,9 +75,11 @@ class _Generators:
     def _collect(self, e) -> None:
         if e.is_Rational:
             return
-        if e in self.known:
+        if e in self.known and not e.is_number:
             for coeff, factors in self.known[e]:
-                self._collect(coeff)
+                for f in sympy.Mul.make_args(coeff):     # a rational times square roots
+                    if not f.is_Rational:
+                        self._add_atom(f)
                 for b in factors:              # generators: a symbol, or a sine or cosine of one
                     if b.is_Symbol:
                         self._add_atom(b)
@@ -157,7 +159,7 @@ class _Generators:
             return {self.zero: QQ(int(e.p), int(e.q))} if e else {}
         if e in self.index:
             return self.unit(e)
-        if e in self.known:
+        if e in self.known and not e.is_number:
             return self._from_terms(self.known[e])
         if isinstance(e, (sin, cos)):
             return self.sin_cos(e.args[0])[0 if isinstance(e, sin) else 1]

@@ -248,3 +248,44 @@ def test_grading_accepts_the_atom_or_the_angle_written_out(tmp_path):
     assert grade_submission(key, parse_submission(right, "r.yaml")).items[0].points == 4
     got = grade_submission(key, parse_submission(wrong, "w.yaml")).items[0]
     assert 0 < got.points < 4
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_inverse_and_singularity_on_a_generic_arm(convention):
+    R = sympy.Rational
+    rows = [("revolute", 0, R(3, 10), R(1, 2), R(29195, 1000) * DEG),
+            ("revolute", R(25, 2) * DEG, R(1, 10), R(2, 5), R(-98488, 1000) * DEG),
+            ("revolute", 0, R(1, 5), R(3, 10), R(5588, 1000) * DEG),
+            ("fixed", R(-5588, 1000) * DEG, R(1, 10), R(1, 4), 0)]       # the end point off the last axis
+    robot = robot_from(rows, convention)
+    rng = random.Random(3)
+    for _ in range(100):                         # a configuration well away from singularities
+        q = [round(rng.uniform(-3, 3), 3) for _ in range(3)]
+        sigma = np.linalg.svd(numeric_jacobian(float_rows(rows), convention, q)[:3], compute_uv=False)
+        if sigma.min() > 0.05 * sigma.max():
+            break
+    else:
+        pytest.fail("no regular configuration found")
+    config = tuple(zip(robot.joint_variables, [sympy.Rational(str(x)) for x in q]))
+    y = sympy.ImmutableMatrix([sympy.Rational(1, 10), -sympy.Rational(1, 5), sympy.Rational(1, 20)])
+    d = solve(Problem("t", "t.yaml", robot, "inverse", configuration=config, rows=("vx", "vy", "vz"),
+                      cartesian_velocity=y))
+    qd = np.array(d.quantity("joint_rates").value, dtype=float).ravel()
+    J = numeric_jacobian(float_rows(rows), convention, q)[:3]
+    assert dict(d.meta)["method"] == "inverse"
+    np.testing.assert_allclose(J @ qd, np.array(y, dtype=float).ravel(), atol=1e-7)
+    s = solve(Problem("t", "t.yaml", robot, "singularity", configuration=config, rows=("vx", "vy", "vz")))
+    sigma = np.linalg.svd(J, compute_uv=False)
+    assert dict(s.meta)["sigma_min"] == pytest.approx(sigma.min(), rel=1e-6)
+
+
+def test_expansion_reuses_known_terms_and_never_a_number():
+    from kinsolve.trigpoly import trig_terms
+    t = sympy.Symbol("theta1")
+    a = ConstantAngle("alpha1", sympy.pi / 7)
+    part = sympy.cos(a) * sympy.sin(t) + sympy.Rational(1, 2)
+    known = {part: [(sympy.Integer(1), {sympy.sin(t): 1, sympy.cos(a): 1}), (sympy.Rational(1, 2), {})],
+             sympy.sqrt(2) / 2: [(sympy.sqrt(2) / 2, {})]}
+    got = trig_terms(sympy.sqrt(2) / 2 * part * sympy.cos(t), known)
+    flat = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in got))
+    assert sympy.expand(flat - sympy.sqrt(2) / 2 * part * sympy.cos(t)) == 0

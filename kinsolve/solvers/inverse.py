@@ -28,6 +28,27 @@ def symbolic_inverse(J) -> tuple[sympy.Expr, sympy.ImmutableMatrix]:
     return compact(J.det(method="berkowitz")), compact_matrix(J.adjugate(method="berkowitz"))
 
 
+class _TooLarge(Exception):
+    pass
+
+
+def _symbolic_inverse(J, notes: list):
+    """(det J, adj J), or None -- with a note -- when an arm with generic constant angles makes
+    them too large to derive within :data:`~kinsolve.solvers.singularity.MEASURE_SECONDS`."""
+    from .. import alarm
+    from ..constants import has_atoms
+    from .singularity import MEASURE_SECONDS
+    if not has_atoms(J) or not alarm.available():
+        return symbolic_inverse(J)
+    try:
+        with alarm.deadline(MEASURE_SECONDS, _TooLarge):
+            return symbolic_inverse(J)
+    except _TooLarge:
+        notes.append(f"the symbolic J⁻¹ of this arm (generic constant angles) is too large to derive within "
+                     f"{MEASURE_SECONDS:g} s: the joint rates are solved numerically")
+        return None
+
+
 def damped(Jn: np.ndarray, y: np.ndarray, damping: float) -> np.ndarray:
     r"""Damped least squares $J^T(JJ^T + \lambda^2I)^{-1}y$ (finite at any configuration).
 
@@ -57,8 +78,9 @@ def solve_inverse(problem: Problem) -> Derivation:
                        formula=Formula("wanted", "wanted Cartesian velocity"))]
     notes, meta = [n for n in (selection.note,) if n], [("frame", frame), ("rows", list(rows))]
     square = J.rows == J.cols
-    if square:
-        det, adj = symbolic_inverse(J)
+    symbolic = _symbolic_inverse(J, notes) if square else None
+    if symbolic is not None:
+        det, adj = symbolic
         steps.append(make_step("det", Formula(r"\det J", "det J"), det, values))
         steps.append(make_step("J_inv", Formula(r"J^{-1}", "J⁻¹"), compact_matrix(adj / det), values,
                                formula=Formula(r"J^{-1} = \frac{1}{\det J}\operatorname{adj}J",
@@ -66,7 +88,7 @@ def solve_inverse(problem: Problem) -> Derivation:
     Jn, yn = numeric(J, values), numeric(y, values)
     result, method, residual = _numeric_solution(problem, J, y, Jn, yn, square, notes)
     meta += [("method", method), ("residual", residual)]
-    if square and method == "inverse":
+    if symbolic is not None and method == "inverse":
         symbolic = compact_matrix((adj / det) * y)
         result = make_step("joint_rates", Formula(r"\dot q", "q̇"), symbolic, values, components=joint_numbers(robot),
                            formula=Formula(r"\dot q = J^{-1}\dot y", "q̇ = J⁻¹·ẏ"))
