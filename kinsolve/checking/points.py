@@ -7,7 +7,9 @@ terms would vanish and a wrong formula could look right; every other symbol (joi
 wrench components, prismatic joint variables, the problem's own symbols) from (-2, 2), as
 WeBWorK does.  The points are seeded from a text (grading: the sheet's title and the
 problem id; the answer key: the problem's title and part), so a re-run gives the same
-verdicts and every student is checked at the same points.
+verdicts and every student is checked at the same points.  A constant angle of the DH table
+(an atom such as ``alpha2``, :mod:`kinsolve.symbolic.constants`) is never drawn: it keeps its
+value at every point.
 
 >>> import sympy
 >>> x = sympy.Symbol("x")
@@ -26,6 +28,7 @@ import numpy as np
 import sympy
 
 from ..model.problem import Problem
+from ..symbolic.constants import ConstantAngle
 
 __all__ = ["POINTS", "ANGLES", "LENGTHS", "OTHERS", "Points", "sample", "problem_points", "variables"]
 
@@ -67,7 +70,8 @@ def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = 
     ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
     ranges.update({s: LENGTHS for s in robot.symbols})
     own = variables(problem)
-    symbols = own + tuple(sorted(set(extra) - set(own), key=lambda s: s.name))
+    extra = {s for s in extra if not isinstance(s, ConstantAngle)}    # constant angles stay at their values
+    symbols = own + tuple(sorted(extra - set(own), key=lambda s: s.name))
     config = None
     if problem.has_configuration:
         config = {s: np.array([complex(sympy.N(v, 17))]) for s, v in problem.values.items()}

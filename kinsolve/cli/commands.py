@@ -221,7 +221,7 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
     from ..io.loading import load_robots
-    from ..present.terminal import dh_table
+    from ..present.terminal import dh_table, legend
     try:
         path = file or _find_robots_file()
         found = load_robots(path, only=robot)
@@ -236,6 +236,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             console.print(Text.assemble((terminal_text(name), "bold"),
                                         terminal_text(f" — {r.source}") if r.source else ""))
             console.print(dh_table(r))
+            if r.constants:
+                console.print(legend(r))
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT

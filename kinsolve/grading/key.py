@@ -125,7 +125,8 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
     relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
     joint_angles = {link.index: link.q for link in problem.robot.joints if link.joint == "revolute"}
-    return ProblemKey(sp, {s.name: s for s in symbols}, joint_angles, joints, points,
+    names = {s.name: s for s in (*symbols, *(c.symbol for c in problem.robot.constants))}
+    return ProblemKey(sp, names, joint_angles, joints, points,
                       references, relations, expected)
 
 

@@ -17,6 +17,7 @@ from sympy import ImmutableMatrix
 
 from . import yamlsource
 from ..errors import ExpressionError, InputError
+from ..symbolic.constants import ConstantAngle, with_atoms
 from .expressions import RESERVED_NAMES, identifiers, parse_angle, parse_expression
 from ..model.robot import CONVENTIONS, JOINT_TYPES, DHRow, JointFieldError, Robot, joint_variable, rate_scale
 from ..model.problem import Expected, Problem, Tolerance, Tool, Wrench
@@ -248,7 +249,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                    path=str(path), robot=robot, task=task,
                    source=fields["source"].string() if "source" in fields else "",
                    symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
-                                 | set(robot.joint_variables) | set(robot.joint_rates)))
+                                 | set(robot.joint_variables) | set(robot.joint_rates)
+                                 and not isinstance(s, ConstantAngle)))
     if part_node is not None:
         problem["part"] = str(fields["part"].value) if "part" in fields else str(number)
     for key, node in fields.items():
@@ -271,7 +273,8 @@ def _problem_robot(node: Node, path: Path) -> Robot:
 
 
 def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates,
+                                 *(c.symbol for c in robot.constants))}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -336,7 +339,8 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
                                    what="a mapping result name -> expected value").items():
         if not isinstance(key, str) or not NAME_RE.fullmatch(key):
             raise child.error(f"expected a result name, got {key!r}")
-        value = matrix(child, names, joint_angles=joint_angles)
+        value = ImmutableMatrix(with_atoms(matrix(child, names, joint_angles=joint_angles),
+                                           [s for s in names.values() if isinstance(s, ConstantAngle)]))
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
     return tuple(items)

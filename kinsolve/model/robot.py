@@ -33,6 +33,7 @@ from typing import Callable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
+from ..symbolic.constants import Constant, atomize_rows
 from ..symbolic.simplify import compact_matrix
 
 JOINT_TYPES = ("revolute", "prismatic", "fixed")
@@ -239,29 +240,31 @@ class Robot:
     parameters: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     source: str = ""
     symbols: tuple[sympy.Symbol, ...] = field(default=())
+    constants: tuple[Constant, ...] = ()   # the atoms standing for generic constant angles
 
     @classmethod
     def from_rows(cls, name: str, convention: str, rows: Sequence[DHRow], *, title: str = "",
                   parameters: Mapping[sympy.Symbol, sympy.Expr] | None = None,
-                  source: str = "") -> "Robot":
+                  source: str = "", atoms: bool = True) -> "Robot":
+        """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.symbolic.constants`)."""
         conv = CONVENTIONS[convention]
         rows = tuple(rows)
         variables = {q for i, row in enumerate(rows, start=1)
                      for q in [joint_variable(i, row.joint)] if q is not None}
-        links = []
+        scales = []
         for i, row in enumerate(rows, start=1):
             q = joint_variable(i, row.joint)
             try:
-                k = _check_fields(row, q, frozenset(variables - {q}))
+                scales.append(_check_fields(row, q, frozenset(variables - {q})))
             except JointFieldError as exc:
                 raise JointFieldError(f"row {i}, field {exc.field}: {exc.what}", exc.field) from None
-            links.append(_resolve(i, row, conv, k))
-        links = tuple(links)
         free = set().union(*(r.theta.free_symbols | r.d.free_symbols | r.a.free_symbols
                              | r.alpha.free_symbols for r in rows)) - variables
+        resolved, constants = atomize_rows(rows, convention, {s.name for s in free}) if atoms else (rows, ())
+        links = tuple(_resolve(i, row, conv, k) for i, (row, k) in enumerate(zip(resolved, scales), start=1))
         return cls(name, title or name, conv, rows, links,
                    tuple(sorted((parameters or {}).items(), key=lambda kv: kv[0].name)),
-                   source, tuple(sorted(free, key=lambda s: s.name)))
+                   source, tuple(sorted(free, key=lambda s: s.name)), constants)
 
     @property
     def n(self) -> int:
@@ -284,6 +287,11 @@ class Robot:
     @property
     def parameter_values(self) -> dict[sympy.Symbol, sympy.Expr]:
         return dict(self.parameters)
+
+    @property
+    def constant_values(self) -> dict[sympy.Symbol, sympy.Expr]:
+        """{atom: exact angle} of the constant angles (substitute them to get numbers)."""
+        return {c.symbol: c.value for c in self.constants}
 
     def link(self, i: int) -> Link:
         r"""The link whose transform is ${}^{i-1}T_i$ (1-based)."""
@@ -314,8 +322,13 @@ class Robot:
         return tuple(frames)
 
     def rotation(self, i: int, j: int) -> ImmutableMatrix:
-        r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$."""
-        return self.transform(i, j)[:3, :3]
+        r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$ (the product of the links' rotations only)."""
+        if i > j:
+            return ImmutableMatrix(self.rotation(j, i).T)
+        R = ImmutableMatrix.eye(3)
+        for link in self.links[i:j]:
+            R = ImmutableMatrix(compact_matrix(R * link.R))
+        return R
 
 
 def invert_transform(T) -> ImmutableMatrix:

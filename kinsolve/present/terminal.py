@@ -9,6 +9,7 @@ from rich.table import Table
 from rich.text import Text
 
 from ..checking.answer_key import Check
+from ..symbolic.constants import ConstantAngle
 from .escape import terminal_text
 from ..derivation import Derivation, Step
 from ..model.robot import Robot
@@ -69,6 +70,19 @@ def dh_table(robot: Robot) -> Table:
     return table
 
 
+def legend(robot: Robot) -> Table | None:
+    """The constant angles' abbreviations: ``α1  -29.195° (twist of row 1)  sα1 = -0.487783  cα1 = 0.872965``."""
+    if not robot.constants:
+        return None
+    table = Table(title=Text("constant angles"), title_justify="left", show_header=False, show_edge=False)
+    for c in robot.constants:
+        s, co = c.numbers()
+        name = text(c.symbol)
+        table.add_row(*plain(name, f"{angle_text(c.value)} ({c.role})", f"s{name} = {number(s)}",
+                             f"c{name} = {number(co)}"))
+    return table
+
+
 def step_table(steps, joints, title: str, numeric: bool = True) -> Table:
     """Each step as a head line (its label and formula) and one line per entry."""
     numeric = numeric and any(step.value is not None for step in steps)
@@ -122,10 +136,13 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     head = Text.assemble((terminal_text(derivation.title), "bold"), "\n",
                          terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
                                        f"{robot.convention.title}"))
-    if derivation.values:
+    given = [(s, v) for s, v in derivation.values if not isinstance(s, ConstantAngle)]
+    if given:
         head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if s.name.startswith('theta') else text(v)}"
-                                         for s, v in derivation.values))
+                                         for s, v in given))
     console.print(Panel(head, expand=False))
+    if robot.constants:
+        console.print(legend(robot))
     numeric = bool(derivation.values)
     parts = []
     if steps:

@@ -23,7 +23,10 @@ import sympy
 from ..derivation import Derivation, Formula, Step, make_step
 from ..present.notation import latex, text
 from ..model.problem import Problem
+from ..symbolic import deadline
+from ..symbolic.constants import has_atoms
 from ..symbolic.simplify import compact_det, compact_matrix
+from ..symbolic.sizes import count_ops
 from .jacobian import by_velocity, end_transform
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 
@@ -49,6 +52,30 @@ def rank_measure(J) -> tuple[sympy.Expr, Formula]:
     return compact_det(compact_matrix(J * J.T)), Formula(r"\det(JJ^T)", "det(JJᵀ)")
 
 
+FACTOR_OPS = 400   # a measure of constant angles larger than this is split only where it is a product
+
+
+def factor_measure(measure) -> tuple[sympy.Expr, list]:
+    """(coefficient, [(factor, multiplicity)]) of the rank measure.
+
+    ``factor_list`` factors over the rationals; on the large measures of arms with generic
+    constant angles (polynomials in many more generators) it takes minutes, so those are split
+    only into the product :func:`compact_det` found -- still exact factors, fewer of them.
+    """
+    if not has_atoms(measure) or count_ops(measure) <= FACTOR_OPS:
+        return sympy.factor_list(measure)
+    coeff, factors = sympy.Integer(1), {}
+    for f in sympy.Mul.make_args(measure):
+        base, exp = f.as_base_exp()
+        if f.is_number:
+            coeff *= f
+        elif exp.is_Integer and exp > 0:
+            factors[base] = factors.get(base, 0) + int(exp)
+        else:
+            factors[f] = factors.get(f, 0) + 1
+    return coeff, list(factors.items())
+
+
 def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
     """(variable, values over one turn) when the factor depends on one joint and has a closed form."""
     involved = [q for q in variables if factor.has(q)]
@@ -56,10 +83,12 @@ def solve_factor(factor, variables) -> tuple[sympy.Symbol, list] | None:
         return None
     q = involved[0]
     domain = TURN if q.name.startswith("theta") else sympy.S.Reals
-    try:
-        found = sympy.solveset(factor, q, domain)
-    except (NotImplementedError, ValueError, TypeError):
-        found = None
+    found = None
+    if not has_atoms(factor):          # solveset can run for minutes on sines of constant angles
+        try:
+            found = sympy.solveset(factor, q, domain)
+        except (NotImplementedError, ValueError, TypeError):
+            found = None
     if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
         return q, sorted(found, key=lambda v: float(sympy.N(v)))
     roots = harmonic_roots(factor, q) if domain is TURN else None
@@ -207,7 +236,9 @@ def _point_on(problem, factor, fixed: dict, values, rng) -> np.ndarray | None:
                 y = x.copy()
                 y[k] = t
                 return float(f(y))
-            ys = np.array([g(t) for t in grid])
+            line = np.repeat(x[:, None], len(grid), axis=1)    # the whole grid in one call
+            line[k] = grid
+            ys = np.broadcast_to(np.asarray(f(line), dtype=float), grid.shape)
             change = np.where(np.sign(ys[:-1]) * np.sign(ys[1:]) < 0)[0]
             if len(change):
                 a, b = grid[change[0]], grid[change[0] + 1]
@@ -261,7 +292,7 @@ def _symbolic_direction(selection, turn, fixed: dict, lost: np.ndarray) -> list:
     """The lost direction: a symbolic null vector of J^T with the singular value put in, when small,
     turned by ``turn`` (a rotation, or None) into the frame of ``lost``; else ``lost``, the numeric
     one (entries near whole numbers shown as such)."""
-    if fixed and selection.J.rows <= 3:
+    if fixed and selection.J.rows <= 3 and not has_atoms(selection.J):    # (simplify=True: slow with atoms)
         M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
         try:
             null = M.nullspace(simplify=True)
@@ -292,14 +323,18 @@ def solve_singularity(problem: Problem) -> Derivation:
     values = problem.values
     J6, _ = by_velocity(robot, frame, problem.tool, {}, with_steps=False)
     selection = select_rows(J6, problem.rows)
-    shown, measured = _simplest_frame(problem, frame, selection)
+    generic = has_atoms(selection.J)
+    # with constant angles every frame's J costs as much as this one: no search for the simplest
+    shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection)
     rows_tex = ", ".join(ROW_LATEX[r] for r in measured.rows)
     steps = [make_step("J", Formula(rf"{{}}^{{{shown}}}J_{{{rows_tex}}}", f"J ({', '.join(measured.rows)})"),
                        measured.J, values, frame=shown, note=measured.note,
                        formula=Formula(rf"\text{{rows }} {rows_tex} \text{{ of }} {{}}^{{{shown}}}J",
                                        f"rows {', '.join(measured.rows)} of {shown}J"))]
-    measure, label = rank_measure(measured.J)
-    coeff, factors = sympy.factor_list(measure)
+    symbolic = _symbolic_measure(measured.J, generic)
+    if symbolic is None:
+        return _numeric_only(problem, frame, selection, steps)
+    (measure, label), (coeff, factors) = symbolic
     factored = sympy.Mul(coeff, *(f ** m for f, m in factors), evaluate=False) if factors else measure
     steps.append(make_step("det", label, measure, values, formula=Formula(
         label.latex + " = " + sympy.latex(factored), label.text + " = " + text(factored, robot.joint_variables))))
@@ -318,6 +353,42 @@ def solve_singularity(problem: Problem) -> Derivation:
     result = [make_step("det", label, measure, values), *singular]
     return Derivation("singularity", problem.title, robot, tuple(steps), tuple(result), tuple(values.items()),
                       notes=tuple(notes), meta=tuple(meta))
+
+
+MEASURE_SECONDS = 1.5   # the symbolic rank measure of an arm with constant angles may take this long
+
+
+class _TooLarge(Exception):
+    pass
+
+
+def _symbolic_measure(J, generic: bool):
+    """((measure, label), (coefficient, factors)), or None when an arm with generic constant
+    angles gives a measure too large to derive within :data:`MEASURE_SECONDS`."""
+    if not generic or not deadline.available():
+        measure, label = rank_measure(J)
+        return (measure, label), factor_measure(measure)
+    try:
+        with deadline.deadline(MEASURE_SECONDS, _TooLarge):
+            measure, label = rank_measure(J)
+            return (measure, label), factor_measure(measure)
+    except _TooLarge:
+        return None
+
+
+def _numeric_only(problem: Problem, frame: int, selection, steps: list) -> Derivation:
+    """The analysis at the configuration alone, saying why the symbolic part is missing."""
+    rows, cols = selection.J.shape
+    measure = "det J" if rows == cols else "det(JᵀJ)" if rows > cols else "det(JJᵀ)"
+    notes = [n for n in (selection.note,) if n]
+    notes.append(f"the symbolic {measure} of this arm (generic constant angles, {cols} joints) is too large "
+                 f"to derive within {MEASURE_SECONDS:g} s: singular configurations are not derived; "
+                 "the configuration is analysed numerically")
+    meta = [("frame", frame), ("measure_frame", frame), ("rows", list(selection.rows)), ("factors", None),
+            ("singularities", None)]
+    meta += _at_configuration(problem, selection, notes)
+    return Derivation("singularity", problem.title, problem.robot, tuple(steps), tuple(steps[:1]),
+                      tuple(problem.values.items()), notes=tuple(notes), meta=tuple(meta))
 
 
 def _simplest_frame(problem: Problem, frame: int, selection):

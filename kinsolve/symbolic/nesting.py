@@ -1,0 +1,107 @@
+r"""Nested (Horner) form of a long sum: the factor most terms share taken out first, recursively.
+
+The expressions of an arm with generic twists are sums of many products of $s_i$, $c_i$,
+$s_{\alpha_k}$, $c_{\alpha_k}$ and decimal lengths.  Written out they are long; nested by the
+factor that most terms share, then again inside and outside, they shrink to about half
+(as $c_1(a + b\,s_2) + s_1(\dots)$ does), and a common numeric factor
+($\tfrac{77}{125}(\dots)$) or minus sign is pulled out of each group.
+
+>>> x, y, z = sympy.symbols("x y z")
+>>> nested_sum([(sympy.Rational(3, 5), {x: 1, y: 1}), (sympy.Rational(6, 5), {x: 1, z: 1}),
+...             (sympy.Integer(1), {z: 1})], ())
+(3*x*(y + 2*z) + 5*z)/5
+"""
+from __future__ import annotations
+
+import math
+from typing import Iterable
+
+import sympy
+from sympy.core.sorting import default_sort_key
+
+Term = tuple  # (numeric coefficient, {factor: exponent})
+
+
+def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None) -> sympy.Expr:
+    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
+
+    ``parts``, when given, receives (nested part, its terms) for every collected part.
+    """
+    groups: dict = {}
+    for coeff, factors in terms:
+        keys = [k for k in collect_on if factors.get(k) == 1]
+        key = keys[0] if len(keys) == 1 else sympy.S.One
+        rest = {b: e for b, e in factors.items() if b != key}
+        groups.setdefault(key, []).append((coeff, rest))
+    nested = {key: nest(group) for key, group in groups.items()}
+    if parts is not None:
+        parts.extend((nested[key], group) for key, group in groups.items())
+    return sympy.Add(*(part * key for key, part in nested.items()))
+
+
+def _term(coeff, factors: dict) -> sympy.Expr:
+    return coeff * sympy.Mul(*(b if e == 1 else b ** e for b, e in factors.items()))
+
+
+def _split_rational(coeff) -> tuple[int, int]:
+    """(p, q) of the rational part of a numeric coefficient."""
+    r = coeff if coeff.is_Rational else coeff.as_coeff_Mul()[0]
+    return int(r.p), int(r.q)
+
+
+def nest(terms: list[Term]) -> sympy.Expr:
+    """``terms`` in nested form (see the module's description)."""
+    work = []
+    for c, f in terms:
+        if c != 0:
+            work.append((c, {b: int(e) for b, e in f.items() if e != 0}))
+    return _nest(work) if work else sympy.Integer(0)
+
+
+def _nest(terms: list) -> sympy.Expr:
+    """Terms with integer exponents (Python ints) in nested form."""
+    if len(terms) == 1:
+        return _term(*terms[0])
+    pulled = _pull(terms)
+    if pulled is not None:
+        return pulled
+    counts: dict = {}
+    for _, factors in terms:
+        for b, e in factors.items():
+            if e > 0:
+                counts[b] = counts.get(b, 0) + 1
+    top = max(counts.values(), default=0)
+    if top < 2:
+        return sympy.Add(*(_term(c, f) for c, f in terms))
+    best = min((b for b, k in counts.items() if k == top), key=default_sort_key)
+    inside, outside = [], []
+    for c, f in terms:
+        if f.get(best, 0) >= 1:
+            g = dict(f)
+            g[best] -= 1
+            inside.append((c, g))
+        else:
+            outside.append((c, f))
+    return best * _nest(inside) + (_nest(outside) if outside else 0)
+
+
+def _pull(terms: list) -> sympy.Expr | None:
+    """What every term shares -- factors, a minus sign, a rational factor -- taken out, or None."""
+    common = {b: e for b, e in terms[0][1].items() if e > 0}
+    for _, factors in terms[1:]:
+        if not common:
+            break
+        common = {b: min(e, factors[b]) for b, e in common.items() if factors.get(b, 0) > 0}
+    rationals = [_split_rational(c) for c, _ in terms]
+    negative = all(p < 0 for p, _ in rationals)
+    p, q = math.gcd(*(p for p, _ in rationals)), math.lcm(*(q for _, q in rationals))
+    if not common and not negative and p == q:
+        return None
+    g = sympy.Rational(-p if negative else p, q)
+    inner = _nest([(c / g, {b: e - common.get(b, 0) for b, e in f.items()}) for c, f in terms])
+    factors = sympy.Mul(*(b ** e for b, e in common.items()))
+    if g == 1:
+        return factors * inner
+    if g == -1:
+        return sympy.Mul(-1, factors * inner, evaluate=False)
+    return sympy.Mul(g, factors, inner, evaluate=False) if factors != 1 else sympy.Mul(g, inner, evaluate=False)
