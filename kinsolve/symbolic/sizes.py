@@ -12,6 +12,8 @@ and functions (a test compares the two on random expressions).
 >>> x, y = sympy.symbols("x y")
 >>> [count_ops(e) for e in (77*x/125, -x*y/3, sympy.sqrt(2)*x, x - y, -x - y, 1/(2*x))]
 [2, 3, 3, 1, 2, 2]
+>>> count_ops(sympy.Mul(sympy.Rational(3, 7), 1 / x, x + y)), sympy.count_ops((3*x + 3*y) / (7*x))
+(5, 5)
 """
 from __future__ import annotations
 
@@ -99,6 +101,10 @@ class _Counter:
         return 1 + (d_count if denominator else 0) + self._product_count(p, numerator)
 
     def _product_count(self, k: int, factors: list) -> int:
+        """The count of ``k * factors`` built as ``fraction`` builds a numerator or denominator:
+        evaluated, so that a number times one sum is distributed over its terms."""
+        if k != 1 and len(factors) == 1 and factors[0].is_Add:
+            return self.count(sympy.Mul(sympy.Integer(k), factors[0]))
         args = ([sympy.Integer(k)] if k != 1 else []) + factors
         if len(args) == 1:
             return self.count(args[0])
