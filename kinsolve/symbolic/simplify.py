@@ -35,7 +35,7 @@ import sympy
 from sympy import cos, sin
 
 from . import deadline
-from .constants import holds_atom, may_hide_zero, vanishes
+from .constants import has_atoms, holds_atom, may_hide_zero, vanishes
 from .nesting import nested_sum
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
@@ -382,7 +382,9 @@ def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
     r"""A compacted expression, collected on each of ``symbols`` (joint rates), regrouped on the
     sums of them that its terms share -- the lecture's $a_1c_2\dot\theta_1 + a_2(\dot\theta_1 +
     \dot\theta_2)$ for $a_2\dot\theta_2 + \dot\theta_1(a_1c_2 + a_2)$ -- when that is no longer
-    (``count_ops``); else ``expr`` as it is.
+    (``count_ops``); else ``expr`` as it is.  An expression that holds constant-angle atoms is
+    left in its nested form (:mod:`.nesting`): regrouping would expand it first, which on the
+    long sums of a generic arm costs more than the rest of the derivation.
 
     >>> a1, a2, c2, w1, w2 = sympy.symbols("a1 a2 c2 w1 w2")
     >>> group_on_sums(a2*w2 + w1*(a1*c2 + a2), [w1, w2])
@@ -392,7 +394,7 @@ def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
     """
     expr = sympy.sympify(expr)
     symbols = [s for s in symbols if expr.has(s)]
-    if len(symbols) < 2:
+    if len(symbols) < 2 or has_atoms(expr):
         return expr
     grouped = _group_by_sums(sympy.expand(expr), symbols)
     if grouped is not None and sympy.count_ops(grouped) <= sympy.count_ops(expr):
