@@ -1,6 +1,7 @@
 """Constant angles that are not special angles: atoms, their zero test, and random arms that use
 them, against an independent numpy forward kinematics and its finite differences."""
 import json
+import math
 import random
 
 import numpy as np
@@ -188,6 +189,28 @@ def test_generic_problem_key_in_either_form_and_the_legend(tmp_path):
     bad = load_problem(wrong)
     verdicts = {c.name: c.passed for c in check_answers(bad, solve(bad))}
     assert verdicts == {"T_0_1": False, "position": True}
+
+
+def test_a_rounded_value_of_a_constant_angle_counts_as_a_rounded_coefficient(tmp_path):
+    from kinsolve.checking.answer_key import check_answers
+    from kinsolve.checking.exact import Exact, compare
+    from kinsolve.model.problem import Tolerance
+    a = ConstantAngle("alpha1", -5839 * sympy.pi / 36000)
+    s1 = sympy.sin(sympy.Symbol("theta1"))
+    rounded = sympy.Rational(f"{math.cos(math.radians(-29.195)):.6f}")        # 0.872965, from math alone
+    assert compare(-rounded * s1, -s1 * sympy.cos(a), Tolerance()) is Exact.ROUNDED
+    assert compare(-sympy.Rational("0.8729") * s1, -s1 * sympy.cos(a), Tolerance(1e-6, 1e-9)) is Exact.DIFFERS
+    assert compare(-sympy.Rational("0.8") * s1, -s1 * sympy.cos(a), Tolerance()) is Exact.DIFFERS
+    other = sympy.cos(-sympy.Rational("29.19") * DEG)          # another angle: not a rounding, though as close
+    assert compare(-other * s1, -s1 * sympy.cos(a), Tolerance()) is Exact.DIFFERS
+    # the same in a problem file's key: T_0_1[0][1] = -s1*cos(alpha1) written with the number
+    key = (ROOT / "problems/generic_3r.yaml").read_text()
+    for written, passed in ((f"-{rounded}*s1", True), ("-0.8*s1", False)):
+        file = tmp_path / "k.yaml"
+        file.write_text(key.replace("-s1*cos(alpha1)", written))
+        problem = load_problem(file)
+        verdict = {c.name: (c.passed, c.reason) for c in check_answers(problem, solve(problem))}["T_0_1"]
+        assert verdict == ((True, "numeric") if passed else (False, "differs"))
 
 
 def test_cli_prints_the_legend_and_json_constants(root):

@@ -20,6 +20,7 @@ import sympy
 
 from ..model.problem import Tolerance
 from ..symbolic import deadline
+from ..symbolic.constants import atom_values, free_variables
 from ..symbolic.simplify import is_zero, trig_normal
 from .verdicts import close
 
@@ -73,19 +74,37 @@ class Budget:
 
 
 def _coefficients(expr: sympy.Expr) -> dict | None:
-    """An expanded sum as {symbolic monomial: numeric coefficient} (None: a coefficient is not a number)."""
+    """An expanded sum as {symbolic monomial: (numeric coefficient, as written)} (None: a
+    coefficient is not a number).
+
+    The sine and cosine of a constant angle (an atom, :mod:`kinsolve.symbolic.constants`) are
+    numbers here, at their values: ``0.872965*s1`` is ``s1*cos(alpha1)`` with a rounded coefficient.
+    """
     out: dict = {}
+    values = atom_values(expr)
     for term in sympy.Add.make_args(expr):
         numeric, symbolic = [], []
         for factor in sympy.Mul.make_args(term):
-            (symbolic if factor.free_symbols else numeric).append(factor)
+            (symbolic if free_variables(factor) else numeric).append(factor)
+        written = sympy.Mul(*numeric).xreplace(values)
         try:
-            value = complex(sympy.Mul(*numeric))
+            value = complex(written)
         except (TypeError, ValueError, OverflowError):
             return None
         monomial = sympy.Mul(*symbolic)
-        out[monomial] = out.get(monomial, 0) + value
+        before = out.get(monomial, (0, sympy.S.Zero))
+        out[monomial] = (before[0] + value, before[1] + written)
     return out
+
+
+def _rounded(mine: tuple | None, theirs: tuple | None, tol: Tolerance) -> bool:
+    """Whether an answer's coefficient is the expected one rounded: close in value, and a number
+    as a rounding writes it -- not the sine or cosine of a constant angle other than the expected
+    one's (``cos(-29.19 deg)`` for $c_{\alpha_1}$ at $-29.195°$ is another angle, not a rounding)."""
+    mine, theirs = mine or (0, sympy.S.Zero), theirs or (0, sympy.S.Zero)
+    if not close(mine[0], theirs[0], tol):
+        return False
+    return mine[1] == theirs[1] or not mine[1].has(sympy.sin, sympy.cos)
 
 
 def _has_denominator(expr: sympy.Expr) -> bool:
@@ -135,7 +154,7 @@ def compare(answer: sympy.Expr, expected: sympy.Expr, tol: Tolerance) -> Exact:
     mine, theirs = _coefficients(trig_normal(answer)), _coefficients(trig_normal(expected))
     if mine is None or theirs is None:
         return Exact.REVIEW
-    within = all(close(mine.get(m, 0), theirs.get(m, 0), tol) for m in mine.keys() | theirs.keys())
+    within = all(_rounded(mine.get(m), theirs.get(m), tol) for m in mine.keys() | theirs.keys())
     return Exact.ROUNDED if within else Exact.DIFFERS
 
 

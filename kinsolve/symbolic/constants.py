@@ -31,7 +31,7 @@ import sympy
 from sympy import cos, sin
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms", "holds_atom", "may_hide_zero", "vanishes", "value_at"]
+           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "value_at"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -162,6 +162,16 @@ def holds_atom(factor) -> bool:
 def has_atoms(expr) -> bool:
     """True when an expression holds a :class:`ConstantAngle`."""
     return any(isinstance(s, ConstantAngle) for s in sympy.sympify(expr).free_symbols)
+
+
+def free_variables(expr) -> set:
+    """The free symbols of ``expr`` that are not atoms: what its value depends on.
+
+    >>> a, x = ConstantAngle("alpha1", sympy.pi / 7), sympy.Symbol("x")
+    >>> free_variables(x * sympy.cos(a)), free_variables(sympy.cos(a))
+    ({x}, set())
+    """
+    return {s for s in sympy.sympify(expr).free_symbols if not isinstance(s, ConstantAngle)}
 
 
 def atom_values(expr) -> dict:
