@@ -16,8 +16,10 @@ import sympy
 
 from ..derivation import Derivation, Formula, make_step
 from ..model.problem import Problem
+from ..symbolic.constants import has_atoms
 from ..symbolic.simplify import common_factor, compact, compact_matrix
 from .jacobian import by_velocity
+from .singularity import MEASURE_SECONDS, attempt
 from .statics import joint_numbers
 from .taskspace import ROW_LATEX, conditioning, numeric, select_rows
 
@@ -28,25 +30,16 @@ def symbolic_inverse(J) -> tuple[sympy.Expr, sympy.ImmutableMatrix]:
     return compact(J.det(method="berkowitz")), compact_matrix(J.adjugate(method="berkowitz"))
 
 
-class _TooLarge(Exception):
-    pass
-
-
 def _symbolic_inverse(J, notes: list):
     """(det J, adj J), or None -- with a note -- when an arm with generic constant angles makes
     them too large to derive within :data:`~kinsolve.solvers.singularity.MEASURE_SECONDS`."""
-    from ..symbolic import deadline
-    from ..symbolic.constants import has_atoms
-    from .singularity import MEASURE_SECONDS
-    if not has_atoms(J) or not deadline.available():
+    if not has_atoms(J):
         return symbolic_inverse(J)
-    try:
-        with deadline.deadline(MEASURE_SECONDS, _TooLarge):
-            return symbolic_inverse(J)
-    except _TooLarge:
+    found = attempt(MEASURE_SECONDS, symbolic_inverse, J)
+    if found is None:
         notes.append(f"the symbolic J⁻¹ of this arm (generic constant angles) is too large to derive within "
                      f"{MEASURE_SECONDS:g} s: the joint rates are solved numerically")
-        return None
+    return found
 
 
 def damped(Jn: np.ndarray, y: np.ndarray, damping: float) -> np.ndarray:

@@ -355,25 +355,34 @@ def solve_singularity(problem: Problem) -> Derivation:
                       notes=tuple(notes), meta=tuple(meta))
 
 
-MEASURE_SECONDS = 1.5   # the symbolic rank measure of an arm with constant angles may take this long
+MEASURE_SECONDS = 1.5   # the symbolic rank measure (or J^-1) of an arm with constant angles may take this long
 
 
 class _TooLarge(Exception):
     pass
 
 
+def attempt(seconds: float, function, *args):
+    """``function(*args)``, or None when it does not finish within ``seconds`` (where no timer
+    can be set, :func:`kinsolve.symbolic.deadline.available`, it runs to the end)."""
+    if not deadline.available():
+        return function(*args)
+    try:
+        with deadline.deadline(seconds, _TooLarge):
+            return function(*args)
+    except _TooLarge:
+        return None
+
+
+def _measure_and_factors(J):
+    measure, label = rank_measure(J)
+    return (measure, label), factor_measure(measure)
+
+
 def _symbolic_measure(J, generic: bool):
     """((measure, label), (coefficient, factors)), or None when an arm with generic constant
     angles gives a measure too large to derive within :data:`MEASURE_SECONDS`."""
-    if not generic or not deadline.available():
-        measure, label = rank_measure(J)
-        return (measure, label), factor_measure(measure)
-    try:
-        with deadline.deadline(MEASURE_SECONDS, _TooLarge):
-            measure, label = rank_measure(J)
-            return (measure, label), factor_measure(measure)
-    except _TooLarge:
-        return None
+    return attempt(MEASURE_SECONDS, _measure_and_factors, J) if generic else _measure_and_factors(J)
 
 
 def _numeric_only(problem: Problem, frame: int, selection, steps: list) -> Derivation:
