@@ -228,6 +228,24 @@ def test_cli_prints_the_legend_and_json_constants(root):
     assert "α1 = -5839" not in text                         # not listed among the given values
 
 
+def test_robots_command_lists_the_legend_of_a_robot_with_constant_angles(tmp_path):
+    from typer.testing import CliRunner
+
+    from kinsolve.cli.commands import app
+    (tmp_path / "robots.yaml").write_text(
+        "calibrated:\n  convention: modified\n  links:\n"
+        "    - {joint: revolute, theta: theta1, d: 0, a: 0, alpha: 0}\n"
+        "    - {joint: revolute, theta: theta2 + 12.5 deg, d: 0, a: 0.4318, alpha: -29.195 deg}\n"
+        "plain:\n  convention: standard\n  links:\n"
+        "    - {joint: revolute, theta: theta1, d: 0, a: 1, alpha: 90 deg}\n")
+    out = CliRunner().invoke(app, ["robots", str(tmp_path / "robots.yaml"), "--no-color"])
+    assert out.exit_code == 0, out.output
+    cos = f"{math.cos(math.radians(-29.195)):.6f}"                  # 0.872965, from math alone
+    assert "-29.195° (twist of row 2)" in out.output and f"cα1 = {cos}" in out.output   # modified: α_{i-1}
+    assert "12.5° (offset of joint 2)" in out.output
+    assert out.output.count("constant angles") == 1                 # the plain robot has none
+
+
 # --- the pieces the speed rests on ------------------------------------------------------------------
 
 _x, _y, _z = sympy.symbols("x y z")
