@@ -67,7 +67,7 @@ def test_torques_equal_jacobian_transpose_times_wrench(convention, seed):
     n = [sympy.Rational(rng.randint(-9, 9), 3) for _ in range(3)]
     d = solve_statics(_problem(robot, robot.n, f, n))
     q = [rng.uniform(-3, 3) for _ in robot.joint_variables]
-    tau = np.array(d.quantity("tau").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    tau = np.array(d.quantity("tau").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                    dtype=float).ravel()
     frames = numeric_frames(float_rows(rows), convention, q)
     R = frames[-1][:3, :3]
@@ -86,7 +86,7 @@ def test_wrench_at_an_inner_frame_loads_only_the_joints_before_it(convention):
     f, n = [1, -2, 3], [sympy.Rational(1, 2), 0, -1]
     d = solve_statics(_problem(robot, k, f, n))
     q = [rng.uniform(-3, 3) for _ in robot.joint_variables]
-    tau = np.array(d.quantity("tau").expression.xreplace(dict(zip(robot.joint_variables, q))).evalf(),
+    tau = np.array(d.quantity("tau").expression.xreplace({**robot.constant_values, **dict(zip(robot.joint_variables, q))}).evalf(),
                    dtype=float).ravel()
     frames = numeric_frames(float_rows(rows), convention, q)
     R = frames[k][:3, :3]
@@ -143,7 +143,7 @@ def test_the_tool_wrench_on_any_frame_is_the_rigid_body_shift_of_the_sensed_one(
     N0 = frames[k][:3, :3] @ np.array(n, float)
     point = frames[w][:3, :3] @ np.array(P) + frames[w][:3, 3]            # the tool point in the base
     axes = frames[w][:3, :3] @ np.array(R, dtype=float)
-    at = dict(zip(robot.joint_variables, q))
+    at = {**robot.constant_values, **dict(zip(robot.joint_variables, q))}   # constant-angle atoms too
     got_f = np.array(d.quantity("tool_force").expression.xreplace(at).evalf(), dtype=float).ravel()
     got_n = np.array(d.quantity("tool_moment").expression.xreplace(at).evalf(), dtype=float).ravel()
     np.testing.assert_allclose(got_f, axes.T @ F0, atol=1e-9)

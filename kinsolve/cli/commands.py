@@ -215,7 +215,7 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
            no_color: bool = ColorOption) -> None:
     """List the robots of a robots.yaml and show their DH tables."""
     from ..io.robots import find_robots_file, load_robots
-    from ..present.terminal import dh_table
+    from ..present.terminal import dh_table, legend
     try:
         path = file or find_robots_file(Path.cwd())
         found = load_robots(path, only=robot)
@@ -230,6 +230,8 @@ def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (defa
             console.print(Text.assemble((terminal_text(name), "bold"),
                                         terminal_text(f" — {r.source}") if r.source else ""))
             console.print(dh_table(r))
+            if r.constants:
+                console.print(legend(r))
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT

@@ -54,6 +54,8 @@ class NoteCode(Identifier):
     NULL_SPACE = "null_space"                  # count: joint motions that leave the end point still
     NEEDS_VALUES = "needs_values"              # the numeric solution needs a configuration and values
     NOT_SIMPLIFIED = "not_simplified"          # count, seconds: expressions left as derived
+    SYMBOLIC_TOO_LARGE = "symbolic_too_large"  # recursion (the measure, or INVERSE), joints, seconds:
+                                               # generic constant angles; solved numerically instead
 
 
 @dataclass(frozen=True)

@@ -100,12 +100,12 @@ class Singularity:
 
 @dataclass(frozen=True)
 class SingularityResult(Result):
-    det: Step                              # the rank measure
+    det: Step | None                       # the rank measure (None: too large to derive, see the notes)
     lost_directions: tuple[Step, ...]      # singularity_1, ...: one per singular set
     frame: int                             # the frame of the lost directions
     measure_frame: int                     # the frame the rank measure was computed in
     rows: tuple[str, ...]
-    factors: Product
+    factors: Product | None                # None with det
     singularities: tuple[Singularity, ...]
     conditioning: Conditioning | None = None   # at the configuration, when it is numeric
 

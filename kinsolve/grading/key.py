@@ -130,7 +130,8 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     needed = {n for found in chosen.values() for r in found for n in (r.output, *r.inputs)}
     expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
     relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
-    return ProblemKey(sp, {s.name: s for s in symbols}, problem.robot.angles, joints, points,
+    names = {s.name: s for s in (*symbols, *(c.symbol for c in problem.robot.constants))}
+    return ProblemKey(sp, names, problem.robot.angles, joints, points,
                       references, relations, expected)
 
 

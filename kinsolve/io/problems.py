@@ -19,6 +19,7 @@ from .expressions import RESERVED_NAMES
 from .fields import NAME_RE, expression, matrix, numeric_values
 from ..model.problem import Expected, Problem, Tolerance, Tool, Wrench
 from ..model.robot import Robot
+from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
 from ..solvers.registry import TASK_FIELDS, TASKS
 from .robots import find_robot, robot_from_node
@@ -86,7 +87,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                   path=str(path), robot=robot,
                   source=fields["source"].string() if "source" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
-                                | set(robot.joint_variables) | set(robot.joint_rates)),
+                                | set(robot.joint_variables) | set(robot.joint_rates)
+                                and not isinstance(s, ConstantAngle)),
                   **{k: read[k] for k in ("configuration", "parameters", "expected", "tolerance") if k in read})
     if part_node is not None:
         common["part"] = str(fields["part"].value) if "part" in fields else str(number)
@@ -112,7 +114,8 @@ def _problem_robot(node: Node, path: Path) -> Robot:
 
 
 def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates,
+                                 *(c.symbol for c in robot.constants))}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -177,7 +180,8 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
                                    what="a mapping result name -> expected value").items():
         if not isinstance(key, str) or not NAME_RE.fullmatch(key):
             raise child.error(f"expected a result name, got {key!r}")
-        value = matrix(child, names, joint_angles=joint_angles)
+        value = ImmutableMatrix(with_atoms(matrix(child, names, joint_angles=joint_angles),
+                                           [s for s in names.values() if isinstance(s, ConstantAngle)]))
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
     return tuple(items)

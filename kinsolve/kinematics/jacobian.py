@@ -28,6 +28,28 @@ from .velocity import end_twist, outward, rates_of
 WRENCH = sympy.symbols(FORCE_METHOD_SYMBOLS)
 
 
+def linear_coefficients(expr, symbols) -> list:
+    r"""The coefficients of ``symbols`` in an expression linear in them: $\partial e/\partial x_k$.
+
+    Read off the terms when each holds one of the symbols as a plain factor (the collected
+    form the propagation gives), else by differentiation.
+
+    >>> x, y, a = sympy.symbols("x y a")
+    >>> linear_coefficients(a*x - (a + 1)*y, (x, y))
+    [a, -a - 1]
+    """
+    found = {x: [] for x in symbols}
+    for term in sympy.Add.make_args(expr):
+        factors = sympy.Mul.make_args(term)
+        hits = [f for f in factors if f in found]
+        if len(hits) != 1 or any(f.has(*symbols) for f in factors if f is not hits[0]):
+            return [sympy.diff(expr, x) for x in symbols]
+        rest = list(factors)
+        rest.remove(hits[0])
+        found[hits[0]].append(sympy.Mul(*rest))
+    return [sympy.Add(*found[x]) for x in symbols]
+
+
 def twist_jacobian(twist, rates) -> ImmutableMatrix:
     r"""$J_{rj} = \partial\,\dot y_r/\partial\dot q_j$: the columns of J from a twist linear in the
     joint rates. Shapes: twist (6, 1), n rates -> (6, n).
@@ -36,7 +58,7 @@ def twist_jacobian(twist, rates) -> ImmutableMatrix:
     >>> twist_jacobian(sympy.Matrix([2*w1 + w2, 0, 0, 0, 0, w1]), (w1, w2))[:, 0].T
     Matrix([[2, 0, 0, 0, 0, 1]])
     """
-    return compact_matrix(sympy.Matrix(6, len(rates), lambda r, c: sympy.diff(twist[r], rates[c])))
+    return compact_matrix(sympy.Matrix([linear_coefficients(twist[r], rates) for r in range(6)]))
 
 
 def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
@@ -47,7 +69,7 @@ def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
     >>> torques_jacobian(sympy.Matrix([2*F2 + N3])).T
     Matrix([[0, 2, 0, 0, 0, 1]])
     """
-    JT = sympy.Matrix(len(tau), 6, lambda j, r: sympy.diff(tau[j], wrench[r]))
+    JT = sympy.Matrix([linear_coefficients(t, wrench) for t in tau])
     return compact_matrix(JT.T)
 
 

@@ -24,11 +24,16 @@ from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
+from ..symbolic import deadline
+from ..symbolic.constants import has_atoms
 from ..symbolic.simplify import compact_det, compact_matrix
+from ..symbolic.sizes import count_ops
 from .jacobian import end_transform
 
 SINGULAR_SIGMA = 1e-9
 TURN = sympy.Interval.Lopen(-sympy.pi, sympy.pi)
+MEASURE_SECONDS = 1.5   # the symbolic rank measure (or J^-1) of an arm with constant angles may take this long
+FACTOR_OPS = 400        # a measure of constant angles larger than this is split only where it is a product
 
 
 def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
@@ -53,6 +58,45 @@ def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
     return compact_det(compact_matrix(J * J.T)), Recursion.DET_JJT
 
 
+def factor_measure(measure) -> tuple[sympy.Expr, list]:
+    """(coefficient, [(factor, multiplicity)]) of the rank measure.
+
+    ``factor_list`` factors over the rationals; on the large measures of arms with generic
+    constant angles (polynomials in many more generators) it takes minutes, so those are split
+    only into the product :func:`compact_det` found -- still exact factors, fewer of them.
+
+    >>> t2 = sympy.Symbol("theta2")
+    >>> factor_measure(2*sympy.sin(t2)**2)
+    (2, [(sin(theta2), 2)])
+    """
+    if not has_atoms(measure) or count_ops(measure) <= FACTOR_OPS:
+        return sympy.factor_list(measure)
+    coeff, factors = sympy.Integer(1), {}
+    for f in sympy.Mul.make_args(measure):
+        base, exp = f.as_base_exp()
+        if f.is_number:
+            coeff *= f
+        elif exp.is_Integer and exp > 0:
+            factors[base] = factors.get(base, 0) + int(exp)
+        else:
+            factors[f] = factors.get(f, 0) + 1
+    return coeff, list(factors.items())
+
+
+def measure_and_factors(J):
+    """((measure, recursion), (coefficient, factors)) of the rows ``J``: :func:`rank_measure`, :func:`factor_measure`."""
+    measure, recursion = rank_measure(J)
+    return (measure, recursion), factor_measure(measure)
+
+
+def symbolic_measure(J):
+    """:func:`measure_and_factors`, or None when an arm with generic constant angles gives a measure
+    too large to derive within :data:`MEASURE_SECONDS` (an arm without them has no such limit)."""
+    if not has_atoms(J):
+        return measure_and_factors(J)
+    return deadline.attempt(MEASURE_SECONDS, measure_and_factors, J)
+
+
 def solve_factor(robot: Robot, factor) -> tuple[sympy.Symbol, list] | None:
     """(variable, values over one turn) when the factor depends on one joint and has a closed form."""
     involved = [q for q in robot.joint_variables if factor.has(q)]
@@ -60,10 +104,12 @@ def solve_factor(robot: Robot, factor) -> tuple[sympy.Symbol, list] | None:
         return None
     q = involved[0]
     domain = TURN if robot.is_angle(q) else sympy.S.Reals
-    try:
-        found = sympy.solveset(factor, q, domain)
-    except (NotImplementedError, ValueError, TypeError):
-        found = None
+    found = None
+    if not has_atoms(factor):          # solveset can run for minutes on sines of constant angles
+        try:
+            found = sympy.solveset(factor, q, domain)
+        except (NotImplementedError, ValueError, TypeError):
+            found = None
     if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
         return q, sorted(found, key=lambda v: float(sympy.N(v)))
     roots = harmonic_roots(factor, q) if domain is TURN else None
@@ -210,7 +256,9 @@ def _point_on(robot: Robot, factor, fixed: dict, values, rng) -> np.ndarray | No
                 y = x.copy()
                 y[k] = t
                 return float(f(y))
-            ys = np.array([g(t) for t in grid])
+            line = np.repeat(x[:, None], len(grid), axis=1)    # the whole grid in one call
+            line[k] = grid
+            ys = np.broadcast_to(np.asarray(f(line), dtype=float), grid.shape)
             change = np.where(np.sign(ys[:-1]) * np.sign(ys[1:]) < 0)[0]
             if len(change):
                 a, b = grid[change[0]], grid[change[0] + 1]
@@ -265,7 +313,7 @@ def _symbolic_direction(selection, turn, fixed: dict, lost: np.ndarray) -> list:
     """The lost direction: a symbolic null vector of J^T with the singular value put in, when small,
     turned by ``turn`` (a rotation, or None) into the frame of ``lost``; else ``lost``, the numeric
     one (entries near whole numbers shown as such)."""
-    if fixed and selection.J.rows <= 3:
+    if fixed and selection.J.rows <= 3 and not has_atoms(selection.J):    # (simplify=True: slow with atoms)
         M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
         try:
             null = M.nullspace(simplify=True)

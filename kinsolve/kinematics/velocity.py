@@ -23,6 +23,7 @@ from sympy import ImmutableMatrix
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Z, Link, Robot
+from ..symbolic.simplify import compact_matrix
 from .applied import Applied, apply
 
 ZERO = ImmutableMatrix.zeros(3, 1)
@@ -107,13 +108,39 @@ def end_frame(robot: Robot, tool: Tool | None) -> int:
     return robot.n + 1 if tool is not None else robot.n
 
 
+def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> ImmutableMatrix:
+    r"""${}^t_sR\,x$: a free vector (or the columns of a matrix) of frame ``source`` expressed in
+    frame ``target``, turned one link at a time -- each product small and compacted -- rather
+    than by the whole chain's rotation (which, with constant-angle atoms, grows large).
+    Shapes: (3, k) -> (3, k).
+
+    >>> from kinsolve.model.robot import DHRow
+    >>> t1 = sympy.Symbol("theta1")
+    >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, 1, 0)])
+    >>> list(turned(arm, sympy.Matrix([1, 0, 0]), 1, 0))
+    [cos(theta1), sin(theta1), 0]
+    """
+    x = ImmutableMatrix(x)
+    for link in reversed(robot.links[target:source]):      # towards the base
+        x = compact_matrix(link.R * x, collect_on)
+    for link in robot.links[source:target]:                # away from it
+        x = compact_matrix(link.R.T * x, collect_on)
+    return x
+
+
 def end_twist(robot: Robot, twists: dict, frame: int, tool: Tool | None, collect_on=()) -> Applied:
     r"""$({}^mv;\ {}^m\omega)$ of the end point (the tool point, else the origin of frame n) in
-    ``frame`` $m$, from the twist of the frame it is fixed to."""
+    ``frame`` $m$, from the twist of the frame it is fixed to; the value is turned link by link
+    (:func:`turned`), the record names the chain's rotation ${}^m_kR$."""
     k = tool.frame if tool else robot.n
     omega, v = twists[k]
     P = tool.position if tool else ZERO
-    return apply(Recursion.END_TWIST, (v, omega), {"R": robot.rotation(frame, k), "P": P}, collect_on)
+    operands = {"R": robot.rotation(frame, k), "P": P}
+    if frame == k:
+        return apply(Recursion.END_TWIST, (v, omega), operands, collect_on)
+    point = compact_matrix(ImmutableMatrix(v) + ImmutableMatrix(omega).cross(ImmutableMatrix(P)), collect_on)
+    value = ImmutableMatrix(turned(robot, point, k, frame, collect_on).col_join(turned(robot, omega, k, frame, collect_on)))
+    return Applied(Recursion.END_TWIST, tuple((n, ImmutableMatrix(m)) for n, m in operands.items()), value)
 
 
 def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, collect_on=()
@@ -125,8 +152,17 @@ def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, c
     if tool is None and target == robot.n:
         return (apply(Recursion.SAME, (omega,), {}, simplify=False),
                 apply(Recursion.SAME, (v,), {}, simplify=False), k)
-    R = tool.rotation.T if target == end_frame(robot, tool) else robot.rotation(target, k)
-    w = apply(Recursion.ROTATE, (omega,), {"R": R}, collect_on)
+    if target == end_frame(robot, tool):
+        R = tool.rotation.T
+        w = apply(Recursion.ROTATE, (omega,), {"R": R}, collect_on)
+        return w, apply(Recursion.END_VELOCITY, (v, omega), {"R": R, "P": tool.position}, collect_on), k
+    R = ImmutableMatrix(robot.rotation(target, k))        # the record; the values are turned link by link
+
+    def record(recursion, x, **extra) -> Applied:
+        operands = (("R", R), *((n, ImmutableMatrix(m)) for n, m in extra.items()))
+        return Applied(recursion, operands, turned(robot, x, k, target, collect_on))
+    w = record(Recursion.ROTATE, omega)
     if tool is None:
-        return w, apply(Recursion.ROTATE, (v,), {"R": R}, collect_on), k
-    return w, apply(Recursion.END_VELOCITY, (v, omega), {"R": R, "P": tool.position}, collect_on), k
+        return w, record(Recursion.ROTATE, v), k
+    point = ImmutableMatrix(v) + ImmutableMatrix(omega).cross(tool.position)
+    return w, record(Recursion.END_VELOCITY, point, P=tool.position), k

@@ -17,11 +17,17 @@ from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Product, Step, flat
 from ..derivation.results import Singularity
 from .formulas import formula
+from ..symbolic.constants import has_atoms
 from .labels import group_title, label, note_text, step_note
 
 
+def _sstr(e) -> str:
+    """sympify-able text; the large expressions of constant angles keep their terms' order (faster)."""
+    return sympy.sstr(e, order="none") if has_atoms(e) else sympy.sstr(e)
+
+
 def _expression(step: Step):
-    rows = [[sympy.sstr(step.expression[i, j]) for j in range(step.expression.cols)]
+    rows = [[_sstr(step.expression[i, j]) for j in range(step.expression.cols)]
             for i in range(step.expression.rows)]
     return rows[0][0] if step.is_scalar else flat(rows)
 
@@ -32,6 +38,14 @@ def _value(step: Step):
     else:
         rows = [list(r) for r in step.value]
     return rows[0][0] if step.is_scalar else flat(rows)
+
+
+def constant_json(c) -> dict:
+    """An atom of the robot: its name in the expressions, exact angle, and its sine and cosine."""
+    s, co = c.numbers()
+    return {"name": c.symbol.name, "role": c.role, "angle": sympy.sstr(c.value), "degrees": c.degrees,
+            "sin": {"expression": f"sin({c.symbol.name})", "value": s},
+            "cos": {"expression": f"cos({c.symbol.name})", "value": co}}
 
 
 def step_json(step: Step, derivation: Derivation) -> dict:
@@ -105,6 +119,8 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
            "convention": robot.convention.name,
            "steps": [step_json(s, derivation) for s in derivation.steps] if steps else [],
            "result": result_json(derivation.result)}
+    if robot.constants:
+        out["constants"] = [constant_json(c) for c in robot.constants]
     if derivation.failures:
         out["failures"] = [note_text(f, robot) for f in derivation.failures]
     if derivation.notes:

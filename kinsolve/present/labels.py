@@ -138,6 +138,15 @@ def _refused(note: Note) -> str:
             f"σ_max = {note['sigma_max']:.3g}); damped least squares with λ = {note['damping']:.3g}")
 
 
+def _too_large(n) -> str:
+    if n["recursion"] is Recursion.INVERSE:
+        return (f"the symbolic J⁻¹ of this arm (generic constant angles) is too large to derive within "
+                f"{n['seconds']:g} s: the joint rates are solved numerically")
+    return (f"the symbolic {DET_LABELS[n['recursion']].text} of this arm (generic constant angles, {n['joints']} "
+            f"joints) is too large to derive within {n['seconds']:g} s: singular configurations are not derived; "
+            "the configuration is analysed numerically")
+
+
 NOTES = {
     NoteCode.BEYOND_WRENCH: lambda n: f"joint {n['joint']} lies beyond frame {n['frame']}",
     NoteCode.TOOL_FORCE_Z: lambda n: "force along the tool's z axis",
@@ -155,6 +164,7 @@ NOTES = {
     NoteCode.NEEDS_VALUES: lambda n: "symbols remain in J or ẏ: the numeric solution needs a configuration and values",
     NoteCode.NOT_SIMPLIFIED: lambda n: (f"{n['count']} expression(s) took longer than {n['seconds']:g} s to simplify "
                                         "and are shown as derived: exact, not simplified"),
+    NoteCode.SYMBOLIC_TOO_LARGE: _too_large,
 }
 
 

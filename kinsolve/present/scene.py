@@ -158,6 +158,8 @@ def singularity_map(derivation: Derivation, resolution: int = MAP_RESOLUTION) ->
     if not isinstance(derivation.result, SingularityResult):
         return None
     step = derivation.result.det
+    if step is None:                   # the measure was too large to derive (see the notes)
+        return None
     expression = step.expression[0, 0]
     joints = _map_joints(derivation, expression)
     if len(joints) != 2:

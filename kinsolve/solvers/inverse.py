@@ -13,8 +13,11 @@ from ..derivation.results import InverseMethod, InverseResult
 from ..errors import InputError
 from ..kinematics.inverse import solve_rates, symbolic_inverse
 from ..kinematics.jacobian import velocity_jacobian
+from ..kinematics.singular import MEASURE_SECONDS
 from ..kinematics.taskspace import numeric, select_rows
 from ..model.problem import Problem
+from ..symbolic import deadline
+from ..symbolic.constants import has_atoms
 from ..symbolic.simplify import common_factor, compact_matrix
 from .propagation import joint_numbers
 
@@ -36,19 +39,32 @@ def solve_inverse(problem: Problem) -> Derivation:
              make_step("y", Quantity.TWIST_RATE, y, values, components=rows)]
     notes = [n for n in (selection.note,) if n]
     square = J.rows == J.cols
-    if square:
-        det, adj = symbolic_inverse(J)
+    symbolic = _symbolic_inverse(J, notes) if square else None
+    if symbolic is not None:
+        det, adj = symbolic
         steps.append(make_step("det", Quantity.DET, det, values, recursion=Recursion.DET, inputs=("J",)))
         inverse = compact_matrix(adj / det)
         steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=common_factor(inverse),
                                recursion=Recursion.INVERSE, inputs=("J", "det")))
     rates, method, residual = _numeric_rates(problem, J, y, square, notes)
-    if square and method is InverseMethod.INVERSE:
+    if symbolic is not None and method is InverseMethod.INVERSE:
         rates = make_step("joint_rates", Quantity.JOINT_RATES, compact_matrix((adj / det) * y), values,
                           components=joint_numbers(robot), recursion=Recursion.INVERSE_RATES, inputs=("J_inv", "y"))
     steps.append(rates)
     return Derivation("inverse", problem.title, robot, tuple(steps),
                       InverseResult(rates, frame, rows, method, residual), tuple(values.items()), notes=tuple(notes))
+
+
+def _symbolic_inverse(J, notes: list):
+    """(det J, adj J), or None -- with a note -- when an arm with generic constant angles makes
+    them too large to derive within :data:`~kinsolve.kinematics.singular.MEASURE_SECONDS`."""
+    if not has_atoms(J):
+        return symbolic_inverse(J)
+    found = deadline.attempt(MEASURE_SECONDS, symbolic_inverse, J)
+    if found is None:
+        notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=Recursion.INVERSE, joints=J.cols,
+                             seconds=MEASURE_SECONDS))
+    return found
 
 
 def _numeric_rates(problem: Problem, J, y, square: bool, notes: list):

@@ -17,11 +17,11 @@ from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import JacobianResult
-from ..kinematics.applied import apply
+from ..kinematics.applied import Applied, apply
 from ..kinematics.jacobian import (WRENCH, axes_jacobian, differences, end_transform, position_jacobian,
                                    torques_jacobian, twist_jacobian)
 from ..kinematics.statics import inward, inward_step, joint_torque
-from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of
+from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of, turned
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
 from ..model.tasks import Method
@@ -118,8 +118,9 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     blocks = ("J_v", "J_w")
     if frame != 0:
         R0 = frames[frame][:3, :3]
-        Jv_m = apply(Recursion.ROTATE_BLOCK, (Jv,), {"R": R0.T})
-        Jw_m = apply(Recursion.ROTATE_BLOCK, (Jw,), {"R": R0.T})
+        operands = (("R", ImmutableMatrix(R0.T)),)      # the values are turned link by link
+        Jv_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jv, 0, frame))
+        Jw_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jw, 0, frame))
         Jv, Jw = Jv_m.value, Jw_m.value
         blocks = (f"J_v_{frame}", f"J_w_{frame}")
         steps += [make_step(f"R_{frame}_0", Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),

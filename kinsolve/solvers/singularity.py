@@ -13,9 +13,10 @@ import sympy
 from ..derivation import Derivation, Note, NoteCode, Product, Quantity, Recursion, make_step
 from ..derivation.results import SingularityResult
 from ..kinematics.jacobian import velocity_jacobian
-from ..kinematics.singular import analyse, rank_measure, sample_values
+from ..kinematics.singular import MEASURE_SECONDS, analyse, sample_values, symbolic_measure
 from ..kinematics.taskspace import Selection, conditioning, numeric, select_rows
 from ..model.problem import Problem
+from ..symbolic.constants import has_atoms
 from ..model.tasks import TASK_ROWS
 
 
@@ -24,11 +25,15 @@ def solve_singularity(problem: Problem) -> Derivation:
     robot, spec, values = problem.robot, problem.spec, problem.values
     frame = spec.frame if spec.frame is not None else 0    # lost directions are given here
     selection = select_rows(velocity_jacobian(robot, frame, spec.tool), spec.rows)
-    shown, measured = _simplest_frame(problem, frame, selection)
+    generic = has_atoms(selection.J)
+    # with constant angles every frame's J costs as much as this one: no search for the simplest
+    shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection)
     J = make_step("J", Quantity.J, measured.J, values, frame=shown, components=measured.rows,
                   recursion=Recursion.SELECT_ROWS, note=measured.note)
-    measure, recursion = rank_measure(measured.J)
-    coefficient, factors = sympy.factor_list(measure)
+    symbolic = symbolic_measure(measured.J)
+    if symbolic is None:
+        return _numeric_only(problem, frame, selection, J)
+    (measure, recursion), (coefficient, factors) = symbolic
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
     det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
     found, parameters = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values),
@@ -56,6 +61,18 @@ def _whole_blocks(rows: tuple[str, ...]) -> bool:
     """Whether the rows are whole v and/or ω blocks (in any order)."""
     blocks = [set(TASK_ROWS[:3]), set(TASK_ROWS[3:])]
     return all(block <= set(rows) or not block & set(rows) for block in blocks)
+
+
+def _numeric_only(problem: Problem, frame: int, selection: Selection, J) -> Derivation:
+    """The analysis at the configuration alone, saying why the symbolic part is missing."""
+    rows, cols = selection.J.shape
+    recursion = Recursion.DET if rows == cols else Recursion.DET_JTJ if rows > cols else Recursion.DET_JJT
+    notes = [n for n in (selection.note,) if n]
+    notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=recursion, joints=cols, seconds=MEASURE_SECONDS))
+    at = _at_configuration(problem, selection, notes)
+    result = SingularityResult(None, (), frame, frame, selection.rows, None, (), at)
+    return Derivation("singularity", problem.title, problem.robot, (J,), result, tuple(problem.values.items()),
+                      notes=tuple(notes))
 
 
 def _simplest_frame(problem: Problem, frame: int, selection: Selection) -> tuple[int, Selection]:

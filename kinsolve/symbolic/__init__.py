@@ -1,4 +1,5 @@
-"""Symbolic helpers on sympy alone: trigonometric normal forms, simplification, deadlines.
+"""Symbolic helpers on sympy alone: trigonometric normal forms, simplification, deadlines;
+constant angles as atoms (``constants``), nested sums (``nesting``), expression sizes (``sizes``).
 
 May import: nothing of kinsolve but ``kinsolve.errors``.
 """

@@ -97,3 +97,23 @@ class deadline:
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, _previous.pop())
         return False
+
+
+class _TooLong(Exception):
+    """Raised by :func:`attempt`'s deadline; never leaves it."""
+
+
+def attempt(seconds: float, function, *args):
+    """``function(*args)``, or None when it does not finish within ``seconds``; where no timer
+    can be set (:func:`available` is false) it runs to the end.
+
+    >>> attempt(5.0, sum, (1, 2))
+    3
+    """
+    if not available():
+        return function(*args)
+    try:
+        with deadline(seconds, _TooLong):
+            return function(*args)
+    except _TooLong:
+        return None

@@ -35,6 +35,9 @@ import sympy
 from sympy import cos, sin
 
 from . import deadline
+from .constants import has_atoms, holds_atom, may_hide_zero, vanishes
+from .nesting import nested_sum
+from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
 __all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "common_factor", "group_on_sums",
@@ -49,6 +52,7 @@ class _Budget:
     fallbacks: list = field(default_factory=list)   # the expressions left as derived
     running: bool = False
     memo: dict = field(default_factory=dict)        # results within this block (expressions are immutable)
+    normal: dict = field(default_factory=dict)      # result -> its canonical terms, to expand it no more
 
 
 _BUDGET: ContextVar[_Budget | None] = ContextVar("kinsolve_simplify_budget", default=None)
@@ -140,7 +144,10 @@ def is_zero(expr) -> bool:
     expr = sympy.sympify(expr)
     if _has_symbolic_denominator(expr):
         expr, _ = sympy.fraction(sympy.together(expr))
-    return trig_normal(expr) == 0
+    normal = trig_normal(expr)
+    if normal == 0:
+        return True
+    return may_hide_zero(normal) and vanishes(expr)
 
 
 # --- recombination -------------------------------------------------------------------------
@@ -169,15 +176,37 @@ def _angle_rank(angle: sympy.Expr, order: Sequence[sympy.Symbol]) -> tuple:
     return (negative, gaps, len(syms), syms)
 
 
-def _candidates(factors: dict, order):
-    """Pairs (a, b) of single-power trig factors in one term, best combined angle first."""
-    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos))]
+def _candidates(factors: dict, order, ranks: dict | None = None):
+    """Pairs (a, b) of single-power trig factors in one term, best combined angle first.
+
+    Constant angles (atoms) are never combined: $s_{\alpha_2}$ stays an abbreviation of its own.
+    """
+    trig = [b for b, e in factors.items() if e == 1 and isinstance(b, (sin, cos)) and not holds_atom(b)]
     pairs = []
     for i, f in enumerate(trig):
         for g in trig[i + 1:]:
             if f.args[0] != g.args[0]:
                 pairs.append((f, g))
-    return sorted(pairs, key=lambda fg: _angle_rank(fg[0].args[0] + fg[1].args[0], order))
+    if len(pairs) < 2:
+        return pairs
+    ranks = {} if ranks is None else ranks
+
+    def rank(fg):
+        angles = (fg[0].args[0], fg[1].args[0])
+        if angles not in ranks:
+            ranks[angles] = _angle_rank(angles[0] + angles[1], order)
+        return ranks[angles]
+    return sorted(pairs, key=rank)
+
+
+def _flip(f, memo: dict | None):
+    """cos of a sine's angle, sin of a cosine's (remembered in ``memo`` under the factor)."""
+    if memo is not None and ("flip", f) in memo:
+        return memo[("flip", f)]
+    flipped = cos(f.args[0]) if isinstance(f, sin) else sin(f.args[0])
+    if memo is not None:
+        memo[("flip", f)] = flipped
+    return flipped
 
 
 def _partner(f, g):
@@ -201,15 +230,15 @@ def _same(a, b) -> bool:
     return sympy.expand(a - b) == 0
 
 
-def _combine_pass(terms: dict, order) -> bool:
+def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
     """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
     changed = False
     for key in list(terms):
         if key not in terms:
             continue
         coeff, factors = terms[key]
-        for f, g in _candidates(factors, order):
-            pf, pg, results = _partner(f, g)
+        for f, g in _candidates(factors, order, ranks):
+            pf, pg = _flip(f, ranks), _flip(g, ranks)
             other = dict(factors)
             del other[f], other[g]
             partner_factors = dict(other)
@@ -219,6 +248,7 @@ def _combine_pass(terms: dict, order) -> bool:
             if pkey not in terms or pkey == key:
                 continue
             pcoeff = terms[pkey][0]
+            results = _partner(f, g)[2]
             match = next((sign for sign in results if _same(pcoeff, sign * coeff)), None)
             if match is None:
                 continue
@@ -311,22 +341,35 @@ def _compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
 
 def _normal_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
     """The terms of :func:`trig_normal` as (numeric coefficient, {factor: exponent}) pairs."""
+    budget = _BUDGET.get()
     try:
-        return trig_terms(expr)
+        return trig_terms(expr, budget.normal if budget is not None else None)
     except Unsupported:
         return [_split(term) for term in sympy.Add.make_args(trig_normal_sympy(expr))]
 
 
 def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
     normal = _normal_terms(expr)
+    canonical = normal if all(_is_generator(b) for _, f in normal for b in f) else None
     if any(isinstance(b, (sin, cos)) for _, f in normal for b in f):
         order = _angle_order(set().union(*(b.free_symbols for _, f in normal for b in f)))
         terms: dict = {}
         for coeff, factors in normal:
             _add(terms, coeff, factors)
-        while _combine_pass(terms, order):
+        ranks: dict = {}
+        while _combine_pass(terms, order, ranks):
             pass
         normal = list(terms.values())
+    if any(holds_atom(b) for _, f in normal for b in f):
+        parts: list = []
+        result = nested_sum(normal, collect_on, parts)
+        budget = _BUDGET.get()
+        if budget is not None and canonical is not None:
+            budget.normal[result] = canonical           # the next product expands it no more
+            for part, terms in parts:                   # nor a rate's coefficient read off it
+                if not part.is_number and all(_is_generator(b) for _, f in terms for b in f):
+                    budget.normal[part] = terms
+        return result
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]
     if collect_on:
@@ -339,7 +382,9 @@ def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
     r"""A compacted expression, collected on each of ``symbols`` (joint rates), regrouped on the
     sums of them that its terms share -- the lecture's $a_1c_2\dot\theta_1 + a_2(\dot\theta_1 +
     \dot\theta_2)$ for $a_2\dot\theta_2 + \dot\theta_1(a_1c_2 + a_2)$ -- when that is no longer
-    (``count_ops``); else ``expr`` as it is.
+    (``count_ops``); else ``expr`` as it is.  An expression that holds constant-angle atoms is
+    left in its nested form (:mod:`.nesting`): regrouping would expand it first, which on the
+    long sums of a generic arm costs more than the rest of the derivation.
 
     >>> a1, a2, c2, w1, w2 = sympy.symbols("a1 a2 c2 w1 w2")
     >>> group_on_sums(a2*w2 + w1*(a1*c2 + a2), [w1, w2])
@@ -349,7 +394,7 @@ def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
     """
     expr = sympy.sympify(expr)
     symbols = [s for s in symbols if expr.has(s)]
-    if len(symbols) < 2:
+    if len(symbols) < 2 or has_atoms(expr):
         return expr
     grouped = _group_by_sums(sympy.expand(expr), symbols)
     if grouped is not None and sympy.count_ops(grouped) <= sympy.count_ops(expr):
@@ -404,6 +449,11 @@ def _normal_combinations(row: dict, symbols) -> list[tuple[sympy.Expr, tuple]]:
     return [(first * g, tuple((s, r / g) for (s, _), r in zip(items, ratios)))]
 
 
+def _is_generator(b) -> bool:
+    """A factor the dictionary expansion uses as it is: a symbol, or a sine/cosine of one."""
+    return b.is_Symbol or isinstance(b, (sin, cos)) and b.args[0].is_Symbol
+
+
 def _pull_common_factor(expr: sympy.Expr) -> sympy.Expr:
     """Factor out what all terms share -- symbols, or a minus sign -- but not a bare number.
 
@@ -453,7 +503,7 @@ def _group_by_joint_trig(split, expr):
     inside = [c * sympy.Mul(*(g ** e for g, e in f.items() if g != b)) for c, f in split if f.get(b) == 1]
     outside = [c * sympy.Mul(*(g ** e for g, e in f.items())) for c, f in split if f.get(b) != 1]
     grouped = _pull_common_factor(sympy.Add(*inside)) * b + sympy.Add(*outside)
-    if sympy.count_ops(grouped) >= sympy.count_ops(expr):
+    if count_ops(grouped) >= count_ops(expr):
         return expr
     return grouped
 
