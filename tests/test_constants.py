@@ -332,3 +332,38 @@ def test_expansion_reuses_known_terms_and_never_a_number():
     got = trig_terms(sympy.sqrt(2) / 2 * part * sympy.cos(t), known)
     flat = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in got))
     assert sympy.expand(flat - sympy.sqrt(2) / 2 * part * sympy.cos(t)) == 0
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+def test_a_measure_or_inverse_too_large_gives_way_to_the_numbers_with_a_note(convention, monkeypatch):
+    """When the symbolic det or J⁻¹ of an arm with constant angles does not finish in its time
+    (here: no time at all), the configuration is still analysed and solved, numerically, and the
+    output says why the symbolic part is missing -- it never pretends there is no singularity."""
+    import kinsolve.kinematics.singular as singular
+    import kinsolve.solvers.inverse as inverse
+    from tests.conftest import note_texts, result_json
+    monkeypatch.setattr(singular, "MEASURE_SECONDS", 0.0)
+    monkeypatch.setattr(inverse, "MEASURE_SECONDS", 0.0)
+    R = sympy.Rational
+    rows = [("revolute", 0, R(3, 10), R(1, 2), R(29195, 1000) * DEG),
+            ("revolute", 0, R(1, 10), R(2, 5), R(-98488, 1000) * DEG),
+            ("revolute", 0, R(1, 5), R(3, 10), 0),
+            ("fixed", 0, R(1, 10), R(1, 4), 0)]          # the end point off the last axis (both conventions)
+    robot = robot_from(rows, convention)
+    q = [0.4, -0.7, 1.1]
+    config = tuple(zip(robot.joint_variables, [sympy.Rational(str(x)) for x in q]))
+    J = numeric_jacobian(float_rows(rows), convention, q)[:3]
+    sigma = np.linalg.svd(J, compute_uv=False)
+    assert sigma.min() > 0.05 * sigma.max()                 # a regular configuration: J⁻¹ applies
+    s = solve(make_problem("t", "t.yaml", robot, "singularity", configuration=config, rows=("vx", "vy", "vz")))
+    data = result_json(s)
+    assert "det" not in data and "factors" not in data and data["singularities"] == []
+    assert data["sigma_min"] == pytest.approx(sigma.min(), rel=1e-6)
+    assert any("too large to derive" in t and "not derived" in t for t in note_texts(s))
+    y = sympy.ImmutableMatrix([R(1, 10), -R(1, 5), R(1, 20)])
+    d = solve(make_problem("t", "t.yaml", robot, "inverse", configuration=config, rows=("vx", "vy", "vz"),
+                           cartesian_velocity=y))
+    assert "J_inv" not in {step.name for step in d.steps} and str(d.result.method) == "inverse"
+    qd = np.array(d.quantity("joint_rates").value, dtype=float).ravel()
+    np.testing.assert_allclose(J @ qd, np.array(y, dtype=float).ravel(), atol=1e-7)
+    assert any("J⁻¹" in t and "solved numerically" in t for t in note_texts(d))
