@@ -164,10 +164,12 @@ def test_a_scaled_field_solves_from_the_command_line(tmp_path):
 
 
 def test_follow_through_credit_reads_the_torque_with_its_rate_scale():
-    """The relations τ_j = k·n·ẑ reproduce the expected torques, so a scaled joint keeps its
-    follow-through credit (a relation that does not is dropped)."""
-    from kinsolve.grading.followthrough import consistent, statics_relations
-    from kinsolve.checking.numeric import matrix_values
+    """Each torque step, its own recursion re-applied with numbers, reproduces the expected torque
+    with its rate scale k (a step that did not would be left out), so a scaled joint keeps its
+    follow-through credit: τⱼ recomputed from a moment (force) a student gave is k times its z."""
+    from kinsolve.checking.numeric import Values
+    from kinsolve.checking.points import sample
+    from kinsolve.grading.followthrough import OwnSteps, step_graph
     rows = [("revolute", 0, 0, 1, sympy.pi / 2), ("revolute", 0, 0, sympy.Rational(7, 10), 0),
             ("prismatic", 0, 0, sympy.Rational(1, 2), 0)]
     for convention in ("standard", "modified"):
@@ -175,12 +177,15 @@ def test_follow_through_credit_reads_the_torque_with_its_rate_scale():
         wrench = Wrench(3, sympy.ImmutableMatrix([1, -2, 3]), sympy.ImmutableMatrix([0, 1, -1]))
         problem = make_problem("t", "t.yaml", robot, "statics", wrench=wrench)
         derivation = solve_statics(problem)
-        rng = np.random.default_rng(0)
-        env = {q: rng.uniform(-3, 3, 8).astype(complex) for q in robot.joint_variables}
-        relations = statics_relations(problem, derivation, env, None, 8)
-        torques = {name: found for name, found in relations.items() if name.startswith("tau")}
-        assert set(torques) == {"tau", "tau_1", "tau_2", "tau_3"}
-        needed = {n for found in torques.values() for r in found for n in (r.output, *r.inputs)}
-        expected = {n: matrix_values(derivation.quantity(n).expression, env, None, 8) for n in needed}
-        for name, found in torques.items():
-            assert all(consistent(r, expected) for r in found), (convention, name)
+        points = sample(robot.joint_variables, {}, "seed")
+        keys = ["tau", "tau_1", "tau_2", "tau_3"]
+        graph = step_graph(derivation, keys, keys, points)
+        computed = derivation.computed()
+        assert all(graph.positions[key] in graph.nodes for key in keys), convention
+        for link, k in zip(robot.joints, (-1, 2, -3)):
+            source = f"{'n' if link.joint == 'revolute' else 'f'}_{link.axis_frame}"
+            at = derivation.position(source)
+            given = Values(np.full((3, 1, points.size), 5.0 + 0j), None)
+            values, used = OwnSteps(graph, {at: given}).recomputed(graph.positions[f"tau_{link.index}"])
+            assert used == (at,) and np.allclose(values.points, 5.0 * k), (convention, link.index)
+            assert computed[at].name == source

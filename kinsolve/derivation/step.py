@@ -124,6 +124,33 @@ class Derivation:
         seen = dict.fromkeys([r.name for r in self.results] + [s.name for s in self.steps])
         return tuple(seen)
 
+    def computed(self) -> tuple[Step, ...]:
+        """Every quantity in the order it was computed: the steps, then the result's quantities."""
+        return self.steps + self.results
+
+    def sources(self) -> tuple[tuple[int | None, ...], ...]:
+        """The step graph: for each quantity of :meth:`computed`, the positions there of its
+        inputs -- each input the last quantity of its name computed before it (a result may
+        share a step's name, as the end twist's ``omega_0`` shares the base's); None for a name
+        nothing before it has.
+
+        >>> z = ImmutableMatrix([0])
+        >>> a, b = Step("a", Quantity.F, z), Step("b", Quantity.F, z, inputs=("a", "c"))
+        >>> Derivation("t", "t", None, (a, b, Step("a", Quantity.F, z, inputs=("a",))), None).sources()
+        ((), (0, None), (0,))
+        """
+        last: dict[str, int] = {}
+        found = []
+        for k, step in enumerate(self.computed()):
+            found.append(tuple(last.get(name) for name in step.inputs))
+            last[step.name] = k
+        return tuple(found)
+
+    def position(self, name: str) -> int | None:
+        """Where in :meth:`computed` the quantity :meth:`quantity` gives for ``name`` is."""
+        found = self.quantity(name)
+        return next((k for k, step in enumerate(self.computed()) if step is found), None)
+
 
 def as_matrix(value) -> ImmutableMatrix:
     """A scalar, vector or matrix as an ImmutableMatrix (scalars become 1x1)."""

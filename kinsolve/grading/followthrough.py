@@ -1,130 +1,172 @@
-r"""Follow-through credit: recompute a propagation step from the student's own earlier values.
+r"""Follow-through credit from the step graph: a step recomputed from the student's own values.
 
-Static forces and moments are propagated inward, one frame at a time:
+Every step of a derivation names the formula it applied (``recursion``), the steps it read
+(``inputs``) and the constants the formula used (``operands``), so applying
+``RECURSIONS[step.recursion]`` (:mod:`kinsolve.kinematics.recursions`, the very functions the
+solver called) to its inputs' values gives the step again.  Follow-through re-applies that
+function to the *student's* values of the inputs, with numbers: at the key's random points
+and at the configuration.
 
-$$ {}^if_i = {}^i_{i+1}R\,{}^{i+1}f_{i+1}, \qquad
-   {}^in_i = {}^i_{i+1}R\,{}^{i+1}n_{i+1} + {}^iP_{i+1}\times{}^if_i, \qquad
-   \tau_j = {}^an_a\cdot\hat z \ \text{(or } {}^af_a\cdot\hat z\text{)} $$
+The student's value of a step (:class:`OwnSteps`) is their answer where they gave one that
+could be read, and the expected value of a step the sheet asks for where they did not.  A
+step the sheet does not ask for is recomputed from the student's values of its own inputs (so
+³ω₃ follows from ²ω₂ through the intermediate ²ω₃, and τ from the moments through each τⱼ),
+and is the expected one where none of those is theirs.  A step that follows from none of the
+student's values earns no follow-through.
 
-A step that is wrong only because an earlier one was wrong follows correctly
-from the student's own earlier value.  Each :class:`Relation` below is one such
-recursion written as data (so that it travels to worker processes): the link's
-rotation and offset are known numerically at the key's random points and at the
-configuration, and :func:`apply` recomputes the step from any inputs, the
-student's where given, the expected ones otherwise.  Every relation is checked
-once against the expected derivation (:func:`consistent`); one that does not
-reproduce it is not used.
+:func:`step_graph` builds, once per answer key, the part of the graph that the follow-through
+items read: each step's operands at the points and the configuration, and its expected
+values.  A step whose recursion, fed the expected inputs, does not reproduce the expected
+step at the points (within 10⁻⁹) is left out, and so is one whose constants cannot be
+evaluated: the student's value there is then the expected one, never a guess.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping
+from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
-from ..derivation import Derivation
-from ..model.problem import Problem, Tolerance
-from ..checking.numeric import Values, agree, matrix_values
+from ..derivation import Derivation, Recursion
+from ..kinematics.recursions import RECURSIONS
+from ..model.problem import Tolerance
+from ..checking.numeric import Unsupported, Values, agree, matrix_values, step_values
+from ..checking.points import Points
 
-__all__ = ["Relation", "statics_relations", "apply", "consistent"]
+__all__ = ["Node", "StepGraph", "step_graph", "reapply", "OwnSteps"]
+
+EXACT_ENOUGH = Tolerance(relative=1e-9, absolute=1e-9)   # a recursion reproduces its step
 
 
 @dataclass(frozen=True)
-class Relation:
-    """``output`` from ``inputs`` by ``kind``: rotate (R·a), moment (R·a + P × b), moment_next
-    (R·a + P × R·b), or pick (rows ``rows`` of the inputs, (input index, row) pairs; -1: zero),
-    each picked row times its entry of ``scales`` when given (a joint's rate scale k: τ = k·n·ẑ)."""
+class Node:
+    """A step that can be recomputed: ``RECURSIONS[recursion]`` applied to the values of the
+    steps at ``inputs`` (positions in :meth:`~kinsolve.derivation.Derivation.computed`) and to
+    ``operands`` (the step's constants as :class:`Values`), giving a ``shape`` matrix."""
 
-    output: str
-    inputs: tuple[str, ...]
-    kind: str
-    R: Values | None = None
-    P: Values | None = None
-    rows: tuple[tuple[int, int], ...] = ()
-    scales: tuple[float, ...] = ()
+    recursion: Recursion
+    inputs: tuple[int, ...]
+    operands: tuple[tuple[str, Values], ...]
+    shape: tuple[int, int]
 
 
-def _link_values(problem: Problem, i: int, env, env_config, size) -> tuple[Values, Values]:
-    link = problem.robot.link(i)
-    return (matrix_values(link.R, env, env_config, size), matrix_values(link.P, env, env_config, size))
+@dataclass(frozen=True)
+class StepGraph:
+    """What follow-through reads of a derivation: the steps that can be recomputed, the expected
+    values of every step they read, and where each item's key is (item key -> position)."""
+
+    nodes: Mapping[int, Node]
+    expected: Mapping[int, Values]
+    positions: Mapping[str, int]
 
 
-def statics_relations(problem: Problem, derivation: Derivation, env: Mapping, env_config: Mapping | None,
-                      size: int) -> dict[str, tuple[Relation, ...]]:
-    """Every inward-propagation step of a derivation that holds ``f_i``/``n_i`` steps -> its relations."""
-    names = set(derivation.names())
-    relations: dict[str, list[Relation]] = {}
-    frames = sorted(int(n[2:]) for n in names if n.startswith("f_") and n[2:].isdigit())
-    for i in frames:
-        j = i + 1
-        if {f"f_{j}", f"n_{j}", f"n_{i}"} <= names and j <= problem.robot.n:
-            R, P = _link_values(problem, j, env, env_config, size)
-            relations.setdefault(f"f_{i}", []).append(Relation(f"f_{i}", (f"f_{j}",), "rotate", R))
-            relations.setdefault(f"n_{i}", []).extend([
-                Relation(f"n_{i}", (f"n_{j}", f"f_{i}"), "moment", R, P),
-                Relation(f"n_{i}", (f"n_{j}", f"f_{j}"), "moment_next", R, P)])
-    torques, from_joints = [], []
-    scales = tuple(float(link.rate_scale) for link in problem.robot.joints)
-    for link, k in zip(problem.robot.joints, scales):
-        source = f"{'n' if link.revolute else 'f'}_{link.axis_frame}"
-        torque = f"tau_{link.index}"
-        if source in names and torque in names:
-            relations.setdefault(torque, []).append(Relation(torque, (source,), "pick", rows=((0, 2),),
-                                                             scales=(k,)))
-        torques.append(source if source in names else None)
-        from_joints.append(torque if torque in names else None)
-    if "tau" in names:
-        for sources, row, scaled in ((torques, 2, scales), (from_joints, 0, ())):
-            inputs = tuple(dict.fromkeys(s for s in sources if s))
-            rows = tuple((inputs.index(s), row) if s else (-1, 0) for s in sources)
-            if inputs:
-                relations.setdefault("tau", []).append(Relation("tau", inputs, "pick", rows=rows, scales=scaled))
-    for axis in ("force", "moment"):
-        z, whole = f"tool_{axis}_z", f"tool_{axis}"
-        if z in names and whole in names:
-            relations.setdefault(z, []).append(Relation(z, (whole,), "pick", rows=((0, 2),)))
-    return {name: tuple(found) for name, found in relations.items()}
-
-
-def _product(R: np.ndarray | None, a: np.ndarray | None, points: bool) -> np.ndarray | None:
-    if R is None or a is None:
+def _call(function: Callable, inputs: list, operands: Mapping, batch: bool, shape) -> np.ndarray | None:
+    """One recursion on numbers: ``batch`` arrays are (rows, cols, N) and go in as (N, rows, cols)."""
+    if any(x is None for x in (*inputs, *operands.values())):
         return None
-    return np.einsum("ijp,jkp->ikp", R, a) if points else R @ a
-
-
-def _combine(relation: Relation, inputs: list[np.ndarray | None], points: bool) -> np.ndarray | None:
-    if any(x is None for x in inputs):
+    if batch:
+        inputs = [np.moveaxis(x, -1, 0) for x in inputs]
+        operands = {k: np.moveaxis(v, -1, 0) for k, v in operands.items()}
+    try:
+        out = np.asarray(function(*inputs, **operands), dtype=complex)
+    except (ValueError, TypeError, ArithmeticError):
         return None
-    if relation.kind == "pick":
-        template = inputs[0]
-        zero = np.zeros_like(template[0:1, 0:1])
-        scales = relation.scales or (1.0,) * len(relation.rows)
-        return np.concatenate([zero if k < 0 else scale * inputs[k][r:r + 1, 0:1]
-                               for (k, r), scale in zip(relation.rows, scales)])
-    R = relation.R.points if points else relation.R.config
-    if relation.kind == "rotate":
-        return _product(R, inputs[0], points)
-    P = relation.P.points if points else relation.P.config
-    if P is None or R is None:
-        return None
-    force = inputs[1] if relation.kind == "moment" else _product(R, inputs[1], points)
-    return _product(R, inputs[0], points) + np.cross(P, force, axis=0)
+    if batch:
+        out = np.moveaxis(out, 0, -1) if out.ndim == 3 else None
+    return out if out is not None and out.shape[:2] == tuple(shape) else None
 
 
-def apply(relation: Relation, inputs: Mapping[str, Values]) -> Values:
-    """The relation's output computed from ``inputs`` (name -> values), at the points and the configuration."""
-    given = [inputs[name] for name in relation.inputs]
+def reapply(node: Node, inputs: Iterable[Values]) -> Values:
+    """The node's step from ``inputs`` (the values of its input steps, in order), at the points
+    and at the configuration (None where an input or a constant has no value there)."""
+    inputs = list(inputs)
+    function = RECURSIONS[node.recursion]
     with np.errstate(all="ignore"):
-        return Values(_combine(relation, [v.points for v in given], True),
-                      _combine(relation, [v.config for v in given], False))
+        points = _call(function, [v.points for v in inputs], {k: v.points for k, v in node.operands},
+                       True, node.shape)
+        config = _call(function, [v.config for v in inputs], {k: v.config for k, v in node.operands},
+                       False, node.shape)
+    return Values(points, config)
 
 
-def consistent(relation: Relation, expected: Mapping[str, Values]) -> bool:
-    """Whether the relation, fed the expected inputs, reproduces the expected output."""
-    out = apply(relation, expected)
-    want = expected[relation.output].points
-    if out.points is None or out.points.shape != want.shape:
+def _reproduces(out: Values, want: Values) -> bool:
+    if out.points is None or want.points is None or out.points.shape != want.points.shape:
         return False
-    tight = Tolerance(relative=1e-9, absolute=1e-9)
-    return all(agree(out.points[i, j], want[i, j], tight) for i in range(want.shape[0])
-               for j in range(want.shape[1]))
+    rows, cols = want.points.shape[:2]
+    return all(agree(out.points[i, j], want.points[i, j], EXACT_ENOUGH) for i in range(rows) for j in range(cols))
+
+
+def _ancestry(sources: tuple[tuple[int | None, ...], ...], start: Iterable[int]) -> list[int]:
+    """The positions ``start`` and every step they were computed from, in order."""
+    seen, todo = set(), list(start)
+    while todo:
+        k = todo.pop()
+        if k not in seen:
+            seen.add(k)
+            todo.extend(i for i in sources[k] if i is not None)
+    return sorted(seen)
+
+
+def step_graph(derivation: Derivation, keys: Iterable[str], follow: Iterable[str], points: Points) -> StepGraph:
+    """The step graph that recomputes the quantities named ``follow`` (the keys of the items with
+    follow-through) with the key's random points and configuration, every node checked to
+    reproduce its expected step; and where each of ``keys`` (every item's key) is."""
+    computed, sources = derivation.computed(), derivation.sources()
+    positions = {key: derivation.position(key) for key in dict.fromkeys(keys)}
+    positions = {key: k for key, k in positions.items() if k is not None}
+    expected: dict[int, Values] = {}
+    nodes: dict[int, Node] = {}
+    for k in _ancestry(sources, [positions[key] for key in follow if key in positions]):
+        step = computed[k]
+        try:
+            expected[k] = step_values(step, points)
+            operands = tuple((name, matrix_values(value, points.env, points.config, points.size))
+                             for name, value in step.operands)
+        except Unsupported:
+            continue
+        inputs = sources[k]
+        if step.recursion not in RECURSIONS or any(i not in expected for i in inputs):
+            continue
+        node = Node(step.recursion, inputs, operands, step.expression.shape)
+        if _reproduces(reapply(node, [expected[i] for i in inputs]), expected[k]):
+            nodes[k] = node
+    return StepGraph(nodes, expected, positions)
+
+
+class OwnSteps:
+    """A student's values of a problem's steps: their answer where they gave one; the expected
+    value of a step the sheet asks for that they did not give (or that could not be read); any
+    other step recomputed from their values of its inputs, or expected when none is theirs.
+
+    ``answered`` maps positions to the student's values.  Each value comes with the positions
+    of the student's own answers it was computed from (empty: it is the expected one).
+    """
+
+    def __init__(self, graph: StepGraph, answered: Mapping[int, Values]) -> None:
+        self.graph, self.answered = graph, answered
+        self._asked = set(graph.positions.values())
+        self._memo: dict[int, tuple[Values, tuple[int, ...]]] = {}
+
+    def value(self, k: int) -> tuple[Values, tuple[int, ...]]:
+        """The student's value of the step at ``k`` and the answers it comes from."""
+        if k in self.answered:
+            return self.answered[k], (k,)
+        if k in self._asked:                 # asked for, but not given (or not readable)
+            return self.graph.expected[k], ()
+        if k not in self._memo:
+            found = self.recomputed(k)
+            self._memo[k] = found if found is not None else (self.graph.expected[k], ())
+        return self._memo[k]
+
+    def recomputed(self, k: int) -> tuple[Values, tuple[int, ...]] | None:
+        """The step at ``k`` recomputed by its own recursion from the student's values of its
+        inputs, and the answers those come from; None when none of them is the student's (or the
+        step cannot be recomputed)."""
+        node = self.graph.nodes.get(k)
+        if node is None:
+            return None
+        inputs = [self.value(i) for i in node.inputs]
+        used = tuple(dict.fromkeys(p for _, own in inputs for p in own))
+        if not used:
+            return None
+        return reapply(node, [v for v, _ in inputs]), used

@@ -23,7 +23,7 @@ from ..checking.exact import Budget
 from ..checking.numeric import Values, entry
 from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
 from ..present.labels import label
-from .followthrough import apply
+from .followthrough import OwnSteps
 from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, SubmissionResult, WrongEntry, rounded
 from .submission import Submission, names_note
@@ -164,29 +164,28 @@ def _code(verdicts: list[Verdict]) -> str:
     return weakest(v.reason for v in verdicts).value
 
 
-def _follow_through(pk, ref, entries, answered: dict[str, Values], budget) -> list[tuple[list, tuple]]:
-    """For each relation fed some of the student's own earlier values: (verdicts, those inputs)."""
-    found = []
-    for relation in pk.relations.get(ref.item.key, ()):
-        own = tuple(name for name in relation.inputs if name in answered)
-        inputs = {name: answered.get(name, pk.expected.get(name)) for name in relation.inputs}
-        if own and all(v is not None for v in inputs.values()):
-            found.append((_verdicts(entries, apply(relation, inputs), ref, budget, exact=False), own))
-    return found
+def _follow_through(pk: ProblemKey, ref: Reference, entries, own: OwnSteps,
+                    budget: Budget) -> tuple[list[Verdict], tuple[str, ...]] | None:
+    """The verdicts against the item's step recomputed from the student's own values, and the
+    items (keys) it follows from; None when it follows from none of them."""
+    found = own.recomputed(pk.graph.positions[ref.item.key])
+    if found is None:
+        return None
+    values, used = found
+    keys = {k: key for key, k in pk.graph.positions.items()}
+    return _verdicts(entries, values, ref, budget, exact=False), tuple(keys[k] for k in used)
 
 
-def _credit(direct: list[Verdict], alternatives: list[tuple[list, tuple]]) -> tuple[list[Verdict], tuple]:
-    """Per entry the direct verdict, or a follow-through one where that is right; and the inputs used."""
-    verdicts, used = list(direct), []
-    for k, verdict in enumerate(direct):
-        if verdict.ok:
-            continue
-        for others, own in alternatives:
-            if others[k].ok:
-                verdicts[k] = Verdict(True, Reason.FOLLOW_THROUGH)
-                used.extend(own)
-                break
-    return verdicts, tuple(dict.fromkeys(used))
+def _credit(direct: list[Verdict], follows: tuple[list[Verdict], tuple[str, ...]] | None
+            ) -> tuple[list[Verdict], tuple[str, ...]]:
+    """Per entry the direct verdict, or a follow-through one where that is right; and the items
+    followed from (none when no entry needed them)."""
+    if follows is None:
+        return direct, ()
+    others, used = follows
+    verdicts = [v if v.ok or not other.ok else Verdict(True, Reason.FOLLOW_THROUGH)
+                for v, other in zip(direct, others)]
+    return verdicts, used if verdicts != direct else ()
 
 
 def show_value(raw: Any) -> str:
@@ -234,13 +233,12 @@ def _share_words(share: Fraction) -> str:
     return "" if share == 1 else f" (follow-through earns {rounded(100 * share)} % of the credit)"
 
 
-def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, answered: dict, budget: Budget) -> dict:
+def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own: OwnSteps, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
     direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
     follows: tuple = ()
     if ref.item.follow_through and not all(v.ok for v in verdicts):
-        mine = {k: v for k, v in answered.items() if k != ref.item.key}
-        verdicts, follows = _credit(verdicts, _follow_through(pk, ref, entries, mine, budget))
+        verdicts, follows = _credit(verdicts, _follow_through(pk, ref, entries, own, budget))
     score = _score(ref, verdicts)
     status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
     if follows:
@@ -261,10 +259,10 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
             try:
                 rows = _rows(ref, answers[name])
                 parsed[name] = (rows, _parsed_rows(pk, ref, rows))
-                answered.setdefault(ref.item.key, student_values(ref, parsed[name][1]))
+                answered.setdefault(pk.graph.positions[ref.item.key], student_values(ref, parsed[name][1]))
             except _Invalid as exc:
                 parsed[name] = exc
-    results = []
+    own, results = OwnSteps(pk.graph, answered), []
     for name, ref in pk.references.items():
         base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
@@ -275,7 +273,7 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                                       detail=parsed[name].detail, code=parsed[name].code, **base))
         else:
             results.append(ItemResult(given=show_value(answers[name]),
-                                      **_checked(pk, ref, *parsed[name], answered, budget), **base))
+                                      **_checked(pk, ref, *parsed[name], own, budget), **base))
     return results
 
 

@@ -20,9 +20,9 @@ from ..present.labels import label
 from ..present.notation import text
 from ..solvers.registry import solve
 from ..solvers.timelimit import within
-from ..checking.numeric import Unsupported, Values, matrix_values, step_values
-from ..checking.points import POINTS, Points, problem_points, variables
-from .followthrough import Relation, consistent, statics_relations
+from ..checking.numeric import Unsupported, Values, step_values
+from ..checking.points import Points, problem_points, variables
+from .followthrough import StepGraph, step_graph
 from .sheet import Sheet, SheetItem, SheetProblem, sheet_error
 
 
@@ -56,8 +56,7 @@ class ProblemKey:
     joint_variables: tuple[sympy.Symbol, ...]
     points: Points                            # every symbol's values at the random points, the configuration
     references: Mapping[str, Reference]       # item name -> reference
-    relations: Mapping[str, tuple[Relation, ...]]  # derivation name -> follow-through relations
-    expected: Mapping[str, Values]            # derivation name -> values, for what relations read
+    graph: StepGraph                          # what follow-through recomputes, and from what
     parsed: dict = field(default_factory=dict, compare=False, repr=False)  # answer text -> entry, a memo
 
     def __getstate__(self) -> dict:
@@ -110,7 +109,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     problem = sp.problem
     derivation = solve(problem)
     points = problem_points(problem, f"{sheet.title}/{sp.id}")
-    env, env_config, symbols = points.env, points.config, variables(problem)
+    symbols = variables(problem)
     joints = problem.robot.joint_variables
     references = {}
     for item in sp.items:
@@ -124,14 +123,10 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
                               "has none (give the problem a configuration, or accept formulas)",
                               item.field, item.line)
         references[item.name] = ref
-    wanted = {item.key for item in sp.items if item.follow_through}
-    chosen = {name: found for name, found in
-              statics_relations(problem, derivation, env, env_config, POINTS).items() if name in wanted}
-    needed = {n for found in chosen.values() for r in found for n in (r.output, *r.inputs)}
-    expected = {n: matrix_values(derivation.quantity(n).expression, env, env_config, POINTS) for n in needed}
-    relations = {name: tuple(r for r in found if consistent(r, expected)) for name, found in chosen.items()}
-    return ProblemKey(sp, {s.name: s for s in symbols}, problem.robot.angles, joints, points,
-                      references, relations, expected)
+    graph = step_graph(derivation, [item.key for item in sp.items],
+                       [item.key for item in sp.items if item.follow_through], points)
+    return ProblemKey(sp, {s.name: s for s in symbols}, problem.robot.angles, joints, points, references,
+                      graph)
 
 
 def prepare(sheet: Sheet, seconds: float | None = None) -> AnswerKey:
