@@ -2,7 +2,7 @@
 
 Rules (``docs/grading.md``): an item of *n* entries earns ``points · k/n`` for *k*
 right entries (``partial: false``: all or nothing).  An item that is not fully
-right directly, and whose quantity is a propagation step, is recomputed from the
+right directly, and whose step has a recursion, is recomputed by it from the
 student's own earlier answers (:mod:`.followthrough`); an entry that matches the
 recomputed value earns the item's ``follow_through`` share of its credit (1 unless the
 sheet says otherwise).  An answer that is read but not right as given keeps, per entry,
