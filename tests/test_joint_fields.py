@@ -189,3 +189,18 @@ def test_follow_through_credit_reads_the_torque_with_its_rate_scale():
             values, used = OwnSteps(graph, {at: given}).recomputed(graph.positions[f"tau_{link.index}"])
             assert used == (at,) and np.allclose(values.points, 5.0 * k), (convention, link.index)
             assert computed[at].name == source
+
+
+def test_a_joint_field_error_is_a_kinsolve_error_that_the_command_line_reports(tmp_path, monkeypatch):
+    """Bad input, exit status 2 and one line of message, also where the loader's own check of the
+    row is bypassed and the model refuses the row itself."""
+    from kinsolve.errors import KinsolveError
+    import kinsolve.io.robots as robots
+    assert issubclass(JointFieldError, KinsolveError) and JointFieldError("x").exit_code == 2
+    monkeypatch.setattr(robots, "rate_scale", lambda expr, q: 1)          # the loader lets theta1^2 pass
+    (tmp_path / "p.yaml").write_text("title: t\ntask: velocity\nrobot:\n  convention: standard\n  links:\n"
+                                     "    - {joint: revolute, theta: theta1^2, d: 0, a: 1, alpha: 0}\n")
+    result = runner.invoke(app, ["velocity", str(tmp_path / "p.yaml"), "--no-color"])
+    assert result.exit_code == 2, result.output
+    assert "error: " in result.output and "theta1**2 is not of the form k*theta1 + c" in result.output
+    assert "Traceback" not in result.output

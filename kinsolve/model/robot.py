@@ -35,6 +35,7 @@ from typing import Callable, Mapping, Sequence
 import sympy
 from sympy import ImmutableMatrix
 
+from ..errors import KinsolveError
 from ..symbolic.simplify import compact_matrix
 from .formulas import Identifier, Recursion
 
@@ -220,8 +221,9 @@ def joint_rate(q: sympy.Symbol) -> sympy.Symbol:
     return sympy.Symbol(f"d{q.name}")
 
 
-class JointFieldError(ValueError):
-    r"""A DH row whose joint variable is not $k\,q + c$ in its own field, or stands elsewhere.
+class JointFieldError(KinsolveError, ValueError):
+    r"""A DH row whose joint variable is not $k\,q + c$ in its own field, or stands elsewhere: bad
+    input (exit status 2 at the command line, with this message).
 
     ``field`` names the row's field at fault (theta, d, a, alpha).
     """
