@@ -93,3 +93,27 @@ def test_the_bundled_keys_are_confirmed_exactly_or_as_numbers(file):
     checks = check_answers(problem, solve(problem))
     assert checks and all(c.passed and c.detail == "matches" for c in checks), [(c.name, c.detail) for c in checks]
     assert {c.reason for c in checks} <= {"exact", "number", "at_configuration"}
+
+
+@pytest.mark.parametrize("entry, passed, reason", [("c1*a1 + c12*a2", True, "exact"),
+                                                   ("c1*a1 + 1.0004*c12*a2", True, "numeric"),
+                                                   ("c1*a1 + s12*a2", False, "differs")])
+def test_the_json_output_shows_each_checks_reason(tmp_path, entry, passed, reason):
+    import json
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "p.yaml").write_text(JACOBIAN.replace("{entry}", entry))
+    result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--json", "--no-steps"])
+    assert result.exit_code == (0 if passed else 1), result.output
+    (check,) = json.loads(result.stdout)["checks"]
+    assert (check["name"], check["passed"], check["reason"]) == ("J", passed, reason)
+
+
+def test_a_skipped_check_has_no_reason_in_the_json_output():
+    import json
+    result = CliRunner().invoke(app, ["jacobian", str(ROOT / "problems" / "p02.yaml"), "--method", "geometric",
+                                      "--json", "--no-steps"])
+    assert result.exit_code == 0, result.output
+    checks = json.loads(result.stdout)["checks"]
+    skipped = [c for c in checks if c.get("skipped")]
+    assert skipped and all("reason" not in c for c in skipped)
+    assert all(c["reason"] for c in checks if not c.get("skipped"))

@@ -111,5 +111,6 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
         out["notes"] = [note_text(n, robot) for n in derivation.notes]
     if checks:
         out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail,
+                          **({"reason": c.reason} if c.reason else {}),
                           **({"skipped": True} if c.skipped else {})} for c in checks]
     return out
