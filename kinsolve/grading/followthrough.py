@@ -42,12 +42,19 @@ EXACT_ENOUGH = Tolerance(relative=1e-9, absolute=1e-9)   # a recursion reproduce
 class Node:
     """A step that can be recomputed: ``RECURSIONS[recursion]`` applied to the values of the
     steps at ``inputs`` (positions in :meth:`~kinsolve.derivation.Derivation.computed`) and to
-    ``operands`` (the step's constants as :class:`Values`), giving a ``shape`` matrix."""
+    the step's constants, giving a ``shape`` matrix.  The constants are kept as the recursions
+    read them: ``batch`` at the points, (N, rows, cols), and ``config`` at the configuration."""
 
     recursion: Recursion
     inputs: tuple[int, ...]
-    operands: tuple[tuple[str, Values], ...]
+    batch: Mapping[str, np.ndarray | None]
+    config: Mapping[str, np.ndarray | None]
     shape: tuple[int, int]
+
+    @classmethod
+    def of(cls, recursion: Recursion, inputs: tuple[int, ...], operands: Mapping[str, Values], shape) -> "Node":
+        batch = {k: None if v.points is None else v.points.transpose(2, 0, 1) for k, v in operands.items()}
+        return cls(recursion, inputs, batch, {k: v.config for k, v in operands.items()}, tuple(shape))
 
 
 @dataclass(frozen=True)
@@ -60,20 +67,15 @@ class StepGraph:
     positions: Mapping[str, int]
 
 
-def _call(function: Callable, inputs: list, operands: Mapping, batch: bool, shape) -> np.ndarray | None:
-    """One recursion on numbers: ``batch`` arrays are (rows, cols, N) and go in as (N, rows, cols)."""
-    if any(x is None for x in (*inputs, *operands.values())):
+def _call(function: Callable, inputs: list, operands: Mapping, shape) -> np.ndarray | None:
+    """One recursion on numbers, at the points (arrays (N, rows, cols)) or at the configuration."""
+    if any(x is None for x in inputs) or any(v is None for v in operands.values()):
         return None
-    if batch:
-        inputs = [np.moveaxis(x, -1, 0) for x in inputs]
-        operands = {k: np.moveaxis(v, -1, 0) for k, v in operands.items()}
     try:
         out = np.asarray(function(*inputs, **operands), dtype=complex)
     except (ValueError, TypeError, ArithmeticError):
         return None
-    if batch:
-        out = np.moveaxis(out, 0, -1) if out.ndim == 3 else None
-    return out if out is not None and out.shape[:2] == tuple(shape) else None
+    return out if out.shape[-2:] == shape else None
 
 
 def reapply(node: Node, inputs: Iterable[Values]) -> Values:
@@ -82,11 +84,13 @@ def reapply(node: Node, inputs: Iterable[Values]) -> Values:
     inputs = list(inputs)
     function = RECURSIONS[node.recursion]
     with np.errstate(all="ignore"):
-        points = _call(function, [v.points for v in inputs], {k: v.points for k, v in node.operands},
-                       True, node.shape)
-        config = _call(function, [v.config for v in inputs], {k: v.config for k, v in node.operands},
-                       False, node.shape)
-    return Values(points, config)
+        points = _call(function, [None if v.points is None else v.points.transpose(2, 0, 1) for v in inputs],
+                       node.batch, node.shape)
+        config = _call(function, [v.config for v in inputs], node.config, node.shape)
+    if points is not None and points.ndim != 3:
+        points = None
+    return Values(None if points is None else points.transpose(1, 2, 0), config if config is None or
+                  config.ndim == 2 else None)
 
 
 def _reproduces(out: Values, want: Values) -> bool:
@@ -120,14 +124,14 @@ def step_graph(derivation: Derivation, keys: Iterable[str], follow: Iterable[str
         step = computed[k]
         try:
             expected[k] = step_values(step, points)
-            operands = tuple((name, matrix_values(value, points.env, points.config, points.size))
-                             for name, value in step.operands)
+            operands = {name: matrix_values(value, points.env, points.config, points.size)
+                        for name, value in step.operands}
         except Unsupported:
             continue
         inputs = sources[k]
         if step.recursion not in RECURSIONS or any(i not in expected for i in inputs):
             continue
-        node = Node(step.recursion, inputs, operands, step.expression.shape)
+        node = Node.of(step.recursion, inputs, operands, step.expression.shape)
         if _reproduces(reapply(node, [expected[i] for i in inputs]), expected[k]):
             nodes[k] = node
     return StepGraph(nodes, expected, positions)
