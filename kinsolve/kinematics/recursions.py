@@ -29,8 +29,10 @@ def _symbolic(x) -> bool:
 def _cross(a, b):
     if _symbolic(a):
         return a.cross(b)
-    import numpy as np
-    return np.cross(a, b, axis=-2)
+    import numpy as np                   # by components: np.cross costs ~50x more on 3x1 columns
+    a0, a1, a2 = a[..., 0, :], a[..., 1, :], a[..., 2, :]
+    b0, b1, b2 = b[..., 0, :], b[..., 1, :], b[..., 2, :]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-2)
 
 
 def _scalar(k):
