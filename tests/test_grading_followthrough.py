@@ -341,3 +341,14 @@ def test_a_step_whose_recursion_does_not_reproduce_it_is_left_out():
     broken = step_graph(dataclasses.replace(derivation, steps=tuple(steps)), ["f_3", "f_2"], ["f_2"], points)
     assert k2 not in broken.nodes
     assert OwnSteps(broken, {k3: wrong}).recomputed(k2) is None
+
+
+def test_a_result_that_shares_a_steps_name_is_not_read_as_that_step():
+    """``omega_0`` of a velocity problem is the end's ⁰ω (a result), not the base's ⁰ω₀ (a step of
+    the same name) that ¹ω₁ is computed from: a ¹ω₁ made from the student's ⁰ω does not follow."""
+    a, problem, right = _velocity("modified", "revolute")
+    key = _key(problem, {"omega_0": {}, "omega_1": {}})
+    end = a.rotation(0, 3) * right[3][0]
+    got = _grade(key, {"omega_0": end, "omega_1": a.outward(1, end, Matrix([0, 0, 0]))[0]})
+    assert got["omega_0"].status == "correct"
+    assert got["omega_1"].status in ("partial", "wrong") and got["omega_1"].follows_from == ()
