@@ -69,7 +69,7 @@ def size(M) -> int:
 
 
 def naive(name: str, frame: int) -> tuple[float | None, int | None]:
-    code = NAIVE.format(root=str(ROOT), robots=str(ROOT / "robots.yaml"), name=name, frame=frame)
+    code = NAIVE.format(root=str(ROOT), robots=str(ROOT / "kinsolve" / "library" / "robots.yaml"), name=name, frame=frame)
     try:
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=NAIVE_LIMIT)
         seconds, ops = out.stdout.split()
@@ -184,7 +184,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip the naive symbolic baselines")
     args = parser.parse_args()
-    robots = {name: r for name, r in load_robots(ROOT / "robots.yaml").items()}
+    robots = {name: r for name, r in load_robots(ROOT / "kinsolve" / "library" / "robots.yaml").items()}
     print(f"python {sys.version.split()[0]}, sympy {sympy.__version__}, numpy {np.__version__}")
     symbolic(robots, args.quick)
     cold_start()

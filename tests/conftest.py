@@ -14,6 +14,7 @@ import pytest
 import sympy
 
 ROOT = Path(__file__).resolve().parent.parent
+LIBRARY = ROOT / "kinsolve" / "library" / "robots.yaml"     # the robot library bundled with the package
 
 
 def _rx(a):

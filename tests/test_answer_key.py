@@ -9,7 +9,7 @@ from kinsolve.cli.commands import app
 from kinsolve.io.problems import load_problem
 from kinsolve.model.problem import DEFAULT_TOLERANCE
 from kinsolve.solvers.registry import solve
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 JACOBIAN = """title: Planar 2R, a key to check
 robot: planar_2r
@@ -27,7 +27,7 @@ expected:
 
 
 def _check(tmp_path, entry: str, text: str = JACOBIAN):
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text(text.replace("{entry}", entry))
     problem = load_problem(tmp_path / "p.yaml")
     (check,) = check_answers(problem, solve(problem))
@@ -69,7 +69,7 @@ def test_a_number_for_a_symbolic_result_needs_a_configuration(tmp_path):
 
 
 def test_a_key_of_the_wrong_shape_is_bad_input(tmp_path):
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text(JACOBIAN.replace("{entry}", "c1*a1 + c12*a2").replace("    - [1, 1]\n", ""))
     result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml")])
     assert result.exit_code == 2

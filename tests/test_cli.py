@@ -14,7 +14,7 @@ from kinsolve.cli.commands import app
 from kinsolve.io.problems import load_problem
 from kinsolve.present.terminal import render_terminal
 from kinsolve.solvers.statics import solve_statics
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 runner = CliRunner()
 
@@ -58,19 +58,20 @@ def test_json_symbolic_values_are_null():
 
 def test_fk_and_robots_commands():
     assert run("fk", ROOT / "problems/tum_3r_fk.yaml").exit_code == 0
-    listing = run("robots", ROOT / "robots.yaml", "--no-color")
+    listing = run("robots", "--no-color")
     assert listing.exit_code == 0
     assert "tum_4r" in listing.output and "planar_2r" in listing.output and "45°" in listing.output
-    assert run("robots", ROOT / "robots.yaml", "--robot", "nope").exit_code == 2
+    assert run("robots", "nope").exit_code == 2
 
 
 def test_text_from_files_is_never_read_as_rich_markup(tmp_path):
-    robots = (ROOT / "robots.yaml").read_text().replace(
+    robots = (LIBRARY).read_text().replace(
         "title: 4R arm with a force-torque sensor", 'title: "[/bold] 4R [red]arm" # ', 1)
     (tmp_path / "robots.yaml").write_text(robots)
     text = (ROOT / "problems/p01.yaml").read_text()
     (tmp_path / "p.yaml").write_text(text.replace("title: ", 'title: "[/] [link=x]', 1).replace("\nsource:", '"\nsource:', 1))
-    for args in (("robots", tmp_path / "robots.yaml", "--no-color"), ("statics", tmp_path / "p.yaml", "--no-color")):
+    for args in (("robots", "--robots", tmp_path / "robots.yaml", "--no-color"),
+                 ("statics", tmp_path / "p.yaml", "--no-color")):
         result = run(*args)
         assert result.exit_code == 0, result.output
         assert "[/bold] 4R [red]arm" in result.output
@@ -80,7 +81,7 @@ def test_text_from_files_is_never_read_as_rich_markup(tmp_path):
 def test_a_mismatching_answer_key_exits_1_and_names_the_item(tmp_path):
     text = (ROOT / "problems/p01.yaml").read_text().replace("tool_moment: [61, 0, 8]",
                                                             "tool_moment: [60, 0, 8]")
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text(text)
     result = run("statics", tmp_path / "p.yaml", "--no-color")
     assert result.exit_code == 1
@@ -119,7 +120,7 @@ def test_console_script_entry_point_runs():
 # --- bad input: one clear message naming file and field, exit status 2 ------------------------
 
 P01 = (ROOT / "problems/p01.yaml").read_text()
-ROBOTS = (ROOT / "robots.yaml").read_text()
+ROBOTS = (LIBRARY).read_text()
 
 
 def _write(tmp_path, problem: str, robots: str = ROBOTS):

@@ -29,7 +29,7 @@ from kinsolve.grading.run import outputs
 from kinsolve.grading.runner import grade_files
 from kinsolve.grading.sheet import load_sheet
 from kinsolve.grading.submission import find_submissions, parse_submission
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 EXAMPLES = ROOT / "examples" / "submissions"
 SHEET = ROOT / "sheets" / "sheet03.yaml"
@@ -252,7 +252,7 @@ def _sheet_file(tmp_path, sheet_text: str):
     """A sheet next to copies of the bundled problems and robots."""
     (tmp_path / "sheets").mkdir(exist_ok=True)
     shutil.copytree(ROOT / "problems", tmp_path / "problems", dirs_exist_ok=True)
-    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    shutil.copy(LIBRARY, tmp_path / "robots.yaml")
     path = tmp_path / "sheets" / "sheet.yaml"
     path.write_text(sheet_text)
     return path

@@ -10,7 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 BLOCK_RE = re.compile(r"```sh\n(.*?)```\n\n([^\n]*)", re.S)
 
@@ -45,7 +45,7 @@ def test_a_documented_command_runs_with_its_documented_exit_status(command, stat
     for name in ("sheets", "problems"):
         shutil.copytree(ROOT / name, tmp_path / name)
     shutil.copytree(ROOT / "examples" / "submissions", tmp_path / "examples" / "submissions")
-    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    shutil.copy(LIBRARY, tmp_path / "robots.yaml")
     monkeypatch.chdir(tmp_path)
     args = shlex.split(command)[1:]
     result = CliRunner().invoke(app, args)
@@ -63,7 +63,7 @@ def test_the_sheet_shown_in_the_docs_loads_as_described(tmp_path):
     text = (ROOT / "docs" / "grading.md").read_text(encoding="utf-8")
     snippet = re.search(r"## The sheet file\n\n```yaml\n(.*?)```", text, re.S).group(1)
     shutil.copytree(ROOT / "problems", tmp_path / "problems")
-    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    shutil.copy(LIBRARY, tmp_path / "robots.yaml")
     (tmp_path / "sheets").mkdir()
     (tmp_path / "sheets" / "sheet.yaml").write_text(snippet, encoding="utf-8")
     sheet = load_sheet(tmp_path / "sheets" / "sheet.yaml")

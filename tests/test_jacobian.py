@@ -12,7 +12,7 @@ from kinsolve.model.problem import Tool
 from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
 from kinsolve.solvers.registry import make_problem
-from tests.conftest import ROOT, float_rows, float_table, numeric_frames, numeric_jacobian, robot_from
+from tests.conftest import LIBRARY, ROOT, float_rows, float_table, numeric_frames, numeric_jacobian, robot_from
 
 c, s = sympy.cos, sympy.sin
 
@@ -64,7 +64,7 @@ def test_joint_velocities_give_numbers(tmp_path):
     text = text.replace("frame: 2", "frame: 2\nconfiguration: {theta1: 0, theta2: 90 deg}\n"
                                     "joint_velocities: [1, 2]\nparameters: {a1: 1, a2: 1}")
     text = text[:text.index("expected:")]
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text(text)
     d = solve_velocity(load_problem(tmp_path / "p.yaml"))
     # at theta = (0, 90°), a1 = a2 = 1, rates (1, 2): 0v2 = (-s12*3, c1*1 + c12*3, 0) = (-3, 1, 0)
@@ -172,7 +172,7 @@ def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
     from typer.testing import CliRunner
 
     from kinsolve.cli.commands import app
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text("robot: planar_2r\ntask: jacobian\ntool: {frame: 1, position: [0.5, 0, 0]}\n")
     for method in ("geometric", "all"):
         result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", method, "--json"])
@@ -190,7 +190,7 @@ def test_the_planar_arm_with_a_tool_on_frame_1(tmp_path):
 
 def test_puma_tool_fixed_to_frame_3():
     from kinsolve.io.robots import load_robots
-    puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
+    puma = load_robots(LIBRARY, only="puma560")["puma560"]
     values = puma.parameter_values
     rows = float_table(puma)
     tool = Tool(3, sympy.ImmutableMatrix([sympy.Rational(1, 10), 0, sympy.Rational(2, 10)]))

@@ -22,7 +22,7 @@ from kinsolve.solvers.inverse import solve_inverse
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.velocity import solve_velocity
 from kinsolve.solvers.registry import make_problem
-from tests.conftest import ROOT, float_rows, numeric_frames, numeric_jacobian, robot_from
+from tests.conftest import LIBRARY, ROOT, float_rows, numeric_frames, numeric_jacobian, robot_from
 
 
 
@@ -131,7 +131,7 @@ def test_the_geometric_route_shows_the_sheets_blocks():
 
 def test_a_velocity_in_frame_0_is_shown_once(tmp_path):
     text_ = (ROOT / "problems/planar_2r_velocity.yaml").read_text().replace("frame: 2", "frame: 0")
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "p.yaml").write_text(text_[:text_.index("expected:")] + "expected:\n"
                                      "  omega_0: [0, 0, dtheta1 + dtheta2]\n  omega: [0, 0, dtheta1 + dtheta2]\n")
     problem = load_problem(tmp_path / "p.yaml")

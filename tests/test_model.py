@@ -8,7 +8,7 @@ from hypothesis import given, settings, strategies as st
 
 from kinsolve.io.robots import load_robots
 from kinsolve.model.robot import DHRow, Robot
-from tests.conftest import ROOT, float_rows, numeric_frames, random_rows, robot_from
+from tests.conftest import LIBRARY, ROOT, float_rows, numeric_frames, random_rows, robot_from
 
 
 def _fk(robot, i, j, q):
@@ -33,7 +33,7 @@ def test_forward_kinematics_matches_numpy_reference(convention, seed):
 
 
 def test_tum_3r_forward_kinematics_equals_the_sheet():
-    robot = load_robots(ROOT / "robots.yaml")["tum_3r"]
+    robot = load_robots(LIBRARY)["tum_3r"]
     t1, t2, t3 = robot.joint_variables
     l1, l2, l3 = sympy.symbols("l1 l2 l3")
     c, s = sympy.cos, sympy.sin

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
 from kinsolve.solvers.timelimit import DEFAULT_SECONDS
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 # A deadline that expires inside a finalizer (here: hypothesis's garbage-collector callback) is
 # dropped by Python with a warning and fires again 50 ms later (kinsolve/symbolic/deadline.py); not a failure.
@@ -79,7 +79,7 @@ def test_a_pipe_is_refused_without_being_opened_for_reading(tmp_path):
 
 
 def test_a_problem_file_the_user_names_may_be_a_link(tmp_path):
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "real.yaml").write_text((ROOT / "problems/p01.yaml").read_text())
     (tmp_path / "link.yaml").symlink_to(tmp_path / "real.yaml")
     assert run("statics", tmp_path / "real.yaml").exit_code == 0
@@ -109,7 +109,7 @@ def test_messages_do_not_echo_the_content_of_a_file(tmp_path, content):
 
 
 def test_control_characters_from_files_and_names_never_reach_the_terminal(tmp_path):
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     text = (ROOT / "problems/p01.yaml").read_text()
     (tmp_path / "p.yaml").write_text(re.sub(r"(?m)^title: .*$", r'title: "\\e]0;pwned\\a\\e[2J"', text, count=1))
     result = run("statics", tmp_path / "p.yaml", "--no-color")

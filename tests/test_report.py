@@ -22,7 +22,7 @@ from sympy.parsing.sympy_parser import implicit_multiplication, parse_expr, stan
 
 from kinsolve.present.markdown import angle_latex, dh_table, read_meta
 from kinsolve.app.report import build_report, write_reports
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 REGENERATE = "kinsolve report problems/*.yaml -o reports/"
 KATEX_VERSION = "0.16.22"
@@ -33,7 +33,7 @@ def generated(tmp_path_factory) -> Path:
     """Every bundled problem's report, regenerated in a copy of the repository layout."""
     root = tmp_path_factory.mktemp("repo")
     shutil.copytree(ROOT / "problems", root / "problems")
-    shutil.copy(ROOT / "robots.yaml", root / "robots.yaml")
+    shutil.copy(LIBRARY, root / "robots.yaml")
     files = sorted((root / "problems").glob("*.yaml"))
     write_reports([build_report(f, root / "reports") for f in files], root / "reports")
     return root / "reports"
@@ -298,7 +298,7 @@ def test_the_lecture_notation_check_has_teeth():
 
 def test_dh_table_in_degrees_and_convention_order():
     from kinsolve.io.robots import load_robots
-    robots = load_robots(ROOT / "robots.yaml")
+    robots = load_robots(LIBRARY)
     table = dh_table(robots["tum_4r"])
     assert table[0] == r"| $i$ | joint | $\alpha_{i-1}$ | $a_{i-1}$ | $d_i$ | $\theta_i$ |"
     assert table[4] == r"| 3 | revolute | $45^\circ$ | $0$ | $\sqrt{2}$ | $\theta_{3}$ |"

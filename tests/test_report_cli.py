@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 import kinsolve.app.report
 from kinsolve.cli.commands import app
 from kinsolve.present.terminal import progress
-from tests.conftest import ROOT
+from tests.conftest import LIBRARY, ROOT
 
 runner = CliRunner()
 
@@ -49,7 +49,7 @@ def run(*args, **kw):
 @pytest.fixture
 def here(tmp_path, monkeypatch) -> Path:
     """A folder with the robots and the sheet, as the working directory."""
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     (tmp_path / "sheet.yaml").write_text(SHEET)
     monkeypatch.chdir(tmp_path)
     return tmp_path

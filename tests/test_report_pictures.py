@@ -16,7 +16,7 @@ from kinsolve.present.figures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, 
                                       singular_curves)
 from kinsolve.present.scene import drawing_values, singularity_map
 from kinsolve.solvers.registry import solve
-from tests.conftest import ROOT, numeric_frames
+from tests.conftest import LIBRARY, ROOT, numeric_frames
 
 PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
 
@@ -92,7 +92,7 @@ def test_captions_name_what_the_picture_assumes():
 def _planar_singularity(measure=Recursion.DET, values=None):
     """A singularity derivation whose rank measure is the lecture's det J = a1·a2·sin θ2 (singular at
     θ2 = 0 and θ2 = π); ``measure`` DET_JJT: the same numbers as a measure that only touches zero."""
-    robot = load_robots(ROOT / "robots.yaml")["planar_2r"]
+    robot = load_robots(LIBRARY)["planar_2r"]
     t1, t2 = robot.joint_variables
     a1, a2 = sympy.symbols("a1 a2")
     values = {t1: sympy.pi / 6, t2: sympy.pi / 3, a1: 1, a2: sympy.Rational(1, 2)} if values is None else values

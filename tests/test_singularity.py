@@ -14,8 +14,8 @@ from kinsolve.kinematics.singular import sample_values
 from kinsolve.solvers.singularity import solve_singularity
 from kinsolve.kinematics.taskspace import conditioning
 from kinsolve.solvers.registry import make_problem
-from tests.conftest import (ROOT, float_rows, float_table, fold_kind, note_texts, numeric_frames, numeric_jacobian,
-                            result_json, robot_from)
+from tests.conftest import (LIBRARY, ROOT, float_rows, float_table, fold_kind, note_texts, numeric_frames,
+                            numeric_jacobian, result_json, robot_from)
 
 
 def test_lecture_planar_2r_singularities():
@@ -159,7 +159,7 @@ def test_sample_values_use_the_problems_numbers():
 def test_puma_position_rows_give_elbow_and_shoulder():
     """Wrist joints do not move the wrist centre: their zero columns are left out of det."""
     from kinsolve.io.robots import load_robots
-    puma = load_robots(ROOT / "robots.yaml", only="puma560")["puma560"]
+    puma = load_robots(LIBRARY, only="puma560")["puma560"]
     d = solve_singularity(make_problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
     t2, t3 = sympy.symbols("theta2 theta3")
     a2, a3, d4 = sympy.symbols("a2 a3 d4")
@@ -189,7 +189,7 @@ def test_puma_position_rows_give_elbow_and_shoulder():
 
 def _library(name):
     from kinsolve.io.robots import load_robots
-    return load_robots(ROOT / "robots.yaml", only=name)[name]
+    return load_robots(LIBRARY, only=name)[name]
 
 
 LIBRARY_CASES = {   # robot -> (joint, angle, kind by the kinematics)
@@ -279,7 +279,7 @@ def test_rows_keep_their_order_from_the_file_and_the_command_line(tmp_path):
     from typer.testing import CliRunner
 
     from kinsolve.cli.commands import app
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text((LIBRARY).read_text())
     text = (ROOT / "problems/planar_2r_inverse.yaml").read_text()
     text = text[:text.index("expected:")].replace("rows: [vx, vy]", "rows: [vy, vx]")
     (tmp_path / "p.yaml").write_text(text)

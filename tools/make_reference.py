@@ -1,6 +1,6 @@
 """Reference values for the robot library, computed with Peter Corke's Robotics Toolbox for Python.
 
-Writes ``tests/data/reference.json``: for every robot of the library in ``robots.yaml``, at
+Writes ``tests/data/reference.json``: for every robot of the library in ``kinsolve/library/robots.yaml``, at
 seeded random joint configurations, the toolbox's forward kinematics ``fkine`` (4x4),
 its Jacobians ``jacob0`` (base frame) and ``jacobe`` (end frame), and the joint torques
 ``jacobe(q).T @ w`` for a wrench ``w`` in the end frame; and, for every Jacobian problem in
@@ -16,7 +16,7 @@ repository root, in a virtual environment of its own:
     /tmp/rtbvenv/bin/python tools/make_reference.py            # writes tests/data/reference.json
     /tmp/rtbvenv/bin/python tools/make_reference.py --keys     # also prints the answer keys
 
-The script does not import kinsolve. It reads the DH tables from ``robots.yaml`` itself
+The script does not import kinsolve. It reads the DH tables from ``kinsolve/library/robots.yaml`` itself
 (``yaml.safe_load`` and a small evaluator for the numbers, degrees and parameter names the
 table uses) and builds toolbox models from the same numbers: ``RevoluteDH``/``PrismaticDH``
 links for the standard convention, ``RevoluteMDH``/``PrismaticMDH`` for the modified one,
@@ -362,7 +362,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     import roboticstoolbox as rtb
     import spatialmath
-    robots = yaml.safe_load((ROOT / "robots.yaml").read_text(encoding="utf-8"))
+    robots = yaml.safe_load((ROOT / "kinsolve" / "library" / "robots.yaml").read_text(encoding="utf-8"))
     reference = {
         "generator": "tools/make_reference.py",
         "versions": {"roboticstoolbox-python": rtb.__version__, "spatialmath-python": spatialmath.__version__,

@@ -8,7 +8,7 @@ same loader and the same solve.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..checking.answer_key import Check, check_answers
@@ -23,6 +23,7 @@ class Solution:
     problem: Problem
     derivation: Derivation
     checks: tuple[Check, ...]
+    key_skipped: bool = False        # settings (``--set``) changed the problem: its answer key was not checked
 
     def findings(self) -> list[str]:
         """Every answer-key mismatch and every failure, each naming the problem, part and item."""
@@ -40,15 +41,20 @@ def solve_problem(problem: Problem, *, strict: bool = True) -> Solution:
     return Solution(problem, derivation, check_answers(problem, derivation, strict=strict))
 
 
-def solve_file(path: str | Path) -> tuple[Solution, ...]:
-    """Load a problem file and solve every part of it, in order, through its task's solver."""
+def solve_file(path: str | Path, robots: str | Path | None = None) -> tuple[Solution, ...]:
+    """Load a problem file and solve every part of it, in order, through its task's solver (``robots``:
+    the file of ``--robots``)."""
     from ..io.problems import load_problems
-    return tuple(solve_problem(problem) for problem in load_problems(path))
+    return tuple(solve_problem(problem) for problem in load_problems(path, robots=robots))
 
 
-def solve_task(path: str | Path, task: str, **overrides) -> Solution:
+def solve_task(path: str | Path, task: str, robots: str | Path | None = None, settings: tuple[str, ...] = (),
+               **overrides) -> Solution:
     """One problem file solved as ``task`` (a file of another task that ``task`` accepts too), with
-    command-line ``overrides`` (frame, method, rows, threshold) applied to its spec."""
-    from ..io.problems import apply_overrides, load_problem
-    problem = apply_overrides(load_problem(path, task), **overrides)
-    return solve_problem(problem, strict=overrides.get("method") is None)
+    command-line ``overrides`` (frame, method, rows, threshold) applied to its spec and ``settings``
+    (``--set NAME=VALUE``) to its values; ``robots``: the file of ``--robots``."""
+    from ..io.problems import apply_overrides, apply_settings, load_problem
+    given = apply_overrides(load_problem(path, task, robots), **overrides)
+    problem = apply_settings(given, settings)
+    solution = solve_problem(problem, strict=overrides.get("method") is None)
+    return replace(solution, key_skipped=bool(given.expected) and not problem.expected)

@@ -49,13 +49,15 @@ def relative_link(target: str | Path, folder: str | Path) -> str:
         return Path(target).resolve().as_uri()
 
 
-def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True) -> Report:
+def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
+                 robots: str | Path | None = None) -> Report:
     """Solve a problem file and render its report for ``folder`` (links are relative to it).
 
-    Without ``pictures`` nothing is drawn and the report says where each picture would be.
+    Without ``pictures`` nothing is drawn and the report says where each picture would be;
+    ``robots``: the file of ``--robots``.
     """
     from ..present.figures import pictures as pictures_of, png_bytes
-    solutions = solve_file(path)
+    solutions = solve_file(path, robots)
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}
     parts = []

@@ -10,140 +10,166 @@ import json
 import sys
 from enum import Enum
 from pathlib import Path
-from typing import Optional
+from typing import List, Optional
 
 import typer
-from rich.console import Console
 
+from .. import __version__
 from ..errors import InputError, KinsolveError
 from ..present.escape import terminal_text
+from .console import console as _console, echo, encodes_symbols, fail as _fail, message
 from .grading import register as register_grading
+from .options import (ColorOption, FileArgument, FilesArgument, FrameOption, JsonOption, MethodOption,
+                      RobotsOption, RowsOption, SetOption, StepsOption, ThresholdOption, TimeoutOption,
+                      examples, output_option)
 from ..solvers.timelimit import DEFAULT_SECONDS, within
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
-                  help="Step-by-step solutions of serial-manipulator kinematics exercises.")
-
-JsonOption = typer.Option(False, "--json", help="Print one JSON object instead of tables.")
-StepsOption = typer.Option(True, "--steps/--no-steps", help="Show every propagation step.")
-ColorOption = typer.Option(False, "--no-color", help="Plain output without colour.")
-FileArgument = typer.Argument(..., help="A problem YAML file.", show_default=False)
-FilesArgument = typer.Argument(..., help="Problem YAML files.", show_default=False)
-FrameOption = typer.Option(None, "--frame", "-f", help="Express the result in this frame (default: the file's).")
-TimeoutOption = typer.Option(DEFAULT_SECONDS, "--timeout", min=0,
-                             help="Seconds one problem may take to derive, then it is stopped (0: no limit).")
+app = typer.Typer(no_args_is_help=True, rich_markup_mode=None,
+                  context_settings={"help_option_names": ["-h", "--help"]},
+                  help="Step-by-step solutions of serial-manipulator kinematics exercises.",
+                  epilog=examples("kinsolve statics problems/p01.yaml", "kinsolve robots",
+                                  "kinsolve COMMAND --help"))
 
 
-def _console(no_color: bool, stderr: bool = False) -> Console:
-    """Colour on a terminal; ``--no-color`` (or not a terminal) gives plain text without escape codes."""
-    return Console(stderr=stderr, no_color=no_color, color_system=None if no_color else "auto",
-                   highlight=False, soft_wrap=False)
+def _version(value: bool) -> None:
+    if value:
+        echo(f"kinsolve {__version__}")
+        raise typer.Exit()
 
 
-def _fail(exc: KinsolveError) -> None:
-    Console(stderr=True, highlight=False, soft_wrap=True).print(f"error: {terminal_text(exc.message())}",
-                                                                markup=False)
-    raise typer.Exit(exc.exit_code)
+@app.callback()
+def _options(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                          help="Show the version and exit.")) -> None:
+    """Step-by-step solutions of serial-manipulator kinematics exercises."""
 
 
-def _derive(path: Path, task: str, samples: int, overrides: dict) -> tuple:
+def _json(data) -> None:
+    """JSON on stdout: escaped to ASCII (still the same JSON) where stdout cannot encode the symbols."""
+    echo(json.dumps(data, indent=2, ensure_ascii=not encodes_symbols(sys.stdout)))
+
+
+def _derive(path: Path, task: str, samples: int, robots, settings, overrides: dict) -> tuple:
     """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
     from ..app.pipeline import solve_task
-    solution = solve_task(path, task, **overrides)
+    solution = solve_task(path, task, robots, tuple(settings or ()), **overrides)
     survey = None
     if samples:
         from ..kinematics.batch import jacobian_survey
         survey = jacobian_survey(solution.problem, solution.derivation.quantity("J").expression, samples)
-    return solution.derivation, solution.checks, survey
+    return solution, survey
 
 
 def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool, samples: int = 0,
-              timeout: float = DEFAULT_SECONDS, **overrides) -> None:
+              timeout: float = DEFAULT_SECONDS, robots: Optional[Path] = None,
+              settings: Optional[List[str]] = None, **overrides) -> None:
     """Derive one problem within ``timeout`` seconds, then render it."""
+    from ..present.origin import origin_json, robot_line
     try:
-        derivation, checks, survey = within(timeout, str(path), _derive, path, task, samples, overrides)
+        solution, survey = within(timeout, str(path), _derive, path, task, samples, robots, settings, overrides)
     except KinsolveError as exc:
         _fail(exc)
+    derivation, checks, problem = solution.derivation, solution.checks, solution.problem
+    skipped = "answer key not checked: --set changed the problem" if solution.key_skipped else ""
     if as_json:
         from ..present.json import derivation_json
         out = derivation_json(derivation, checks, steps=steps)
+        out["robot_from"] = origin_json(problem.robot_origin, problem.path)
+        if skipped:
+            out.setdefault("notes", []).append(skipped)
         if survey:
             out["survey"] = {"rows": list(survey[1]), **dataclasses.asdict(survey[0])}
-        typer.echo(json.dumps(out, indent=2, ensure_ascii=False))
+        _json(out)
     else:
+        from rich.text import Text
         from ..present.terminal import render_terminal, survey_table
         console = _console(no_color)
+        console.print(Text(terminal_text(robot_line(problem.robot.name, problem.robot_origin, problem.path)),
+                           style="dim"))
         render_terminal(derivation, console, checks, steps=steps)
         if survey:
             console.print(survey_table(*survey))
+        if skipped:
+            console.print(Text(f"note: {skipped}", style="yellow"))
     if derivation.failures or any(not c.passed for c in checks):
         raise typer.Exit(1)
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve statics problems/p01.yaml",
+                             "kinsolve statics problems/p01.yaml --no-steps --set 'theta2=30 deg'",
+                             "kinsolve statics problems/p01.yaml --json"))
 def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
+            settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
             no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Static force/moment propagation from a wrench to the base, and the joint torques."""
-    _run_task(file, "statics", as_json, steps, no_color, timeout=timeout)
+    _run_task(file, "statics", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve fk problems/tum_3r_fk.yaml",
+                             "kinsolve fk problems/tum_3r_fk.yaml --set l1=1 --set l2=1 --set l3=0.5"))
 def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
+       settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
        no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Forward kinematics: every link transform and the end frame in the base."""
-    _run_task(file, "fk", as_json, steps, no_color, timeout=timeout)
+    _run_task(file, "fk", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve velocity problems/planar_2r_velocity.yaml",
+                             "kinsolve velocity problems/planar_2r_velocity.yaml --frame 0"))
 def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
-             steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+             steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
+             robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
+             timeout: float = TimeoutOption) -> None:
     """Outward velocity propagation, link by link; the end twist in a frame and in the base."""
-    _run_task(file, "velocity", as_json, steps, no_color, timeout=timeout, frame=frame)
+    _run_task(file, "velocity", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
+              frame=frame)
 
 
-@app.command()
-def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption,
-             method: Optional[str] = typer.Option(None, "--method", "-m", metavar="all|velocity|force|geometric",
-                                                  help="How to derive J (default: the file's, else all three)."),
-             samples: int = typer.Option(0, "--samples", min=0, max=10_000_000,
+@app.command(epilog=examples("kinsolve jacobian problems/p02.yaml",
+                             "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
+                             "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))
+def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, method: Optional[str] = MethodOption,
+             samples: int = typer.Option(0, "--samples", min=0, max=10_000_000, metavar="N",
                                          help="Also evaluate J at N random configurations: a manipulability survey."),
-             as_json: bool = JsonOption, steps: bool = StepsOption, no_color: bool = ColorOption,
+             as_json: bool = JsonOption, steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
+             robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
              timeout: float = TimeoutOption) -> None:
     """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
-    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, timeout=timeout, frame=frame,
-              method=method)
+    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, timeout=timeout, robots=robots,
+              settings=settings, frame=frame, method=method)
 
 
-RowsOption = typer.Option(None, "--rows", "-r", metavar="vx,vy,...",
-                          help="Task-space rows to analyse (default: the file's, else automatic).")
-ThresholdOption = typer.Option(None, "--threshold", help="Near-singular when σ_min ≤ threshold·σ_max (default 0.01).")
-
-
-@app.command()
+@app.command(epilog=examples("kinsolve singularity problems/planar_2r_singularity.yaml",
+                             "kinsolve singularity problems/p02.yaml --rows vx,vy,wz"))
 def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
                 threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-                steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+                steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
+                robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
+                timeout: float = TimeoutOption) -> None:
     """Where the arm loses a degree of freedom: det J factored, each singular configuration classified."""
-    _run_task(file, "singularity", as_json, steps, no_color, timeout=timeout, frame=frame, rows=rows,
-              threshold=threshold)
+    _run_task(file, "singularity", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
+              frame=frame, rows=rows, threshold=threshold)
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve inverse problems/planar_2r_inverse.yaml",
+                             "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'"))
 def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
             threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-            steps: bool = StepsOption, no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+            steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
+            robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
+            timeout: float = TimeoutOption) -> None:
     """Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped."""
-    _run_task(file, "inverse", as_json, steps, no_color, timeout=timeout, frame=frame, rows=rows,
-              threshold=threshold)
+    _run_task(file, "inverse", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
+              frame=frame, rows=rows, threshold=threshold)
 
 
-def _solved(files: list[Path], no_color: bool, timeout: float) -> list:
+def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[Path]) -> list:
     """Every part of every file, solved in order (progress shown on a terminal); bad input stops here.
     Each file is derived within ``timeout`` seconds."""
     from ..app.pipeline import solve_file
     from ..present.terminal import progress
     try:
         return [s for f in progress(files, "solving", _console(no_color, stderr=True))
-                for s in within(timeout, str(f), solve_file, f)]
+                for s in within(timeout, str(f), solve_file, f, robots)]
     except KinsolveError as exc:
         _fail(exc)
 
@@ -152,21 +178,23 @@ def _exit_on_findings(solutions) -> None:
     """Exit 1 after naming every answer-key mismatch and failure (file, part, item) on stderr."""
     findings = [f for s in solutions for f in s.findings()]
     for finding in findings:
-        Console(stderr=True, highlight=False, soft_wrap=True).print(finding, markup=False)
+        message(finding)
     if findings:
         raise typer.Exit(1)
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve solve problems/p01.yaml", "kinsolve solve problems/*.yaml --no-steps"))
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-          no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+          robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
+          timeout: float = TimeoutOption) -> None:
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
-    solutions = _solved(files, no_color, timeout)
+    from ..present.origin import origin_json, robot_line
+    solutions = _solved(files, no_color, timeout, robots)
     if as_json:
         from ..present.json import derivation_json
-        typer.echo(json.dumps([{"file": s.problem.path, "part": s.problem.part,
-                                **derivation_json(s.derivation, s.checks, steps=steps)} for s in solutions],
-                              indent=2, ensure_ascii=False))
+        _json([{"file": s.problem.path, "part": s.problem.part,
+                **derivation_json(s.derivation, s.checks, steps=steps),
+                "robot_from": origin_json(s.problem.robot_origin, s.problem.path)} for s in solutions])
     else:
         from rich.text import Text
         from ..present.terminal import render_terminal
@@ -175,6 +203,8 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
             if s.problem.part:
                 title = terminal_text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}")
                 console.rule(Text(title), align="left")
+            console.print(Text(terminal_text(robot_line(s.problem.robot.name, s.problem.robot_origin,
+                                                        s.problem.path)), style="dim"))
             render_terminal(s.derivation, console, s.checks, steps=steps)
     _exit_on_findings(solutions)
 
@@ -183,12 +213,13 @@ class ReportFormat(str, Enum):
     md = "md"
 
 
-@app.command()
+@app.command(epilog=examples("kinsolve report problems/*.yaml -o reports/", "kinsolve report problems/p02.yaml --stdout"))
 def report(files: list[Path] = FilesArgument,
-           output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for the reports (created)."),
+           output: Optional[Path] = output_option("the reports, their pictures and index.md"),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown instead; no pictures."),
-           no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+           robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
+           timeout: float = TimeoutOption) -> None:
     """One Markdown report per problem file, with pictures of the arm, and an index.md."""
     from ..present.terminal import progress
     from ..app.report import INDEX, build_report, write_reports
@@ -196,40 +227,42 @@ def report(files: list[Path] = FilesArgument,
         if stdout == (output is not None):
             raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
         folder = Path.cwd() if stdout else output
-        reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout))
+        reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout, robots=robots))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]
         if not stdout:
             write_reports(reports, output)
     except KinsolveError as exc:
         _fail(exc)
     if stdout:
-        typer.echo("\n".join(r.markdown for r in reports), nl=False)
+        echo("\n".join(r.markdown for r in reports), nl=False)
     else:
         _console(no_color).print(f"wrote {len(reports)} report(s) and {INDEX} to {output}", markup=False)
     _exit_on_findings([s for r in reports for s in r.solutions])
 
 
-@app.command()
-def robots(file: Optional[Path] = typer.Argument(None, help="A robots.yaml (default: the one here or above)."),
-           robot: Optional[str] = typer.Option(None, "--robot", "-r", help="Show only this robot."),
-           no_color: bool = ColorOption) -> None:
-    """List the robots of a robots.yaml and show their DH tables."""
-    from ..io.robots import find_robots_file, load_robots
-    from ..present.terminal import dh_table
+@app.command(epilog=examples("kinsolve robots", "kinsolve robots puma560",
+                             "kinsolve robots --robots my_robots.yaml"))
+def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Show only this robot.",
+                                                show_default=False),
+           robots_file: Optional[Path] = RobotsOption, no_color: bool = ColorOption) -> None:
+    """List every robot kinsolve finds, where from, with its parameter values and DH table.
+
+    Looked up in order: each robots.yaml in this folder and above it, then --robots FILE (or
+    KINSOLVE_ROBOTS), then the bundled library; a name found earlier hides a later one."""
+    from ..io.robots import libraries, load_library
+    from ..present.library import robot_listing
     try:
-        path = file or find_robots_file(Path.cwd())
-        found = load_robots(path, only=robot)
-        if robot is not None and robot not in found:
-            raise InputError(f"unknown robot {robot!r}; known robots: {', '.join(sorted(found))}", file=str(path))
+        found = [(origin, load_library(origin)) for origin in libraries(Path.cwd(), robots_file)]
+        known = {n for _, library in found for n in library}
+        if name is not None and name not in known:
+            from ..io.yamlsource import did_you_mean
+            raise InputError(f"unknown robot {name!r}{did_you_mean(name, known)}; known robots: "
+                             f"{', '.join(sorted(known))}")
     except KinsolveError as exc:
         _fail(exc)
     console = _console(no_color)
-    for name, r in found.items():
-        if robot is None or name == robot:
-            from rich.text import Text
-            console.print(Text.assemble((terminal_text(name), "bold"),
-                                        terminal_text(f" — {r.source}") if r.source else ""))
-            console.print(dh_table(r))
+    for renderable in robot_listing(found, only=name):
+        console.print(renderable)
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT

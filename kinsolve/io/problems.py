@@ -14,10 +14,10 @@ import sympy
 from sympy import ImmutableMatrix
 
 from . import yamlsource
-from ..errors import InputError
-from .expressions import RESERVED_NAMES
+from ..errors import ExpressionError, InputError
+from .expressions import RESERVED_NAMES, parse_angle, parse_expression
 from .fields import NAME_RE, expression, matrix, numeric_values
-from ..model.problem import Expected, Problem, Tolerance, Tool, Wrench
+from ..model.problem import Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS, Method
 from ..solvers.registry import TASK_FIELDS, TASKS
@@ -33,12 +33,14 @@ ROW_NAMES = {**{r: r for r in TASK_ROWS}, **{f"ω{r[1]}": r for r in TASK_ROWS[3
              **{f"omega_{r[1]}": r for r in TASK_ROWS[3:]}}
 
 
-def load_problems(path: str | Path, task: str | None = None) -> tuple[Problem, ...]:
+def load_problems(path: str | Path, task: str | None = None,
+                  robots: str | Path | None = None) -> tuple[Problem, ...]:
     """A problem file -> its problems: one, or one per part of a ``tasks:`` list (a whole sheet).
 
     Fields at the top of a multi-part file are shared by every part; a part's own
     fields override them.  With ``task``, a single-task file of another task that task accepts
     is read as a problem of ``task`` (its answer key, which belongs to its own task, is dropped).
+    ``robots``: the file of ``--robots`` (:func:`kinsolve.io.robots.libraries`, the lookup order).
     """
     source = yamlsource.load(path)
     root = source.node()
@@ -48,17 +50,17 @@ def load_problems(path: str | Path, task: str | None = None) -> tuple[Problem, .
         parts = shared.pop("tasks").items(what="a list of tasks")
         if not parts:
             raise root.child("tasks").error("expected at least one task")
-        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i)
+        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i, robots=robots)
                      for i, part in enumerate(parts, start=1))
     fields = root.mapping(required=("robot", "task"), optional=PROBLEM_FIELDS,
                           what="a problem mapping {title, robot, task, ...}")
-    return (_problem(root, fields, Path(path), as_task=task),)
+    return (_problem(root, fields, Path(path), as_task=task, robots=robots),)
 
 
-def load_problem(path: str | Path, task: str | None = None) -> Problem:
+def load_problem(path: str | Path, task: str | None = None, robots: str | Path | None = None) -> Problem:
     """A single-task problem file -> Problem (a multi-part sheet is an error here); ``task``: as
     for :func:`load_problems`."""
-    problems = load_problems(path, task)
+    problems = load_problems(path, task, robots)
     if len(problems) != 1:
         raise InputError(f"this file holds {len(problems)} tasks; run 'kinsolve solve' on it",
                          file=str(path), field="tasks")
@@ -71,11 +73,11 @@ def _part_fields(part: Node) -> dict:
 
 
 def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None, number: int = 0,
-             as_task: str | None = None) -> Problem:
+             as_task: str | None = None, robots: str | Path | None = None) -> Problem:
     where = part_node or root
     if "robot" not in fields:
         raise where.error("missing field 'robot'")
-    robot = _problem_robot(fields["robot"], path)
+    robot, origin = _problem_robot(fields["robot"], path, robots)
     task = fields["task"].value
     if task not in TASKS:
         raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
@@ -83,7 +85,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
-                  path=str(path), robot=robot,
+                  path=str(path), robot=robot, robot_origin=origin,
                   source=fields["source"].string() if "source" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
                                 | set(robot.joint_variables) | set(robot.joint_rates)),
@@ -101,13 +103,13 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     return Problem(task=task, spec=spec, **common)
 
 
-def _problem_robot(node: Node, path: Path) -> Robot:
+def _problem_robot(node: Node, path: Path, robots: str | Path | None) -> tuple[Robot, RobotOrigin]:
     if isinstance(node.value, str):
         if not NAME_RE.fullmatch(node.value):
             raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
-        return find_robot(node.value, path, node)
+        return find_robot(node.value, path, node, robots)
     if isinstance(node.value, dict):
-        return robot_from_node("inline", node)
+        return robot_from_node("inline", node), RobotOrigin("inline", str(path))
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
@@ -282,3 +284,44 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     if not changes:
         return problem
     return dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, **changes))
+
+
+def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> Problem:
+    """The problem with ``--set NAME=VALUE`` settings applied: a joint variable sets the configuration,
+    a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate.  Values go
+    through the whitelist parser (angles with a unit, as in a file); an unknown name is refused with
+    the names this problem can set.  A changed problem is another question: its answer key is dropped.
+    """
+    if not settings:
+        return problem
+    robot = problem.robot
+    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
+    settable = {q.name: q for q in (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))}
+    configuration, parameters = dict(problem.configuration), dict(problem.parameters)
+    velocities = dict(problem.spec.joint_velocities) if rates else {}
+    for setting in settings:
+        where = dict(file=problem.path, field=f"--set {setting}")
+        name, equals, text = (part.strip() for part in setting.partition("="))
+        if not equals or not name or not text:
+            raise InputError("expected NAME=VALUE, e.g. --set 'theta2=30 deg'", **where)
+        if name not in settable:
+            raise InputError(f"unknown name {name!r}{yamlsource.did_you_mean(name, settable)}; this problem can "
+                             f"set: {', '.join(settable)}", **where)
+        symbol = settable[name]
+        try:
+            value = (parse_angle if robot.is_angle(symbol) else parse_expression)(text, {})
+        except ExpressionError as exc:
+            raise InputError(exc.what, **where) from None
+        target = configuration if symbol in robot.joint_variables else \
+            velocities if symbol in robot.joint_rates else parameters
+        target[symbol] = value
+    for given, symbols, what in ((configuration, robot.joint_variables, "configuration"),
+                                 (velocities, robot.joint_rates if rates else (), "joint rates")):
+        missing = [q.name for q in symbols if given and q not in given]
+        if missing:
+            raise InputError(f"the problem has no {what}: set all of them ({', '.join(missing)} missing)",
+                             file=problem.path, field="--set")
+    spec = dataclasses.replace(problem.spec, joint_velocities=tuple(velocities.items())) if rates else problem.spec
+    return dataclasses.replace(problem, spec=spec, expected=(), parameters=tuple(parameters.items()),
+                               configuration=tuple((q, configuration[q]) for q in robot.joint_variables
+                                                   if q in configuration))

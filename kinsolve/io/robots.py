@@ -1,10 +1,16 @@
-"""``robots.yaml`` -> robots: DH rows validated and resolved, and the one lookup of the file upward.
+"""``robots.yaml`` -> robots: DH rows validated and resolved, and the one lookup of a robot by name.
+
+A robot named in a problem is looked up in every ``robots.yaml`` in the problem's folder and
+above it, then in ``--robots FILE`` (or the file ``KINSOLVE_ROBOTS`` names), then in the
+library bundled with the package (``kinsolve/library/robots.yaml``, read as package data).
 
 Every failure is an :class:`~kinsolve.errors.InputError` that names the file, the field and
 the line.
 """
 from __future__ import annotations
 
+import os
+from importlib import resources
 from pathlib import Path
 
 import sympy
@@ -15,11 +21,14 @@ from .expressions import RESERVED_NAMES
 from .fields import NAME_RE, expression, identifiers_of, numeric_values
 from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
                            joint_variable, rate_scale)
-from .yamlsource import Node
+from ..model.problem import RobotOrigin
+from .yamlsource import Node, did_you_mean
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
 ROBOTS_FILE = "robots.yaml"
+ROBOTS_ENV = "KINSOLVE_ROBOTS"
+BUNDLED_FILE = "kinsolve/library/robots.yaml"     # how messages name the library that ships with kinsolve
 
 
 def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) -> DHRow:
@@ -98,7 +107,11 @@ def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
     The file as a whole is always valid YAML without duplicate keys; a broken entry of
     another robot is reported when that robot is used (or listed with ``kinsolve robots``).
     """
-    source = yamlsource.load(path)
+    return robots_of(yamlsource.load(path), only)
+
+
+def robots_of(source: yamlsource.Source, only: str | None = None) -> dict[str, Robot]:
+    """The robots of a loaded robots.yaml (see :func:`load_robots`)."""
     root = source.node()
     if not isinstance(root.value, dict) or not root.value:
         raise root.error("expected a mapping of robot names to robots")
@@ -114,29 +127,48 @@ def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:
     return robots
 
 
+def load_library(origin: RobotOrigin, only: str | None = None) -> dict[str, Robot]:
+    """The robots of one library of the lookup (:func:`libraries`)."""
+    if origin.kind == "bundled":
+        text = resources.files("kinsolve").joinpath("library", ROBOTS_FILE).read_text(encoding="utf-8")
+        return robots_of(yamlsource.loads(text, BUNDLED_FILE), only)
+    return load_robots(origin.file, only)
+
+
 def robots_files(folder: Path) -> list[Path]:
     """Every ``robots.yaml`` in ``folder`` and the folders above it, the nearest first."""
     folder = folder.resolve()
     return [f / ROBOTS_FILE for f in (folder, *folder.parents) if (f / ROBOTS_FILE).is_file()]
 
 
-def find_robots_file(folder: Path) -> Path:
-    """The nearest ``robots.yaml`` in ``folder`` or above it."""
-    found = robots_files(folder)
-    if not found:
-        raise InputError(f"no {ROBOTS_FILE} here or in a parent folder; name one", file=ROBOTS_FILE)
-    return found[0]
+def libraries(folder: Path | None, robots_file: str | Path | None = None) -> list[RobotOrigin]:
+    """Where robots are looked up, in order: every robots.yaml in ``folder`` and above it (the nearest
+    first), then ``robots_file`` (``--robots FILE``) or else the file the environment variable
+    ``KINSOLVE_ROBOTS`` names, then the library bundled with kinsolve.  A file met twice is kept once."""
+    found = [RobotOrigin("nearby", str(f)) for f in robots_files(folder)] if folder is not None else []
+    named = os.environ.get(ROBOTS_ENV, "").strip()
+    if robots_file is not None:
+        found.append(RobotOrigin("option", str(robots_file)))
+    elif named:
+        found.append(RobotOrigin("environment", named))
+    seen, unique = set(), []
+    for origin in found:
+        key = Path(origin.file).resolve()
+        if key not in seen:
+            seen.add(key)
+            unique.append(origin)
+    return unique + [RobotOrigin("bundled", BUNDLED_FILE)]
 
 
-def find_robot(name: str, problem_file: Path, node: Node) -> Robot:
-    """The robot called ``name`` in the robots.yaml next to the problem or in a parent folder."""
-    searched = []
-    for candidate in robots_files(problem_file.resolve().parent):
-        robots = load_robots(candidate, only=name)
-        searched.append((candidate, robots))
+def find_robot(name: str, problem_file: Path, node: Node,
+               robots_file: str | Path | None = None) -> tuple[Robot, RobotOrigin]:
+    """The robot called ``name`` and where it was found, in the order of :func:`libraries`."""
+    known: set[str] = set()
+    for origin in libraries(problem_file.resolve().parent, robots_file):
+        robots = load_library(origin, only=name)
         if name in robots:
-            return robots[name]
-    if not searched:
-        raise node.error(f"unknown robot {name!r}: no robots.yaml next to the problem or above it")
-    known = sorted({n for _, r in searched for n in r})
-    raise node.error(f"unknown robot {name!r}; known robots: {', '.join(known)}")
+            return robots[name], origin
+        known.update(robots)
+    raise node.error(f"unknown robot {name!r}{did_you_mean(name, known)}; known robots: "
+                     f"{', '.join(sorted(known))} (searched robots.yaml next to the problem and above it, "
+                     f"--robots FILE or {ROBOTS_ENV}, and the bundled library)")

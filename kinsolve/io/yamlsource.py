@@ -13,13 +13,14 @@ offending value.
 """
 from __future__ import annotations
 
+import difflib
 import errno
 import os
 import re
 import stat
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterable
 
 import yaml
 
@@ -126,6 +127,16 @@ class Node:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise self.error(f"expected a number, got {describe(value)}")
         return float(value)
+
+
+def did_you_mean(name: Any, choices: Iterable[str]) -> str:
+    """``"; did you mean 'wrench'?"`` when a choice is close to ``name`` (``difflib``), else ``""``."""
+    if not isinstance(name, str):
+        return ""
+    close = difflib.get_close_matches(name, sorted(set(choices)), n=2, cutoff=0.6)
+    if not close:
+        return ""
+    return "; did you mean " + " or ".join(repr(c) for c in close) + "?"
 
 
 def describe(value: Any, excerpt: bool = True) -> str:

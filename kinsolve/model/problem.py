@@ -59,6 +59,16 @@ DEFAULT_TOLERANCE = Tolerance()
 
 
 @dataclass(frozen=True)
+class RobotOrigin:
+    """Where a problem's robot was found: ``kind`` is ``inline`` (in the problem file), ``nearby`` (a
+    robots.yaml in the problem's folder or above it), ``option`` (``--robots FILE``), ``environment``
+    (``KINSOLVE_ROBOTS``) or ``bundled`` (the library that ships with kinsolve); ``file`` the file read."""
+
+    kind: str = "inline"
+    file: str = ""
+
+
+@dataclass(frozen=True)
 class Problem:
     """Everything a solver needs, validated; ``values`` substitutes configuration and parameters.
 
@@ -80,6 +90,7 @@ class Problem:
     tolerance: Tolerance = Tolerance()
     source: str = ""
     part: str = ""
+    robot_origin: RobotOrigin = RobotOrigin()
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

@@ -254,3 +254,54 @@ def length_text(value) -> str:
         if q == 1:
             return str(sympy.Float(value, 17)).rstrip("0").rstrip(".")
     return text(value)
+
+
+# -- ASCII notation, for an output that cannot encode the lecture's symbols -------------------
+_ASCII_SUPERSCRIPTS = dict(zip("⁰¹²³⁴⁵⁶⁷⁸⁹⁻⁺ⁱʲᵏᵀᵐᵉᵃʷⁿ", "0123456789-+ijkTmeawn"))
+_ASCII_SUBSCRIPTS = dict(zip("₀₁₂₃₄₅₆₇₈₉₋₊ᵢⱼₖₑₙₘₐ", "0123456789-+ijkenma"))
+_ASCII_GREEK = {**{v: k for k, v in GREEK.items()}, "σ": "sigma", "π": "pi", "λ": "lambda", "µ": "mu",
+                "μ": "mu", "ε": "epsilon", "Δ": "Delta", "Σ": "Sigma", "ρ": "rho"}
+_ASCII_SIGNS = {"·": "*", "×": "x", "—": "-", "–": "-", "−": "-", "…": "...", "≤": "<=", "≥": ">=",
+                "≠": "!=", "≈": "~", "±": "+/-", "√": "sqrt", "→": "->", "⇒": "=>", "°": " deg", "∂": "d",
+                "ẑ": "zhat", "ŷ": "yhat", "\u0302": "hat", "ẋ": "dx", "ẏ": "dy", "ż": "dz", "ḋ": "dd",
+                "⊙": "(.)", "⊗": "(x)", "○": "o", "□": "[]", "✓": "ok", "✗": "x", "‖": "||", "ᵀ": "^T",
+                "“": '"', "”": '"', "‘": "'", "’": "'", "\u00a0": " "}
+_JOINT_INDEXED = {"θ", "τ", "ḋ", "ẋ", "ẏ", "ż"}   # their subscript is a joint number: theta1, tau1, dd3
+
+
+def ascii_notation(text_: str) -> str:
+    """The lecture's Unicode notation in ASCII, for an output that cannot encode it: ``θ̇₁`` is
+    ``dtheta1`` (the name of the rate in a problem file), ``τ₁`` ``tau1``, ``³n₃`` ``^3n_3``,
+    ``³₄R`` ``^3_4R``, ``·`` ``*``; anything else that is not ASCII becomes its closest ASCII
+    letters (NFKD) or ``?``.
+
+    >>> ascii_notation("³n₃ = ³₄R·⁴n₄ + ³P₄ × ³f₃, τ₁ = θ̇₁·√2, θ2 = 90°")
+    '^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3, tau1 = dtheta1*sqrt2, theta2 = 90 deg'
+    >>> ascii_notation("⁰ω₁ = ⁰ω₀ + θ̇₁·⁰ẑ₀, ḋ₃, J⁻¹, Rᵀ")
+    '^0omega_1 = ^0omega_0 + dtheta1*^0zhat_0, dd3, J^-1, R^T'
+    """
+    import unicodedata
+    out, i, joint_indexed = [], 0, False
+    while i < len(text_):
+        ch = text_[i]
+        table = _ASCII_SUPERSCRIPTS if ch in _ASCII_SUPERSCRIPTS else _ASCII_SUBSCRIPTS \
+            if ch in _ASCII_SUBSCRIPTS else None
+        if table is not None:
+            j = i
+            while j < len(text_) and text_[j] in table:
+                j += 1
+            mark = "^" if table is _ASCII_SUPERSCRIPTS else "" if joint_indexed else "_"
+            out.append(mark + "".join(table[c] for c in text_[i:j]))
+            i, joint_indexed = j, False
+            continue
+        dotted = text_[i + 1:i + 2] == "\u0307"
+        if ch.isascii():
+            shown = ch
+        elif ch in _ASCII_GREEK or ch in _ASCII_SIGNS:
+            shown = _ASCII_GREEK.get(ch) or _ASCII_SIGNS[ch]
+        else:
+            shown = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode() or "?"
+        out.append("d" + shown if dotted else shown)
+        joint_indexed = dotted or ch in _JOINT_INDEXED
+        i += 2 if dotted else 1
+    return "".join(out)
