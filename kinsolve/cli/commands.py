@@ -84,7 +84,7 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
         from ..present.terminal import render_terminal, survey_table
         console = _console(no_color)
         console.print(Text(terminal_text(robot_line(problem.robot.name, problem.robot_origin, problem.path)),
-                           style="dim"))
+                           style="dim"), soft_wrap=True)
         render_terminal(derivation, console, checks, steps=steps)
         if survey:
             console.print(survey_table(*survey))
@@ -204,7 +204,7 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
                 title = terminal_text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}")
                 console.rule(Text(title), align="left")
             console.print(Text(terminal_text(robot_line(s.problem.robot.name, s.problem.robot_origin,
-                                                        s.problem.path)), style="dim"))
+                                                        s.problem.path)), style="dim"), soft_wrap=True)
             render_terminal(s.derivation, console, s.checks, steps=steps)
     _exit_on_findings(solutions)
 
@@ -255,9 +255,8 @@ def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Sh
         found = [(origin, load_library(origin)) for origin in libraries(Path.cwd(), robots_file)]
         known = {n for _, library in found for n in library}
         if name is not None and name not in known:
-            from ..io.yamlsource import did_you_mean
-            raise InputError(f"unknown robot {name!r}{did_you_mean(name, known)}; known robots: "
-                             f"{', '.join(sorted(known))}")
+            from ..io.yamlsource import unknown
+            raise InputError(unknown("robot", name, sorted(known)))
     except KinsolveError as exc:
         _fail(exc)
     console = _console(no_color)

@@ -80,7 +80,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     robot, origin = _problem_robot(fields["robot"], path, robots)
     task = fields["task"].value
     if task not in TASKS:
-        raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
+        raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"])
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
@@ -305,8 +305,8 @@ def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> P
         if not equals or not name or not text:
             raise InputError("expected NAME=VALUE, e.g. --set 'theta2=30 deg'", **where)
         if name not in settable:
-            raise InputError(f"unknown name {name!r}{yamlsource.did_you_mean(name, settable)}; this problem can "
-                             f"set: {', '.join(settable)}", **where)
+            raise InputError(yamlsource.unknown("name", name, settable) + " (a joint variable, a robot parameter"
+                             + (" or a joint rate)" if rates else "; this task has no joint rates)"), **where)
         symbol = settable[name]
         try:
             value = (parse_angle if robot.is_angle(symbol) else parse_expression)(text, {})

@@ -22,7 +22,7 @@ from .fields import NAME_RE, expression, identifiers_of, numeric_values
 from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
                            joint_variable, rate_scale)
 from ..model.problem import RobotOrigin
-from .yamlsource import Node, did_you_mean
+from .yamlsource import Node, unknown
 
 ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
@@ -169,6 +169,5 @@ def find_robot(name: str, problem_file: Path, node: Node,
         if name in robots:
             return robots[name], origin
         known.update(robots)
-    raise node.error(f"unknown robot {name!r}{did_you_mean(name, known)}; known robots: "
-                     f"{', '.join(sorted(known))} (searched robots.yaml next to the problem and above it, "
-                     f"--robots FILE or {ROBOTS_ENV}, and the bundled library)")
+    raise node.error(unknown("robot", name, sorted(known)) + f" (searched robots.yaml next to the problem and "
+                     f"above it, --robots FILE or {ROBOTS_ENV}, and the bundled library)")

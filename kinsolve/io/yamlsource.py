@@ -139,6 +139,16 @@ def did_you_mean(name: Any, choices: Iterable[str]) -> str:
     return "; did you mean " + " or ".join(repr(c) for c in close) + "?"
 
 
+def unknown(kind: str, name: Any, choices: Iterable[str], listed: Iterable[str] | None = None) -> str:
+    """``unknown task 'static'; did you mean 'statics'? Known tasks: ...`` (``listed``: what to list,
+    default the choices, each once)."""
+    choices = list(dict.fromkeys(choices))
+    listing = ", ".join(dict.fromkeys(listed if listed is not None else choices)) or "none"
+    hint = did_you_mean(name, choices)
+    shown = repr(name) if isinstance(name, str) else describe(name)
+    return f"unknown {kind} {shown}" + (f"{hint} Known {kind}s: {listing}" if hint else f"; known {kind}s: {listing}")
+
+
 def describe(value: Any, excerpt: bool = True) -> str:
     """A short description of a YAML value for messages: its kind and, with ``excerpt``, at most
     40 characters of it (``repr``: quotes and control characters escaped)."""

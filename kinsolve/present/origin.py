@@ -10,11 +10,12 @@ ORIGIN_WORDS = {"option": "--robots", "environment": "KINSOLVE_ROBOTS"}
 
 
 def _shown(file: str) -> str:
-    """A file relative to the working folder when it is below it, else as given."""
+    """A file relative to the working folder (``../robots.yaml``) when that is shorter, else as given."""
     try:
-        return os.path.relpath(file) if Path(file).resolve().is_relative_to(Path.cwd().resolve()) else file
+        relative = os.path.relpath(file)
     except ValueError:              # another drive
         return file
+    return relative if len(relative) < len(file) else file
 
 
 def origin_text(origin: RobotOrigin, problem_path: str = "") -> str:
