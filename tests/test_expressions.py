@@ -112,7 +112,7 @@ def test_unknown_name_message():
     err = error_of("theta1 + thta1", {"a1": a1, "a2": a2, "theta1": t1, "theta2": t2})
     assert err.reason == "unknown_name"
     assert err.position == 9
-    assert "unknown name 'thta1' (known: a1, a2, pi, theta1, theta2)" in str(err)
+    assert "unknown name 'thta1'; did you mean 'theta1' or 'theta2'? (known: a1, a2, pi, theta1, theta2)" in str(err)
 
 
 def test_unknown_name_list_is_truncated():

@@ -140,7 +140,7 @@ def test_fields_not_affine_in_the_joint_variable_are_refused(tmp_path, row, fiel
     result = runner.invoke(app, ["velocity", str(tmp_path / "p.yaml")])
     assert result.exit_code == 2, result.output
     message = result.output
-    assert "p.yaml:5" in message and f"links[1].{field}" in message and words in message
+    assert "p.yaml:5" in message and f"links[2].{field}" in message and words in message
     assert "Traceback" not in message
     if "not of the form" in words or "coefficient" in words:
         assert "row 2" in message and "k*" in message      # which row, and what to write instead

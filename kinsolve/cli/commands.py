@@ -21,7 +21,7 @@ from .console import console as _console, echo, encodes_symbols, fail as _fail, 
 from .grading import register as register_grading
 from .options import (ColorOption, FileArgument, FilesArgument, FrameOption, JsonOption, MethodOption,
                       RobotsOption, RowsOption, SetOption, StepsOption, ThresholdOption, TimeoutOption,
-                      examples, output_option)
+                      Command, examples, output_option)
 from ..solvers.timelimit import DEFAULT_SECONDS, within
 
 app = typer.Typer(no_args_is_help=True, rich_markup_mode=None,
@@ -94,7 +94,7 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
         raise typer.Exit(1)
 
 
-@app.command(epilog=examples("kinsolve statics problems/p01.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve statics problems/p01.yaml",
                              "kinsolve statics problems/p01.yaml --no-steps --set 'theta2=30 deg'",
                              "kinsolve statics problems/p01.yaml --json"))
 def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
@@ -104,7 +104,7 @@ def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool =
     _run_task(file, "statics", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
 
 
-@app.command(epilog=examples("kinsolve fk problems/tum_3r_fk.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve fk problems/tum_3r_fk.yaml",
                              "kinsolve fk problems/tum_3r_fk.yaml --set l1=1 --set l2=1 --set l3=0.5"))
 def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
        settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
@@ -113,7 +113,7 @@ def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = Step
     _run_task(file, "fk", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
 
 
-@app.command(epilog=examples("kinsolve velocity problems/planar_2r_velocity.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve velocity problems/planar_2r_velocity.yaml",
                              "kinsolve velocity problems/planar_2r_velocity.yaml --frame 0"))
 def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
              steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
@@ -124,7 +124,7 @@ def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_j
               frame=frame)
 
 
-@app.command(epilog=examples("kinsolve jacobian problems/p02.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve jacobian problems/p02.yaml",
                              "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
                              "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))
 def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, method: Optional[str] = MethodOption,
@@ -138,7 +138,7 @@ def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, meth
               settings=settings, frame=frame, method=method)
 
 
-@app.command(epilog=examples("kinsolve singularity problems/planar_2r_singularity.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve singularity problems/planar_2r_singularity.yaml",
                              "kinsolve singularity problems/p02.yaml --rows vx,vy,wz"))
 def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
                 threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
@@ -150,7 +150,7 @@ def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, r
               frame=frame, rows=rows, threshold=threshold)
 
 
-@app.command(epilog=examples("kinsolve inverse problems/planar_2r_inverse.yaml",
+@app.command(cls=Command, epilog=examples("kinsolve inverse problems/planar_2r_inverse.yaml",
                              "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'"))
 def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
             threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
@@ -183,7 +183,7 @@ def _exit_on_findings(solutions) -> None:
         raise typer.Exit(1)
 
 
-@app.command(epilog=examples("kinsolve solve problems/p01.yaml", "kinsolve solve problems/*.yaml --no-steps"))
+@app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml", "kinsolve solve problems/*.yaml --no-steps"))
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
           robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
           timeout: float = TimeoutOption) -> None:
@@ -213,7 +213,7 @@ class ReportFormat(str, Enum):
     md = "md"
 
 
-@app.command(epilog=examples("kinsolve report problems/*.yaml -o reports/", "kinsolve report problems/p02.yaml --stdout"))
+@app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/", "kinsolve report problems/p02.yaml --stdout"))
 def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = output_option("the reports, their pictures and index.md"),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
@@ -240,7 +240,7 @@ def report(files: list[Path] = FilesArgument,
     _exit_on_findings([s for r in reports for s in r.solutions])
 
 
-@app.command(epilog=examples("kinsolve robots", "kinsolve robots puma560",
+@app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",
                              "kinsolve robots --robots my_robots.yaml"))
 def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Show only this robot.",
                                                 show_default=False),

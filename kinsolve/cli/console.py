@@ -10,6 +10,7 @@ from rich.console import Console
 
 from ..errors import KinsolveError
 from ..present.escape import terminal_text
+from ..present.ascii import asciified
 from ..present.notation import ascii_notation
 
 SYMBOLS = "θ̇₁³ⁱτω·×√≠≤—…°ẑ"          # what the lecture's notation needs of an output
@@ -54,11 +55,24 @@ def stream(stderr: bool = False) -> TextIO:
     return target if encodes_symbols(target) else AsciiWriter(target)
 
 
+class AsciiConsole(Console):
+    """A console that prints everything in ASCII notation, laid out after the text is changed."""
+
+    def print(self, *objects, **kwargs) -> None:
+        super().print(*(asciified(o) for o in objects), **kwargs)
+
+    def rule(self, title="", **kwargs) -> None:
+        super().rule(asciified(title), **kwargs)
+
+
 def console(no_color: bool = False, stderr: bool = False) -> Console:
     """A console: colour on a terminal unless ``--no-color`` or ``NO_COLOR`` is set (``FORCE_COLOR``
-    forces it where the output is not a terminal: rich reads both variables)."""
-    return Console(file=stream(stderr), no_color=True if no_color else None,
-                   color_system=None if no_color else "auto", highlight=False, soft_wrap=False)
+    forces it where the output is not a terminal: rich reads both variables); in ASCII notation where
+    the output cannot encode the lecture's symbols."""
+    out = stream(stderr)
+    kind = AsciiConsole if isinstance(out, AsciiWriter) else Console
+    return kind(file=out, no_color=True if no_color else None, color_system=None if no_color else "auto",
+                highlight=False, soft_wrap=False)
 
 
 def echo(text: str, nl: bool = True) -> None:
@@ -70,7 +84,9 @@ def echo(text: str, nl: bool = True) -> None:
 
 def message(text: str) -> None:
     """One message on stderr (soft-wrapped, nothing read as markup)."""
-    Console(file=stream(stderr=True), stderr=True, highlight=False, soft_wrap=True).print(text, markup=False)
+    out = stream(stderr=True)
+    Console(file=out, highlight=False, soft_wrap=True).print(ascii_notation(text) if isinstance(out, AsciiWriter)
+                                                               else text, markup=False)
 
 
 def fail(exc: KinsolveError) -> None:

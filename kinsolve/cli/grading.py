@@ -12,31 +12,37 @@ from typing import Optional
 
 import typer
 
+from .options import ColorOption, Command, examples, output_option
 from ..solvers.timelimit import DEFAULT_SECONDS
 
 
 def register(app: typer.Typer) -> None:
     """Add the ``grade`` command to the kinsolve application."""
 
-    @app.command()
-    def grade(sheet: Path = typer.Argument(..., help="A sheet file (sheets/sheet03.yaml).", show_default=False),
-              submissions: Path = typer.Argument(..., help="A folder of submissions, or one submission file.",
+    @app.command(cls=Command, epilog=examples("kinsolve grade sheets/sheet03.yaml examples/submissions/ -o grades/",
+                                              "kinsolve grade sheets/sheet03.yaml examples/submissions/bob.yaml"))
+    def grade(sheet: Path = typer.Argument(..., metavar="SHEET", help="A sheet file (sheets/sheet03.yaml).",
+                                           show_default=False),
+              submissions: Path = typer.Argument(..., metavar="SUBMISSIONS",
+                                                 help="A folder of submissions, or one submission file.",
                                                  show_default=False),
-              out: Optional[Path] = typer.Option(None, "--out", "-o", help="Write grades.csv, summary.md and "
-                                                 "feedback/ into this folder."),
+              output: Optional[Path] = output_option("grades.csv, summary.md and feedback/"),
+              out: Optional[Path] = typer.Option(None, "--out", hidden=True, help="Old spelling of --output."),
               lms: str = typer.Option("moodle", "--lms", metavar="moodle|canvas",
                                       help="Column conventions of grades.csv."),
-              workers: Optional[int] = typer.Option(None, "--workers", "-w", min=0,
+              workers: Optional[int] = typer.Option(None, "--workers", "-w", min=0, metavar="N",
                                                     help="Grading processes (default: the machine's cores; "
                                                          "0: grade in this process)."),
-              timeout: float = typer.Option(20.0, "--timeout", min=0.1,
+              timeout: float = typer.Option(20.0, "--timeout", min=0.1, metavar="SECONDS",
                                             help="Seconds one submission may take to read and check, then it "
                                                  "is stopped and reported."),
-              key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0,
+              key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0, metavar="SECONDS",
                                                 help="Seconds each problem of the sheet may take to derive "
                                                      "(0: no limit)."),
-              no_color: bool = typer.Option(False, "--no-color", help="Plain output without colour.")) -> None:
+              no_color: bool = ColorOption) -> None:
         """Grade students' submissions of a sheet: scores, feedback, a gradebook file, a summary."""
         from ..grading.run import run
-        raise typer.Exit(run(sheet, submissions, out, lms=lms, workers=workers, timeout=timeout,
+        if output is not None and out is not None:
+            raise typer.BadParameter("give -o/--output once (--out is its old spelling)", param_hint="--out")
+        raise typer.Exit(run(sheet, submissions, output or out, lms=lms, workers=workers, timeout=timeout,
                              key_timeout=key_timeout, no_color=no_color))

@@ -1,7 +1,10 @@
 """The options the commands share, defined once: one spelling for each across commands."""
 from __future__ import annotations
 
+import re
+
 import typer
+from typer.core import TyperCommand
 
 from ..solvers.timelimit import DEFAULT_SECONDS
 
@@ -38,3 +41,10 @@ MethodOption = typer.Option(None, "--method", "-m", metavar="all|velocity|force|
 def examples(*lines: str) -> str:
     """A command's epilog: its examples, one per line, kept as written by the help formatter."""
     return "\b\nExamples:\n" + "\n".join(f"  {line}" for line in lines)
+
+
+class Command(TyperCommand):
+    """A command whose usage line names its arguments plainly (``FILE...``; typer writes ``{FILE...}``)."""
+
+    def collect_usage_pieces(self, ctx) -> list[str]:
+        return [re.sub(r"^\{(.*)\}$", r"\1", piece) for piece in super().collect_usage_pieces(ctx)]

@@ -90,8 +90,8 @@ def _terminate_as_interrupt():
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
         timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False) -> int:
     """The whole run; returns the exit status (messages for bad input go to stderr)."""
-    console = Console(no_color=no_color, highlight=False, soft_wrap=False)
-    errors = Console(stderr=True, no_color=no_color, highlight=False, soft_wrap=True)
+    console = Console(no_color=no_color or None, highlight=False, soft_wrap=False)   # None: rich reads NO_COLOR
+    errors = Console(stderr=True, no_color=no_color or None, highlight=False, soft_wrap=True)
     finished_earlier = False
     try:
         with _terminate_as_interrupt():
@@ -124,5 +124,5 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
                                     f"{len(feedback_files(sheet, course))} feedback file(s) in {out / 'feedback'}"),
                       markup=False)
     else:
-        console.print("(no --out folder given: nothing was written)", markup=False)
+        console.print("(no -o/--output folder given: nothing was written)", markup=False)
     return 0

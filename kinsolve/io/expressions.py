@@ -29,6 +29,7 @@ hostile text fails fast.  Every failure is an :class:`ExpressionError` whose
 """
 from __future__ import annotations
 
+import difflib
 import math
 import re
 from collections.abc import Callable, Iterable, Mapping
@@ -89,6 +90,7 @@ FUNCTIONS: Mapping[str, Function] = MappingProxyType({
     "abs": Function(1, sympy.Abs), "deg": Function(1, lambda x: x * sympy.pi / 180),
 })
 RESERVED_NAMES = frozenset(FUNCTIONS) | {"pi", "deg", "rad"}
+ANGLE_UNITS = ("deg", "rad")       # a misspelt one after a number ('30 degrees') is suggested
 
 _TOKEN_RE = re.compile(r"""
     (?P<ws>[ \t\r\n]+)
@@ -221,7 +223,13 @@ class _Parser:
         what = {"num": "number ", "name": "name "}.get(tok.kind, "")
         hint = ""
         starts_operand = tok.kind in ("num", "name") or self._is(tok, "(", "π")
-        if self.k > 1 and starts_operand and not self._is(self.tokens[self.k - 2], *"+-*/^(,", "**"):
+        unit = difflib.get_close_matches(tok.text.lower(), ANGLE_UNITS, n=1, cutoff=0.5) \
+            if tok.kind == "name" and len(tok.text) >= 3 else []
+        if self.k > 1 and unit and self.tokens[self.k - 2].kind in ("num", "op") \
+                and not self._is(self.tokens[self.k - 2], *"+-*/^(,", "**"):
+            written = self.text[:tok.pos] + unit[0] + self.text[tok.pos + len(tok.text):]
+            hint = f" (did you mean {written.strip()!r}? the angle units are deg, ° and rad)"
+        elif self.k > 1 and starts_operand and not self._is(self.tokens[self.k - 2], *"+-*/^(,", "**"):
             hint = " (implicit multiplication is not allowed: write '*')"
         elif self._is(tok, ","):
             hint = " (commas only separate function arguments)"
@@ -374,7 +382,9 @@ class _Parser:
         if self.joints:
             joints = ", ".join(str(j) for j in sorted(self.joints))
             listed += f"; abbreviations s<joints>/c<joints> for joints {joints}"
-        return f"unknown name {name!r} (known: {listed})"
+        close = difflib.get_close_matches(name, known, n=2, cutoff=0.6)
+        hint = ("; did you mean " + " or ".join(repr(c) for c in close) + "?") if close else ""
+        return f"unknown name {name!r}{hint} (known: {listed})"
 
     def _abbreviation(self, tok: _Token) -> sympy.Expr:
         """``s23`` -> sin(theta2 + theta3), ``C4`` -> cos(theta4)."""

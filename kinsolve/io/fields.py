@@ -20,13 +20,20 @@ NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 
 def expression(node: Node, names: Mapping[str, sympy.Basic], *, angle: bool = False,
-               joint_angles: Mapping[int, sympy.Symbol] | None = None) -> sympy.Expr:
-    """Parse one field's value as an (angle) expression; errors name the field."""
+               joint_angles: Mapping[int, sympy.Symbol] | None = None, declare: bool = False) -> sympy.Expr:
+    """Parse one field's value as an (angle) expression; errors name the field. With ``declare``, an
+    unknown name is one the file may declare: the message says how (``symbols: [F]``)."""
     parse = parse_angle if angle else parse_expression
     try:
         return parse(node.value, names, joint_angles=joint_angles)
     except ExpressionError as exc:
-        raise node.error(exc.what) from None
+        what = exc.what
+        if declare and exc.reason == "unknown_name" and isinstance(node.value, str) and exc.position is not None:
+            name = NAME_RE.match(node.value, exc.position)
+            if name:
+                what += (f"; to use {name.group()!r} as a symbol, declare it under 'symbols:' "
+                         f"(symbols: [{name.group()}])")
+        raise node.error(what) from None
 
 
 def matrix(node: Node, names, shape: tuple[int, int] | None = None, **kw) -> ImmutableMatrix:

@@ -45,6 +45,7 @@ def load_problems(path: str | Path, task: str | None = None,
     source = yamlsource.load(path)
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
+        _misplaced(root, PROBLEM_FIELDS + ("tasks",))
         shared = root.mapping(required=("tasks",), optional=PROBLEM_FIELDS,
                               what="a sheet mapping {title, robot, tasks: [...]}")
         parts = shared.pop("tasks").items(what="a list of tasks")
@@ -52,9 +53,46 @@ def load_problems(path: str | Path, task: str | None = None,
             raise root.child("tasks").error("expected at least one task")
         return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i, robots=robots)
                      for i, part in enumerate(parts, start=1))
-    fields = root.mapping(required=("robot", "task"), optional=PROBLEM_FIELDS,
-                          what="a problem mapping {title, robot, task, ...}")
+    fields = task_fields(root, required=("robot", "task"), what="a problem mapping {title, robot, task, ...}")
     return (_problem(root, fields, Path(path), as_task=task, robots=robots),)
+
+
+# the fields of a field that is a mapping: a child written at the level of its parent is named as such
+NESTED_FIELDS = {"wrench": ("frame", "force", "moment"), "tool": ("frame", "position", "rotation"),
+                 "base_velocity": ("omega", "v"), "tolerance": ("relative", "absolute")}
+
+
+def task_fields(node: Node, required: tuple, what: str, extra: tuple = ()) -> dict:
+    """The fields of a problem mapping, checked against those of its task (the common fields and the
+    task's spec fields): a misspelt task or field gets a 'did you mean', a field of another task or a
+    child of ``wrench:`` written at the top is named as such."""
+    task = node.value.get("task") if isinstance(node.value, dict) else None
+    if isinstance(node.value, dict) and "task" in node.value and task not in TASKS:
+        raise node.child("task").error(yamlsource.unknown("task", task, TASKS))
+    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else TASK_FIELDS) + extra
+    _misplaced(node, allowed)
+    if task in TASKS and isinstance(node.value, dict):
+        for key in node.value:
+            if key in TASK_FIELDS and key not in allowed:
+                others = [t for t in TASKS if key in TASKS[t].fields]
+                raise node.child(key).error(f"field {key!r} is not read by task {task!r} (it belongs to "
+                                            f"{', '.join(others)}); fields of {task}: "
+                                            f"{', '.join(dict.fromkeys(allowed))}")
+    return node.mapping(required=required, optional=allowed, what=what)
+
+
+def _misplaced(node: Node, allowed: tuple) -> None:
+    """Refuse a child of a mapping field (``force`` of ``wrench:``) written beside it: not indented."""
+    if not isinstance(node.value, dict):
+        return
+    for key in node.value:
+        if key in allowed:
+            continue
+        for parent, children in NESTED_FIELDS.items():
+            if key in children and parent in allowed:
+                how = "indent it under " if parent in node.value else "write it indented under "
+                raise node.child(key).error(f"{key!r} looks like a field of '{parent}:' ({parent}: "
+                                            f"{{{', '.join(children)}}}) — {how}{parent}")
 
 
 def load_problem(path: str | Path, task: str | None = None, robots: str | Path | None = None) -> Problem:
@@ -68,8 +106,7 @@ def load_problem(path: str | Path, task: str | None = None, robots: str | Path |
 
 
 def _part_fields(part: Node) -> dict:
-    return part.mapping(required=("task",), optional=PROBLEM_FIELDS + ("part",),
-                        what="a task mapping {task, ...}")
+    return task_fields(part, required=("task",), what="a task mapping {task, ...}", extra=("part",))
 
 
 def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None, number: int = 0,
@@ -81,7 +118,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     task = fields["task"].value
     if task not in TASKS:
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
-    names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"])
+    names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
+                   rates=task not in NO_RATES)
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
@@ -113,8 +151,14 @@ def _problem_robot(node: Node, path: Path, robots: str | Path | None) -> tuple[R
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
-def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates)}
+NO_RATES = ("statics", "fk")        # tasks whose expressions never hold joint rates
+
+
+def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None,
+           rates: bool = True) -> dict[str, sympy.Symbol]:
+    """The names a problem's expressions may use: the robot's symbols and joint variables, its joint
+    rates (``rates``), the task's own symbols and those declared under ``symbols:``."""
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *(robot.joint_rates if rates else ()))}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -145,8 +189,8 @@ def _configuration(node: Node, robot: Robot) -> dict:
 
 def _wrench(node: Node, robot: Robot, names) -> Wrench:
     fields = node.mapping(required=("frame", "force", "moment"), what="a wrench {frame, force, moment}")
-    return Wrench(fields["frame"].integer(0, robot.n),
-                  matrix(fields["force"], names, (3, 1)), matrix(fields["moment"], names, (3, 1)))
+    return Wrench(fields["frame"].integer(0, robot.n), matrix(fields["force"], names, (3, 1), declare=True),
+                  matrix(fields["moment"], names, (3, 1), declare=True))
 
 
 def _tool(node: Node, robot: Robot, names) -> Tool:
@@ -158,7 +202,8 @@ def _tool(node: Node, robot: Robot, names) -> Tool:
         residue = (rotation * rotation.T - sympy.eye(3))
         if not residue.free_symbols and max(abs(float(x)) for x in residue) > 1e-9:
             raise fields["rotation"].error("the rotation is not orthonormal (R·Rᵀ ≠ I)")
-    return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1)), rotation)
+    return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1), declare=True),
+                rotation)
 
 
 def _tolerance(node: Node) -> Tolerance:
@@ -179,7 +224,7 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
                                    what="a mapping result name -> expected value").items():
         if not isinstance(key, str) or not NAME_RE.fullmatch(key):
             raise child.error(f"expected a result name, got {key!r}")
-        value = matrix(child, names, joint_angles=joint_angles)
+        value = matrix(child, names, joint_angles=joint_angles, declare=True)
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
     return tuple(items)
@@ -205,7 +250,7 @@ def _joint_velocities(node: Node, robot: Robot, names, joint_angles) -> tuple:
 def _base_velocity(node: Node, robot: Robot, names, joint_angles) -> tuple:
     fields = node.mapping(optional=("omega", "v"), what="a base velocity {omega, v} in frame 0")
     zero = ImmutableMatrix.zeros(3, 1)
-    return tuple(matrix(fields[k], names, (3, 1)) if k in fields else zero for k in ("omega", "v"))
+    return tuple(matrix(fields[k], names, (3, 1), declare=True) if k in fields else zero for k in ("omega", "v"))
 
 
 def _method(node: Node, *context) -> Method | None:
@@ -254,7 +299,7 @@ FIELD_READERS = {
     "base_velocity": _base_velocity,
     "method": _method,
     "rows": _rows,
-    "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names),
+    "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names, declare=True),
     "threshold": _positive,
     "damping": _positive,
 }

@@ -57,16 +57,17 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) ->
             else:
                 parameter_names[ident] = names[ident] = sympy.Symbol(ident)
         values[name] = expression(field, names, angle=name in ("theta", "alpha"))
+    offset = "90 deg" if own == "theta" else "0.1"        # an offset in the field's unit
     if q is not None and q not in values[own].free_symbols:
         raise fields[own].error(f"row {index} is {joint}: this field must contain its joint variable "
-                                f"{q.name} (optionally with an offset, e.g. '{q.name} - 90 deg')")
+                                f"{q.name} (optionally with an offset, e.g. '{q.name} - {offset}')")
     if q is not None:
         try:
             rate_scale(values[own], q)
         except JointFieldError as exc:
             raise fields[own].error(f"row {index} is {joint}: {exc.what}; write its {own} as k*{q.name} + c "
                                     f"with a non-zero number k and a constant c (e.g. '{q.name}', "
-                                    f"'-{q.name}', '2*{q.name} + 90 deg')") from None
+                                    f"'-{q.name}', '2*{q.name} + {offset}')") from None
     return DHRow(joint, **values)
 
 

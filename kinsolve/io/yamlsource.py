@@ -38,10 +38,14 @@ FieldPath = tuple  # of str keys and int indices
 
 
 def field_name(path: FieldPath) -> str:
-    """('wrench', 'force', 1) -> 'wrench.force[1]'."""
+    """A field's name in messages; positions in a list count from 1, as rows do (``links[3]`` is row 3).
+
+    >>> field_name(('wrench', 'force', 1)), field_name(('links', 2, 'theta'))
+    ('wrench.force[2]', 'links[3].theta')
+    """
     out = ""
     for part in path:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        out += f"[{part + 1}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out
 
 
@@ -90,11 +94,10 @@ class Node:
         not a mapping is described without quoting it)."""
         if not isinstance(self.value, dict):
             raise self.error(f"expected {what}, got {describe(self.value, excerpt=bool(self.path))}")
-        allowed = tuple(required) + tuple(optional)
+        allowed = tuple(dict.fromkeys(tuple(required) + tuple(optional)))
         for key in self.value:
             if key not in allowed:
-                raise self.source.error(self.path + (key,), f"unknown field {key!r}; expected one of: "
-                                        + ", ".join(allowed))
+                raise self.source.error(self.path + (key,), unknown("field", key, allowed))
         missing = [k for k in required if k not in self.value]
         if missing:
             raise self.error(f"missing field {missing[0]!r} (required: {', '.join(required)})")
@@ -144,8 +147,9 @@ def unknown(kind: str, name: Any, choices: Iterable[str], listed: Iterable[str] 
     default the choices, each once)."""
     choices = list(dict.fromkeys(choices))
     listing = ", ".join(dict.fromkeys(listed if listed is not None else choices)) or "none"
-    hint = did_you_mean(name, choices)
-    shown = repr(name) if isinstance(name, str) else describe(name)
+    short = isinstance(name, str) and len(repr(name)) <= 40
+    hint = did_you_mean(name, choices) if short else ""
+    shown = repr(name) if short else describe(name)
     return f"unknown {kind} {shown}" + (f"{hint} Known {kind}s: {listing}" if hint else f"; known {kind}s: {listing}")
 
 
@@ -169,6 +173,32 @@ def describe(value: Any, excerpt: bool = True) -> str:
 def _short(text: str) -> str:
     text = " ".join(str(text).split())
     return text if len(text) <= MAX_MESSAGE else text[:MAX_MESSAGE - 3] + "..."
+
+
+# PyYAML's words for the usual slips, and what they mean for a hand-written file
+_YAML_SLIPS = (
+    ("mapping values are not allowed", "a ':' where this line cannot start a field: it is indented deeper "
+                                       "than the field above it, or a text holding ': ' needs quotes"),
+    ("did not find expected key", "the indentation of this line does not match the lines above it: the "
+                                  "fields of one mapping start in the same column"),
+    ("expected <block end>", "the indentation of this line does not match the lines above it: the fields "
+                             "of one mapping start in the same column"),
+    ("could not find expected ':'", "a line without ':' inside a mapping: write 'name: value'"),
+    ("did not find expected '-' indicator", "the items of a list start with '-' in the same column"),
+)
+
+
+def _explained(problem: str, text: str, mark) -> str:
+    """A parser's message in words that say what to fix: a tab, an indentation, a missing ':'."""
+    if mark is not None and "cannot start any token" in problem:
+        line = text.splitlines()[mark.line] if mark.line < len(text.splitlines()) else ""
+        if "\t" in line[:mark.column + 1]:
+            return (f"a tab character in column {line.index(chr(9)) + 1}: YAML indents with spaces only; "
+                    f"replace the tab with spaces")
+    for words, meaning in _YAML_SLIPS:
+        if words in problem:
+            return meaning.replace("this line", f"line {mark.line + 1}" if mark is not None else "this line")
+    return _short(problem)
 
 
 def _alias(file: str, path: FieldPath, line: int) -> InputError:
@@ -309,7 +339,7 @@ def loads(text: str, file: str = "<text>", raw: tuple = ()) -> Source:
         problem = exc.problem or exc.context or ""
         if "nesting depth" in problem:
             problem = "nested too deeply"
-        raise InputError(f"invalid YAML: {_short(problem)}", file=file, line=line) from None
+        raise InputError(f"invalid YAML: {_explained(problem, text, mark)}", file=file, line=line) from None
     except yaml.YAMLError as exc:
         raise InputError(f"invalid YAML: {_short(exc)}", file=file) from None
     except RecursionError:
