@@ -1,0 +1,168 @@
+"""Command-line conventions: output that cannot encode the symbols, NO_COLOR/FORCE_COLOR, --version, -h,
+shell completion, plain usage lines, one spelling per option, examples in every help, --set."""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from kinsolve import __version__
+from kinsolve.cli.commands import app
+from tests.conftest import ROOT
+
+P01 = ROOT / "problems" / "p01.yaml"
+COMMANDS = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse", "solve", "report", "robots", "grade")
+COLOUR = re.compile(r"\x1b\[[0-9;]*(3[0-9]|9[0-7]|38;)[0-9;]*m")      # a foreground colour escape
+
+
+def run(*args, env=None):
+    return CliRunner().invoke(app, [str(a) for a in args], env=env, prog_name="kinsolve")
+
+
+def kinsolve(*args, **env):
+    """kinsolve in a child process with ``env`` added to the environment (stdout and stderr as bytes)."""
+    environment = {k: v for k, v in os.environ.items() if k not in ("NO_COLOR", "FORCE_COLOR", "PYTHONIOENCODING")}
+    environment.update(env)
+    return subprocess.run([sys.executable, "-m", "kinsolve", *map(str, args)], capture_output=True,
+                          env=environment, timeout=120, cwd=ROOT)
+
+
+# --- an output that cannot encode the lecture's symbols ------------------------------------------
+
+@pytest.mark.parametrize("encoding", ["cp1252", "ascii"])
+def test_statics_falls_back_to_ascii_notation_where_stdout_cannot_encode_it(encoding):
+    proc = kinsolve("statics", P01, PYTHONIOENCODING=encoding)
+    assert proc.returncode == 0, proc.stderr.decode(encoding, "replace")
+    out = proc.stdout.decode(encoding)               # it is text of that encoding ...
+    assert out.isascii()                             # ... and, in fact, ASCII
+    for written in ("theta1 = 0, theta2 = 90 deg", "^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3", "tau1", "6*sqrt2*c4 + 8"):
+        assert written in out, written
+    assert b"Traceback" not in proc.stderr
+    lines = [line for line in out.splitlines() if line.startswith(" ^3n_3 ")]
+    assert lines and len({len(line.rstrip("\n")) for line in out.splitlines()[1:12]}) == 1   # aligned table
+
+
+@pytest.mark.parametrize("encoding", ["cp1252", "ascii"])
+def test_json_and_messages_fall_back_too(encoding):
+    proc = kinsolve("statics", P01, "--json", PYTHONIOENCODING=encoding)
+    assert proc.returncode == 0
+    data = json.loads(proc.stdout.decode(encoding))
+    assert data["title"].startswith("Sheet 03, problem 1 — joint")        # the same JSON, escaped
+    bad = kinsolve("statics", ROOT / "problems" / "p01.yaml", "--set", "θ2=1", PYTHONIOENCODING=encoding)
+    assert bad.returncode == 2 and b"Traceback" not in bad.stderr
+    assert bad.stderr.decode(encoding).isascii()
+    velocity = kinsolve("velocity", ROOT / "problems" / "planar_2r_velocity.yaml", PYTHONIOENCODING=encoding)
+    assert velocity.returncode == 0 and b"dtheta1*^0zhat_0" in velocity.stdout
+
+
+def test_a_utf8_output_keeps_the_lecture_notation():
+    proc = kinsolve("statics", P01, PYTHONIOENCODING="utf-8")
+    assert "³n₃ = ³₄R·⁴n₄ + ³P₄ × ³f₃" in proc.stdout.decode("utf-8")
+
+
+# --- colour ------------------------------------------------------------------------------------
+
+def test_force_color_colours_a_pipe_and_no_color_takes_the_colour_away():
+    coloured = kinsolve("statics", P01, "--no-steps", FORCE_COLOR="1")
+    assert COLOUR.search(coloured.stdout.decode())
+    plain = kinsolve("statics", P01, "--no-steps", FORCE_COLOR="1", NO_COLOR="1")
+    assert plain.returncode == 0 and not COLOUR.search(plain.stdout.decode())
+    flag = kinsolve("statics", P01, "--no-steps", "--no-color", FORCE_COLOR="1")
+    assert b"\x1b[" not in flag.stdout
+
+
+def test_no_command_passes_no_color_false_to_rich():
+    """rich reads NO_COLOR only when no_color is left unset (None)."""
+    for path in (ROOT / "kinsolve").rglob("*.py"):
+        assert "no_color=False" not in path.read_text(encoding="utf-8"), path
+
+
+# --- help, version, completion, spelling ----------------------------------------------------------
+
+def test_version():
+    result = run("--version")
+    assert result.exit_code == 0 and result.output.strip() == f"kinsolve {__version__}"
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_has_short_help_an_example_and_a_plain_usage_line(command):
+    short, long = run(command, "-h"), run(command, "--help")
+    assert short.exit_code == 0 and short.output == long.output
+    usage = short.output.splitlines()[0]
+    assert usage.startswith(f"Usage: kinsolve {command} ") and "{" not in usage, usage
+    examples = short.output[short.output.index("Examples:"):].splitlines()[1:]
+    assert examples and all(line.strip().startswith(f"kinsolve {command}") for line in examples if line.strip())
+
+
+def test_shell_completion_is_offered():
+    out = run("-h").output
+    assert "--install-completion" in out and "--show-completion" in out
+
+
+def test_one_spelling_per_option():
+    """-o is --output wherever it appears, and no short option means two things."""
+    meanings: dict[str, set] = {}
+    for command in COMMANDS:
+        for line in run(command, "-h").output.splitlines():
+            found = re.match(r"\s+(-\w), (--[\w-]+)", line)
+            if found:
+                meanings.setdefault(found.group(1), set()).add(found.group(2))
+    assert meanings["-o"] == {"--output"}
+    assert all(len(longs) == 1 for longs in meanings.values()), meanings
+
+
+def test_grade_takes_output_and_still_the_old_out(tmp_path):
+    for option in ("-o", "--output", "--out"):
+        folder = tmp_path / option.strip("-")
+        result = run("grade", ROOT / "sheets/sheet03.yaml", ROOT / "examples/submissions/", option, folder,
+                     "--workers", "0")
+        assert result.exit_code == 0, result.output
+        assert (folder / "grades.csv").is_file()
+    assert "--out " not in run("grade", "-h").output                    # hidden: the old spelling
+
+
+# --- --set NAME=VALUE -----------------------------------------------------------------------------
+
+def test_set_changes_the_configuration_as_the_file_would(tmp_path):
+    """--set theta2=30 deg gives what a copy of the file with that configuration gives."""
+    edited = tmp_path / "p01.yaml"
+    edited.write_text(P01.read_text(encoding="utf-8").replace("theta2: 90 deg", "theta2: 30 deg"),
+                      encoding="utf-8")
+    by_file = json.loads(run("statics", edited, "--json").output)   # its key no longer holds: exit 1
+    result = run("statics", P01, "--json", "--set", "theta2=30 deg")
+    assert result.exit_code == 0, result.output
+    by_set = json.loads(result.output)
+    assert by_set["result"]["tau"]["value"] == by_file["result"]["tau"]["value"]
+    assert by_set["result"]["tau"]["value"] != json.loads(run("statics", P01, "--json").output)["result"]["tau"]["value"]
+    assert "answer key not checked: --set changed the problem" in by_set["notes"]
+    assert "checks" not in by_set
+
+
+def test_set_parameters_and_joint_rates():
+    fk = run("fk", ROOT / "problems/tum_3r_fk.yaml", "--json", "--set", "l1=1", "--set", "l2=2", "--set", "l3=0.5")
+    assert fk.exit_code == 0, fk.output
+    velocity = ROOT / "problems/planar_2r_velocity.yaml"
+    base = json.loads(run("velocity", velocity, "--json").output)
+    rates = [s.name for s in __import__("kinsolve.io.problems", fromlist=["x"]).load_problem(velocity).robot.joint_rates]
+    changed = run("velocity", velocity, "--json", "--set", f"{rates[0]}=2", "--set", f"{rates[1]}=0")
+    assert changed.exit_code == 0, changed.output
+    assert json.loads(changed.output)["result"] != base["result"]
+
+
+@pytest.mark.parametrize("setting, words", [
+    ("thta2=30 deg", "unknown name 'thta2'; did you mean 'theta2'"),
+    ("dtheta1=1", "this task has no joint rates"),
+    ("theta2=30 degrees", "did you mean '30 deg'?"),
+    ("theta2=__import__('os')", "unexpected character"),           # the whitelist parser, never sympify
+    ("theta2=1.2", "has no unit"),
+    ("theta2", "expected NAME=VALUE"),
+])
+def test_set_refuses_what_it_cannot_use_with_exit_2(setting, words):
+    result = run("statics", P01, "--set", setting)
+    assert result.exit_code == 2
+    assert words in result.output and "--set" in result.output and "Traceback" not in result.output
