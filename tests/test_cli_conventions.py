@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 
 from kinsolve import __version__
 from kinsolve.cli.commands import app
+from kinsolve.io.problems import load_problem
 from tests.conftest import ROOT
 
 P01 = ROOT / "problems" / "p01.yaml"
@@ -138,7 +139,8 @@ def test_set_changes_the_configuration_as_the_file_would(tmp_path):
     assert result.exit_code == 0, result.output
     by_set = json.loads(result.output)
     assert by_set["result"]["tau"]["value"] == by_file["result"]["tau"]["value"]
-    assert by_set["result"]["tau"]["value"] != json.loads(run("statics", P01, "--json").output)["result"]["tau"]["value"]
+    unchanged = json.loads(run("statics", P01, "--json").output)
+    assert by_set["result"]["tau"]["value"] != unchanged["result"]["tau"]["value"]
     assert "answer key not checked: --set changed the problem" in by_set["notes"]
     assert "checks" not in by_set
 
@@ -148,7 +150,7 @@ def test_set_parameters_and_joint_rates():
     assert fk.exit_code == 0, fk.output
     velocity = ROOT / "problems/planar_2r_velocity.yaml"
     base = json.loads(run("velocity", velocity, "--json").output)
-    rates = [s.name for s in __import__("kinsolve.io.problems", fromlist=["x"]).load_problem(velocity).robot.joint_rates]
+    rates = [s.name for s in load_problem(velocity).robot.joint_rates]
     changed = run("velocity", velocity, "--json", "--set", f"{rates[0]}=2", "--set", f"{rates[1]}=0")
     assert changed.exit_code == 0, changed.output
     assert json.loads(changed.output)["result"] != base["result"]

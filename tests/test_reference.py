@@ -26,7 +26,7 @@ from kinsolve.solvers.jacobian import by_force, by_geometry, by_velocity, solve_
 from kinsolve.solvers.singularity import solve_singularity
 from kinsolve.solvers.statics import solve_statics
 from kinsolve.solvers.registry import make_problem
-from tests.conftest import LIBRARY, ROOT, result_json
+from tests.conftest import LIBRARY as LIBRARY_FILE, ROOT, result_json
 
 REFERENCE = json.loads((ROOT / "tests/data/reference.json").read_text(encoding="utf-8"))
 LIBRARY = tuple(REFERENCE["robots"])
@@ -36,7 +36,7 @@ WRENCH = sympy.symbols("w_fx w_fy w_fz w_nx w_ny w_nz")
 
 @cache
 def robots():
-    return load_robots(LIBRARY)
+    return load_robots(LIBRARY_FILE)
 
 
 def _parameters(name: str) -> dict:

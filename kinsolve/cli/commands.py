@@ -95,8 +95,8 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
 
 
 @app.command(cls=Command, epilog=examples("kinsolve statics problems/p01.yaml",
-                             "kinsolve statics problems/p01.yaml --no-steps --set 'theta2=30 deg'",
-                             "kinsolve statics problems/p01.yaml --json"))
+                                          "kinsolve statics problems/p01.yaml --no-steps --set 'theta2=30 deg'",
+                                          "kinsolve statics problems/p01.yaml --json"))
 def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
             settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
             no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
@@ -105,7 +105,7 @@ def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool =
 
 
 @app.command(cls=Command, epilog=examples("kinsolve fk problems/tum_3r_fk.yaml",
-                             "kinsolve fk problems/tum_3r_fk.yaml --set l1=1 --set l2=1 --set l3=0.5"))
+                                          "kinsolve fk problems/tum_3r_fk.yaml --set l1=1 --set l2=1 --set l3=0.5"))
 def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
        settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
        no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
@@ -114,7 +114,7 @@ def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = Step
 
 
 @app.command(cls=Command, epilog=examples("kinsolve velocity problems/planar_2r_velocity.yaml",
-                             "kinsolve velocity problems/planar_2r_velocity.yaml --frame 0"))
+                                          "kinsolve velocity problems/planar_2r_velocity.yaml --frame 0"))
 def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
              steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
              robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
@@ -125,8 +125,8 @@ def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_j
 
 
 @app.command(cls=Command, epilog=examples("kinsolve jacobian problems/p02.yaml",
-                             "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
-                             "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))
+                                          "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
+                                          "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))
 def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, method: Optional[str] = MethodOption,
              samples: int = typer.Option(0, "--samples", min=0, max=10_000_000, metavar="N",
                                          help="Also evaluate J at N random configurations: a manipulability survey."),
@@ -138,28 +138,25 @@ def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, meth
               settings=settings, frame=frame, method=method)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve singularity problems/planar_2r_singularity.yaml",
-                             "kinsolve singularity problems/p02.yaml --rows vx,vy,wz"))
-def singularity(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
+def _rows_task(task: str, doc: str, *example_lines: str) -> None:
+    """A command on task-space rows (``singularity``, ``inverse``): the same options, one task each."""
+    def command(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
                 threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
                 steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
                 robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
                 timeout: float = TimeoutOption) -> None:
-    """Where the arm loses a degree of freedom: det J factored, each singular configuration classified."""
-    _run_task(file, "singularity", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
-              frame=frame, rows=rows, threshold=threshold)
+        _run_task(file, task, as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
+                  frame=frame, rows=rows, threshold=threshold)
+    command.__doc__ = doc
+    app.command(task, cls=Command, epilog=examples(*example_lines))(command)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve inverse problems/planar_2r_inverse.yaml",
-                             "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'"))
-def inverse(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
-            threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-            steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
-            robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-            timeout: float = TimeoutOption) -> None:
-    """Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped."""
-    _run_task(file, "inverse", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
-              frame=frame, rows=rows, threshold=threshold)
+_rows_task("singularity", "Where the arm loses a degree of freedom: det J factored, each singular configuration "
+           "classified.", "kinsolve singularity problems/planar_2r_singularity.yaml",
+           "kinsolve singularity problems/p02.yaml --rows vx,vy,wz")
+_rows_task("inverse", "Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped.",
+           "kinsolve inverse problems/planar_2r_inverse.yaml",
+           "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'")
 
 
 def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[Path]) -> list:
@@ -183,7 +180,8 @@ def _exit_on_findings(solutions) -> None:
         raise typer.Exit(1)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml", "kinsolve solve problems/*.yaml --no-steps"))
+@app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml",
+                                          "kinsolve solve problems/*.yaml --no-steps"))
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
           robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
           timeout: float = TimeoutOption) -> None:
@@ -213,7 +211,8 @@ class ReportFormat(str, Enum):
     md = "md"
 
 
-@app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/", "kinsolve report problems/p02.yaml --stdout"))
+@app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/",
+                                          "kinsolve report problems/p02.yaml --stdout"))
 def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = output_option("the reports, their pictures and index.md"),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
@@ -241,7 +240,7 @@ def report(files: list[Path] = FilesArgument,
 
 
 @app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",
-                             "kinsolve robots --robots my_robots.yaml"))
+                                          "kinsolve robots --robots my_robots.yaml"))
 def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Show only this robot.",
                                                 show_default=False),
            robots_file: Optional[Path] = RobotsOption, no_color: bool = ColorOption) -> None:
