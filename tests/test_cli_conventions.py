@@ -41,7 +41,7 @@ def test_statics_falls_back_to_ascii_notation_where_stdout_cannot_encode_it(enco
     assert proc.returncode == 0, proc.stderr.decode(encoding, "replace")
     out = proc.stdout.decode(encoding)               # it is text of that encoding ...
     assert out.isascii()                             # ... and, in fact, ASCII
-    for written in ("theta1 = 0, theta2 = 90 deg", "^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3", "tau1", "6*sqrt2*c4 + 8"):
+    for written in ("theta1 = 0, theta2 = 90 deg", "^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3", "tau1", "6*sqrt(2)*c4 + 8"):
         assert written in out, written
     assert b"Traceback" not in proc.stderr
     lines = [line for line in out.splitlines() if line.startswith(" ^3n_3 ")]
@@ -59,6 +59,15 @@ def test_json_and_messages_fall_back_too(encoding):
     assert bad.stderr.decode(encoding).isascii()
     velocity = kinsolve("velocity", ROOT / "problems" / "planar_2r_velocity.yaml", PYTHONIOENCODING=encoding)
     assert velocity.returncode == 0 and b"dtheta1*^0zhat_0" in velocity.stdout
+
+
+@pytest.mark.parametrize("encoding", ["cp1252", "ascii"])
+def test_grading_falls_back_too(encoding):
+    proc = kinsolve("grade", ROOT / "sheets/sheet03.yaml", ROOT / "examples/submissions/bob.yaml",
+                    PYTHONIOENCODING=encoding)
+    assert proc.returncode == 0, proc.stderr.decode(encoding, "replace")
+    out = proc.stdout.decode(encoding)
+    assert out.isascii() and "^3n_3: partly right" in out
 
 
 def test_a_utf8_output_keeps_the_lecture_notation():

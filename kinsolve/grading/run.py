@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from ..errors import InputError, KinsolveError
+from ..present.ascii import console as output_console
 from ..present.escape import terminal_text
 from ..solvers.timelimit import DEFAULT_SECONDS
 from .analytics import analyse
@@ -90,8 +91,8 @@ def _terminate_as_interrupt():
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
         timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False) -> int:
     """The whole run; returns the exit status (messages for bad input go to stderr)."""
-    console = Console(no_color=no_color or None, highlight=False, soft_wrap=False)   # None: rich reads NO_COLOR
-    errors = Console(stderr=True, no_color=no_color or None, highlight=False, soft_wrap=True)
+    console = output_console(no_color)          # NO_COLOR, FORCE_COLOR; ASCII where stdout cannot encode symbols
+    errors = output_console(no_color, stderr=True, soft_wrap=True)
     finished_earlier = False
     try:
         with _terminate_as_interrupt():

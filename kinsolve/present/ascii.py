@@ -1,14 +1,17 @@
-"""Renderables in ASCII notation, for an output that cannot encode the lecture's symbols.
+"""Output in ASCII notation where stdout (or stderr) cannot encode the lecture's symbols.
 
 The words come from :func:`kinsolve.present.notation.ascii_notation` (the one mapping); this module
-only walks what the presenters build -- texts, tables, panels, groups, padding -- and returns the same
-layout with ASCII text, so that rich measures the text it will print and columns stay aligned.
+walks what the presenters build -- texts, tables, panels, groups, padding -- and returns the same
+layout with ASCII text, so that rich measures the text it will print and columns stay aligned, and
+gives the consoles that the command line and grading print with.
 """
 from __future__ import annotations
 
 import copy
+import sys
+from typing import TextIO
 
-from rich.console import Group
+from rich.console import Console, Group
 from rich.padding import Padding
 from rich.panel import Panel
 from rich.table import Table
@@ -56,3 +59,65 @@ def asciified(renderable):
         padding.renderable = asciified(padding.renderable)
         return padding
     return renderable
+
+
+SYMBOLS = "θ̇₁³ⁱτω·×√≠≤—…°ẑ"          # what the lecture's notation needs of an output
+
+
+def encodes_symbols(stream: TextIO) -> bool:
+    """Whether ``stream`` can encode the lecture's symbols (a UTF-8 terminal, file or pipe can)."""
+    try:
+        SYMBOLS.encode(getattr(stream, "encoding", None) or "ascii")
+    except (UnicodeEncodeError, LookupError):
+        return False
+    return True
+
+
+class AsciiWriter:
+    """A text stream that writes the lecture's notation in ASCII (:func:`ascii_notation`)."""
+
+    encoding = "ascii"        # rich then draws tables and rules with ASCII characters
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        shown = ascii_notation(text)
+        self.stream.write(shown.encode(getattr(self.stream, "encoding", None) or "ascii", "replace")
+                          .decode(getattr(self.stream, "encoding", None) or "ascii"))
+        return len(text)
+
+    def flush(self) -> None:
+        self.stream.flush()
+
+    def isatty(self) -> bool:
+        return self.stream.isatty()
+
+    def fileno(self) -> int:
+        return self.stream.fileno()
+
+
+def stream(stderr: bool = False) -> TextIO:
+    """stdout (or stderr), wrapped in an :class:`AsciiWriter` when it cannot encode the symbols."""
+    target = sys.stderr if stderr else sys.stdout
+    return target if encodes_symbols(target) else AsciiWriter(target)
+
+
+class AsciiConsole(Console):
+    """A console that prints everything in ASCII notation, laid out after the text is changed."""
+
+    def print(self, *objects, **kwargs) -> None:
+        super().print(*(asciified(o) for o in objects), **kwargs)
+
+    def rule(self, title="", **kwargs) -> None:
+        super().rule(asciified(title), **kwargs)
+
+
+def console(no_color: bool = False, stderr: bool = False, soft_wrap: bool = False) -> Console:
+    """A console: colour on a terminal unless ``--no-color`` or ``NO_COLOR`` is set (``FORCE_COLOR``
+    forces it where the output is not a terminal: rich reads both variables); in ASCII notation where
+    the output cannot encode the lecture's symbols."""
+    out = stream(stderr)
+    kind = AsciiConsole if isinstance(out, AsciiWriter) else Console
+    return kind(file=out, no_color=True if no_color else None, color_system=None if no_color else "auto",
+                highlight=False, soft_wrap=soft_wrap)

@@ -266,6 +266,7 @@ _ASCII_SIGNS = {"·": "*", "×": "x", "—": "-", "–": "-", "−": "-", "…":
                 "ẑ": "zhat", "ŷ": "yhat", "\u0302": "hat", "ẋ": "dx", "ẏ": "dy", "ż": "dz", "ḋ": "dd",
                 "⊙": "(.)", "⊗": "(x)", "○": "o", "□": "[]", "✓": "ok", "✗": "x", "‖": "||", "ᵀ": "^T",
                 "“": '"', "”": '"', "‘": "'", "’": "'", "\u00a0": " "}
+_ROOT_OF_ATOM = re.compile(r"√(\d+|[A-Za-z]\w*)")      # √2 -> sqrt(2); √(…) -> sqrt(…)
 _JOINT_INDEXED = {"θ", "τ", "ḋ", "ẋ", "ẏ", "ż"}   # their subscript is a joint number: theta1, tau1, dd3
 
 
@@ -276,11 +277,12 @@ def ascii_notation(text_: str) -> str:
     letters (NFKD) or ``?``.
 
     >>> ascii_notation("³n₃ = ³₄R·⁴n₄ + ³P₄ × ³f₃, τ₁ = θ̇₁·√2, θ2 = 90°")
-    '^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3, tau1 = dtheta1*sqrt2, theta2 = 90 deg'
+    '^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3, tau1 = dtheta1*sqrt(2), theta2 = 90 deg'
     >>> ascii_notation("⁰ω₁ = ⁰ω₀ + θ̇₁·⁰ẑ₀, ḋ₃, J⁻¹, Rᵀ")
     '^0omega_1 = ^0omega_0 + dtheta1*^0zhat_0, dd3, J^-1, R^T'
     """
     import unicodedata
+    text_ = _ROOT_OF_ATOM.sub(r"sqrt(\1)", text_)
     out, i, joint_indexed = [], 0, False
     while i < len(text_):
         ch = text_[i]
