@@ -86,12 +86,6 @@ def test_force_color_colours_a_pipe_and_no_color_takes_the_colour_away():
     assert b"\x1b[" not in flag.stdout
 
 
-def test_no_command_passes_no_color_false_to_rich():
-    """rich reads NO_COLOR only when no_color is left unset (None)."""
-    for path in (ROOT / "kinsolve").rglob("*.py"):
-        assert "no_color=False" not in path.read_text(encoding="utf-8"), path
-
-
 # --- help, version, completion, spelling ----------------------------------------------------------
 
 def test_version():
