@@ -96,6 +96,14 @@ def test_names_valid_for_statics_do_not_include_joint_rates(tmp_path):
     assert "theta1" in known and "dtheta" not in known
 
 
+def test_a_joint_rate_cannot_be_declared_as_a_symbol_of_statics(tmp_path):
+    text = P01.replace("force: [0, 6, 0]", "force: [dtheta1, 6, 0]").replace("task: statics",
+                                                                            "task: statics\nsymbols: [dtheta1]")
+    (tmp_path / "p.yaml").write_text(text, encoding="utf-8")
+    result = CliRunner().invoke(app, ["statics", str(tmp_path / "p.yaml")])
+    assert result.exit_code == 2 and "symbols[1]: 'dtheta1' is the robot's joint rate" in result.output
+
+
 def test_did_you_mean_uses_close_names_only():
     assert did_you_mean("wrnech", ["wrench", "tool", "task"]) == "; did you mean 'wrench'?"
     assert did_you_mean("xyz", ["wrench", "tool"]) == ""

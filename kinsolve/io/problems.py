@@ -171,6 +171,8 @@ def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=N
                 raise child.error(f"expected a symbol name (a word such as f2x), got {yamlsource.describe(name)}")
             if name in names:
                 raise child.error(f"symbol {name!r} is already defined by the robot")
+            if name in {r.name for r in robot.joint_rates}:
+                raise child.error(f"{name!r} is the robot's joint rate; this task's expressions have no joint rates")
             names[name] = sympy.Symbol(name)
     return names
 
