@@ -56,6 +56,13 @@ def test_a_problem_alone_in_a_folder_finds_its_robot_in_the_bundled_library(alon
     assert data["robot_from"]["kind"] == "bundled" and data["robot_from"]["text"] == "from the bundled library"
 
 
+def test_solve_says_where_each_part_found_its_robot(alone):
+    result = run("solve", alone, "--no-color", "--no-steps")
+    assert result.exit_code == 0 and result.output.startswith("robot tum_4r from the bundled library")
+    data = json.loads(run("solve", alone, "--json").output)
+    assert [part["robot_from"]["kind"] for part in data] == ["bundled"]
+
+
 def test_a_robots_yaml_next_to_the_problem_comes_first(alone):
     (alone.parent / "robots.yaml").write_text(OWN_TUM, encoding="utf-8")
     result = run("statics", alone, "--no-color", "--no-steps")

@@ -63,7 +63,7 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
               timeout: float = DEFAULT_SECONDS, robots: Optional[Path] = None,
               settings: Optional[List[str]] = None, **overrides) -> None:
     """Derive one problem within ``timeout`` seconds, then render it."""
-    from ..present.origin import origin_json, robot_line
+    from ..present.origin import origin_json
     try:
         solution, survey = within(timeout, str(path), _derive, path, task, samples, robots, settings, overrides)
     except KinsolveError as exc:
@@ -83,8 +83,7 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
         from rich.text import Text
         from ..present.terminal import render_terminal, survey_table
         console = _console(no_color)
-        console.print(Text(terminal_text(robot_line(problem.robot.name, problem.robot_origin, problem.path)),
-                           style="dim"), soft_wrap=True)
+        _print_origin(console, problem)
         render_terminal(derivation, console, checks, steps=steps)
         if survey:
             console.print(survey_table(*survey))
@@ -92,6 +91,14 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
             console.print(Text(f"note: {skipped}", style="yellow"))
     if derivation.failures or any(not c.passed for c in checks):
         raise typer.Exit(1)
+
+
+def _print_origin(console, problem) -> None:
+    """The line that says where the problem's robot came from (``robot tum_4r from the bundled library``)."""
+    from rich.text import Text
+    from ..present.origin import robot_line
+    console.print(Text(terminal_text(robot_line(problem.robot.name, problem.robot_origin, problem.path)),
+                       style="dim"), soft_wrap=True)
 
 
 @app.command(cls=Command, epilog=examples("kinsolve statics problems/p01.yaml",
@@ -186,7 +193,7 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
           robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
           timeout: float = TimeoutOption) -> None:
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
-    from ..present.origin import origin_json, robot_line
+    from ..present.origin import origin_json
     solutions = _solved(files, no_color, timeout, robots)
     if as_json:
         from ..present.json import derivation_json
@@ -201,8 +208,7 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
             if s.problem.part:
                 title = terminal_text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}")
                 console.rule(Text(title), align="left")
-            console.print(Text(terminal_text(robot_line(s.problem.robot.name, s.problem.robot_origin,
-                                                        s.problem.path)), style="dim"), soft_wrap=True)
+            _print_origin(console, s.problem)
             render_terminal(s.derivation, console, s.checks, steps=steps)
     _exit_on_findings(solutions)
 
