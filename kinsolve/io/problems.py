@@ -14,10 +14,10 @@ import sympy
 from sympy import ImmutableMatrix
 
 from . import yamlsource
-from ..errors import InputError
-from .expressions import RESERVED_NAMES
+from ..errors import ExpressionError, InputError
+from .expressions import RESERVED_NAMES, parse_angle, parse_expression
 from .fields import NAME_RE, expression, matrix, numeric_values
-from ..model.problem import Expected, Problem, Tolerance, Tool, Wrench
+from ..model.problem import Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
@@ -34,32 +34,72 @@ ROW_NAMES = {**{r: r for r in TASK_ROWS}, **{f"ω{r[1]}": r for r in TASK_ROWS[3
              **{f"omega_{r[1]}": r for r in TASK_ROWS[3:]}}
 
 
-def load_problems(path: str | Path, task: str | None = None) -> tuple[Problem, ...]:
+def load_problems(path: str | Path, task: str | None = None,
+                  robots: str | Path | None = None) -> tuple[Problem, ...]:
     """A problem file -> its problems: one, or one per part of a ``tasks:`` list (a whole sheet).
 
     Fields at the top of a multi-part file are shared by every part; a part's own
     fields override them.  With ``task``, a single-task file of another task that task accepts
     is read as a problem of ``task`` (its answer key, which belongs to its own task, is dropped).
+    ``robots``: the file of ``--robots`` (:func:`kinsolve.io.robots.libraries`, the lookup order).
     """
     source = yamlsource.load(path)
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
+        _misplaced(root, PROBLEM_FIELDS + ("tasks",))
         shared = root.mapping(required=("tasks",), optional=PROBLEM_FIELDS,
                               what="a sheet mapping {title, robot, tasks: [...]}")
         parts = shared.pop("tasks").items(what="a list of tasks")
         if not parts:
             raise root.child("tasks").error("expected at least one task")
-        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i)
+        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i, robots=robots)
                      for i, part in enumerate(parts, start=1))
-    fields = root.mapping(required=("robot", "task"), optional=PROBLEM_FIELDS,
-                          what="a problem mapping {title, robot, task, ...}")
-    return (_problem(root, fields, Path(path), as_task=task),)
+    fields = task_fields(root, required=("robot", "task"), what="a problem mapping {title, robot, task, ...}")
+    return (_problem(root, fields, Path(path), as_task=task, robots=robots),)
 
 
-def load_problem(path: str | Path, task: str | None = None) -> Problem:
+# the fields of a field that is a mapping: a child written at the level of its parent is named as such
+NESTED_FIELDS = {"wrench": ("frame", "force", "moment"), "tool": ("frame", "position", "rotation"),
+                 "base_velocity": ("omega", "v"), "tolerance": ("relative", "absolute")}
+
+
+def task_fields(node: Node, required: tuple, what: str, extra: tuple = ()) -> dict:
+    """The fields of a problem mapping, checked against those of its task (the common fields and the
+    task's spec fields): a misspelt task or field gets a 'did you mean', a field of another task or a
+    child of ``wrench:`` written at the top is named as such."""
+    task = node.value.get("task") if isinstance(node.value, dict) else None
+    if isinstance(node.value, dict) and "task" in node.value and task not in TASKS:
+        raise node.child("task").error(yamlsource.unknown("task", task, TASKS))
+    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else TASK_FIELDS) + extra
+    _misplaced(node, allowed)
+    if task in TASKS and isinstance(node.value, dict):
+        for key in node.value:
+            if key in TASK_FIELDS and key not in allowed:
+                others = [t for t in TASKS if key in TASKS[t].fields]
+                raise node.child(key).error(f"field {key!r} is not read by task {task!r} (it belongs to "
+                                            f"{', '.join(others)}); fields of {task}: "
+                                            f"{', '.join(dict.fromkeys(allowed))}")
+    return node.mapping(required=required, optional=allowed, what=what)
+
+
+def _misplaced(node: Node, allowed: tuple) -> None:
+    """Refuse a child of a mapping field (``force`` of ``wrench:``) written beside it: not indented."""
+    if not isinstance(node.value, dict):
+        return
+    for key in node.value:
+        if key in allowed:
+            continue
+        for parent, children in NESTED_FIELDS.items():
+            if key in children and parent in allowed:
+                how = "indent it under " if parent in node.value else "write it indented under "
+                raise node.child(key).error(f"{key!r} looks like a field of '{parent}:' ({parent}: "
+                                            f"{{{', '.join(children)}}}) — {how}{parent}")
+
+
+def load_problem(path: str | Path, task: str | None = None, robots: str | Path | None = None) -> Problem:
     """A single-task problem file -> Problem (a multi-part sheet is an error here); ``task``: as
     for :func:`load_problems`."""
-    problems = load_problems(path, task)
+    problems = load_problems(path, task, robots)
     if len(problems) != 1:
         raise InputError(f"this file holds {len(problems)} tasks; run 'kinsolve solve' on it",
                          file=str(path), field="tasks")
@@ -67,24 +107,24 @@ def load_problem(path: str | Path, task: str | None = None) -> Problem:
 
 
 def _part_fields(part: Node) -> dict:
-    return part.mapping(required=("task",), optional=PROBLEM_FIELDS + ("part",),
-                        what="a task mapping {task, ...}")
+    return task_fields(part, required=("task",), what="a task mapping {task, ...}", extra=("part",))
 
 
 def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None, number: int = 0,
-             as_task: str | None = None) -> Problem:
+             as_task: str | None = None, robots: str | Path | None = None) -> Problem:
     where = part_node or root
     if "robot" not in fields:
         raise where.error("missing field 'robot'")
-    robot = _problem_robot(fields["robot"], path)
+    robot, origin = _problem_robot(fields["robot"], path, robots)
     task = fields["task"].value
     if task not in TASKS:
-        raise fields["task"].error(f"unknown task {yamlsource.describe(task)}; expected one of {', '.join(TASKS)}")
-    names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"])
+        raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
+    names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
+                   rates=task not in NO_RATES)
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
-                  path=str(path), robot=robot,
+                  path=str(path), robot=robot, robot_origin=origin,
                   source=fields["source"].string() if "source" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
                                 | set(robot.joint_variables) | set(robot.joint_rates)
@@ -103,18 +143,24 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     return Problem(task=task, spec=spec, **common)
 
 
-def _problem_robot(node: Node, path: Path) -> Robot:
+def _problem_robot(node: Node, path: Path, robots: str | Path | None) -> tuple[Robot, RobotOrigin]:
     if isinstance(node.value, str):
         if not NAME_RE.fullmatch(node.value):
             raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
-        return find_robot(node.value, path, node)
+        return find_robot(node.value, path, node, robots)
     if isinstance(node.value, dict):
-        return robot_from_node("inline", node)
+        return robot_from_node("inline", node), RobotOrigin("inline", str(path))
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
-def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None) -> dict[str, sympy.Symbol]:
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *robot.joint_rates,
+NO_RATES = ("statics", "fk")        # tasks whose expressions never hold joint rates
+
+
+def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None,
+           rates: bool = True) -> dict[str, sympy.Symbol]:
+    """The names a problem's expressions may use: the robot's symbols and joint variables, its joint
+    rates (``rates``), the task's own symbols and those declared under ``symbols:``."""
+    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *(robot.joint_rates if rates else ()),
                                  *(c.symbol for c in robot.constants))}
     for name in task_symbols:
         if name in names:
@@ -128,6 +174,8 @@ def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=N
                 raise child.error(f"expected a symbol name (a word such as f2x), got {yamlsource.describe(name)}")
             if name in names:
                 raise child.error(f"symbol {name!r} is already defined by the robot")
+            if name in {r.name for r in robot.joint_rates}:
+                raise child.error(f"{name!r} is the robot's joint rate; this task's expressions have no joint rates")
             names[name] = sympy.Symbol(name)
     return names
 
@@ -146,8 +194,8 @@ def _configuration(node: Node, robot: Robot) -> dict:
 
 def _wrench(node: Node, robot: Robot, names) -> Wrench:
     fields = node.mapping(required=("frame", "force", "moment"), what="a wrench {frame, force, moment}")
-    return Wrench(fields["frame"].integer(0, robot.n),
-                  matrix(fields["force"], names, (3, 1)), matrix(fields["moment"], names, (3, 1)))
+    return Wrench(fields["frame"].integer(0, robot.n), matrix(fields["force"], names, (3, 1), declare=True),
+                  matrix(fields["moment"], names, (3, 1), declare=True))
 
 
 def _tool(node: Node, robot: Robot, names) -> Tool:
@@ -159,7 +207,8 @@ def _tool(node: Node, robot: Robot, names) -> Tool:
         residue = (rotation * rotation.T - sympy.eye(3))
         if not residue.free_symbols and max(abs(float(x)) for x in residue) > 1e-9:
             raise fields["rotation"].error("the rotation is not orthonormal (R·Rᵀ ≠ I)")
-    return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1)), rotation)
+    return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1), declare=True),
+                rotation)
 
 
 def _tolerance(node: Node) -> Tolerance:
@@ -180,7 +229,7 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
                                    what="a mapping result name -> expected value").items():
         if not isinstance(key, str) or not NAME_RE.fullmatch(key):
             raise child.error(f"expected a result name, got {key!r}")
-        value = ImmutableMatrix(with_atoms(matrix(child, names, joint_angles=joint_angles),
+        value = ImmutableMatrix(with_atoms(matrix(child, names, joint_angles=joint_angles, declare=True),
                                            [s for s in names.values() if isinstance(s, ConstantAngle)]))
         items.append(Expected(key, value, yamlsource.field_name(child.path),
                               child.source.line(child.path)))
@@ -207,7 +256,7 @@ def _joint_velocities(node: Node, robot: Robot, names, joint_angles) -> tuple:
 def _base_velocity(node: Node, robot: Robot, names, joint_angles) -> tuple:
     fields = node.mapping(optional=("omega", "v"), what="a base velocity {omega, v} in frame 0")
     zero = ImmutableMatrix.zeros(3, 1)
-    return tuple(matrix(fields[k], names, (3, 1)) if k in fields else zero for k in ("omega", "v"))
+    return tuple(matrix(fields[k], names, (3, 1), declare=True) if k in fields else zero for k in ("omega", "v"))
 
 
 def _method(node: Node, *context) -> Method | None:
@@ -256,7 +305,7 @@ FIELD_READERS = {
     "base_velocity": _base_velocity,
     "method": _method,
     "rows": _rows,
-    "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names),
+    "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names, declare=True),
     "threshold": _positive,
     "damping": _positive,
 }
@@ -286,3 +335,44 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     if not changes:
         return problem
     return dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, **changes))
+
+
+def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> Problem:
+    """The problem with ``--set NAME=VALUE`` settings applied: a joint variable sets the configuration,
+    a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate.  Values go
+    through the whitelist parser (angles with a unit, as in a file); an unknown name is refused with
+    the names this problem can set.  A changed problem is another question: its answer key is dropped.
+    """
+    if not settings:
+        return problem
+    robot = problem.robot
+    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
+    settable = {q.name: q for q in (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))}
+    configuration, parameters = dict(problem.configuration), dict(problem.parameters)
+    velocities = dict(problem.spec.joint_velocities) if rates else {}
+    for setting in settings:
+        where = dict(file=problem.path, field=f"--set {setting}")
+        name, equals, text = (part.strip() for part in setting.partition("="))
+        if not equals or not name or not text:
+            raise InputError("expected NAME=VALUE, e.g. --set 'theta2=30 deg'", **where)
+        if name not in settable:
+            raise InputError(yamlsource.unknown("name", name, settable) + " (a joint variable, a robot parameter"
+                             + (" or a joint rate)" if rates else "; this task has no joint rates)"), **where)
+        symbol = settable[name]
+        try:
+            value = (parse_angle if robot.is_angle(symbol) else parse_expression)(text, {})
+        except ExpressionError as exc:
+            raise InputError(exc.what, **where) from None
+        target = configuration if symbol in robot.joint_variables else \
+            velocities if symbol in robot.joint_rates else parameters
+        target[symbol] = value
+    for given, symbols, what in ((configuration, robot.joint_variables, "configuration"),
+                                 (velocities, robot.joint_rates if rates else (), "joint rates")):
+        missing = [q.name for q in symbols if given and q not in given]
+        if missing:
+            raise InputError(f"the problem has no {what}: set all of them ({', '.join(missing)} missing)",
+                             file=problem.path, field="--set")
+    spec = dataclasses.replace(problem.spec, joint_velocities=tuple(velocities.items())) if rates else problem.spec
+    return dataclasses.replace(problem, spec=spec, expected=(), parameters=tuple(parameters.items()),
+                               configuration=tuple((q, configuration[q]) for q in robot.joint_variables
+                                                   if q in configuration))
