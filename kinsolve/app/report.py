@@ -21,20 +21,28 @@ from typing import Iterable, Sequence
 
 from ..errors import InputError
 from ..io.files import write_atomic
-from ..present.markdown import Figure, Part, read_meta, render_index, render_report
+from ..present.markdown import Audience, Figure, Part, read_meta, render_index, render_report
 from .pipeline import Solution, solve_file
 
 INDEX = "index.md"
 
 
+FORMATS = ("md", "html")
+
+
 @dataclass(frozen=True)
 class Report:
-    """A rendered report: its name (the file stem), the Markdown and the picture files."""
+    """A rendered report: its name (the file stem), its page (Markdown or HTML) and the picture files."""
 
     name: str
-    markdown: str
-    pictures: tuple[tuple[str, bytes], ...]     # (path relative to the folder, PNG bytes)
+    markdown: str                               # the page: Markdown, or HTML when ``fmt`` is html
+    pictures: tuple[tuple[str, bytes], ...]     # (path relative to the folder, PNG bytes); none in HTML
     solutions: tuple[Solution, ...]
+    fmt: str = "md"
+
+    @property
+    def file(self) -> str:
+        return f"{self.name}.{self.fmt}"
 
 
 def report_name(path: str | Path) -> str:
@@ -49,13 +57,17 @@ def relative_link(target: str | Path, folder: str | Path) -> str:
         return Path(target).resolve().as_uri()
 
 
-def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True) -> Report:
-    """Solve a problem file and render its report for ``folder`` (links are relative to it).
+def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
+                 audience: Audience | str = Audience.SOLUTION, fmt: str = "md",
+                 solutions: Sequence[Solution] | None = None) -> Report:
+    """Solve a problem file (unless ``solutions`` are given) and render its report for ``folder``
+    (links are relative to it), for ``audience``, as Markdown with PNG files or as one HTML page
+    with the pictures inside it as SVG.
 
     Without ``pictures`` nothing is drawn and the report says where each picture would be.
     """
-    from ..present.figures import pictures as pictures_of, png_bytes
-    solutions = solve_file(path)
+    from ..present.figures import pictures as pictures_of, png_bytes, svg_bytes
+    solutions = tuple(solutions) if solutions is not None else solve_file(path)
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}
     parts = []
@@ -64,14 +76,20 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True)
         for picture in pictures_of(solution.derivation):
             link = None
             if pictures:
-                data = png_bytes(picture)
+                data = (svg_bytes if fmt == "html" else png_bytes)(picture)
                 link = next((p for p, d in files.items() if d == data), None) or \
-                    f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.png"
+                    f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.{'svg' if fmt == 'html' else 'png'}"
                 files[link] = data
             figures.append(Figure(link, picture.alt, picture.caption))
         parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures)))
-    markdown = render_report(parts, name=name, problem_link=relative_link(path, folder))
-    return Report(name, markdown, tuple(files.items()), solutions)
+    markdown = render_report(parts, name=name, problem_link=relative_link(path, folder), audience=audience)
+    if fmt == "html":
+        from ..present.html import inline_svg, render_page
+        svgs = {link: inline_svg(data.decode()) for link, data in files.items()}
+        meta_line, title = markdown.split("\n", 1)[0], read_meta(markdown.split("\n", 1)[0]) or {}
+        page = render_page(markdown, svgs, title=str(title.get("title", name)), meta_line=meta_line)
+        return Report(name, page, (), tuple(solutions), "html")
+    return Report(name, markdown, tuple(files.items()), tuple(solutions))
 
 
 def check_names(paths: Iterable[str | Path]) -> None:
@@ -79,7 +97,7 @@ def check_names(paths: Iterable[str | Path]) -> None:
     seen: dict[str, str] = {}
     for path in paths:
         name = report_name(path)
-        if f"{name}.md" == INDEX:
+        if name == "index":
             raise InputError(f"a problem file named {name!r} would overwrite the folder's {INDEX}; rename it",
                              file=str(path))
         if name in seen and Path(seen[name]).resolve() != Path(path).resolve():
@@ -99,9 +117,11 @@ def write_reports(reports: Sequence[Report], folder: str | Path) -> tuple[Path, 
         for report in reports:
             for link, data in report.pictures:
                 written.append(write_atomic(folder / link, data))
-            written.append(write_atomic(folder / f"{report.name}.md", report.markdown.encode()))
-            remove_stale_pictures(folder, report)
-        written.append(write_atomic(folder / INDEX, index_markdown(folder).encode()))
+            written.append(write_atomic(folder / report.file, report.markdown.encode()))
+            if report.fmt == "md":
+                remove_stale_pictures(folder, report)
+        for fmt in dict.fromkeys(r.fmt for r in reports):
+            written.append(write_atomic(folder / f"index.{fmt}", index_page(folder, fmt).encode()))
     except OSError as exc:
         raise InputError(f"cannot write the report: {exc.strerror or exc}",
                          file=str(exc.filename or folder)) from None
@@ -121,14 +141,58 @@ def remove_stale_pictures(folder: Path, report: Report) -> None:
         pictures.rmdir()        # only succeeds when nothing is left
 
 
-def index_markdown(folder: Path) -> str:
-    """The index of every kinsolve report in the folder (found by its first line)."""
+def index_markdown(folder: Path, fmt: str = "md") -> str:
+    """The index (Markdown) of every kinsolve report of format ``fmt`` in the folder, found by
+    its metadata line (the first line of a Markdown report, the second of an HTML page)."""
     entries = []
-    for path in sorted(folder.glob("*.md")):
-        if path.name == INDEX:
+    for path in sorted(folder.glob(f"*.{fmt}")):
+        if path.stem == "index":
             continue
         with path.open(encoding="utf-8", errors="replace") as f:
-            meta = read_meta(f.readline())
+            head = [f.readline() for _ in range(2 if fmt == "html" else 1)]
+        meta = read_meta(head[-1])
         if meta is not None:
             entries.append((path.name, meta))
     return render_index(entries)
+
+
+def index_page(folder: Path, fmt: str) -> str:
+    """``index.md`` or ``index.html`` of the folder."""
+    markdown = index_markdown(folder, fmt)
+    if fmt != "html":
+        return markdown
+    from ..present.html import render_page
+    return render_page(markdown, {}, title="Reports")
+
+
+def print_pdf(report: Report, folder: Path, browser: str) -> Path:
+    """Print an HTML report to ``folder/<stem>.pdf`` with a headless Chromium; the path written."""
+    import subprocess
+    import tempfile
+    folder.mkdir(parents=True, exist_ok=True)
+    target = folder / f"{report.name}.pdf"
+    with tempfile.TemporaryDirectory() as tmp:
+        page, pdf = Path(tmp) / f"{report.name}.html", Path(tmp) / "out.pdf"
+        page.write_text(report.markdown, encoding="utf-8")
+        command = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-pdf-header-footer",
+                   f"--user-data-dir={tmp}/profile", f"--print-to-pdf={pdf}", page.as_uri()]
+        done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+        if done.returncode != 0 or not pdf.is_file():
+            raise InputError(f"{Path(browser).name} could not print the report: "
+                             f"{(done.stderr or '').strip().splitlines()[-1:] or 'no output'}", file=str(target))
+        return write_atomic(target, pdf.read_bytes())
+
+
+BROWSERS = ("chromium", "chromium-browser", "google-chrome")
+
+
+def find_browser() -> str:
+    """The headless browser that prints PDFs: the first of ``BROWSERS`` on PATH."""
+    import shutil
+    for name in BROWSERS:
+        found = shutil.which(name)
+        if found:
+            return found
+    raise InputError("--format pdf prints the HTML report with headless Chromium, and none was found on PATH "
+                     f"(looked for {', '.join(BROWSERS)}); install it (Debian: apt-get install chromium) "
+                     "or use --format html", field="--format")

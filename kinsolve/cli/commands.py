@@ -181,31 +181,57 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
 
 class ReportFormat(str, Enum):
     md = "md"
+    html = "html"
+    pdf = "pdf"
+
+
+class ReportAudience(str, Enum):
+    student = "student"
+    solution = "solution"
+    key = "key"
 
 
 @app.command()
 def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = typer.Option(None, "--output", "-o", help="Folder for the reports (created)."),
-           fmt: ReportFormat = typer.Option(ReportFormat.md, "--format", help="Report format."),
-           stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown instead; no pictures."),
+           fmt: ReportFormat = typer.Option(ReportFormat.md, "--format",
+                                            help="md (with PNG pictures), html (one page each, MathML, SVG) "
+                                                 "or pdf (the HTML printed by headless Chromium)."),
+           audience: ReportAudience = typer.Option(ReportAudience.solution, "--audience",
+                                                   help="student: the problem, givens and pictures, no answers; "
+                                                        "solution: every step and the results; "
+                                                        "key: that and the answer-key check."),
+           stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown or HTML instead; no pictures."),
            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
-    """One Markdown report per problem file, with pictures of the arm, and an index.md."""
+    """One report per problem file (Markdown, HTML or PDF), with pictures of the arm, and an index."""
     from ..present.terminal import progress
-    from ..app.report import INDEX, build_report, write_reports
+    from ..app.report import build_report, find_browser, print_pdf, write_reports
     try:
         if stdout == (output is not None):
             raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
+        if stdout and fmt is ReportFormat.pdf:
+            raise InputError("a PDF is written to a folder: use -o DIR", field="--stdout")
+        browser = find_browser() if fmt is ReportFormat.pdf else None
         folder = Path.cwd() if stdout else output
-        reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout))
+        page = "md" if fmt is ReportFormat.md else "html"
+        reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout,
+                                                                    audience=audience.value, fmt=page))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]
-        if not stdout:
+        if browser is not None:
+            from ..app.report import check_names
+            check_names(r.solutions[0].problem.path for r in reports if r.solutions)
+            for r in reports:
+                print_pdf(r, output, browser)
+        elif not stdout:
             write_reports(reports, output)
     except KinsolveError as exc:
         _fail(exc)
     if stdout:
         typer.echo("\n".join(r.markdown for r in reports), nl=False)
+    elif browser is not None:
+        _console(no_color).print(f"wrote {len(reports)} PDF report(s) to {output}", markup=False)
     else:
-        _console(no_color).print(f"wrote {len(reports)} report(s) and {INDEX} to {output}", markup=False)
+        _console(no_color).print(f"wrote {len(reports)} report(s) and index.{page} to {output}", markup=False)
     _exit_on_findings([s for r in reports for s in r.solutions])
 
 

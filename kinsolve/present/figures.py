@@ -178,11 +178,22 @@ def plotted_origins(figure) -> np.ndarray:
 
 def png_bytes(picture: Picture) -> bytes:
     """Draw a picture and encode it as PNG, reproducibly: default style, fixed size, no dates."""
+    return _encode(picture, "png", {"Software": None})
+
+
+def svg_bytes(picture: Picture) -> bytes:
+    """Draw a picture and encode it as SVG, reproducibly: text as paths (no fonts needed to show it),
+    fixed ids (``svg.hashsalt``), no date or creator."""
+    return _encode(picture, "svg", {"Date": None, "Creator": None})
+
+
+def _encode(picture: Picture, fmt: str, metadata: dict) -> bytes:
     import matplotlib.style
-    with matplotlib.style.context("default"):
+    with matplotlib.style.context("default"), matplotlib.rc_context({"svg.hashsalt": picture.name + picture.caption,
+                                                                     "svg.fonttype": "path"}):
         figure = picture.draw()
         buffer = io.BytesIO()
-        figure.savefig(buffer, format="png", dpi=DPI, metadata={"Software": None})
+        figure.savefig(buffer, format=fmt, dpi=DPI, metadata=metadata)
     return buffer.getvalue()
 
 

@@ -121,17 +121,38 @@ def _product(step: Step, ctx) -> Formula:
 
 
 def _translation(step: Step, ctx) -> Formula:
-    T = label(ctx.input(step, 0))
-    return Formula(rf"\text{{translation of }} {T.latex}", f"the translation of {T.text}")
+    """${}^0p = {}^0P_e$: the end point is the origin of the end frame (the last column of ${}^0_eT$)."""
+    T = ctx.input(step, 0)
+    P = in_frame("P", *T.of)
+    return _equation(step, P)
+
+
+def _axis_offset(robot) -> int | None:
+    """How far each joint's axis frame lies from its own number (0: modified DH, -1: standard), if alike."""
+    offsets = {link.axis_frame - link.index for link in robot.joints}
+    return offsets.pop() if len(offsets) == 1 else None
+
+
+def _axis_index(offset: int | None, j: str) -> str:
+    return "a_" + j if offset is None else j if offset == 0 else f"{j}{offset:+d}"
 
 
 def _axes(step: Step, ctx) -> Formula:
+    joints = ctx.robot.joints
+    z = [rf"{{}}^{{0}}\hat z_{{{link.axis_frame}}}" for link in (joints[0], joints[-1])]
     if all(link.rate_scale == 1 for link in ctx.robot.joints):
-        return Formula(r"({}^{0}\hat z_{a_1}\;\cdots\;{}^{0}\hat z_{a_n})",
+        return Formula(rf"({z[0]}\;\cdots\;{z[1]})",
                        "the axes ⁰ẑ of the revolute joints before the end point, 0 for the others")
-    return Formula(r"(k_1\,{}^{0}\hat z_{a_1}\;\cdots\;k_n\,{}^{0}\hat z_{a_n})",
+    return Formula(rf"(k_1\,{z[0]}\;\cdots\;k_n\,{z[1]})",
                    "the axes k·⁰ẑ of the revolute joints before the end point (k: the rate scale "
                    "of a field k·q + c), 0 for the others")
+
+
+def _joint_loads(step: Step, ctx) -> Formula:
+    r"""$\tau_j$ from the propagated moments, each about the z axis of joint j's own frame."""
+    a = _axis_index(_axis_offset(ctx.robot), "j")
+    return Formula(rf"\tau_j = {{}}^{{{a}}}n_{{{a}}}\cdot{{}}^{{{a}}}\hat z_{{{a}}}",
+                   f"τ_j = n·ẑ in frame {a} (f·ẑ prismatic)")
 
 
 def _block(step: Step, ctx) -> Formula:
@@ -202,7 +223,7 @@ FORMULAS: dict[Recursion, Callable] = {
     R_.END_TWIST: _end_twist, R_.WRENCH_FORCE: _wrench_part, R_.WRENCH_MOMENT: _wrench_part,
     R_.JACOBIAN_OF_TWIST: _fixed(r"J_{rj} = \partial\,\dot y_r / \partial \dot q_j",
                                  "J[r, j] = coefficient of q̇_j in row r"),
-    R_.JOINT_LOADS: _fixed(r"\tau_j = {}^{a}n_{a}\cdot\hat z_{a}", "τ_j = n·ẑ (f·ẑ prismatic)"),
+    R_.JOINT_LOADS: _joint_loads,
     R_.JACOBIAN_OF_TORQUES: _fixed(r"\tau = J^T \mathcal{F} \;\Rightarrow\; J^T_{jr} = \partial\tau_j/\partial\mathcal{F}_r",
                                    "τ = Jᵀ·F  ⇒  Jᵀ[j, r] = ∂τ_j/∂F_r"),
     R_.POSITION_DERIVATIVE: _fixed(r"\partial\,{}^{0}p / \partial q", "∂⁰p/∂q"),

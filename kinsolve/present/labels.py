@@ -81,7 +81,7 @@ def label(step: Step) -> Formula:
     if q is Quantity.DET:
         return DET_LABELS.get(step.recursion, DET_LABELS[Recursion.DET])
     if q is Quantity.LOST_DIRECTION:
-        return Formula(rf"\text{{singularity {step.of}}}", f"singular {step.of}")
+        return Formula(rf"{{}}^{{{m}}}\hat u_{{{step.of}}}", f"lost direction {step.of}")
     return FIXED[q]
 
 
@@ -145,7 +145,8 @@ NOTES = {
     NoteCode.ROW_SELECTION: _selection,
     NoteCode.METHODS_AGREE: lambda n: f"the {', '.join(map(str, n['methods']))} methods give the same Jacobian",
     NoteCode.METHODS_DISAGREE: _disagree,
-    NoteCode.PARAMETER_SINGULAR: lambda n: f"J is singular for every configuration when {text(n['factor'])} = 0",
+    NoteCode.PARAMETER_SINGULAR: lambda n, robot=None: (f"J is singular for every configuration when "
+                                                        f"{text(n['factor'], robot)} = 0"),
     NoteCode.NO_SINGULARITY: lambda n: "no configuration makes the selected rows lose rank",
     NoteCode.SYMBOLS_IN_J: lambda n: "the configuration leaves symbols in J: give numeric parameters for the numbers",
     NoteCode.NEAR_SINGULAR: lambda n: f"near a singularity: σ_min = {n['sigma_min']:.3g} ≤ {n['threshold']:g}·σ_max",
@@ -164,7 +165,12 @@ def note_text(note: Note, robot=None) -> str:
     >>> note_text(Note.of(NoteCode.BEYOND_WRENCH, joint=3, frame=2))
     'joint 3 lies beyond frame 2'
     """
-    return NOTES[note.code](note)
+    words = NOTES[note.code]
+    return words(note, robot) if note.code in ROBOT_NOTES else words(note)
+
+
+# notes that print an expression of joint angles: abbreviated ($s_3$) for the robot, as everywhere else
+ROBOT_NOTES = (NoteCode.PARAMETER_SINGULAR,)
 
 
 KINDS = {"boundary": "workspace boundary", "interior": "inside the workspace", "unknown": "no point found to classify"}
@@ -177,5 +183,5 @@ def step_note(step: Step, derivation) -> str:
         item = derivation.result.singularities[step.of - 1]
         kind = KINDS[str(item.kind)] + (f" (arm {item.shape})" if item.shape else "")
         check = "rank drops there (σ_min < 1e-9)" if item.verified else "not confirmed numerically"
-        return f"{kind}; {check}; below: the lost direction in frame {step.frame}"
+        return f"singularity {step.of}, {kind}; {check}; below: the condition, then the lost direction in frame {step.frame}"
     return note_text(step.note, derivation.robot) if step.note is not None else ""

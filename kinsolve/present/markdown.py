@@ -21,18 +21,29 @@ import itertools
 import json
 import re
 from dataclasses import dataclass
+from enum import Enum
 from typing import Sequence
 
 import sympy
 
 from ..checking.answer_key import Check
-from ..derivation import Derivation, Factored, Step
+from ..derivation import Derivation, Factored, Recursion, Step
 from ..model.problem import Problem
 from .formulas import formula as formula_of
-from .labels import dh_columns, group_title, label, link_transform, note_text, step_note
+from .givens import given_lines, given_steps, notation_lines, statement
+from .labels import dh_columns, group_title, label, link_transform, note_text, pair, step_note
 from .notation import latex, number
 
 MARKER = "kinsolve report"
+
+
+class Audience(str, Enum):
+    """Who a report is for: *student* (the problem, the givens, the pictures; no answers),
+    *solution* (every step and the results) or *key* (that and the answer-key check)."""
+
+    STUDENT = "student"
+    SOLUTION = "solution"
+    KEY = "key"
 
 
 @dataclass(frozen=True)
@@ -184,27 +195,50 @@ def _lead_in(derivation: Derivation) -> str:
     return "At the configuration:" if any(s in joints for s, _ in derivation.values) else "With the given values:"
 
 
-def steps_section(derivation: Derivation, level: int) -> list[str]:
-    """Every step, numbered, under one heading per group of steps (velocity propagation, ...)."""
+def steps_section(derivation: Derivation, level: int) -> tuple[list[str], dict[str, int]]:
+    """Every step but the givens, numbered, under one heading per group of steps (velocity
+    propagation, ...); and the number of each step by name."""
     lead_in = _lead_in(derivation)
     lines = [heading(level, "Solution step by step")]
-    n = 0
-    for method, steps in itertools.groupby(derivation.steps, key=lambda s: s.method):
+    given = {s.name for s in given_steps(derivation)}
+    numbers: dict[str, int] = {}
+    for method, steps in itertools.groupby((s for s in derivation.steps if s.name not in given),
+                                           key=lambda s: s.method):
         group = group_title(method)
         if group:
             lines += [heading(level + 1, group[0].upper() + group[1:])]
         for step in steps:
-            n += 1
-            lines += step_lines(step, derivation, f"**{n}.**", lead_in)
+            numbers[step.name] = len(numbers) + 1
+            lines += step_lines(step, derivation, f"**{numbers[step.name]}.**", lead_in)
+    return lines, numbers
+
+
+def _stacked(step: Step, derivation: Derivation, numbers: dict[str, int]) -> list[str] | None:
+    """A result that stacks steps already shown: its entries by label, and its numeric value."""
+    if step.recursion is not Recursion.STACK or not all(name in numbers for name in step.inputs):
+        return None
+    entries = [label(derivation.quantity(name) or step).latex for name in step.inputs]
+    lines = display(f"{label(step).latex} = " + _pmatrix([[e] for e in entries]))
+    numeric = numeric_latex(step)
+    if numeric is not None:
+        lines += [_lead_in(derivation), *display(f"{label(step).latex} = {numeric}")]
     return lines
 
 
-def result_section(derivation: Derivation, level: int) -> list[str]:
-    lead_in = _lead_in(derivation)
+def result_section(derivation: Derivation, level: int, numbers: dict[str, int] | None = None) -> list[str]:
+    """The results; one already shown as a step is named with its step's number, not repeated."""
+    lead_in, numbers = _lead_in(derivation), numbers or {}
     lines = [heading(level, "Result")]
+    shown = []
     for step in derivation.results:
-        if not (step.secondary or step.same_as):
-            lines += step_lines(step, derivation, None, lead_in)
+        if step.secondary or step.same_as:
+            continue
+        if step.name in numbers:
+            shown.append(f"{inline(label(step).latex)} (step {numbers[step.name]})")
+            continue
+        lines += _stacked(step, derivation, numbers) or step_lines(step, derivation, None, lead_in)
+    if shown:
+        lines[1:1] = ["", "Shown above: " + ", ".join(shown) + "."]
     for failure in derivation.failures:
         lines += ["", f"> **FAILED:** {escape(note_text(failure, derivation.robot))}"]
     for note in derivation.notes:
@@ -242,36 +276,24 @@ def dh_table(robot) -> list[str]:
     return lines
 
 
-def robot_section(robot, derivation: Derivation, level: int) -> list[str]:
-    """Name, convention, the DH table and the link transforms the derivation does not list itself."""
+def robot_lines(robot) -> list[str]:
+    """Name, convention and the DH table."""
     about = f"**{escape(robot.name)}** — {escape(robot.title)}; {escape(robot.convention.title)}"
-    lines = [heading(level, "Robot"), about + (f" (source: {escape(robot.source)})" if robot.source else "") + ".",
-             "", *dh_table(robot), "",
-             f"Each row gives {inline('{}^{i-1}_{i}T = ' + link_transform(robot.convention))}."]
+    return [about + (f" (source: {escape(robot.source)})" if robot.source else "") + ".",
+            "", *dh_table(robot), "",
+            f"Each row gives {inline('{}^{i-1}_{i}T = ' + link_transform(robot.convention))}."]
+
+
+def link_transform_lines(robot, derivation: Derivation, level: int) -> list[str]:
+    """The link transforms from the DH table that the derivation does not list as steps itself."""
     listed = {s.name for s in derivation.steps}
     links = [link for link in robot.links if f"T_{link.index - 1}_{link.index}" not in listed]
-    if links:
-        lines += [heading(level + 1, "Link transforms")]
-        for link in links:
-            lines += display(f"{{}}^{{{link.index - 1}}}_{{{link.index}}}T = {latex(link.T, robot)}")
+    if not links:
+        return []
+    lines = [heading(level, "Link transforms"), "", "From the DH table:"]
+    for link in links:
+        lines += display(f"{pair('T', link.index - 1, link.index).latex} = {latex(link.T, robot)}")
     return lines
-
-
-def values_lines(derivation: Derivation) -> list[str]:
-    """The configuration and the other values substituted, or a sentence saying there are none."""
-    robot = derivation.robot
-    joints = robot.joint_variables
-    config = [f"{latex(s)} = {angle_latex(v) if robot.is_angle(s) else latex(v)}"
-              for s, v in derivation.values if s in joints]
-    other = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values if s not in joints]
-    lines = []
-    if config:
-        lines.append("Configuration: " + ", ".join(inline(c) for c in config) + ".")
-    else:
-        lines.append("No configuration is given: the joint variables stay symbolic.")
-    if other:
-        lines.append("Values: " + ", ".join(inline(c) for c in other) + ".")
-    return ["", "  \n".join(lines)]
 
 
 def figure_lines(figures: Sequence[Figure], first: int) -> list[str]:
@@ -297,16 +319,18 @@ def _shared(values: Sequence[str], fallback: str) -> str:
     return values[0] if len(set(values)) == 1 else fallback
 
 
-def render_report(parts: Sequence[Part], *, name: str, problem_link: str) -> str:
-    """The Markdown of one problem file: every part (task) of it, in order.
+def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
+                  audience: Audience = Audience.SOLUTION) -> str:
+    """The Markdown of one problem file: every part (task) of it, in order, for ``audience``.
 
     ``name`` is the file's stem (the fallback title); ``problem_link`` the path
     of the problem file relative to the report.
     """
+    audience = Audience(audience)
     multi = len(parts) > 1
     title = _shared([p.problem.title for p in parts], name)
     source = _shared([p.problem.source for p in parts], "")
-    lines = [meta_comment(report_meta(parts, title, problem_link)), f"# {escape(title)}", ""]
+    lines = [meta_comment(report_meta(parts, title, problem_link, audience)), f"# {escape(title)}", ""]
     facts = [f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({problem_link})",
              "task" + ("s" if multi else "") + ": " + ", ".join(f"`{p.problem.task}`" for p in parts)]
     lines.append((f"Source: {escape(source)}  \n" if source else "") + " · ".join(facts) + ".")
@@ -317,24 +341,32 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str) -> str
             own = f": {escape(part.problem.title)}" if part.problem.title != title else ""
             lines += [heading(2, f"Part {escape(part.problem.part or str(k))} — {part.problem.task}{own}")]
             level = 3
-        lines += _part_lines(part, level, robots, figure_number)
+        lines += _part_lines(part, level, robots, figure_number, audience)
         figure_number += len(part.figures)
     return "\n".join(_tidy(lines)) + "\n"
 
 
-def _part_lines(part: Part, level: int, robots: list, figure_number: int) -> list[str]:
+def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience) -> list[str]:
     d, robot = part.derivation, part.derivation.robot
-    lines = []
+    lines = [heading(level, "Problem"), "", escape(statement(part.problem)), heading(level, "Given")]
     if robot in robots:
-        lines += ["", f"Robot: **{escape(robot.name)}**, as above."]
+        lines += ["", f"The robot **{escape(robot.name)}**, as above."]
     else:
         robots.append(robot)
-        lines += robot_section(robot, d, level)
-    lines += [heading(level, "Configuration"), *values_lines(d), *figure_lines(part.figures, figure_number)]
+        lines += ["", *robot_lines(robot)]
+    lines += ["", *given_lines(part.problem, d, angle_latex, escape), *figure_lines(part.figures, figure_number)]
+    if audience is Audience.STUDENT:
+        notation = notation_lines("\n".join(lines), d)
+        return lines + ([heading(level, "Notation"), "", *notation] if notation else [])
+    solution = link_transform_lines(robot, d, level)
+    numbers: dict[str, int] = {}
     if d.steps:
-        lines += steps_section(d, level)
-    lines += result_section(d, level)
-    if part.checks:
+        steps, numbers = steps_section(d, level)
+        solution += steps
+    solution += result_section(d, level, numbers)
+    notation = notation_lines("\n".join(lines + solution), d)
+    lines += ([heading(level, "Notation"), "", *notation] if notation else []) + solution
+    if part.checks and audience is Audience.KEY:
         lines += checks_section(part, level)
     return lines
 
@@ -347,10 +379,11 @@ def _tidy(lines: list[str]) -> list[str]:
 
 # --- metadata and the index -----------------------------------------------------------------------
 
-def report_meta(parts: Sequence[Part], title: str, problem_link: str) -> dict:
-    """What the index shows of a report."""
-    checks = [c for p in parts for c in p.checks if not c.skipped]
-    return {"title": title, "problem": problem_link,
+def report_meta(parts: Sequence[Part], title: str, problem_link: str,
+                audience: Audience = Audience.SOLUTION) -> dict:
+    """What the index shows of a report (the answer-key tally only in a key)."""
+    checks = [c for p in parts for c in p.checks if not c.skipped] if audience is Audience.KEY else []
+    return {"title": title, "problem": problem_link, "audience": str(audience.value),
             "tasks": [p.problem.task for p in parts],
             "robots": list(dict.fromkeys(p.derivation.robot.name for p in parts)),
             "checks": [sum(c.passed for c in checks), len(checks)],

@@ -1,0 +1,221 @@
+r"""What a report states before it solves: the problem in words, every given, and the notation it uses.
+
+:func:`statement` says what the task asks; :func:`given_lines` lists every input the steps use
+-- the DH table, the configuration, the parameters' values, the wrench, the tool frame
+(${}^kP_{tool}$ and ${}^k_{tool}R$, written with the tool's frame number as the steps write
+it), the joint rates, the wanted Cartesian velocity; :func:`notation_lines` defines the
+symbols of a finished report that no step defines ($s_i$, $c_{ij}$, ${}^i_jR$, ${}^iP_j$, the
+joint-axis frame of each $\tau_j$ ...), only those the report uses.  Every symbol is written by
+the notation layer (:mod:`kinsolve.present.notation`, :mod:`kinsolve.present.labels`).
+
+>>> notation_used(r"{}^{3}_{4}R\,{}^{4}f_{4} + s_{23}")
+('rotation', 'sine')
+"""
+from __future__ import annotations
+
+import re
+from typing import Callable, Sequence
+
+import sympy
+
+from ..derivation import Derivation, Quantity, Step
+from ..model.problem import Problem
+from ..model.robot import Joint
+from ..model.tasks import FORCE_METHOD_SYMBOLS
+from .labels import in_frame, label, pair
+from .notation import Formula, latex
+
+# the task in words: what a student is asked (the frames and rows follow from the spec)
+STATEMENTS: dict[str, Callable[[Problem], str]] = {
+    "statics": lambda p: ("Find the joint torques (forces, at prismatic joints) that hold the arm in static "
+                          "equilibrium against the given wrench, by propagating force and moment from frame "
+                          f"{p.spec.wrench.frame} to the base"
+                          + (", and the wrench the tool point exerts" if p.spec.tool else "") + "."),
+    "velocity": lambda p: ("Propagate the angular and linear velocity from the base outward, link by link, and give "
+                           f"the end point's velocity in frame {_end(p)} and in the base frame."),
+    "jacobian": lambda p: (f"Find the Jacobian of the end point in frame {p.spec.frame or 0}"
+                           + (" by the velocity propagation, the force propagation and the derivative of "
+                              "the forward kinematics; the three must agree." if p.spec.method is None
+                              else f" by the {p.spec.method} method.")),
+    "singularity": lambda p: ("Find the configurations where the Jacobian"
+                              + (f" (rows {', '.join(p.spec.rows)})" if p.spec.rows else "")
+                              + " loses rank, and the direction lost at each."),
+    "inverse": lambda p: "Find the joint rates that give the wanted Cartesian velocity of the end point.",
+    "fk": lambda p: "Find the pose of the end frame in the base frame, link by link (forward kinematics).",
+}
+
+
+def _end(problem: Problem) -> int:
+    frame = getattr(problem.spec, "frame", None)
+    if frame is not None:
+        return frame
+    return problem.robot.n + 1 if getattr(problem.spec, "tool", None) else problem.robot.n
+
+
+def statement(problem: Problem) -> str:
+    """The task in words (plain text)."""
+    words = STATEMENTS.get(problem.task)
+    return words(problem) if words else f"Solve the task {problem.task}."
+
+
+# --- the givens -----------------------------------------------------------------------------------
+
+def _inline(tex: str) -> str:
+    return "$" + tex.replace("|", r"\vert ") + "$"
+
+
+def _column(m) -> str:
+    return latex(sympy.ImmutableMatrix(m))
+
+
+def _angle(robot, q, v, angle_latex) -> str:
+    return angle_latex(v) if robot.is_angle(q) else latex(v)
+
+
+def given_steps(derivation: Derivation) -> tuple[Step, ...]:
+    """The steps that only state an input (a wrench at its frame, the base's velocity): the Given
+    section shows them, the steps do not repeat them."""
+    return tuple(s for s in derivation.steps
+                 if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V))
+
+
+def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -> list[str]:
+    """Bullet items (Markdown) of every input the steps use, in the lecture's notation."""
+    robot, spec = derivation.robot, problem.spec
+    joints = set(robot.joint_variables)
+    items = []
+    config = [f"{latex(q)} = {_angle(robot, q, v, angle_latex)}" for q, v in derivation.values if q in joints]
+    items.append("the configuration: " + ", ".join(_inline(c) for c in config) if config else
+                 "the configuration: not given; the joint variables "
+                 + ", ".join(_inline(latex(q)) for q in robot.joint_variables) + " stay symbolic")
+    values = dict(derivation.values)
+    known = [f"{latex(s)} = {latex(values[s])}" for s in robot.symbols if s in values]
+    open_ = [_inline(latex(s)) for s in robot.symbols if s not in values]
+    if known:
+        items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
+    if open_:
+        items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
+    others = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values
+              if s not in joints and s not in set(robot.symbols)]
+    if others:
+        items.append("values: " + ", ".join(_inline(c) for c in others))
+    extra = [s for s in problem.symbols if s not in values and s.name not in FORCE_METHOD_SYMBOLS]
+    if extra:
+        items.append("symbols of the problem: " + ", ".join(_inline(latex(s)) for s in extra))
+    steps = given_steps(derivation)
+    for frame in dict.fromkeys(s.frame for s in steps):
+        here = [s for s in steps if s.frame == frame]
+        what = ("the velocity of the base" if here[0].quantity in (Quantity.OMEGA, Quantity.V)
+                else f"the wrench at the origin of frame {frame}") + f", in frame {frame}: "
+        items.append(what + ", ".join(_inline(label(s).latex + " = " + _column(s.expression)) for s in here))
+    items += _rates(problem, robot)
+    items += _tool(spec, robot)
+    wanted = getattr(spec, "cartesian_velocity", None)
+    if wanted is not None:
+        rows = ", ".join(spec.rows) if spec.rows else "the rows of the Jacobian"
+        ydot = _inline(r"\dot y = " + _column(wanted))
+        items.append(f"the wanted Cartesian velocity {ydot} (rows {escape(rows)}, in frame {spec.frame or 0})")
+    return [f"- {item[0].upper()}{item[1:]}." for item in items]
+
+
+def _rates(problem: Problem, robot) -> list[str]:
+    spec = problem.spec
+    rates = dict(getattr(spec, "joint_velocities", ()) or ())
+    if problem.task not in ("velocity", "jacobian"):
+        return []
+    if rates:
+        return ["the joint rates: " + ", ".join(_inline(f"{latex(r)} = {latex(v)}") for r, v in rates.items())]
+    return ["the joint rates " + ", ".join(_inline(latex(r)) for r in robot.joint_rates) + ": symbolic"]
+
+
+def _tool(spec, robot) -> list[str]:
+    tool = getattr(spec, "tool", None)
+    if tool is None:
+        return []
+    k, t = tool.frame, robot.n + 1
+    P, R = in_frame("P", k, t), pair("R", k, t)
+    rotation = "I" if tool.rotation == sympy.eye(3) else latex(tool.rotation)
+    return [f"the tool frame {{{t}}}, fixed to frame {k}: {_inline(P.latex + ' = ' + _column(tool.position))}, "
+            f"{_inline(R.latex + ' = ' + rotation)}"]
+
+
+# --- notation -------------------------------------------------------------------------------------
+
+def _pattern(template: str) -> re.Pattern:
+    """A regular expression matching a label built with placeholders ``@`` for its indices."""
+    return re.compile(re.escape(template).replace("@", r"[^{}]+"))
+
+
+def _kinds() -> dict[str, re.Pattern]:
+    return {
+        "rotation": _pattern(pair("R", "@", "@").latex),
+        "transform": _pattern(pair("T", "@", "@").latex),
+        "origin": _pattern(in_frame("P", "@", "@").latex),
+        "offset": _pattern(in_frame("u", "@", "@").latex),
+        "axis": re.compile(re.escape("{}^{") + r"[^{}]+\}\\hat z"),
+        "sine": re.compile(r"(?<![A-Za-z\\])s_\{\d+\}"),
+        "cosine": re.compile(r"(?<![A-Za-z\\])c_\{\d+\}"),
+        "jacobian": re.compile(r"\{\}\^\{[^{}]+\}J(?!_[v\\])"),
+        "dot": re.compile(r"\\dot\{\\theta\}|\\dot\{d\}"),
+    }
+
+
+def notation_used(tex: str) -> tuple[str, ...]:
+    """The kinds of symbol (rotation, sine, ...) that the LaTeX ``tex`` uses."""
+    return tuple(kind for kind, pattern in _kinds().items() if pattern.search(tex))
+
+
+def _joint_axes(robot) -> str:
+    """'τ₁ about z of frame 0, τ₂ about z of frame 1' in LaTeX: each joint's load and its axis frame."""
+    parts = []
+    for link in robot.joints:
+        q = "n" if link.joint is Joint.REVOLUTE else "f"
+        a = link.axis_frame
+        tau = rf"\tau_{{{link.index}}}"
+        parts.append(_inline(rf"{tau} = {{}}^{{{a}}}{q}_{{{a}}}\cdot{{}}^{{{a}}}\hat z_{{{a}}}"))
+    return ", ".join(parts)
+
+
+def notation_lines(tex: str, derivation: Derivation) -> list[str]:
+    """Bullet items defining the kinds of symbol ``tex`` (the report's LaTeX) uses, and nothing else."""
+    robot, used = derivation.robot, set(notation_used(tex))
+    i, j = "i", "j"
+    items = []
+    if used & {"sine", "cosine"}:
+        items.append(", ".join(_inline(t) for t in (r"s_{i} = \sin\theta_i", r"c_{i} = \cos\theta_i",
+                                                   r"s_{ij} = \sin(\theta_i + \theta_j)",
+                                                   r"c_{ij} = \cos(\theta_i + \theta_j)"))
+                     + " (and so on for more joints)")
+    if "transform" in used:
+        items.append(f"{_inline(pair('T', i, j).latex)}: the pose of frame {{j}} in frame {{i}} (a 4×4 "
+                     "homogeneous transform); a DH row gives " + _inline(pair("T", "i-1", "i").latex))
+    if "rotation" in used:
+        items.append(f"{_inline(pair('R', i, j).latex)}: the rotation of frame {{j}} relative to frame {{i}} "
+                     f"(the upper-left 3×3 block of {_inline(pair('T', i, j).latex)})")
+    if "origin" in used:
+        items.append(f"{_inline(in_frame('P', i, j).latex)}: the origin of frame {{j}} in frame {{i}} "
+                     f"(the last column of {_inline(pair('T', i, j).latex)})")
+    if "offset" in used:
+        items.append(f"{_inline(in_frame('u', i, j).latex)}: the offset from the origin of frame {{i}} to that of "
+                     "frame {j}, in frame {i}")
+    if "axis" in used:
+        items.append(_inline(r"{}^{i}\hat z_{i} = (0, 0, 1)^T") + ": the z axis of frame {i}, in frame {i}")
+    if any(s.quantity is Quantity.TAU for s in derivation.steps) or "\\tau" in tex:
+        items.append("the load of joint j about (along, if prismatic) its axis, the z axis of its frame: "
+                     + _joint_axes(robot))
+    if "dot" in used:
+        items.append(_inline(r"\dot\theta_i") + ", " + _inline(r"\dot d_i") + ": the rate of joint i (revolute, prismatic)")
+    if "jacobian" in used:
+        items.append(_inline(r"{}^{m}J") + ": the Jacobian of the end point in frame {m}, "
+                     + _inline(r"\begin{pmatrix}{}^{m}v\\{}^{m}\omega\end{pmatrix} = {}^{m}J\,\dot q"))
+    lost = [s for s in derivation.results if s.quantity is Quantity.LOST_DIRECTION]
+    if lost:
+        items.append(_inline(label(lost[0]).latex.replace(f"{{{lost[0].of}}}", "{k}", 1)
+                             .replace(f"{{{lost[0].frame}}}", "{m}", 1))
+                     + ": the direction in which the end point cannot move at singularity k, in frame {m}")
+    wrench = next((s for s in derivation.steps if s.quantity is Quantity.WRENCH), None)
+    if wrench is not None:
+        items.append(f"{_inline(label(wrench).latex + ' = ' + _column(wrench.expression))}: "
+                     "an arbitrary wrench at the end point (force, moment), for the force method")
+    return [f"- {item[0].upper()}{item[1:]}." for item in items]
+
