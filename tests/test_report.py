@@ -21,10 +21,14 @@ import sympy
 from sympy.parsing.sympy_parser import implicit_multiplication, parse_expr, standard_transformations
 
 from kinsolve.present.markdown import angle_latex, dh_table, read_meta
+from kinsolve.app.pipeline import solve_file
 from kinsolve.app.report import build_report, write_reports
 from tests.conftest import ROOT
 
-REGENERATE = "kinsolve report problems/*.yaml -o reports/"
+# the bundled reports: the solution (the default) in reports/, the student sheet and the answer key beside it
+FOLDERS = {"solution": "", "student": "student", "key": "key"}
+REGENERATE = "\n  ".join(f"kinsolve report problems/*.yaml -o reports/{folder} --audience {audience} --format {fmt}"
+                          .replace("/ ", " ") for audience, folder in FOLDERS.items() for fmt in ("md", "html"))
 KATEX_VERSION = "0.16.22"
 
 
@@ -35,7 +39,11 @@ def generated(tmp_path_factory) -> Path:
     shutil.copytree(ROOT / "problems", root / "problems")
     shutil.copy(ROOT / "robots.yaml", root / "robots.yaml")
     files = sorted((root / "problems").glob("*.yaml"))
-    write_reports([build_report(f, root / "reports") for f in files], root / "reports")
+    solved = {f: solve_file(f) for f in files}
+    for audience, folder in FOLDERS.items():
+        out = root / "reports" / folder
+        for fmt in ("md", "html"):
+            write_reports([build_report(f, out, audience=audience, fmt=fmt, solutions=solved[f]) for f in files], out)
     return root / "reports"
 
 
@@ -142,7 +150,7 @@ def test_katex_rejects_what_it_should(katex):
 
 def test_every_math_block_of_every_report_is_valid_katex(generated, katex):
     snippets = []
-    for path in sorted(generated.glob("*.md")):
+    for path in sorted(generated.rglob("*.md")):
         snippets += math_snippets(path.read_text())
     assert len(snippets) > 100
     errors = katex_errors(katex, snippets)
@@ -219,7 +227,7 @@ SHEET_P01["\\tau"] = [SHEET_P01["{}^{1}n_{1}"][2], SHEET_P01["{}^{2}n_{2}"][2], 
 
 
 def test_p01_report_shows_every_step_of_the_sheets_solution(generated):
-    md = (generated / "p01.md").read_text()
+    md = (generated / "key" / "p01.md").read_text()
     order = [md.index(f"${label}$") for label in
              ("{}^{4}f_{4}", "{}^{4}n_{4}", "{}^{3}f_{3}", "{}^{3}n_{3}", "{}^{2}f_{2}", "{}^{2}n_{2}",
               "{}^{1}f_{1}", "{}^{1}n_{1}", r"\tau_{1}", r"\tau_{4}", "{}^{5}f_{5}", "{}^{5}n_{5}")]
@@ -231,7 +239,7 @@ def test_p01_report_shows_every_step_of_the_sheets_solution(generated):
     assert [float(e[0]) for e in entries(tau[0])] == pytest.approx([18.707, 12.707, 16.485, 8], abs=5e-4)
     assert values_of(md, "{}^{5}f_{5z}") == ["0"] and values_of(md, "{}^{5}n_{5z}") == ["8"]
     assert r"{}^{3}n_{3} = {}^{3}_{4}R\,{}^{4}n_{4} + {}^{3}P_{4}\times{}^{3}f_{3} = " in md   # the formula applied
-    assert "Configuration: $\\theta_{1} = 0$, $\\theta_{2} = 90^\\circ$, $\\theta_{3} = -90^\\circ$" in md
+    assert "The configuration: $\\theta_{1} = 0$, $\\theta_{2} = 90^\\circ$, $\\theta_{3} = -90^\\circ$" in md
     assert md.count("| pass |") == 14 and "MISMATCH" not in md
 
 
@@ -245,7 +253,8 @@ def test_p02_report_shows_the_three_ways_to_the_sheets_jacobian(generated):
     for heading in ("### Velocity propagation", "### Force propagation", "### Geometric"):
         assert heading in md
     jacobians = values_of(md, "{}^{4}J")
-    assert len(jacobians) == 4          # by velocities, by forces, geometrically, and the result
+    assert len(jacobians) == 3          # by velocities, by forces, geometrically; the result refers to them
+    assert "Shown above: ${}^{4}J$ (step" in md
     for tex in jacobians:
         assert_matrix(tex, SHEET_P02_J)
     assert_matrix(values_of(md, r"{}^{4}\omega_{4}")[0],
@@ -259,7 +268,7 @@ def test_p02_report_shows_the_three_ways_to_the_sheets_jacobian(generated):
                    ["F2*l3 + N3"]])
     assert_matrix(values_of(md, r"{}^{0}J_\omega")[0],
                   [["0", "sin(theta1)", "sin(theta1)"], ["0", "-cos(theta1)", "-cos(theta1)"], ["1", "0", "0"]])
-    assert "No configuration is given" in md and "drawn at the zero configuration" in md
+    assert "the joint variables $\\theta_{1}$, $\\theta_{2}$, $\\theta_{3}$ stay symbolic" in md
 
 
 def test_lecture_notation_only(generated):
@@ -308,7 +317,8 @@ def test_dh_table_in_degrees_and_convention_order():
 
 
 def test_every_report_starts_with_its_metadata(generated):
-    meta = read_meta((generated / "p01.md").read_text().splitlines()[0])
+    meta = read_meta((generated / "key" / "p01.md").read_text().splitlines()[0])
     assert meta == {"title": "Sheet 03, problem 1 — joint torques from a force-torque sensor, and a screwdriver tip",
-                    "problem": "../problems/p01.yaml", "tasks": ["statics"], "robots": ["tum_4r"],
-                    "checks": [14, 14], "failures": 0}
+                    "problem": "../../problems/p01.yaml", "audience": "key", "tasks": ["statics"],
+                    "robots": ["tum_4r"], "checks": [14, 14], "failures": 0}
+    assert read_meta((generated / "p01.html").read_text().splitlines()[1])["audience"] == "solution"

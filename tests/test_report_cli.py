@@ -103,7 +103,8 @@ def test_bad_input_exits_2_with_one_message_and_no_output(here):
 # --- report ------------------------------------------------------------------------------------------
 
 def test_report_writes_one_file_per_sheet_with_pictures_and_an_index(here):
-    result = run("report", "sheet.yaml", ROOT / "problems/p01.yaml", "-o", "deep/er/out", "--format", "md")
+    result = run("report", "sheet.yaml", ROOT / "problems/p01.yaml", "-o", "deep/er/out", "--format", "md",
+                 "--audience", "key")
     assert result.exit_code == 0, result.output
     out = here / "deep/er/out"
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == [
@@ -112,18 +113,22 @@ def test_report_writes_one_file_per_sheet_with_pictures_and_an_index(here):
     assert md.index("## Part 1 — statics") < md.index("## Part 2 — fk")
     assert "](sheet_files/part1-arm.png)" in md and "](sheet_files/part2-arm.png)" in md
     assert "[sheet.yaml](../../../sheet.yaml)" in md
-    assert "Robot: **tum\\_4r**" not in md and md.count("### Robot") == 2
+    assert "as above" not in md and md.count("### Given") == 2 and md.count("## Answer key") == 2
     index = (out / "index.md").read_text()
     assert "[Sheet 03 in one file](sheet.md)" in index and "| statics, fk |" in index and "| 3/3 pass |" in index
 
 
 def test_report_exits_1_after_writing_when_a_key_mismatches(here):
     (here / "sheet.yaml").write_text(WRONG)
-    result = run("report", "sheet.yaml", "-o", "out")
+    result = run("report", "sheet.yaml", "-o", "out", "--audience", "key")
     assert result.exit_code == 1
     assert "sheet.yaml, part 2 (fk): T: MISMATCH" in result.stderr
     assert "**MISMATCH**" in (here / "out/sheet.md").read_text()
     assert "2/3 pass, 1 MISMATCH" in (here / "out/index.md").read_text()
+    # the solution shows no answer key, and still says on stderr that the key does not match
+    result = run("report", "sheet.yaml", "-o", "solution")
+    assert result.exit_code == 1 and "part 2 (fk): T: MISMATCH" in result.stderr
+    assert "MISMATCH" not in (here / "solution/sheet.md").read_text()
 
 
 def test_report_to_stdout_has_no_pictures(here):
@@ -138,7 +143,8 @@ def test_report_to_stdout_has_no_pictures(here):
     ((), "name an output folder with -o DIR or print with --stdout"),
     (("-o", "out", "--stdout"), "one of them"),
     (("-o", "robots.yaml"), "robots.yaml: -o: the output is not a folder"),
-    (("--format", "html", "--stdout"), "html"),
+    (("--format", "pdf", "--stdout"), "a PDF is written to a folder: use -o DIR"),
+    (("--format", "docx", "-o", "out"), "docx"),
 ])
 def test_report_needs_one_clear_destination(here, args, message):
     result = run("report", "sheet.yaml", *args)

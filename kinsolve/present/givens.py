@@ -200,7 +200,7 @@ def notation_lines(tex: str, derivation: Derivation) -> list[str]:
                      "frame {j}, in frame {i}")
     if "axis" in used:
         items.append(_inline(r"{}^{i}\hat z_{i} = (0, 0, 1)^T") + ": the z axis of frame {i}, in frame {i}")
-    if any(s.quantity is Quantity.TAU for s in derivation.steps) or "\\tau" in tex:
+    if "\\tau" in tex:
         items.append("the load of joint j about (along, if prismatic) its axis, the z axis of its frame: "
                      + _joint_axes(robot))
     if "dot" in used:

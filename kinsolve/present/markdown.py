@@ -230,11 +230,13 @@ def result_section(derivation: Derivation, level: int, numbers: dict[str, int] |
     lead_in, numbers = _lead_in(derivation), numbers or {}
     lines = [heading(level, "Result")]
     shown = []
+    steps = {(label(s).latex, s.expression): numbers[s.name] for s in derivation.steps if s.name in numbers}
     for step in derivation.results:
         if step.secondary or step.same_as:
             continue
-        if step.name in numbers:
-            shown.append(f"{inline(label(step).latex)} (step {numbers[step.name]})")
+        number = numbers.get(step.name) or steps.get((label(step).latex, step.expression))
+        if number:
+            shown.append(f"{inline(label(step).latex)} (step {number})")
             continue
         lines += _stacked(step, derivation, numbers) or step_lines(step, derivation, None, lead_in)
     if shown:
