@@ -82,7 +82,8 @@ def test_png_is_a_real_deterministic_image(derivations):
 def test_captions_name_what_the_picture_assumes():
     problem = load_problems(ROOT / "problems/tum_3r_fk.yaml")[0]
     caption = arm_picture(solve(problem)).caption
-    assert "3D view" in caption and "zero configuration" in caption and "l1, l2, l3" in caption
+    assert "3D view" in caption and "l1, l2, l3" in caption
+    assert "No configuration given: drawn at θ1 = 30°, θ2 = 30°, θ3 = 30°, a configuration that is not singular" in caption
     planar = arm_picture(solve(load_problems(ROOT / "problems/planar_2r_statics.yaml")[0])).caption
     assert "top view" in planar and "a1, a2" in planar
 
@@ -131,3 +132,108 @@ def test_singularity_map_of_a_measure_that_only_touches_zero_marks_near_zero():
     d = _planar_singularity(Recursion.DET_JJT)
     points = singular_curves(PICTURE_HOOKS["singularity"](d)[0].draw())
     assert np.abs(np.sin(np.radians(points[:, 1]))).max() < 0.05
+
+
+# --- the drawing configuration, the problem's picture field, the task arrows, the labels ----------------
+
+def test_a_symbolic_problem_is_drawn_where_the_arm_is_not_singular():
+    """planar_2r has det J = a1·a2·sin θ2 (the lecture): θ = 0, the old default, is singular; the
+    drawing configuration is not, and its frames do not lie on one line."""
+    d = solve(load_problems(ROOT / "problems/planar_2r_statics.yaml")[0])
+    values, notes = drawing_values(d)
+    t1, t2 = d.robot.joint_variables
+    assert abs(np.sin(float(values[t2]))) > 0.1 and "not singular" in notes[0]
+    origins = np.array([T[:3, 3] for T in reference_frames(d.robot, values)])
+    assert abs(np.cross(origins[1] - origins[0], origins[2] - origins[0])[2]) > 0.1
+
+
+def test_the_problem_file_may_choose_the_pictures_configuration(tmp_path):
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    text = (ROOT / "problems/planar_2r_statics.yaml").read_text()
+    (tmp_path / "p.yaml").write_text(text + "picture: {configuration: {theta1: 10 deg, theta2: 80 deg}}\n")
+    problem = load_problems(tmp_path / "p.yaml")[0]
+    d = solve(problem)
+    picture = arm_picture(d, problem.picture)
+    assert "θ1 = 10°, θ2 = 80°" in picture.caption and "No configuration given" not in picture.caption
+    values, _ = drawing_values(d, problem.picture)
+    reference = [T[:3, 3] for T in reference_frames(d.robot, values)]
+    np.testing.assert_allclose(plotted_origins(picture.draw())[:, :2], np.array(reference)[:, :2], atol=1e-9)
+    (tmp_path / "bad.yaml").write_text(text + "picture: {configuration: {theta1: 10 deg}}\n")
+    from kinsolve.errors import InputError
+    with pytest.raises(InputError, match="theta2"):
+        load_problems(tmp_path / "bad.yaml")
+
+
+def test_statics_pictures_draw_the_applied_wrench_at_its_frame():
+    """p01: f = (0, 6, 0) and n = (7, 0, 8) in frame 4, drawn from frame 4's origin along 0R4 f and 0R4 n
+    (0R4 from the tests' own numpy DH)."""
+    from kinsolve.present.scene import arm_scene
+    problem = load_problems(ROOT / "problems/p01.yaml")[0]
+    d = solve(problem)
+    scene = arm_scene(d)
+    values, _ = drawing_values(d)
+    T04 = reference_frames(d.robot, values)[4]
+    arrows = {a.what: a for a in scene.arrows}
+    assert set(arrows) == {"force", "moment"}
+    for what, given in (("force", [0, 6, 0]), ("moment", [7, 0, 8])):
+        np.testing.assert_allclose(arrows[what].origin, T04[:3, 3], atol=1e-9)
+        np.testing.assert_allclose(arrows[what].vector, T04[:3, :3] @ given, atol=1e-9)
+    assert "applied force (orange)" in arm_picture(d).caption
+
+
+def test_velocity_pictures_draw_the_end_points_velocity():
+    """planar_2r_velocity, drawn with joint rates 1: v of the tip is the lecture's
+    (-a1 s1 - a2 s12 (θ̇1 + θ̇2), a1 c1 + a2 c12 (θ̇1 + θ̇2)) in the base."""
+    from kinsolve.present.scene import arm_scene
+    d = solve(load_problems(ROOT / "problems/planar_2r_velocity.yaml")[0])
+    scene = arm_scene(d)
+    (arrow,) = scene.arrows
+    values, _ = drawing_values(d)
+    t1, t2 = (float(values[q]) for q in d.robot.joint_variables)
+    expected = [-np.sin(t1) - 2 * np.sin(t1 + t2), np.cos(t1) + 2 * np.cos(t1 + t2), 0]   # a = 1, rates 1
+    np.testing.assert_allclose(arrow.vector, expected, atol=1e-9)
+    assert "θ̇1, θ̇2" in arm_picture(d).caption                        # the rates it filled in are named
+
+
+def _boxes(figure, fmt: str):
+    """The label boxes as the PNG (Agg) or the SVG renderer lays them out."""
+    from kinsolve.present.figures import label_boxes
+    if fmt == "png":
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        canvas = FigureCanvasAgg(figure)
+        canvas.draw()
+        return label_boxes(figure, canvas.get_renderer())
+    from matplotlib.backends.backend_svg import RendererSVG
+    figure.set_dpi(72)                                       # the SVG backend lays out at 72 dpi
+    width, height = figure.get_size_inches() * 72
+    renderer = RendererSVG(width, height, io.StringIO())
+    figure.draw(renderer)
+    return label_boxes(figure, renderer)
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg"])
+def test_no_two_labels_overlap(derivations, fmt):
+    import matplotlib.style
+    for name, d in derivations:
+        with matplotlib.style.context("default"):
+            boxes = _boxes(arm_picture(d).draw(), fmt)
+        assert len(boxes) >= 3, name
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                assert not a.overlaps(b), f"{name} ({fmt}): labels at {a.bounds} and {b.bounds} overlap"
+
+
+def test_the_overlap_check_has_teeth(monkeypatch):
+    """With every label at the head of its arrow (no placement), labels of p01 overlap, and the check says so."""
+    import kinsolve.present.figures as figures
+    monkeypatch.setattr(figures, "_candidates", lambda tail, head, size: [head])
+    d = solve(load_problems(ROOT / "problems/p01.yaml")[0])
+    boxes = _boxes(arm_picture(d).draw(), "png")
+    assert any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
+def test_coincident_frames_share_one_label():
+    problem = load_problems(ROOT / "problems/p01.yaml")[0]
+    figure = arm_picture(solve(problem)).draw()
+    texts = [t.get_text() for t in figure.texts if t.get_gid() == "frame-label"]
+    assert "$x_{0,1}$" in texts and "$z_{0,1}$" in texts and "$x_{0}$" not in texts and "$x_{1}$" not in texts

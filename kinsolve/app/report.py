@@ -71,14 +71,19 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}
     parts = []
+    drawn: dict[tuple[str, str], int] = {}      # (alt, caption) -> its figure's number
     for k, solution in enumerate(solutions, start=1):
         figures = []
-        for picture in pictures_of(solution.derivation):
+        for picture in pictures_of(solution.derivation, solution.problem.picture):
+            key = (picture.alt, picture.caption)
+            if key in drawn:                    # the same picture as an earlier part's: refer to it
+                figures.append(Figure(None, picture.alt, picture.caption, same_as=drawn[key]))
+                continue
+            drawn[key] = len(drawn) + 1
             link = None
             if pictures:
                 data = (svg_bytes if fmt == "html" else png_bytes)(picture)
-                link = next((p for p, d in files.items() if d == data), None) or \
-                    f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.{'svg' if fmt == 'html' else 'png'}"
+                link = f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.{'svg' if fmt == 'html' else 'png'}"
                 files[link] = data
             figures.append(Figure(link, picture.alt, picture.caption))
         parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures)))

@@ -25,7 +25,7 @@ from .robots import find_robot, robot_from_node
 from .yamlsource import Node
 
 COMMON_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols", "expected",
-                 "tolerance", "description")
+                 "tolerance", "description", "picture")
 PROBLEM_FIELDS = COMMON_FIELDS + TASK_FIELDS
 JACOBIAN_METHODS = ("all",) + tuple(m.value for m in Method)
 # the row names a file or --rows may use, and the row each one means
@@ -87,7 +87,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                   source=fields["source"].string() if "source" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
                                 | set(robot.joint_variables) | set(robot.joint_rates)),
-                  **{k: read[k] for k in ("configuration", "parameters", "expected", "tolerance") if k in read})
+                  **{k: read[k] for k in ("configuration", "parameters", "expected", "tolerance", "picture")
+                     if k in read})
     if part_node is not None:
         common["part"] = str(fields["part"].value) if "part" in fields else str(number)
     if as_task is not None and as_task != task:
@@ -157,6 +158,13 @@ def _tool(node: Node, robot: Robot, names) -> Tool:
         if not residue.free_symbols and max(abs(float(x)) for x in residue) > 1e-9:
             raise fields["rotation"].error("the rotation is not orthonormal (R·Rᵀ ≠ I)")
     return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1)), rotation)
+
+
+def _picture(node: Node, robot: Robot) -> tuple:
+    """``picture: {configuration: …}``: the joint values the problem's pictures show, where the
+    problem itself gives none (a symbolic problem); the same forms as ``configuration``."""
+    fields = node.mapping(required=("configuration",), what="a picture mapping {configuration}")
+    return tuple(_configuration(fields["configuration"], robot).items())
 
 
 def _tolerance(node: Node) -> Tolerance:
@@ -246,6 +254,7 @@ FIELD_READERS = {
     "wrench": lambda node, robot, names, ja: _wrench(node, robot, names),
     "tool": lambda node, robot, names, ja: _tool(node, robot, names),
     "tolerance": lambda node, robot, names, ja: _tolerance(node),
+    "picture": lambda node, robot, names, ja: _picture(node, robot),
     "expected": lambda node, robot, names, ja: _expected(node, names, ja),
     "frame": lambda node, robot, names, ja: node.integer(0, robot.n),
     "joint_velocities": _joint_velocities,

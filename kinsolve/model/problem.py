@@ -80,6 +80,7 @@ class Problem:
     tolerance: Tolerance = Tolerance()
     source: str = ""
     part: str = ""
+    picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

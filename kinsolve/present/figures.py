@@ -42,13 +42,21 @@ def arm_caption(geo: ArmScene) -> str:
     view = "top view (the arm is planar; z axes point out of the page ⊙ or into it ⊗)" if geo.planar \
         else "3D view"
     sentences = [f"The arm {geo.robot} at {geo.configuration}: links, joints (○ revolute, □ prismatic) "
-                 f"and the x/y/z axes of every frame (red/green/blue), labelled with the frame number; {view}."]
+                 f"and the x/y/z axes of every frame (red/green/blue), labelled with the frame number "
+                 f"(frames that share an axis share its label, x_{{0,1}}); {view}."]
+    kinds = {"force": "the applied force (orange)", "moment": "the applied moment (purple)",
+             "velocity": "the end point's velocity (black)"}
+    shown = [kinds[w] for w in kinds if any(a.what == w for a in geo.arrows)]
+    if shown:
+        sentences.append(f"Arrows: {', '.join(shown)}, at the origin of their frame; their lengths are "
+                         "scaled to the picture (each kind on its own), their directions are exact.")
     return " ".join(sentences + list(geo.assumptions))
 
 
-def arm_picture(derivation: Derivation) -> Picture:
-    """The arm picture of a derivation, ready to draw."""
-    geo = arm_scene(derivation)
+def arm_picture(derivation: Derivation, picture: tuple = ()) -> Picture:
+    """The arm picture of a derivation, ready to draw (``picture``: the joint values the problem
+    file asks its pictures to show)."""
+    geo = arm_scene(derivation, picture)
     return Picture("arm", f"The arm {geo.robot} at {geo.configuration}", arm_caption(geo),
                    lambda: draw_arm(geo))
 
@@ -63,17 +71,20 @@ def _figure():
     return figure
 
 
-def _groups(frames: tuple[FrameMark, ...]) -> list[tuple[str, FrameMark]]:
-    """Frames that coincide (same origin and axes) share one set of arrows, labelled ``0,1``."""
-    groups: list[tuple[list[int], FrameMark]] = []
+def _axis_marks(frames: tuple[FrameMark, ...], axes=(0, 1, 2)) -> list[tuple[np.ndarray, int, np.ndarray, str]]:
+    """One arrow per axis direction at each origin: (origin, axis 0/1/2, direction, frame numbers
+    ``"0,1"``) -- frames that share an origin and an axis share its arrow and its label."""
+    marks: list[tuple[np.ndarray, int, np.ndarray, list[int]]] = []
     for f in frames:
-        for numbers, first in groups:
-            if np.allclose(first.origin, f.origin, atol=1e-9) and np.allclose(first.axes, f.axes, atol=1e-9):
-                numbers.append(f.index)
-                break
-        else:
-            groups.append(([f.index], f))
-    return [(",".join(map(str, numbers)), f) for numbers, f in groups]
+        for k in axes:
+            o, d = np.array(f.origin), np.array(f.axes[k])
+            same = next((m for m in marks if m[1] == k and np.allclose(m[0], o, atol=1e-9)
+                         and np.allclose(m[2], d, atol=1e-9)), None)
+            if same is not None:
+                same[3].append(f.index)
+            else:
+                marks.append((o, k, d, [f.index]))
+    return [(o, k, d, ",".join(map(str, numbers))) for o, k, d, numbers in marks]
 
 
 def _axis_length(geo: ArmScene) -> float:
@@ -82,11 +93,28 @@ def _axis_length(geo: ArmScene) -> float:
     return 0.22 * extent if extent > 1e-9 else 0.5
 
 
+ARROW_COLORS = {"force": "#ff7f0e", "moment": "#9467bd", "velocity": "black"}
+LABEL_GID = "frame-label"
+
+
+@dataclass(frozen=True)
+class _Label:
+    """A label to place: its text and colour, and the arrow it names (tail and head, 3D)."""
+
+    text: str
+    color: str
+    tail: np.ndarray
+    head: np.ndarray
+
+
 def draw_arm(geo: ArmScene):
-    """A matplotlib Figure of the arm: 3D view for spatial arms, top view for planar ones."""
+    """A matplotlib Figure of the arm: 3D view for spatial arms, top view for planar ones; the
+    labels placed last, in screen space, where they overlap no other label."""
     figure = _figure()
-    (_draw_top if geo.planar else _draw_3d)(figure, geo, _axis_length(geo))
+    length = _axis_length(geo)
+    ax, labels = (_draw_top if geo.planar else _draw_3d)(figure, geo, length)
     figure.suptitle(f"{geo.robot} at {geo.configuration}", fontsize=11)
+    place_labels(figure, ax, labels)
     return figure
 
 
@@ -95,30 +123,39 @@ def _joint_style(kind: Joint) -> dict:
                 markeredgecolor="0.15", markeredgewidth=1.5, linestyle="none", zorder=3)
 
 
-def _draw_3d(figure, geo: ArmScene, length: float) -> None:
+def _arrow_vectors(geo: ArmScene, length: float) -> list[tuple[np.ndarray, np.ndarray, str, str]]:
+    """(tail, vector, colour, label) of each task arrow, scaled per kind: the longest 1.6 axis lengths."""
+    out = []
+    for what in ARROW_COLORS:
+        mine = [a for a in geo.arrows if a.what == what]
+        biggest = max((float(np.linalg.norm(a.vector)) for a in mine), default=0.0)
+        for a in mine:
+            v = np.array(a.vector) * (1.6 * length / biggest)
+            out.append((np.array(a.origin), v, ARROW_COLORS[what], f"${a.label}$"))
+    return out
+
+
+def _draw_3d(figure, geo: ArmScene, length: float):
     ax = figure.add_subplot(projection="3d")
     ax.view_init(elev=24, azim=-56)
     origins = np.array([f.origin for f in geo.frames])
     ax.plot(*origins.T, color=LINK_COLOR, linewidth=4, gid="links")
     for frame, kind in geo.joints:
         ax.plot(*([c] for c in geo.frames[frame].origin), **_joint_style(kind))
-    points = [origins]
-    for label, f in _groups(geo.frames):
-        o = np.array(f.origin)
-        for k, (axis, color, name) in enumerate(zip(f.axes, AXIS_COLORS, "xyz")):
-            d = length * np.array(axis)
-            ax.quiver(*o, *d, color=color, linewidth=1.6, arrow_length_ratio=0.18)
-            at = _label_position(o, f.axes, k, length)
-            ax.text(*at, f"${name}_{{{label}}}$", color=color, fontsize=10, ha="center", va="center")
-            points.append([at])
+    points, labels = [origins], []
+    for o, k, axis, numbers in _axis_marks(geo.frames):
+        d = length * axis
+        ax.quiver(*o, *d, color=AXIS_COLORS[k], linewidth=1.6, arrow_length_ratio=0.18)
+        labels.append(_Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
+        points.append([o + 1.2 * d])
+    for o, v, color, text in _arrow_vectors(geo, length):
+        ax.quiver(*o, *v, color=color, linewidth=2.2, arrow_length_ratio=0.15, gid="task-arrow")
+        labels.append(_Label(text, color, o, o + v))
+        points.append([o + v])
     _equal_box(ax, np.vstack(points))
     for setter, name in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
         setter(f"${name}_0$")
-
-
-def _label_position(origin: np.ndarray, axes, k: int, length: float) -> np.ndarray:
-    """Beside the tip of axis k, moved off the next axis's line so that labels clear the links."""
-    return origin + length * (1.1 * np.array(axes[k]) - 0.18 * np.array(axes[(k + 1) % 3]))
+    return ax, labels
 
 
 def _equal_box(ax, points: np.ndarray) -> None:
@@ -131,30 +168,37 @@ def _equal_box(ax, points: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
-def _draw_top(figure, geo: ArmScene, length: float) -> None:
+def _draw_top(figure, geo: ArmScene, length: float):
     ax = figure.add_subplot()
     origins = np.array([f.origin for f in geo.frames])
     ax.plot(origins[:, 0], origins[:, 1], color=LINK_COLOR, linewidth=4, gid="links", zorder=1)
     for frame, kind in geo.joints:
         o = geo.frames[frame].origin
         ax.plot([o[0]], [o[1]], **_joint_style(kind))
-    points = [origins[:, :2]]
-    for label, f in _groups(geo.frames):
-        o = np.array(f.origin[:2])
-        for k, (axis, color, name) in enumerate(zip(f.axes[:2], AXIS_COLORS, "xy")):
-            d = length * np.array(axis[:2])
-            ax.annotate("", xy=o + d, xytext=o, zorder=4,
-                        arrowprops=dict(arrowstyle="-|>", color=color, linewidth=1.6, shrinkA=0, shrinkB=0))
-            at = _label_position(np.array(f.origin), f.axes, k, length)[:2]
-            ax.text(*at, f"${name}_{{{label}}}$", color=color, fontsize=10, ha="center", va="center")
-            points.append([o + d, at])
-        out = f.axes[2][2] > 0
-        ax.plot([o[0]], [o[1]], marker="o", markersize=7, markerfacecolor="white",
-                markeredgecolor=AXIS_COLORS[2], linestyle="none", zorder=5)
-        ax.plot([o[0]], [o[1]], marker="." if out else "x", markersize=5 if out else 4,
-                color=AXIS_COLORS[2], linestyle="none", zorder=6)
-        ax.annotate(f"$z_{{{label}}}$", xy=o, xytext=(-9, -11), textcoords="offset points",
-                    color=AXIS_COLORS[2], fontsize=10, ha="right", va="top")
+    points, labels = [origins[:, :2]], []
+    for o, k, axis, numbers in _axis_marks(geo.frames):
+        if k == 2:                  # z along ±z0: a circle with a dot (out of the page) or a cross (into it)
+            out = axis[2] > 0
+            ax.plot([o[0]], [o[1]], marker="o", markersize=7, markerfacecolor="white",
+                    markeredgecolor=AXIS_COLORS[2], linestyle="none", zorder=5)
+            ax.plot([o[0]], [o[1]], marker="." if out else "x", markersize=5 if out else 4,
+                    color=AXIS_COLORS[2], linestyle="none", zorder=6)
+            labels.append(_Label(f"$z_{{{numbers}}}$", AXIS_COLORS[2], o, o))
+            continue
+        d = length * axis
+        ax.annotate("", xy=(o + d)[:2], xytext=o[:2], zorder=4,
+                    arrowprops=dict(arrowstyle="-|>", color=AXIS_COLORS[k], linewidth=1.6, shrinkA=0, shrinkB=0))
+        labels.append(_Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
+        points.append([(o + 1.3 * d)[:2]])
+    for o, v, color, text in _arrow_vectors(geo, length):
+        if np.linalg.norm(v[:2]) < 1e-9 * max(1.0, float(np.linalg.norm(v))):     # along z: ⊙ / ⊗ at the point
+            text = text + (" ⊙" if v[2] > 0 else " ⊗")
+            labels.append(_Label(text, color, o, o))
+            continue
+        ax.annotate("", xy=(o + v)[:2], xytext=o[:2], zorder=4, gid="task-arrow",
+                    arrowprops=dict(arrowstyle="-|>", color=color, linewidth=2.2, shrinkA=0, shrinkB=0))
+        labels.append(_Label(text, color, o, o + v))
+        points.append([(o + 1.2 * v)[:2]])
     ax.update_datalim(np.vstack(points))
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.12)
@@ -162,6 +206,75 @@ def _draw_top(figure, geo: ArmScene, length: float) -> None:
     ax.grid(True, alpha=0.3)
     ax.set_xlabel("$x_0$")
     ax.set_ylabel("$y_0$")
+    return ax, labels
+
+
+# --- labels ----------------------------------------------------------------------------------------
+
+def _screen(ax, point: np.ndarray) -> np.ndarray:
+    """A point of the scene in display pixels, in a 2D or a 3D axes."""
+    if hasattr(ax, "get_proj"):
+        from mpl_toolkits.mplot3d import proj3d
+        x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
+        return ax.transData.transform((x, y))
+    return ax.transData.transform(point[:2])
+
+
+def _candidates(tail: np.ndarray, head: np.ndarray, size: np.ndarray) -> list[np.ndarray]:
+    """Centres to try for a label of ``size`` naming the arrow tail -> head (pixels): beyond the
+    head along the arrow, farther and farther, then beside it, then beside the shaft."""
+    d = head - tail
+    n = float(np.linalg.norm(d))
+    d = d / n if n > 1.0 else np.array([-0.7071, -0.7071])
+    normal = np.array([-d[1], d[0]])
+    half = 0.5 * (abs(d[0]) * size[0] + abs(d[1]) * size[1])
+    side = 0.5 * (abs(normal[0]) * size[0] + abs(normal[1]) * size[1]) + 3
+    out = [head + d * (half + r) for r in (4, 12, 22, 34, 48)]
+    out += [head + d * (half + 2) + s * normal * side for s in (1, -1)]
+    out += [tail + f * (head - tail) + s * normal * side for f in (0.6, 0.35, 0.8) for s in (1, -1)]
+    out += [head + d * (half + 4) + s * normal * (side + k * size[1]) for k in (1, 2, 3) for s in (1, -1)]
+    return out
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """The overlap area of two boxes (x0, y0, x1, y1)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return max(w, 0.0) * max(h, 0.0)
+
+
+def place_labels(figure, ax, labels: list[_Label]) -> None:
+    """Put each label at the first of its candidate places whose box (with a margin) overlaps no
+    label placed before it -- or, if every place does, where it overlaps least.  Positions are
+    figure fractions, so PNG and SVG show the same layout."""
+    from matplotlib.transforms import Bbox
+    figure.draw_without_rendering()
+    renderer = figure.canvas.get_renderer()
+    placed: list[np.ndarray] = []
+    to_figure = figure.transFigure.inverted()
+    for item in labels:
+        text = figure.text(0, 0, item.text, color=item.color, fontsize=10, ha="center", va="center",
+                           gid=LABEL_GID, transform=figure.transFigure)
+        box = text.get_window_extent(renderer)
+        size = np.array([box.width, box.height]) + 2.0
+        tail, head = _screen(ax, item.tail), _screen(ax, item.head)
+        best, best_cost = None, None
+        for centre in _candidates(tail, head, size):
+            bbox = np.r_[centre - size / 2, centre + size / 2]
+            cost = sum(_overlap(bbox, other) for other in placed)
+            if best_cost is None or cost < best_cost:
+                best, best_cost = (centre, bbox), cost
+            if cost == 0:
+                break
+        centre, bbox = best
+        text.set_position(to_figure.transform(centre))
+        placed.append(bbox)
+    del Bbox
+
+
+def label_boxes(figure, renderer) -> list:
+    """The display boxes of the placed labels, as ``renderer`` draws them (PNG: Agg, SVG: the SVG renderer)."""
+    return [t.get_window_extent(renderer) for t in figure.texts if t.get_gid() == LABEL_GID]
 
 
 def plotted_origins(figure) -> np.ndarray:
@@ -251,7 +364,7 @@ PICTURE_HOOKS: dict[str, Callable[[Derivation], tuple[Picture, ...]]] = {
 }
 
 
-def pictures(derivation: Derivation) -> tuple[Picture, ...]:
+def pictures(derivation: Derivation, picture: tuple = ()) -> tuple[Picture, ...]:
     """Every picture of a derivation: the arm, then what its task's hook adds."""
     hook = PICTURE_HOOKS.get(derivation.task)
-    return (arm_picture(derivation), *(hook(derivation) if hook else ()))
+    return (arm_picture(derivation, picture), *(hook(derivation) if hook else ()))

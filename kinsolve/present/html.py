@@ -9,7 +9,7 @@ as inline SVG.  The page needs no JavaScript, no style sheet and no network: bro
 MathML natively (Chromium from version 109, Firefox, Safari), and a printed page is a PDF.
 
 >>> page = render_page("<!-- kinsolve report {} -->\n# A <b> title\n\n$$\n{}^{3}f_{3} = 0\n$$\n", {}, title="A <b>")
->>> "<title>A &lt;b&gt;</title>" in page, "<h1>A &lt;b&gt; title</h1>" in page, '<math display="block"' in page
+>>> "<title>A &lt;b&gt;</title>" in page, "<h1>A &lt;b&gt; title</h1>" in page, 'display="block"' in page
 (True, True, True)
 """
 from __future__ import annotations

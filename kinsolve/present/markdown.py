@@ -53,6 +53,7 @@ class Figure:
     path: str | None
     alt: str
     caption: str
+    same_as: int = 0            # the number of an earlier figure that shows the same (not drawn again)
 
 
 @dataclass(frozen=True)
@@ -300,7 +301,7 @@ def link_transform_lines(robot, derivation: Derivation, level: int) -> list[str]
 
 def figure_lines(figures: Sequence[Figure], first: int) -> list[str]:
     lines = []
-    for k, f in enumerate(figures, start=first):
+    for k, f in enumerate((f for f in figures if not f.same_as), start=first):
         if f.path is None:
             lines += ["", f"*Figure {k} ({escape(f.alt)}) is not included in this output; "
                           "write the report to a folder (`-o DIR`) to get it.*"]
@@ -344,7 +345,7 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
             lines += [heading(2, f"Part {escape(part.problem.part or str(k))} — {part.problem.task}{own}")]
             level = 3
         lines += _part_lines(part, level, robots, figure_number, audience)
-        figure_number += len(part.figures)
+        figure_number += sum(not f.same_as for f in part.figures)
     return "\n".join(_tidy(lines)) + "\n"
 
 
@@ -357,6 +358,7 @@ def _part_lines(part: Part, level: int, robots: list, figure_number: int, audien
         robots.append(robot)
         lines += ["", *robot_lines(robot)]
     lines += ["", *given_lines(part.problem, d, angle_latex, escape), *figure_lines(part.figures, figure_number)]
+    lines += ["", *(f"*{escape(f.alt)}: see Figure {f.same_as}.*" for f in part.figures if f.same_as)]
     if audience is Audience.STUDENT:
         notation = notation_lines("\n".join(lines), d)
         return lines + ([heading(level, "Notation"), "", *notation] if notation else [])

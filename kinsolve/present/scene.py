@@ -10,7 +10,8 @@ measure of a singularity derivation over a grid of two joints.  :mod:`kinsolve.p
 draws these scenes with matplotlib and computes nothing.
 
 Values the problem leaves open are filled in and named in the caption: joint
-variables without a value are drawn at 0 (the zero configuration) and robot
+variables without a value are drawn at a configuration that is not singular (30° each, unless
+that is singular; a problem file may choose one with ``picture: {configuration: …}``) and robot
 parameters without a value (symbolic lengths) as ``DEFAULT_PARAMETER`` = 1.
 
 >>> import sympy
@@ -31,9 +32,9 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
-from ..derivation import Derivation, Recursion
+from ..derivation import Derivation, Quantity, Recursion
 from ..derivation.results import SingularityResult
-from ..kinematics.poses import frame_poses
+from ..kinematics.poses import frame_poses, regular_configuration
 from ..model.robot import Joint
 from .labels import label
 from .notation import angle_text, latex, number, text
@@ -54,6 +55,16 @@ class FrameMark:
 
 
 @dataclass(frozen=True)
+class Arrow:
+    """A vector drawn at a point (base frame): an applied force or moment, the end point's velocity."""
+
+    origin: Vector
+    vector: Vector                             # in the base frame, in its own units
+    label: str                                 # LaTeX of its symbol
+    what: str                                  # "force", "moment" or "velocity"
+
+
+@dataclass(frozen=True)
 class ArmScene:
     """Everything the arm picture shows, as plain numbers and text."""
 
@@ -63,34 +74,51 @@ class ArmScene:
     planar: bool
     configuration: str                         # e.g. "θ1 = 0, θ2 = 90°"
     assumptions: tuple[str, ...] = ()          # sentences naming the values the picture filled in
+    arrows: tuple[Arrow, ...] = ()
 
 
 # --- the arm -----------------------------------------------------------------------------------------
 
-def drawing_values(derivation: Derivation) -> tuple[dict, tuple[str, ...]]:
+def drawing_values(derivation: Derivation, picture: tuple = ()) -> tuple[dict, tuple[str, ...]]:
     """The derivation's values, completed for drawing, and sentences naming what was filled in.
+
+    ``picture``: the joint values a problem file asks its pictures to show (``picture:
+    {configuration: …}``), used for the joints the derivation leaves open.  Joints still open are
+    drawn at a configuration that is not singular (:func:`kinsolve.kinematics.poses.regular_configuration`:
+    30° each, if that is not singular), parameters without a value as ``DEFAULT_PARAMETER``.
 
     >>> t1, l1 = sympy.symbols("theta1 l1")
     >>> from kinsolve.model.robot import DHRow, Robot
-    >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", t1, 0, l1, 0)])
+    >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, l1, 0)])
     >>> drawing_values(Derivation("fk", "t", arm, (), None))[1]
-    ('No configuration given: drawn at the zero configuration.', 'Parameters without a value, drawn as 1: l1.')
+    ('No configuration given: drawn at θ1 = 30°, a configuration that is not singular.', 'Parameters without a value, drawn as 1: l1.')
     """
     robot = derivation.robot
     values = {s: sympy.sympify(v) for s, v in derivation.values}
     notes = []
-    open_joints = [q for q in robot.joint_variables if q not in values]
-    if open_joints:
-        notes.append("No configuration given: drawn at the zero configuration."
-                     if len(open_joints) == len(robot.joint_variables)
-                     else "Joints without a value, drawn at 0: " + ", ".join(text(q) for q in open_joints) + ".")
     open_parameters = [s for s in robot.symbols if s not in values]
     if open_parameters:
         notes.append(f"Parameters without a value, drawn as {DEFAULT_PARAMETER}: "
                      + ", ".join(text(s) for s in open_parameters) + ".")
-    values.update({q: sympy.Integer(0) for q in open_joints})
     values.update({s: sympy.Integer(DEFAULT_PARAMETER) for s in open_parameters})
+    asked = {q: sympy.sympify(v) for q, v in picture if q not in values}
+    values.update(asked)
+    open_joints = [q for q in robot.joint_variables if q not in values]
+    if open_joints:
+        chosen, regular = regular_configuration(robot, values)
+        values.update(chosen)
+        shown = ", ".join(f"{text(q)} = {_joint_text(robot, q, chosen[q])}" for q in open_joints)
+        where = "a configuration that is not singular" if regular else "a singular configuration (no other was found)"
+        notes.insert(0, (f"No configuration given: drawn at {shown}, {where}."
+                         if len(open_joints) == len(robot.joint_variables) and not asked
+                         else f"Joints without a value, drawn at {shown}, {where}."))
+    elif asked and len(asked) == len(robot.joint_variables):
+        notes.insert(0, "Drawn at the configuration the problem file gives for its pictures.")
     return values, tuple(notes)
+
+
+def _joint_text(robot, q, value) -> str:
+    return angle_text(value) if robot.is_angle(q) else number(float(value))
 
 
 def _mark(index: int, T: np.ndarray) -> FrameMark:
@@ -107,21 +135,50 @@ def _is_planar(frames: tuple[FrameMark, ...], scale: float) -> bool:
 
 def configuration_text(derivation: Derivation, values: dict) -> str:
     """The joint values drawn, as text: ``θ1 = 0, θ2 = 90°``."""
-    parts = []
-    for q in derivation.robot.joint_variables:
-        value = values[q]
-        parts.append(f"{text(q)} = " + (angle_text(value) if derivation.robot.is_angle(q) else number(float(value))))
-    return ", ".join(parts)
+    return ", ".join(f"{text(q)} = {_joint_text(derivation.robot, q, values[q])}"
+                     for q in derivation.robot.joint_variables)
 
 
-def arm_scene(derivation: Derivation) -> ArmScene:
-    """Frames 0..n of the derivation's robot at the derivation's values (open ones filled in)."""
+def arm_scene(derivation: Derivation, picture: tuple = ()) -> ArmScene:
+    """Frames 0..n of the derivation's robot at the derivation's values (open ones filled in), and
+    the arrows of its task: the applied wrench at its frame, the end point's velocity."""
     robot = derivation.robot
-    values, notes = drawing_values(derivation)
+    values, notes = drawing_values(derivation, picture)
     frames = tuple(_mark(i, P) for i, P in enumerate(frame_poses(robot, values)))
     scale = max(1.0, *(float(np.abs(f.origin).max()) for f in frames))
+    arrows, filled = _arrows(derivation, frames, values)
+    if filled:
+        notes += (f"Symbols of the arrows without a value, drawn as {DEFAULT_PARAMETER}: "
+                  + ", ".join(text(s) for s in filled) + ".",)
     return ArmScene(robot.name, frames, tuple((link.axis_frame, link.joint) for link in robot.joints),
-                    _is_planar(frames, scale), configuration_text(derivation, values), notes)
+                    _is_planar(frames, scale), configuration_text(derivation, values), notes, arrows)
+
+
+def _in_base(frame: FrameMark, vector) -> Vector:
+    r"""A vector given in ``frame``, in the base frame: ${}^0_kR\,v$ from the frame's axes."""
+    axes = np.array(frame.axes).T
+    return tuple(float(x) + 0.0 for x in axes @ np.asarray(vector, dtype=float).reshape(3))
+
+
+def _arrows(derivation: Derivation, frames, values: dict) -> tuple[tuple[Arrow, ...], tuple]:
+    """The given force and moment (steps without a formula) at their frame's origin, and for a
+    velocity derivation the end point's linear velocity; symbols left open are taken as 1."""
+    picked = [(s, "force" if s.quantity is Quantity.F else "moment") for s in derivation.steps
+              if s.recursion is None and s.quantity in (Quantity.F, Quantity.N) and s.frame is not None]
+    if derivation.task == "velocity":
+        ends = [s for s in derivation.results if s.quantity is Quantity.V]
+        picked += [(ends[0], "velocity")] if ends else []
+    arrows, filled = [], set()
+    for step, what in picked:
+        expression = step.expression.xreplace(values)
+        filled |= expression.free_symbols
+        vector = np.array(expression.xreplace({s: DEFAULT_PARAMETER for s in expression.free_symbols}).evalf(),
+                          dtype=float).reshape(3)
+        if not np.any(np.abs(vector) > 1e-12):
+            continue
+        at = frames[step.of if what == "velocity" else step.frame]
+        arrows.append(Arrow(at.origin, _in_base(frames[step.frame], vector), label(step).latex, what))
+    return tuple(arrows), tuple(sorted(filled, key=lambda s: s.name))
 
 
 
