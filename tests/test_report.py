@@ -28,7 +28,7 @@ from tests.conftest import ROOT
 # the bundled reports: the solution (the default) in reports/, the student sheet and the answer key beside it
 FOLDERS = {"solution": "", "student": "student", "key": "key"}
 REGENERATE = "\n  ".join(f"kinsolve report problems/*.yaml -o reports/{folder} --audience {audience} --format {fmt}"
-                          .replace("/ ", " ") for audience, folder in FOLDERS.items() for fmt in ("md", "html"))
+                          for audience, folder in FOLDERS.items() for fmt in ("md", "html"))
 KATEX_VERSION = "0.16.22"
 
 
@@ -223,18 +223,23 @@ SHEET_P01 = {   # sheet 03, problem 1: the worked solution (S_i = sin theta_i, C
                      f" + 3*{S2}*cos(theta2)*cos(theta3+theta4) + 6*cos(theta4) + 4*{S2}"]],
     "{}^{5}n_{5}": [["61"], ["0"], ["8"]],
 }
-SHEET_P01["\\tau"] = [SHEET_P01["{}^{1}n_{1}"][2], SHEET_P01["{}^{2}n_{2}"][2], SHEET_P01["{}^{3}n_{3}"][2], ["8"]]
+# the joint torques, each the z entry of the moment in its own frame (the sheet's τ = (n1z, n2z, n3z, 8))
+SHEET_P01.update({rf"\tau_{{{j}}}": [SHEET_P01[f"{{}}^{{{j}}}n_{{{j}}}"][2]] for j in (1, 2, 3)})
+SHEET_P01[r"\tau_{4}"] = [["8"]]
 
 
 def test_p01_report_shows_every_step_of_the_sheets_solution(generated):
     md = (generated / "key" / "p01.md").read_text()
-    order = [md.index(f"${label}$") for label in
-             ("{}^{4}f_{4}", "{}^{4}n_{4}", "{}^{3}f_{3}", "{}^{3}n_{3}", "{}^{2}f_{2}", "{}^{2}n_{2}",
+    given, steps = md.index("## Given"), md.index("## Solution step by step")
+    assert given < md.index("${}^{4}f_{4} = ") < md.index("${}^{4}n_{4} = ") < steps     # the sensor's wrench
+    order = [md.index(f"${label}$", steps) for label in
+             ("{}^{3}f_{3}", "{}^{3}n_{3}", "{}^{2}f_{2}", "{}^{2}n_{2}",
               "{}^{1}f_{1}", "{}^{1}n_{1}", r"\tau_{1}", r"\tau_{4}", "{}^{5}f_{5}", "{}^{5}n_{5}")]
     assert order == sorted(order), "the steps appear in the sheet's order"
     for label, sheet in SHEET_P01.items():
         for tex in values_of(md, label):
             assert_matrix(tex, sheet)
+    assert r"\tau = \begin{pmatrix} \tau_{1} \\ \tau_{2} \\ \tau_{3} \\ \tau_{4} \end{pmatrix}" in md   # τ, the steps stacked
     tau = values_of(md, r"\tau", numeric=True)
     assert [float(e[0]) for e in entries(tau[0])] == pytest.approx([18.707, 12.707, 16.485, 8], abs=5e-4)
     assert values_of(md, "{}^{5}f_{5z}") == ["0"] and values_of(md, "{}^{5}n_{5z}") == ["8"]

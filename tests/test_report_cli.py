@@ -225,3 +225,34 @@ def test_progress_is_silent_unless_on_a_terminal():
     terminal = Console(file=shown, width=80, color_system=None, force_terminal=True)
     assert list(progress(["a.yaml", "b.yaml"], "solving", terminal)) == ["a.yaml", "b.yaml"]
     assert "solving" in shown.getvalue()
+
+
+def _commands(text: str, heading: str) -> list[str]:
+    """The `kinsolve report` lines of the first sh block after ``heading``, comments cut."""
+    block = text.split(heading, 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    return [line.split("#")[0].strip() for line in block.splitlines() if line.startswith("kinsolve report")]
+
+
+def test_the_readmes_report_commands_run(tmp_path, monkeypatch):
+    import shlex
+    import shutil
+    shutil.copytree(ROOT / "problems", tmp_path / "problems")
+    shutil.copy(ROOT / "robots.yaml", tmp_path / "robots.yaml")
+    monkeypatch.chdir(tmp_path)
+    commands = _commands((ROOT / "README.md").read_text(encoding="utf-8"), "## Reports")
+    assert len(commands) == 6
+    browser = any(shutil.which(b) for b in kinsolve.app.report.BROWSERS)
+    for command in commands:
+        args = [str(p) for a in shlex.split(command)[1:]
+                for p in (sorted(tmp_path.glob(a)) if "*" in a else [a])]
+        result = run(*args)
+        expected = 2 if "--format pdf" in command and not browser else 0     # no Chromium: a message, status 2
+        assert result.exit_code == expected, (command, result.output)
+    assert (tmp_path / "out/p01.html").is_file() and (tmp_path / "sheet/p01.md").is_file()
+    assert "## Answer key" in (tmp_path / "key/p01.md").read_text()
+
+
+def test_the_documented_regeneration_is_what_the_stale_check_regenerates():
+    from tests.test_report import REGENERATE
+    documented = _commands((ROOT / "docs/reports.md").read_text(encoding="utf-8"), "## Reproducible output")
+    assert documented == REGENERATE.split("\n  ")

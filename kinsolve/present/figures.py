@@ -317,7 +317,7 @@ def draw_singularity_map(m: SingularityMap):
     figure = _figure()
     ax = figure.add_subplot()
     X, Y = np.meshgrid(*m.grid)
-    mesh = ax.pcolormesh(X, Y, np.abs(m.values), cmap="viridis", shading="auto")
+    mesh = ax.pcolormesh(X, Y, np.abs(m.values), cmap="viridis", shading="auto", rasterized=True)   # an image in SVG
     figure.colorbar(mesh, ax=ax, label=f"$|{m.label}|$")
     level = 0.0 if m.signed else 1e-3 * float(np.abs(m.values).max())
     curves = ax.contour(X, Y, m.values, levels=[level], colors="red", linewidths=2)
