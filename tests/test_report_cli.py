@@ -256,3 +256,39 @@ def test_the_documented_regeneration_is_what_the_stale_check_regenerates():
     from tests.test_report import REGENERATE
     documented = _commands((ROOT / "docs/reports.md").read_text(encoding="utf-8"), "## Reproducible output")
     assert documented == REGENERATE.split("\n  ")
+
+
+SAME_ARM = textwrap.dedent("""\
+    title: The 3R arm three ways
+    robot: tum_3r
+    tasks:
+      - task: fk
+      - task: jacobian
+        frame: 4
+      - task: singularity
+        rows: [vx, vy, vz]
+    """)
+
+
+def test_a_sheet_draws_its_arm_once_when_the_parts_show_the_same(here):
+    (here / "same.yaml").write_text(SAME_ARM)
+    result = run("report", "same.yaml", "-o", "out")
+    assert result.exit_code == 0, result.output
+    md = (here / "out/same.md").read_text()
+    assert md.count("](same_files/part1-arm.png)") == 1 and "part2-arm" not in md and "part3-arm" not in md
+    assert md.count("see Figure 1.") == 2                          # parts 2 and 3 refer to the first arm
+    assert "](same_files/part3-singularity-map.png)" in md and "*Figure 2.*" in md   # the map is new
+    assert sorted(p.name for p in (here / "out/same_files").iterdir()) == ["part1-arm.png",
+                                                                          "part3-singularity-map.png"]
+
+
+def test_notes_abbreviate_as_the_formulas_do():
+    """A note that prints an expression of joint angles uses s3, c2 as the formulas beside it do."""
+    import sympy
+    from kinsolve.derivation import Note, NoteCode
+    from kinsolve.io.robots import load_robots
+    from kinsolve.present.labels import note_text
+    robot = load_robots(ROOT / "robots.yaml")["tum_3r"]
+    l2, t2, t3 = sympy.symbols("l2 theta2 theta3")
+    note = Note.of(NoteCode.PARAMETER_SINGULAR, factor=l2 * sympy.cos(t2) + sympy.sin(t3))
+    assert note_text(note, robot) == "J is singular for every configuration when l2·c2 + s3 = 0"

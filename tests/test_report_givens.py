@@ -8,7 +8,6 @@ earlier step.  The check below reads the Markdown only -- it knows nothing of th
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 

@@ -247,7 +247,6 @@ def place_labels(figure, ax, labels: list[_Label]) -> None:
     """Put each label at the first of its candidate places whose box (with a margin) overlaps no
     label placed before it -- or, if every place does, where it overlaps least.  Positions are
     figure fractions, so PNG and SVG show the same layout."""
-    from matplotlib.transforms import Bbox
     figure.draw_without_rendering()
     renderer = figure.canvas.get_renderer()
     placed: list[np.ndarray] = []
@@ -269,7 +268,6 @@ def place_labels(figure, ax, labels: list[_Label]) -> None:
         centre, bbox = best
         text.set_position(to_figure.transform(centre))
         placed.append(bbox)
-    del Bbox
 
 
 def label_boxes(figure, renderer) -> list:

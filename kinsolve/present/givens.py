@@ -14,7 +14,7 @@ the notation layer (:mod:`kinsolve.present.notation`, :mod:`kinsolve.present.lab
 from __future__ import annotations
 
 import re
-from typing import Callable, Sequence
+from typing import Callable
 
 import sympy
 
@@ -23,7 +23,7 @@ from ..model.problem import Problem
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
-from .notation import Formula, latex
+from .notation import latex
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {

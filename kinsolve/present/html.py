@@ -15,7 +15,7 @@ MathML natively (Chromium from version 109, Firefox, Safari), and a printed page
 from __future__ import annotations
 
 import re
-from typing import Mapping, Sequence
+from typing import Mapping
 
 from .escape import xml_text
 
