@@ -23,7 +23,7 @@ from ..model.problem import Problem
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
-from .notation import latex
+from .notation import latex, length_text
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {
@@ -68,6 +68,17 @@ def _column(m) -> str:
     return latex(sympy.ImmutableMatrix(m))
 
 
+def _value(v) -> str:
+    """A parameter's value: a terminating decimal fraction as a decimal (0.4318, as the tables
+    write lengths), anything else as LaTeX."""
+    v = sympy.sympify(v)
+    if v.is_Rational and not v.is_Integer:
+        decimal = length_text(v)
+        if "/" not in decimal:
+            return decimal
+    return latex(v)
+
+
 def _angle(robot, q, v, angle_latex) -> str:
     return angle_latex(v) if robot.is_angle(q) else latex(v)
 
@@ -89,7 +100,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
                  "the configuration: not given; the joint variables "
                  + ", ".join(_inline(latex(q)) for q in robot.joint_variables) + " stay symbolic")
     values = dict(derivation.values)
-    known = [f"{latex(s)} = {latex(values[s])}" for s in robot.symbols if s in values]
+    known = [f"{latex(s)} = {_value(values[s])}" for s in robot.symbols if s in values]
     open_ = [_inline(latex(s)) for s in robot.symbols if s not in values]
     if known:
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
