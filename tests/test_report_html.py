@@ -60,7 +60,7 @@ def test_pages_are_self_contained(pages):
 
 
 def test_text_from_files_is_escaped(tmp_path):
-    problem = re.sub(r"^title: .*$", lambda m: 'title: "<script>alert(1)</script> & [x](javascript:y) $\\\\foo$"',
+    problem = re.sub(r"^title: .*$", lambda m: 'title: "<script>alert(1)</script> & [x](javascript:y) $\\\\foo$ \\u202e"',
                      (ROOT / "problems/p01.yaml").read_text(), count=1, flags=re.M)
     (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
     (tmp_path / "evil.yaml").write_text(problem)
@@ -68,6 +68,7 @@ def test_text_from_files_is_escaped(tmp_path):
     assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt; &amp;" in page
     assert "[x](javascript:y)" in page and 'href="javascript' not in page      # shown as written, no link
     assert not math_errors(page)                          # the title's $…$ stays text, not maths
+    assert "\u202e" not in page and "\\u202e" in page      # a control character is shown, not obeyed
 
 
 def _screenshot(page: Path, png: Path) -> np.ndarray:

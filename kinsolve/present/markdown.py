@@ -29,6 +29,7 @@ import sympy
 from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Recursion, Step
 from ..model.problem import Problem
+from .escape import markdown_text
 from .formulas import formula as formula_of
 from .givens import given_lines, given_steps, notation_lines, statement
 from .labels import dh_columns, group_title, label, link_transform, note_text, pair, step_note
@@ -69,12 +70,14 @@ class Part:
 # --- small pieces -------------------------------------------------------------------------------
 
 def escape(text: str) -> str:
-    r"""Text safe in Markdown: characters with a meaning there (and ``$``) are escaped.
+    r"""Text safe in Markdown, and in the HTML made from it: :func:`kinsolve.present.escape.markdown_text`
+    (control characters visible, HTML's ``& < >`` as entities, every character with a meaning in
+    Markdown -- and ``$`` -- escaped).
 
     >>> escape("frame {4} *and* a|b, $5")
-    'frame {4} \\*and\\* a\\|b, \\$5'
+    'frame \\{4\\} \\*and\\* a\\|b, \\$5'
     """
-    return re.sub(r"([\\`*_\[\]<>|#$])", r"\\\1", text)
+    return markdown_text(text)
 
 
 def inline(tex: str) -> str:
@@ -403,7 +406,9 @@ def meta_comment(meta: dict) -> str:
     >>> read_meta(line)
     {'title': 'a --> b'}
     """
-    return f"<!-- {MARKER} " + json.dumps(meta, ensure_ascii=False).replace(">", "\\u003e") + " -->"
+    data = json.dumps(meta, ensure_ascii=False).replace(">", "\\u003e")
+    data = "".join(c if c.isprintable() else json.dumps(c)[1:-1] for c in data)   # no control character raw
+    return f"<!-- {MARKER} {data} -->"
 
 
 def read_meta(first_line: str) -> dict | None:
