@@ -100,7 +100,7 @@ def test_the_bundled_keys_are_confirmed_exactly_or_as_numbers(file):
                                                    ("c1*a1 + s12*a2", False, "differs")])
 def test_the_json_output_shows_each_checks_reason(tmp_path, entry, passed, reason):
     import json
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    (tmp_path / "robots.yaml").write_text(LIBRARY.read_text())
     (tmp_path / "p.yaml").write_text(JACOBIAN.replace("{entry}", entry))
     result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--json", "--no-steps"])
     assert result.exit_code == (0 if passed else 1), result.output

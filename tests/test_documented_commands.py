@@ -110,7 +110,12 @@ def test_a_documented_command_runs_with_its_documented_exit_status(command, stat
         assert {"grades.csv", "summary.md", "summary.csv", "score_distribution.svg",
                 "score_distribution.png"} <= {p.name for p in out.iterdir()}
     if args[0] == "report" and "-o" in args:
-        assert (copy_of_the_repository / args[args.index("-o") + 1] / "index.md").is_file()
+        out = copy_of_the_repository / args[args.index("-o") + 1]
+        fmt = args[args.index("--format") + 1] if "--format" in args else "md"
+        if fmt == "pdf":                       # one printed page per problem file, no index
+            assert any(out.glob("*.pdf")), sorted(p.name for p in out.iterdir())
+        else:
+            assert (out / f"index.{fmt}").is_file()
 
 
 def test_the_sheet_shown_in_the_docs_loads_as_described(tmp_path):

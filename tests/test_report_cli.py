@@ -103,7 +103,8 @@ def test_bad_input_exits_2_with_one_message_and_no_output(here):
 # --- report ------------------------------------------------------------------------------------------
 
 def test_report_writes_one_file_per_sheet_with_pictures_and_an_index(here):
-    result = run("report", "sheet.yaml", ROOT / "problems/p01.yaml", "-o", "deep/er/out", "--format", "md")
+    result = run("report", "sheet.yaml", ROOT / "problems/p01.yaml", "-o", "deep/er/out", "--format", "md",
+                 "--audience", "key")
     assert result.exit_code == 0, result.output
     out = here / "deep/er/out"
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == [
@@ -112,18 +113,22 @@ def test_report_writes_one_file_per_sheet_with_pictures_and_an_index(here):
     assert md.index("## Part 1 — statics") < md.index("## Part 2 — fk")
     assert "](sheet_files/part1-arm.png)" in md and "](sheet_files/part2-arm.png)" in md
     assert "[sheet.yaml](../../../sheet.yaml)" in md
-    assert "Robot: **tum\\_4r**" not in md and md.count("### Robot") == 2
+    assert "as above" not in md and md.count("### Given") == 2 and md.count("## Answer key") == 2
     index = (out / "index.md").read_text()
     assert "[Sheet 03 in one file](sheet.md)" in index and "| statics, fk |" in index and "| 3/3 pass |" in index
 
 
 def test_report_exits_1_after_writing_when_a_key_mismatches(here):
     (here / "sheet.yaml").write_text(WRONG)
-    result = run("report", "sheet.yaml", "-o", "out")
+    result = run("report", "sheet.yaml", "-o", "out", "--audience", "key")
     assert result.exit_code == 1
     assert "sheet.yaml, part 2 (fk): T: MISMATCH" in result.stderr
     assert "**MISMATCH**" in (here / "out/sheet.md").read_text()
     assert "2/3 pass, 1 MISMATCH" in (here / "out/index.md").read_text()
+    # the solution shows no answer key, and still says on stderr that the key does not match
+    result = run("report", "sheet.yaml", "-o", "solution")
+    assert result.exit_code == 1 and "part 2 (fk): T: MISMATCH" in result.stderr
+    assert "MISMATCH" not in (here / "solution/sheet.md").read_text()
 
 
 def test_report_to_stdout_has_no_pictures(here):
@@ -138,7 +143,8 @@ def test_report_to_stdout_has_no_pictures(here):
     ((), "name an output folder with -o DIR or print with --stdout"),
     (("-o", "out", "--stdout"), "one of them"),
     (("-o", "robots.yaml"), "robots.yaml: -o: the output is not a folder"),
-    (("--format", "html", "--stdout"), "html"),
+    (("--format", "pdf", "--stdout"), "a PDF is written to a folder: use -o DIR"),
+    (("--format", "docx", "-o", "out"), "docx"),
 ])
 def test_report_needs_one_clear_destination(here, args, message):
     result = run("report", "sheet.yaml", *args)
@@ -219,3 +225,70 @@ def test_progress_is_silent_unless_on_a_terminal():
     terminal = Console(file=shown, width=80, color_system=None, force_terminal=True)
     assert list(progress(["a.yaml", "b.yaml"], "solving", terminal)) == ["a.yaml", "b.yaml"]
     assert "solving" in shown.getvalue()
+
+
+def _commands(text: str, heading: str) -> list[str]:
+    """The `kinsolve report` lines of the first sh block after ``heading``, comments cut."""
+    block = text.split(heading, 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    return [line.split("#")[0].strip() for line in block.splitlines() if line.startswith("kinsolve report")]
+
+
+def test_the_readmes_report_commands_run(tmp_path, monkeypatch):
+    import shlex
+    import shutil
+    shutil.copytree(ROOT / "problems", tmp_path / "problems")
+    shutil.copy(LIBRARY, tmp_path / "robots.yaml")
+    monkeypatch.chdir(tmp_path)
+    commands = _commands((ROOT / "README.md").read_text(encoding="utf-8"), "## Reports")
+    assert len(commands) == 6
+    browser = any(shutil.which(b) for b in kinsolve.app.report.BROWSERS)
+    for command in commands:
+        args = [str(p) for a in shlex.split(command)[1:]
+                for p in (sorted(tmp_path.glob(a)) if "*" in a else [a])]
+        result = run(*args)
+        expected = 2 if "--format pdf" in command and not browser else 0     # no Chromium: a message, status 2
+        assert result.exit_code == expected, (command, result.output)
+    assert (tmp_path / "out/p01.html").is_file() and (tmp_path / "sheet/p01.md").is_file()
+    assert "## Answer key" in (tmp_path / "key/p01.md").read_text()
+
+
+def test_the_documented_regeneration_is_what_the_stale_check_regenerates():
+    from tests.test_report import REGENERATE
+    documented = _commands((ROOT / "docs/reports.md").read_text(encoding="utf-8"), "## Reproducible output")
+    assert documented == REGENERATE.split("\n  ")
+
+
+SAME_ARM = textwrap.dedent("""\
+    title: The 3R arm three ways
+    robot: tum_3r
+    tasks:
+      - task: fk
+      - task: jacobian
+        frame: 4
+      - task: singularity
+        rows: [vx, vy, vz]
+    """)
+
+
+def test_a_sheet_draws_its_arm_once_when_the_parts_show_the_same(here):
+    (here / "same.yaml").write_text(SAME_ARM)
+    result = run("report", "same.yaml", "-o", "out")
+    assert result.exit_code == 0, result.output
+    md = (here / "out/same.md").read_text()
+    assert md.count("](same_files/part1-arm.png)") == 1 and "part2-arm" not in md and "part3-arm" not in md
+    assert md.count("see Figure 1.") == 2                          # parts 2 and 3 refer to the first arm
+    assert "](same_files/part3-singularity-map.png)" in md and "*Figure 2.*" in md   # the map is new
+    assert sorted(p.name for p in (here / "out/same_files").iterdir()) == ["part1-arm.png",
+                                                                          "part3-singularity-map.png"]
+
+
+def test_notes_abbreviate_as_the_formulas_do():
+    """A note that prints an expression of joint angles uses s3, c2 as the formulas beside it do."""
+    import sympy
+    from kinsolve.derivation import Note, NoteCode
+    from kinsolve.io.robots import load_robots
+    from kinsolve.present.labels import note_text
+    robot = load_robots(LIBRARY)["tum_3r"]
+    l2, t2, t3 = sympy.symbols("l2 theta2 theta3")
+    note = Note.of(NoteCode.PARAMETER_SINGULAR, factor=l2 * sympy.cos(t2) + sympy.sin(t3))
+    assert note_text(note, robot) == "J is singular for every configuration when l2·c2 + s3 = 0"

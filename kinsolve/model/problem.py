@@ -91,6 +91,7 @@ class Problem:
     source: str = ""
     part: str = ""
     robot_origin: RobotOrigin = RobotOrigin()
+    picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:
