@@ -156,6 +156,10 @@ BAD_PROBLEMS = {
     "bad rotation": (P01.replace("tool: {frame: 4, position: [0, 0, 9]}",
                                  "tool: {frame: 4, position: [0, 0, 9], rotation: [[1, 0, 0], [0, 2, 0], [0, 0, 1]]}"),
                      "orthonormal"),
+    "reflection as rotation": (P01.replace("tool: {frame: 4, position: [0, 0, 9]}",
+                                           "tool: {frame: 4, position: [0, 0, 9], "
+                                           "rotation: [[1, 0, 0], [0, 0, 1], [0, 1, 0]]}"),
+                               "reflection (det R = -1, a rotation has det R = +1): swap the sign of one column"),
 }
 
 

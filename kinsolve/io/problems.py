@@ -147,15 +147,42 @@ def _wrench(node: Node, robot: Robot, names) -> Wrench:
                   matrix(fields["force"], names, (3, 1)), matrix(fields["moment"], names, (3, 1)))
 
 
+ROTATION_TOLERANCE = 1e-9
+
+
+def improper_rotation(rotation) -> str | None:
+    """Why a constant 3x3 matrix is not a proper rotation (None: it is one, or it has symbols).
+
+    A rotation is orthonormal (R·Rᵀ = I) and keeps the handedness of the frame (det R = +1);
+    an orthonormal matrix with det R = -1 is a reflection, which would flip the sign of every
+    moment and angular velocity through the tool.
+
+    >>> improper_rotation(sympy.Matrix([[1, 0, 0], [0, 0, 1], [0, 1, 0]]))[:39]
+    'the rotation is a reflection (det R = -1'
+    >>> improper_rotation(sympy.eye(3)) is None
+    True
+    """
+    residue = rotation * rotation.T - sympy.eye(3)
+    if residue.free_symbols:
+        return None
+    if max(abs(float(x)) for x in residue) > ROTATION_TOLERANCE:
+        return "the rotation is not orthonormal (R·Rᵀ ≠ I): its rows must be unit vectors at right angles"
+    det = float(rotation.det())
+    if abs(det - 1) > ROTATION_TOLERANCE:
+        return (f"the rotation is a reflection (det R = {det:.6g}, a rotation has det R = +1): "
+                "swap the sign of one column (or of one row) to make it a proper rotation")
+    return None
+
+
 def _tool(node: Node, robot: Robot, names) -> Tool:
     fields = node.mapping(required=("frame", "position"), optional=("rotation",),
                           what="a tool {frame, position, rotation}")
     rotation = ImmutableMatrix.eye(3)
     if "rotation" in fields:
         rotation = matrix(fields["rotation"], names, (3, 3))
-        residue = (rotation * rotation.T - sympy.eye(3))
-        if not residue.free_symbols and max(abs(float(x)) for x in residue) > 1e-9:
-            raise fields["rotation"].error("the rotation is not orthonormal (R·Rᵀ ≠ I)")
+        wrong = improper_rotation(rotation)
+        if wrong:
+            raise fields["rotation"].error(wrong)
     return Tool(fields["frame"].integer(0, robot.n), matrix(fields["position"], names, (3, 1)), rotation)
 
 
