@@ -8,6 +8,7 @@ from kinsolve.checking.answer_key import check_answers
 from kinsolve.cli.commands import app
 from kinsolve.io.problems import load_problem
 from kinsolve.model.problem import DEFAULT_TOLERANCE
+from kinsolve.present.labels import check_detail
 from kinsolve.solvers.registry import solve
 from tests.conftest import ROOT
 
@@ -34,38 +35,48 @@ def _check(tmp_path, entry: str, text: str = JACOBIAN):
     return check
 
 
+def check_robot(tmp_path):
+    return load_problem(tmp_path / "p.yaml").robot
+
+
 HALF_ANGLE = "a2*(1 - 2*sin((theta1 + theta2)/2)^2)"      # c12*a2 outside the exact test
 
 
 @pytest.mark.parametrize("entry, passed, reason, detail", [
     ("c1*a1 + c12*a2", True, "exact", "matches"),
-    ("c1*a1 + s12*a2", False, "differs", "entry 3: formula differs"),
+    ("c1*a1 + s12*a2", False, "differs",
+     "row 2, column 1: formula differs: expected a1·c1 + a2·s12, got a1·c1 + a2·c12"),
     # within the tolerance at every random point, but the exact test proves it is another formula
     ("c1*a1 + c12*a2 + 1e-4*a1", False, "differs",
-     "entry 3: agrees within tolerance at the random points, but is not the expected formula (checked exactly)"),
+     "row 2, column 1: agrees within tolerance at the random points, but is not the expected formula (checked "
+     "exactly): expected a1·c1 + a1/10000 + a2·c12, got a1·c1 + a2·c12"),
     # rounded coefficients; a coefficient below the absolute tolerance
-    ("c1*a1 + 1.0004*c12*a2", True, "numeric", "matches (entry 3: equal within tolerance)"),
-    ("c1*a1 + c12*a2 + 1e-7*a1", True, "numeric", "matches (entry 3: equal within tolerance)"),
-    ("c1*a1 + " + HALF_ANGLE, True, "unconfirmed", "matches (entry 3: equal at the random points; the exact "
+    ("c1*a1 + 1.0004*c12*a2", True, "numeric", "matches (row 2, column 1: equal within tolerance)"),
+    ("c1*a1 + c12*a2 + 1e-7*a1", True, "numeric", "matches (row 2, column 1: equal within tolerance)"),
+    ("c1*a1 + " + HALF_ANGLE, True, "unconfirmed", "matches (row 2, column 1: equal at the random points; the exact "
      "check did not finish, so this is not confirmed)"),
-    ("c1*a1 + a1/100 + " + HALF_ANGLE, False, "differs", "entry 3: formula differs"),
+    ("c1*a1 + a1/100 + " + HALF_ANGLE, False, "differs", "row 2, column 1: formula differs: expected "
+     "a1·c1 + a1/100 + a2·(1 - 2·sin(θ1/2 + θ2/2)^2), got a1·c1 + a2·c12"),
 ])
 def test_a_formula_in_a_key_is_checked_by_the_core_rules(tmp_path, entry, passed, reason, detail):
     check = _check(tmp_path, entry)
-    assert (check.passed, check.reason, check.detail) == (passed, reason, detail)
+    assert (check.passed, check.reason, check_detail(check, check_robot(tmp_path))) == (passed, reason, detail)
     assert check.mismatches == (() if passed else ((1, 0),))
 
 
 def test_a_number_for_a_symbolic_result_needs_a_configuration(tmp_path):
     check = _check(tmp_path, "1.5")
     assert (check.passed, check.reason) == (False, "formula_expected")
-    assert check.detail == "entry 3: the result is symbolic here (no configuration); the key gives a number"
+    assert check_detail(check, check_robot(tmp_path)) == (
+        "row 2, column 1: expected 1.5, a number, but the result is a formula here (no configuration to "
+        "evaluate it at): got a1·c1 + a2·c12")
     with_configuration = JACOBIAN.replace("frame: 0\n", "frame: 0\nconfiguration: {theta1: 0, theta2: 0}\n"
                                           "parameters: {a1: 1, a2: 0.5}\n")
     check = _check(tmp_path, "1.5", with_configuration)
     assert (check.passed, check.reason) == (True, "at_configuration")
     check = _check(tmp_path, "1.51", with_configuration)
-    assert (check.passed, check.detail) == (False, "entry 3: 1.51 ≠ 1.5")
+    assert (check.passed, check_detail(check, check_robot(tmp_path))) == (
+        False, "row 2, column 1: expected 1.51, got 1.5 (the value of a1·c1 + a2·c12 at the configuration)")
 
 
 def test_a_key_of_the_wrong_shape_is_bad_input(tmp_path):
@@ -91,5 +102,62 @@ def test_answer_keys_and_sheets_share_one_default_tolerance(tmp_path):
 def test_the_bundled_keys_are_confirmed_exactly_or_as_numbers(file):
     problem = load_problem(ROOT / "problems" / file)
     checks = check_answers(problem, solve(problem))
-    assert checks and all(c.passed and c.detail == "matches" for c in checks), [(c.name, c.detail) for c in checks]
+    assert checks and all(c.passed and check_detail(c) == "matches" for c in checks), checks
     assert {c.reason for c in checks} <= {"exact", "number", "at_configuration"}
+
+
+def test_an_exact_zero_in_a_key_is_a_formula_not_a_number(tmp_path):
+    check = _check(tmp_path, "0")
+    assert (check.passed, check.reason, check.mismatches) == (False, "differs", ((1, 0),))
+    detail = check_detail(check, check_robot(tmp_path))
+    assert detail == "row 2, column 1: formula differs: expected 0, got a1·c1 + a2·c12"
+    assert "number" not in detail
+
+
+def _jacobian(*args):
+    return CliRunner().invoke(app, ["jacobian", str(ROOT / "problems/p02.yaml"), *args])
+
+
+def _details(result) -> dict:
+    import json
+    return {c["name"]: (c["passed"], c.get("skipped", False), c["detail"]) for c in json.loads(result.output)["checks"]}
+
+
+def test_the_readme_command_with_another_frame_skips_the_key_of_frame_4_and_exits_0():
+    result = _jacobian("--frame", "0", "--method", "geometric")
+    assert result.exit_code == 0, result.output
+    assert "MISMATCH" not in result.output
+    checks = _details(_jacobian("--frame", "0", "--method", "geometric", "--json"))
+    assert checks["J"] == (True, True, "not checked: the key answers the file's question (frame 4); "
+                                       "--frame 0 asks for another quantity")
+    assert checks["omega_4"] == (True, True, "not checked: not derived with --method geometric")
+
+
+def test_quantities_another_frame_leaves_as_they_are_are_still_checked():
+    """⁴ω₄ and ⁴v₄ of the velocity propagation do not depend on the frame J is asked in; ⁰J and
+    τ = ⁰Jᵀ·(F, N) for a wrench given in frame 0 do."""
+    checks = _details(_jacobian("--frame", "0", "--json"))
+    assert checks["omega_4"] == checks["v_4"] == (True, False, "matches")
+    assert checks["J"][1] and checks["tau"][1]
+    assert checks["tau"][2].endswith("--frame 0 asks for another quantity")
+    # the file's own frame asked again: the whole key applies
+    assert all(v == (True, False, "matches") for v in _details(_jacobian("--frame", "4", "--json")).values())
+
+
+def test_a_wrong_key_under_a_method_option_is_still_a_mismatch_named_by_row_and_column(tmp_path):
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    text = (ROOT / "problems/p02.yaml").read_text().replace("[0,                           1,          1]",
+                                                            "[0,                           1,          0]")
+    (tmp_path / "p.yaml").write_text(text)
+    result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", "geometric", "--json"])
+    assert result.exit_code == 1
+    assert _details(result)["J"] == (False, False, "row 6, column 3: expected 0, got 1")
+    solved = CliRunner().invoke(app, ["solve", str(tmp_path / "p.yaml")])
+    assert solved.exit_code == 1 and "p.yaml: J: MISMATCH: row 6, column 3: expected 0, got 1" in solved.output
+
+
+def test_a_file_of_another_task_names_why_its_key_is_not_checked():
+    result = CliRunner().invoke(app, ["singularity", str(ROOT / "problems/p02.yaml"), "--json"])
+    assert result.exit_code == 0, result.output
+    assert set(_details(result).values()) == {
+        (True, True, "not checked: the key answers the file's task (jacobian), not this command's")}

@@ -100,7 +100,9 @@ def test_a_changed_coefficient_is_not_equal(e, k):
         return
     values = [evaluate(x, POINTS_HERE.env, POINTS_HERE.size) for x in (other, e)]
     assert agree(*values, TOL) is False              # off by a whole unit: a counterexample at the points
-    why = Reason.DIFFERS if other.free_symbols else Reason.FORMULA_EXPECTED   # sin(theta1) - sin(theta1): a number
+    # sin(theta1) - sin(theta1) leaves 0: an exact constant is a formula that is constant, not "a number"
+    why = Reason.DIFFERS if other.free_symbols or other.is_Integer or not other.is_Rational \
+        else Reason.FORMULA_EXPECTED
     for verdict in _both(other, e):
         assert (verdict.ok, verdict.reason) == (False, why), verdict
 

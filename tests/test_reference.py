@@ -184,7 +184,7 @@ def test_jacobian_problem_keys_are_the_toolbox_values(file):
     method = Method.GEOMETRIC if problem.spec.frame == 0 else Method.VELOCITY
     derivation = solve_jacobian(dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, method=method)))
     checks = check_answers(problem, derivation)
-    assert checks and all(c.passed for c in checks), [c.detail for c in checks]
+    assert checks and all(c.passed for c in checks), checks
 
 
 SINGULARITY_PROBLEMS = {"planar_3r_singularity.yaml": "planar_3r", "puma560_singularity.yaml": "puma560"}
@@ -213,6 +213,6 @@ def test_singularity_problems_pass_their_keys(file):
     problem = load_problem(ROOT / "problems/robots" / file)
     derivation = solve_singularity(problem)
     checks = check_answers(problem, derivation)
-    assert checks and all(c.passed for c in checks), [c.detail for c in checks]
+    assert checks and all(c.passed for c in checks), checks
     found = [s for s in result_json(derivation)["singularities"] if s["verified"]]
     assert len(found) >= SINGULAR_SETS[file], found

@@ -72,7 +72,8 @@ def test_solve_exits_1_naming_the_mismatching_part_and_item(here):
     (here / "sheet.yaml").write_text(WRONG)
     result = run("solve", "sheet.yaml")
     assert result.exit_code == 1
-    assert result.stderr.strip() == "sheet.yaml, part 2 (fk): T: MISMATCH: entry 12: formula differs"
+    assert result.stderr.strip() == ("sheet.yaml, part 2 (fk): T: MISMATCH: row 3, column 4: formula differs: "
+                                    "expected l2·s2 + l3·c23, got l2·s2 + l3·s23")
     assert "MISMATCH" in result.stdout and "part 1 · statics" in result.stdout   # every part was shown
 
 

@@ -8,10 +8,11 @@ same loader and the same solve.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..checking.answer_key import Check, check_answers
+from ..checking.answer_key import Check, Question, Skip, check_answers, skipped
 from ..derivation import Derivation
 from ..model.problem import Problem
 
@@ -26,9 +27,10 @@ class Solution:
 
     def findings(self) -> list[str]:
         """Every answer-key mismatch and every failure, each naming the problem, part and item."""
-        from ..present.labels import note_text
+        from ..present.labels import check_detail, note_text
         where = self.problem.path + (f", part {self.problem.part} ({self.problem.task})" if self.problem.part else "")
-        found = [f"{where}: {c.name}: MISMATCH: {c.detail}" for c in self.checks if not c.passed]
+        robot = self.derivation.robot
+        found = [f"{where}: {c.name}: MISMATCH: {check_detail(c, robot)}" for c in self.checks if not c.passed]
         return found + [f"{where}: FAILED: {note_text(f, self.derivation.robot)}" for f in self.derivation.failures]
 
 
@@ -46,9 +48,40 @@ def solve_file(path: str | Path) -> tuple[Solution, ...]:
     return tuple(solve_problem(problem) for problem in load_problems(path))
 
 
+# options that change only the way to the quantities, never a quantity: a key item either is
+# derived and applies, or is not derived at all
+ROUTE_OPTIONS = ("method",)
+
+
 def solve_task(path: str | Path, task: str, **overrides) -> Solution:
     """One problem file solved as ``task`` (a file of another task that ``task`` accepts too), with
-    command-line ``overrides`` (frame, method, rows, threshold) applied to its spec."""
+    command-line ``overrides`` (frame, method, rows, threshold) applied to its spec.
+
+    The file's answer key answers the file's question. Where the command asks another one,
+    an item is checked only if its quantity is the same in both (a velocity step under another
+    ``--frame``), and skipped with the reason otherwise -- the file's question is derived too
+    for that comparison, unless only the way to the quantities (``--method``) changed.
+    """
     from ..io.problems import apply_overrides, load_problem
-    problem = apply_overrides(load_problem(path, task), **overrides)
-    return solve_problem(problem, strict=overrides.get("method") is None)
+    from ..solvers.registry import solve
+    own = load_problem(path)
+    if own.task != task:
+        problem = apply_overrides(load_problem(path, task), **overrides)
+        derivation = solve(problem)
+        question = Question(own.task)
+        return Solution(problem, derivation, tuple(skipped(item, Skip.OTHER_TASK, question) for item in own.expected))
+    problem = apply_overrides(own, **overrides)
+    derivation = solve(problem)
+    differ = tuple((f.name, getattr(own.spec, f.name), getattr(problem.spec, f.name))
+                   for f in dataclasses.fields(own.spec)
+                   if getattr(own.spec, f.name) != getattr(problem.spec, f.name))
+    if not differ or not own.expected:
+        return Solution(problem, derivation, check_answers(problem, derivation))
+    question = Question(own.task, tuple(d for d in differ if d[0] not in ROUTE_OPTIONS),
+                        tuple(d for d in differ if d[0] in ROUTE_OPTIONS))
+    reference = None
+    if question.changed:       # the file's question, by the command's route
+        route = {name: new for name, _, new in question.route}
+        reference = solve(dataclasses.replace(own, spec=dataclasses.replace(own.spec, **route)))
+    checks = check_answers(problem, derivation, strict=False, question=question, reference=reference)
+    return Solution(problem, derivation, checks)

@@ -36,7 +36,7 @@ from ..model.problem import Tolerance
 from .exact import Budget, Exact, exact
 from .verdicts import Reason, Verdict, close_value, show_number
 
-__all__ = ["Entry", "Target", "check_entry", "right_against", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
+__all__ = ["Entry", "Target", "check_entry", "constant_formula", "right_against", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
 
 
 @dataclass(frozen=True)
@@ -121,11 +121,19 @@ def _formula(a: Entry, t: Target, agreed: bool | None, tol: Tolerance, budget: B
     return settle(exact(a.expr, t.expr, tol, budget) if t.expr is not None else None, agreed)
 
 
+def constant_formula(expr: sympy.Expr, t: Target) -> bool:
+    """An integer or exact constant (0, 1, sqrt(2)/2) where the target is a formula and there is
+    no configuration: a formula that happens to be constant, compared as one -- not "a number".
+    A fraction such as 1.5 is taken for a number, which needs a configuration."""
+    return (not expr.free_symbols and t.symbolic and t.config is None and t.expr is not None
+            and (expr.is_Integer or not expr.is_Rational))
+
+
 def check_entry(a: Entry, t: Target, accept: str, tol: Tolerance, budget: Budget) -> Verdict:
     """The verdict on one entry, the points first (see the module docstring for the rules)."""
     if a.is_formula and accept == "number":
         return _numbers(a.config, t.config, tol, Reason.AT_CONFIGURATION)
-    if not a.is_formula:
+    if not a.is_formula and not (accept != "number" and constant_formula(a.expr, t)):
         return _number(a, t, accept, tol)
     return _formula(a, t, _agree(a, t, tol), tol, budget)
 
@@ -148,7 +156,7 @@ def check_expected(key: sympy.Expr, t: Target, tol: Tolerance, budget: Budget,
     """The verdict on one entry of an answer key (``accept: either``), the exact test first;
     ``evaluated()`` gives the key's entry and the target with their values at the points,
     for when they are needed."""
-    if not key.free_symbols:
+    if not key.free_symbols and not constant_formula(key, t):
         return _number(Entry(key, False, None, complex(sympy.N(key, 17))), t, "either", tol)
     found = exact(key, t.expr, tol, budget)
     if found is Exact.EQUAL:

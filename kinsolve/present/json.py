@@ -17,7 +17,7 @@ from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Product, Step, flat
 from ..derivation.results import Singularity
 from .formulas import formula
-from .labels import group_title, label, note_text, step_note
+from .labels import check_detail, group_title, label, note_text, step_note
 
 
 def _expression(step: Step):
@@ -110,6 +110,6 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
     if derivation.notes:
         out["notes"] = [note_text(n, robot) for n in derivation.notes]
     if checks:
-        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail,
+        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": check_detail(c, robot),
                           **({"skipped": True} if c.skipped else {})} for c in checks]
     return out

@@ -14,10 +14,12 @@ Formula(latex='{}^{3}n_{3}', text='³n₃')
 """
 from __future__ import annotations
 
+from ..checking.answer_key import Skip
+from ..checking.verdicts import HOW, Reason, show_number
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step
 from ..model.robot import Convention
 from ..model.tasks import TASK_ROWS, Method
-from .notation import Formula, frame_label, sub, sup, text
+from .notation import Formula, frame_label, length_text, sub, sup, text
 
 # the task-space rows as the notation writes them
 ROW_LATEX = dict(zip(TASK_ROWS, ("v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z")))
@@ -179,3 +181,73 @@ def step_note(step: Step, derivation) -> str:
         check = "rank drops there (σ_min < 1e-9)" if item.verified else "not confirmed numerically"
         return f"{kind}; {check}; below: the lost direction in frame {step.frame}"
     return note_text(step.note, derivation.robot) if step.note is not None else ""
+
+
+# --- answer-key checks ----------------------------------------------------------------------------
+
+def _option_value(name: str, value) -> str:
+    """An option's value as a command line writes it: ``frame 0``, ``method geometric``, ``rows vx, vy``."""
+    if value is None:
+        return "all" if name == "method" else "the default"
+    if isinstance(value, tuple) and all(isinstance(v, str) for v in value):
+        return ",".join(value)
+    if hasattr(value, "position"):
+        return "a tool"
+    return str(value)
+
+
+def _changes(changed) -> tuple[str, str]:
+    """(what the file asks, what the command asks), e.g. ('frame 4', '--frame 0')."""
+    pairs = [(f"{name} {_option_value(name, old)}", f"--{name} {_option_value(name, new)}")
+             for name, old, new in changed]
+    return ", ".join(p[0] for p in pairs), " ".join(p[1] for p in pairs)
+
+
+def _skip_text(check) -> str:
+    """Why an answer-key item was not checked."""
+    question = check.question
+    if check.skip is Skip.OTHER_TASK:
+        return f"not checked: the key answers the file's task ({question.task}), not this command's"
+    if check.skip is Skip.NOT_DERIVED:
+        options = question and (question.route or question.changed)
+        return f"not checked: not derived with {_changes(options)[1]}" if options else "not derived here, not checked"
+    asked, options = _changes(question.changed)
+    return f"not checked: the key answers the file's question ({asked}); {options} asks for another quantity"
+
+
+def _entry_place(entry, shape: tuple[int, int]) -> str:
+    """Where an entry is: ``row 2, column 3`` in a matrix, ``entry 2`` in a vector (counted from 1)."""
+    if shape[1] > 1:
+        return f"row {entry.row + 1}, column {entry.column + 1}: "
+    if shape[0] > 1:
+        return f"entry {entry.row + 1}: "
+    return ""
+
+
+def _entry_text(entry, robot) -> str:
+    """One entry of a check in words, with the key's and the derived value."""
+    if entry.ok:
+        return HOW[entry.reason]
+    expected = length_text(entry.expected) if not entry.expected.free_symbols else text(entry.expected, robot)
+    got = text(entry.got, robot)
+    if entry.reason is Reason.FORMULA_EXPECTED:
+        return (f"expected {expected}, a number, but the result is a formula here (no configuration to "
+                f"evaluate it at): got {got}")
+    constant = not entry.got.free_symbols
+    if not entry.expected.free_symbols and (constant or entry.value is not None):   # compared as numbers
+        value = entry.value if entry.value is not None else complex(entry.got)
+        shown = f"expected {show_number(complex(entry.expected))}, got {show_number(value)}"
+        return shown if constant else f"{shown} (the value of {got} at the configuration)"
+    return f"{entry.detail or entry.reason.value}: expected {expected}, got {got}"
+
+
+def check_detail(check, robot=None) -> str:
+    """An answer-key check in words: ``matches``, each wrong entry with where it is (``row 2,
+    column 3``, counted from 1), the key's and the derived value, or why the item was skipped."""
+    if check.skipped:
+        return _skip_text(check)
+    wrong = [f"{_entry_place(e, check.shape)}{_entry_text(e, robot)}" for e in check.entries if not e.ok]
+    if wrong:
+        return "; ".join(wrong)
+    noted = [f"{_entry_place(e, check.shape)}{_entry_text(e, robot)}" for e in check.entries]
+    return "matches" + (f" ({'; '.join(noted)})" if noted else "")

@@ -29,7 +29,7 @@ from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Step
 from ..model.problem import Problem
 from .formulas import formula as formula_of
-from .labels import dh_columns, group_title, label, link_transform, note_text, step_note
+from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, step_note
 from .notation import latex, number
 
 MARKER = "kinsolve report"
@@ -220,7 +220,7 @@ def checks_section(part: Part, level: int) -> list[str]:
         item = f"`{c.name}`" + (f" {inline(label(quantity).latex)}" if quantity else "")
         verdict = "skipped" if c.skipped else "pass" if c.passed else "**MISMATCH**"
         line = str(c.line) if c.line is not None else ""
-        lines.append(f"| {item} | {line} | {verdict} | {escape(c.detail)} |")
+        lines.append(f"| {item} | {line} | {verdict} | {escape(check_detail(c, part.derivation.robot))} |")
     return lines
 
 

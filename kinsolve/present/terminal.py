@@ -14,7 +14,7 @@ from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
 from .escape import terminal_text
 from .formulas import formula
-from .labels import ROW_TEXT, dh_columns, group_title, label, note_text, step_note
+from .labels import ROW_TEXT, check_detail, dh_columns, group_title, label, note_text, step_note
 from .notation import angle_text, length_text, number, text
 
 
@@ -97,7 +97,7 @@ def step_table(steps, derivation: Derivation, title: str, numeric: bool = True, 
     return table
 
 
-def checks_table(checks: tuple[Check, ...]) -> Table:
+def checks_table(checks: tuple[Check, ...], robot: Robot | None = None) -> Table:
     table = Table(title="answer key", title_justify="left")
     table.add_column("item")
     table.add_column("verdict")
@@ -105,7 +105,7 @@ def checks_table(checks: tuple[Check, ...]) -> Table:
     for c in checks:
         verdict = Text("skipped", style="dim") if c.skipped else \
             Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
-        table.add_row(Text(terminal_text(c.name)), verdict, Text(terminal_text(c.detail)))
+        table.add_row(Text(terminal_text(c.name)), verdict, Text(terminal_text(check_detail(c, robot))))
     return table
 
 
@@ -141,7 +141,7 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     for note in derivation.notes:
         parts.append(Text(terminal_text(f"note: {note_text(note, robot)}"), style="yellow"))
     if checks:
-        parts.append(checks_table(checks))
+        parts.append(checks_table(checks, robot))
     console.print(Group(*parts))
 
 
