@@ -3,15 +3,17 @@ from __future__ import annotations
 
 from typing import Iterable, Iterator
 
+from rich.cells import cell_len
 from rich.console import Console, Group
 from rich.panel import Panel
 from rich.table import Table
 from rich.text import Text
 
 from ..checking.answer_key import Check
-from ..derivation import Derivation, Factored, Step
+from ..derivation import Derivation, Step
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
+from . import layout
 from .escape import terminal_text
 from .formulas import formula
 from .labels import ROW_TEXT, check_detail, dh_columns, group_title, label, note_text, step_note
@@ -36,27 +38,6 @@ def component_names(step: Step) -> list[str]:
     return [str(i) for i in range(1, n + 1)]
 
 
-def _rows(step: Step, robot: Robot) -> list[tuple[str, str, str]]:
-    """(component, symbolic, numeric) lines of a step: one per vector entry or matrix row."""
-    e = step.expression
-    if step.is_scalar:
-        return [("", text(e[0, 0], robot), number(step.value[0][0]) if step.value else "")]
-    if e.cols == 1:
-        values = [v[0] for v in step.value] if step.value else [None] * e.rows
-        return [(name, text(x, robot), number(v) if step.value else "")
-                for name, x, v in zip(component_names(step), e, values)]
-    rows, value = [], step.value
-    if isinstance(step.factored, Factored):      # c · N: the factor on a line of its own, then N's rows
-        e, value = step.factored.matrix, step.factored.matrix_value
-        rows.append(("", text(step.factored.factor, robot) + " ·",
-                     number(step.factored.factor_value) if step.value else ""))
-    for i in range(e.rows):
-        symbolic = "[ " + ",  ".join(text(e[i, j], robot) for j in range(e.cols)) + " ]"
-        numeric = "[ " + ",  ".join(number(v) for v in value[i]) + " ]" if value else ""
-        rows.append((f"row {i + 1}", symbolic, numeric))
-    return rows
-
-
 def dh_table(robot: Robot) -> Table:
     """The robot's DH table as printed on a sheet, in its convention's column order."""
     table = Table(title=Text(terminal_text(f"{robot.title} — {robot.convention.title}")), title_justify="left")
@@ -72,40 +53,67 @@ def dh_table(robot: Robot) -> Table:
     return table
 
 
-def step_table(steps, derivation: Derivation, title: str, numeric: bool = True, *, result: bool = False) -> Table:
-    """Each step as a head line (its label and formula) and one line per entry."""
+def _lines(step: Step, derivation: Derivation, c: layout.Cells, widths: layout.Widths,
+           result: bool) -> list[layout.Line]:
+    """The head line (label, formula, note) and the entry lines of one step."""
+    name, applied, note = label(step).text, formula(step, derivation, result=result), step_note(step, derivation)
+    head = applied.text if applied and applied.text != name else ""
+    if note:
+        head = f"{head}  ({note})" if head else f"({note})"
+    if cell_len(name) > layout.LABEL_WIDTH:         # a long label heads the symbolic column
+        name, head = "", f"{name}  {head}" if head else name
+    if c.is_matrix:
+        lines = layout.matrix_lines(c, layout.form_of(c, widths))
+    else:
+        lines = layout.entry_lines(c, component_names(step) if not step.is_scalar else ())
+    if head or len(lines) > 1 or not name:
+        return [layout.Line(name, head, head=True, formula=True), *lines]
+    return [layout.Line(name, lines[0].symbolic, lines[0].numeric, head=True)]
+
+
+def step_table(steps, derivation: Derivation, title: str, numeric: bool = True, *, result: bool = False,
+               width: int = 80) -> Table:
+    """Each step as a head line (its label and formula) and one line per entry, laid out for a
+    console ``width`` characters wide (:mod:`kinsolve.present.layout`)."""
     numeric = numeric and any(step.value is not None for step in steps)
+    texts = [layout.cells(step, derivation.robot) for step in steps]
+    names = [label(s).text for s in steps] + [f"  {n}" for s in steps if not s.is_scalar for n in component_names(s)]
+    widths = layout.decide(texts, width, numeric, names)
+    lines = [_lines(step, derivation, c, widths, result) for step, c in zip(steps, texts)]
+    if numeric and not any(line.numeric for group in lines for line in group):   # every number went below
+        numeric, widths = False, layout.decide(texts, width, False, names)
+        lines = [_lines(step, derivation, c, widths, result) for step, c in zip(steps, texts)]
     table = Table(title=Text(title), title_justify="left", expand=False, show_edge=False)
-    table.add_column("", no_wrap=True)
-    table.add_column("symbolic")
+    table.add_column("", no_wrap=True, min_width=widths.name)
+    table.add_column("symbolic", overflow="fold")
     if numeric:
-        table.add_column("numeric", justify="right", no_wrap=True)
-    for step in steps:
-        name, applied, note = label(step).text, formula(step, derivation, result=result), step_note(step, derivation)
-        head = applied.text if applied and applied.text != name else ""
-        if note:
-            head = f"{head}  ({note})" if head else f"({note})"
-        rows = _rows(step, derivation.robot)
-        if head or len(rows) > 1:
-            table.add_row(Text(name, style="bold"), Text(head, style="italic"), *([""] if numeric else []))
-            for entry, symbolic, value in rows:
-                table.add_row(*plain(f"  {entry}", symbolic, *([value] if numeric else [])))
-        else:
-            _, symbolic, value = rows[0]
-            table.add_row(Text(name, style="bold"), *plain(symbolic, *([value] if numeric else [])))
+        table.add_column("numeric", justify="right", no_wrap=True, min_width=widths.numeric)
+    for group in lines:
+        for line in group:
+            cells = [line.name, line.symbolic] + ([line.numeric] if numeric else [])
+            if line.head:
+                table.add_row(Text(terminal_text(cells[0]), style="bold"),
+                              Text(terminal_text(cells[1]), style="italic" if line.formula else ""),
+                              *plain(*cells[2:]))
+            else:
+                table.add_row(*plain(*cells))
         table.rows[-1].end_section = True
     return table
 
 
-def checks_table(checks: tuple[Check, ...], robot: Robot | None = None) -> Table:
+def checks_table(checks: tuple[Check, ...], robot: Robot | None = None) -> Table | Text:
+    """The answer key item by item; one line when every item was skipped for the same reason."""
+    details = [check_detail(c, robot) for c in checks]
+    if all(c.skipped for c in checks) and len(set(details)) == 1 and len(checks) > 1:
+        return Text(terminal_text(f"answer key ({len(checks)} items): {details[0]}"), style="dim")
     table = Table(title="answer key", title_justify="left")
     table.add_column("item")
     table.add_column("verdict")
     table.add_column("detail")
-    for c in checks:
+    for c, detail in zip(checks, details):
         verdict = Text("skipped", style="dim") if c.skipped else \
             Text("pass", style="green") if c.passed else Text("MISMATCH", style="bold red")
-        table.add_row(Text(terminal_text(c.name)), verdict, Text(terminal_text(check_detail(c, robot))))
+        table.add_row(Text(terminal_text(c.name)), verdict, Text(terminal_text(detail)))
     return table
 
 
@@ -119,9 +127,19 @@ def grouped(steps) -> list[tuple[str, list[Step]]]:
     return [(group_title(method), members) for method, members in groups]
 
 
+def shown_results(derivation: Derivation, steps: bool) -> list[Step]:
+    """The results to show, each quantity once: a method's own J (secondary) only without the steps
+    (which show it) and only where it differs from the J shown first."""
+    shown = [r for r in derivation.results if not (r.secondary or r.same_as)]
+    return shown + [r for r in derivation.results if r.secondary and not steps and not r.same_as
+                    and not any(s.quantity == r.quantity and s.expression == r.expression for s in shown)]
+
+
 def render_terminal(derivation: Derivation, console: Console, checks: tuple[Check, ...] = (), *,
-                    steps: bool = True) -> None:
+                    steps: bool = True, width: int | None = None) -> None:
+    """The derivation on ``console``, laid out for ``width`` columns (default: the console's)."""
     robot = derivation.robot
+    width = width or console.width
     head = Text.assemble((terminal_text(derivation.title), "bold"), "\n",
                          terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
                                        f"{robot.convention.title}"))
@@ -133,9 +151,9 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     parts = []
     if steps:
         for group, group_steps in grouped(derivation.steps):
-            parts.append(step_table(group_steps, derivation, group or "steps", numeric))
-    parts.append(step_table([r for r in derivation.results if not (steps and r.secondary or r.same_as)],
-                            derivation, "result", numeric, result=True))
+            parts.append(step_table(group_steps, derivation, group or "steps", numeric, width=width))
+    parts.append(step_table(shown_results(derivation, steps), derivation, "result", numeric, result=True,
+                            width=width))
     for failure in derivation.failures:
         parts.append(Text(terminal_text(f"FAILED: {note_text(failure, robot)}"), style="bold red"))
     for note in derivation.notes:

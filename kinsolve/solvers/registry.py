@@ -78,15 +78,17 @@ class TaskSpec:
         return required_fields(self.spec)
 
 
+# every task runs on a problem file of any task: the file has a robot (and maybe a configuration);
+# what the task needs beyond that (a wrench, a wanted velocity) the file must give
+ANY_TASK = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse")
+
 TASKS: dict[str, TaskSpec] = {t.name: t for t in (
-    TaskSpec("statics", StaticsSpec, _statics, StaticsResult),
-    TaskSpec("fk", FkSpec, _fk, FkResult),
-    TaskSpec("velocity", VelocitySpec, _velocity, VelocityResult, accepts=("jacobian", "singularity", "inverse")),
-    TaskSpec("jacobian", JacobianSpec, _jacobian, JacobianResult, accepts=("velocity", "singularity", "inverse"),
-             symbols=FORCE_METHOD_SYMBOLS),
-    TaskSpec("singularity", SingularitySpec, _singularity, SingularityResult,
-             accepts=("jacobian", "velocity", "inverse")),
-    TaskSpec("inverse", InverseSpec, _inverse, InverseResult),
+    TaskSpec("statics", StaticsSpec, _statics, StaticsResult, accepts=ANY_TASK),
+    TaskSpec("fk", FkSpec, _fk, FkResult, accepts=ANY_TASK),
+    TaskSpec("velocity", VelocitySpec, _velocity, VelocityResult, accepts=ANY_TASK),
+    TaskSpec("jacobian", JacobianSpec, _jacobian, JacobianResult, accepts=ANY_TASK, symbols=FORCE_METHOD_SYMBOLS),
+    TaskSpec("singularity", SingularitySpec, _singularity, SingularityResult, accepts=ANY_TASK),
+    TaskSpec("inverse", InverseSpec, _inverse, InverseResult, accepts=ANY_TASK),
 )}
 TASK_FIELDS = tuple(dict.fromkeys(f for t in TASKS.values() for f in t.fields))   # every task field, once
 
