@@ -214,9 +214,14 @@ def test_not_utf8_and_directory_and_empty(tmp_path):
     assert result.exit_code == 2 and "expected a problem mapping" in result.output
 
 
-def test_wrong_task_for_the_command(tmp_path):
-    result = run("fk", ROOT / "problems/p01.yaml")
-    assert result.exit_code == 2 and "kinsolve statics" in result.output
+def test_every_task_command_reads_a_file_of_any_task_that_gives_what_it_needs(tmp_path):
+    result = run("fk", ROOT / "problems/p01.yaml")              # a statics file: robot and configuration
+    assert result.exit_code == 0, result.output
+    assert "⁰₄T" in result.output and "θ₁ = 0, θ₂ = 90°" in result.output
+    result = run("velocity", ROOT / "problems/p01.yaml")
+    assert result.exit_code == 0, result.output
+    result = run("statics", ROOT / "problems/tum_3r_fk.yaml")   # no wrench to propagate
+    assert result.exit_code == 2 and "task 'statics' needs the field 'wrench'" in result.output
 
 
 def test_inline_robot(tmp_path):

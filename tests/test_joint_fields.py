@@ -32,7 +32,7 @@ def _planar(convention: str, k2):
 
 @pytest.mark.parametrize("convention", ["standard", "modified"])
 def test_the_negative_second_joint_of_the_planar_arm(convention):
-    """The planar arm with theta2 written -theta2: ⁰ω₂z = θ̇1 − θ̇2 and τ2 = −a2·fy (standard DH)."""
+    """The planar arm with theta2 written -theta2: ⁰ω₂z = θ̇₁ − θ̇₂ and τ2 = −a2·fy (standard DH)."""
     rows, robot = _planar(convention, -1)
     rng = np.random.default_rng(1)
     q, qd = rng.uniform(-3, 3, 2), rng.uniform(-2, 2, 2)
@@ -160,7 +160,7 @@ def test_a_scaled_field_solves_from_the_command_line(tmp_path):
     (tmp_path / "p.yaml").write_text(text + "expected:\n  omega: [0, 0, dtheta1 - dtheta2]\n")
     result = runner.invoke(app, ["velocity", str(tmp_path / "p.yaml"), "--no-color"])
     assert result.exit_code == 0, result.output
-    assert "θ̇1 - θ̇2" in result.output and "MISMATCH" not in result.output
+    assert "θ̇₁ - θ̇₂" in result.output and "MISMATCH" not in result.output
 
 
 def test_follow_through_credit_reads_the_torque_with_its_rate_scale():

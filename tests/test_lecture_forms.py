@@ -1,5 +1,5 @@
 """The forms a student compares line by line with the lecture and the sheet: the standard-DH
-bracket before the rotation, the factor (θ̇1 + θ̇2), 1/(a1·a2·s2) in front of J⁻¹, the geometric
+bracket before the rotation, the factor (θ̇₁ + θ̇₂), 1/(a1·a2·s2) in front of J⁻¹, the geometric
 route's blocks, each quantity once. Values are checked against an independent numpy FK."""
 import json
 import random
@@ -40,9 +40,9 @@ def test_the_lectures_velocities_keep_the_rate_sum():
     problem = load_problem(ROOT / "problems/planar_2r_velocity.yaml")
     d = solve_velocity(problem)
     joints = problem.robot
-    assert text(d.quantity("v").expression[1], joints) == "a1·θ̇1·c2 + a2·(θ̇1 + θ̇2)"
+    assert text(d.quantity("v").expression[1], joints) == "a1·θ̇₁·c2 + a2·(θ̇₁ + θ̇₂)"
     assert [text(x, joints) for x in d.quantity("v_0").expression[:2]] == [
-        "-a1·θ̇1·s1 - a2·s12·(θ̇1 + θ̇2)", "a1·θ̇1·c1 + a2·c12·(θ̇1 + θ̇2)"]
+        "-a1·θ̇₁·s1 - a2·s12·(θ̇₁ + θ̇₂)", "a1·θ̇₁·c1 + a2·c12·(θ̇₁ + θ̇₂)"]
     assert r"a_{2} \left(\dot{\theta}_{1} + \dot{\theta}_{2}\right)" in _markdown(problem, d)
 
 
@@ -58,7 +58,7 @@ def test_the_standard_bracket_comes_before_the_rotation():
     assert formula(by_name["v_2"], d).text == "²v₂ = ²₁R·¹v₂"
     joints = problem.robot
     assert [text(x, joints) for x in by_name["v_1_2"].expression] == [
-        "-a2·s2·(θ̇1 + θ̇2)", "a1·θ̇1 + a2·c2·(θ̇1 + θ̇2)", "0"]
+        "-a2·s2·(θ̇₁ + θ̇₂)", "a1·θ̇₁ + a2·c2·(θ̇₁ + θ̇₂)", "0"]
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -304,7 +304,7 @@ def test_dh_table_in_degrees_and_convention_order():
     assert table[4] == r"| 3 | revolute | $45^\circ$ | $0$ | $\sqrt{2}$ | $\theta_{3}$ |"
     assert dh_table(robots["planar_2r"])[0].startswith(r"| $i$ | joint | $\theta_i$ | $d_i$ | $a_i$ |")
     assert angle_latex(sympy.Symbol("theta2") + sympy.pi / 3) == r"\theta_{2} + 60^\circ"
-    assert angle_latex(sympy.pi / 8) == r"22.5^\circ" and angle_latex(sympy.Rational(1, 2)) == r"\frac{1}{2}"
+    assert angle_latex(sympy.pi / 8) == r"22.5^\circ" and angle_latex(sympy.Rational(1, 2)) == r"0.5\,\mathrm{rad}"
 
 
 def test_every_report_starts_with_its_metadata(generated):

@@ -30,7 +30,7 @@ from ..derivation import Derivation, Factored, Step
 from ..model.problem import Problem
 from .formulas import formula as formula_of
 from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, step_note
-from .notation import latex, number
+from .notation import decimal, latex, number, value_latex
 
 MARKER = "kinsolve report"
 
@@ -81,7 +81,8 @@ def angle_latex(angle) -> str:
     const, var = angle.as_independent(*angle.free_symbols, as_Add=True)
     degrees = sympy.nsimplify(const * 180 / sympy.pi)
     if const == 0 or not degrees.is_Rational:
-        return latex(angle)
+        written = decimal(angle) or (str(angle) if angle.is_Integer and angle != 0 else None)
+        return rf"{written}\,\mathrm{{rad}}" if written else latex(angle)
     if var == 0:
         return f"{number(float(degrees))}^\\circ"
     return f"{latex(var)} {'-' if degrees < 0 else '+'} {number(abs(float(degrees)))}^\\circ"
@@ -236,7 +237,8 @@ def dh_table(robot) -> list[str]:
     lines = ["| $i$ | joint | " + " | ".join(inline(tex) for _, _, tex in columns) + " |",
              "|---:|---|" + "---|" * len(columns)]
     for i, row in enumerate(robot.rows, start=1):
-        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else latex(getattr(row, name), robot)
+        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else (
+            decimal(getattr(row, name)) or latex(getattr(row, name), robot))
                  for name, _, _ in columns]
         lines.append(f"| {i} | {row.joint} | " + " | ".join(inline(c) for c in cells) + " |")
     return lines
@@ -261,9 +263,9 @@ def values_lines(derivation: Derivation) -> list[str]:
     """The configuration and the other values substituted, or a sentence saying there are none."""
     robot = derivation.robot
     joints = robot.joint_variables
-    config = [f"{latex(s)} = {angle_latex(v) if robot.is_angle(s) else latex(v)}"
+    config = [f"{latex(s)} = {angle_latex(v) if robot.is_angle(s) else value_latex(v)}"
               for s, v in derivation.values if s in joints]
-    other = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values if s not in joints]
+    other = [f"{latex(s)} = {value_latex(v)}" for s, v in derivation.values if s not in joints]
     lines = []
     if config:
         lines.append("Configuration: " + ", ".join(inline(c) for c in config) + ".")

@@ -137,9 +137,12 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
         return "π"
 
     def _print_Symbol(self, expr):
+        """θ₁, θ̇₁, ḋ₃ as the formulas write them (a Greek or dotted name's index as a subscript);
+        the Latin names a file writes (a1, l2, d3, F1) as written."""
         dot, base, index = _split_name(expr.name)
+        greek = base in GREEK
         base = GREEK.get(base, base)
-        return base + ("\u0307" if dot else "") + index
+        return base + ("\u0307" if dot else "") + (sub(index) if dot or greek else index)
 
     def _print_Pow(self, expr, rational=False):
         if expr.exp == sympy.S.Half:
@@ -222,7 +225,9 @@ def angle_text(angle) -> str:
     """An angle for display: constant multiples of pi in degrees (``90°``), else as text.
 
     >>> angle_text(sympy.pi/4), angle_text(sympy.Symbol("theta2") - sympy.pi/2), angle_text(0)
-    ('45°', 'θ2 - 90°', '0')
+    ('45°', 'θ₂ - 90°', '0')
+    >>> angle_text(sympy.Rational(1, 2))
+    '0.5 rad'
     """
     angle = sympy.sympify(angle)
     if angle == 0:
@@ -236,21 +241,45 @@ def angle_text(angle) -> str:
     degrees = sympy.nsimplify(angle * 180 / sympy.pi)
     if degrees.is_Rational:
         return f"{degrees}°"
-    return text(angle)
+    written = decimal(angle) or (str(angle) if angle.is_Integer else None)
+    return f"{written} rad" if written else text(angle)
+
+
+def decimal(value) -> str | None:
+    """A terminating fraction as the decimal a file writes for it (``0.4318``), else None.
+
+    Numbers are exact inside (a decimal a file writes becomes a fraction); a value shown to the
+    reader -- a parameter, a DH entry, a configuration -- is shown as the decimal again.
+
+    >>> decimal(sympy.Rational(2159, 5000)), decimal(sympy.Rational(4, 5)), decimal(sympy.Rational(1, 3)), decimal(3)
+    ('0.4318', '0.8', None, None)
+    """
+    value = sympy.sympify(value)
+    if not (value.is_Rational and not value.is_Integer):
+        return None
+    q, places = int(value.q), 0
+    for prime in (2, 5):
+        while q % prime == 0:
+            q //= prime
+            places += 1
+    if q != 1:
+        return None
+    return f"{sympy.Float(value, places + len(str(abs(value.p))) + 1):f}".rstrip("0").rstrip(".")
 
 
 def length_text(value) -> str:
-    """A table entry for display: a terminating decimal fraction as a decimal (0.4318), else as text.
+    """A value for display: a terminating decimal fraction as a decimal (0.4318), else as text.
 
     >>> length_text(sympy.Rational(4318, 10000)), length_text(sympy.sqrt(2)), length_text(sympy.Rational(1, 3))
     ('0.4318', '√2', '1/3')
     """
-    value = sympy.sympify(value)
-    if value.is_Rational and not value.is_Integer:
-        q = int(value.q)
-        for prime in (2, 5):
-            while q % prime == 0:
-                q //= prime
-        if q == 1:
-            return str(sympy.Float(value, 17)).rstrip("0").rstrip(".")
-    return text(value)
+    return decimal(value) or text(value)
+
+
+def value_latex(value) -> str:
+    r"""A value in LaTeX: a terminating decimal fraction as a decimal (``0.4318``), else :func:`latex`.
+
+    >>> value_latex(sympy.Rational(3001, 20000)), value_latex(sympy.Rational(1, 3))
+    ('0.15005', '\\frac{1}{3}')
+    """
+    return decimal(value) or latex(value)

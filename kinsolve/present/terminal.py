@@ -144,7 +144,7 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
                          terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
                                        f"{robot.convention.title}"))
     if derivation.values:
-        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if robot.is_angle(s) else text(v)}"
+        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if robot.is_angle(s) else length_text(v)}"
                                          for s, v in derivation.values))
     console.print(Panel(head, expand=False))
     numeric = bool(derivation.values)
