@@ -12,7 +12,7 @@ from rich.cells import cell_len
 from rich.console import Console
 from typer.testing import CliRunner
 
-from kinsolve.app.pipeline import solve_problem
+from kinsolve.app.pipeline import solve_file, solve_problem
 from kinsolve.cli.commands import app
 from kinsolve.derivation import Factored
 from kinsolve.grading.sheet import load_sheet
@@ -23,9 +23,13 @@ from kinsolve.present.notation import number
 from kinsolve.present.terminal import render_terminal
 from tests.conftest import ROOT
 
-PROBLEMS = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "problems").rglob("*.yaml"))
+# the Panda's two files and the iiwa's end-frame file take 10-20 s each to derive on a shared
+# machine; the iiwa's base-frame file stands for the 7-joint arms (the same shapes of steps)
+SLOW = {"problems/robots/panda_jacobian.yaml", "problems/robots/panda_jacobian_end.yaml",
+        "problems/robots/iiwa14_jacobian_end.yaml"}
+PROBLEMS = sorted(set(p.relative_to(ROOT).as_posix() for p in (ROOT / "problems").rglob("*.yaml")) - SLOW)
 SHEET_PROBLEMS = sorted({sp.problem.path for sp in load_sheet(ROOT / "sheets/sheet03.yaml").problems})
-# with every step of all three methods: the 6-joint PUMA 560 (the 7-joint iiwa 14 and Panda by one)
+# with every step of all three methods: the 6-joint PUMA 560 (the 7-joint iiwa 14 by one method)
 FULL = {"problems/robots/puma560_jacobian.yaml"}
 WIDTHS = (60, 80, 120)
 
@@ -45,15 +49,15 @@ def solved(file: str):
 
 @pytest.fixture(autouse=True, scope="module")
 def printed_once():
-    """Each step's entries printed once for the module (printing is most of a render's time; the
-    derivations stay alive in ``solved``, so a step's id names it)."""
+    """Each step's entries printed once for the module (printing is most of a render's time); the
+    cache holds each step it has seen, so no id is reused by another step while it lives."""
     texts = {}
     original = layout.cells
 
     def cells(step, robot):
         if id(step) not in texts:
-            texts[id(step)] = original(step, robot)
-        return texts[id(step)]
+            texts[id(step)] = (step, original(step, robot))
+        return texts[id(step)][1]
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(layout, "cells", cells)
         yield
@@ -147,3 +151,21 @@ def test_the_jacobian_without_steps_shows_each_quantity_once():
     out = render(str(ROOT / "problems/p02.yaml"), 80, steps=False)
     assert out.count("[ 0,  l2·s3,  0 ]") == 1
     assert "(velocities)" not in out and "(geometric)" not in out
+
+
+GOLDEN = ("p01", "planar_2r_statics", "tum_3r_fk", "planar_2r_inverse")
+
+
+@pytest.mark.parametrize("name", GOLDEN)
+def test_small_problems_at_80_columns_match_their_golden_files(name):
+    """Byte for byte. The files were read and checked by hand against the sheets and the lecture:
+    p01's τ = (18.7071, 12.7071, 16.4853, 8) and ⁵n₅ = (61, 0, 8); the planar arm's
+    τ₁ = a1·s2·fx + (a2 + a1·c2)·fy, τ₂ = a2·fy; the 3R arm's ¹₂T (α₁ = 90°, a₁ = l1) and ⁰P₄;
+    J⁻¹ = 1/(a1·a2·s2)·adj J at θ = (30°, 60°) and q̇ = (0, -1). Regenerate one only after reading
+    the new output as carefully."""
+    golden = (ROOT / "tests/data/golden" / f"{name}_80.txt").read_text()
+    out = StringIO()
+    console = Console(file=out, width=80, color_system=None)
+    for solution in solve_file(ROOT / "problems" / f"{name}.yaml"):
+        render_terminal(solution.derivation, console, solution.checks)
+    assert out.getvalue() == golden
