@@ -161,3 +161,13 @@ def test_a_file_of_another_task_names_why_its_key_is_not_checked():
     assert result.exit_code == 0, result.output
     assert set(_details(result).values()) == {
         (True, True, "not checked: the key answers the file's task (jacobian), not this command's")}
+
+
+def test_other_rows_change_the_question_and_the_same_rows_do_not():
+    singularity = str(ROOT / "problems/planar_2r_singularity.yaml")
+    result = CliRunner().invoke(app, ["singularity", singularity, "--rows", "vx,wz", "--json"])
+    assert result.exit_code == 0, result.output
+    assert _details(result)["det"] == (True, True, "not checked: the key answers the file's question (rows vx,vy); "
+                                                   "--rows vx,wz asks for another quantity")
+    same = CliRunner().invoke(app, ["singularity", singularity, "--rows", "vx,vy", "--json"])
+    assert same.exit_code == 0 and _details(same)["det"] == (True, False, "matches")
