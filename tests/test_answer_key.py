@@ -56,7 +56,7 @@ HALF_ANGLE = "a2*(1 - 2*sin((theta1 + theta2)/2)^2)"      # c12*a2 outside the e
     ("c1*a1 + " + HALF_ANGLE, True, "unconfirmed", "matches (row 2, column 1: equal at the random points; the exact "
      "check did not finish, so this is not confirmed)"),
     ("c1*a1 + a1/100 + " + HALF_ANGLE, False, "differs", "row 2, column 1: formula differs: expected "
-     "a1·c1 + a1/100 + a2·(1 - 2·sin(θ1/2 + θ2/2)^2), got a1·c1 + a2·c12"),
+     "a1·c1 + a1/100 + a2·(1 - 2·sin(θ₁/2 + θ₂/2)^2), got a1·c1 + a2·c12"),
 ])
 def test_a_formula_in_a_key_is_checked_by_the_core_rules(tmp_path, entry, passed, reason, detail):
     check = _check(tmp_path, entry)

@@ -125,8 +125,8 @@ def constant_formula(expr: sympy.Expr, t: Target) -> bool:
     """An integer or exact constant (0, 1, sqrt(2)/2) where the target is a formula and there is
     no configuration: a formula that happens to be constant, compared as one -- not "a number".
     A fraction such as 1.5 is taken for a number, which needs a configuration."""
-    return (not expr.free_symbols and t.symbolic and t.config is None and t.expr is not None
-            and (expr.is_Integer or not expr.is_Rational))
+    return (t.symbolic and t.config is None and t.expr is not None and expr is not None
+            and not expr.free_symbols and (expr.is_Integer or not expr.is_Rational))
 
 
 def check_entry(a: Entry, t: Target, accept: str, tol: Tolerance, budget: Budget) -> Verdict:

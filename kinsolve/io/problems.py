@@ -157,7 +157,7 @@ def improper_rotation(rotation) -> str | None:
     an orthonormal matrix with det R = -1 is a reflection, which would flip the sign of every
     moment and angular velocity through the tool.
 
-    >>> improper_rotation(sympy.Matrix([[1, 0, 0], [0, 0, 1], [0, 1, 0]]))[:39]
+    >>> improper_rotation(sympy.Matrix([[1, 0, 0], [0, 0, 1], [0, 1, 0]]))[:40]
     'the rotation is a reflection (det R = -1'
     >>> improper_rotation(sympy.eye(3)) is None
     True
