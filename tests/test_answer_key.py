@@ -171,3 +171,15 @@ def test_other_rows_change_the_question_and_the_same_rows_do_not():
                                                    "--rows vx,wz asks for another quantity")
     same = CliRunner().invoke(app, ["singularity", singularity, "--rows", "vx,vy", "--json"])
     assert same.exit_code == 0 and _details(same)["det"] == (True, False, "matches")
+
+
+def test_json_names_a_wrong_entry_by_row_and_column_and_a_skip_by_its_code(tmp_path):
+    import json
+    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
+    text = (ROOT / "problems/p02.yaml").read_text().replace("[0,                           1,          1]",
+                                                            "[0,                           1,          0]")
+    (tmp_path / "p.yaml").write_text(text)
+    result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", "geometric", "--json"])
+    checks = {c["name"]: c for c in json.loads(result.output)["checks"]}
+    assert checks["J"]["entries"] == [{"row": 6, "column": 3, "reason": "differs", "expected": "0", "got": "1"}]
+    assert checks["omega_4"]["skip"] == "not_derived" and "entries" not in checks["omega_4"]

@@ -110,6 +110,19 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
     if derivation.notes:
         out["notes"] = [note_text(n, robot) for n in derivation.notes]
     if checks:
-        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": check_detail(c, robot),
-                          **({"skipped": True} if c.skipped else {})} for c in checks]
+        out["checks"] = [check_json(c, robot) for c in checks]
+    return out
+
+
+def check_json(c: Check, robot=None) -> dict:
+    """An answer-key check: its verdict in words, and for scripts why it was skipped (``skip``) or
+    each entry that is not right (``entries``: row and column from 1, the reason code, the key's
+    and the derived entry as sympify-able strings)."""
+    out = {"name": c.name, "passed": c.passed, "detail": check_detail(c, robot)}
+    if c.skipped:
+        out.update(skipped=True, skip=c.skip.value if c.skip else None)
+    wrong = [e for e in c.entries if not e.ok]
+    if wrong:
+        out["entries"] = [{"row": e.row + 1, "column": e.column + 1, "reason": e.reason.value,
+                           "expected": sympy.sstr(e.expected), "got": sympy.sstr(e.got)} for e in wrong]
     return out
