@@ -37,8 +37,9 @@ def load_problems(path: str | Path, task: str | None = None) -> tuple[Problem, .
     """A problem file -> its problems: one, or one per part of a ``tasks:`` list (a whole sheet).
 
     Fields at the top of a multi-part file are shared by every part; a part's own
-    fields override them.  With ``task``, a single-task file of another task that task accepts (every task does)
-    is read as a problem of ``task`` (its answer key, which belongs to its own task, is dropped).
+    fields override them.  With ``task``, a single-task file of another task that task accepts
+    (every task does) is read as a problem of ``task`` (its answer key, which belongs to its own
+    task, is dropped).
     """
     source = yamlsource.load(path)
     root = source.node()
