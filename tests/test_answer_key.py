@@ -144,12 +144,17 @@ def test_quantities_another_frame_leaves_as_they_are_are_still_checked():
     assert all(v == (True, False, "matches") for v in _details(_jacobian("--frame", "4", "--json")).values())
 
 
-def test_a_wrong_key_under_a_method_option_is_still_a_mismatch_named_by_row_and_column(tmp_path):
+def _wrong_key_by_one_method(tmp_path):
+    """p02 with a wrong key entry (row 6, column 3: 0 for 1), solved by the geometric method alone."""
     (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
     text = (ROOT / "problems/p02.yaml").read_text().replace("[0,                           1,          1]",
                                                             "[0,                           1,          0]")
     (tmp_path / "p.yaml").write_text(text)
-    result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", "geometric", "--json"])
+    return CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", "geometric", "--json"])
+
+
+def test_a_wrong_key_under_a_method_option_is_still_a_mismatch_named_by_row_and_column(tmp_path):
+    result = _wrong_key_by_one_method(tmp_path)
     assert result.exit_code == 1
     assert _details(result)["J"] == (False, False, "row 6, column 3: expected 0, got 1")
     solved = CliRunner().invoke(app, ["solve", str(tmp_path / "p.yaml")])
@@ -175,11 +180,7 @@ def test_other_rows_change_the_question_and_the_same_rows_do_not():
 
 def test_json_names_a_wrong_entry_by_row_and_column_and_a_skip_by_its_code(tmp_path):
     import json
-    (tmp_path / "robots.yaml").write_text((ROOT / "robots.yaml").read_text())
-    text = (ROOT / "problems/p02.yaml").read_text().replace("[0,                           1,          1]",
-                                                            "[0,                           1,          0]")
-    (tmp_path / "p.yaml").write_text(text)
-    result = CliRunner().invoke(app, ["jacobian", str(tmp_path / "p.yaml"), "--method", "geometric", "--json"])
+    result = _wrong_key_by_one_method(tmp_path)
     checks = {c["name"]: c for c in json.loads(result.output)["checks"]}
     assert checks["J"]["entries"] == [{"row": 6, "column": 3, "reason": "differs", "expected": "0", "got": "1"}]
     assert checks["omega_4"]["skip"] == "not_derived" and "entries" not in checks["omega_4"]
