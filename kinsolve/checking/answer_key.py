@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..model.problem import Expected, Problem, Tolerance
 from .exact import Budget
 from .entries import Entry, Target, check_expected
-from .verdicts import HOW, Reason, Verdict, shape_error, weakest
+from .verdicts import Reason, Verdict, shape_error, weakest
 
 __all__ = ["Check", "EntryCheck", "Question", "Skip", "check_answers", "check_item", "skipped"]
 
