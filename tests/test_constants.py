@@ -224,7 +224,7 @@ def test_cli_prints_the_legend_and_json_constants(root):
     alpha1 = next(c for c in data["constants"] if c["name"] == "alpha1")
     assert alpha1["degrees"] == -29.195 and abs(alpha1["cos"]["value"] - 0.8729651) < 1e-6
     text = runner.invoke(app, ["fk", str(ROOT / "problems/generic_3r.yaml"), "--no-steps"]).output
-    assert "-29.195° (twist of row 1)" in text and "cα1 = 0.872965" in text and "sα1 = -0.487783" in text
+    assert "-29.195° (twist of row 1)" in text and "cα₁ = 0.872965" in text and "sα₁ = -0.487783" in text
     assert "α1 = -5839" not in text                         # not listed among the given values
 
 
@@ -241,7 +241,7 @@ def test_robots_command_lists_the_legend_of_a_robot_with_constant_angles(tmp_pat
     out = CliRunner().invoke(app, ["robots", "--robots", str(tmp_path / "robots.yaml"), "--no-color"])
     assert out.exit_code == 0, out.output
     cos = f"{math.cos(math.radians(-29.195)):.6f}"                  # 0.872965, from math alone
-    assert "-29.195° (twist of row 2)" in out.output and f"cα1 = {cos}" in out.output   # modified: α_{i-1}
+    assert "-29.195° (twist of row 2)" in out.output and f"cα₁ = {cos}" in out.output   # modified: α_{i-1}
     assert "12.5° (offset of joint 2)" in out.output
     assert out.output.count("constant angles") == 1                 # the plain robot has none
 

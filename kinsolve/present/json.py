@@ -18,7 +18,7 @@ from ..derivation import Derivation, Factored, Product, Step, flat
 from ..derivation.results import Singularity
 from .formulas import formula
 from ..symbolic.constants import has_atoms
-from .labels import group_title, label, note_text, step_note
+from .labels import check_detail, group_title, label, note_text, step_note
 
 
 def _sstr(e) -> str:
@@ -126,7 +126,22 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
     if derivation.notes:
         out["notes"] = [note_text(n, robot) for n in derivation.notes]
     if checks:
-        out["checks"] = [{"name": c.name, "passed": c.passed, "detail": c.detail,
-                          **({"reason": c.reason} if c.reason else {}),
-                          **({"skipped": True} if c.skipped else {})} for c in checks]
+        out["checks"] = [check_json(c, robot) for c in checks]
+    return out
+
+
+def check_json(c: Check, robot=None) -> dict:
+    """An answer-key check: its verdict in words, the code it rests on (``reason``, when checked),
+    and for scripts why it was skipped (``skip``) or
+    each entry that is not right (``entries``: row and column from 1, the reason code, the key's
+    and the derived entry as sympify-able strings)."""
+    out = {"name": c.name, "passed": c.passed, "detail": check_detail(c, robot)}
+    if c.reason and not c.skipped:
+        out["reason"] = c.reason
+    if c.skipped:
+        out.update(skipped=True, skip=c.skip.value if c.skip else None)
+    wrong = [e for e in c.entries if not e.ok]
+    if wrong:
+        out["entries"] = [{"row": e.row + 1, "column": e.column + 1, "reason": e.reason.value,
+                           "expected": sympy.sstr(e.expected), "got": sympy.sstr(e.got)} for e in wrong]
     return out

@@ -33,7 +33,10 @@ def origin_text(origin: RobotOrigin, problem_path: str = "") -> str:
 
 
 def robot_line(name: str, origin: RobotOrigin, problem_path: str = "") -> str:
-    """``robot tum_4r from the bundled library``."""
+    """``robot tum_4r from the bundled library``; an inline robot, which has no name of its own:
+    ``robot inline in the problem file``."""
+    if origin.kind == "inline":
+        return "robot " + origin_text(origin, problem_path)
     return f"robot {name} {origin_text(origin, problem_path)}"
 
 
