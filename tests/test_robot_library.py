@@ -175,3 +175,59 @@ def test_an_installed_wheel_solves_a_problem_outside_the_clone(tmp_path):
     assert listed.returncode == 0, listed.stderr
     assert "robots from the bundled library" in listed.stdout
     assert all(name in listed.stdout for name in ("puma560", "panda", "iiwa14", "tum_4r"))
+
+
+SHEET = """title: My sheet
+problems:
+  p1:
+    file: p.yaml
+    items:
+      tau_value: {key: tau, points: 2, accept: number}
+  p2:
+    problem:
+      robot: my_4r
+      task: statics
+      configuration: {theta1: 0, theta2: 90 deg, theta3: -90 deg, theta4: 0}
+      wrench: {frame: 4, force: [0, 6, 0], moment: [7, 0, 8]}
+    items:
+      tau: {points: 2, accept: number}
+"""
+# the sheet's printed values at theta = (0, 90°, -90°, 0)
+ANSWERS = """student: s1
+answers:
+  p1: {tau_value: [18.707, 12.707, 16.485, 8]}
+  p2: {tau: [18.707, 12.707, 16.485, 8]}
+"""
+
+
+@pytest.fixture
+def own_sheet(tmp_path, monkeypatch):
+    """A sheet whose problems (a file and one inline) name a robot that only --robots FILE has."""
+    monkeypatch.delenv("KINSOLVE_ROBOTS", raising=False)
+    course = tmp_path / "course"
+    course.mkdir()
+    (course / "p.yaml").write_text(P01.replace("robot: tum_4r", "robot: my_4r"), encoding="utf-8")
+    (course / "sheet.yaml").write_text(SHEET, encoding="utf-8")
+    (course / "s1.yaml").write_text(ANSWERS, encoding="utf-8")
+    (tmp_path / "mine.yaml").write_text(OWN_TUM.replace("tum_4r:", "my_4r:"), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    return course
+
+
+def test_grade_looks_robots_up_in_the_file_of_the_robots_option(own_sheet, tmp_path):
+    args = ("grade", own_sheet / "sheet.yaml", own_sheet / "s1.yaml", "--workers", "0", "--no-color")
+    without = run(*args)
+    assert without.exit_code == 2 and "unknown robot 'my_4r'" in without.output
+    result = run(*args, "--robots", tmp_path / "mine.yaml", env={"COLUMNS": "80"})
+    assert result.exit_code == 0, result.output
+    assert "total 4 / 4" in result.output, result.output
+
+
+def test_grade_prefers_the_robots_option_to_the_environment(own_sheet, tmp_path):
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("my_4r: {convention: sideways, links: []}\n", encoding="utf-8")
+    args = ("grade", own_sheet / "sheet.yaml", own_sheet / "s1.yaml", "--workers", "0", "--no-color")
+    by_env = run(*args, env={"KINSOLVE_ROBOTS": str(broken)})
+    assert by_env.exit_code == 2 and "broken.yaml" in by_env.output and "sideways" in by_env.output
+    both = run(*args, "--robots", tmp_path / "mine.yaml", env={"KINSOLVE_ROBOTS": str(broken)})
+    assert both.exit_code == 0, both.output

@@ -12,7 +12,7 @@ from typing import Optional
 
 import typer
 
-from .options import ColorOption, Command, examples, output_option
+from .options import ColorOption, Command, RobotsOption, examples, output_option
 from ..solvers.timelimit import DEFAULT_SECONDS
 
 
@@ -39,10 +39,10 @@ def register(app: typer.Typer) -> None:
               key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0, metavar="SECONDS",
                                                 help="Seconds each problem of the sheet may take to derive "
                                                      "(0: no limit)."),
-              no_color: bool = ColorOption) -> None:
+              robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption) -> None:
         """Grade students' submissions of a sheet: scores, feedback, a gradebook file, a summary."""
         from ..grading.run import run
         if output is not None and out is not None:
             raise typer.BadParameter("give -o/--output once (--out is its old spelling)", param_hint="--out")
         raise typer.Exit(run(sheet, submissions, output or out, lms=lms, workers=workers, timeout=timeout,
-                             key_timeout=key_timeout, no_color=no_color))
+                             key_timeout=key_timeout, no_color=no_color, robots=robots))

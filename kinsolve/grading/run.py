@@ -89,8 +89,10 @@ def _terminate_as_interrupt():
 
 
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
-        timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False) -> int:
-    """The whole run; returns the exit status (messages for bad input go to stderr)."""
+        timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False,
+        robots: Path | None = None) -> int:
+    """The whole run; returns the exit status (messages for bad input go to stderr); ``robots``: the
+    file of ``--robots``."""
     console = output_console(no_color)          # NO_COLOR, FORCE_COLOR; ASCII where stdout cannot encode symbols
     errors = output_console(no_color, stderr=True, soft_wrap=True)
     finished_earlier = False
@@ -99,7 +101,7 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
             if lms not in LMS:
                 raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
             files, skipped = collect(submissions)
-            sheet = load_sheet(sheet_path)
+            sheet = load_sheet(sheet_path, robots)
             key = prepare(sheet, key_timeout)
             single = not submissions.is_dir()
             results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)

@@ -177,22 +177,23 @@ def _item(name: str, node: Node, tolerance: Tolerance, follow_through: Fraction)
         field=yamlsource.field_name(node.path), line=node.source.line(node.path))
 
 
-def _load_problem(fields: dict, sheet_path: Path, where: Node) -> Problem:
-    """The problem a sheet entry names: ``file`` (with ``part`` for a multi-task file) or inline."""
+def _load_problem(fields: dict, sheet_path: Path, where: Node, robots: str | Path | None = None) -> Problem:
+    """The problem a sheet entry names: ``file`` (with ``part`` for a multi-task file) or inline;
+    ``robots``: the file of ``--robots``, looked up as everywhere (:func:`kinsolve.io.robots.libraries`)."""
     if ("file" in fields) == ("problem" in fields):
         raise where.error("give either 'file' (a problem file) or 'problem' (the problem inline)")
     if "problem" in fields:
         node = fields["problem"]
         inline = node.mapping(required=("robot", "task"), optional=loading.PROBLEM_FIELDS,
                               what="a problem mapping {title, robot, task, ...}")
-        return loading._problem(node, inline, sheet_path)  # the loader's own validation, no file
+        return loading._problem(node, inline, sheet_path, robots=robots)  # the loader's own validation, no file
     file_node = fields["file"]
     path = sheet_path.parent / file_node.string()
     if path.suffix.lower() not in (".yaml", ".yml"):
         raise file_node.error("a problem file is a .yaml or .yml file")
     if not path.is_file():
         raise file_node.error(f"no problem file {str(path)!r}")
-    problems = loading.load_problems(path)
+    problems = loading.load_problems(path, robots=robots)
     if "part" in fields:
         part = str(fields["part"].value)
         found = [p for p in problems if p.part == part]
@@ -206,10 +207,10 @@ def _load_problem(fields: dict, sheet_path: Path, where: Node) -> Problem:
 
 
 def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance: Tolerance,
-             follow_through: Fraction) -> SheetProblem:
+             follow_through: Fraction, robots: str | Path | None = None) -> SheetProblem:
     fields = node.mapping(required=("items",), optional=PROBLEM_FIELDS,
                           what="a sheet problem {file or problem, items}")
-    problem = _load_problem(fields, sheet_path, node)
+    problem = _load_problem(fields, sheet_path, node, robots)
     if "tolerance" in fields:
         tolerance = _tolerance(fields["tolerance"], tolerance)
     if "follow_through" in fields:
@@ -246,8 +247,9 @@ def _choice(node: Node | None, choices: tuple[str, ...]) -> str:
     return node.value
 
 
-def load_sheet(path: str | Path) -> Sheet:
-    """Read and validate a sheet file and the problems it names (every error an InputError)."""
+def load_sheet(path: str | Path, robots: str | Path | None = None) -> Sheet:
+    """Read and validate a sheet file and the problems it names (every error an InputError); their
+    robots are looked up as everywhere, ``robots`` being the file of ``--robots``."""
     path = Path(path)
     source = yamlsource.load(path)
     root = source.node()
@@ -258,7 +260,7 @@ def load_sheet(path: str | Path) -> Sheet:
     problems_node = fields["problems"]
     follow_through = _share(fields["follow_through"]) if "follow_through" in fields else FULL_CREDIT
     problems = _named(problems_node, "problem id -> problem",
-                      lambda pid, child: _problem(pid, child, path, title, tolerance, follow_through))
+                      lambda pid, child: _problem(pid, child, path, title, tolerance, follow_through, robots))
     columns = [p.column for p in problems]
     if len(set(columns)) != len(columns):
         raise problems_node.error("two problems have the same gradebook column name")
