@@ -171,3 +171,81 @@ def test_set_refuses_what_it_cannot_use_with_exit_2(setting, words):
     result = run("statics", P01, "--set", setting)
     assert result.exit_code == 2
     assert words in result.output and "--set" in result.output and "Traceback" not in result.output
+
+
+TWO_PARTS = """title: Planar 2R in two parts
+robot: planar_2r
+configuration: {theta1: 0, theta2: 90 deg}
+parameters: {a1: 1, a2: 1}
+tasks:
+  - task: statics
+    wrench: {frame: 2, force: [1, 0, 0], moment: [0, 0, 0]}
+    expected: {tau: [1, 0]}
+  - task: velocity
+    frame: 2
+    joint_velocities: {dtheta1: 1, dtheta2: 0}
+    expected: {v_0: [-1, 1, 0]}
+"""
+
+
+def _values(data, part, name):
+    return [round(float(x[0] if isinstance(x, list) else x), 9) for x in data[part]["result"][name]["value"]]
+
+
+def test_solve_sets_values_as_the_task_commands_do(tmp_path):
+    edited = tmp_path / "p01.yaml"
+    edited.write_text(P01.read_text(encoding="utf-8").replace("theta2: 90 deg", "theta2: 30 deg"),
+                      encoding="utf-8")
+    by_file = json.loads(run("statics", edited, "--json").output)
+    result = run("solve", P01, "--json", "--set", "theta2=30 deg")
+    assert result.exit_code == 0, result.output
+    (by_set,) = json.loads(result.output)
+    assert by_set["result"]["tau"]["value"] == by_file["result"]["tau"]["value"]
+    assert "answer key not checked: --set changed the problem" in by_set["notes"] and "checks" not in by_set
+    text = run("solve", P01, "--no-steps", "--no-color", "--set", "theta2=30 deg")
+    assert text.exit_code == 0 and "note: answer key not checked: --set changed the problem" in text.output
+
+
+def test_solve_sets_a_name_in_every_part_that_has_it(tmp_path):
+    sheet = tmp_path / "two.yaml"
+    sheet.write_text(TWO_PARTS, encoding="utf-8")
+    plain = json.loads(run("solve", sheet, "--json").output)
+    assert [len(p["checks"]) for p in plain] == [1, 1]
+    # a joint rate: only the velocity part has it; v_0 = (-a1 s1 - 2 a2 s12, a1 c1 + 2 a2 c12) at (0, 90°)
+    rate = run("solve", sheet, "--json", "--set", "dtheta2=1")
+    assert rate.exit_code == 0, rate.output
+    data = json.loads(rate.output)
+    assert _values(data, 1, "v_0") == [-2, 1, 0]
+    assert data[0]["checks"][0]["passed"]                   # the statics part is the file's question still
+    assert "answer key not checked: --set changed the problem" not in data[0].get("notes", [])
+    assert "answer key not checked: --set changed the problem" in data[1]["notes"]
+    # a joint variable: both parts; τ = (a1 s2 f, 0) and v_0 = (0, a1 + a2, 0) at θ2 = 0
+    angle = json.loads(run("solve", sheet, "--json", "--set", "theta2=0 deg").output)
+    assert _values(angle, 0, "tau") == [0, 0] and _values(angle, 1, "v_0") == [0, 2, 0]
+    assert all("answer key not checked: --set changed the problem" in p["notes"] for p in angle)
+    bad = run("solve", sheet, "--set", "dtheta3=1")
+    assert bad.exit_code == 2 and "unknown name 'dtheta3'" in bad.output and "Traceback" not in bad.output
+
+
+def test_report_sets_values_and_says_so(tmp_path):
+    result = run("report", P01, "--stdout", "--audience", "key", "--set", "theta2=30 deg")
+    assert result.exit_code == 0, result.output
+    report = result.stdout
+    assert r"$\theta_{2} = 30^\circ$" in report.split("## Notation")[0]
+    assert "Set on the command line in place of the problem file's values" in report
+    assert "## Answer key\n\nNot checked: values set on the command line" in report
+    assert "| pass |" not in report
+    assert "answer key not checked: --set changed the problem" in result.stderr
+    unchanged = run("report", P01, "--stdout", "--audience", "key").stdout
+    assert "Set on the command line" not in unchanged and "| pass |" in unchanged
+    folder = run("report", P01, "-o", tmp_path / "out", "--set", "theta2=30 deg")
+    assert folder.exit_code == 0 and "Set on the command line" in (tmp_path / "out" / "p01.md").read_text()
+    bad = run("report", P01, "--stdout", "--set", "thta2=30 deg")
+    assert bad.exit_code == 2 and "did you mean 'theta2'" in bad.output
+
+
+def test_grade_offers_no_set_option():
+    """A sheet's problems are the questions the students answered: grade has no --set."""
+    assert "--set" not in run("grade", "-h").output
+    result = run("grade", ROOT / "sheets/sheet03.yaml", ROOT / "examples/submissions/bob.yaml", "--set", "theta2=0")
+    assert result.exit_code == 2 and "No such option: --set" in result.output

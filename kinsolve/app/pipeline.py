@@ -41,11 +41,15 @@ def solve_problem(problem: Problem, *, strict: bool = True) -> Solution:
     return Solution(problem, derivation, check_answers(problem, derivation, strict=strict))
 
 
-def solve_file(path: str | Path, robots: str | Path | None = None) -> tuple[Solution, ...]:
+def solve_file(path: str | Path, robots: str | Path | None = None,
+               settings: tuple[str, ...] = ()) -> tuple[Solution, ...]:
     """Load a problem file and solve every part of it, in order, through its task's solver (``robots``:
-    the file of ``--robots``)."""
-    from ..io.problems import load_problems
-    return tuple(solve_problem(problem) for problem in load_problems(path, robots=robots))
+    the file of ``--robots``; ``settings``: ``--set NAME=VALUE``, applied to the parts that have the name)."""
+    from ..io.problems import apply_settings_to_parts, load_problems
+    given = load_problems(path, robots=robots)
+    problems = apply_settings_to_parts(given, settings)
+    return tuple(replace(solve_problem(p), key_skipped=bool(g.expected) and not p.expected)
+                 for g, p in zip(given, problems))
 
 
 def solve_task(path: str | Path, task: str, robots: str | Path | None = None, settings: tuple[str, ...] = (),

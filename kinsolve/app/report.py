@@ -59,16 +59,17 @@ def relative_link(target: str | Path, folder: str | Path) -> str:
 
 def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
                  audience: Audience | str = Audience.SOLUTION, fmt: str = "md",
-                 solutions: Sequence[Solution] | None = None, robots: str | Path | None = None) -> Report:
+                 solutions: Sequence[Solution] | None = None, robots: str | Path | None = None,
+                 settings: tuple[str, ...] = ()) -> Report:
     """Solve a problem file (unless ``solutions`` are given) and render its report for ``folder``
     (links are relative to it), for ``audience``, as Markdown with PNG files or as one HTML page
     with the pictures inside it as SVG.
 
     Without ``pictures`` nothing is drawn and the report says where each picture would be;
-    ``robots``: the file of ``--robots``.
+    ``robots``: the file of ``--robots``; ``settings``: ``--set NAME=VALUE`` (the report says so).
     """
     from ..present.figures import pictures as pictures_of, png_bytes, svg_bytes
-    solutions = tuple(solutions) if solutions is not None else solve_file(path, robots)
+    solutions = tuple(solutions) if solutions is not None else solve_file(path, robots, settings)
     name, multi = report_name(path), len(solutions) > 1
     files: dict[str, bytes] = {}
     parts = []
@@ -87,7 +88,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
                 link = f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.{'svg' if fmt == 'html' else 'png'}"
                 files[link] = data
             figures.append(Figure(link, picture.alt, picture.caption))
-        parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures)))
+        parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures),
+                          solution.key_skipped))
     markdown = render_report(parts, name=name, problem_link=relative_link(path, folder), audience=audience)
     if fmt == "html":
         from ..present.html import inline_svg, render_page

@@ -69,7 +69,7 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
     except KinsolveError as exc:
         _fail(exc)
     derivation, checks, problem = solution.derivation, solution.checks, solution.problem
-    skipped = "answer key not checked: --set changed the problem" if solution.key_skipped else ""
+    skipped = KEY_SKIPPED if solution.key_skipped else ""
     if as_json:
         from ..present.json import derivation_json
         out = derivation_json(derivation, checks, steps=steps)
@@ -91,6 +91,9 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
             console.print(Text(f"note: {skipped}", style="yellow"))
     if derivation.failures or any(not c.passed for c in checks):
         raise typer.Exit(1)
+
+
+KEY_SKIPPED = "answer key not checked: --set changed the problem"
 
 
 def _print_origin(console, problem) -> None:
@@ -166,14 +169,15 @@ _rows_task("inverse", "Joint rates from a wanted Cartesian velocity: J⁻¹, lea
            "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'")
 
 
-def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[Path]) -> list:
-    """Every part of every file, solved in order (progress shown on a terminal); bad input stops here.
-    Each file is derived within ``timeout`` seconds."""
+def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[Path],
+            settings: Optional[List[str]]) -> list:
+    """Every part of every file, solved in order (progress shown on a terminal), with the ``--set``
+    settings applied; bad input stops here.  Each file is derived within ``timeout`` seconds."""
     from ..app.pipeline import solve_file
     from ..present.terminal import progress
     try:
         return [s for f in progress(files, "solving", _console(no_color, stderr=True))
-                for s in within(timeout, str(f), solve_file, f, robots)]
+                for s in within(timeout, str(f), solve_file, f, robots, tuple(settings or ()))]
     except KinsolveError as exc:
         _fail(exc)
 
@@ -188,18 +192,15 @@ def _exit_on_findings(solutions) -> None:
 
 
 @app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml",
-                                          "kinsolve solve problems/*.yaml --no-steps"))
+                                          "kinsolve solve problems/*.yaml --no-steps",
+                                          "kinsolve solve problems/p01.yaml --set 'theta2=30 deg'"))
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-          robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-          timeout: float = TimeoutOption) -> None:
+          settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
+          no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
-    from ..present.origin import origin_json
-    solutions = _solved(files, no_color, timeout, robots)
+    solutions = _solved(files, no_color, timeout, robots, settings)
     if as_json:
-        from ..present.json import derivation_json
-        _json([{"file": s.problem.path, "part": s.problem.part,
-                **derivation_json(s.derivation, s.checks, steps=steps),
-                "robot_from": origin_json(s.problem.robot_origin, s.problem.path)} for s in solutions])
+        _json([_solution_json(s, steps) for s in solutions])
     else:
         from rich.text import Text
         from ..present.terminal import render_terminal
@@ -210,7 +211,20 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
                 console.rule(Text(title), align="left")
             _print_origin(console, s.problem)
             render_terminal(s.derivation, console, s.checks, steps=steps)
+            if s.key_skipped:
+                console.print(Text(f"note: {KEY_SKIPPED}", style="yellow"))
     _exit_on_findings(solutions)
+
+
+def _solution_json(s, steps: bool) -> dict:
+    """One part in ``solve --json``: its file and part, the derivation, where its robot came from."""
+    from ..present.json import derivation_json
+    from ..present.origin import origin_json
+    out = {"file": s.problem.path, "part": s.problem.part, **derivation_json(s.derivation, s.checks, steps=steps),
+           "robot_from": origin_json(s.problem.robot_origin, s.problem.path)}
+    if s.key_skipped:
+        out.setdefault("notes", []).append(KEY_SKIPPED)
+    return out
 
 
 class ReportFormat(str, Enum):
@@ -226,7 +240,8 @@ class ReportAudience(str, Enum):
 
 
 @app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/",
-                                          "kinsolve report problems/p02.yaml --stdout"))
+                                          "kinsolve report problems/p02.yaml --stdout",
+                                          "kinsolve report problems/p01.yaml --stdout --set 'theta2=30 deg'"))
 def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = output_option("the reports, their pictures and the index"),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format",
@@ -237,8 +252,8 @@ def report(files: list[Path] = FilesArgument,
                                                         "solution: every step and the results; "
                                                         "key: that and the answer-key check."),
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown or HTML instead; no pictures."),
-           robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-           timeout: float = TimeoutOption) -> None:
+           settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
+           no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """One report per problem file (Markdown, HTML or PDF), with pictures of the arm, and an index."""
     from ..present.terminal import progress
     from ..app.report import build_report, find_browser, print_pdf, write_reports
@@ -252,7 +267,8 @@ def report(files: list[Path] = FilesArgument,
         page = "md" if fmt is ReportFormat.md else "html"
         reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout,
                                                                     audience=audience.value, fmt=page,
-                                                                    robots=robots))
+                                                                    robots=robots,
+                                                                    settings=tuple(settings or ())))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]
         if browser is not None:
             from ..app.report import check_names
@@ -269,7 +285,12 @@ def report(files: list[Path] = FilesArgument,
         _console(no_color).print(f"wrote {len(reports)} PDF report(s) to {output}", markup=False)
     else:
         _console(no_color).print(f"wrote {len(reports)} report(s) and index.{page} to {output}", markup=False)
-    _exit_on_findings([s for r in reports for s in r.solutions])
+    solutions = [s for r in reports for s in r.solutions]
+    for s in solutions:
+        if s.key_skipped:
+            message(terminal_text(f"note: {s.problem.path}" + (f", part {s.problem.part}" if s.problem.part else "")
+                                  + f": {KEY_SKIPPED}"))
+    _exit_on_findings(solutions)
 
 
 @app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",

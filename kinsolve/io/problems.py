@@ -346,19 +346,34 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     return dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, **changes))
 
 
+def _settable(problem: Problem) -> tuple[dict[str, sympy.Symbol], bool]:
+    """The names ``--set`` may change in ``problem`` (joint variables, robot parameters, and joint rates
+    where its task has them), and whether it has joint rates."""
+    robot = problem.robot
+    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
+    names = (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))
+    return {q.name: q for q in names}, rates
+
+
+def setting_name(setting: str) -> str:
+    """The name a ``--set NAME=VALUE`` setting changes."""
+    return setting.partition("=")[0].strip()
+
+
 def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> Problem:
     """The problem with ``--set NAME=VALUE`` settings applied: a joint variable sets the configuration,
     a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate.  Values go
     through the whitelist parser (angles with a unit, as in a file); an unknown name is refused with
-    the names this problem can set.  A changed problem is another question: its answer key is dropped.
+    the names this problem can set.  A changed problem is another question: its answer key is dropped,
+    and ``changed`` records the values set.
     """
     if not settings:
         return problem
     robot = problem.robot
-    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
-    settable = {q.name: q for q in (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))}
+    settable, rates = _settable(problem)
     configuration, parameters = dict(problem.configuration), dict(problem.parameters)
     velocities = dict(problem.spec.joint_velocities) if rates else {}
+    changed = {}
     for setting in settings:
         where = dict(file=problem.path, field=f"--set {setting}")
         name, equals, text = (part.strip() for part in setting.partition("="))
@@ -374,7 +389,7 @@ def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> P
             raise InputError(exc.what, **where) from None
         target = configuration if symbol in robot.joint_variables else \
             velocities if symbol in robot.joint_rates else parameters
-        target[symbol] = value
+        target[symbol] = changed[symbol] = value
     for given, symbols, what in ((configuration, robot.joint_variables, "configuration"),
                                  (velocities, robot.joint_rates if rates else (), "joint rates")):
         missing = [q.name for q in symbols if given and q not in given]
@@ -384,4 +399,18 @@ def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> P
     spec = dataclasses.replace(problem.spec, joint_velocities=tuple(velocities.items())) if rates else problem.spec
     return dataclasses.replace(problem, spec=spec, expected=(), parameters=tuple(parameters.items()),
                                configuration=tuple((q, configuration[q]) for q in robot.joint_variables
-                                                   if q in configuration))
+                                                   if q in configuration),
+                               changed=problem.changed + tuple(changed.items()))
+
+
+def apply_settings_to_parts(problems: tuple[Problem, ...], settings: tuple[str, ...] | list[str]) -> tuple[Problem, ...]:
+    """``--set`` on every part of a file: each setting changes the parts that have its name (a joint rate
+    only the parts whose task has joint rates); a name that no part has is refused as for one problem.
+    A part the settings do not reach keeps its answer key."""
+    if not settings:
+        return problems
+    for setting in settings:
+        if not any(setting_name(setting) in _settable(p)[0] for p in problems):
+            apply_settings(problems[0], (setting,))         # raises: the message names what it can set
+    return tuple(apply_settings(p, [s for s in settings if setting_name(s) in _settable(p)[0]])
+                 for p in problems)

@@ -92,6 +92,7 @@ class Problem:
     part: str = ""
     robot_origin: RobotOrigin = RobotOrigin()
     picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)
+    changed: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # values set in place of the file's (--set)
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

@@ -122,6 +122,9 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _column(s.expression)) for s in here))
     items += _rates(problem, robot)
     items += _tool(spec, robot)
+    if problem.changed:
+        items.append("set on the command line in place of the problem file's values (`--set`): "
+                     + ", ".join(_inline(f"{latex(q)} = {_angle(robot, q, v, angle_latex)}") for q, v in problem.changed))
     wanted = getattr(spec, "cartesian_velocity", None)
     if wanted is not None:
         rows = ", ".join(spec.rows) if spec.rows else "the rows of the Jacobian"

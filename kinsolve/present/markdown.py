@@ -66,6 +66,7 @@ class Part:
     derivation: Derivation
     checks: tuple[Check, ...] = ()
     figures: tuple[Figure, ...] = ()
+    key_skipped: bool = False       # values set in place of the file's (--set): its answer key was not checked
 
 
 # --- small pieces -------------------------------------------------------------------------------
@@ -388,6 +389,9 @@ def _part_lines(part: Part, level: int, robots: list, figure_number: int, audien
     lines += ([heading(level, "Notation"), "", *notation] if notation else []) + solution
     if part.checks and audience is Audience.KEY:
         lines += checks_section(part, level)
+    elif part.key_skipped and audience is Audience.KEY:
+        lines += [heading(level, "Answer key"), "", "Not checked: values set on the command line (`--set`) "
+                  "make this another problem than the file's, which its answer key answers."]
     return lines
 
 
