@@ -126,6 +126,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
                   path=str(path), robot=robot, robot_origin=origin,
                   source=fields["source"].string() if "source" in fields else "",
+                  description=fields["description"].string() if "description" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
                                 | set(robot.joint_variables) | set(robot.joint_rates)
                                 and not isinstance(s, ConstantAngle)),

@@ -89,6 +89,7 @@ class Problem:
     expected: tuple[Expected, ...] = ()
     tolerance: Tolerance = Tolerance()
     source: str = ""
+    description: str = ""             # the problem's statement beyond its task, plain text (description:)
     part: str = ""
     robot_origin: RobotOrigin = RobotOrigin()
     picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)

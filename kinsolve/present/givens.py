@@ -59,6 +59,17 @@ def statement(problem: Problem) -> str:
     return words(problem) if words else f"Solve the task {problem.task}."
 
 
+def description_paragraphs(problem: Problem, escape) -> list[str]:
+    """The problem file's ``description:`` as Markdown paragraphs, each escaped with ``escape``: plain
+    text, a blank line starts a paragraph, the lines of one paragraph are joined.
+
+    >>> description_paragraphs(Problem("t", "p", None, "fk", description="a *b*\\nc\\n\\nd"), lambda t: t)
+    ['a *b* c', 'd']
+    """
+    paragraphs = re.split(r"\n[ \t]*\n", problem.description.strip())
+    return [escape(" ".join(line.strip() for line in p.strip().splitlines())) for p in paragraphs if p.strip()]
+
+
 # --- the givens -----------------------------------------------------------------------------------
 
 def _inline(tex: str) -> str:

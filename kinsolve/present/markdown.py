@@ -32,7 +32,7 @@ from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
 from .escape import markdown_text
 from .formulas import formula as formula_of
-from .givens import given_lines, given_steps, notation_lines, statement
+from .givens import description_paragraphs, given_lines, given_steps, notation_lines, statement
 from .labels import dh_columns, group_title, label, link_transform, note_text, pair, step_note
 from .notation import latex, number
 
@@ -356,19 +356,23 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
     lines.append((f"Source: {escape(source)}  \n" if source else "") + " · ".join(facts) + ".")
     figure_number, robots = 1, []
     for k, part in enumerate(parts, start=1):
+        described = k > 1 and part.problem.description == parts[k - 2].problem.description
         level = 2
         if multi:
             own = f": {escape(part.problem.title)}" if part.problem.title != title else ""
             lines += [heading(2, f"Part {escape(part.problem.part or str(k))} — {part.problem.task}{own}")]
             level = 3
-        lines += _part_lines(part, level, robots, figure_number, audience)
+        lines += _part_lines(part, level, robots, figure_number, audience, described)
         figure_number += sum(not f.same_as for f in part.figures)
     return "\n".join(_tidy(lines)) + "\n"
 
 
-def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience) -> list[str]:
+def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience,
+                described: bool = False) -> list[str]:
+    """One part; ``described``: its description is the previous part's, not repeated."""
     d, robot = part.derivation, part.derivation.robot
-    lines = [heading(level, "Problem"), "", escape(statement(part.problem)), heading(level, "Given")]
+    about = [] if described else [line for p in description_paragraphs(part.problem, escape) for line in ("", p)]
+    lines = [heading(level, "Problem"), *about, "", escape(statement(part.problem)), heading(level, "Given")]
     if robot in robots:
         lines += ["", f"The robot **{escape(robot.name)}**, as above."]
     else:

@@ -1,0 +1,80 @@
+"""What a report says before it solves: the problem file's description in the Problem section, and
+which robot definition the Given section used."""
+from __future__ import annotations
+
+import re
+
+import pytest
+from typer.testing import CliRunner
+
+from kinsolve.app.report import build_report
+from kinsolve.cli.commands import app
+from kinsolve.io.problems import load_problem
+from tests.conftest import ROOT
+from tests.test_report_html import math_errors
+
+P01 = (ROOT / "problems/p01.yaml").read_text(encoding="utf-8")
+AUDIENCES = ("student", "solution", "key")
+DESCRIPTION = """description: |
+  A screwdriver <script>alert(1)</script> is held *still* against a screw;
+  see [the sheet](javascript:y), cost $5 & 1|2.
+
+  The sensor sits in frame {4}.
+"""
+
+
+def _section(markdown: str, name: str) -> str:
+    """The text of the first ``## name`` section."""
+    return re.search(rf"^## {name}\n(.*?)(?=^## )", markdown, re.S | re.M).group(1)
+
+
+@pytest.fixture
+def described(tmp_path, monkeypatch):
+    monkeypatch.delenv("KINSOLVE_ROBOTS", raising=False)
+    path = tmp_path / "p01.yaml"
+    path.write_text(P01.replace("robot: tum_4r\n", "robot: tum_4r\n" + DESCRIPTION), encoding="utf-8")
+    return path
+
+
+def test_the_description_is_loaded_into_the_problem(described):
+    problem = load_problem(described)
+    assert problem.description.startswith("A screwdriver <script>") and "frame {4}." in problem.description
+    assert load_problem(ROOT / "problems/p01.yaml").description == ""
+
+
+@pytest.mark.parametrize("audience", AUDIENCES)
+def test_every_audience_shows_the_description_escaped_in_the_problem_section(described, audience):
+    markdown = build_report(described, described.parent, pictures=False, audience=audience).markdown
+    problem = _section(markdown, "Problem")
+    first, second = [p for p in problem.strip().split("\n\n")][:2]
+    assert first == (r"A screwdriver &lt;script&gt;alert(1)&lt;/script&gt; is held \*still\* against a screw; "
+                     r"see \[the sheet\](javascript\:y), cost \$5 &amp; 1\|2.")
+    assert second == r"The sensor sits in frame \{4\}."
+    assert problem.index("The sensor") < problem.index("Find the joint torques")      # before the task
+    page = build_report(described, described.parent, pictures=False, audience=audience, fmt="html").markdown
+    assert "<script>" not in page and "&lt;script&gt;alert(1)" in page and 'href="javascript' not in page
+    assert "<em>still</em>" not in page and not math_errors(page)
+
+
+def test_a_sheet_states_a_shared_description_once_and_a_parts_own_where_it_is(tmp_path):
+    sheet = tmp_path / "sheet.yaml"
+    sheet.write_text("""title: Two parts
+description: The arm of sheet 03.
+robot: tum_3r
+tasks:
+  - task: fk
+  - task: jacobian
+  - task: singularity
+    description: Now where it loses rank.
+""", encoding="utf-8")
+    markdown = build_report(sheet, tmp_path, pictures=False).markdown
+    assert markdown.count("The arm of sheet 03.") == 1 and markdown.count("Now where it loses rank.") == 1
+    parts = re.split(r"^## Part ", markdown, flags=re.M)[1:]
+    assert "The arm of sheet 03." in parts[0] and "Now where it loses rank." in parts[2]
+
+
+def test_a_description_that_is_not_text_is_refused(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text(P01.replace("robot: tum_4r\n", "robot: tum_4r\ndescription: [a, b]\n"), encoding="utf-8")
+    result = CliRunner().invoke(app, ["report", str(path), "--stdout"])
+    assert result.exit_code == 2 and "description" in result.output and "expected a non-empty text" in result.output
