@@ -78,3 +78,58 @@ def test_a_description_that_is_not_text_is_refused(tmp_path):
     path.write_text(P01.replace("robot: tum_4r\n", "robot: tum_4r\ndescription: [a, b]\n"), encoding="utf-8")
     result = CliRunner().invoke(app, ["report", str(path), "--stdout"])
     assert result.exit_code == 2 and "description" in result.output and "expected a non-empty text" in result.output
+
+
+# --- where the robot came from --------------------------------------------------------------------
+
+OWN_TUM = (ROOT / "kinsolve/library/robots.yaml").read_text(encoding="utf-8").split("\ntum_3r:")[0]
+
+
+def _report(*args, cwd, monkeypatch) -> str:
+    monkeypatch.chdir(cwd)
+    result = CliRunner().invoke(app, ["report", *map(str, args)])
+    assert result.exit_code == 0, result.output
+    return result.stdout
+
+
+@pytest.mark.parametrize("audience", AUDIENCES)
+def test_every_audience_names_the_robot_definition_in_the_given_section(audience, monkeypatch, tmp_path):
+    monkeypatch.delenv("KINSOLVE_ROBOTS", raising=False)
+    markdown = _report(ROOT / "problems/p01.yaml", "--stdout", "--audience", audience, cwd=tmp_path,
+                       monkeypatch=monkeypatch)
+    given = _section(markdown, "Given")
+    assert r"Robot definition: tum\_4r from the bundled library." in given
+    assert given.index("Robot definition") < given.index("| $i$ |")         # with the robot, before its table
+
+
+def test_a_robot_file_is_named_by_its_path_from_the_report(monkeypatch, tmp_path):
+    monkeypatch.delenv("KINSOLVE_ROBOTS", raising=False)
+    course = tmp_path / "course" / "week3"
+    course.mkdir(parents=True)
+    (course / "p01.yaml").write_text(P01, encoding="utf-8")
+    (tmp_path / "mine.yaml").write_text(OWN_TUM, encoding="utf-8")
+    out = tmp_path / "out"
+
+    def definition(*options, cwd=tmp_path):
+        _report(course / "p01.yaml", "-o", out, *options, cwd=cwd, monkeypatch=monkeypatch)
+        return re.search(r"^Robot definition: .*$", (out / "p01.md").read_text(encoding="utf-8"), re.M).group(0)
+
+    assert definition("--robots", tmp_path / "mine.yaml") == r"Robot definition: tum\_4r from ../mine.yaml (--robots)."
+    monkeypatch.setenv("KINSOLVE_ROBOTS", str(tmp_path / "mine.yaml"))
+    assert definition() == r"Robot definition: tum\_4r from ../mine.yaml (KINSOLVE\_ROBOTS)."
+    monkeypatch.delenv("KINSOLVE_ROBOTS")
+    (tmp_path / "course" / "robots.yaml").write_text(OWN_TUM, encoding="utf-8")
+    above = definition()
+    assert above == r"Robot definition: tum\_4r from ../course/robots.yaml above the problem."
+    assert definition(cwd=course) == above                      # the same report from any working folder
+    (course / "robots.yaml").write_text(OWN_TUM, encoding="utf-8")
+    assert definition() == r"Robot definition: tum\_4r from robots.yaml next to the problem."
+
+
+def test_an_inline_robot_is_said_to_be_inline(tmp_path, monkeypatch):
+    robot = "".join(f"  {line}\n" for line in OWN_TUM.split("tum_4r:\n", 1)[1].splitlines() if line.strip())
+    inline = P01.replace("robot: tum_4r\n", "robot:\n" + robot)
+    path = tmp_path / "inline.yaml"
+    path.write_text(inline, encoding="utf-8")
+    markdown = build_report(path, tmp_path, pictures=False).markdown
+    assert "Robot definition: inline in the problem file." in _section(markdown, "Given")

@@ -25,6 +25,7 @@ from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
 from .notation import latex, length_text
+from .origin import report_origin_text
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {
@@ -71,6 +72,14 @@ def description_paragraphs(problem: Problem, escape) -> list[str]:
 
 
 # --- the givens -----------------------------------------------------------------------------------
+
+def origin_line(problem: Problem, problem_link: str, escape) -> str:
+    """Which robot definition the report used: ``Robot definition: tum_4r from the bundled library.``
+    (a file's path relative to the report, as ``problem_link`` is)."""
+    text = report_origin_text(problem.robot_origin, problem.path, problem_link)
+    name = "" if problem.robot_origin.kind == "inline" else f"{problem.robot.name} "
+    return f"Robot definition: {escape(name + text)}."
+
 
 def _inline(tex: str) -> str:
     return "$" + tex.replace("|", r"\vert ") + "$"

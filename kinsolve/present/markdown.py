@@ -32,7 +32,7 @@ from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
 from .escape import markdown_text
 from .formulas import formula as formula_of
-from .givens import description_paragraphs, given_lines, given_steps, notation_lines, statement
+from .givens import description_paragraphs, given_lines, given_steps, notation_lines, origin_line, statement
 from .labels import dh_columns, group_title, label, link_transform, note_text, pair, step_note
 from .notation import latex, number
 
@@ -296,11 +296,11 @@ def legend_lines(robot) -> list[str]:
     return ["", "Constant angles, abbreviated like the joint angles:", "", *items] if items else []
 
 
-def robot_lines(robot) -> list[str]:
-    """Name, convention and the DH table."""
+def robot_lines(robot, origin: str = "") -> list[str]:
+    """Name, convention, where its definition came from (``origin``, Markdown) and the DH table."""
     about = f"**{escape(robot.name)}** — {escape(robot.title)}; {escape(robot.convention.title)}"
     return [about + (f" (source: {escape(robot.source)})" if robot.source else "") + ".",
-            "", *dh_table(robot), *legend_lines(robot), "",
+            *(["", origin] if origin else []), "", *dh_table(robot), *legend_lines(robot), "",
             f"Each row gives {inline('{}^{i-1}_{i}T = ' + link_transform(robot.convention))}."]
 
 
@@ -362,14 +362,15 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
             own = f": {escape(part.problem.title)}" if part.problem.title != title else ""
             lines += [heading(2, f"Part {escape(part.problem.part or str(k))} — {part.problem.task}{own}")]
             level = 3
-        lines += _part_lines(part, level, robots, figure_number, audience, described)
+        lines += _part_lines(part, level, robots, figure_number, audience, described, problem_link)
         figure_number += sum(not f.same_as for f in part.figures)
     return "\n".join(_tidy(lines)) + "\n"
 
 
 def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience,
-                described: bool = False) -> list[str]:
-    """One part; ``described``: its description is the previous part's, not repeated."""
+                described: bool = False, problem_link: str = "") -> list[str]:
+    """One part; ``described``: its description is the previous part's, not repeated; ``problem_link``:
+    the problem file relative to the report."""
     d, robot = part.derivation, part.derivation.robot
     about = [] if described else [line for p in description_paragraphs(part.problem, escape) for line in ("", p)]
     lines = [heading(level, "Problem"), *about, "", escape(statement(part.problem)), heading(level, "Given")]
@@ -377,7 +378,7 @@ def _part_lines(part: Part, level: int, robots: list, figure_number: int, audien
         lines += ["", f"The robot **{escape(robot.name)}**, as above."]
     else:
         robots.append(robot)
-        lines += ["", *robot_lines(robot)]
+        lines += ["", *robot_lines(robot, origin_line(part.problem, problem_link, escape))]
     lines += ["", *given_lines(part.problem, d, angle_latex, escape), *figure_lines(part.figures, figure_number)]
     lines += ["", *(f"*{escape(f.alt)}: see Figure {f.same_as}.*" for f in part.figures if f.same_as)]
     if audience is Audience.STUDENT:
