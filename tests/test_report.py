@@ -34,12 +34,14 @@ KATEX_VERSION = "0.16.22"
 
 @pytest.fixture(scope="module")
 def generated(tmp_path_factory) -> Path:
-    """Every bundled problem's report, regenerated in a copy of the repository layout."""
+    """Every bundled problem's report, regenerated in a copy of the repository layout (whose robots come
+    from the bundled library, as the reports say)."""
     root = tmp_path_factory.mktemp("repo")
     shutil.copytree(ROOT / "problems", root / "problems")
-    shutil.copy(LIBRARY, root / "robots.yaml")
     files = sorted((root / "problems").glob("*.yaml"))
-    solved = {f: solve_file(f) for f in files}
+    with pytest.MonkeyPatch.context() as environment:
+        environment.delenv("KINSOLVE_ROBOTS", raising=False)
+        solved = {f: solve_file(f) for f in files}
     for audience, folder in FOLDERS.items():
         out = root / "reports" / folder
         for fmt in ("md", "html"):

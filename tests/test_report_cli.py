@@ -240,7 +240,7 @@ def test_the_readmes_report_commands_run(tmp_path, monkeypatch):
     shutil.copy(LIBRARY, tmp_path / "robots.yaml")
     monkeypatch.chdir(tmp_path)
     commands = _commands((ROOT / "README.md").read_text(encoding="utf-8"), "## Reports")
-    assert len(commands) == 6
+    assert len(commands) == 7
     browser = any(shutil.which(b) for b in kinsolve.app.report.BROWSERS)
     for command in commands:
         args = [str(p) for a in shlex.split(command)[1:]
