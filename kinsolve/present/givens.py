@@ -24,7 +24,7 @@ from ..model.problem import Problem
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
-from .notation import latex, length_text
+from .notation import latex, length_text, value_latex
 from .origin import report_origin_text
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
@@ -92,12 +92,7 @@ def _column(m) -> str:
 def _value(v) -> str:
     """A parameter's value: a terminating decimal fraction as a decimal (0.4318, as the tables
     write lengths), anything else as LaTeX."""
-    v = sympy.sympify(v)
-    if v.is_Rational and not v.is_Integer:
-        decimal = length_text(v)
-        if "/" not in decimal:
-            return decimal
-    return latex(v)
+    return value_latex(v)
 
 
 def _angle(robot, q, v, angle_latex) -> str:

@@ -34,7 +34,7 @@ def robot_lines(robot: Robot, origin: RobotOrigin) -> Iterator:
     table = dh_table(robot)
     table.title = None                  # the lines above name it; a table title would wrap with the table
     yield table
-    if robot.constants:                 # measured twists and offsets: sα2 = …, cα2 = …
+    if robot.constants:                 # measured twists and offsets: sα₂ = …, cα₂ = …
         yield legend(robot)
 
 

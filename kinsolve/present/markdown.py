@@ -33,8 +33,8 @@ from ..model.problem import Problem
 from .escape import markdown_text
 from .formulas import formula as formula_of
 from .givens import description_paragraphs, given_lines, given_steps, notation_lines, origin_line, statement
-from .labels import dh_columns, group_title, label, link_transform, note_text, pair, step_note
-from .notation import latex, number
+from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, pair, step_note
+from .notation import decimal, latex, number
 
 MARKER = "kinsolve report"
 
@@ -98,7 +98,8 @@ def angle_latex(angle) -> str:
     const, var = angle.as_independent(*angle.free_symbols, as_Add=True)
     degrees = sympy.nsimplify(const * 180 / sympy.pi)
     if const == 0 or not degrees.is_Rational:
-        return latex(angle)
+        written = decimal(angle) or (str(angle) if angle.is_Integer and angle != 0 else None)
+        return rf"{written}\,\mathrm{{rad}}" if written else latex(angle)
     if var == 0:
         return f"{number(float(degrees))}^\\circ"
     return f"{latex(var)} {'-' if degrees < 0 else '+'} {number(abs(float(degrees)))}^\\circ"
@@ -262,7 +263,7 @@ def checks_section(part: Part, level: int) -> list[str]:
         item = f"`{c.name}`" + (f" {inline(label(quantity).latex)}" if quantity else "")
         verdict = "skipped" if c.skipped else "pass" if c.passed else "**MISMATCH**"
         line = str(c.line) if c.line is not None else ""
-        lines.append(f"| {item} | {line} | {verdict} | {escape(c.detail)} |")
+        lines.append(f"| {item} | {line} | {verdict} | {escape(check_detail(c, part.derivation.robot))} |")
     return lines
 
 
@@ -278,7 +279,8 @@ def dh_table(robot) -> list[str]:
     lines = ["| $i$ | joint | " + " | ".join(inline(tex) for _, _, tex in columns) + " |",
              "|---:|---|" + "---|" * len(columns)]
     for i, row in enumerate(robot.rows, start=1):
-        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else latex(getattr(row, name), robot)
+        cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else (
+            decimal(getattr(row, name)) or latex(getattr(row, name), robot))
                  for name, _, _ in columns]
         lines.append(f"| {i} | {row.joint} | " + " | ".join(inline(c) for c in cells) + " |")
     return lines

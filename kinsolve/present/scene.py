@@ -91,7 +91,7 @@ def drawing_values(derivation: Derivation, picture: tuple = ()) -> tuple[dict, t
     >>> from kinsolve.model.robot import DHRow, Robot
     >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, l1, 0)])
     >>> drawing_values(Derivation("fk", "t", arm, (), None))[1]
-    ('No configuration given: drawn at θ1 = 30°, a configuration that is not singular.', 'Parameters without a value, drawn as 1: l1.')
+    ('No configuration given: drawn at θ₁ = 30°, a configuration that is not singular.', 'Parameters without a value, drawn as 1: l1.')
     """
     robot = derivation.robot
     values = {s: sympy.sympify(v) for s, v in derivation.values}
