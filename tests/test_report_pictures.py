@@ -83,7 +83,7 @@ def test_captions_name_what_the_picture_assumes():
     problem = load_problems(ROOT / "problems/tum_3r_fk.yaml")[0]
     caption = arm_picture(solve(problem)).caption
     assert "3D view" in caption and "l1, l2, l3" in caption
-    assert "No configuration given: drawn at θ1 = 30°, θ2 = 30°, θ3 = 30°, a configuration that is not singular" in caption
+    assert "No configuration given: drawn at θ₁ = 30°, θ₂ = 30°, θ₃ = 30°, a configuration that is not singular" in caption
     planar = arm_picture(solve(load_problems(ROOT / "problems/planar_2r_statics.yaml")[0])).caption
     assert "top view" in planar and "a1, a2" in planar
 
@@ -154,7 +154,7 @@ def test_the_problem_file_may_choose_the_pictures_configuration(tmp_path):
     problem = load_problems(tmp_path / "p.yaml")[0]
     d = solve(problem)
     picture = arm_picture(d, problem.picture)
-    assert "θ1 = 10°, θ2 = 80°" in picture.caption and "No configuration given" not in picture.caption
+    assert "θ₁ = 10°, θ₂ = 80°" in picture.caption and "No configuration given" not in picture.caption
     values, _ = drawing_values(d, problem.picture)
     reference = [T[:3, 3] for T in reference_frames(d.robot, values)]
     np.testing.assert_allclose(plotted_origins(picture.draw())[:, :2], np.array(reference)[:, :2], atol=1e-9)
@@ -192,7 +192,7 @@ def test_velocity_pictures_draw_the_end_points_velocity():
     t1, t2 = (float(values[q]) for q in d.robot.joint_variables)
     expected = [-np.sin(t1) - 2 * np.sin(t1 + t2), np.cos(t1) + 2 * np.cos(t1 + t2), 0]   # a = 1, rates 1
     np.testing.assert_allclose(arrow.vector, expected, atol=1e-9)
-    assert "θ̇1, θ̇2" in arm_picture(d).caption                        # the rates it filled in are named
+    assert "θ̇₁, θ̇₂" in arm_picture(d).caption                        # the rates it filled in are named
 
 
 def _boxes(figure, fmt: str):
