@@ -89,9 +89,11 @@ class Problem:
     expected: tuple[Expected, ...] = ()
     tolerance: Tolerance = Tolerance()
     source: str = ""
+    description: str = ""             # the problem's statement beyond its task, plain text (description:)
     part: str = ""
     robot_origin: RobotOrigin = RobotOrigin()
     picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)
+    changed: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # values set in place of the file's (--set)
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

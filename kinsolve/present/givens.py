@@ -25,6 +25,7 @@ from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
 from .notation import latex, length_text, value_latex
+from .origin import report_origin_text
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {
@@ -59,7 +60,26 @@ def statement(problem: Problem) -> str:
     return words(problem) if words else f"Solve the task {problem.task}."
 
 
+def description_paragraphs(problem: Problem, escape) -> list[str]:
+    """The problem file's ``description:`` as Markdown paragraphs, each escaped with ``escape``: plain
+    text, a blank line starts a paragraph, the lines of one paragraph are joined.
+
+    >>> description_paragraphs(Problem("t", "p", None, "fk", description="a *b*\\nc\\n\\nd"), lambda t: t)
+    ['a *b* c', 'd']
+    """
+    paragraphs = re.split(r"\n[ \t]*\n", problem.description.strip())
+    return [escape(" ".join(line.strip() for line in p.strip().splitlines())) for p in paragraphs if p.strip()]
+
+
 # --- the givens -----------------------------------------------------------------------------------
+
+def origin_line(problem: Problem, problem_link: str, escape) -> str:
+    """Which robot definition the report used: ``Robot definition: tum_4r from the bundled library.``
+    (a file's path relative to the report, as ``problem_link`` is)."""
+    text = report_origin_text(problem.robot_origin, problem.path, problem_link)
+    name = "" if problem.robot_origin.kind == "inline" else f"{problem.robot.name} "
+    return f"Robot definition: {escape(name + text)}."
+
 
 def _inline(tex: str) -> str:
     return "$" + tex.replace("|", r"\vert ") + "$"
@@ -117,6 +137,9 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _column(s.expression)) for s in here))
     items += _rates(problem, robot)
     items += _tool(spec, robot)
+    if problem.changed:
+        items.append("set on the command line in place of the problem file's values (`--set`): "
+                     + ", ".join(_inline(f"{latex(q)} = {_angle(robot, q, v, angle_latex)}") for q, v in problem.changed))
     wanted = getattr(spec, "cartesian_velocity", None)
     if wanted is not None:
         rows = ", ".join(spec.rows) if spec.rows else "the rows of the Jacobian"
