@@ -31,10 +31,11 @@ sys.path.insert(0, str(ROOT))
 
 import sympy  # noqa: E402
 
-from kinsolve.io.loading import load_problems, load_robots  # noqa: E402
+from kinsolve.io.problems import load_problems  # noqa: E402
+from kinsolve.io.robots import load_robots  # noqa: E402
 from kinsolve.model.robot import DHRow, Robot, joint_variable  # noqa: E402
 from kinsolve.model.problem import Problem, Wrench  # noqa: E402
-from kinsolve.solvers.registry import solve  # noqa: E402
+from kinsolve.solvers.registry import make_problem, solve  # noqa: E402
 
 BASELINE_LIMIT = 60      # seconds a baseline task may take in its child process
 SPECIAL_TWISTS = (0, 90, -90, 180)
@@ -109,12 +110,12 @@ def tasks_of(robot: Robot, seed: int) -> list[tuple[str, Problem]]:
     wrench = Wrench(n, sympy.ImmutableMatrix([1, -2, sympy.Rational(1, 2)]),
                     sympy.ImmutableMatrix([sympy.Rational(3, 10), 0, -1]))
     rates = tuple((r, sympy.Rational(i + 1, 4)) for i, r in enumerate(robot.joint_rates))
-    out = [("fk", Problem("b", "b", robot, "fk", configuration=config))]
+    out = [("fk", make_problem("b", "b", robot, "fk", configuration=config))]
     for frame in dict.fromkeys((0, k, n)):
-        out.append((f"J frame {frame}", Problem("b", "b", robot, "jacobian", configuration=config, frame=frame)))
-    out.append(("statics", Problem("b", "b", robot, "statics", configuration=config, wrench=wrench)))
-    out.append(("velocity", Problem("b", "b", robot, "velocity", configuration=config, joint_velocities=rates)))
-    out.append(("singularity", Problem("b", "b", robot, "singularity", configuration=config)))
+        out.append((f"J frame {frame}", make_problem("b", "b", robot, "jacobian", configuration=config, frame=frame)))
+    out.append(("statics", make_problem("b", "b", robot, "statics", configuration=config, wrench=wrench)))
+    out.append(("velocity", make_problem("b", "b", robot, "velocity", configuration=config, joint_velocities=rates)))
+    out.append(("singularity", make_problem("b", "b", robot, "singularity", configuration=config)))
     return out
 
 
@@ -197,7 +198,7 @@ def big_arms() -> None:
         for label, variant, atoms in (("generic", rows, True), ("twists 90°", twists_90(rows), True),
                                       ("lengths named", lengths_named(rows)[0], True)):
             robot = robot_of(variant, convention, atoms=atoms)
-            seconds, d = timed(Problem("b", "b", robot, "jacobian", frame=0))
+            seconds, d = timed(make_problem("b", "b", robot, "jacobian", frame=0))
             results[label] = (seconds, size(d.quantity("J").expression), bool(d.failures))
         g, r, named = results["generic"], results["twists 90°"], results["lengths named"]
         print(f"{title} ({convention}): {g[0]:.2f} s, {g[1]} ops; twists 90°: {r[0]:.2f} s, {r[1]} ops "
@@ -207,7 +208,7 @@ def big_arms() -> None:
 
 def textbook() -> None:
     print("\n## Textbook arms (no generic angle): atoms on and off")
-    robots = load_robots(ROOT / "robots.yaml")
+    robots = load_robots(ROOT / "kinsolve" / "library" / "robots.yaml")
     cases = [("PUMA 560 6J velocity", "puma560", dict(frame=6, method="velocity")),
              ("PUMA 560 0J geometric", "puma560", dict(frame=0, method="geometric")),
              ("PUMA 560 0J all", "puma560", dict(frame=0)),
@@ -217,7 +218,7 @@ def textbook() -> None:
         for atoms in (True, False):
             r = robots[name]
             robot = Robot.from_rows(name, r.convention.name, r.rows, parameters=dict(r.parameters), atoms=atoms)
-            seconds, d = timed(Problem("b", "b", robot, "jacobian", **options))
+            seconds, d = timed(make_problem("b", "b", robot, "jacobian", **options))
             row.append(f"{seconds:.2f} s, {size(d.quantity('J').expression)} ops")
         print(f"{title}: atoms {row[0]}; without {row[1]}")
     start = time.perf_counter()
@@ -230,8 +231,9 @@ TEXTBOOK = r'''
 import sys, time
 sys.path.insert(0, {tree!r})
 import sympy
-from kinsolve.io.loading import load_problems, load_robots
-from kinsolve.model.problem import Problem
+from kinsolve.io.problems import load_problems
+from kinsolve.io.robots import load_robots
+from kinsolve.solvers.registry import make_problem
 from kinsolve.solvers.registry import solve
 robots = load_robots({robots!r})
 out = []
@@ -240,7 +242,7 @@ for title, name, options in [("PUMA 6J velocity", "puma560", dict(frame=6, metho
                              ("PUMA 0J all", "puma560", dict(frame=0)),
                              ("Panda 0J geometric", "panda", dict(frame=0, method="geometric"))]:
     start = time.perf_counter()
-    d = solve(Problem("b", "b", robots[name], "jacobian", **options))
+    d = solve(make_problem("b", "b", robots[name], "jacobian", **options))
     seconds = time.perf_counter() - start
     out.append(f"{{title}} {{seconds:.2f}} s {{sum(sympy.count_ops(e) for e in d.quantity('J').expression)}} ops")
 start = time.perf_counter()
@@ -258,7 +260,7 @@ def compare(tree: str, rounds: int = 2) -> None:
     print(f"\n## Textbook arms: this tree against {tree} (alternating, {rounds} rounds)")
     for _ in range(rounds):
         for label, path in (("this tree", str(ROOT)), ("other", tree)):
-            code = TEXTBOOK.format(tree=path, robots=str(ROOT / "robots.yaml"), problems=str(ROOT / "problems"))
+            code = TEXTBOOK.format(tree=path, robots=str(ROOT / "kinsolve" / "library" / "robots.yaml"), problems=str(ROOT / "problems"))
             out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
             print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
 
