@@ -165,6 +165,8 @@ def _split(term: sympy.Expr) -> tuple[sympy.Expr, dict]:
 
 
 def _key(factors: dict) -> frozenset:
+    if all(factors.values()):          # the usual case: no zero exponent to leave out
+        return frozenset(factors.items())
     return frozenset((b, e) for b, e in factors.items() if e != 0)
 
 
@@ -283,7 +285,23 @@ def _angle_order(symbols: Iterable[sympy.Symbol]) -> list[sympy.Symbol]:
 
 
 def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
-    return any(p.exp.is_negative and p.base.free_symbols for p in expr.atoms(sympy.Pow))
+    """True when ``expr`` holds a negative power of a symbolic base.
+
+    Each distinct subexpression is looked at once, and none that is a polynomial result of
+    this budget block (its canonical terms are remembered): those have no denominator.
+    """
+    budget = _BUDGET.get()
+    known = budget.normal if budget is not None else {}
+    todo, seen = [expr], set()
+    while todo:
+        e = todo.pop()
+        if e.is_Atom or e in seen or e in known:
+            continue
+        seen.add(e)
+        if e.is_Pow and e.exp.is_negative and e.base.free_symbols:
+            return True
+        todo.extend(e.args)
+    return False
 
 
 def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:

@@ -22,6 +22,8 @@ falls back to sympy.
 """
 from __future__ import annotations
 
+from operator import add
+
 import sympy
 from sympy import cos, sin
 from sympy.core.sorting import default_sort_key
@@ -46,7 +48,7 @@ def _product(a: Poly, b: Poly) -> Poly:
     out: Poly = {}
     for ma, ca in a.items():
         for mb, cb in b.items():
-            m = tuple(x + y for x, y in zip(ma, mb))
+            m = tuple(map(add, ma, mb))
             out[m] = out.get(m, QQ.zero) + ca * cb
     return {m: c for m, c in out.items() if c}
 
@@ -116,7 +118,7 @@ class _Generators:
         todo, out = list(P.items()), {}
         while todo:
             m, c = todo.pop()
-            rule = next((r for r in self.rules if m[r[0]] >= 2), None)
+            rule = next((r for r in self.rules if m[r[0]] >= 2), None) if max(m, default=0) >= 2 else None
             if rule is None:
                 out[m] = out.get(m, QQ.zero) + c
                 continue
@@ -183,7 +185,7 @@ class _Generators:
             for b, k in factors.items():
                 m[self.index[b]] += k
             for cm, c in self.build(coeff).items():
-                key = tuple(x + y for x, y in zip(m, cm))
+                key = tuple(map(add, m, cm))
                 out[key] = out.get(key, QQ.zero) + c
         return {m: c for m, c in out.items() if c}
 
