@@ -23,7 +23,8 @@ from ..model.formulas import Recursion
 
 
 def _symbolic(x) -> bool:
-    return hasattr(x, "free_symbols")
+    # asked of the type: on a sympy matrix the property would collect every entry's symbols
+    return hasattr(type(x), "free_symbols")
 
 
 def _cross(a, b):

@@ -232,11 +232,29 @@ def _same(a, b) -> bool:
     return sympy.expand(a - b) == 0
 
 
+def _angle_degrees(factors: dict) -> frozenset:
+    """What a recombination leaves unchanged in a term: its factors, with the sines and cosines
+    of one angle counted together ($s_ac_b$ and $c_as_b$ give the same)."""
+    out: dict = {}
+    for b, e in factors.items():
+        k = b.args[0] if isinstance(b, (sin, cos)) else b
+        out[k] = out.get(k, 0) + e
+    return frozenset(out.items())
+
+
 def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
-    """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
+    """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed.
+
+    A term and its partner share :func:`_angle_degrees`; a term that shares it with no other
+    has no partner and is passed over (until the first change of the pass adds a term).
+    """
     changed = False
+    degrees = {key: _angle_degrees(factors) for key, (_, factors) in terms.items()}
+    shared: dict = {}
+    for d in degrees.values():
+        shared[d] = shared.get(d, 0) + 1
     for key in list(terms):
-        if key not in terms:
+        if key not in terms or not changed and shared[degrees[key]] < 2:
             continue
         coeff, factors = terms[key]
         for f, g in _candidates(factors, order, ranks):
