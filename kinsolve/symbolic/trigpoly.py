@@ -78,16 +78,20 @@ class _Generators:
         if e.is_Rational:
             return
         if e in self.known and not e.is_number:
+            coeffs, bases = set(), set()
             for coeff, factors in self.known[e]:
+                coeffs.add(coeff)
+                bases.update(factors)
+            for coeff in coeffs:
                 for f in sympy.Mul.make_args(coeff):     # a rational times square roots
                     if not f.is_Rational:
                         self._add_atom(f)
-                for b in factors:              # generators: a symbol, or a sine or cosine of one
-                    if b.is_Symbol:
-                        self._add_atom(b)
-                    else:
-                        self._add_atom(sin(b.args[0]))
-                        self._add_atom(cos(b.args[0]))
+            for b in bases:                    # generators: a symbol, or a sine or cosine of one
+                if b.is_Symbol:
+                    self._add_atom(b)
+                else:
+                    self._add_atom(sin(b.args[0]))
+                    self._add_atom(cos(b.args[0]))
             return
         if e.is_Symbol:
             self._add_atom(e)
@@ -180,11 +184,14 @@ class _Generators:
     def _from_terms(self, terms) -> Poly:
         """A polynomial from its terms (coefficient, {generator: exponent}), as :meth:`terms` gives them."""
         out: Poly = {}
+        coefficients: dict = {}            # a coefficient's polynomial, built once
         for coeff, factors in terms:
             m = list(self.zero)
             for b, k in factors.items():
                 m[self.index[b]] += k
-            for cm, c in self.build(coeff).items():
+            if coeff not in coefficients:
+                coefficients[coeff] = self.build(coeff)
+            for cm, c in coefficients[coeff].items():
                 key = tuple(map(add, m, cm))
                 out[key] = out.get(key, QQ.zero) + c
         return {m: c for m, c in out.items() if c}
