@@ -245,11 +245,14 @@ def _angle_degrees(factors: dict) -> frozenset:
 def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
     """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed.
 
-    A term and its partner share :func:`_angle_degrees`; a term that shares it with no other
-    has no partner and is passed over (until the first change of the pass adds a term).
+    A term and its partner share :func:`_angle_degrees` and, when every coefficient is rational
+    (then equal up to sign means equal as numbers), the coefficient's magnitude; a term that
+    shares them with no other has no partner and is passed over (until the first change of the
+    pass adds a term).
     """
     changed = False
-    degrees = {key: _angle_degrees(factors) for key, (_, factors) in terms.items()}
+    rational = all(c.is_Rational for c, _ in terms.values())
+    degrees = {key: (abs(c) if rational else None, _angle_degrees(factors)) for key, (c, factors) in terms.items()}
     shared: dict = {}
     for d in degrees.values():
         shared[d] = shared.get(d, 0) + 1
