@@ -19,6 +19,7 @@ Figures, each beside a baseline measured in the same run:
 from __future__ import annotations
 
 import argparse
+import os
 import random
 import statistics
 import subprocess
@@ -254,15 +255,39 @@ print("; ".join(out))
 '''
 
 
+GENERIC_7R = r'''
+import sys, time
+sys.path.insert(0, {tree!r}); sys.path.insert(0, {bench!r})
+import sympy
+from kinsolve.solvers.registry import make_problem, solve     # the tree's kinsolve, before generic's path
+from generic import arm_rows, robot_of
+rows, convention = arm_rows(70, 7, all_generic=True, kinds=["revolute"] * 7)
+problem = make_problem("b", "b", robot_of(rows, convention), "jacobian", frame=0)
+start, cpu = time.perf_counter(), time.process_time()
+d = solve(problem)
+seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+J = d.quantity("J").expression
+print(f"generic 7R 0J all three {{seconds:.1f}} s (CPU {{cpu:.1f}} s), {{sum(sympy.count_ops(e) for e in J)}} ops, "
+      f"srepr hash {{hash(sympy.srepr(J)) & 0xffffffff:08x}}")
+'''
+
+
 def compare(tree: str, rounds: int = 2) -> None:
     """The textbook arms with this tree's kinsolve and another checkout's (say, the main branch),
-    in alternating child processes."""
+    in alternating child processes; then the generic 7R arm's 0J once with each."""
     print(f"\n## Textbook arms: this tree against {tree} (alternating, {rounds} rounds)")
+    trees = (("this tree", str(ROOT)), ("other", tree))
     for _ in range(rounds):
-        for label, path in (("this tree", str(ROOT)), ("other", tree)):
+        for label, path in trees:
             code = TEXTBOOK.format(tree=path, robots=str(ROOT / "kinsolve" / "library" / "robots.yaml"), problems=str(ROOT / "problems"))
             out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
             print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
+    print(f"\n## Generic 7R arm: this tree against {tree} (the same arm and the benchmark's code)")
+    for label, path in trees:
+        code = GENERIC_7R.format(tree=path, bench=str(ROOT / "benchmarks"))
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env={**os.environ, "PYTHONHASHSEED": "0"})
+        print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
 
 
 def main() -> None:
