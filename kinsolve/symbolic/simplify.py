@@ -234,10 +234,11 @@ def _same(a, b) -> bool:
 
 def _angle_degrees(factors: dict) -> frozenset:
     """What a recombination leaves unchanged in a term: its factors, with the sines and cosines
-    of one angle counted together ($s_ac_b$ and $c_as_b$ give the same)."""
+    of one angle counted together ($s_ac_b$ and $c_as_b$ give the same) -- except those of a
+    constant angle, which are never recombined (:func:`_candidates`)."""
     out: dict = {}
     for b, e in factors.items():
-        k = b.args[0] if isinstance(b, (sin, cos)) else b
+        k = b.args[0] if isinstance(b, (sin, cos)) and not holds_atom(b) else b
         out[k] = out.get(k, 0) + e
     return frozenset(out.items())
 
