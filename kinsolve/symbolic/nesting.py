@@ -75,7 +75,8 @@ class _Nesting:
     def term(self, coeff, factors: dict) -> sympy.Expr:
         c = sympy.Rational(*coeff) if isinstance(coeff, tuple) else coeff
         bases = self.bases
-        return c * sympy.Mul(*(bases[b] if e == 1 else bases[b] ** e for b, e in factors.items()))
+        # Mul(c, x) is what c * x builds, without the operator's dispatch
+        return sympy.Mul(c, sympy.Mul(*(bases[b] if e == 1 else bases[b] ** e for b, e in factors.items())))
 
     def nest(self, terms: list) -> sympy.Expr:
         if len(terms) == 1:
@@ -103,7 +104,8 @@ class _Nesting:
                 inside.append((c, g))
             else:
                 outside.append((c, f))
-        return self.bases[best] * self.nest(inside) + (self.nest(outside) if outside else 0)
+        grouped = sympy.Mul(self.bases[best], self.nest(inside))
+        return sympy.Add(grouped, self.nest(outside)) if outside else grouped
 
     def pull(self, terms: list) -> sympy.Expr | None:
         """What every term shares -- factors, a minus sign, a rational factor -- taken out, or None."""
