@@ -165,6 +165,8 @@ def _split(term: sympy.Expr) -> tuple[sympy.Expr, dict]:
 
 
 def _key(factors: dict) -> frozenset:
+    if all(factors.values()):          # the usual case: no zero exponent to leave out
+        return frozenset(factors.items())
     return frozenset((b, e) for b, e in factors.items() if e != 0)
 
 
@@ -230,11 +232,33 @@ def _same(a, b) -> bool:
     return sympy.expand(a - b) == 0
 
 
+def _angle_degrees(factors: dict) -> frozenset:
+    """What a recombination leaves unchanged in a term: its factors, with the sines and cosines
+    of one angle counted together ($s_ac_b$ and $c_as_b$ give the same) -- except those of a
+    constant angle, which are never recombined (:func:`_candidates`)."""
+    out: dict = {}
+    for b, e in factors.items():
+        k = b.args[0] if isinstance(b, (sin, cos)) and not holds_atom(b) else b
+        out[k] = out.get(k, 0) + e
+    return frozenset(out.items())
+
+
 def _combine_pass(terms: dict, order, ranks: dict | None = None) -> bool:
-    """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed."""
+    """One greedy pass of angle-sum recombination over {key: (coeff, factors)}; True if changed.
+
+    A term and its partner share :func:`_angle_degrees` and, when every coefficient is rational
+    (then equal up to sign means equal as numbers), the coefficient's magnitude; a term that
+    shares them with no other has no partner and is passed over (until the first change of the
+    pass adds a term).
+    """
     changed = False
+    rational = all(c.is_Rational for c, _ in terms.values())
+    degrees = {key: (abs(c) if rational else None, _angle_degrees(factors)) for key, (c, factors) in terms.items()}
+    shared: dict = {}
+    for d in degrees.values():
+        shared[d] = shared.get(d, 0) + 1
     for key in list(terms):
-        if key not in terms:
+        if key not in terms or not changed and shared[degrees[key]] < 2:
             continue
         coeff, factors = terms[key]
         for f, g in _candidates(factors, order, ranks):
@@ -283,7 +307,23 @@ def _angle_order(symbols: Iterable[sympy.Symbol]) -> list[sympy.Symbol]:
 
 
 def _has_symbolic_denominator(expr: sympy.Expr) -> bool:
-    return any(p.exp.is_negative and p.base.free_symbols for p in expr.atoms(sympy.Pow))
+    """True when ``expr`` holds a negative power of a symbolic base.
+
+    Each distinct subexpression is looked at once, and none that is a polynomial result of
+    this budget block (its canonical terms are remembered): those have no denominator.
+    """
+    budget = _BUDGET.get()
+    known = budget.normal if budget is not None else {}
+    todo, seen = [expr], set()
+    while todo:
+        e = todo.pop()
+        if e.is_Atom or e in seen or e in known:
+            continue
+        seen.add(e)
+        if e.is_Pow and e.exp.is_negative and e.base.free_symbols:
+            return True
+        todo.extend(e.args)
+    return False
 
 
 def compact(expr, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.Expr:
