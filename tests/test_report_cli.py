@@ -293,3 +293,28 @@ def test_notes_abbreviate_as_the_formulas_do():
     l2, t2, t3 = sympy.symbols("l2 theta2 theta3")
     note = Note.of(NoteCode.PARAMETER_SINGULAR, factor=l2 * sympy.cos(t2) + sympy.sin(t3))
     assert note_text(note, robot) == "J is singular for every configuration when l2·c2 + s3 = 0"
+
+
+def test_links_survive_spaces_and_parentheses_in_folder_and_file_names(tmp_path, monkeypatch):
+    """A folder or file name with a space or a parenthesis would end a Markdown link early: the
+    links are percent-encoded, and each still leads to its file (the problem, the picture)."""
+    from urllib.parse import unquote
+    import re
+    folder = tmp_path / "my sheet (v2)"
+    folder.mkdir()
+    (folder / "p 1 [a].yaml").write_text((ROOT / "problems" / "p01.yaml").read_text(encoding="utf-8"),
+                                         encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    for fmt in ("md", "html"):
+        result = CliRunner().invoke(app, ["report", "my sheet (v2)/p 1 [a].yaml", "-o", f"out {fmt}",
+                                          "--format", fmt])
+        assert result.exit_code == 0, result.output
+    page = (tmp_path / "out md" / "p 1 [a].md").read_text(encoding="utf-8")
+    targets = re.findall(r"\]\(([^)\s]+)\)", page)
+    assert "../my%20sheet%20%28v2%29/p%201%20%5Ba%5D.yaml" in targets
+    for target in targets:                                   # every link leads to a file that exists
+        assert (tmp_path / "out md" / unquote(target)).exists(), target
+    index = (tmp_path / "out md" / "index.md").read_text(encoding="utf-8")
+    assert "](p%201%20%5Ba%5D.md)" in index
+    html = (tmp_path / "out html" / "p 1 [a].html").read_text(encoding="utf-8")
+    assert "<svg" in html and "missing)" not in html        # the picture found and put inline

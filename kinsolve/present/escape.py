@@ -29,6 +29,7 @@ nothing can clear a screen, set a window title, reorder a line or hide in plain 
 from __future__ import annotations
 
 import re
+import urllib.parse
 
 __all__ = ["visible", "terminal_text", "markdown_text", "code_span", "csv_cell", "xml_text", "plot_text"]
 
@@ -120,3 +121,13 @@ def plot_text(text: str) -> str:
     'Costs \\$5 and \\$6\\x07'
     """
     return visible(text).replace("$", r"\$")
+
+
+def link_target(path: str) -> str:
+    """A file path or URI as the target of a Markdown link or image: percent-encoded, so that a
+    space, a parenthesis or a bracket in a folder's or file's name cannot end the link early.
+
+    >>> link_target("../my sheet (v2)/p 1.yaml"), link_target("file:///C:/x.yaml")
+    ('../my%20sheet%20%28v2%29/p%201.yaml', 'file:///C:/x.yaml')
+    """
+    return urllib.parse.quote(path, safe="/:#~._-")

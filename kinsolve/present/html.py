@@ -88,7 +88,8 @@ def render_body(markdown: str, svgs: Mapping[str, str]) -> str:
 
 def _figure(link: str, svgs: Mapping[str, str]) -> str:
     import html as html_module
-    svg = svgs.get(html_module.unescape(link))
+    from urllib.parse import unquote
+    svg = svgs.get(unquote(html_module.unescape(link)))       # the Markdown link is percent-encoded
     return f'<figure class="picture">{svg}</figure>' if svg is not None else f"<p>(picture {link} missing)</p>"
 
 

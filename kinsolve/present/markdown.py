@@ -30,7 +30,7 @@ from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Recursion, Step
 from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
-from .escape import markdown_text
+from .escape import link_target, markdown_text
 from .formulas import formula as formula_of
 from .givens import description_paragraphs, given_lines, given_steps, notation_lines, origin_line, statement
 from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, pair, step_note
@@ -325,7 +325,7 @@ def figure_lines(figures: Sequence[Figure], first: int) -> list[str]:
             lines += ["", f"*Figure {k} ({escape(f.alt)}) is not included in this output; "
                           "write the report to a folder (`-o DIR`) to get it.*"]
         else:
-            lines += ["", f"![{escape(f.alt)}]({f.path})", "", f"*Figure {k}.* {escape_caption(f.caption)}"]
+            lines += ["", f"![{escape(f.alt)}]({link_target(f.path)})", "", f"*Figure {k}.* {escape_caption(f.caption)}"]
     return lines
 
 
@@ -353,7 +353,7 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
     title = _shared([p.problem.title for p in parts], name)
     source = _shared([p.problem.source for p in parts], "")
     lines = [meta_comment(report_meta(parts, title, problem_link, audience)), f"# {escape(title)}", ""]
-    facts = [f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({problem_link})",
+    facts = [f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({link_target(problem_link)})",
              "task" + ("s" if multi else "") + ": " + ", ".join(f"`{p.problem.task}`" for p in parts)]
     lines.append((f"Source: {escape(source)}  \n" if source else "") + " · ".join(facts) + ".")
     figure_number, robots = 1, []
@@ -474,8 +474,8 @@ def render_index(entries: Sequence[tuple[str, dict]]) -> str:
         tally = ""
         if keyed:
             tally = f" {_tally(meta) if meta.get('audience', 'key') == 'key' else '—'} |"
-        lines.append(f"| [{escape(str(meta.get('title', file)))}]({file}) "
-                     f"| [{escape(problem.rsplit('/', 1)[-1])}]({problem}) "
+        lines.append(f"| [{escape(str(meta.get('title', file)))}]({link_target(file)}) "
+                     f"| [{escape(problem.rsplit('/', 1)[-1])}]({link_target(problem)}) "
                      f"| {', '.join(map(str, meta.get('tasks', [])))} "
                      f"| {escape(', '.join(map(str, meta.get('robots', []))))} |{tally}")
     return "\n".join(lines) + "\n"
