@@ -89,12 +89,18 @@ def measure_and_factors(J):
     return (measure, recursion), factor_measure(measure)
 
 
+def timed_for_atoms(function, J):
+    """``function(J)``; for a J with constant-angle atoms, None when that takes longer than
+    :data:`MEASURE_SECONDS` (an arm without them has no such limit)."""
+    if not has_atoms(J):
+        return function(J)
+    return deadline.attempt(MEASURE_SECONDS, function, J)
+
+
 def symbolic_measure(J):
     """:func:`measure_and_factors`, or None when an arm with generic constant angles gives a measure
-    too large to derive within :data:`MEASURE_SECONDS` (an arm without them has no such limit)."""
-    if not has_atoms(J):
-        return measure_and_factors(J)
-    return deadline.attempt(MEASURE_SECONDS, measure_and_factors, J)
+    too large to derive within :data:`MEASURE_SECONDS` (:func:`timed_for_atoms`)."""
+    return timed_for_atoms(measure_and_factors, J)
 
 
 def solve_factor(robot: Robot, factor) -> tuple[sympy.Symbol, list] | None:

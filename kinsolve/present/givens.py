@@ -89,12 +89,6 @@ def _column(m) -> str:
     return latex(sympy.ImmutableMatrix(m))
 
 
-def _value(v) -> str:
-    """A parameter's value: a terminating decimal fraction as a decimal (0.4318, as the tables
-    write lengths), anything else as LaTeX."""
-    return value_latex(v)
-
-
 def _angle(robot, q, v, angle_latex) -> str:
     return angle_latex(v) if robot.is_angle(q) else latex(v)
 
@@ -116,7 +110,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
                  "the configuration: not given; the joint variables "
                  + ", ".join(_inline(latex(q)) for q in robot.joint_variables) + " stay symbolic")
     values = dict(derivation.values)
-    known = [f"{latex(s)} = {_value(values[s])}" for s in robot.symbols if s in values]
+    known = [f"{latex(s)} = {value_latex(values[s])}" for s in robot.symbols if s in values]
     open_ = [_inline(latex(s)) for s in robot.symbols if s not in values]
     if known:
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))

@@ -13,11 +13,9 @@ from ..derivation.results import InverseMethod, InverseResult
 from ..errors import InputError
 from ..kinematics.inverse import solve_rates, symbolic_inverse
 from ..kinematics.jacobian import velocity_jacobian
-from ..kinematics.singular import MEASURE_SECONDS
+from ..kinematics.singular import MEASURE_SECONDS, timed_for_atoms
 from ..kinematics.taskspace import numeric, select_rows
 from ..model.problem import Problem
-from ..symbolic import deadline
-from ..symbolic.constants import has_atoms
 from ..symbolic.simplify import common_factor, compact_matrix
 from .propagation import joint_numbers
 
@@ -58,9 +56,7 @@ def solve_inverse(problem: Problem) -> Derivation:
 def _symbolic_inverse(J, notes: list):
     """(det J, adj J), or None -- with a note -- when an arm with generic constant angles makes
     them too large to derive within :data:`~kinsolve.kinematics.singular.MEASURE_SECONDS`."""
-    if not has_atoms(J):
-        return symbolic_inverse(J)
-    found = deadline.attempt(MEASURE_SECONDS, symbolic_inverse, J)
+    found = timed_for_atoms(symbolic_inverse, J)
     if found is None:
         notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=Recursion.INVERSE, joints=J.cols,
                              seconds=MEASURE_SECONDS))
