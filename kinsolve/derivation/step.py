@@ -89,6 +89,19 @@ class Step:
 
 
 @dataclass(frozen=True)
+class Named:
+    r"""An intermediate $u_k$ the derivation's expressions use: the symbol (its ``definition``
+    in joint variables, atoms and earlier $u$'s) and its value at the configuration."""
+
+    symbol: sympy.Symbol            # kinsolve.symbolic.intermediates.Intermediate
+    value: float | None = None
+
+    @property
+    def definition(self) -> sympy.Expr:
+        return self.symbol.definition
+
+
+@dataclass(frozen=True)
 class Derivation:
     """The whole worked solution of one task on one robot.
 
@@ -105,6 +118,7 @@ class Derivation:
     values: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
     notes: tuple[Note, ...] = ()
     failures: tuple[Note, ...] = ()
+    intermediates: tuple[Named, ...] = ()     # every u_k the steps and results use, by number
 
     @property
     def results(self) -> tuple[Step, ...]:
@@ -213,6 +227,19 @@ def make_step(name: str, quantity: Quantity, expression, values: Mapping | None,
         factored = Factored(factor, ImmutableMatrix(inner), value[0][0] if value else None, evaluate(inner, values))
     return Step(name, quantity, matrix, evaluate(matrix, values),
                 operands=tuple((k, as_matrix(v)) for k, v in operands), factored=factored, **fields)
+
+
+def named_intermediates(derivation: Derivation) -> tuple[Named, ...]:
+    """The intermediates a derivation's steps, results and operands use (through definitions
+    too), each with its value at the derivation's configuration."""
+    from ..symbolic.intermediates import intermediates_in
+    exprs = [e for step in derivation.computed() for e in step.expression]
+    exprs += [e for step in derivation.computed() for _, M in step.operands for e in M]
+    for step in derivation.computed():
+        if isinstance(step.factored, Factored):
+            exprs += [step.factored.factor, *step.factored.matrix]
+    values = dict(derivation.values)
+    return tuple(Named(u, value_at(u, values) if values else None) for u in intermediates_in(exprs))
 
 
 def flat(values: Iterable) -> list:

@@ -22,6 +22,7 @@ from sympy import ImmutableMatrix
 from ..model.problem import Tool
 from ..model.robot import Joint, Link, Robot
 from ..model.tasks import FORCE_METHOD_SYMBOLS
+from ..symbolic.intermediates import derivative, jacobian
 from ..symbolic.simplify import compact_matrix, is_zero
 from .velocity import end_twist, outward, rates_of
 
@@ -43,7 +44,7 @@ def linear_coefficients(expr, symbols) -> list:
         factors = sympy.Mul.make_args(term)
         hits = [f for f in factors if f in found]
         if len(hits) != 1 or any(f.has(*symbols) for f in factors if f is not hits[0]):
-            return [sympy.diff(expr, x) for x in symbols]
+            return [derivative(expr, x) for x in symbols]
         rest = list(factors)
         rest.remove(hits[0])
         found[hits[0]].append(sympy.Mul(*rest))
@@ -116,7 +117,7 @@ def position_jacobian(p, q) -> ImmutableMatrix:
     >>> position_jacobian(sympy.Matrix([sympy.cos(t), sympy.sin(t), 0]), (t,)).T
     Matrix([[-sin(theta1), cos(theta1), 0]])
     """
-    return compact_matrix(sympy.Matrix(p).jacobian(q))
+    return compact_matrix(jacobian(list(p), q))
 
 
 def differences(A, B) -> list[tuple[int, int]]:

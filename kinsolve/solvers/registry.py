@@ -107,9 +107,13 @@ def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation"
     Expressions whose simplification ran out of time stay as derived (exact); the
     derivation then says how many, in a note that every renderer shows.
     """
+    from ..derivation.step import named_intermediates
     from ..symbolic.simplify import time_budget
     with time_budget(seconds) as fallbacks:
         derivation = solver(problem.task)(problem)
+        named = named_intermediates(derivation)
+    if named:
+        derivation = dataclasses.replace(derivation, intermediates=named)
     if fallbacks:
         note = Note.of(NoteCode.NOT_SIMPLIFIED, count=len(fallbacks), seconds=seconds)
         derivation = dataclasses.replace(derivation, notes=derivation.notes + (note,))

@@ -30,6 +30,8 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
+from .intermediates import Intermediate, current
+
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
            "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "value_at"]
 
@@ -171,7 +173,7 @@ def free_variables(expr) -> set:
     >>> free_variables(x * sympy.cos(a)), free_variables(sympy.cos(a))
     ({x}, set())
     """
-    return {s for s in sympy.sympify(expr).free_symbols if not isinstance(s, ConstantAngle)}
+    return {s for s in sympy.sympify(expr).free_symbols if not isinstance(s, (ConstantAngle, Intermediate))}
 
 
 def atom_values(expr) -> dict:
@@ -206,7 +208,8 @@ def with_atoms(expr, atoms: Iterable[ConstantAngle]):
 
 def may_hide_zero(expr) -> bool:
     """True when ``expr`` holds atoms or sines/cosines of generic constants: numbers whose
-    algebraic relations the canonical form does not know (it treats them as independent)."""
+    algebraic relations the canonical form does not know (it treats them as independent) --
+    or intermediates, whose definitions it does not look into."""
     expr = sympy.sympify(expr)
     return has_atoms(expr) or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos))
 
@@ -231,16 +234,22 @@ def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
     import mpmath
 
     expr = sympy.sympify(expr)
-    free = sorted((s for s in expr.free_symbols if not isinstance(s, ConstantAngle)), key=lambda s: s.name)
+    free = sorted(free_variables(expr), key=lambda s: s.name)
+    table = current()
     rng = random.Random(seed)
     try:
-        for _ in range(points):
-            point = {s: rng.uniform(-2, 2) for s in free}
-            value, size = _evaluate(expr, point, exact=False)
+        for k in range(points):
+            if table is not None:       # the derivation's own points: each intermediate evaluated once
+                point, exact_point = _shared_point(table, (seed, k), free)
+                memo, exact_memo = table.memo(point, "float"), table.memo(exact_point, "mp60")
+            else:
+                point = {s: rng.uniform(-2, 2) for s in free}
+                exact_point, memo, exact_memo = {s: mpmath.mpf(v) for s, v in point.items()}, {}, {}
+            value, size = _evaluate(expr, point, exact=False, memo=memo)
             if abs(value) > 1e-9 * size:
                 return False
             with mpmath.workdps(60):
-                value, size = _evaluate(expr, {s: mpmath.mpf(v) for s, v in point.items()}, exact=True)
+                value, size = _evaluate(expr, exact_point, exact=True, memo=exact_memo)
                 if abs(value) > mpmath.mpf(10) ** -45 * max(size, mpmath.mpf(10) ** -300):
                     return False
     except (TypeError, ValueError, ZeroDivisionError, OverflowError):
@@ -258,28 +267,48 @@ def value_at(expr, values) -> float | None:
     import mpmath
 
     expr = sympy.sympify(expr)
-    free = {s for s in expr.free_symbols if not isinstance(s, ConstantAngle)}
+    free = free_variables(expr)
     if not free <= set(values):
         return None
+    table = current()
+    memo = table.memo(values, "mp40") if table is not None else {}
     with mpmath.workdps(40):
         try:
             point = {s: mpmath.mpmathify(sympy.N(values[s], 45)) for s in free}
-            value, _ = _evaluate(expr, point, exact=True)
+            value, _ = _evaluate(expr, point, exact=True, memo=memo)
             value = complex(value)
         except (TypeError, ValueError, ZeroDivisionError):
             return None
     return value.real + 0.0 if abs(value.imag) <= 1e-12 * max(1.0, abs(value.real)) else None
 
 
-def _evaluate(expr, point: dict, exact: bool):
+def _shared_point(table, key, free) -> tuple[dict, dict]:
+    """One of the derivation's seeded points (floats, and the same as mpmath numbers), with a
+    value drawn once for every symbol the first time it is asked for."""
+    import random
+
+    import mpmath
+    point, exact_point = table.points.setdefault(key, ({}, {}))
+    new = [s for s in free if s not in point]
+    if new:
+        rng = random.Random(f"{key}:{len(point)}")
+        for s in new:
+            point[s] = rng.uniform(-2, 2)
+            exact_point[s] = mpmath.mpf(point[s])
+    return point, exact_point
+
+
+def _evaluate(expr, point: dict, exact: bool, memo: dict | None = None):
     """(value, size) of ``expr`` at ``point``, in floats or (``exact``) 60-digit mpmath numbers;
-    size adds and multiplies absolute values, a bound of what rounding can leave."""
+    size adds and multiplies absolute values, a bound of what rounding can leave.  An
+    intermediate is its definition's value; ``memo`` (the same point, the same precision)
+    may be shared between calls."""
     import math
 
     import mpmath
     lib = mpmath if exact else math
     atoms = {s: s.value for s in expr.free_symbols if isinstance(s, ConstantAngle)}
-    memo: dict = {}
+    memo = {} if memo is None else memo
 
     def number(e):
         if any(s in point for s in e.free_symbols):
@@ -293,6 +322,8 @@ def _evaluate(expr, point: dict, exact: bool):
         if e.is_Symbol and e in point:
             v = point[e]
             out = (v, abs(v))
+        elif isinstance(e, Intermediate):
+            out = walk(e.definition)
         elif e.is_Add or e.is_Mul:
             parts = [walk(a) for a in e.args]
             if e.is_Add:

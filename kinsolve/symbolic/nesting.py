@@ -22,10 +22,12 @@ from sympy.core.sorting import default_sort_key
 Term = tuple  # (numeric coefficient, {factor: exponent})
 
 
-def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None) -> sympy.Expr:
+def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None,
+               name=None) -> sympy.Expr:
     """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
 
-    ``parts``, when given, receives (nested part, its terms) for every collected part.
+    ``parts``, when given, receives (nested part, its terms) for every collected part;
+    ``name``, when given, maps each nested part to what is written instead (an intermediate).
     """
     groups: dict = {}
     for coeff, factors in terms:
@@ -34,6 +36,8 @@ def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts
         rest = {b: e for b, e in factors.items() if b != key}
         groups.setdefault(key, []).append((coeff, rest))
     nested = {key: nest(group) for key, group in groups.items()}
+    if name is not None:
+        nested = {key: name(part) for key, part in nested.items()}
     if parts is not None:
         parts.extend((nested[key], group) for key, group in groups.items())
     return sympy.Add(*(part * key for key, part in nested.items()))

@@ -36,6 +36,7 @@ from sympy import cos, sin
 
 from . import deadline
 from .constants import has_atoms, holds_atom, may_hide_zero, vanishes
+from .intermediates import Intermediate, has_intermediates, name_part, naming
 from .nesting import nested_sum
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
@@ -74,7 +75,8 @@ def time_budget(seconds: float):
     budget = _Budget(seconds)
     token = _BUDGET.set(budget)
     try:
-        yield budget.fallbacks
+        with naming(simplify=compact):
+            yield budget.fallbacks
     finally:
         _BUDGET.reset(token)
 
@@ -402,9 +404,10 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         normal = list(terms.values())
     if any(holds_atom(b) for _, f in normal for b in f):
         parts: list = []
-        result = nested_sum(normal, collect_on, parts)
+        result = nested_sum(normal, collect_on, parts, name=_named)
         budget = _BUDGET.get()
-        if budget is not None and canonical is not None:
+        named = any(isinstance(part, Intermediate) for part, _ in parts)
+        if budget is not None and canonical is not None and not named:
             budget.normal[result] = canonical           # the next product expands it no more
             for part, terms in parts:                   # nor a rate's coefficient read off it
                 if not part.is_number and all(_is_generator(b) for _, f in terms for b in f):
@@ -416,6 +419,15 @@ def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
         collected = sympy.collect(result, collect_on, evaluate=False)
         return sympy.Add(*(_pull_common_factor(v) * k for k, v in collected.items()))
     return _pull_common_factor(result)
+
+
+def _named(part: sympy.Expr) -> sympy.Expr:
+    """A nested part of a generic arm's expression as it is shown: zero when it holds
+    intermediates and vanishes (their names hide the cancellation), a named intermediate
+    when long (:func:`~kinsolve.symbolic.intermediates.name_part`)."""
+    if has_intermediates(part) and vanishes(part):
+        return sympy.S.Zero
+    return name_part(part)
 
 
 def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
