@@ -23,7 +23,7 @@ point.
 >>> u = Intermediate(1, x * y + 1)
 >>> u, u.definition, sorted(u.free_symbols, key=str)
 (u1, x*y + 1, [u1, x, y])
->>> sympy.diff(3 * u, x)
+>>> derivative(3 * u, x)
 3*y
 >>> inline(u ** 2 - 1)
 (x*y + 1)**2 - 1
@@ -48,8 +48,9 @@ LIMIT = 40          # operations (count_ops) above which a part of a generic arm
 class Intermediate(sympy.Symbol):
     """$u_k$: a symbol standing for its exact ``definition`` (in joint variables, atoms, earlier $u$'s).
 
-    Its free symbols are itself and those of its definition, so that sympy knows what it
-    depends on (``diff`` applies the chain rule through :meth:`_eval_derivative`); two
+    Its free symbols are itself and those of its definition, so that what it depends on
+    (joint variables, atoms) is known; derivatives are taken by :func:`derivative` (sympy's
+    ``diff`` looks for a variable among the arguments, and an intermediate has none); two
     intermediates are equal only when number and definition are.
     """
 
