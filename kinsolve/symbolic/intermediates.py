@@ -30,6 +30,7 @@ point.
 """
 from __future__ import annotations
 
+import secrets
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, field
@@ -54,20 +55,23 @@ class Intermediate(sympy.Symbol):
     intermediates are equal only when number and definition are.
     """
 
-    __slots__ = ("number", "definition", "_free")
+    __slots__ = ("number", "definition", "table", "_free")
 
-    def __new__(cls, number: int, definition) -> "Intermediate":
+    def __new__(cls, number: int, definition, table: int = 0) -> "Intermediate":
         obj = sympy.Symbol.__xnew__(cls, f"u{number}", real=True)
         obj.number = int(number)
         obj.definition = sympy.sympify(definition)
+        obj.table = int(table)
         obj._free = frozenset(obj.definition.free_symbols)
         return obj
 
     def __getnewargs_ex__(self):
-        return ((self.number, self.definition), {})
+        return ((self.number, self.definition, self.table), {})
 
     def _hashable_content(self):
-        return super()._hashable_content() + (self.number, self.definition)
+        # the table's random token keeps apart the u_k of different derivations without
+        # comparing their definitions (which, through earlier u's, would be deep)
+        return super()._hashable_content() + (self.number, self.table, hash(self.definition))
 
     @property
     def free_symbols(self) -> set:
@@ -84,6 +88,7 @@ class Table:
     """The intermediates of one derivation, and what is remembered about them within it."""
 
     simplify: object = staticmethod(lambda e: e)       # the compaction a derivative goes through
+    token: int = field(default_factory=lambda: secrets.randbits(62))   # this derivation's, in every u_k
     named: dict = field(default_factory=dict)           # definition -> its Intermediate
     derivatives: dict = field(default_factory=dict)     # (u, symbol) -> d u / d symbol
     points: dict = field(default_factory=dict)          # point number -> {symbol: value}, drawn once
@@ -92,7 +97,7 @@ class Table:
 
     def name(self, definition) -> "Intermediate":
         if definition not in self.named:
-            self.named[definition] = Intermediate(len(self.named) + 1, definition)
+            self.named[definition] = Intermediate(len(self.named) + 1, definition, self.token)
         return self.named[definition]
 
     def memo(self, point, exact: bool) -> dict:
@@ -205,19 +210,22 @@ class _Differentiator:
             out = sympy.S.Zero
         elif isinstance(e, Intermediate):
             out = self.intermediate(e)
-        elif not has_intermediates(e):
-            out = sympy.diff(e, self.s)
+        elif e.is_Symbol:
+            out = sympy.S.One if e == self.s else sympy.S.Zero
         elif e.is_Add:
             out = sympy.Add(*(self.d(a) for a in e.args))
-        elif e.is_Mul:
+        elif e.is_Mul:               # the product rule, over the factors that depend on s
             args = e.args
-            out = sympy.Add(*(sympy.Mul(*args[:k], self.d(a), *args[k + 1:]) for k, a in enumerate(args)))
+            out = sympy.Add(*(sympy.Mul(*args[:k], da, *args[k + 1:])
+                              for k, da in ((k, self.d(a)) for k, a in enumerate(args)) if da != 0))
         elif e.is_Pow and not e.exp.free_symbols:
             out = e.exp * e.base ** (e.exp - 1) * self.d(e.base)
         elif isinstance(e, sympy.sin):
             out = sympy.cos(e.args[0]) * self.d(e.args[0])
         elif isinstance(e, sympy.cos):
             out = -sympy.sin(e.args[0]) * self.d(e.args[0])
+        elif not has_intermediates(e):
+            out = sympy.diff(e, self.s)
         else:
             raise TypeError(f"cannot differentiate {type(e).__name__} holding intermediates")
         self.memo[e] = out
