@@ -110,8 +110,9 @@ def end_frame(robot: Robot, tool: Tool | None) -> int:
 
 def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> ImmutableMatrix:
     r"""${}^t_sR\,x$: a free vector (or the columns of a matrix) of frame ``source`` expressed in
-    frame ``target``, turned one link at a time -- each product small and compacted -- rather
-    than by the whole chain's rotation (which, with constant-angle atoms, grows large).
+    frame ``target``, turned one link at a time -- each product small and compacted.  On an
+    arm with constant-angle atoms the entries are short intermediates
+    (:mod:`kinsolve.symbolic.intermediates`), and one product by the chain's rotation costs less.
     Shapes: (3, k) -> (3, k).
 
     >>> from kinsolve.model.robot import DHRow
@@ -121,6 +122,8 @@ def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> Immutabl
     [cos(theta1), sin(theta1), 0]
     """
     x = ImmutableMatrix(x)
+    if robot.constants:            # entries are short intermediates: one product by the chain's rotation
+        return compact_matrix(robot.rotation(target, source) * x, collect_on)
     for link in reversed(robot.links[target:source]):      # towards the base
         x = compact_matrix(link.R * x, collect_on)
     for link in robot.links[source:target]:                # away from it
