@@ -11,7 +11,7 @@ from typing import Iterable, Mapping
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion
-from ..symbolic.simplify import compact_matrix
+from ..symbolic.simplify import compact_formula
 from .recursions import RECURSIONS
 
 
@@ -29,6 +29,8 @@ def apply(recursion: Recursion, inputs: Iterable, operands: Mapping, collect_on=
     """Apply a recursion to symbolic inputs; the result compacted (collected on ``collect_on``)
     unless ``simplify`` is off (an intermediate nobody is shown)."""
     operands = {k: ImmutableMatrix(v) for k, v in operands.items()}
-    value = RECURSIONS[recursion](*inputs, **operands)
-    value = compact_matrix(value, collect_on) if simplify else ImmutableMatrix(value)
+    if simplify:
+        value = compact_formula(RECURSIONS[recursion], tuple(inputs), operands, collect_on)
+    else:
+        value = ImmutableMatrix(RECURSIONS[recursion](*inputs, **operands))
     return Applied(recursion, tuple(operands.items()), value)

@@ -307,12 +307,13 @@ def _evaluate(expr, point: dict, exact: bool, memo: dict | None = None):
 
     import mpmath
     lib = mpmath if exact else math
-    atoms = {s: s.value for s in expr.free_symbols if isinstance(s, ConstantAngle)}
     memo = {} if memo is None else memo
 
     def number(e):
-        if any(s in point for s in e.free_symbols):
+        free = e.free_symbols
+        if any(s in point for s in free):
             raise TypeError(f"cannot evaluate {e.func.__name__} here")
+        atoms = {s: s.value for s in free if isinstance(s, ConstantAngle)}
         v = sympy.N(e.xreplace(atoms), 70 if exact else 17)
         return mpmath.mpmathify(v) if exact else float(v)
 

@@ -55,7 +55,7 @@ class Intermediate(sympy.Symbol):
     intermediates are equal only when number and definition are.
     """
 
-    __slots__ = ("number", "definition", "table", "_free")
+    __slots__ = ("number", "definition", "table", "_free", "_all")
 
     def __new__(cls, number: int, definition, table: int = 0) -> "Intermediate":
         obj = sympy.Symbol.__xnew__(cls, f"u{number}", real=True)
@@ -63,6 +63,7 @@ class Intermediate(sympy.Symbol):
         obj.definition = sympy.sympify(definition)
         obj.table = int(table)
         obj._free = frozenset(obj.definition.free_symbols)
+        obj._all = obj._free | {obj}
         return obj
 
     def __getnewargs_ex__(self):
@@ -75,7 +76,7 @@ class Intermediate(sympy.Symbol):
 
     @property
     def free_symbols(self) -> set:
-        return {self, *self._free}
+        return set(self._all)
 
     def _eval_derivative(self, s):
         # sympy's diff never gets here for a variable of the definition (it looks for the

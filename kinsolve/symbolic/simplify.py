@@ -38,10 +38,11 @@ from . import deadline
 from .constants import has_atoms, holds_atom, may_hide_zero, vanishes
 from .intermediates import Intermediate, has_intermediates, name_part, naming
 from .nesting import nested_sum
+from .polyvalues import P, Ring, Unsupported as _NotPolynomial
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
-__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_det", "common_factor", "group_on_sums",
+__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_formula", "compact_product", "compact_det", "common_factor", "group_on_sums",
            "group_matrix_on_sums", "time_budget"]
 
 
@@ -53,6 +54,7 @@ class _Budget:
     fallbacks: list = field(default_factory=list)   # the expressions left as derived
     running: bool = False
     memo: dict = field(default_factory=dict)        # results within this block (expressions are immutable)
+    ring: Ring | None = None                        # the polynomials of this block's formulas
     normal: dict = field(default_factory=dict)      # result -> its canonical terms, to expand it no more
 
 
@@ -391,8 +393,13 @@ def _normal_terms(expr: sympy.Expr) -> list[tuple[sympy.Expr, dict]]:
 
 
 def _compact_polynomial(expr: sympy.Expr, collect_on) -> sympy.Expr:
-    normal = _normal_terms(expr)
-    canonical = normal if all(_is_generator(b) for _, f in normal for b in f) else None
+    return _compact_terms(_normal_terms(expr), collect_on, remember=True)
+
+
+def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Expr:
+    """The compact form of the canonical terms ``normal``; ``remember``: note them as the
+    result's own, so that the next product does not expand the result again."""
+    canonical = normal if remember and all(_is_generator(b) for _, f in normal for b in f) else None
     if any(isinstance(b, (sin, cos)) for _, f in normal for b in f):
         order = _angle_order(set().union(*(b.free_symbols for _, f in normal for b in f)))
         terms: dict = {}
@@ -558,6 +565,55 @@ def _group_by_joint_trig(split, expr):
     if count_ops(grouped) >= count_ops(expr):
         return expr
     return grouped
+
+
+def compact_formula(formula, inputs: Sequence, operands: dict, collect_on: Iterable[sympy.Symbol] = ()
+                    ) -> sympy.ImmutableMatrix:
+    """``compact_matrix(formula(*inputs, **operands))``; on an arm with constant-angle atoms the
+    formula runs on exact polynomials (:mod:`.polyvalues`) rather than on sympy expressions,
+    and only the compacted result is built in sympy."""
+    collect_on = tuple(collect_on)
+    budget = _BUDGET.get()
+    matrices = [sympy.ImmutableMatrix(x) for x in inputs] + list(operands.values())
+    if budget is None or not any(has_atoms(M) for M in matrices):
+        return compact_matrix(formula(*inputs, **operands), collect_on)
+    if budget.ring is None:
+        budget.ring = Ring()
+    ring = budget.ring
+    try:
+        value = formula(*(ring.array(x) for x in inputs), **{k: ring.array(v) for k, v in operands.items()})
+        return sympy.ImmutableMatrix([[_compact_value(ring, e, collect_on) for e in row] for row in value])
+    except _NotPolynomial:
+        return compact_matrix(formula(*inputs, **operands), collect_on)
+
+
+def compact_product(A, B, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
+    """``compact_matrix(A * B)``, by :func:`compact_formula`."""
+    return compact_formula(_matmul, (A, B), {}, collect_on)
+
+
+def _matmul(A, B):
+    return A @ B
+
+
+def _compact_value(ring: Ring, p: P, collect_on) -> sympy.Expr:
+    """The compact form of a polynomial value; the result is remembered as that polynomial (or,
+    where parts were named, as the polynomial of what is written)."""
+    if not p.terms:
+        return sympy.S.Zero
+    normal = ring.terms(p)
+    if len(normal) == 1 and not normal[0][1]:
+        return normal[0][0]
+    result = _compact_terms(normal, collect_on)
+    ring.cache[result] = p if not has_intermediates(result) or not _named_in(result, p) else ring.lift(result)
+    return result
+
+
+def _named_in(result, p: P) -> bool:
+    """True when ``result`` holds an intermediate that ``p`` does not: a part was named."""
+    ring = p.ring
+    known = {ring.gens[i] for m in p.terms for i, _ in m}
+    return any(isinstance(s, Intermediate) and s not in known for s in result.free_symbols)
 
 
 def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
