@@ -23,7 +23,7 @@ from sympy import ImmutableMatrix
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Z, Link, Robot
-from ..symbolic.simplify import compact_matrix
+from ..symbolic.simplify import compact_matrix, compact_product
 from .applied import Applied, apply
 
 ZERO = ImmutableMatrix.zeros(3, 1)
@@ -123,7 +123,7 @@ def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> Immutabl
     """
     x = ImmutableMatrix(x)
     if robot.constants:            # entries are short intermediates: one product by the chain's rotation
-        return compact_matrix(robot.rotation(target, source) * x, collect_on)
+        return compact_product(robot.rotation(target, source), x, collect_on)
     for link in reversed(robot.links[target:source]):      # towards the base
         x = compact_matrix(link.R * x, collect_on)
     for link in robot.links[source:target]:                # away from it

@@ -37,7 +37,7 @@ from sympy import ImmutableMatrix
 
 from ..errors import KinsolveError
 from ..symbolic.constants import Constant, atomize_rows
-from ..symbolic.simplify import compact_matrix
+from ..symbolic.simplify import compact_matrix, compact_product
 from .formulas import Identifier, Recursion
 
 
@@ -373,14 +373,14 @@ class Robot:
             return invert_transform(self.transform(j, i))
         T = ImmutableMatrix.eye(4)
         for link in self.links[i:j]:
-            T = ImmutableMatrix(compact_matrix(T * link.T))
+            T = compact_product(T, link.T)
         return T
 
     def frames(self) -> tuple[ImmutableMatrix, ...]:
         r"""$({}^0T_0, {}^0T_1, \dots, {}^0T_n)$, each from the previous one, compacted at every step."""
         frames = [ImmutableMatrix.eye(4)]
         for link in self.links:
-            frames.append(ImmutableMatrix(compact_matrix(frames[-1] * link.T)))
+            frames.append(compact_product(frames[-1], link.T))
         return tuple(frames)
 
     def rotation(self, i: int, j: int) -> ImmutableMatrix:
@@ -389,7 +389,7 @@ class Robot:
             return ImmutableMatrix(self.rotation(j, i).T)
         R = ImmutableMatrix.eye(3)
         for link in self.links[i:j]:
-            R = ImmutableMatrix(compact_matrix(R * link.R))
+            R = compact_product(R, link.R)
         return R
 
 

@@ -33,7 +33,7 @@ from sympy import cos, sin
 from .intermediates import Intermediate, current
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "value_at"]
+           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_vanish", "value_at"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -229,12 +229,44 @@ def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
     >>> vanishes(sympy.sin(2 * a) - 2 * sympy.sin(a) * sympy.cos(a)), vanishes(sympy.cos(a) - 1)
     (True, False)
     """
+    expr = sympy.sympify(expr)
+    return _vanishes(lambda point, exact, memo: _evaluate(expr, point, exact, memo), free_variables(expr),
+                     points, seed)
+
+
+def terms_vanish(terms, points: int = 3, seed: int = 0) -> bool:
+    """:func:`vanishes` for a sum given as (numeric coefficient, {factor: exponent}) terms,
+    evaluated as it stands (nothing is built).
+
+    >>> x = sympy.Symbol("x")
+    >>> terms_vanish([(2, {x: 1}), (-2, {x: 1})]), terms_vanish([(1, {x: 2})])
+    (True, False)
+    """
+    terms = [(sympy.sympify(c), f) for c, f in terms]
+    free = set()
+    for c, f in terms:
+        for b in f:
+            free |= free_variables(b)
+
+    def evaluate(point, exact, memo):
+        value = size = 0
+        for c, f in terms:
+            v, m = _evaluate(c, point, exact, memo)
+            for b, e in f.items():
+                bv, bm = _evaluate(b, point, exact, memo)
+                v, m = v * bv ** e, m * bm ** e
+            value, size = value + v, size + m
+        return value, size
+    return _vanishes(evaluate, free, points, seed)
+
+
+def _vanishes(evaluate, free, points: int, seed: int) -> bool:
+    """The test of :func:`vanishes`, for ``evaluate(point, exact, memo) -> (value, size)``."""
     import random
 
     import mpmath
 
-    expr = sympy.sympify(expr)
-    free = sorted(free_variables(expr), key=lambda s: s.name)
+    free = sorted(free, key=lambda s: s.name)
     table = current()
     rng = random.Random(seed)
     try:
@@ -245,11 +277,11 @@ def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
             else:
                 point = {s: rng.uniform(-2, 2) for s in free}
                 exact_point, memo, exact_memo = {s: mpmath.mpf(v) for s, v in point.items()}, {}, {}
-            value, size = _evaluate(expr, point, exact=False, memo=memo)
+            value, size = evaluate(point, False, memo)
             if abs(value) > 1e-9 * size:
                 return False
             with mpmath.workdps(60):
-                value, size = _evaluate(expr, exact_point, exact=True, memo=exact_memo)
+                value, size = evaluate(exact_point, True, exact_memo)
                 if abs(value) > mpmath.mpf(10) ** -45 * max(size, mpmath.mpf(10) ** -300):
                     return False
     except (TypeError, ValueError, ZeroDivisionError, OverflowError):

@@ -23,11 +23,12 @@ Term = tuple  # (numeric coefficient, {factor: exponent})
 
 
 def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None,
-               name=None) -> sympy.Expr:
+               name=None, vanishes=None) -> sympy.Expr:
     """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
 
     ``parts``, when given, receives (nested part, its terms) for every collected part;
-    ``name``, when given, maps each nested part to what is written instead (an intermediate).
+    ``name``, when given, maps each nested part to what is written instead (an intermediate);
+    ``vanishes``, when given, tells the parts (their terms) that are zero and left out.
     """
     groups: dict = {}
     for coeff, factors in terms:
@@ -35,6 +36,8 @@ def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts
         key = keys[0] if len(keys) == 1 else sympy.S.One
         rest = {b: e for b, e in factors.items() if b != key}
         groups.setdefault(key, []).append((coeff, rest))
+    if vanishes is not None:
+        groups = {key: group for key, group in groups.items() if not vanishes(group)}
     nested = {key: nest(group) for key, group in groups.items()}
     if name is not None:
         nested = {key: name(part) for key, part in nested.items()}

@@ -35,7 +35,7 @@ import sympy
 from sympy import cos, sin
 
 from . import deadline
-from .constants import has_atoms, holds_atom, may_hide_zero, vanishes
+from .constants import has_atoms, holds_atom, may_hide_zero, terms_vanish, vanishes
 from .intermediates import Intermediate, has_intermediates, name_part, naming
 from .nesting import nested_sum
 from .polyvalues import P, Ring, Unsupported as _NotPolynomial
@@ -411,7 +411,7 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
         normal = list(terms.values())
     if any(holds_atom(b) for _, f in normal for b in f):
         parts: list = []
-        result = nested_sum(normal, collect_on, parts, name=_named)
+        result = nested_sum(normal, collect_on, parts, name=name_part, vanishes=_hides_zero)
         budget = _BUDGET.get()
         named = any(isinstance(part, Intermediate) for part, _ in parts)
         if budget is not None and canonical is not None and not named:
@@ -428,13 +428,10 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
     return _pull_common_factor(result)
 
 
-def _named(part: sympy.Expr) -> sympy.Expr:
-    """A nested part of a generic arm's expression as it is shown: zero when it holds
-    intermediates and vanishes (their names hide the cancellation), a named intermediate
-    when long (:func:`~kinsolve.symbolic.intermediates.name_part`)."""
-    if has_intermediates(part) and vanishes(part):
-        return sympy.S.Zero
-    return name_part(part)
+def _hides_zero(terms: list) -> bool:
+    """True for the terms of a part that hold intermediates and vanish: the names hide a
+    cancellation the canonical form cannot see (decided at the derivation's seeded points)."""
+    return any(isinstance(b, Intermediate) for _, f in terms for b in f) and terms_vanish(terms)
 
 
 def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
