@@ -251,10 +251,10 @@ def terms_vanish(terms, points: int = 3, seed: int = 0) -> bool:
     def evaluate(point, exact, memo):
         value = size = 0
         for c, f in terms:
-            v, m = _evaluate(c, point, exact, memo)
+            v, m = memo.get(c) or _evaluate(c, point, exact, memo)
             for b, e in f.items():
-                bv, bm = _evaluate(b, point, exact, memo)
-                v, m = v * bv ** e, m * bm ** e
+                bv, bm = memo.get(b) or _evaluate(b, point, exact, memo)
+                v, m = (v * bv, m * bm) if e == 1 else (v * bv ** e, m * bm ** e)
             value, size = value + v, size + m
         return value, size
     return _vanishes(evaluate, free, points, seed)
@@ -304,10 +304,12 @@ def value_at(expr, values) -> float | None:
         return None
     table = current()
     memo = table.memo(values, "mp40") if table is not None else {}
+    numbers = table.memo(values, "mp40 point") if table is not None else {}     # each value converted once
     with mpmath.workdps(40):
         try:
-            point = {s: mpmath.mpmathify(sympy.N(values[s], 45)) for s in free}
-            value, _ = _evaluate(expr, point, exact=True, memo=memo)
+            for s in free - numbers.keys():
+                numbers[s] = mpmath.mpmathify(sympy.N(values[s], 45))
+            value, _ = _evaluate(expr, {s: numbers[s] for s in free}, exact=True, memo=memo)
             value = complex(value)
         except (TypeError, ValueError, ZeroDivisionError):
             return None

@@ -571,10 +571,12 @@ def compact_formula(formula, inputs: Sequence, operands: dict, collect_on: Itera
     and only the compacted result is built in sympy."""
     collect_on = tuple(collect_on)
     budget = _BUDGET.get()
-    matrices = [sympy.ImmutableMatrix(x) for x in inputs] + list(operands.values())
-    if budget is None or not any(has_atoms(M) for M in matrices):
+    if budget is None:
         return compact_matrix(formula(*inputs, **operands), collect_on)
-    if budget.ring is None:
+    if budget.ring is None:        # the first formula with atoms starts the ring; textbook arms never do
+        matrices = [sympy.ImmutableMatrix(x) for x in inputs] + list(operands.values())
+        if not any(has_atoms(M) for M in matrices):
+            return compact_matrix(formula(*inputs, **operands), collect_on)
         budget.ring = Ring()
     ring = budget.ring
     try:
