@@ -22,8 +22,8 @@ from sympy import ImmutableMatrix
 from ..model.problem import Tool
 from ..model.robot import Joint, Link, Robot
 from ..model.tasks import FORCE_METHOD_SYMBOLS
-from ..symbolic.intermediates import derivative, jacobian
-from ..symbolic.simplify import compact_matrix, is_zero
+from ..symbolic.intermediates import derivative
+from ..symbolic.simplify import compact_jacobian, compact_matrix, is_zero
 from .velocity import end_twist, outward, rates_of
 
 WRENCH = sympy.symbols(FORCE_METHOD_SYMBOLS)
@@ -117,7 +117,7 @@ def position_jacobian(p, q) -> ImmutableMatrix:
     >>> position_jacobian(sympy.Matrix([sympy.cos(t), sympy.sin(t), 0]), (t,)).T
     Matrix([[-sin(theta1), cos(theta1), 0]])
     """
-    return compact_matrix(jacobian(list(p), q))
+    return compact_jacobian(list(p), q)
 
 
 def differences(A, B) -> list[tuple[int, int]]:

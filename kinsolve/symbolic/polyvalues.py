@@ -224,6 +224,39 @@ class Ring:
                 out[r, c] = self.lift(M[r, c])
         return out
 
+    # --- derivatives -------------------------------------------------------------------------
+    def derivative(self, p: P, s, through) -> P:
+        r"""$\partial p/\partial s$ for a symbol ``s``; ``through(u)`` gives the polynomial of
+        $\partial u/\partial s$ for an intermediate generator $u$ (the chain rule)."""
+        out: dict = {}
+        for m, c in p.terms.items():
+            for k, (i, e) in enumerate(m):
+                d = self._d_gen(i, s, through)
+                if not d.terms:
+                    continue
+                rest = dict(m)
+                rest[i] = e - 1
+                if not rest[i]:
+                    del rest[i]
+                rest_m = tuple(sorted(rest.items()))
+                for dm, dc in d.terms.items():
+                    self.reduce_into(out, _times(rest_m, dm), c * e * dc)
+        return P(self, {m: c for m, c in out.items() if c})
+
+    def _d_gen(self, i: int, s, through) -> P:
+        g = self.gens[i]
+        if g == s:
+            return P(self, {(): QQ.one})
+        if isinstance(g, sin) and g.args[0] == s:
+            return self.unit(cos(s))
+        if isinstance(g, cos) and g.args[0] == s:
+            return -self.unit(sin(s))
+        if g.is_Symbol and s in g.free_symbols and g != s:
+            return through(g)            # an intermediate depending on s
+        if isinstance(g, (sin, cos)) and s in g.args[0].free_symbols:
+            raise Unsupported(g)         # not a generator's angle (cannot happen for lifted angles)
+        return P(self, {})
+
     # --- back to sympy -------------------------------------------------------------------------
     def terms(self, p: P) -> list[tuple[sympy.Expr, dict]]:
         """p as (numeric coefficient, {factor: exponent}) pairs, square roots in the coefficient,

@@ -36,13 +36,13 @@ from sympy import cos, sin
 
 from . import deadline
 from .constants import has_atoms, holds_atom, may_hide_zero, terms_vanish, vanishes
-from .intermediates import Intermediate, has_intermediates, name_part, naming
+from .intermediates import Intermediate, current, has_intermediates, jacobian, name_part, naming
 from .nesting import nested_sum
 from .polyvalues import P, Ring, Unsupported as _NotPolynomial
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
-__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_formula", "compact_product", "compact_det", "common_factor", "group_on_sums",
+__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_formula", "compact_product", "compact_jacobian", "compact_det", "common_factor", "group_on_sums",
            "group_matrix_on_sums", "time_budget"]
 
 
@@ -584,6 +584,42 @@ def compact_formula(formula, inputs: Sequence, operands: dict, collect_on: Itera
         return sympy.ImmutableMatrix([[_compact_value(ring, e, collect_on) for e in row] for row in value])
     except _NotPolynomial:
         return compact_matrix(formula(*inputs, **operands), collect_on)
+
+
+def compact_jacobian(exprs, variables) -> sympy.ImmutableMatrix:
+    r"""$\partial e_r/\partial q_c$ of a column of expressions, compacted: on polynomials (the
+    chain rule through intermediates, each $\partial u_k/\partial q_c$ compacted and remembered)
+    once the derivation has started its ring (:func:`compact_formula`), else by
+    :func:`~kinsolve.symbolic.intermediates.jacobian`."""
+    budget = _BUDGET.get()
+    exprs, variables = list(exprs), list(variables)
+    if budget is None or budget.ring is None:
+        return compact_matrix(jacobian(exprs, variables))
+    ring = budget.ring
+    try:
+        lifted = [ring.lift(e) for e in exprs]
+        rows = []
+        for p in lifted:
+            rows.append([_compact_value(ring, ring.derivative(p, q, _through(ring, q)), ()) for q in variables])
+        return sympy.ImmutableMatrix(rows)
+    except _NotPolynomial:
+        return compact_matrix(jacobian(exprs, variables))
+
+
+def _through(ring: Ring, q):
+    r"""$u \mapsto$ the polynomial of $\partial u/\partial q$, compacted (so named when long) and
+    remembered with the derivation's other derivatives."""
+    table = current()
+
+    def through(u) -> P:
+        key = (u, q)
+        if table is not None and key in table.derivatives:
+            return ring.lift(table.derivatives[key])
+        d = _compact_value(ring, ring.derivative(ring.lift(u.definition), q, through), ())
+        if table is not None:
+            table.derivatives[key] = d
+        return ring.lift(d)
+    return through
 
 
 def compact_product(A, B, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
