@@ -10,9 +10,10 @@ Figures, each beside a baseline measured in the same run:
   singularity at a configuration -- timed one by one; the baseline solves a subset with
   the constant angles kept as numbers (``atoms=False``, the behaviour before atoms), each
   task in a child process with a time limit;
-* generic 7- and 8-joint arms: 0J with all three methods, and its size (``count_ops``)
-  beside the same arm with every twist set to 90 degrees, and beside the same arm with the
-  lengths as named symbols;
+* generic 7- and 8-joint arms: 0J with all three methods, and its printed size (``count_ops``
+  of the entries plus the definitions of the intermediates u_k they use) beside the same arm
+  with every twist set to 90 degrees, and beside the same arm with the lengths as named
+  symbols;
 * the textbook arms (PUMA 560, Panda, sheet 03): their Jacobians' time and size with atoms
   on and off (no generic angle: the two must agree).
 """
@@ -37,6 +38,7 @@ from kinsolve.io.robots import load_robots  # noqa: E402
 from kinsolve.model.robot import DHRow, Robot, joint_variable  # noqa: E402
 from kinsolve.model.problem import Problem, Wrench  # noqa: E402
 from kinsolve.solvers.registry import make_problem, solve  # noqa: E402
+from kinsolve.symbolic.intermediates import intermediates_in  # noqa: E402
 
 BASELINE_LIMIT = 60      # seconds a baseline task may take in its child process
 SPECIAL_TWISTS = (0, 90, -90, 180)
@@ -127,7 +129,10 @@ def timed(problem: Problem) -> tuple[float, object]:
 
 
 def size(M) -> int:
-    return int(sum(sympy.count_ops(e) for e in M))
+    """The printed size of a result: its entries' ``count_ops`` plus that of the definitions of
+    the intermediates u_k it uses (directly or through other definitions)."""
+    return int(sum(sympy.count_ops(e) for e in M)) + sum(int(sympy.count_ops(u.definition))
+                                                          for u in intermediates_in(list(M)))
 
 
 BASELINE = r'''
@@ -200,11 +205,12 @@ def big_arms() -> None:
                                       ("lengths named", lengths_named(rows)[0], True)):
             robot = robot_of(variant, convention, atoms=atoms)
             seconds, d = timed(make_problem("b", "b", robot, "jacobian", frame=0))
-            results[label] = (seconds, size(d.quantity("J").expression), bool(d.failures))
+            J = d.quantity("J").expression
+            results[label] = (seconds, size(J), bool(d.failures), len(intermediates_in(list(J))))
         g, r, named = results["generic"], results["twists 90°"], results["lengths named"]
-        print(f"{title} ({convention}): {g[0]:.2f} s, {g[1]} ops; twists 90°: {r[0]:.2f} s, {r[1]} ops "
-              f"(ratio {g[1] / r[1]:.1f}); lengths as named symbols: {named[0]:.2f} s, {named[1]} ops"
-              + ("; FAILED" if g[2] else ""))
+        print(f"{title} ({convention}): {g[0]:.2f} s, {g[1]} ops ({g[3]} intermediates); twists 90°: "
+              f"{r[0]:.2f} s, {r[1]} ops ({r[3]} intermediates; ratio {g[1] / r[1]:.1f}); "
+              f"lengths as named symbols: {named[0]:.2f} s, {named[1]} ops" + ("; FAILED" if g[2] else ""))
 
 
 def textbook() -> None:
