@@ -40,10 +40,11 @@ import sympy
 
 from .sizes import count_ops
 
-__all__ = ["Intermediate", "LIMIT", "naming", "name_part", "intermediates_in", "has_intermediates", "inline",
+__all__ = ["Intermediate", "LIMIT", "TERMS", "naming", "name_part", "intermediates_in", "has_intermediates", "inline",
            "lambdify", "derivative", "jacobian", "Table", "current"]
 
 LIMIT = 40          # operations (count_ops) above which a part of a generic arm's expression is named
+TERMS = 8           # ... or terms written out: a short nested form may expand to many, and products multiply them
 
 
 class Intermediate(sympy.Symbol):
@@ -128,10 +129,11 @@ def naming(simplify=None):
         _TABLE.reset(token)
 
 
-def name_part(part):
-    """``part`` itself when it is short or no derivation is naming, else its :class:`Intermediate`."""
+def name_part(part, terms: int = 0):
+    """``part`` itself when it is short -- at most :data:`LIMIT` operations and :data:`TERMS`
+    terms written out (``terms``) -- or no derivation is naming, else its :class:`Intermediate`."""
     table = _TABLE.get()
-    if table is None or part.is_Atom or count_ops(part) <= LIMIT:
+    if table is None or part.is_Atom or (terms <= TERMS and count_ops(part) <= LIMIT):
         return part
     return table.name(part)
 

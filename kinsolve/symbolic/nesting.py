@@ -27,7 +27,8 @@ def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts
     """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
 
     ``parts``, when given, receives (nested part, its terms) for every collected part;
-    ``name``, when given, maps each nested part to what is written instead (an intermediate);
+    ``name``, when given, maps each nested part and its number of terms to what is written
+    instead (an intermediate);
     ``vanishes``, when given, tells the parts (their terms) that are zero and left out.
     """
     groups: dict = {}
@@ -40,7 +41,7 @@ def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts
         groups = {key: group for key, group in groups.items() if not vanishes(group)}
     nested = {key: nest(group) for key, group in groups.items()}
     if name is not None:
-        nested = {key: name(part) for key, part in nested.items()}
+        nested = {key: name(part, len(groups[key])) for key, part in nested.items()}
     if parts is not None:
         parts.extend((nested[key], group) for key, group in groups.items())
     return sympy.Add(*(part * key for key, part in nested.items()))

@@ -413,8 +413,11 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
         parts: list = []
         result = nested_sum(normal, collect_on, parts, name=name_part, vanishes=_hides_zero)
         budget = _BUDGET.get()
+        # the terms are the result's own only without intermediates: with them, a part that
+        # vanishes is left out of the result, and a long one is written as a new u_k
+        plain = not any(isinstance(b, Intermediate) for _, f in normal for b in f)
         named = any(isinstance(part, Intermediate) for part, _ in parts)
-        if budget is not None and canonical is not None and not named:
+        if budget is not None and canonical is not None and plain and not named:
             budget.normal[result] = canonical           # the next product expands it no more
             for part, terms in parts:                   # nor a rate's coefficient read off it
                 if not part.is_number and all(_is_generator(b) for _, f in terms for b in f):
@@ -422,10 +425,19 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
         return result
     result = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in normal))
     collect_on = [s for s in collect_on if result.has(s)]
+    budget = _BUDGET.get()
+    named = budget is not None and budget.ring is not None   # an arm with atoms: long parts are named
     if collect_on:
         collected = sympy.collect(result, collect_on, evaluate=False)
-        return sympy.Add(*(_pull_common_factor(v) * k for k, v in collected.items()))
-    return _pull_common_factor(result)
+        return sympy.Add(*(_shown(_pull_common_factor(v), named, len(sympy.Add.make_args(v))) * k
+                           for k, v in collected.items()))
+    return _shown(_pull_common_factor(result), named, len(normal))
+
+
+def _shown(part: sympy.Expr, named: bool, terms: int) -> sympy.Expr:
+    """A part of a result as written: named when long on an arm with atoms (its products with
+    the atoms' expressions would otherwise be written out), else as it is."""
+    return name_part(part, terms) if named else part
 
 
 def _hides_zero(terms: list) -> bool:
@@ -640,15 +652,11 @@ def _compact_value(ring: Ring, p: P, collect_on) -> sympy.Expr:
     if len(normal) == 1 and not normal[0][1]:
         return normal[0][0]
     result = _compact_terms(normal, collect_on)
-    ring.cache[result] = p if not has_intermediates(result) or not _named_in(result, p) else ring.lift(result)
+    plain = not has_intermediates(result) and not any(isinstance(b, Intermediate) for _, f in normal for b in f)
+    # with intermediates the result may leave out parts that vanish or name long ones: its own
+    # polynomial is then not p (equal in value only), and would carry p's size into every product
+    ring.cache[result] = p if plain else ring.lift(result)
     return result
-
-
-def _named_in(result, p: P) -> bool:
-    """True when ``result`` holds an intermediate that ``p`` does not: a part was named."""
-    ring = p.ring
-    known = {ring.gens[i] for m in p.terms for i, _ in m}
-    return any(isinstance(s, Intermediate) and s not in known for s in result.free_symbols)
 
 
 def compact_matrix(M, collect_on: Iterable[sympy.Symbol] = ()) -> sympy.ImmutableMatrix:
