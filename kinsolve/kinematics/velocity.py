@@ -23,6 +23,7 @@ from sympy import ImmutableMatrix
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Z, Link, Robot
+from ..symbolic.intermediates import naming_parts
 from ..symbolic.simplify import compact_matrix, compact_product
 from .applied import Applied, apply
 
@@ -110,8 +111,8 @@ def end_frame(robot: Robot, tool: Tool | None) -> int:
 
 def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> ImmutableMatrix:
     r"""${}^t_sR\,x$: a free vector (or the columns of a matrix) of frame ``source`` expressed in
-    frame ``target``, turned one link at a time -- each product small and compacted.  On an
-    arm with constant-angle atoms the entries are short intermediates
+    frame ``target``, turned one link at a time -- each product small and compacted.  On a
+    long arm with constant-angle atoms the entries are short intermediates
     (:mod:`kinsolve.symbolic.intermediates`), and one product by the chain's rotation costs less.
     Shapes: (3, k) -> (3, k).
 
@@ -122,7 +123,7 @@ def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> Immutabl
     [cos(theta1), sin(theta1), 0]
     """
     x = ImmutableMatrix(x)
-    if robot.constants:            # entries are short intermediates: one product by the chain's rotation
+    if robot.constants and naming_parts():     # entries are short intermediates: one product by the chain's rotation
         return compact_product(robot.rotation(target, source), x, collect_on)
     for link in reversed(robot.links[target:source]):      # towards the base
         x = compact_matrix(link.R * x, collect_on)

@@ -108,8 +108,9 @@ def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation"
     derivation then says how many, in a note that every renderer shows.
     """
     from ..derivation.step import named_intermediates
+    from ..symbolic.intermediates import FROM_ROWS
     from ..symbolic.simplify import time_budget
-    with time_budget(seconds) as fallbacks:
+    with time_budget(seconds, name_parts=problem.robot.n >= FROM_ROWS) as fallbacks:
         derivation = solver(problem.task)(problem)
         named = named_intermediates(derivation)
     if named:

@@ -33,7 +33,8 @@ from sympy import cos, sin
 from .intermediates import Intermediate, current
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_vanish", "value_at"]
+           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_vanish", "terms_constant",
+           "value_at"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -242,6 +243,48 @@ def terms_vanish(terms, points: int = 3, seed: int = 0) -> bool:
     >>> terms_vanish([(2, {x: 1}), (-2, {x: 1})]), terms_vanish([(1, {x: 2})])
     (True, False)
     """
+    evaluate, free = _terms_evaluator(terms)
+    return _vanishes(evaluate, free, points, seed)
+
+
+def terms_constant(terms, points: int = 3, seed: int = 0, denominator: int = 100):
+    """The rational number (denominator up to ``denominator``) a sum of terms equals at every
+    point (as :func:`vanishes` decides a zero), or None: a sum of intermediates that is a
+    constant such as 1, which their names hide from the canonical form.
+
+    >>> x = sympy.Symbol("x")
+    >>> s, c = sympy.sin(x), sympy.cos(x)
+    >>> terms_constant([(1, {s: 2}), (1, {c: 2})]), terms_constant([(1, {s: 1})])
+    (1, None)
+    """
+    import mpmath
+    from fractions import Fraction
+
+    evaluate, free = _terms_evaluator(terms)
+    table = current()
+    if table is not None:
+        point, _ = _shared_point(table, (seed, 0), sorted(free, key=lambda s: s.name))
+        memo = table.memo(point, "float")
+    else:
+        import random
+        rng = random.Random(seed)
+        point, memo = {s: rng.uniform(-2, 2) for s in sorted(free, key=lambda s: s.name)}, {}
+    try:
+        value, size = evaluate(point, False, memo)
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        return None
+    r = Fraction(value).limit_denominator(denominator)
+    if abs(value - float(r)) > 1e-9 * max(size, 1e-300):
+        return None
+
+    def shifted(point, exact, memo):
+        v, m = evaluate(point, exact, memo)
+        return v - (mpmath.mpf(r.numerator) / r.denominator if exact else float(r)), m + abs(float(r))
+    return sympy.Rational(r.numerator, r.denominator) if _vanishes(shifted, free, points, seed) else None
+
+
+def _terms_evaluator(terms):
+    """(evaluate(point, exact, memo) -> (value, size), free variables) of a sum of terms."""
     terms = [(sympy.sympify(c), f) for c, f in terms]
     free = set()
     for c, f in terms:
@@ -257,7 +300,7 @@ def terms_vanish(terms, points: int = 3, seed: int = 0) -> bool:
                 v, m = (v * bv, m * bm) if e == 1 else (v * bv ** e, m * bm ** e)
             value, size = value + v, size + m
         return value, size
-    return _vanishes(evaluate, free, points, seed)
+    return evaluate, free
 
 
 def _vanishes(evaluate, free, points: int, seed: int) -> bool:

@@ -40,11 +40,12 @@ import sympy
 
 from .sizes import count_ops
 
-__all__ = ["Intermediate", "LIMIT", "TERMS", "naming", "name_part", "intermediates_in", "has_intermediates", "inline",
+__all__ = ["Intermediate", "LIMIT", "TERMS", "FROM_ROWS", "naming", "naming_parts", "name_part", "intermediates_in", "has_intermediates", "inline",
            "lambdify", "derivative", "jacobian", "Table", "current"]
 
 LIMIT = 40          # operations (count_ops) above which a part of a generic arm's expression is named
 TERMS = 8           # ... or terms written out: a short nested form may expand to many, and products multiply them
+FROM_ROWS = 5       # arms with fewer DH rows keep every expression written out (they are fast without names)
 
 
 class Intermediate(sympy.Symbol):
@@ -90,6 +91,7 @@ class Table:
     """The intermediates of one derivation, and what is remembered about them within it."""
 
     simplify: object = staticmethod(lambda e: e)       # the compaction a derivative goes through
+    enabled: bool = True                                # False: nothing is named (a short arm)
     token: int = field(default_factory=lambda: secrets.randbits(62))   # this derivation's, in every u_k
     named: dict = field(default_factory=dict)           # definition -> its Intermediate
     derivatives: dict = field(default_factory=dict)     # (u, symbol) -> d u / d symbol
@@ -118,10 +120,10 @@ def current() -> Table | None:
 
 
 @contextmanager
-def naming(simplify=None):
-    """Within this block long parts of generic arms' expressions are named (:func:`name_part`);
-    ``simplify`` compacts the derivatives taken through the definitions."""
-    table = Table(simplify=simplify or (lambda e: e))
+def naming(simplify=None, enabled: bool = True):
+    """Within this block long parts of generic arms' expressions are named (:func:`name_part`)
+    when ``enabled``; ``simplify`` compacts the derivatives taken through the definitions."""
+    table = Table(simplify=simplify or (lambda e: e), enabled=enabled)
     token = _TABLE.set(table)
     try:
         yield table
@@ -133,9 +135,15 @@ def name_part(part, terms: int = 0):
     """``part`` itself when it is short -- at most :data:`LIMIT` operations and :data:`TERMS`
     terms written out (``terms``) -- or no derivation is naming, else its :class:`Intermediate`."""
     table = _TABLE.get()
-    if table is None or part.is_Atom or (terms <= TERMS and count_ops(part) <= LIMIT):
+    if table is None or not table.enabled or part.is_Atom or (terms <= TERMS and count_ops(part) <= LIMIT):
         return part
     return table.name(part)
+
+
+def naming_parts() -> bool:
+    """True within a derivation that names long parts."""
+    table = _TABLE.get()
+    return table is not None and table.enabled
 
 
 def has_intermediates(expr) -> bool:

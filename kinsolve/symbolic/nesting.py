@@ -23,13 +23,14 @@ Term = tuple  # (numeric coefficient, {factor: exponent})
 
 
 def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None,
-               name=None, vanishes=None) -> sympy.Expr:
+               name=None, constant=None) -> sympy.Expr:
     """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
 
     ``parts``, when given, receives (nested part, its terms) for every collected part;
     ``name``, when given, maps each nested part and its number of terms to what is written
     instead (an intermediate);
-    ``vanishes``, when given, tells the parts (their terms) that are zero and left out.
+    ``constant``, when given, tells the parts (their terms) that are a number in disguise
+    (returns it, or None): those are written as the number, and left out when zero.
     """
     groups: dict = {}
     for coeff, factors in terms:
@@ -37,14 +38,16 @@ def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts
         key = keys[0] if len(keys) == 1 else sympy.S.One
         rest = {b: e for b, e in factors.items() if b != key}
         groups.setdefault(key, []).append((coeff, rest))
-    if vanishes is not None:
-        groups = {key: group for key, group in groups.items() if not vanishes(group)}
+    numbers = {}
+    if constant is not None:
+        numbers = {key: c for key, c in ((key, constant(group)) for key, group in groups.items()) if c is not None}
+        groups = {key: group for key, group in groups.items() if key not in numbers}
     nested = {key: nest(group) for key, group in groups.items()}
     if name is not None:
         nested = {key: name(part, len(groups[key])) for key, part in nested.items()}
     if parts is not None:
         parts.extend((nested[key], group) for key, group in groups.items())
-    return sympy.Add(*(part * key for key, part in nested.items()))
+    return sympy.Add(*(part * key for key, part in nested.items()), *(c * key for key, c in numbers.items()))
 
 
 def _split_rational(coeff) -> tuple[int, int]:

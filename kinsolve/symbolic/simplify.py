@@ -35,7 +35,7 @@ import sympy
 from sympy import cos, sin
 
 from . import deadline
-from .constants import has_atoms, holds_atom, may_hide_zero, terms_vanish, vanishes
+from .constants import has_atoms, holds_atom, may_hide_zero, terms_constant, vanishes
 from .intermediates import Intermediate, current, has_intermediates, jacobian, name_part, naming
 from .nesting import nested_sum
 from .polyvalues import P, Ring, Unsupported as _NotPolynomial
@@ -66,18 +66,20 @@ class _OverBudget(Exception):
 
 
 @contextmanager
-def time_budget(seconds: float):
+def time_budget(seconds: float, name_parts: bool = True):
     """Within this block every :func:`compact` may take at most ``seconds``.
 
     One that takes longer is abandoned and its expression kept as derived -- exact, only
     not simplified; the block yields the list of those expressions so the caller can say
     so. (The limit is a timer signal, so it applies in the main thread of a process on
-    systems that have ``setitimer``; elsewhere simplification is unlimited.)
+    systems that have ``setitimer``; elsewhere simplification is unlimited.)  The block is one
+    derivation: with ``name_parts``, long parts of an arm with atoms become intermediates
+    (:mod:`.intermediates`).
     """
     budget = _Budget(seconds)
     token = _BUDGET.set(budget)
     try:
-        with naming(simplify=compact):
+        with naming(simplify=compact, enabled=name_parts):
             yield budget.fallbacks
     finally:
         _BUDGET.reset(token)
@@ -411,7 +413,7 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
         normal = list(terms.values())
     if any(holds_atom(b) for _, f in normal for b in f):
         parts: list = []
-        result = nested_sum(normal, collect_on, parts, name=name_part, vanishes=_hides_zero)
+        result = nested_sum(normal, collect_on, parts, name=name_part, constant=_hidden_constant)
         budget = _BUDGET.get()
         # the terms are the result's own only without intermediates: with them, a part that
         # vanishes is left out of the result, and a long one is written as a new u_k
@@ -440,10 +442,13 @@ def _shown(part: sympy.Expr, named: bool, terms: int) -> sympy.Expr:
     return name_part(part, terms) if named else part
 
 
-def _hides_zero(terms: list) -> bool:
-    """True for the terms of a part that hold intermediates and vanish: the names hide a
-    cancellation the canonical form cannot see (decided at the derivation's seeded points)."""
-    return any(isinstance(b, Intermediate) for _, f in terms for b in f) and terms_vanish(terms)
+def _hidden_constant(terms: list):
+    """The number the terms of a part that holds intermediates equal (0, 1, ...), or None: the
+    names hide a cancellation the canonical form cannot see (decided at the derivation's
+    seeded points, :func:`~kinsolve.symbolic.constants.terms_constant`)."""
+    if not any(isinstance(b, Intermediate) for _, f in terms for b in f):
+        return None
+    return terms_constant(terms)
 
 
 def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
