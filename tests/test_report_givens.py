@@ -1,9 +1,11 @@
-"""Reports state what they use: every quantity in a formula is given or defined before it is used.
+r"""Reports state what they use: every quantity in a formula is given or defined before it is used.
 
 A reader of a report meets each symbol either in the Given section (the DH table, the
 configuration, the wrench, the tool's offset and rotation, the joint rates), in the Notation
 section (the kinds of symbol: ${}^i_jR$, $s_{ij}$ ...), or as the left-hand side of an
-earlier step.  The check below reads the Markdown only -- it knows nothing of the derivation.
+earlier step or of an earlier definition of an intermediate quantity ($u_k = \dots$, whose
+right-hand side may use only the $u$'s before it).  The check below reads the Markdown only --
+it knows nothing of the derivation.
 """
 from __future__ import annotations
 
@@ -16,13 +18,14 @@ from kinsolve.app.report import build_report
 from kinsolve.present.markdown import Audience
 from tests.conftest import ROOT
 
-PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
+PROBLEMS = sorted((ROOT / "problems").glob("*.yaml")) + [ROOT / "tests/data/generic_5r_jacobian.yaml"]
 
 # a quantity with a frame: {}^{i}X_{j}, {}^{i}_{j}R, {}^{i}\hat z_{i}, {}^{m}\mathcal{F}, {}^{0}J_\omega
 FRAMED = re.compile(r"\{\}\^\{([^{}]+)\}(?:_\{([^{}]+)\})?(\\hat [a-z]|\\mathcal\{F\}|\\omega|[A-Za-z])"
                     r"(?:_\{([^{}]+)\}|_(\\omega|v))?")
 TAU = re.compile(r"(?<![\w}])\\tau(?:_\{([^{}]+)\}|_([a-z]))?")
 ABBREVIATION = re.compile(r"(?<![A-Za-z\\{}])([sc])_\{(\d+|[ij]+)\}")
+INTERMEDIATE = re.compile(r"(?<![A-Za-z\\{}^_])u_\{(\d+)\}")       # u_{12}, not an offset {}^{0}u_{1}
 NUMERIC = re.compile(r"\d+z?")
 
 
@@ -40,6 +43,8 @@ def tokens(tex: str) -> list[tuple[tuple, bool]]:
         found.append(((("tau", bool(index)), (index,)), not index or bool(NUMERIC.fullmatch(index))))
     for m in ABBREVIATION.finditer(tex):
         found.append(((("trig", m.group(1)), (m.group(2),)), m.group(2).isdigit()))
+    for m in INTERMEDIATE.finditer(tex):
+        found.append(((("intermediate",), (m.group(1),)), True))
     return found
 
 
@@ -107,6 +112,12 @@ def test_the_check_finds_an_undefined_symbol():
     assert undefined_symbols(given + "$$\n{}^{1}f_{1} = {}^{1}_{2}R\\,{}^{2}f_{2}\n$$\n")   # R and f2 undefined
     assert undefined_symbols(given + "$$\n{}^{1}f_{1} = s_{1}\n$$\n")                      # s1 undefined
     assert undefined_symbols(given + "$$\n\\tau_{1} = {}^{1}n_{1}\\cdot\\hat z_{a}\n$$\n")  # n1 undefined
+    head = "## Given\n\n- $\\theta_{1} = 0$, $s_{i}$.\n\n## Intermediate quantities\n\n$$\nu_{1} = s_{1}\n$$\n\n"
+    steps = "## Solution step by step\n\n**1.** ${}^{1}f_{1}$\n\n$$\n{}^{1}f_{1} = u_{2} + u_{1}\n$$\n"
+    assert not undefined_symbols(head + "$$\nu_{2} = 2 u_{1}\n$$\n\n" + steps)
+    assert undefined_symbols(head + steps)                                    # u2 undefined
+    assert undefined_symbols(head.replace("u_{1} = s_{1}", "u_{1} = u_{2}") + "$$\nu_{2} = 1\n$$\n\n"
+                             + steps)                                         # u2 used before its definition
     defined = given.replace("- $\\theta", "- ${}^{2}f_{2} = 0$, ${}^{i}_{j}R$, $\\theta")
     assert not undefined_symbols(defined + "$$\n{}^{1}f_{1} = {}^{1}_{2}R\\,{}^{2}f_{2}\n$$\n")
 

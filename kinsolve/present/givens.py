@@ -163,6 +163,29 @@ def _tool(spec, robot) -> list[str]:
             f"{_inline(R.latex + ' = ' + rotation)}"]
 
 
+# --- intermediate quantities ---------------------------------------------------------------------
+
+INTERMEDIATES_HEADING = "Intermediate quantities"
+
+
+def intermediate_lines(derivation: Derivation, number_latex) -> list[str]:
+    r"""The intermediate quantities a solution uses (Markdown, under :data:`INTERMEDIATES_HEADING`):
+    each $u_k = $ its definition in the joint variables, the constant angles and earlier $u$'s, in
+    order, then their values at the configuration (``number_latex`` writes a float); none: no lines."""
+    named, robot = derivation.intermediates, derivation.robot
+    if not named:
+        return []
+    lines = ["", "The long parts of the expressions below are named, as in customized symbolic robot "
+                 "models: each $u_k$ is defined from the joint variables, the constant angles and the "
+                 "$u$'s before it, and stands for its definition exactly."]
+    for u in named:
+        lines += ["", "$$", f"{latex(u.symbol)} = {latex(u.definition, robot)}", "$$", ""]
+    if any(u.value is not None for u in named):
+        lines += ["At the configuration: " + ", ".join(_inline(f"{latex(u.symbol)} = {number_latex(u.value)}")
+                                                       for u in named) + "."]
+    return lines
+
+
 # --- notation -------------------------------------------------------------------------------------
 
 def _pattern(template: str) -> re.Pattern:

@@ -19,6 +19,7 @@ from ..derivation.results import Singularity
 from .formulas import formula
 from ..symbolic.constants import has_atoms
 from .labels import check_detail, group_title, label, note_text, step_note
+from .notation import latex
 
 
 def _sstr(e) -> str:
@@ -112,6 +113,15 @@ def result_json(result) -> dict:
     return out
 
 
+def intermediate_json(named, robot) -> dict:
+    """An intermediate quantity: its name in the expressions (``u3``), its LaTeX symbol, its
+    definition (sympify-able, and in LaTeX) and its value at the configuration (null without one)."""
+    u = named.symbol
+    return {"name": u.name, "latex": latex(u), "expression": _sstr(named.definition),
+            "definition_latex": latex(named.definition, robot),
+            "value": None if named.value is None else float(named.value)}
+
+
 def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
                     steps: bool = True) -> dict:
     robot = derivation.robot
@@ -121,6 +131,8 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
            "result": result_json(derivation.result)}
     if robot.constants:
         out["constants"] = [constant_json(c) for c in robot.constants]
+    if derivation.intermediates:
+        out["intermediates"] = [intermediate_json(u, robot) for u in derivation.intermediates]
     if derivation.failures:
         out["failures"] = [note_text(f, robot) for f in derivation.failures]
     if derivation.notes:

@@ -32,7 +32,8 @@ from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
 from .escape import link_target, markdown_text
 from .formulas import formula as formula_of
-from .givens import description_paragraphs, given_lines, given_steps, notation_lines, origin_line, statement
+from .givens import (INTERMEDIATES_HEADING, description_paragraphs, given_lines, given_steps, intermediate_lines,
+                     notation_lines, origin_line, statement)
 from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, pair, step_note
 from .notation import decimal, latex, number
 
@@ -386,7 +387,9 @@ def _part_lines(part: Part, level: int, robots: list, figure_number: int, audien
     if audience is Audience.STUDENT:
         notation = notation_lines("\n".join(lines), d)
         return lines + ([heading(level, "Notation"), "", *notation] if notation else [])
-    solution = link_transform_lines(robot, d, level)
+    named = intermediate_lines(d, number_latex)        # defined before any step uses them
+    solution = [heading(level, INTERMEDIATES_HEADING), *named] if named else []
+    solution += link_transform_lines(robot, d, level)
     numbers: dict[str, int] = {}
     if d.steps:
         steps, numbers = steps_section(d, level)

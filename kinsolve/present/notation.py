@@ -25,6 +25,7 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
 from ..symbolic.constants import ConstantAngle
+from ..symbolic.intermediates import Intermediate
 
 SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
 SUBSCRIPT = str.maketrans("0123456789-", "₀₁₂₃₄₅₆₇₈₉₋")
@@ -149,6 +150,10 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
         base = GREEK.get(base, base)
         return base + ("\u0307" if dot else "") + (sub(index) if dot or greek else index)
 
+    def _print_Intermediate(self, expr):
+        """``u₁₂``: an intermediate quantity's number as a subscript."""
+        return "u" + sub(expr.number)
+
     def _print_Pow(self, expr, rational=False):
         if expr.exp == sympy.S.Half:
             return "√" + (self._print(expr.base) if expr.base.is_Atom else self.parenthesize(expr.base, 60))
@@ -173,6 +178,9 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
         base = "\\" + base if base in GREEK else base
         core = f"\\dot{{{base}}}" if dot else base
         return core + (f"_{{{index}}}" if index else "")
+
+    def _print_Intermediate(self, expr, style="plain"):
+        return f"u_{{{expr.number}}}"
 
 
 def _printer(cls, angles, settings: dict):
@@ -310,6 +318,13 @@ _ROOT_OF_ATOM = re.compile(r"√(\d+|[A-Za-z]\w*)")      # √2 -> sqrt(2); √(
 _JOINT_INDEXED = {"θ", "τ", "ḋ", "ẋ", "ẏ", "ż"}   # their subscript is a joint number: theta1, tau1, dd3
 
 
+def _intermediate_u(text_: str, i: int) -> bool:
+    """Whether the ``u`` at ``i`` is an intermediate quantity's (``u₁₂``, written ``u12`` as its
+    name is), not an offset's (``⁰u₁``, framed) nor a letter of a word."""
+    before = text_[i - 1] if i else ""
+    return not (before in _ASCII_SUPERSCRIPTS or before.isalnum() or before == "_")
+
+
 def ascii_notation(text_: str) -> str:
     """The lecture's Unicode notation in ASCII, for an output that cannot encode it: ``θ̇₁`` is
     ``dtheta1`` (the name of the rate in a problem file), ``τ₁`` ``tau1``, ``³n₃`` ``^3n_3``,
@@ -320,6 +335,8 @@ def ascii_notation(text_: str) -> str:
     '^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3, tau1 = dtheta1*sqrt(2), theta2 = 90 deg'
     >>> ascii_notation("⁰ω₁ = ⁰ω₀ + θ̇₁·⁰ẑ₀, ḋ₃, J⁻¹, Rᵀ")
     '^0omega_1 = ^0omega_0 + dtheta1*^0zhat_0, dd3, J^-1, R^T'
+    >>> ascii_notation("¹v₂ = ¹v₁ + ¹ω₂ × ¹u₂, θ̇₁·u₁₂ + u₃")     # an intermediate: u12, its name
+    '^1v_2 = ^1v_1 + ^1omega_2 x ^1u_2, dtheta1*u12 + u3'
     """
     import unicodedata
     text_ = _ROOT_OF_ATOM.sub(r"sqrt(\1)", text_)
@@ -344,6 +361,6 @@ def ascii_notation(text_: str) -> str:
         else:
             shown = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode() or "?"
         out.append("d" + shown if dotted else shown)
-        joint_indexed = dotted or ch in _JOINT_INDEXED
+        joint_indexed = dotted or ch in _JOINT_INDEXED or ch == "u" and _intermediate_u(text_, i)
         i += 2 if dotted else 1
     return "".join(out)

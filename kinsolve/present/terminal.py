@@ -67,6 +67,27 @@ def legend(robot: Robot) -> Table | None:
     return table
 
 
+def intermediates_table(derivation: Derivation, width: int) -> Table:
+    """The intermediate quantities, in order: ``u₁`` │ its definition │ its value at the
+    configuration (``—`` where symbols remain; no such column without a configuration), the
+    definitions wrapped in their column as a step's long entries are (:mod:`.layout`)."""
+    robot, named = derivation.robot, derivation.intermediates
+    numeric = any(u.value is not None for u in named)
+    texts = [layout.Cells(((text(u.definition, robot),),), ((number(u.value),),) if numeric else None)
+             for u in named]
+    names = [text(u.symbol) for u in named]
+    widths = layout.decide(texts, width, numeric, names)
+    table = Table(title=Text("intermediate quantities"), title_justify="left", expand=False, show_edge=False)
+    table.add_column("", no_wrap=True, min_width=widths.name)
+    table.add_column("definition", overflow="fold")
+    if numeric:
+        table.add_column("numeric", justify="right", no_wrap=True, min_width=widths.numeric)
+    for name, c in zip(names, texts):
+        cells = [c.symbolic[0][0], *(c.numeric[0] if numeric else ())]
+        table.add_row(Text(terminal_text(name), style="bold"), *plain(*cells), end_section=True)
+    return table
+
+
 def _lines(step: Step, derivation: Derivation, c: layout.Cells, widths: layout.Widths,
            result: bool) -> list[layout.Line]:
     """The head line (label, formula, note) and the entry lines of one step."""
@@ -164,6 +185,8 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     console.print(Panel(head, expand=False))
     if robot.constants:
         console.print(legend(robot))
+    if derivation.intermediates:
+        console.print(intermediates_table(derivation, width))
     numeric = bool(derivation.values)
     parts = []
     if steps:
