@@ -17,7 +17,6 @@ arrays of :class:`P` (their numpy path), so there is one source of each formula.
 """
 from __future__ import annotations
 
-import numpy as np
 import sympy
 from sympy import cos, sin
 from sympy.core.sorting import default_sort_key
@@ -215,8 +214,9 @@ class Ring:
         self.angles[angle] = (sa * cb + ca * sb, ca * cb - sa * sb)
         return self.angles[angle]
 
-    def array(self, M) -> np.ndarray:
+    def array(self, M):
         """A sympy matrix as a numpy object array of polynomials."""
+        import numpy as np               # only here: the command line imports numpy when it needs it
         M = sympy.Matrix(M)
         out = np.empty(M.shape, dtype=object)
         for r in range(M.rows):
