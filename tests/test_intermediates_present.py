@@ -177,3 +177,22 @@ def test_without_a_configuration_the_intermediates_have_no_values(tmp_path):
     assert "definition" in header and "numeric" not in header and "—" not in section
     data = json.loads(json.dumps(derivation_json(solution.derivation)))
     assert data["intermediates"] and all(u["value"] is None for u in data["intermediates"])
+
+
+def test_without_the_steps_the_table_lists_what_the_result_uses():
+    (solution,) = solutions()
+    out = StringIO()
+    render_terminal(solution.derivation, Console(file=out, width=80, color_system=None), steps=False)
+    text = out.getvalue()
+    table, result = text.split("intermediate quantities", 1)[1].split("\nresult", 1)
+    listed = {int(m.translate(SUBSCRIPTS)) for m in re.findall(r"^ u([₀₁₂₃₄₅₆₇₈₉]+)", table, re.M)}
+    # what the shown J uses, found here by following the definitions from the entries of the result
+    J = solution.derivation.result.J.expression
+    todo, used = [s for e in J for s in e.free_symbols if s.name.startswith("u")], set()
+    while todo:
+        u = todo.pop()
+        if u.number not in used:
+            used.add(u.number)
+            todo += [s for s in u.definition.free_symbols if s.name.startswith("u") and s is not u]
+    assert listed == used and 0 < len(used) < len(solution.derivation.intermediates)
+    assert {int(m.translate(SUBSCRIPTS)) for m in U_TEXT.findall(result)} <= listed

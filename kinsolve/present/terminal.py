@@ -12,6 +12,7 @@ from rich.text import Text
 from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Step
 from ..symbolic.constants import ConstantAngle
+from ..symbolic.intermediates import has_intermediates, intermediates_in
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
 from . import layout
@@ -67,11 +68,15 @@ def legend(robot: Robot) -> Table | None:
     return table
 
 
-def intermediates_table(derivation: Derivation, width: int) -> Table:
+def intermediates_table(derivation: Derivation, width: int, shown: list[Step] | None = None) -> Table:
     """The intermediate quantities, in order: ``u₁`` │ its definition │ its value at the
     configuration (``—`` where symbols remain; no such column without a configuration), the
-    definitions wrapped in their column as a step's long entries are (:mod:`.layout`)."""
+    definitions wrapped in their column as a step's long entries are (:mod:`.layout`); with
+    ``shown``, only those these quantities use (directly or through definitions)."""
     robot, named = derivation.robot, derivation.intermediates
+    if shown is not None:
+        used = set(intermediates_in([e for step in shown for e in step.expression]))
+        named = tuple(u for u in named if u.symbol in used)
     numeric = any(u.value is not None for u in named)
     texts = [layout.Cells(((text(u.definition, robot),),), ((number(u.value),),) if numeric else None)
              for u in named]
@@ -164,9 +169,11 @@ def grouped(steps) -> list[tuple[str, list[Step]]]:
 
 def shown_results(derivation: Derivation, steps: bool) -> list[Step]:
     """The results to show, each quantity once: a method's own J (secondary) only without the steps
-    (which show it) and only where it differs from the J shown first."""
+    (which show it) and only where it differs from the J shown first -- in form: written with
+    intermediates, each method's J has its own u's, equal in value (the methods' check says so)."""
     shown = [r for r in derivation.results if not (r.secondary or r.same_as)]
     return shown + [r for r in derivation.results if r.secondary and not steps and not r.same_as
+                    and not has_intermediates(r.expression)
                     and not any(s.quantity == r.quantity and s.expression == r.expression for s in shown)]
 
 
@@ -185,15 +192,15 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     console.print(Panel(head, expand=False))
     if robot.constants:
         console.print(legend(robot))
+    results = shown_results(derivation, steps)
     if derivation.intermediates:
-        console.print(intermediates_table(derivation, width))
+        console.print(intermediates_table(derivation, width, None if steps else results))
     numeric = bool(derivation.values)
     parts = []
     if steps:
         for group, group_steps in grouped(derivation.steps):
             parts.append(step_table(group_steps, derivation, group or "steps", numeric, width=width))
-    parts.append(step_table(shown_results(derivation, steps), derivation, "result", numeric, result=True,
-                            width=width))
+    parts.append(step_table(results, derivation, "result", numeric, result=True, width=width))
     for failure in derivation.failures:
         parts.append(Text(terminal_text(f"FAILED: {note_text(failure, robot)}"), style="bold red"))
     for note in derivation.notes:
