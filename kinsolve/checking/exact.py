@@ -21,6 +21,7 @@ import sympy
 from ..model.problem import Tolerance
 from ..symbolic import deadline
 from ..symbolic.constants import atom_values, free_variables
+from ..symbolic.intermediates import Intermediate
 from ..symbolic.simplify import is_zero, trig_normal
 from .verdicts import close
 
@@ -125,13 +126,16 @@ def decidable(expr: sympy.Expr) -> bool:
     r"""Whether the exact zero test is complete for ``expr``: a rational function of symbols and of
     sines and cosines of integer combinations of them, with rational numbers, $\pi$ and square
     roots of rationals. Then "not zero" is a proof; elsewhere (half angles, ``atan2``, ``sqrt``
-    of a symbol, nested radicals) it may only mean "not recognised".
+    of a symbol, nested radicals, an intermediate $u_k$ of a generic arm, whose definition the
+    canonical form does not look into) it may only mean "not recognised".
 
     >>> t = sympy.Symbol("theta2")
     >>> decidable(sympy.sin(2*t) + sympy.sqrt(2)), decidable(sympy.sin(t/2)), decidable(sympy.sqrt(t))
     (True, False, False)
     """
     for node in sympy.preorder_traversal(expr):
+        if isinstance(node, Intermediate):      # a name for a long formula: "not zero" proves nothing
+            return False
         if isinstance(node, (sympy.sin, sympy.cos)):
             if not _angle(node.args[0]):
                 return False

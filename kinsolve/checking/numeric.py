@@ -25,6 +25,7 @@ import sympy
 
 from ..derivation import Step
 from ..model.problem import Tolerance
+from ..symbolic.intermediates import Intermediate
 from .entries import Entry
 from .points import Points
 
@@ -68,7 +69,9 @@ def _power(base: np.ndarray, exponent: sympy.Expr, env, memo) -> np.ndarray:
 def _eval(node: sympy.Basic, env: Mapping, memo: dict) -> np.ndarray | complex:
     if node in memo:
         return memo[node]
-    if node.is_Symbol and node not in env and hasattr(node, "value"):   # a constant angle: its value
+    if isinstance(node, Intermediate):          # u_k: its definition's value
+        value = _eval(node.definition, env, memo)
+    elif node.is_Symbol and node not in env and hasattr(node, "value"):   # a constant angle: its value
         value = _eval(node.value, env, memo)
     elif node.is_Symbol:
         if node not in env:
@@ -97,17 +100,20 @@ def _eval(node: sympy.Basic, env: Mapping, memo: dict) -> np.ndarray | complex:
     return value
 
 
-def evaluate(expr: sympy.Expr, env: Mapping[sympy.Symbol, np.ndarray], size: int | None = None) -> np.ndarray:
+def evaluate(expr: sympy.Expr, env: Mapping[sympy.Symbol, np.ndarray], size: int | None = None,
+             memo: dict | None = None) -> np.ndarray:
     """``expr`` at every point: ``env`` maps each symbol to an array of its values (complex result).
 
     Non-finite values (a pole hit, an overflow) come back as ``nan``/``inf`` entries.
-    ``size`` is the number of points when ``env`` is empty (a constant expression).
+    ``size`` is the number of points when ``env`` is empty (a constant expression).  An
+    intermediate $u_k$ is evaluated from its definition; ``memo`` (for the same ``env``) may be
+    shared between calls, so that each is evaluated once.
     """
     if size is None:
         size = len(next(iter(env.values()))) if env else 1
     with np.errstate(all="ignore"):
         try:
-            value = _eval(sympy.sympify(expr), env, {})
+            value = _eval(sympy.sympify(expr), env, {} if memo is None else memo)
         except (OverflowError, ZeroDivisionError, ValueError):
             return np.full(size, complex(math.nan))
         return np.broadcast_to(np.asarray(value, dtype=complex), (size,)).copy()
@@ -180,12 +186,13 @@ def matrix_values(matrix, env: Mapping, env_config: Mapping | None, size: int) -
     rows, cols = matrix.shape
     points = np.empty((rows, cols, size), dtype=complex)
     config = np.full((rows, cols), complex(math.nan)) if env_config is not None else None
+    memo, memo_config = {}, {}
     for i in range(rows):
         for j in range(cols):
-            points[i, j] = evaluate(matrix[i, j], env, size)
+            points[i, j] = evaluate(matrix[i, j], env, size, memo)
             if config is not None:
                 try:
-                    config[i, j] = evaluate(matrix[i, j], env_config, 1)[0]
+                    config[i, j] = evaluate(matrix[i, j], env_config, 1, memo_config)[0]
                 except Unsupported:
                     pass
     return Values(points, config)

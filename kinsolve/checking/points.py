@@ -9,7 +9,8 @@ WeBWorK does.  The points are seeded from a text (grading: the sheet's title and
 problem id; the answer key: the problem's title and part), so a re-run gives the same
 verdicts and every student is checked at the same points.  A constant angle of the DH table
 (an atom such as ``alpha2``, :mod:`kinsolve.symbolic.constants`) is never drawn: it keeps its
-value at every point.
+value at every point; nor is an intermediate $u_k$ of a derived quantity: it is its definition's
+value at each point.
 
 >>> import sympy
 >>> x = sympy.Symbol("x")
@@ -29,6 +30,7 @@ import sympy
 
 from ..model.problem import Problem
 from ..symbolic.constants import ConstantAngle
+from ..symbolic.intermediates import Intermediate
 
 __all__ = ["POINTS", "ANGLES", "LENGTHS", "OTHERS", "Points", "sample", "problem_points", "variables"]
 
@@ -70,7 +72,8 @@ def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = 
     ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
     ranges.update({s: LENGTHS for s in robot.symbols})
     own = variables(problem)
-    extra = {s for s in extra if not isinstance(s, ConstantAngle)}    # constant angles stay at their values
+    # constant angles stay at their values; an intermediate u_k is its definition's value
+    extra = {s for s in extra if not isinstance(s, (ConstantAngle, Intermediate))}
     symbols = own + tuple(sorted(extra - set(own), key=lambda s: s.name))
     config = None
     if problem.has_configuration:

@@ -56,6 +56,8 @@ class NoteCode(Identifier):
     NOT_SIMPLIFIED = "not_simplified"          # count, seconds: expressions left as derived
     SYMBOLIC_TOO_LARGE = "symbolic_too_large"  # recursion (the measure, or INVERSE), joints, seconds:
                                                # generic constant angles; solved numerically instead
+    IN_INTERMEDIATES = "in_intermediates"      # recursion (the measure, or INVERSE), joints: J is written
+                                               # with intermediates u_k; solved numerically instead
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion
 from ..symbolic.constants import has_atoms, value_at
+from ..symbolic.intermediates import has_intermediates
 from ..model.tasks import Method
 from .ids import Note, Quantity
 
@@ -189,7 +190,7 @@ def evaluate(expression: ImmutableMatrix, values: Mapping[sympy.Symbol, sympy.Ex
         row = []
         for j in range(expression.cols):
             entry = expression[i, j]
-            if values and has_atoms(entry):       # large expressions of constant angles: fast, 40 digits
+            if values and (has_atoms(entry) or has_intermediates(entry)):   # constant angles, u's: 40 digits
                 number = value_at(entry, values)
             else:
                 number = _to_float(entry.xreplace(dict(values)) if values else entry)

@@ -1,7 +1,8 @@
 r"""Numbers for many configurations at once: a derived closed form compiled once, evaluated with numpy.
 
 The symbolic result (a Jacobian, say) is turned into one numpy function with
-common-subexpression elimination (``sympy.lambdify(..., cse=True)``) and applied
+common-subexpression elimination (``sympy.lambdify(..., cse=True)``; each intermediate $u_k$
+computed once from its definition, :func:`kinsolve.symbolic.intermediates.lambdify`) and applied
 to a whole batch of configurations; the values are the same expressions the
 derivation shows, so they cannot disagree with it.
 
@@ -18,21 +19,24 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import sympy
 
+from ..symbolic.intermediates import Intermediate, lambdify
+
 CHUNK = 8192   # configurations per numpy pass: the temporaries of one pass stay in the CPU cache
 
 
 def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | None = None
                    ) -> Callable[[np.ndarray], np.ndarray]:
     """A function Q (N x k, one configuration per row) -> (N, rows, cols) for the matrix ``M``."""
-    M = sympy.Matrix(M).xreplace(dict(constants or {}))
-    extra = M.free_symbols - set(variables)
+    constants = dict(constants or {})
+    extra = unvalued(M, variables, constants)
     if extra:
         raise ValueError("symbols without values: " + ", ".join(sorted(s.name for s in extra)))
+    M = sympy.Matrix(M)
     rows, cols = M.shape
-    entries = list(M)
+    entries = [e.xreplace(constants) for e in M]
     varying = [k for k, e in enumerate(entries) if e.free_symbols]
     constant = [(k, float(e)) for k, e in enumerate(entries) if not e.free_symbols]
-    f = sympy.lambdify([list(variables)], [entries[k] for k in varying], modules="numpy", cse=True)
+    f = lambdify([list(variables)], [entries[k] for k in varying], "numpy", fixed=constants, cse=True)
 
     def evaluate(Q: np.ndarray) -> np.ndarray:
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
@@ -48,6 +52,13 @@ def compile_matrix(M, variables: Sequence[sympy.Symbol], constants: Mapping | No
         return out.reshape(rows, cols, n).transpose(2, 0, 1)
 
     return evaluate
+
+
+def unvalued(M, variables: Sequence[sympy.Symbol], constants: Mapping) -> set:
+    """The symbols ``M`` depends on (through the definitions of its intermediates too) that are
+    neither ``variables`` nor given a value by ``constants``."""
+    free = {s for s in sympy.Matrix(M).free_symbols if not isinstance(s, Intermediate)}
+    return free - set(variables) - set(constants)
 
 
 def random_configurations(joints: Sequence, n: int, seed: int = 0, reach: float = 1.0) -> np.ndarray:
@@ -92,7 +103,7 @@ def jacobian_survey(problem, J, samples: int, seed: int = 0) -> tuple[Survey, tu
     robot = problem.robot
     selection = select_rows(J, problem.spec.rows)
     constants = {k: v for k, v in problem.values.items() if k not in robot.joint_variables}
-    missing = (sympy.Matrix(selection.J).xreplace(constants).free_symbols - set(robot.joint_variables))
+    missing = unvalued(selection.J, robot.joint_variables, constants)
     if missing:
         raise InputError("sampling needs numbers for " + ", ".join(sorted(s.name for s in missing))
                          + " (give them under parameters:)", file=problem.path, field="--samples")

@@ -43,7 +43,7 @@ def linear_coefficients(expr, symbols) -> list:
     for term in sympy.Add.make_args(expr):
         factors = sympy.Mul.make_args(term)
         hits = [f for f in factors if f in found]
-        if len(hits) != 1 or any(f.has(*symbols) for f in factors if f is not hits[0]):
+        if len(hits) != 1 or any(f.free_symbols & found.keys() for f in factors if f is not hits[0]):
             return [derivative(expr, x) for x in symbols]
         rest = list(factors)
         rest.remove(hits[0])

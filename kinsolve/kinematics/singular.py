@@ -26,6 +26,7 @@ from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
 from ..symbolic import deadline
 from ..symbolic.constants import has_atoms
+from ..symbolic.intermediates import jacobian, lambdify
 from ..symbolic.simplify import compact_det, compact_matrix
 from ..symbolic.sizes import count_ops
 from .jacobian import end_transform
@@ -163,8 +164,8 @@ def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values) -> Numer
     q = robot.joint_variables
     fixed = {k: v for k, v in values.items() if k not in q}
     p = sympy.Matrix(end_transform(robot, tool)[:3, 3])
-    compiled = [sympy.lambdify([q], sympy.Matrix(M).xreplace(fixed), "numpy") for M in
-                (J, p, p.jacobian(q), robot.rotation(0, frame))]
+    compiled = [lambdify([q], sympy.Matrix(M), "numpy", fixed=fixed) for M in
+                (J, p, jacobian(list(p), q), robot.rotation(0, frame))]
     return NumericArm(*compiled)
 
 
@@ -215,8 +216,8 @@ def _shape(robot, p_of, values, fixed: dict, x: np.ndarray) -> str:
     if k == 0 or not joints[k].revolute:
         return ""
     origin = robot.transform(0, joints[k - 1].axis_frame)[:3, 3]
-    o_of = sympy.lambdify([robot.joint_variables], origin.xreplace(
-        {s: v for s, v in values.items() if s not in robot.joint_variables}), "numpy")
+    o_of = lambdify([robot.joint_variables], origin, "numpy",
+                    fixed={s: v for s, v in values.items() if s not in robot.joint_variables})
     def distance(y):
         return float(np.linalg.norm(np.ravel(p_of(y)) - np.ravel(o_of(y))))
     d0, h = distance(x), 1e-3
@@ -249,7 +250,7 @@ def _point_on(robot: Robot, factor, fixed: dict, values, rng) -> np.ndarray | No
     """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found."""
     q = robot.joint_variables
     parameters = {k: v for k, v in values.items() if k not in q}
-    f = sympy.lambdify([q], factor.xreplace(parameters), "numpy")
+    f = lambdify([q], factor, "numpy", fixed=parameters)
     at = {v: float(sympy.N(sympy.sympify(value).xreplace(parameters))) for v, value in fixed.items()}
     free = [i for i, v in enumerate(q) if v not in fixed]
     grid = np.linspace(-np.pi, np.pi, 721)

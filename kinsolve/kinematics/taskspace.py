@@ -18,6 +18,7 @@ from ..derivation.ids import Note, NoteCode
 from ..derivation.results import Conditioning
 from ..model.tasks import TASK_ROWS as ROWS
 from ..symbolic.constants import has_atoms, value_at
+from ..symbolic.intermediates import has_intermediates
 from ..symbolic.simplify import is_zero
 
 
@@ -69,7 +70,7 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
 def numeric(M, values) -> np.ndarray | None:
     """A matrix at ``values`` as floats, or None while symbols remain."""
     M = sympy.Matrix(M)
-    if has_atoms(M):               # large expressions of constant angles: 40-digit evaluation, fast
+    if has_atoms(M) or has_intermediates(M):   # constant angles, u's (by their definitions): 40 digits, fast
         entries = [value_at(x, values) for x in M]
         return None if None in entries else np.array(entries, dtype=float).reshape(M.shape)
     M = M.xreplace(dict(values))

@@ -149,6 +149,15 @@ def _too_large(n) -> str:
             "the configuration is analysed numerically")
 
 
+def _in_intermediates(n) -> str:
+    if n["recursion"] is Recursion.INVERSE:
+        what, then = "J⁻¹", "the joint rates are solved numerically"
+    else:
+        what = DET_LABELS[n["recursion"]].text
+        then = "singular configurations are not derived; the configuration is analysed numerically"
+    return f"J of this arm is written with intermediate quantities (u1, u2, …): its symbolic {what} is not formed; " + then
+
+
 NOTES = {
     NoteCode.BEYOND_WRENCH: lambda n: f"joint {n['joint']} lies beyond frame {n['frame']}",
     NoteCode.TOOL_FORCE_Z: lambda n: "force along the tool's z axis",
@@ -168,6 +177,7 @@ NOTES = {
     NoteCode.NOT_SIMPLIFIED: lambda n: (f"{n['count']} expression(s) took longer than {n['seconds']:g} s to simplify "
                                         "and are shown as derived: exact, not simplified"),
     NoteCode.SYMBOLIC_TOO_LARGE: _too_large,
+    NoteCode.IN_INTERMEDIATES: _in_intermediates,
 }
 
 

@@ -234,7 +234,8 @@ def singularity_map(derivation: Derivation, resolution: int = MAP_RESOLUTION) ->
     axes = [np.linspace(-np.pi - pitch, np.pi + pitch, resolution + 2) if r
             else np.linspace(*PRISMATIC_RANGE, resolution) for r in revolute]
     X, Y = np.meshgrid(*axes)
-    f = sympy.lambdify(joints, expression.xreplace(subs), "numpy")
+    from ..symbolic.intermediates import lambdify      # u_k computed from their definitions
+    f = lambdify(joints, expression, "numpy", fixed=subs)
     Z = np.broadcast_to(np.asarray(f(X, Y), dtype=float), X.shape).copy()
     shown = [np.degrees(a) if r else a for a, r in zip(axes, revolute)]
     at = None

@@ -16,6 +16,7 @@ from ..kinematics.jacobian import velocity_jacobian
 from ..kinematics.singular import MEASURE_SECONDS, timed_for_atoms
 from ..kinematics.taskspace import numeric, select_rows
 from ..model.problem import Problem
+from ..symbolic.intermediates import has_intermediates
 from ..symbolic.simplify import common_factor, compact_matrix
 from .propagation import joint_numbers
 
@@ -54,8 +55,12 @@ def solve_inverse(problem: Problem) -> Derivation:
 
 
 def _symbolic_inverse(J, notes: list):
-    """(det J, adj J), or None -- with a note -- when an arm with generic constant angles makes
-    them too large to derive within :data:`~kinsolve.kinematics.singular.MEASURE_SECONDS`."""
+    """(det J, adj J), or None -- with a note -- when J is written with intermediates, or an arm
+    with generic constant angles makes them too large to derive within
+    :data:`~kinsolve.kinematics.singular.MEASURE_SECONDS`."""
+    if has_intermediates(J):                # adj J / det J in u's: no form to read or check
+        notes.append(Note.of(NoteCode.IN_INTERMEDIATES, recursion=Recursion.INVERSE, joints=J.cols))
+        return None
     found = timed_for_atoms(symbolic_inverse, J)
     if found is None:
         notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=Recursion.INVERSE, joints=J.cols,

@@ -17,6 +17,7 @@ from ..kinematics.singular import MEASURE_SECONDS, analyse, sample_values, symbo
 from ..kinematics.taskspace import Selection, conditioning, numeric, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
+from ..symbolic.intermediates import has_intermediates
 from ..model.tasks import TASK_ROWS
 
 
@@ -30,9 +31,11 @@ def solve_singularity(problem: Problem) -> Derivation:
     shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection)
     J = make_step("J", Quantity.J, measured.J, values, frame=shown, components=measured.rows,
                   recursion=Recursion.SELECT_ROWS, note=measured.note)
+    if has_intermediates(measured.J):       # a measure in u's hides its factors: nothing to solve
+        return _numeric_only(problem, frame, selection, J, NoteCode.IN_INTERMEDIATES)
     symbolic = symbolic_measure(measured.J)
     if symbolic is None:
-        return _numeric_only(problem, frame, selection, J)
+        return _numeric_only(problem, frame, selection, J, NoteCode.SYMBOLIC_TOO_LARGE)
     (measure, recursion), (coefficient, factors) = symbolic
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
     det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
@@ -63,12 +66,14 @@ def _whole_blocks(rows: tuple[str, ...]) -> bool:
     return all(block <= set(rows) or not block & set(rows) for block in blocks)
 
 
-def _numeric_only(problem: Problem, frame: int, selection: Selection, J) -> Derivation:
-    """The analysis at the configuration alone, saying why the symbolic part is missing."""
+def _numeric_only(problem: Problem, frame: int, selection: Selection, J, why: NoteCode) -> Derivation:
+    """The analysis at the configuration alone, saying ``why`` the symbolic part is missing
+    (SYMBOLIC_TOO_LARGE or IN_INTERMEDIATES)."""
     rows, cols = selection.J.shape
     recursion = Recursion.DET if rows == cols else Recursion.DET_JTJ if rows > cols else Recursion.DET_JJT
     notes = [n for n in (selection.note,) if n]
-    notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=recursion, joints=cols, seconds=MEASURE_SECONDS))
+    timed = {"seconds": MEASURE_SECONDS} if why is NoteCode.SYMBOLIC_TOO_LARGE else {}
+    notes.append(Note.of(why, recursion=recursion, joints=cols, **timed))
     at = _at_configuration(problem, selection, notes)
     result = SingularityResult(None, (), frame, frame, selection.rows, None, (), at)
     return Derivation("singularity", problem.title, problem.robot, (J,), result, tuple(problem.values.items()),

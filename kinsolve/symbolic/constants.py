@@ -30,7 +30,7 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
-from .intermediates import Intermediate, current
+from .intermediates import Intermediate, current, has_intermediates
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
            "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_vanish", "value_at"]
@@ -211,7 +211,8 @@ def may_hide_zero(expr) -> bool:
     algebraic relations the canonical form does not know (it treats them as independent) --
     or intermediates, whose definitions it does not look into."""
     expr = sympy.sympify(expr)
-    return has_atoms(expr) or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos))
+    return (has_atoms(expr) or has_intermediates(expr)
+            or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos)))
 
 
 def vanishes(expr, points: int = 3, seed: int = 0) -> bool:

@@ -164,17 +164,36 @@ def inline(expr):
     return expr
 
 
-def lambdify(args, expr, modules="numpy"):
-    """``sympy.lambdify`` of an expression that may hold intermediates: the generated function
-    computes each $u_k$ once, in order, under a name no argument can have."""
-    us = intermediates_in([expr] if not isinstance(expr, sympy.MatrixBase) else list(expr))
-    if not us:
-        return sympy.lambdify(args, expr, modules)
-    dummies = {u: sympy.Dummy(f"u{u.number}") for u in us}
+def lambdify(args, expr, modules="numpy", fixed=None, cse=False):
+    """``sympy.lambdify`` of an expression (or matrix, or list) that may hold intermediates: the
+    generated function computes each $u_k$ once, in order, under a name no argument can have.
 
-    def cse(exprs):
-        return ([(dummies[u], u.definition.xreplace(dummies)) for u in us], _replace(exprs, dummies))
-    return sympy.lambdify(args, expr, modules, cse=cse)
+    ``fixed`` maps symbols to the values they keep (parameters, constant angles), put into the
+    expression and into every definition; an intermediate is always computed from its definition,
+    never taken from ``fixed``.  ``cse``: sympy's common-subexpression elimination of what remains.
+
+    >>> x, a = sympy.symbols("x a")
+    >>> u = Intermediate(1, a * x + 1)
+    >>> lambdify([x], [u ** 2, u + a], fixed={a: 2, u: 7})(1.0)
+    [9.0, 5.0]
+    """
+    fixed = {k: sympy.sympify(v) for k, v in dict(fixed or {}).items() if not isinstance(k, Intermediate)}
+    exprs = list(expr) if isinstance(expr, (list, tuple)) else expr
+    us = intermediates_in(exprs if isinstance(exprs, list) else
+                          list(exprs) if isinstance(exprs, sympy.MatrixBase) else [exprs])
+    exprs = _replace(exprs, fixed) if fixed else exprs
+    if not us:
+        return sympy.lambdify(args, exprs, modules, cse=cse)
+    dummies = {u: sympy.Dummy(f"u{u.number}") for u in us}
+    definitions = [(dummies[u], u.definition.xreplace(fixed).xreplace(dummies)) for u in us]
+
+    def eliminate(given):
+        body = _replace(given, dummies)
+        if not cse:
+            return definitions, body
+        shared, reduced = sympy.cse(body if isinstance(body, list) else [body])
+        return definitions + shared, reduced if isinstance(body, list) else reduced[0]
+    return sympy.lambdify(args, exprs, modules, cse=eliminate)
 
 
 def derivative(expr, s):
@@ -247,4 +266,4 @@ class _Differentiator:
 def _replace(exprs, mapping):
     if isinstance(exprs, (list, tuple)):
         return type(exprs)(_replace(e, mapping) for e in exprs)
-    return exprs.xreplace(mapping)
+    return sympy.sympify(exprs).xreplace(mapping)
