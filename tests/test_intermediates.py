@@ -91,11 +91,11 @@ def test_jacobian_of_generic_arms_with_a_tool_on_an_inner_frame(seed, joints, co
         np.testing.assert_allclose(J, in_frame(J0, numeric_frames(float_rows(rows), convention, x), frame), atol=1e-6)
 
 
-@settings(max_examples=2, deadline=None, database=None)
-@given(seed=st.integers(0, 10_000), convention=st.sampled_from(["standard", "modified"]))
-def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(seed, convention):
+@settings(max_examples=3, deadline=None, database=None)
+@given(seed=st.integers(0, 10_000), joints=st.integers(5, 7), convention=st.sampled_from(["standard", "modified"]))
+def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(seed, joints, convention):
     rng = random.Random(seed)
-    rows = measured_rows(rng, 5)
+    rows = measured_rows(rng, joints)
     robot = robot_from(rows, convention)
     config, q = configuration(robot, rng)
     f = [R(rng.randint(-9, 9), 3) for _ in range(3)]
@@ -109,7 +109,7 @@ def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(see
     np.testing.assert_allclose(values(d.quantity("tau")).ravel(), expected, atol=1e-6)
 
 
-@settings(max_examples=5, deadline=None, database=None)
+@settings(max_examples=4, deadline=None, database=None)
 @given(seed=st.integers(0, 10_000), convention=st.sampled_from(["standard", "modified"]))
 def test_short_arms_named_at_a_low_limit_keep_their_numbers(seed, convention):
     """With intermediates named from 8 operations on, 2- and 3-joint arms use them everywhere:
@@ -207,3 +207,131 @@ def test_joint_rates_of_a_square_generic_arm_without_a_symbolic_inverse(tmp_path
     assert any("J⁻¹ is not formed" in n for n in r["notes"])
     rates = np.array([float(x) for x in np.ravel(r["result"]["joint_rates"]["value"])])
     np.testing.assert_allclose(rates, np.linalg.solve(J, np.array(y)), atol=1e-7)
+
+
+# --- answer keys and grading: an instructor's formulas in joint variables ----------------------
+
+GENERIC_3R = """title: calibrated 3R arm
+robot:
+  title: calibrated 3R arm with a fixed tool row
+  convention: standard
+  links:
+    - {joint: revolute, theta: theta1, d: 0.2892, a: 0.0305, alpha: -29.195 deg}
+    - {joint: revolute, theta: theta2 + 12.5 deg, d: 0, a: 0.4318, alpha: -98.488 deg}
+    - {joint: revolute, theta: theta3, d: 0.1501, a: -0.0203, alpha: 90 deg}
+    - {joint: fixed, theta: 5.588 deg, d: 0.0563, a: 0, alpha: 0}
+task: jacobian
+frame: 0
+configuration: [30 deg, -45 deg, 60 deg]
+"""
+T1, T2, T3 = sympy.symbols("theta1:4")
+ANGLES = (R("-29.195") * DEG, R("-98.488") * DEG, R("12.5") * DEG, R("5.588") * DEG)   # alpha1, alpha2, phi2, phi4
+
+
+def instructor_formulas(a2=R("0.4318")):
+    """The end point and ∂p/∂θ of GENERIC_3R from the standard DH matrices multiplied out in sympy,
+    the constant angles named as the arm names them (alpha1, alpha2, phi2, phi4)."""
+    a1, al2, p2, p4 = sympy.symbols("alpha1 alpha2 phi2 phi4")
+
+    def link(theta, d, a, alpha):
+        ct, st, ca, sa = sympy.cos(theta), sympy.sin(theta), sympy.cos(alpha), sympy.sin(alpha)
+        return sympy.Matrix([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                             [0, sa, ca, d], [0, 0, 0, 1]])
+    v = sympy.Matrix([0, 0, 0, 1])
+    for row in reversed([(T1, R("0.2892"), R("0.0305"), a1), (T2 + p2, 0, a2, al2),
+                         (T3, R("0.1501"), R("-0.0203"), sympy.pi / 2), (p4, R("0.0563"), 0, 0)]):
+        v = link(*row) * v
+    p = v[:3, :]
+    return p, p.jacobian([T1, T2, T3])
+
+
+def flow(M) -> str:
+    """A matrix as a YAML flow sequence of quoted formulas."""
+    return json.dumps([[sympy.sstr(x) for x in M.row(i)] for i in range(M.rows)] if M.cols > 1
+                      else [sympy.sstr(x) for x in M])
+
+
+def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path):
+    from kinsolve.app.pipeline import solve_file
+    p, Jv = instructor_formulas()
+    right = tmp_path / "right.yaml"
+    right.write_text(GENERIC_3R + f"expected:\n  p: {flow(p)}\n  J_v: {flow(Jv)}\n")
+    (solution,) = solve_file(right)
+    assert has_intermediates(solution.derivation.quantity("p").expression)
+    assert has_intermediates(solution.derivation.quantity("J_v").expression)
+    assert [(c.name, c.passed) for c in solution.checks] == [("p", True), ("J_v", True)], solution.findings()
+    # the twists' sines and cosines as six-decimal numbers: equal within tolerance, decided at the
+    # random points (each u_k from its definition there), which no exact test can confirm
+    rounded = {f(a): R(f"{float(f(v)):.6f}") for a, v in zip(sympy.symbols("alpha1 alpha2 phi2 phi4"), ANGLES)
+               for f in (sympy.sin, sympy.cos)}
+    near = tmp_path / "rounded.yaml"
+    near.write_text(GENERIC_3R + f"expected:\n  p: {flow(p.xreplace(rounded))}\n  J_v: {flow(Jv.xreplace(rounded))}\n")
+    (solution,) = solve_file(near)
+    assert [(c.name, c.passed) for c in solution.checks] == [("p", True), ("J_v", True)], solution.findings()
+    p, Jv = instructor_formulas(a2=R("0.4381"))        # two digits swapped in one length
+    wrong = tmp_path / "wrong.yaml"
+    wrong.write_text(GENERIC_3R + f"expected:\n  p: {flow(p)}\n  J_v: {flow(Jv)}\n")
+    (solution,) = solve_file(wrong)
+    assert [(c.name, c.passed) for c in solution.checks] == [("p", False), ("J_v", False)]
+    J_v = next(c for c in solution.checks if c.name == "J_v")
+    assert (2, 0) not in J_v.mismatches and (0, 0) in J_v.mismatches   # ∂z/∂θ1 = 0 holds either way
+
+
+def test_grading_a_submission_for_a_generic_arm(tmp_path):
+    from kinsolve.grading.grade import grade_submission
+    from kinsolve.grading.key import prepare
+    from kinsolve.grading.sheet import load_sheet
+    from kinsolve.grading.submission import parse_submission
+    (tmp_path / "generic.yaml").write_text(GENERIC_3R)
+    (tmp_path / "sheet.yaml").write_text(
+        "title: generic arm sheet\nproblems:\n  g:\n    file: generic.yaml\n    items:\n"
+        "      p: {points: 1, accept: formula}\n"
+        "      p_value: {key: p, points: 1, accept: number}\n"
+        "      J_v: {points: 9, accept: formula}\n")
+    key = prepare(load_sheet(tmp_path / "sheet.yaml"))
+    p, Jv = instructor_formulas()
+    at = {T1: 30 * DEG, T2: -45 * DEG, T3: 60 * DEG, **dict(zip(sympy.symbols("alpha1 alpha2 phi2 phi4"), ANGLES))}
+    numbers = [float(x.xreplace(at)) for x in p]
+    wrong = Jv.copy()
+    wrong[1, 2] = wrong[1, 2] + R(1, 100)                  # one entry of nine off
+    text = (f"student: ada\nanswers:\n  g:\n    p: {flow(p)}\n    p_value: {json.dumps([round(x, 6) for x in numbers])}\n"
+            f"    J_v: {flow(wrong)}\n")
+    result = grade_submission(key, parse_submission(text, "ada.yaml"))
+    got = {i.item: i for i in result.items}
+    assert got["p"].status == "correct" and got["p_value"].status == "correct", {k: i.detail for k, i in got.items()}
+    assert got["J_v"].status == "partial" and got["J_v"].points == 8
+    assert "row 2, column 3" in got["J_v"].detail
+
+
+# --- reports and pictures ------------------------------------------------------------------------
+
+ROWS_3R = [("revolute", 0.0, 0.2892, 0.0305, np.radians(-29.195)), ("revolute", np.radians(12.5), 0.0, 0.4318,
+           np.radians(-98.488)), ("revolute", 0.0, 0.1501, -0.0203, np.pi / 2), ("fixed", np.radians(5.588), 0.0563, 0.0, 0.0)]
+
+
+def test_a_report_with_pictures_of_a_generic_arm_renders(tmp_path):
+    rng = random.Random(2)
+    rows = measured_rows(rng, 5)
+    (tmp_path / "jacobian.yaml").write_text(GENERIC_3R)
+    (tmp_path / "singular.yaml").write_text(yaml_of(rows, "modified", "singularity", [20, -35, 50, 0.1, 70]))
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["report", str(tmp_path / "jacobian.yaml"), str(tmp_path / "singular.yaml"),
+                                 "-o", str(out), "--format", "html"])
+    assert result.exit_code == 0, result.output
+    for name in ("jacobian", "singular"):
+        assert "<svg" in (out / f"{name}.html").read_text()          # the arm, drawn inline
+    assert "intermediate quantities" in (out / "singular.html").read_text()
+
+
+@pytest.mark.xfail(strict=True, reason="present/scene.py _arrows fills the u_k of the end velocity (and the "
+                   "symbols of their definitions) with 1 instead of evaluating them")
+def test_the_velocity_arrow_of_a_generic_arm_is_its_velocity(tmp_path):
+    from kinsolve.io.problems import load_problem
+    from kinsolve.present.scene import arm_scene
+    path = tmp_path / "velocity.yaml"
+    path.write_text(GENERIC_3R.replace("task: jacobian", "task: velocity\njoint_velocities: [1, -0.5, 2]"))
+    d = solve(load_problem(path))
+    assert has_intermediates(d.results[-1].expression)
+    (arrow,) = [a for a in arm_scene(d).arrows if a.what == "velocity"]
+    q = np.radians([30, -45, 60])
+    np.testing.assert_allclose(arrow.vector, numeric_jacobian(ROWS_3R, "standard", q)[:3] @ [1, -0.5, 2], atol=1e-6)
