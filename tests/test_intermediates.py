@@ -303,6 +303,54 @@ def test_grading_a_submission_for_a_generic_arm(tmp_path):
     assert "row 2, column 3" in got["J_v"].detail
 
 
+def instructor_statics(n2_error):
+    """³f₃ ... ⁰n₀ and τ of GENERIC_3R for the wrench f = (0, 6, 0), n = (7, 0, 8) in frame 4, by
+    ⁱfᵢ = ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁ and ⁱnᵢ = ⁱᵢ₊₁R ⁱ⁺¹nᵢ₊₁ + ⁱPᵢ₊₁ × ⁱfᵢ, with ``n2_error`` added to ²n₂
+    (and carried on, as a student who goes on from a wrong ²n₂ does)."""
+    a1, al2, p2, p4 = sympy.symbols("alpha1 alpha2 phi2 phi4")
+    links = [(T1, R("0.2892"), R("0.0305"), a1), (T2 + p2, 0, R("0.4318"), al2),
+             (T3, R("0.1501"), R("-0.0203"), sympy.pi / 2), (p4, R("0.0563"), 0, 0)]
+    f, n, out = sympy.Matrix([0, 6, 0]), sympy.Matrix([7, 0, 8]), {}
+    for i in (3, 2, 1, 0):
+        theta, d, a, alpha = links[i]                     # ⁱT_{i+1}
+        Rot = sympy.rot_axis3(-theta) * sympy.rot_axis1(-alpha)
+        P = sympy.Matrix([a * sympy.cos(theta), a * sympy.sin(theta), d])
+        f = Rot * f
+        n = Rot * n + P.cross(f) + (sympy.Matrix(n2_error) if i == 2 else sympy.zeros(3, 1))
+        out[f"f_{i}"], out[f"n_{i}"] = f, n
+    out["tau"] = sympy.Matrix([out[f"n_{i}"][2] for i in (0, 1, 2)])   # standard DH: joint i turns about z_{i-1}
+    return out
+
+
+def test_follow_through_from_a_wrong_step_of_a_generic_arm(tmp_path):
+    """A wrong ²n₂, and ¹n₁ and τ computed on from it: the later items earn follow-through credit,
+    recomputed by the recursions at the key's points, where ¹n₁ and τ are in u's."""
+    from kinsolve.grading.grade import grade_submission
+    from kinsolve.grading.key import prepare
+    from kinsolve.grading.sheet import load_sheet
+    from kinsolve.grading.submission import parse_submission
+    (tmp_path / "statics.yaml").write_text(GENERIC_3R.replace("task: jacobian\nframe: 0", "task: statics") +
+                                           "wrench: {frame: 4, force: [0, 6, 0], moment: [7, 0, 8]}\n")
+    (tmp_path / "sheet.yaml").write_text(
+        "title: generic statics\nproblems:\n  s:\n    file: statics.yaml\n    items:\n"
+        + "".join(f"      {k}: {{points: 3, accept: formula}}\n" for k in ("f_2", "n_2", "f_1", "n_1", "tau")))
+    key = prepare(load_sheet(tmp_path / "sheet.yaml"))
+    assert has_intermediates(key.problems[0].references["n_1"].step.expression)
+
+    def graded(error):
+        answers = instructor_statics(error)
+        text = "student: ada\nanswers:\n  s:\n" + "".join(f"    {k}: {flow(answers[k])}\n"
+                                                            for k in ("f_2", "n_2", "f_1", "n_1", "tau"))
+        return {i.item: i for i in grade_submission(key, parse_submission(text, "ada.yaml")).items}
+    right = graded([0, 0, 0])
+    assert all(i.status == "correct" for i in right.values()), {k: i.detail for k, i in right.items()}
+    got = graded([R(1, 2), 0, 0])
+    assert got["f_2"].status == got["f_1"].status == "correct"
+    assert got["n_2"].status == "partial" and got["n_2"].points == 2
+    assert got["n_1"].status == "follow_through" and got["n_1"].points == 3, got["n_1"].detail
+    assert "n_2" in got["n_1"].follows_from
+    assert got["tau"].points == 3, got["tau"].detail
+
 # --- reports and pictures ------------------------------------------------------------------------
 
 ROWS_3R = [("revolute", 0.0, 0.2892, 0.0305, np.radians(-29.195)), ("revolute", np.radians(12.5), 0.0, 0.4318,
