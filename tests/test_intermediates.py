@@ -159,8 +159,8 @@ def yaml_of(rows, convention: str, task: str, q, extra: str = "") -> str:
             + "\n".join(links) + f"\ntask: {task}\nconfiguration: [{values}]\n{extra}")
 
 
-def run_json(path, command: str) -> dict:
-    result = runner.invoke(app, [command, str(path), "--json"])
+def run_json(path, command: str, *options: str) -> dict:
+    result = runner.invoke(app, [command, str(path), "--json", *options])
     assert result.exit_code == 0, result.output
     return json.loads(result.stdout)
 
@@ -188,6 +188,13 @@ def test_singularity_and_joint_rates_of_a_generic_arm_agree_with_numpy(tmp_path,
     assert r["result"]["method"] == "least squares"
     rates = np.array([float(x) for x in np.ravel(r["result"]["joint_rates"]["value"])])
     np.testing.assert_allclose(rates, np.linalg.lstsq(J, np.array(y), rcond=None)[0], atol=1e-7)
+    # the survey over random configurations: J compiled once, each u_k from its definition
+    from kinsolve.io.problems import load_problem
+    from kinsolve.kinematics.batch import random_configurations
+    survey = run_json(path, "jacobian", "--samples", "20", "--method", "geometric")["survey"]
+    Q = random_configurations(load_problem(path).robot.joints, 20, 0)
+    smin = [np.linalg.svd(numeric_jacobian(float_rows(rows), convention, x), compute_uv=False).min() for x in Q]
+    np.testing.assert_allclose(survey["sigma_min"], [min(smin), np.median(smin), max(smin)], rtol=1e-6)
 
 
 def test_joint_rates_of_a_square_generic_arm_without_a_symbolic_inverse(tmp_path):
