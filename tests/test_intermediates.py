@@ -47,9 +47,20 @@ def measured_rows(rng: random.Random, joints: int):
     return rows
 
 
-def configuration(robot, rng: random.Random):
+def generic_arm(seed: int, joints: int, convention: str):
+    """(rng, rows, robot, configuration, q): a measured arm (:func:`measured_rows`) and a random
+    configuration of it, exact and as floats."""
+    rng = random.Random(seed)
+    rows = measured_rows(rng, joints)
+    robot = robot_from(rows, convention)
     q = [round(rng.uniform(-3, 3), 3) for _ in robot.joint_variables]
-    return tuple(zip(robot.joint_variables, [R(str(x)) for x in q])), q
+    return rng, rows, robot, tuple(zip(robot.joint_variables, [R(str(x)) for x in q])), q
+
+
+def base_wrench(rows, convention: str, q, f, n) -> np.ndarray:
+    """A force and a moment given in the last frame, in the base: (f, n) stacked."""
+    Rn = numeric_frames(float_rows(rows), convention, q)[-1][:3, :3]
+    return np.concatenate([Rn @ np.array(f, dtype=float), Rn @ np.array(n, dtype=float)])
 
 
 def in_frame(J0, frames, m):
@@ -67,10 +78,7 @@ def values(step) -> np.ndarray:
 @settings(max_examples=2, deadline=None, database=None)
 @given(seed=st.integers(0, 10_000), joints=st.integers(5, 6), convention=st.sampled_from(["standard", "modified"]))
 def test_jacobian_of_generic_arms_with_a_tool_on_an_inner_frame(seed, joints, convention):
-    rng = random.Random(seed)
-    rows = measured_rows(rng, joints)
-    robot = robot_from(rows, convention)
-    config, q = configuration(robot, rng)
+    rng, rows, robot, config, q = generic_arm(seed, joints, convention)
     k = rng.randint(3, robot.n - 1)                       # a tool on an inner frame: later joints move nothing
     P = [R(rng.randint(-9, 9), 10) for _ in range(3)]
     tool = Tool(k, sympy.ImmutableMatrix(P), sympy.ImmutableMatrix(sympy.rot_axis3(R(7, 10)).T))
@@ -94,31 +102,24 @@ def test_jacobian_of_generic_arms_with_a_tool_on_an_inner_frame(seed, joints, co
 @settings(max_examples=3, deadline=None, database=None)
 @given(seed=st.integers(0, 10_000), joints=st.integers(5, 7), convention=st.sampled_from(["standard", "modified"]))
 def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(seed, joints, convention):
-    rng = random.Random(seed)
-    rows = measured_rows(rng, joints)
-    robot = robot_from(rows, convention)
-    config, q = configuration(robot, rng)
+    rng, rows, robot, config, q = generic_arm(seed, joints, convention)
     f = [R(rng.randint(-9, 9), 3) for _ in range(3)]
     n = [R(rng.randint(-9, 9), 3) for _ in range(3)]
     wrench = Wrench(robot.n, sympy.ImmutableMatrix(f), sympy.ImmutableMatrix(n))
     d = solve(make_problem("t", "t.yaml", robot, "statics", wrench=wrench, configuration=config))
     assert has_intermediates(d.quantity("tau").expression)
-    Rn = numeric_frames(float_rows(rows), convention, q)[-1][:3, :3]
-    F = np.concatenate([Rn @ np.array(f, dtype=float), Rn @ np.array(n, dtype=float)])
-    expected = numeric_jacobian(float_rows(rows), convention, q).T @ F
+    expected = numeric_jacobian(float_rows(rows), convention, q).T @ base_wrench(rows, convention, q, f, n)
     np.testing.assert_allclose(values(d.quantity("tau")).ravel(), expected, atol=1e-6)
 
 
 @settings(max_examples=4, deadline=None, database=None)
-@given(seed=st.integers(0, 10_000), convention=st.sampled_from(["standard", "modified"]))
-def test_short_arms_named_at_a_low_limit_keep_their_numbers(seed, convention):
+@given(seed=st.integers(0, 10_000), joints=st.integers(2, 3), convention=st.sampled_from(["standard", "modified"]))
+def test_short_arms_named_at_a_low_limit_keep_their_numbers(seed, joints, convention):
     """With intermediates named from 8 operations on, 2- and 3-joint arms use them everywhere:
     J and τ still are the finite differences and JᵀF, and the three methods still agree."""
-    rng = random.Random(seed)
-    rows = measured_rows(rng, rng.randint(2, 3))
-    robot = robot_from(rows, convention)
-    config, q = configuration(robot, rng)
-    wrench = Wrench(robot.n, sympy.ImmutableMatrix([1, -2, R(1, 2)]), sympy.ImmutableMatrix([R(1, 3), 0, 1]))
+    _, rows, robot, config, q = generic_arm(seed, joints, convention)
+    f, n = [1, -2, R(1, 2)], [R(1, 3), 0, 1]
+    wrench = Wrench(robot.n, sympy.ImmutableMatrix(f), sympy.ImmutableMatrix(n))
     with mock.patch.object(intermediates, "LIMIT", 8):
         d = solve(make_problem("t", "t.yaml", robot, "jacobian", frame=0, configuration=config))
         s = solve(make_problem("t", "t.yaml", robot, "statics", wrench=wrench, configuration=config))
@@ -126,9 +127,8 @@ def test_short_arms_named_at_a_low_limit_keep_their_numbers(seed, convention):
     assert not d.failures, d.failures
     J0 = numeric_jacobian(float_rows(rows), convention, q)
     np.testing.assert_allclose(values(d.quantity("J")), J0, atol=1e-6)
-    Rn = numeric_frames(float_rows(rows), convention, q)[-1][:3, :3]
-    F = np.concatenate([Rn @ np.array([1, -2, 0.5]), Rn @ np.array([1 / 3, 0, 1])])
-    np.testing.assert_allclose(values(s.quantity("tau")).ravel(), J0.T @ F, atol=1e-6)
+    np.testing.assert_allclose(values(s.quantity("tau")).ravel(), J0.T @ base_wrench(rows, convention, q, f, n),
+                               atol=1e-6)
 
 
 def test_sympy_diff_cannot_see_through_an_intermediate_and_derivative_can():
