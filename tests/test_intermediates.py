@@ -259,7 +259,7 @@ def flow(M) -> str:
 
 
 def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path):
-    from kinsolve.app.pipeline import solve_file
+    from kinsolve.app.pipeline import solve_file, solve_task
     p, Jv = instructor_formulas()
     right = tmp_path / "right.yaml"
     right.write_text(GENERIC_3R + f"expected:\n  p: {flow(p)}\n  J_v: {flow(Jv)}\n")
@@ -267,6 +267,9 @@ def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path):
     assert has_intermediates(solution.derivation.quantity("p").expression)
     assert has_intermediates(solution.derivation.quantity("J_v").expression)
     assert [(c.name, c.passed) for c in solution.checks] == [("p", True), ("J_v", True)], solution.findings()
+    # --frame 2 asks for another J; p and J_v (in the base) are the same quantities, in other u's
+    other = solve_task(right, "jacobian", frame=2)
+    assert [(c.name, c.passed, c.skipped) for c in other.checks] == [("p", True, False), ("J_v", True, False)]
     # the twists' sines and cosines as six-decimal numbers: equal within tolerance, decided at the
     # random points (each u_k from its definition there), which no exact test can confirm
     rounded = {f(a): R(f"{float(f(v)):.6f}") for a, v in zip(sympy.symbols("alpha1 alpha2 phi2 phi4"), ANGLES)
@@ -280,6 +283,7 @@ def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path):
     wrong.write_text(GENERIC_3R + f"expected:\n  p: {flow(p)}\n  J_v: {flow(Jv)}\n")
     (solution,) = solve_file(wrong)
     assert [(c.name, c.passed) for c in solution.checks] == [("p", False), ("J_v", False)]
+    assert [(c.name, c.passed) for c in solve_task(wrong, "jacobian", frame=2).checks] == [("p", False), ("J_v", False)]
     J_v = next(c for c in solution.checks if c.name == "J_v")
     assert (2, 0) not in J_v.mismatches and (0, 0) in J_v.mismatches   # ∂z/∂θ1 = 0 holds either way
 

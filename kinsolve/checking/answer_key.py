@@ -16,6 +16,8 @@ import sympy
 from ..derivation import Derivation, Step
 from ..errors import InputError
 from ..model.problem import Expected, Problem, Tolerance
+from ..symbolic.intermediates import has_intermediates
+from ..symbolic.simplify import is_zero
 from .exact import Budget
 from .entries import Entry, Target, check_expected
 from .verdicts import Reason, Verdict, shape_error, weakest
@@ -142,9 +144,15 @@ def skipped(item: Expected, why: Skip, question: Question | None = None) -> Chec
 
 def _same(a: Step, b: Step) -> bool:
     """The same quantity in two derivations: the same symbol, formula and value (then a key of
-    one applies to the other)."""
-    return (a.quantity, a.frame, a.of) == (b.quantity, b.frame, b.of) and a.expression == b.expression \
-        and a.value == b.value
+    one applies to the other).  The intermediates of two derivations are different symbols even
+    where they stand for the same formulas: a formula in them is the same where the difference
+    vanishes (the zero test, through their definitions)."""
+    if (a.quantity, a.frame, a.of) != (b.quantity, b.frame, b.of) or a.value != b.value:
+        return False
+    if a.expression == b.expression:
+        return True
+    return (a.expression.shape == b.expression.shape and has_intermediates(a.expression)
+            and all(is_zero(x - y) for x, y in zip(a.expression, b.expression)))
 
 
 def check_answers(problem: Problem, derivation: Derivation, strict: bool = True, *,
