@@ -139,6 +139,15 @@ def test_sympy_diff_cannot_see_through_an_intermediate_and_derivative_can():
     assert sympy.simplify(intermediates.derivative(3 * u, x) - 6 * sympy.sin(x) * sympy.cos(x)) == 0
 
 
+def test_a_coefficient_read_off_a_term_looks_into_the_intermediates():
+    """x·u₁ with u₁ = x + y is not linear in x: its coefficient is ∂/∂x, not u₁."""
+    from kinsolve.kinematics.jacobian import linear_coefficients
+    x, y = sympy.symbols("x y")
+    u = intermediates.Intermediate(1, x + y)
+    (coefficient,) = linear_coefficients(x * u + 3 * y, (x,))
+    assert sympy.expand(intermediates.inline(coefficient) - (2 * x + y)) == 0
+
+
 # --- singularity and joint rates from the command line ----------------------------------------
 
 def yaml_of(rows, convention: str, task: str, q, extra: str = "") -> str:
