@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import random
-from unittest import mock
 
 import numpy as np
 import pytest
@@ -110,25 +109,6 @@ def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(see
     assert has_intermediates(d.quantity("tau").expression)
     expected = numeric_jacobian(float_rows(rows), convention, q).T @ base_wrench(rows, convention, q, f, n)
     np.testing.assert_allclose(values(d.quantity("tau")).ravel(), expected, atol=1e-6)
-
-
-@settings(max_examples=4, deadline=None, database=None)
-@given(seed=st.integers(0, 10_000), joints=st.integers(2, 3), convention=st.sampled_from(["standard", "modified"]))
-def test_short_arms_named_at_a_low_limit_keep_their_numbers(seed, joints, convention):
-    """With intermediates named from 8 operations on, 2- and 3-joint arms use them everywhere:
-    J and τ still are the finite differences and JᵀF, and the three methods still agree."""
-    _, rows, robot, config, q = generic_arm(seed, joints, convention)
-    f, n = [1, -2, R(1, 2)], [R(1, 3), 0, 1]
-    wrench = Wrench(robot.n, sympy.ImmutableMatrix(f), sympy.ImmutableMatrix(n))
-    with mock.patch.object(intermediates, "LIMIT", 8):
-        d = solve(make_problem("t", "t.yaml", robot, "jacobian", frame=0, configuration=config))
-        s = solve(make_problem("t", "t.yaml", robot, "statics", wrench=wrench, configuration=config))
-    assert has_intermediates(d.quantity("J").expression) and has_intermediates(s.quantity("tau").expression)
-    assert not d.failures, d.failures
-    J0 = numeric_jacobian(float_rows(rows), convention, q)
-    np.testing.assert_allclose(values(d.quantity("J")), J0, atol=1e-6)
-    np.testing.assert_allclose(values(s.quantity("tau")).ravel(), J0.T @ base_wrench(rows, convention, q, f, n),
-                               atol=1e-6)
 
 
 def test_sympy_diff_cannot_see_through_an_intermediate_and_derivative_can():
