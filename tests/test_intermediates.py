@@ -247,7 +247,14 @@ def flow(M) -> str:
                       else [sympy.sstr(x) for x in M])
 
 
-def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path):
+@pytest.fixture
+def short_arms_named(monkeypatch):
+    """Name the long parts of short arms too (by default only arms of five rows and more are),
+    so that a 3- or 4-row arm, quick to derive, has intermediates."""
+    monkeypatch.setattr("kinsolve.symbolic.intermediates.FROM_ROWS", 1)
+
+
+def test_an_answer_key_of_a_generic_arm_in_joint_variables(tmp_path, short_arms_named):
     from kinsolve.app.pipeline import solve_file, solve_task
     p, Jv = instructor_formulas()
     right = tmp_path / "right.yaml"
@@ -322,7 +329,7 @@ def instructor_statics(n2_error):
     return out
 
 
-def test_follow_through_from_a_wrong_step_of_a_generic_arm(tmp_path):
+def test_follow_through_from_a_wrong_step_of_a_generic_arm(tmp_path, short_arms_named):
     """A wrong ²n₂, and ¹n₁ and τ computed on from it: the later items earn follow-through credit,
     recomputed by the recursions at the key's points, where ¹n₁ and τ are in u's."""
     from kinsolve.grading.grade import grade_submission
@@ -371,9 +378,7 @@ def test_a_report_with_pictures_of_a_generic_arm_renders(tmp_path):
     assert "intermediate quantities" in (out / "singular.html").read_text()
 
 
-@pytest.mark.xfail(strict=True, reason="present/scene.py _arrows fills the u_k of the end velocity (and the "
-                   "symbols of their definitions) with 1 instead of evaluating them")
-def test_the_velocity_arrow_of_a_generic_arm_is_its_velocity(tmp_path):
+def test_the_velocity_arrow_of_a_generic_arm_is_its_velocity(tmp_path, short_arms_named):
     from kinsolve.io.problems import load_problem
     from kinsolve.present.scene import arm_scene
     path = tmp_path / "velocity.yaml"

@@ -36,6 +36,7 @@ from ..derivation import Derivation, Quantity, Recursion
 from ..derivation.results import SingularityResult
 from ..kinematics.poses import frame_poses, regular_configuration
 from ..model.robot import Joint
+from ..symbolic.constants import free_variables, value_at
 from .labels import label
 from .notation import angle_text, latex, number, text
 
@@ -170,10 +171,14 @@ def _arrows(derivation: Derivation, frames, values: dict) -> tuple[tuple[Arrow, 
         picked += [(ends[0], "velocity")] if ends else []
     arrows, filled = [], set()
     for step, what in picked:
-        expression = step.expression.xreplace(values)
-        filled |= expression.free_symbols
-        vector = np.array(expression.xreplace({s: DEFAULT_PARAMETER for s in expression.free_symbols}).evalf(),
-                          dtype=float).reshape(3)
+        # the intermediates and atoms are evaluated through their definitions and values, not filled
+        open_ = {s for e in step.expression for s in free_variables(e)} - set(values)
+        filled |= open_
+        at_values = {**values, **{s: sympy.Integer(DEFAULT_PARAMETER) for s in open_}}
+        entries = [value_at(e, at_values) for e in step.expression]
+        if any(v is None for v in entries):
+            continue
+        vector = np.array(entries, dtype=float).reshape(3)
         if not np.any(np.abs(vector) > 1e-12):
             continue
         at = frames[step.of if what == "velocity" else step.frame]

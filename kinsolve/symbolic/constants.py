@@ -258,8 +258,10 @@ def terms_constant(terms, points: int = 3, seed: int = 0, denominator: int = 100
     >>> terms_constant([(1, {s: 2}), (1, {c: 2})]), terms_constant([(1, {s: 1})])
     (1, None)
     """
-    import mpmath
+    import math
     from fractions import Fraction
+
+    import mpmath
 
     evaluate, free = _terms_evaluator(terms)
     table = current()
@@ -272,7 +274,10 @@ def terms_constant(terms, points: int = 3, seed: int = 0, denominator: int = 100
         point, memo = {s: rng.uniform(-2, 2) for s in sorted(free, key=lambda s: s.name)}, {}
     try:
         value, size = evaluate(point, False, memo)
+        value, size = float(value), float(size)
     except (TypeError, ValueError, ZeroDivisionError, OverflowError):
+        return None             # not a real number here (complex, or symbols left): no constant
+    if not math.isfinite(value):
         return None
     r = Fraction(value).limit_denominator(denominator)
     if abs(value - float(r)) > 1e-9 * max(size, 1e-300):
