@@ -237,3 +237,22 @@ def test_coincident_frames_share_one_label():
     figure = arm_picture(solve(problem)).draw()
     texts = [t.get_text() for t in figure.texts if t.get_gid() == "frame-label"]
     assert "$x_{0,1}$" in texts and "$z_{0,1}$" in texts and "$x_{0}$" not in texts and "$x_{1}$" not in texts
+
+
+def test_a_velocity_problem_with_a_tool_is_drawn_without_the_tool_arrow(tmp_path):
+    """The tool frame is not among the drawn frames 0..n: the report is written, the picture says
+    the tool point's velocity is not drawn (it used to stop with an IndexError)."""
+    from typer.testing import CliRunner
+
+    from kinsolve.cli.commands import app
+    from kinsolve.present.scene import arm_scene
+    problem = tmp_path / "v.yaml"
+    problem.write_text("title: tool velocity\nrobot: planar_2r\ntask: velocity\nframe: 0\n"
+                       "tool: {frame: 2, position: [0.1, 0, 0]}\n"
+                       "configuration: {theta1: 30 deg, theta2: 45 deg}\njoint_velocities: [1, 2]\n")
+    result = CliRunner().invoke(app, ["report", str(problem), "-o", str(tmp_path / "out"), "--robots", str(LIBRARY)])
+    assert result.exit_code == 0, result.output
+    scene = arm_scene(solve(load_problems(problem, robots=LIBRARY)[0]))
+    assert not [a for a in scene.arrows if a.what == "velocity"]
+    assert any("tool point is not drawn" in n for n in scene.assumptions)
+    assert "tool point is not drawn" in (tmp_path / "out" / "v.md").read_text()

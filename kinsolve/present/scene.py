@@ -148,6 +148,9 @@ def arm_scene(derivation: Derivation, picture: tuple = ()) -> ArmScene:
     frames = tuple(_mark(i, P) for i, P in enumerate(frame_poses(robot, values)))
     scale = max(1.0, *(float(np.abs(f.origin).max()) for f in frames))
     arrows, filled = _arrows(derivation, frames, values)
+    if derivation.task == "velocity" and not any(a.what == "velocity" for a in arrows) and any(
+            s.quantity is Quantity.V and isinstance(s.of, int) and s.of >= len(frames) for s in derivation.results):
+        notes += ("The velocity of the tool point is not drawn (the drawing shows frames 0 to n).",)
     if filled:
         notes += (f"Symbols of the arrows without a value, drawn as {DEFAULT_PARAMETER}: "
                   + ", ".join(text(s) for s in filled) + ".",)
@@ -171,6 +174,8 @@ def _arrows(derivation: Derivation, frames, values: dict) -> tuple[tuple[Arrow, 
         picked += [(ends[0], "velocity")] if ends else []
     arrows, filled = [], set()
     for step, what in picked:
+        if (step.of if what == "velocity" else step.frame) >= len(frames):
+            continue            # a tool frame: the drawing has frames 0..n only (arm_scene says so)
         # the intermediates and atoms are evaluated through their definitions and values, not filled
         open_ = {s for e in step.expression for s in free_variables(e)} - set(values)
         filled |= open_
