@@ -38,7 +38,11 @@ from kinsolve.io.robots import load_robots  # noqa: E402
 from kinsolve.model.robot import DHRow, Robot, joint_variable  # noqa: E402
 from kinsolve.model.problem import Problem, Wrench  # noqa: E402
 from kinsolve.solvers.registry import make_problem, solve  # noqa: E402
-from kinsolve.symbolic.intermediates import intermediates_in  # noqa: E402
+try:                                                            # absent in versions before intermediates
+    from kinsolve.symbolic.intermediates import intermediates_in  # noqa: E402
+except ImportError:                                             # (--compare runs this file with them)
+    def intermediates_in(exprs):
+        return ()
 
 BASELINE_LIMIT = 60      # seconds a baseline task may take in its child process
 SPECIAL_TWISTS = (0, 90, -90, 180)
@@ -266,14 +270,14 @@ import sys, time
 sys.path.insert(0, {tree!r}); sys.path.insert(0, {bench!r})
 import sympy
 from kinsolve.solvers.registry import make_problem, solve     # the tree's kinsolve, before generic's path
-from generic import arm_rows, robot_of
+from generic import arm_rows, robot_of, size
 rows, convention = arm_rows(70, 7, all_generic=True, kinds=["revolute"] * 7)
 problem = make_problem("b", "b", robot_of(rows, convention), "jacobian", frame=0)
 start, cpu = time.perf_counter(), time.process_time()
 d = solve(problem)
 seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
 J = d.quantity("J").expression
-print(f"generic 7R 0J all three {{seconds:.1f}} s (CPU {{cpu:.1f}} s), {{sum(sympy.count_ops(e) for e in J)}} ops, "
+print(f"generic 7R 0J all three {{seconds:.1f}} s (CPU {{cpu:.1f}} s), {{size(J)}} ops, "
       f"srepr hash {{hash(sympy.srepr(J)) & 0xffffffff:08x}}")
 '''
 
