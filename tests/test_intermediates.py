@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import random
+import re
 
 import numpy as np
 import pytest
@@ -357,6 +358,9 @@ def test_follow_through_from_a_wrong_step_of_a_generic_arm(tmp_path, short_arms_
     assert got["n_1"].status == "follow_through" and got["n_1"].points == 3, got["n_1"].detail
     assert "n_2" in got["n_1"].follows_from
     assert got["tau"].points == 3, got["tau"].detail
+    # a student is shown the expected value in numbers, not in u's nobody defined for them
+    shown = got["n_1"].expected
+    assert re.fullmatch(r"\(-?[0-9.e+-]+(, -?[0-9.e+-]+)*\)", shown), shown
 
 # --- reports and pictures ------------------------------------------------------------------------
 

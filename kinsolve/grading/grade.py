@@ -23,6 +23,7 @@ from ..checking.exact import Budget
 from ..checking.numeric import Values, entry
 from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
 from ..present.labels import label
+from ..symbolic.intermediates import has_intermediates
 from .followthrough import OwnSteps
 from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, SubmissionResult, WrongEntry, rounded
@@ -201,8 +202,11 @@ def show_value(raw: Any) -> str:
 
 
 def expected_text(ref: Reference) -> str:
-    """The expected value: formulas, or numbers at the configuration for ``accept: number``."""
-    if ref.item.accept == "number":
+    """The expected value: formulas, or numbers at the configuration for ``accept: number`` --
+    and for a formula written with intermediates $u_k$ (a long generic arm), which would mean
+    nothing to a student without their definitions."""
+    named = has_intermediates(ref.step.expression) and ref.values.config is not None
+    if ref.item.accept == "number" or named:
         parts = [show_number(complex(v)) for v in ref.values.config.ravel()]
     else:
         parts = list(ref.expected_text)
