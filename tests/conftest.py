@@ -7,11 +7,21 @@ finite differences of that forward kinematics.
 from __future__ import annotations
 
 import random
+import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy
+from hypothesis import settings
+from hypothesis.configuration import set_hypothesis_home_dir
+
+# no example database, and hypothesis's other files (its cache of the source's constants) in
+# the temporary folder: a property test writes nothing into the repository (a test's own
+# @settings inherits this, unless it names a database itself)
+settings.register_profile("kinsolve", database=None)
+settings.load_profile("kinsolve")
+set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "kinsolve-hypothesis")
 
 ROOT = Path(__file__).resolve().parent.parent
 LIBRARY = ROOT / "kinsolve" / "library" / "robots.yaml"     # the robot library bundled with the package

@@ -77,3 +77,25 @@ def test_is_zero_of_a_long_identity():
 def test_the_compact_form_of_a_sum_does_not_depend_on_how_it_was_written(expr):
     u = sympy.Symbol("u")     # a sum for certain: compact leaves a lone product as written
     assert compact(expr + u) == compact(sympy.expand(sympy.expand_trig(expr)) + u)
+
+
+@settings(max_examples=150, deadline=None)
+@given(expressions(), expressions())
+def test_polynomial_values_multiply_as_the_normal_form_does(a, b):
+    """kinsolve.symbolic.polyvalues: a product of lifted expressions, written out, is the normal
+    form of the product (sqrt(6) and sqrt(2)·sqrt(3) alike), and so is a sum."""
+    from kinsolve.symbolic.polyvalues import Ring
+    ring = Ring()
+    pa, pb = ring.lift(a), ring.lift(b)
+    assert sympy.expand(ring.expression(pa * pb) - trig_normal_sympy(a * b)) == 0
+    assert sympy.expand(ring.expression(pa - pb) - trig_normal_sympy(a - b)) == 0
+
+
+@settings(max_examples=100, deadline=None)
+@given(expressions())
+def test_polynomial_derivatives_are_sympys(expr):
+    from kinsolve.symbolic.polyvalues import Ring
+    ring = Ring()
+    for x in (t1, t2, l1):
+        d = ring.derivative(ring.lift(expr), x, through=lambda u: None)
+        assert sympy.expand(ring.expression(d) - trig_normal_sympy(sympy.diff(expr, x))) == 0
