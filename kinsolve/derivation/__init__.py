@@ -6,5 +6,5 @@ from ..model.formulas import Recursion
 from .ids import Note, NoteCode, Quantity
 from .step import Derivation, Factored, Named, Product, Step, as_matrix, evaluate, flat, make_step
 
-__all__ = ["Derivation", "Factored", "Note", "NoteCode", "Product", "Quantity", "Recursion", "Step",
+__all__ = ["Derivation", "Factored", "Named", "Note", "NoteCode", "Product", "Quantity", "Recursion", "Step",
            "as_matrix", "evaluate", "flat", "make_step"]

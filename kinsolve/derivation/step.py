@@ -18,8 +18,8 @@ import sympy
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion
-from ..symbolic.constants import has_atoms, value_at
-from ..symbolic.intermediates import has_intermediates
+from ..symbolic.constants import has_named_values, value_at
+from ..symbolic.intermediates import intermediates_in
 from ..model.tasks import Method
 from .ids import Note, Quantity
 
@@ -190,7 +190,7 @@ def evaluate(expression: ImmutableMatrix, values: Mapping[sympy.Symbol, sympy.Ex
         row = []
         for j in range(expression.cols):
             entry = expression[i, j]
-            if values and (has_atoms(entry) or has_intermediates(entry)):   # constant angles, u's: 40 digits
+            if values and has_named_values(entry):    # constant angles, u's (by their definitions): 40 digits
                 number = value_at(entry, values)
             else:
                 number = _to_float(entry.xreplace(dict(values)) if values else entry)
@@ -233,7 +233,6 @@ def make_step(name: str, quantity: Quantity, expression, values: Mapping | None,
 def named_intermediates(derivation: Derivation) -> tuple[Named, ...]:
     """The intermediates a derivation's steps, results and operands use (through definitions
     too), each with its value at the derivation's configuration."""
-    from ..symbolic.intermediates import intermediates_in
     exprs = [e for step in derivation.computed() for e in step.expression]
     exprs += [e for step in derivation.computed() for _, M in step.operands for e in M]
     for step in derivation.computed():

@@ -17,8 +17,7 @@ import sympy
 from ..derivation.ids import Note, NoteCode
 from ..derivation.results import Conditioning
 from ..model.tasks import TASK_ROWS as ROWS
-from ..symbolic.constants import has_atoms, value_at
-from ..symbolic.intermediates import has_intermediates
+from ..symbolic.constants import has_named_values, value_at
 from ..symbolic.simplify import is_zero
 
 
@@ -70,7 +69,7 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
 def numeric(M, values) -> np.ndarray | None:
     """A matrix at ``values`` as floats, or None while symbols remain."""
     M = sympy.Matrix(M)
-    if has_atoms(M) or has_intermediates(M):   # constant angles, u's (by their definitions): 40 digits, fast
+    if has_named_values(M):        # constant angles, u's (by their definitions): 40-digit evaluation, fast
         entries = [value_at(x, values) for x in M]
         return None if None in entries else np.array(entries, dtype=float).reshape(M.shape)
     M = M.xreplace(dict(values))

@@ -30,11 +30,11 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
-from .intermediates import Intermediate, current, has_intermediates
+from .intermediates import Intermediate, current
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_vanish", "terms_constant",
-           "value_at"]
+           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_constant",
+           "has_named_values", "value_at"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -167,6 +167,12 @@ def has_atoms(expr) -> bool:
     return any(isinstance(s, ConstantAngle) for s in sympy.sympify(expr).free_symbols)
 
 
+def has_named_values(expr) -> bool:
+    """True when ``expr`` holds an atom or an intermediate $u_k$: symbols that stand for exact
+    values, which :func:`value_at` evaluates (an expression or a matrix)."""
+    return any(isinstance(s, (ConstantAngle, Intermediate)) for s in sympy.sympify(expr).free_symbols)
+
+
 def free_variables(expr) -> set:
     """The free symbols of ``expr`` that are not atoms: what its value depends on.
 
@@ -212,8 +218,7 @@ def may_hide_zero(expr) -> bool:
     algebraic relations the canonical form does not know (it treats them as independent) --
     or intermediates, whose definitions it does not look into."""
     expr = sympy.sympify(expr)
-    return (has_atoms(expr) or has_intermediates(expr)
-            or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos)))
+    return has_named_values(expr) or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos))
 
 
 def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
@@ -234,18 +239,6 @@ def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
     expr = sympy.sympify(expr)
     return _vanishes(lambda point, exact, memo: _evaluate(expr, point, exact, memo), free_variables(expr),
                      points, seed)
-
-
-def terms_vanish(terms, points: int = 3, seed: int = 0) -> bool:
-    """:func:`vanishes` for a sum given as (numeric coefficient, {factor: exponent}) terms,
-    evaluated as it stands (nothing is built).
-
-    >>> x = sympy.Symbol("x")
-    >>> terms_vanish([(2, {x: 1}), (-2, {x: 1})]), terms_vanish([(1, {x: 2})])
-    (True, False)
-    """
-    evaluate, free = _terms_evaluator(terms)
-    return _vanishes(evaluate, free, points, seed)
 
 
 def terms_constant(terms, points: int = 3, seed: int = 0, denominator: int = 100):

@@ -42,8 +42,8 @@ from .polyvalues import P, Ring, Unsupported as _NotPolynomial
 from .sizes import count_ops
 from .trigpoly import Unsupported, trig_expand, trig_terms
 
-__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_formula", "compact_product", "compact_jacobian", "compact_det", "common_factor", "group_on_sums",
-           "group_matrix_on_sums", "time_budget"]
+__all__ = ["trig_normal", "is_zero", "compact", "compact_matrix", "compact_formula", "compact_product",
+           "compact_jacobian", "compact_det", "common_factor", "group_on_sums", "group_matrix_on_sums", "time_budget"]
 
 
 # --- a time budget per simplification ---------------------------------------------------------
@@ -417,9 +417,8 @@ def _compact_terms(normal: list, collect_on, remember: bool = False) -> sympy.Ex
         budget = _BUDGET.get()
         # the terms are the result's own only without intermediates: with them, a part that
         # vanishes is left out of the result, and a long one is written as a new u_k
-        plain = not any(isinstance(b, Intermediate) for _, f in normal for b in f)
         named = any(isinstance(part, Intermediate) for part, _ in parts)
-        if budget is not None and canonical is not None and plain and not named:
+        if budget is not None and canonical is not None and not _holds_intermediate(normal) and not named:
             budget.normal[result] = canonical           # the next product expands it no more
             for part, terms in parts:                   # nor a rate's coefficient read off it
                 if not part.is_number and all(_is_generator(b) for _, f in terms for b in f):
@@ -446,9 +445,12 @@ def _hidden_constant(terms: list):
     """The number the terms of a part that holds intermediates equal (0, 1, ...), or None: the
     names hide a cancellation the canonical form cannot see (decided at the derivation's
     seeded points, :func:`~kinsolve.symbolic.constants.terms_constant`)."""
-    if not any(isinstance(b, Intermediate) for _, f in terms for b in f):
-        return None
-    return terms_constant(terms)
+    return terms_constant(terms) if _holds_intermediate(terms) else None
+
+
+def _holds_intermediate(terms: list) -> bool:
+    """True when a factor of the (coefficient, {factor: exponent}) terms is an intermediate."""
+    return any(isinstance(b, Intermediate) for _, f in terms for b in f)
 
 
 def group_on_sums(expr, symbols: Sequence[sympy.Symbol]) -> sympy.Expr:
@@ -614,11 +616,9 @@ def compact_jacobian(exprs, variables) -> sympy.ImmutableMatrix:
         return compact_matrix(jacobian(exprs, variables))
     ring = budget.ring
     try:
-        lifted = [ring.lift(e) for e in exprs]
-        rows = []
-        for p in lifted:
-            rows.append([_compact_value(ring, ring.derivative(p, q, _through(ring, q)), ()) for q in variables])
-        return sympy.ImmutableMatrix(rows)
+        through = {q: _through(ring, q) for q in variables}
+        return sympy.ImmutableMatrix([[_compact_value(ring, ring.derivative(p, q, through[q]), ()) for q in variables]
+                                      for p in (ring.lift(e) for e in exprs)])
     except _NotPolynomial:
         return compact_matrix(jacobian(exprs, variables))
 
@@ -657,7 +657,7 @@ def _compact_value(ring: Ring, p: P, collect_on) -> sympy.Expr:
     if len(normal) == 1 and not normal[0][1]:
         return normal[0][0]
     result = _compact_terms(normal, collect_on)
-    plain = not has_intermediates(result) and not any(isinstance(b, Intermediate) for _, f in normal for b in f)
+    plain = not has_intermediates(result) and not _holds_intermediate(normal)
     # with intermediates the result may leave out parts that vanish or name long ones: its own
     # polynomial is then not p (equal in value only), and would carry p's size into every product
     ring.cache[result] = p if plain else ring.lift(result)
