@@ -349,9 +349,9 @@ def test_canvas_ids_can_be_the_student_ids_and_a_shared_lms_id_is_left_out(tmp_p
     shared = CourseResult(tuple(twice))
     book = gradebook(key().sheet, shared, "canvas")
     assert [r.student for r in book.rows] == ["u3"]
-    assert "lms_id '7' is given by 2 students" in book.left_out["u1.yaml"]
+    assert "lms_id '7' is given by 2 submissions ('u1.yaml', 'u2.yaml')" in book.left_out["u1.yaml"]
     summary = outputs(key(), shared, "canvas")["summary.md"]
-    assert "`u1.yaml` | `u1` | `lms_id '7' is given by 2 students" in summary
+    assert "`u1.yaml` | `u1` | `lms_id '7' is given by 2 submissions ('u1.yaml', 'u2.yaml')" in summary
 
 
 def test_moodle_can_key_on_username_or_email(tmp_path):

@@ -28,6 +28,7 @@ from kinsolve.grading.submission import parse_submission
 from kinsolve.model.problem import Tool, Wrench
 from kinsolve.solvers.registry import make_problem
 from tests.conftest import robot_from
+from tests.reference_arm import Arm
 
 # (joint, theta, d, a, alpha): a revolute, a prismatic and a revolute joint; alphas that twist
 ARMS = {"revolute": [("revolute", 0, sympy.Rational(1, 2), 1, pi / 2), ("revolute", 0, 0, sympy.Rational(3, 4), 0),
@@ -37,68 +38,7 @@ ARMS = {"revolute": [("revolute", 0, sympy.Rational(1, 2), 1, pi / 2), ("revolut
 CASES = [(c, arm) for c in ("standard", "modified") for arm in ARMS]
 
 
-# --- the independent reference ---------------------------------------------------------------
-
-def _rot(axis: str, angle) -> Matrix:
-    c, s = cos(angle), sin(angle)
-    if axis == "z":
-        return Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-    return Matrix([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def _link(convention: str, row, q) -> tuple[Matrix, Matrix]:
-    """(ⁱ⁻¹ᵢR, ⁱ⁻¹Pᵢ) of a row, written out: standard Rz(θ)Tz(d)Tx(a)Rx(α), modified Rx(α)Tx(a)Rz(θ)Tz(d)."""
-    joint, theta, d, a, alpha = row
-    theta, d = (theta + q, d) if joint == "revolute" else (theta, d + q)
-    ex, ez = Matrix([1, 0, 0]), Matrix([0, 0, 1])
-    if convention == "standard":
-        R = _rot("z", theta) * _rot("x", alpha)
-        return R, d * ez + a * (_rot("z", theta) * ex)
-    R = _rot("x", alpha) * _rot("z", theta)
-    return R, a * ex + d * (_rot("x", alpha) * ez)
-
-
-class Arm:
-    """The reference arm: its variables, rates and links."""
-
-    def __init__(self, convention: str, rows) -> None:
-        self.convention, self.rows = convention, rows
-        self.robot = robot_from(rows, convention)
-        self.q, self.dq = self.robot.joint_variables, self.robot.joint_rates
-        self.links = [_link(convention, row, q) for row, q in zip(rows, self.q)]
-
-    def outward(self, j: int, w: Matrix, v: Matrix) -> tuple[Matrix, Matrix]:
-        """(ʲωⱼ, ʲvⱼ) from (ⁱωᵢ, ⁱvᵢ), i = j - 1: joint j turns (slides) about (along) its axis
-        -- ẑ of frame i through its origin (standard), ẑ of frame j through its origin (modified)."""
-        R, P = self.links[j - 1]
-        revolute = self.rows[j - 1][0] == "revolute"
-        axis = Matrix([0, 0, 1]) if self.convention == "standard" else R * Matrix([0, 0, 1])
-        through = Matrix([0, 0, 0]) if self.convention == "standard" else P
-        rate = self.dq[j - 1]
-        w_j = w + rate * axis if revolute else w
-        v_j = v + w.cross(P) + (rate * axis.cross(P - through) if revolute else rate * axis)
-        return R.T * w_j, R.T * v_j
-
-    def inward(self, j: int, f: Matrix, n: Matrix) -> tuple[Matrix, Matrix]:
-        """(ⁱfᵢ, ⁱnᵢ) from (ʲfⱼ, ʲnⱼ), i = j - 1: the same wrench, its moment taken about origin i."""
-        R, P = self.links[j - 1]
-        return R * f, R * n + P.cross(R * f)
-
-    def rotation(self, i: int, j: int) -> Matrix:
-        R = sympy.eye(3)
-        for k in range(i, j):
-            R = R * self.links[k][0]
-        return R
-
-    def axis_frame(self, j: int) -> int:
-        return j - 1 if self.convention == "standard" else j
-
-    def forward(self, j: int) -> tuple[Matrix, Matrix]:
-        """(⁰Rⱼ, ⁰Pⱼ) by multiplying the links."""
-        R, P = sympy.eye(3), Matrix([0, 0, 0])
-        for Rk, Pk in self.links[:j]:
-            R, P = R * Rk, P + R * Pk
-        return R, P
+# --- the independent reference: tests/reference_arm.py ----------------------------------------
 
 
 def _at(M: Matrix, point: dict) -> np.ndarray:
@@ -136,15 +76,29 @@ def test_the_reference_propagations_agree_with_the_forward_kinematics(convention
 
 # --- grading a sheet of one problem -----------------------------------------------------------
 
-def _key(problem, items: dict[str, dict]):
-    sheet_items = tuple(SheetItem(name, spec.get("key", name), F(spec.get("points", 1)), spec.get("accept", "formula"),
+def _key(problem, items: dict[str, dict], accept: str = "formula"):
+    sheet_items = tuple(SheetItem(name, spec.get("key", name), F(spec.get("points", 1)), spec.get("accept", accept),
                                   follow_through=F(spec.get("follow_through", 1))) for name, spec in items.items())
     sp = SheetProblem("p1", "p1", problem, sheet_items, "Sheet p1")
     return prepare(Sheet("Sheet", "sheet.yaml", (sp,), Export("Sheet total")))
 
 
-def _grade(key, answers: dict[str, Matrix]) -> dict:
-    text = yaml.safe_dump({"student": "s1", "answers": {"p1": {k: [str(x) for x in v] for k, v in answers.items()}}})
+FORMS = ("formula", "number", "mixed")
+
+
+def _written(value: Matrix, number: bool, point: dict | None) -> list:
+    """A vector as a student writes it: formulas, or (``number``) its numbers at ``point`` to six digits."""
+    if not number:
+        return [str(x) for x in value]
+    return [float(f"{float(x.xreplace(point)):.6g}") for x in value]
+
+
+def _grade(key, answers: dict[str, Matrix], form: str = "formula", point: dict | None = None) -> dict:
+    """Grade ``answers`` written as formulas, as numbers at the configuration ``point``, or mixed (every
+    other answer as numbers, in the order given)."""
+    written = {k: _written(v, form == "number" or (form == "mixed" and i % 2 == 1), point)
+               for i, (k, v) in enumerate(answers.items())}
+    text = yaml.safe_dump({"student": "s1", "answers": {"p1": written}})
     result = grade_submission(key, parse_submission(text, "s1.yaml"))
     assert result.error is None, result.error
     return {i.item: i for i in result.items}
@@ -157,25 +111,38 @@ def _follows(item, *names) -> bool:
 WRONG_W = Matrix([2, -1, 3])          # what the student adds to ²ω₂, times θ̇1 (no entry left constant)
 
 
+CONFIGURATION = (sympy.Rational(3, 10), sympy.Rational(-7, 10), sympy.Rational(1, 2), sympy.Rational(11, 10))
+RATES = (sympy.Rational(3, 5), sympy.Rational(-2, 5), sympy.Rational(9, 10))
+
+
+def _point(a: "Arm") -> dict:
+    """The problems' configuration and joint rates: where answers written as numbers are evaluated."""
+    return {**dict(zip(a.q, CONFIGURATION)), **dict(zip(a.dq, RATES))}
+
+
 def _velocity(convention: str, arm: str, tool: bool = False):
     a = Arm(convention, ARMS[arm])
     spec = dict(frame=0, tool=Tool(3, sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, sympy.Rational(1, 4)]),
                                    sympy.ImmutableMatrix(sympy.eye(3)))) if tool else {}
-    problem = make_problem("velocity", "v.yaml", a.robot, "velocity", **spec)
+    problem = make_problem("velocity", "v.yaml", a.robot, "velocity", configuration=tuple(zip(a.q, CONFIGURATION)),
+                           joint_velocities=tuple(zip(a.dq, RATES)), **spec)
     twists = {0: (Matrix([0, 0, 0]), Matrix([0, 0, 0]))}
     for j in (1, 2, 3):
         twists[j] = a.outward(j, *twists[j - 1])
     return a, problem, twists
 
 
+@pytest.mark.parametrize("form", FORMS)
 @pytest.mark.parametrize("convention, arm", CASES)
-def test_a_wrong_omega_2_earns_follow_through_for_omega_3_and_v_3(convention, arm):
+def test_a_wrong_omega_2_earns_follow_through_for_omega_3_and_v_3(convention, arm, form):
+    """The same credit whether the slip and what follows are written as formulas, as numbers at the
+    configuration (with the problem's joint rates), or mixed."""
     a, problem, right = _velocity(convention, arm)
-    key = _key(problem, {"omega_2": {}, "v_2": {}, "omega_3": {}, "v_3": {}})
+    key = _key(problem, {"omega_2": {}, "v_2": {}, "omega_3": {}, "v_3": {}}, accept="either")
     w2 = right[2][0] + a.dq[0] * WRONG_W
     w3, v3 = a.outward(3, w2, right[2][1])
     assert sympy.simplify(w3 - right[3][0]) != sympy.zeros(3, 1) and sympy.simplify(v3 - right[3][1]) != sympy.zeros(3, 1)
-    got = _grade(key, {"omega_2": w2, "v_2": right[2][1], "omega_3": w3, "v_3": v3})
+    got = _grade(key, {"omega_2": w2, "v_2": right[2][1], "omega_3": w3, "v_3": v3}, form, _point(a))
     assert got["omega_2"].status in ("partial", "wrong") and got["omega_2"].follows_from == ()
     assert got["v_2"].status == "correct"
     assert _follows(got["omega_3"], "omega_2")
@@ -195,16 +162,19 @@ def test_the_velocity_follow_through_earns_the_sheets_share(convention, arm):
     assert "follow-through earns 50 % of the credit" in got.detail
 
 
+@pytest.mark.parametrize("form", FORMS)
 @pytest.mark.parametrize("convention, arm", CASES)
-def test_the_tool_points_velocity_follows_from_the_students_own_omega_3_and_v_3(convention, arm):
-    """⁰v of a tool point P on frame 3 is ⁰₃R (³v₃ + ³ω₃ × P), from the student's wrong ³ω₃, ³v₃."""
+def test_the_tool_points_velocity_follows_from_the_students_own_omega_3_and_v_3(convention, arm, form):
+    """⁰v of a tool point P on frame 3 is ⁰₃R (³v₃ + ³ω₃ × P), from the student's wrong ³ω₃, ³v₃: a
+    frame change of a result, as formulas, numbers or mixed."""
     a, problem, right = _velocity(convention, arm, tool=True)
-    key = _key(problem, {"omega_2": {}, "omega_3": {}, "v_3": {}, "v": {}, "omega": {}})
+    key = _key(problem, {"omega_2": {}, "omega_3": {}, "v_3": {}, "v": {}, "omega": {}}, accept="either")
     w2 = right[2][0] + a.dq[0] * WRONG_W
     w3, v3 = a.outward(3, w2, right[2][1])
     R = a.rotation(0, 3)
     P = Matrix([sympy.Rational(1, 2), 0, sympy.Rational(1, 4)])
-    got = _grade(key, {"omega_2": w2, "omega_3": w3, "v_3": v3, "v": R * (v3 + w3.cross(P)), "omega": R * w3})
+    got = _grade(key, {"omega_2": w2, "omega_3": w3, "v_3": v3, "v": R * (v3 + w3.cross(P)), "omega": R * w3},
+                 form, _point(a))
     assert _follows(got["omega_3"], "omega_2") and _follows(got["v_3"], "omega_2")
     assert _follows(got["v"], "v_3", "omega_3") and _follows(got["omega"], "omega_3")
 
@@ -231,7 +201,7 @@ TOOL = Tool(2, sympy.ImmutableMatrix([sympy.Rational(1, 4), 0, sympy.Rational(1,
 def _statics(convention: str, arm: str):
     a = Arm(convention, STATICS_ARMS[arm])
     f4, n4 = Matrix([0, 2, -1]), Matrix([1, 0, 3])
-    problem = make_problem("statics", "s.yaml", a.robot, "statics",
+    problem = make_problem("statics", "s.yaml", a.robot, "statics", configuration=tuple(zip(a.q, CONFIGURATION)),
                            wrench=Wrench(4, sympy.ImmutableMatrix(f4), sympy.ImmutableMatrix(n4)), tool=TOOL)
     return a, problem, f4, n4
 
@@ -255,10 +225,12 @@ STATICS_ITEMS = {"f_3": {}, "n_3": {}, "f_2": {}, "n_2": {}, "tau_2": {}, "tau":
                  "tool_force": {}, "tool_moment": {}, "tool_force_z": {}}
 
 
+@pytest.mark.parametrize("form", FORMS)
 @pytest.mark.parametrize("convention, arm", CASES)
-def test_a_wrong_f_3_earns_follow_through_for_f_2_n_2_and_tau_2(convention, arm):
+def test_a_wrong_f_3_earns_follow_through_for_f_2_n_2_and_tau_2(convention, arm, form):
+    """f, n, τⱼ, τ and the tool wrench from a slip in ³f₃, as formulas, numbers or mixed."""
     a, problem, f4, n4 = _statics(convention, arm)
-    key = _key(problem, STATICS_ITEMS)
+    key = _key(problem, STATICS_ITEMS, accept="either")
     f3 = a.inward(4, f4, n4)[0] + _slip(a)
     n3 = a.links[3][0] * n4 + a.links[3][1].cross(f3)     # ³n₃ from the student's ³f₃
     wrenches = {3: (f3, n3)}
@@ -268,7 +240,8 @@ def test_a_wrong_f_3_earns_follow_through_for_f_2_n_2_and_tau_2(convention, arm)
     tau = Matrix([_torque(a, j, wrenches) for j in (1, 2, 3, 4)])
     ft, nt = _tool(*wrenches[2])
     got = _grade(key, {"f_3": f3, "n_3": n3, "f_2": wrenches[2][0], "n_2": wrenches[2][1], "tau_2": Matrix([tau[1]]),
-                       "tau": tau, "tool_force": ft, "tool_moment": nt, "tool_force_z": Matrix([ft[2]])})
+                       "tau": tau, "tool_force": ft, "tool_moment": nt, "tool_force_z": Matrix([ft[2]])},
+                 form, _point(a))
     assert got["f_3"].status in ("partial", "wrong")
     assert _follows(got["n_3"], "f_3")
     assert _follows(got["f_2"], "f_3")
@@ -343,12 +316,59 @@ def test_a_step_whose_recursion_does_not_reproduce_it_is_left_out():
     assert OwnSteps(broken, {k3: wrong}).recomputed(k2) is None
 
 
-def test_a_result_that_shares_a_steps_name_is_not_read_as_that_step():
-    """``omega_0`` of a velocity problem is the end's ⁰ω (a result), not the base's ⁰ω₀ (a step of
-    the same name) that ¹ω₁ is computed from: a ¹ω₁ made from the student's ⁰ω does not follow."""
+def test_a_result_in_the_base_frame_is_not_read_as_the_bases_step():
+    """``omega_0`` of a velocity problem is the end's ⁰ω (a result), not the base's ⁰ω₀ (the step
+    ``omega_0_0``) that ¹ω₁ is computed from: a ¹ω₁ made from the student's ⁰ω does not follow."""
     a, problem, right = _velocity("modified", "revolute")
     key = _key(problem, {"omega_0": {}, "omega_1": {}})
     end = a.rotation(0, 3) * right[3][0]
     got = _grade(key, {"omega_0": end, "omega_1": a.outward(1, end, Matrix([0, 0, 0]))[0]})
     assert got["omega_0"].status == "correct"
     assert got["omega_1"].status in ("partial", "wrong") and got["omega_1"].follows_from == ()
+
+
+def test_the_first_wrong_step_is_the_first_in_derivation_order_and_results_come_last():
+    """A student wrong at ²ω₂ and so at everything after it: the first wrong step is ²ω₂, not the end's
+    ⁰ω -- a result, computed last, though its name ``omega_0`` reads like the base's."""
+    a, problem, right = _velocity("standard", "revolute")
+    key = _key(problem, {"omega_0": {}, "omega_2": {}, "omega_3": {}}, accept="either")
+    w2 = right[2][0] + a.dq[0] * WRONG_W
+    w3 = a.outward(3, w2, right[2][1])[0]
+    text = yaml.safe_dump({"student": "s1", "answers": {"p1": {
+        "omega_0": [str(x) for x in a.rotation(0, 3) * w3 * 2], "omega_2": [str(x) for x in w2],
+        "omega_3": [str(x) for x in w3 * 2]}}})
+    result = grade_submission(key, parse_submission(text, "s1.yaml"))
+    assert [fw.item for fw in result.first_wrong] == ["omega_2"]
+    order = {i.item: i.order for i in result.items}
+    assert order["omega_2"] < order["omega_3"] < order["omega_0"]
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_nothing_follows_from_an_input_that_vanishes_where_the_key_does_not(form):
+    """³f₃ given as zeros (written ``s1^2 + c1^2 - 1`` or ``0``): ³n₃ = ³₄R ⁴n₄ + ³P₄ × ³f₃ computed from
+    it is not follow-through, nor is anything else computed from zeros."""
+    a, problem, f4, n4 = _statics("modified", "revolute")
+    key = _key(problem, {"f_3": {}, "n_3": {}, "f_2": {}}, accept="either")
+    zero = Matrix([sin(a.q[0]) ** 2 + cos(a.q[0]) ** 2 - 1] * 3)
+    got = _grade(key, {"f_3": zero, "n_3": a.links[3][0] * n4, "f_2": a.links[2][0] * zero}, form, _point(a))
+    assert got["f_3"].status == "wrong"
+    for name in ("n_3", "f_2"):
+        assert got[name].status in ("partial", "wrong") and got[name].follows_from == (), name
+
+
+def test_an_entry_recomputed_as_zero_where_the_key_is_not_zero_does_not_follow():
+    """The rule on one entry (``followthrough.follows``): a recomputed zero says nothing of the work
+    where the key's entry is not zero; where the key's entry is zero too, it is compared as usual."""
+    from kinsolve.checking.entries import Entry
+    from kinsolve.grading.followthrough import follows
+    from kinsolve.model.problem import Tolerance
+    tol = Tolerance()
+    zeros, ones = np.zeros(10, dtype=complex), np.ones(10, dtype=complex)
+    given = Entry(sympy.Integer(0), False, zeros, 0j)
+    assert not follows(given, (zeros, 0j), (ones, 1 + 0j), True, "either", tol)
+    assert follows(given, (zeros, 0j), (zeros, 0j), False, "either", tol)
+    formula = Entry(sympy.Symbol("x"), True, ones, 1 + 0j)
+    assert follows(formula, (ones, 1 + 0j), (2 * ones, 2 + 0j), True, "either", tol)
+    assert follows(formula, (None, 1 + 0j), (2 * ones, 2 + 0j), True, "either", tol)    # inputs were numbers
+    number = Entry(sympy.Integer(1), False, ones, 1 + 0j)
+    assert not follows(number, (ones, 1 + 0j), (2 * ones, 2 + 0j), True, "formula", tol)  # the form asked for

@@ -50,7 +50,7 @@ def test_the_standard_bracket_comes_before_the_rotation():
     problem = load_problem(ROOT / "problems/planar_2r_velocity.yaml")
     d = solve_velocity(problem)
     names = [s.name for s in d.steps]
-    assert names == ["omega_0", "v_0", "omega_0_1", "omega_1", "v_0_1", "v_1",
+    assert names == ["omega_0_0", "v_0_0", "omega_0_1", "omega_1", "v_0_1", "v_1",
                      "omega_1_2", "omega_2", "v_1_2", "v_2"]
     by_name = {s.name: s for s in d.steps}
     assert formula(by_name["v_1_2"], d).text == "¹v₂ = ¹v₁ + ¹ω₂ × ¹u₂"
@@ -113,7 +113,7 @@ def test_the_geometric_route_shows_the_sheets_blocks():
     problem = load_problem(ROOT / "problems/p02.yaml")
     d = solve_jacobian(problem)
     by_name = {s.name: s for s in d.steps if group_title(s.method) == "geometric"}
-    assert list(by_name) == ["T_0_4", "p", "J_v", "J_w", "R_4_0", "J_v_4", "J_w_4", "J"]
+    assert list(by_name) == ["T_0_4", "p", "J_v", "J_w", "R_4_0", "J_v_4", "J_w_4", "J_geometric"]
     assert label(by_name["T_0_4"]).text == "⁰₄T" and label(by_name["R_4_0"]).text == "⁴₀R"
     lengths = dict(zip(sympy.symbols("l1 l2 l3"), (0.7, 1.1, 0.9)))
     rows = [("revolute", 0, 0, 0, 0), ("revolute", 0, 0, 0.7, np.pi / 2), ("revolute", 0, 0, 1.1, 0),

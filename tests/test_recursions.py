@@ -124,9 +124,9 @@ def test_the_lectures_planar_arm_records_the_lectures_graph():
     rows = [("revolute", 0, 0, 1, 0), ("revolute", 0, 0, 1, 0)]
     d = solve_velocity(make_problem("t", "t.yaml", robot_from(rows, "standard"), "velocity"))
     graph = {s.name: (str(s.recursion) if s.recursion else None, s.inputs) for s in d.steps}
-    assert graph == {"omega_0": (None, ()), "v_0": (None, ()),
-                     "omega_0_1": ("angular_rate", ("omega_0",)), "omega_1": ("rotate", ("omega_0_1",)),
-                     "v_0_1": ("lever_u", ("v_0", "omega_0_1")), "v_1": ("rotate", ("v_0_1",)),
+    assert graph == {"omega_0_0": (None, ()), "v_0_0": (None, ()),
+                     "omega_0_1": ("angular_rate", ("omega_0_0",)), "omega_1": ("rotate", ("omega_0_1",)),
+                     "v_0_1": ("lever_u", ("v_0_0", "omega_0_1")), "v_1": ("rotate", ("v_0_1",)),
                      "omega_1_2": ("angular_rate", ("omega_1",)), "omega_2": ("rotate", ("omega_1_2",)),
                      "v_1_2": ("lever_u", ("v_1", "omega_1_2")), "v_2": ("rotate", ("v_1_2",))}
 

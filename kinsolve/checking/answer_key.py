@@ -85,13 +85,14 @@ class _Lazy:
     """The problem's random points, drawn the first time a formula needs them (numpy is imported
     only then: a command whose key the exact test confirms never loads it)."""
 
-    def __init__(self, problem: Problem, symbols: set) -> None:
-        self.problem, self.symbols, self.points = problem, symbols, None
+    def __init__(self, problem: Problem, symbols: set, values: dict) -> None:
+        self.problem, self.symbols, self.values, self.points = problem, symbols, values, None
 
     def __call__(self):
         if self.points is None:
             from .points import problem_points
-            self.points = problem_points(self.problem, f"{self.problem.title}/{self.problem.part}", self.symbols)
+            self.points = problem_points(self.problem, f"{self.problem.title}/{self.problem.part}", self.symbols,
+                                         self.values)
         return self.points
 
 
@@ -169,7 +170,7 @@ def check_answers(problem: Problem, derivation: Derivation, strict: bool = True,
     found = {item.name: derivation.quantity(item.name) for item in problem.expected}
     symbols = set().union(*(item.value.free_symbols for item in problem.expected),
                           *(q.expression.free_symbols for q in found.values() if q is not None))
-    checks, budget, points = [], Budget(), _Lazy(problem, symbols)
+    checks, budget, points = [], Budget(), _Lazy(problem, symbols, dict(derivation.values))
     for item in problem.expected:
         quantity = found[item.name]
         if quantity is None and not strict:

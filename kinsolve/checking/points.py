@@ -66,8 +66,11 @@ def variables(problem: Problem) -> tuple[sympy.Symbol, ...]:
     return tuple(dict.fromkeys((*robot.joint_variables, *robot.joint_rates, *robot.symbols, *problem.symbols)))
 
 
-def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = ()) -> Points:
-    """The random points of a problem (and of ``extra`` symbols, drawn after the problem's own)."""
+def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = (),
+                   values: Mapping[sympy.Symbol, sympy.Expr] | None = None) -> Points:
+    """The random points of a problem (and of ``extra`` symbols, drawn after the problem's own); at the
+    configuration every given value of the derivation, ``values`` -- the configuration, the parameters
+    and the task's own givens such as the joint rates (default: the problem's ``values``)."""
     robot = problem.robot
     ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
     ranges.update({s: LENGTHS for s in robot.symbols})
@@ -77,5 +80,6 @@ def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = 
     symbols = own + tuple(sorted(extra - set(own), key=lambda s: s.name))
     config = None
     if problem.has_configuration:
-        config = {s: np.array([complex(sympy.N(v, 17))]) for s, v in problem.values.items()}
+        given = problem.values if values is None else values
+        config = {s: np.array([complex(sympy.N(v, 17))]) for s, v in given.items()}
     return sample(symbols, ranges, seed, config)

@@ -39,10 +39,15 @@ def register(app: typer.Typer) -> None:
               key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0, metavar="SECONDS",
                                                 help="Seconds each problem of the sheet may take to derive "
                                                      "(0: no limit)."),
+              class_list: Optional[Path] = typer.Option(
+                  None, "--class-list", metavar="FILE",
+                  help="The course's participants (a Moodle or Canvas CSV export): names, emails and LMS ids "
+                       "come from it, never from a submission; ids not on it need a person."),
               robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption) -> None:
         """Grade students' submissions of a sheet: scores, feedback, a gradebook file, a summary."""
         from ..grading.run import run
         if output is not None and out is not None:
             raise typer.BadParameter("give -o/--output once (--out is its old spelling)", param_hint="--out")
         raise typer.Exit(run(sheet, submissions, output or out, lms=lms, workers=workers, timeout=timeout,
-                             key_timeout=key_timeout, no_color=no_color, robots=robots))
+                             key_timeout=key_timeout, no_color=no_color, robots=robots,
+                             class_list=class_list))

@@ -144,10 +144,36 @@ class Derivation:
         """Every quantity in the order it was computed: the steps, then the result's quantities."""
         return self.steps + self.results
 
+    def __post_init__(self) -> None:
+        clash = self.clashes()
+        if clash:
+            name, first, second = clash[0]
+            raise ValueError(f"two quantities of one derivation are named {name!r}: {first.quantity.name} in frame "
+                             f"{first.frame} and {second.quantity.name} in frame {second.frame}")
+
+    def clashes(self) -> tuple[tuple[str, Step, Step], ...]:
+        """Every name that two different quantities share, with both (none in a derivation that could be
+        built: a name means one quantity).  A result that is a step again -- the same quantity in the
+        same frame with the same value, such as ``det`` -- is one quantity with one name.
+
+        >>> z, one = ImmutableMatrix([0]), ImmutableMatrix([1])
+        >>> Derivation("t", "t", None, (Step("a", Quantity.F, z), Step("a", Quantity.F, z)), None).steps[0].name
+        'a'
+        >>> Derivation("t", "t", None, (Step("a", Quantity.F, z), Step("a", Quantity.F, one)), None)
+        Traceback (most recent call last):
+        ValueError: two quantities of one derivation are named 'a': F in frame None and F in frame None
+        """
+        first: dict[str, Step] = {}
+        found = []
+        for step in self.computed():
+            seen = first.setdefault(step.name, step)
+            if not same_quantity(seen, step):
+                found.append((step.name, seen, step))
+        return tuple(found)
+
     def sources(self) -> tuple[tuple[int | None, ...], ...]:
         """The step graph: for each quantity of :meth:`computed`, the positions there of its
-        inputs -- each input the last quantity of its name computed before it (a result may
-        share a step's name, as the end twist's ``omega_0`` shares the base's); None for a name
+        inputs -- each input the last quantity of its name computed before it; None for a name
         nothing before it has.
 
         >>> z = ImmutableMatrix([0])
@@ -166,6 +192,11 @@ class Derivation:
         """Where in :meth:`computed` the quantity :meth:`quantity` gives for ``name`` is."""
         found = self.quantity(name)
         return next((k for k, step in enumerate(self.computed()) if step is found), None)
+
+
+def same_quantity(a: Step, b: Step) -> bool:
+    """Whether two steps are one quantity: the same object, or the same quantity, frame, subject and value."""
+    return a is b or (a.quantity, a.frame, a.of, a.expression) == (b.quantity, b.frame, b.of, b.expression)
 
 
 def as_matrix(value) -> ImmutableMatrix:

@@ -61,21 +61,32 @@ def _key(sheet: Sheet, lms: str, r: SubmissionResult) -> tuple[str, str] | None:
 
 
 def gradebook(sheet: Sheet, course: CourseResult, lms: str) -> Gradebook:
-    """The exported submissions that can be matched in ``lms``'s gradebook, and those that cannot."""
-    exported = course.exported()
-    keys = {r.file: _key(sheet, lms, r) for r in exported}
-    claims: dict[tuple[str, str], int] = {}
-    for key in keys.values():
-        if key is not None:
-            claims[key] = claims.get(key, 0) + 1
+    """The exported submissions that can be matched in ``lms``'s gradebook, and those that cannot.
+
+    A key (an email address or ``lms_id`` the platform matches rows on) is checked against every
+    submission that was read -- the ones withheld from the gradebook too (a student id claimed twice,
+    a file that could not be graded): a key two files give is nobody's, and every file that gives it is
+    named (otherwise a file could take a classmate's key while the classmate's own row is withheld).
+    With a class list the keys are the list's, one per student (:mod:`.roster`)."""
+    claims: dict[tuple[str, str], list[str]] = {}
+    for r in course.results if not course.class_list else ():     # a class list's keys are its own, unique
+        key = _key(sheet, lms, r) if r.student is not None else None
+        if key is not None and key[1]:
+            claims.setdefault(key, []).append(r.file)
     rows, left_out = [], {}
-    for r in exported:
-        key = keys[r.file]
+    for r in course.results:
+        key = _key(sheet, lms, r) if r.student is not None else None
+        shared = claims.get(key, ()) if key is not None else ()
+        if len(shared) > 1:
+            files = ", ".join(quoted(f) for f in shared)
+            left_out[r.file] = (f"{key[0]} {quoted(key[1])} is given by {len(shared)} submissions ({files}): "
+                                "none of them is in grades.csv")
+    for r in course.exported():
+        key = _key(sheet, lms, r)
+        if r.file in left_out:
+            continue
         if key is not None and not key[1]:
             left_out[r.file] = f"no {key[0]}, which the gradebook file is matched on: not in grades.csv"
-        elif key is not None and claims[key] > 1:
-            left_out[r.file] = (f"{key[0]} {quoted(key[1])} is given by {claims[key]} students: none of them is in "
-                                "grades.csv")
         else:
             rows.append(r)
     return Gradebook(tuple(rows), left_out)

@@ -29,11 +29,13 @@ import numpy as np
 
 from ..derivation import Derivation, Recursion
 from ..kinematics.recursions import RECURSIONS
-from ..model.problem import Tolerance
+from ..model.problem import DEFAULT_TOLERANCE, Tolerance
+from ..checking.entries import Entry
 from ..checking.numeric import Unsupported, Values, agree, matrix_values, step_values
 from ..checking.points import Points
+from ..checking.verdicts import close_value
 
-__all__ = ["Node", "StepGraph", "step_graph", "reapply", "OwnSteps"]
+__all__ = ["Node", "StepGraph", "step_graph", "reapply", "OwnSteps", "vanishes", "follows"]
 
 EXACT_ENOUGH = Tolerance(relative=1e-9, absolute=1e-9)   # a recursion reproduces its step
 
@@ -137,17 +139,56 @@ def step_graph(derivation: Derivation, keys: Iterable[str], follow: Iterable[str
     return StepGraph(nodes, expected, positions)
 
 
+def _zero(values: np.ndarray | complex | None, tol: Tolerance) -> bool | None:
+    """Whether finite values are all zero within the absolute tolerance (None: no finite value)."""
+    if values is None:
+        return None
+    values = np.atleast_1d(np.asarray(values, dtype=complex))
+    finite = values[np.isfinite(values)]
+    return bool(np.all(np.abs(finite) <= tol.absolute)) if finite.size else None
+
+
+def vanishes(values: Values, tol: Tolerance) -> bool:
+    """Whether a quantity is zero in every entry -- at the random points where it is known there,
+    else at the configuration -- within the absolute tolerance."""
+    found = _zero(values.points if values.points is not None else values.config, tol)
+    return bool(found)
+
+
+def follows(given: Entry, target: tuple, key: tuple, symbolic: bool, accept: str, tol: Tolerance) -> bool:
+    """Whether one entry of an answer follows from the student's own earlier values: it agrees with
+    ``target`` (points, configuration value), the entry recomputed from them -- as a function at the
+    random points when both are known there (every input was a formula), else at the configuration
+    (an input, or the answer, was a number; a formula is evaluated there).  Never where the form is
+    not the one asked for (a number for ``accept: formula`` where the key's entry is a formula), and
+    never where the recomputed entry vanishes while the key's ``key`` (points, configuration value)
+    does not: a step recomputed from zeros is zero, which says nothing of the student's work."""
+    points, config = target
+    if accept == "formula" and symbolic and not given.is_formula:
+        return False
+    at_points = accept != "number" and given.is_formula and points is not None and given.points is not None
+    recomputed, expected = (points, key[0]) if at_points else (config, key[1] if key[1] is not None else key[0])
+    if _zero(recomputed, tol) and _zero(expected, tol) is False:
+        return False
+    if at_points:
+        return bool(agree(given.points, points, tol))
+    return close_value(given.config, config, tol)
+
+
 class OwnSteps:
     """A student's values of a problem's steps: their answer where they gave one; the expected
     value of a step the sheet asks for that they did not give (or that could not be read); any
     other step recomputed from their values of its inputs, or expected when none is theirs.
 
-    ``answered`` maps positions to the student's values.  Each value comes with the positions
-    of the student's own answers it was computed from (empty: it is the expected one).
+    ``answered`` maps positions to the student's values (``tolerances``: the tolerance of the item
+    each was answered for).  Each value comes with the positions of the student's own answers it was
+    computed from (empty: it is the expected one).  Nothing follows from a value of the student's that
+    is zero in every entry where the expected one is not (:meth:`recomputed`).
     """
 
-    def __init__(self, graph: StepGraph, answered: Mapping[int, Values]) -> None:
-        self.graph, self.answered = graph, answered
+    def __init__(self, graph: StepGraph, answered: Mapping[int, Values],
+                 tolerances: Mapping[int, Tolerance] | None = None) -> None:
+        self.graph, self.answered, self.tolerances = graph, answered, tolerances or {}
         self._asked = set(graph.positions.values())
         self._memo: dict[int, tuple[Values, tuple[int, ...]]] = {}
 
@@ -171,6 +212,12 @@ class OwnSteps:
             return None
         inputs = [self.value(i) for i in node.inputs]
         used = tuple(dict.fromkeys(p for _, own in inputs for p in own))
-        if not used:
+        if not used or any(own and self._degenerate(i, v) for i, (v, own) in zip(node.inputs, inputs)):
             return None
         return reapply(node, [v for v, _ in inputs]), used
+
+    def _degenerate(self, k: int, values: Values) -> bool:
+        """A student's value of step ``k`` that is zero in every entry where the expected one is not:
+        nothing follows from it (a step recomputed from zeros is zeros, or the constants alone)."""
+        tol = self.tolerances.get(k, DEFAULT_TOLERANCE)
+        return vanishes(values, tol) and not vanishes(self.graph.expected[k], tol)

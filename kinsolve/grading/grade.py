@@ -24,7 +24,7 @@ from ..checking.numeric import Values, entry
 from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
 from ..present.labels import label
 from ..symbolic.intermediates import has_intermediates
-from .followthrough import OwnSteps
+from .followthrough import OwnSteps, follows
 from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, SubmissionResult, WrongEntry, rounded
 from .submission import Submission, names_note
@@ -165,25 +165,30 @@ def _code(verdicts: list[Verdict]) -> str:
     return weakest(v.reason for v in verdicts).value
 
 
-def _follow_through(pk: ProblemKey, ref: Reference, entries, own: OwnSteps,
-                    budget: Budget) -> tuple[list[Verdict], tuple[str, ...]] | None:
-    """The verdicts against the item's step recomputed from the student's own values, and the
-    items (keys) it follows from; None when it follows from none of them."""
+def _follow_through(pk: ProblemKey, ref: Reference, entries, own: OwnSteps
+                    ) -> tuple[list[Verdict], tuple[str, ...]] | None:
+    """Per entry whether it follows from the student's own values (:func:`.followthrough.follows`:
+    right against the item's step recomputed from them), and the items (keys) it follows from; None
+    when it follows from none of them."""
     found = own.recomputed(pk.graph.positions[ref.item.key])
     if found is None:
         return None
     values, used = found
     keys = {k: key for key, k in pk.graph.positions.items()}
-    return _verdicts(entries, values, ref, budget, exact=False), tuple(keys[k] for k in used)
+    item = ref.item
+    verdicts = [Verdict(follows(given, values.entry(i, j), ref.values.entry(i, j), bool(ref.symbolic[i, j]),
+                                item.accept, item.tolerance), Reason.FOLLOW_THROUGH)
+                for i, row in enumerate(entries) for j, given in enumerate(row)]
+    return verdicts, tuple(keys[k] for k in used)
 
 
-def _credit(direct: list[Verdict], follows: tuple[list[Verdict], tuple[str, ...]] | None
+def _credit(direct: list[Verdict], found: tuple[list[Verdict], tuple[str, ...]] | None
             ) -> tuple[list[Verdict], tuple[str, ...]]:
     """Per entry the direct verdict, or a follow-through one where that is right; and the items
     followed from (none when no entry needed them)."""
-    if follows is None:
+    if found is None:
         return direct, ()
-    others, used = follows
+    others, used = found
     verdicts = [v if v.ok or not other.ok else Verdict(True, Reason.FOLLOW_THROUGH)
                 for v, other in zip(direct, others)]
     return verdicts, used if verdicts != direct else ()
@@ -240,33 +245,35 @@ def _share_words(share: Fraction) -> str:
 def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own: OwnSteps, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
     direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
-    follows: tuple = ()
+    followed: tuple = ()
     if ref.item.follow_through and not all(v.ok for v in verdicts):
-        verdicts, follows = _credit(verdicts, _follow_through(pk, ref, entries, own, budget))
+        verdicts, followed = _credit(verdicts, _follow_through(pk, ref, entries, own))
     score = _score(ref, verdicts)
     status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
-    if follows:
+    if followed:
         labels = {r.item.key: label(r.step).text for r in pk.references.values()}
         status = "follow_through" if status == "correct" else status
         code = Reason.FOLLOW_THROUGH.value
-        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in follows)
+        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in followed)
                                          + _share_words(ref.item.follow_through), detail]))
     wrong = _wrong_entries(rows, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
-    return dict(points=score, status=status, detail=detail, code=code, follows_from=follows, wrong=wrong)
+    return dict(points=score, status=status, detail=detail, code=code, follows_from=followed, wrong=wrong)
 
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
     """Every item of one problem: parsed first (a later step may need an earlier one), then checked."""
-    parsed, answered = {}, {}
+    parsed, answered, tolerances = {}, {}, {}
     for name, ref in pk.references.items():
         if name in answers:
             try:
                 rows = _rows(ref, answers[name])
                 parsed[name] = (rows, _parsed_rows(pk, ref, rows))
-                answered.setdefault(pk.graph.positions[ref.item.key], student_values(ref, parsed[name][1]))
+                at = pk.graph.positions[ref.item.key]
+                if at not in answered:
+                    answered[at], tolerances[at] = student_values(ref, parsed[name][1]), ref.item.tolerance
             except _Invalid as exc:
                 parsed[name] = exc
-    own, results = OwnSteps(pk.graph, answered), []
+    own, results = OwnSteps(pk.graph, answered, tolerances), []
     for name, ref in pk.references.items():
         base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)

@@ -98,17 +98,10 @@ def _reference(item: SheetItem, step: Step, order: int, points: Points, robot) -
     return Reference(item, step, values, symbolic, entry_names(step), expected, order)
 
 
-def _order(derivation: Derivation, key: str) -> int:
-    steps = [s.name for s in derivation.steps]
-    if key in steps:
-        return steps.index(key)
-    return len(steps) + [r.name for r in derivation.results].index(key)
-
-
 def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     problem = sp.problem
     derivation = solve(problem)
-    points = problem_points(problem, f"{sheet.title}/{sp.id}")
+    points = problem_points(problem, f"{sheet.title}/{sp.id}", values=dict(derivation.values))
     symbols = variables(problem)
     joints = problem.robot.joint_variables
     references = {}
@@ -117,7 +110,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
         if step is None:
             raise sheet_error(sheet, f"unknown result or step {item.key!r} for a {problem.task} problem; "
                               f"it gives: {', '.join(derivation.names())}", item.field, item.line)
-        ref = _reference(item, step, _order(derivation, item.key), points, problem.robot)
+        ref = _reference(item, step, derivation.position(item.key), points, problem.robot)
         if item.accept == "number" and (ref.values.config is None or not np.all(np.isfinite(ref.values.config))):
             raise sheet_error(sheet, f"accept: number needs a value at the configuration, and {item.key!r} "
                               "has none (give the problem a configuration, or accept formulas)",

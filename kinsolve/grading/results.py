@@ -122,6 +122,9 @@ class CourseResult:
 
     results: tuple[SubmissionResult, ...]
     skipped: tuple[str, ...] = ()   # files in the folder that are not submissions
+    class_list: str = ""            # the class list the identities come from (--class-list), if any
+    unlisted: tuple[str, ...] = ()  # files whose student id is not on the class list (not exported)
+    absent: tuple[str, ...] = ()    # students of the class list without a submission that was read
 
     @cached_property
     def _groups(self) -> dict[str, tuple[SubmissionResult, ...]]:
@@ -151,10 +154,10 @@ class CourseResult:
 
     def exported(self) -> tuple[SubmissionResult, ...]:
         """The results that go to the gradebook, sorted by id: a file that could be graded, whose
-        student id no other file claims.  (A broken file exports nothing rather than a 0 that
+        student id no other file claims (and that is on the class list, when there is one).  (A broken file exports nothing rather than a 0 that
         would overwrite a grade entered by hand; the summary lists it.)"""
-        keep = [r for r in self.results
-                if r.error is None and r.student is not None and identity(r.student) not in self._claims]
+        keep = [r for r in self.results if r.error is None and r.student is not None
+                and identity(r.student) not in self._claims and r.file not in self.unlisted]
         return tuple(sorted(keep, key=lambda r: r.student))
 
     def problems(self) -> tuple[SubmissionResult, ...]:
@@ -173,6 +176,8 @@ class CourseResult:
         if len(claimed) > 1:
             files = ", ".join(c.file if c.student == r.student else f"{c.file} as {c.student!r}" for c in claimed)
             why.append(f"student id {r.student!r} is claimed by {len(claimed)} files ({files}); none is exported")
+        if r.file in self.unlisted:
+            why.append(f"student id {r.student!r} is not on the class list ({self.class_list}): not exported")
         if r.needs_review:
             why.append("an answer could not be checked automatically")
         return why

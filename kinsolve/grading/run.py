@@ -16,6 +16,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from ..errors import InputError, KinsolveError
+from ..io.classlist import read_class_list
 from ..present.ascii import console as output_console
 from ..present.escape import terminal_text
 from ..solvers.timelimit import DEFAULT_SECONDS
@@ -26,6 +27,7 @@ from .histogram import score_pictures
 from .key import AnswerKey, prepare
 from .output import write_outputs
 from .results import CourseResult
+from .roster import with_class_list
 from .runner import grade_files, in_background
 from .sheet import load_sheet
 from .submission import find_submissions
@@ -90,9 +92,9 @@ def _terminate_as_interrupt():
 
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
         timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False,
-        robots: Path | None = None) -> int:
+        robots: Path | None = None, class_list: Path | None = None) -> int:
     """The whole run; returns the exit status (messages for bad input go to stderr); ``robots``: the
-    file of ``--robots``."""
+    file of ``--robots``; ``class_list``: the file of ``--class-list``."""
     console = output_console(no_color)          # NO_COLOR, FORCE_COLOR; ASCII where stdout cannot encode symbols
     errors = output_console(no_color, stderr=True, soft_wrap=True)
     finished_earlier = False
@@ -102,10 +104,15 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
                 raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
             files, skipped = collect(submissions)
             sheet = load_sheet(sheet_path, robots)
+            roster = None if class_list is None else read_class_list(
+                class_list, moodle_identifier=sheet.export.moodle_identifier,
+                canvas_identifier=sheet.export.canvas_identifier)
             key = prepare(sheet, key_timeout)
             single = not submissions.is_dir()
             results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
+            if roster is not None:
+                course = with_class_list(course, roster)
             if out is not None:
                 finished_earlier = write_outputs(out, outputs(key, course, lms))
     except KinsolveError as exc:
@@ -120,7 +127,7 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
         return 2 if course.results[0].error is not None else 0
     if not files:
         errors.print(terminal_text(f"note: no .yaml, .yml or .json files in {submissions}"), markup=False)
-    console.print(course_overview(sheet, course))
+    console.print(course_overview(sheet, course, gradebook(sheet, course, lms).left_out))
     if out is not None:
         console.print(terminal_text(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'}, "
                                     f"{out / 'summary.csv'}, the score histogram and "

@@ -30,6 +30,7 @@ from .sheet import Sheet
 HEADS = {"correct": "right", "follow_through": "follow-through", "partial": "partly", "wrong": "wrong",
          "invalid": "unreadable", "missing": "no answer", "review": "to review"}
 FILES_LISTED = 3        # file names a line of notes names
+ABSENT_LISTED = 10      # students without a submission the summary names
 
 
 def _plural(n: int, word: str) -> str:
@@ -50,7 +51,21 @@ def _overview(sheet: Sheet, course: CourseResult, book: Gradebook) -> list[str]:
         line += f"; {_plural(len(duplicates), 'student id')} claimed by several files (not exported)"
     if book.left_out:
         line += f"; {len(book.left_out)} left out of the gradebook file (below)"
-    return [f"# {markdown_text(sheet.title)} — summary", "", line + ".", ""]
+    return [f"# {markdown_text(sheet.title)} — summary", "", line + ".", "", *_class_list(course)]
+
+
+def _class_list(course: CourseResult) -> list[str]:
+    """Where the identities came from, and who of the class list handed nothing in."""
+    if not course.class_list:
+        return []
+    line = f"Names, email addresses and LMS ids are the class list's ({code(course.class_list)})"
+    if course.unlisted:
+        line += f"; {_plural(len(course.unlisted), 'submission')} with a student id not on it (below)"
+    if course.absent:
+        shown = ", ".join(code(a) for a in course.absent[:ABSENT_LISTED])
+        more = f", … ({len(course.absent)} in all)" if len(course.absent) > ABSENT_LISTED else ""
+        line += f"; {_plural(len(course.absent), 'student')} of it without a submission that could be read: {shown}{more}"
+    return [line + ".", ""]
 
 
 def _hardest(analysis: Analysis) -> list[str]:

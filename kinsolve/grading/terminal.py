@@ -5,6 +5,8 @@ Text is printed as rich ``Text`` (never read as markup) and goes through
 terminal."""
 from __future__ import annotations
 
+from typing import Mapping
+
 from rich import box
 from rich.console import Group
 from rich.table import Table
@@ -38,18 +40,23 @@ def course_table(sheet: Sheet, course: CourseResult) -> Table:
     return table
 
 
-def course_overview(sheet: Sheet, course: CourseResult) -> Group:
+def course_overview(sheet: Sheet, course: CourseResult, left_out: Mapping[str, str] | None = None) -> Group:
+    """The verdicts per item, the scores, and what needs a person -- ``left_out``: the files the
+    gradebook file leaves out, and why (:func:`.export.gradebook`)."""
+    left_out = left_out or {}
     totals = sorted(r.total for r in course.exported())
     parts: list = [course_table(sheet, course)]
     if totals:
         mean = sum(totals) / len(totals)
         parts.append(Text(f"{len(totals)} students graded: mean {rounded(mean)}, lowest {rounded(totals[0])}, "
                           f"highest {rounded(totals[-1])} of {rounded(sheet.points)} points"))
-    attention = course.problems()
+    why = {r.file: course.attention(r) + ([left_out[r.file]] if r.file in left_out else [])
+           for r in course.results}
+    attention = [r for r in course.results if why[r.file]]
     if attention:
         parts.append(Text(f"{len(attention)} submission(s) need a person (see summary.md):", style="yellow"))
         for r in attention[:10]:
-            parts.append(Text(shown(f"  {r.file}: {course.attention(r)[0]}"), style="yellow"))
+            parts.append(Text(shown(f"  {r.file}: {why[r.file][0]}"), style="yellow"))
         if len(attention) > 10:
             parts.append(Text(f"  … and {len(attention) - 10} more", style="yellow"))
     noted = course.noted()

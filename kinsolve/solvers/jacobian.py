@@ -25,10 +25,20 @@ from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of,
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
 from ..model.tasks import Method
-from .propagation import (applied_step, base_steps, given_wrench, inward_steps, joint_numbers, values_of,
-                          velocity_steps)
+from .propagation import (applied_step, base_steps, frame_twist, given_wrench, inward_steps, joint_numbers,
+                          values_of, velocity_steps)
 
 WRENCH_ENTRIES = ("fx", "fy", "fz", "nx", "ny", "nz")
+
+
+def method_jacobian(method: Method) -> str:
+    """The name of the Jacobian one method derives (``J_velocity``): a step of that method, and with
+    several methods also a result; ``J`` is the result, the first method's.
+
+    >>> method_jacobian(Method.FORCE)
+    'J_force'
+    """
+    return f"J_{method.value}"
 
 
 def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
@@ -40,9 +50,9 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     J = twist_jacobian(twist.value, rates)
     k = tool.frame if tool else robot.n
     steps = base_steps(ZERO, ZERO, values, method) + velocity_steps(links, values, method)
-    steps.append(applied_step("twist", Quantity.TWIST, twist, (f"v_{k}", f"omega_{k}"), values, frame=frame,
-                              of=end_frame(robot, tool), method=method))
-    steps.append(make_step("J", Quantity.J, J, values, frame=frame, method=method,
+    steps.append(applied_step("twist", Quantity.TWIST, twist, (frame_twist("v", k), frame_twist("omega", k)),
+                              values, frame=frame, of=end_frame(robot, tool), method=method))
+    steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
                            recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",)))
     return J, steps
 
@@ -70,7 +80,7 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Immut
     tau = _joint_loads(robot, k, wrenches, values)
     steps.append(tau)
     J = torques_jacobian(tau.expression)
-    steps.append(make_step("J", Quantity.J, J, values, frame=frame, method=method,
+    steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
                            recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",)))
     return J, steps
 
@@ -128,7 +138,7 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
                   applied_step(blocks[0], Quantity.J_V, Jv_m, ("J_v",), values, frame=frame, method=method),
                   applied_step(blocks[1], Quantity.J_W, Jw_m, ("J_w",), values, frame=frame, method=method)]
     J = ImmutableMatrix(sympy.Matrix(Jv).col_join(sympy.Matrix(Jw)))
-    steps.append(make_step("J", Quantity.J, J, values, frame=frame, method=method,
+    steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
                            recursion=Recursion.STACK_BLOCKS, inputs=blocks))
     return J, steps
 
@@ -149,7 +159,7 @@ def solve_jacobian(problem: Problem) -> Derivation:
     J = make_step("J", Quantity.J, results[first], values, frame=frame)
     failures, by_method, agree = [], (), None
     if len(methods) > 1:
-        by_method = tuple(make_step(f"J_{m}", Quantity.J, results[m], values, frame=frame, method=m,
+        by_method = tuple(make_step(method_jacobian(m), Quantity.J, results[m], values, frame=frame, method=m,
                                     secondary=True) for m in methods)
         for method in methods[1:]:
             wrong = differences(results[first], results[method])

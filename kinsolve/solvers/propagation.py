@@ -16,6 +16,17 @@ from ..model.robot import Robot
 from ..model.tasks import Method
 
 
+def frame_twist(name: str, frame: int) -> str:
+    r"""The name of ${}^i\omega_i$ or ${}^iv_i$ (``name`` ``omega`` or ``v``) of ``frame`` $i$: ``omega_2``;
+    the base's is ``omega_0_0`` (${}^0\omega_0$), as ``omega_0_1`` is ${}^0\omega_1$ -- ``omega_0`` and
+    ``v_0`` name the end point's twist in the base, a result of the velocity task.
+
+    >>> frame_twist("v", 3), frame_twist("v", 0)
+    ('v_3', 'v_0_0')
+    """
+    return f"{name}_0_0" if frame == 0 else f"{name}_{frame}"
+
+
 def joint_numbers(robot: Robot) -> tuple[str, ...]:
     """Entry names of a per-joint vector such as τ or q̇: the joints' row numbers."""
     return tuple(str(link.index) for link in robot.joints)
@@ -31,7 +42,7 @@ def applied_step(name: str, quantity: Quantity, applied: Applied, inputs: tuple[
 
 def base_steps(omega0, v0, values, method: Method | None = None) -> list[Step]:
     """The base's twist, given (at rest unless the problem moves it)."""
-    return [make_step(f"{name}_0", quantity, vec, values, frame=0, of=0, method=method)
+    return [make_step(frame_twist(name, 0), quantity, vec, values, frame=0, of=0, method=method)
             for name, quantity, vec in (("omega", Quantity.OMEGA, omega0), ("v", Quantity.V, v0))]
 
 
@@ -46,7 +57,7 @@ def velocity_steps(links: dict[int, OutwardLink], values, method: Method | None 
     steps = []
     for j, out in sorted(links.items()):
         i = j - 1
-        omega_in, v_in = f"omega_{i}", f"v_{i}"
+        omega_in, v_in = frame_twist("omega", i), frame_twist("v", i)
         if out.omega_before is not None:
             steps.append(applied_step(f"omega_{i}_{j}", Quantity.OMEGA, out.omega_before, (omega_in,), values,
                                       shown=shown, frame=i, of=j, method=method))
