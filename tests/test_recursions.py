@@ -139,3 +139,30 @@ def test_each_convention_names_its_own_moment_formula(convention, moment):
     n_1 = next(s for s in d.steps if s.name == "n_1")
     assert str(n_1.recursion) == moment and n_1.inputs == ("n_2", "f_1")
     assert [name for name, _ in n_1.operands] == ["R", "P"]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_every_quantity_of_every_task_has_a_name_of_its_own(seed):
+    """On random arms of both conventions, with prismatic and fixed rows and a tool on an inner or
+    the last frame, no two quantities of a derivation share a name (one that shares it with itself --
+    a result that is a step again -- is one quantity); velocities in the base and in the end frame."""
+    from kinsolve.solvers.registry import solve
+    rng = random.Random(seed)
+    convention = ("standard", "modified")[seed % 2]
+    rows = random_rows(rng, 3, fixed=seed % 3 == 0)
+    robot = robot_from(rows, convention)
+    tool = Tool(rng.randint(1, len(rows)), sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, sympy.Rational(1, 4)]))
+    wrench = Wrench(len(rows), sympy.ImmutableMatrix([1, 2, 3]), sympy.ImmutableMatrix([0, 1, 0]))
+    problems = [("statics", dict(wrench=wrench, tool=tool)), ("velocity", dict(frame=0)), ("velocity", dict(tool=tool)),
+                ("jacobian", dict(frame=len(rows), tool=tool)), ("jacobian", dict(frame=0)), ("fk", {}),
+                ("singularity", {}), ("inverse", dict(rows=("vx", "vy", "vz"),
+                                                      cartesian_velocity=sympy.ImmutableMatrix([1, 0, 0])))]
+    for task, fields in problems:
+        d = solve(make_problem(task, f"{task}.yaml", robot, task, **fields))
+        assert d.clashes() == ()
+        distinct = {}
+        for step in d.computed():
+            distinct.setdefault(step.name, []).append(step)
+        for name, steps in distinct.items():
+            assert all(s.quantity == steps[0].quantity and s.frame == steps[0].frame and s.of == steps[0].of
+                       for s in steps), (task, name)
