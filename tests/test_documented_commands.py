@@ -5,7 +5,9 @@ code spans that start with ``kinsolve`` and name their arguments (a span with a 
 ``FILE`` is a synopsis, one without arguments a command's name). The exit status is the one written
 on the line (``# ... exit status 1``), else the one the paragraph after the block states for all of
 its lines, else 0. Each runs from a copy of the repository's problems, sheets and examples, so
-commands that write files write there. Commands that are not kinsolve's are listed below with the
+commands that write files write there. A command that needs Chromium (``--format pdf``) is run on a
+machine without it too: it must then end with the documented fallback, exit status 2 and the message
+that names Chromium, and write nothing. Commands that are not kinsolve's are listed below with the
 test that covers them.
 """
 from __future__ import annotations
@@ -20,6 +22,7 @@ from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
 from tests.conftest import ROOT
+from tests.needs import on_this_machine
 
 DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 FENCE_RE = re.compile(r"```(\w*)\n(.*?)```\n?\n?([^\n]*)", re.S)
@@ -103,8 +106,13 @@ def test_a_documented_command_runs_with_its_documented_exit_status(command, stat
     args = []
     for word in shlex.split(command)[1:]:
         args.extend(sorted(glob.glob(word)) if any(c in word for c in "*?[") else [word])
+    status, says = on_this_machine(args, status)
     result = CliRunner().invoke(app, args, prog_name="kinsolve")
     assert result.exit_code == status, (command, result.output[-2000:])
+    if says:                                   # the documented fallback: a message, nothing written
+        assert says in result.output and "apt-get install chromium" in result.output, result.output
+        assert not (copy_of_the_repository / args[args.index("-o") + 1]).exists()
+        return
     if args[0] == "grade" and "-o" in args:
         out = copy_of_the_repository / args[args.index("-o") + 1]
         assert {"grades.csv", "summary.md", "summary.csv", "score_distribution.svg",

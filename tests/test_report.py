@@ -24,6 +24,7 @@ from kinsolve.present.markdown import angle_latex, dh_table, read_meta
 from kinsolve.app.pipeline import solve_file
 from kinsolve.app.report import build_report, write_reports
 from tests.conftest import LIBRARY, ROOT
+from tests.needs import found, require
 
 # the bundled reports: the solution (the default) in reports/, the student sheet and the answer key beside it
 FOLDERS = {"solution": "", "student": "student", "key": "key"}
@@ -121,23 +122,23 @@ process.stdin.on("end", () => {
 
 @pytest.fixture(scope="module")
 def katex() -> Path:
-    """node_modules holding KaTeX: installed once per environment (npm) under the interpreter's prefix."""
-    if shutil.which("node") is None:
-        pytest.skip("Node.js (node) is not installed, so the reports' LaTeX cannot be checked with KaTeX")
+    """node_modules holding KaTeX: installed once per environment (npm) under the interpreter's prefix.
+    Without node the tests that use it are skipped, saying so; without npm too, unless KaTeX is there."""
+    require("checking the reports' LaTeX with KaTeX", "node")
     prefix = Path(os.environ.get("KINSOLVE_KATEX_PREFIX", Path(sys.prefix) / "share" / "kinsolve-katex"))
     modules = prefix / "node_modules"
     if not (modules / "katex" / "package.json").is_file():
-        npm = shutil.which("npm")
-        command = ["npm", "install", "--prefix", str(prefix), "--no-save", "--no-audit", "--no-fund",
+        npm = require(f"installing KaTeX into {prefix} to check the reports' LaTeX", "npm")
+        command = [npm, "install", "--prefix", str(prefix), "--no-save", "--no-audit", "--no-fund",
                    f"katex@{KATEX_VERSION}"]
-        proc = subprocess.run(command, capture_output=True, text=True, timeout=300) if npm else None
-        if proc is None or proc.returncode != 0:
-            pytest.fail(f"could not install KaTeX: run `{' '.join(command)}`\n{proc.stderr if proc else 'no npm'}")
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=300)
+        if proc.returncode != 0:
+            pytest.fail(f"could not install KaTeX: run `npm {' '.join(command[1:])}`\n{proc.stderr}")
     return modules
 
 
 def katex_errors(modules: Path, snippets: list[tuple[str, bool]]) -> list[str]:
-    proc = subprocess.run(["node", "-e", KATEX_SCRIPT], input=json.dumps(snippets), capture_output=True,
+    proc = subprocess.run([found("node"), "-e", KATEX_SCRIPT], input=json.dumps(snippets), capture_output=True,
                           text=True, timeout=120, env={**os.environ, "NODE_PATH": str(modules)})
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)

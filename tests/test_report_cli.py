@@ -15,6 +15,7 @@ import kinsolve.app.report
 from kinsolve.cli.commands import app
 from kinsolve.present.terminal import progress
 from tests.conftest import LIBRARY, ROOT
+from tests.needs import on_this_machine
 
 runner = CliRunner()
 
@@ -242,13 +243,12 @@ def test_the_readmes_report_commands_run(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     commands = _commands((ROOT / "README.md").read_text(encoding="utf-8"), "## Reports")
     assert len(commands) == 7
-    browser = any(shutil.which(b) for b in kinsolve.app.report.BROWSERS)
     for command in commands:
         args = [str(p) for a in shlex.split(command)[1:]
                 for p in (sorted(tmp_path.glob(a)) if "*" in a else [a])]
+        expected, says = on_this_machine(args, 0)          # no Chromium: a message, status 2
         result = run(*args)
-        expected = 2 if "--format pdf" in command and not browser else 0     # no Chromium: a message, status 2
-        assert result.exit_code == expected, (command, result.output)
+        assert result.exit_code == expected and says in result.output, (command, result.output)
     assert (tmp_path / "out/p01.html").is_file() and (tmp_path / "sheet/p01.md").is_file()
     assert "## Answer key" in (tmp_path / "key/p01.md").read_text()
 

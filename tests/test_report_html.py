@@ -2,28 +2,25 @@
 
 The screenshot test renders the pages of p01 and of the PUMA 560 Jacobian in Chromium, as a
 reader would see them, and checks that something was drawn (pixel variance) and that the
-page's maths converted without error nodes.  Without Chromium on PATH it is skipped, saying
-so; `.ci/run` installs the Debian package, so CI runs it.
+page's maths converted without error nodes.  Without Chromium on PATH it and the PDF test are
+skipped, saying so (``tests/needs.py``), and so is it without a font for the pages' text; `.ci/run`
+installs the Debian package (and the font it recommends), so CI runs them.
 """
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from kinsolve.app.report import BROWSERS, build_report, write_reports
+from kinsolve.app.report import build_report, write_reports
 from tests.conftest import LIBRARY, ROOT
+from tests.needs import found, needs
 from tests.test_report_cli import run
 
 PAGES = {"p01": ROOT / "problems/p01.yaml", "puma560_jacobian": ROOT / "problems/robots/puma560_jacobian.yaml"}
-
-
-def browser() -> str | None:
-    return next((shutil.which(b) for b in BROWSERS if shutil.which(b)), None)
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +70,7 @@ def test_text_from_files_is_escaped(tmp_path):
 
 def _screenshot(page: Path, png: Path) -> np.ndarray:
     import matplotlib.image
-    command = [browser(), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+    command = [found("chromium"), "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
                f"--user-data-dir={png.parent / 'profile'}", "--window-size=1000,1600", f"--screenshot={png}",
                page.as_uri()]
     subprocess.run(command, capture_output=True, timeout=120)
@@ -81,8 +78,7 @@ def _screenshot(page: Path, png: Path) -> np.ndarray:
     return matplotlib.image.imread(png)
 
 
-@pytest.mark.skipif(browser() is None, reason="Chromium is not installed (looked for chromium, chromium-browser, "
-                                              "google-chrome on PATH): the HTML reports are not rendered")
+@needs("rendering the HTML reports", "chromium", "font")
 @pytest.mark.parametrize("name", list(PAGES))
 def test_chromium_renders_the_html_report(pages, tmp_path, name):
     pixels = _screenshot(pages / f"{name}.html", tmp_path / f"{name}.png")
@@ -99,7 +95,7 @@ def _blank(folder: Path) -> Path:
     return page
 
 
-@pytest.mark.skipif(browser() is None, reason="Chromium is not installed: no PDF can be printed")
+@needs("printing a PDF report", "chromium")
 def test_pdf_is_printed_by_chromium(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     result = run("report", str(ROOT / "problems/p01.yaml"), "-o", "out", "--format", "pdf")
