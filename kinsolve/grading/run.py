@@ -104,7 +104,8 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
             sheet = load_sheet(sheet_path, robots)
             key = prepare(sheet, key_timeout)
             single = not submissions.is_dir()
-            results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
+            results = _grade(key, files, workers, timeout, errors,
+                             show_progress=errors.is_terminal and not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
             if out is not None:
                 finished_earlier = write_outputs(out, outputs(key, course, lms))
