@@ -1,6 +1,7 @@
 """The command line: parse arguments, load, solve, render, exit status.
 
-Exit status: 0 success; 1 an answer-key mismatch; 2 bad input (message on stderr).
+Exit status: 0 success; 1 an answer-key mismatch; 2 bad input (message on stderr); killed by SIGPIPE
+(141 in a shell) when the reader of stdout closed it early.
 """
 from __future__ import annotations
 
@@ -17,14 +18,15 @@ import typer
 from .. import __version__
 from ..errors import InputError, KinsolveError
 from ..present.escape import terminal_text
-from .console import console as _console, echo, encodes_symbols, fail as _fail, message
+from .console import (OutputClosed, console as _console, echo, encodes_symbols, end_closed, fail as _fail,
+                      message, whole_writes)
 from .grading import register as register_grading
 from .options import (ColorOption, FileArgument, FilesArgument, FrameOption, JsonOption, MethodOption,
                       RobotsOption, RowsOption, SetOption, StepsOption, ThresholdOption, TimeoutOption,
-                      Command, examples, output_option)
+                      Command, Group, examples, output_option)
 from ..solvers.timelimit import DEFAULT_SECONDS, within
 
-app = typer.Typer(no_args_is_help=True, rich_markup_mode=None,
+app = typer.Typer(cls=Group, no_args_is_help=True, rich_markup_mode=None,
                   context_settings={"help_option_names": ["-h", "--help"]},
                   help="Step-by-step solutions of serial-manipulator kinematics exercises.",
                   epilog=examples("kinsolve statics problems/p01.yaml", "kinsolve robots",
@@ -321,10 +323,16 @@ register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
 
 
 def main() -> None:  # console-script entry point
+    whole_writes()
     try:
-        app()
+        try:
+            app()
+        finally:
+            sys.stdout.flush()          # what is still buffered, while a closed output can be told
     except KeyboardInterrupt:
         sys.exit(130)
+    except (OutputClosed, BrokenPipeError):
+        end_closed()                    # the reader of stdout has gone: status 141, nothing on stderr
     finally:
         # The process ends here. Python's last garbage collections would walk every
         # expression sympy built (a fifth of a second on a small exercise) to free memory

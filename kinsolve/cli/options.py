@@ -4,9 +4,10 @@ from __future__ import annotations
 import re
 
 import typer
-from typer.core import TyperCommand
+from typer.core import TyperCommand, TyperGroup
 
 from ..solvers.timelimit import DEFAULT_SECONDS
+from .console import reader_gone
 
 JsonOption = typer.Option(False, "--json", help="Print one JSON object instead of tables.")
 StepsOption = typer.Option(True, "--steps/--no-steps", help="Show every propagation step.")
@@ -48,3 +49,16 @@ class Command(TyperCommand):
 
     def collect_usage_pieces(self, ctx) -> list[str]:
         return [re.sub(r"^\{(.*)\}$", r"\1", piece) for piece in super().collect_usage_pieces(ctx)]
+
+
+class Group(TyperGroup):
+    """The ``kinsolve`` group: a write to a closed stdout -- while the arguments are read (``--help``) or
+    while a command runs -- raises :class:`~kinsolve.cli.console.OutputClosed` up to ``main``."""
+
+    def make_context(self, *args, **kwargs):
+        with reader_gone():
+            return super().make_context(*args, **kwargs)
+
+    def invoke(self, ctx):
+        with reader_gone():
+            return super().invoke(ctx)

@@ -8,6 +8,7 @@ gives the consoles that the command line and grading print with.
 from __future__ import annotations
 
 import copy
+import errno
 import sys
 from typing import TextIO
 
@@ -103,7 +104,16 @@ def stream(stderr: bool = False) -> TextIO:
     return target if encodes_symbols(target) else AsciiWriter(target)
 
 
-class AsciiConsole(Console):
+class OutputConsole(Console):
+    """A console that leaves a closed output (a pipe whose reader has gone) to its caller: the
+    ``BrokenPipeError`` goes on, where rich itself would end the program with exit status 1."""
+
+    def on_broken_pipe(self) -> None:
+        self.quiet = True                  # nothing more is tried on this console
+        raise BrokenPipeError(errno.EPIPE, "the reader of the output has closed it")
+
+
+class AsciiConsole(OutputConsole):
     """A console that prints everything in ASCII notation, laid out after the text is changed."""
 
     def print(self, *objects, **kwargs) -> None:
@@ -116,8 +126,8 @@ class AsciiConsole(Console):
 def console(no_color: bool = False, stderr: bool = False, soft_wrap: bool = False) -> Console:
     """A console: colour on a terminal unless ``--no-color`` or ``NO_COLOR`` is set (``FORCE_COLOR``
     forces it where the output is not a terminal: rich reads both variables); in ASCII notation where
-    the output cannot encode the lecture's symbols."""
+    the output cannot encode the lecture's symbols; a write to a closed output raises ``BrokenPipeError``."""
     out = stream(stderr)
-    kind = AsciiConsole if isinstance(out, AsciiWriter) else Console
+    kind = AsciiConsole if isinstance(out, AsciiWriter) else OutputConsole
     return kind(file=out, no_color=True if no_color else None, color_system=None if no_color else "auto",
                 highlight=False, soft_wrap=soft_wrap)
