@@ -109,7 +109,8 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
                 canvas_identifier=sheet.export.canvas_identifier)
             key = prepare(sheet, key_timeout)
             single = not submissions.is_dir()
-            results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
+            results = _grade(key, files, workers, timeout, errors,
+                             show_progress=errors.is_terminal and not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
             if roster is not None:
                 course = with_class_list(course, roster)
