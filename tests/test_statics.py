@@ -148,3 +148,41 @@ def test_the_tool_wrench_on_any_frame_is_the_rigid_body_shift_of_the_sensed_one(
     got_n = np.array(d.quantity("tool_moment").expression.xreplace(at).evalf(), dtype=float).ravel()
     np.testing.assert_allclose(got_f, axes.T @ F0, atol=1e-9)
     np.testing.assert_allclose(got_n, axes.T @ (N0 - np.cross(point - frames[k][:3, 3], F0)), atol=1e-9)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize("seed", range(4))
+def test_a_wrench_at_the_tool_point_loads_the_joints_by_the_tool_points_jacobian(convention, seed):
+    """``wrench: {frame: tool}``: the wrench at a tool point of frame w, in the tool frame t, gives
+    τ = ᵗJᵀ𝓕, with ᵗJ the tool point's Jacobian (finite differences of an independent numpy FK) in the
+    tool's axes; joints beyond frame w carry nothing.  The tool's results are the wrench as given."""
+    rng = random.Random(40 + seed)
+    rows = random_rows(rng, 4, fixed=seed % 2 == 0)
+    robot = robot_from(rows, convention)
+    w = rng.randint(1, robot.n)
+    f, n = [1, -2, 3], [sympy.Rational(1, 2), 0, -1]
+    P, R = [0.5, 0.0, -1.0], sympy.rot_axis3(sympy.pi / 3).T
+    tool = Tool(w, sympy.ImmutableMatrix([sympy.Rational(1, 2), 0, -1]), sympy.ImmutableMatrix(R))
+    d = solve_statics(_problem(robot, robot.n + 1, f, n, tool))
+    q = [rng.uniform(-2, 2) for _ in robot.joint_variables]
+    at = {**robot.constant_values, **dict(zip(robot.joint_variables, q))}
+    tau = np.array(d.quantity("tau").expression.xreplace(at).evalf(), dtype=float).ravel()
+    frames = numeric_frames(float_rows(rows), convention, q)
+    axes = frames[w][:3, :3] @ np.array(R, dtype=float)                  # ⁰_tR
+    J = numeric_jacobian(float_rows(rows), convention, q, frame=w, point=P)
+    Jt = np.vstack([axes.T @ J[:3], axes.T @ J[3:]])
+    np.testing.assert_allclose(tau, Jt.T @ np.array([*f, *n], dtype=float), atol=1e-6)
+    assert [list(d.quantity(name).expression) for name in ("tool_force", "tool_moment")] == [f, n]
+
+
+def test_a_wrench_at_the_tool_point_needs_a_tool_and_a_frame_out_of_range_names_the_frames(tmp_path):
+    from kinsolve.errors import InputError
+    from kinsolve.io.problems import load_problem
+    text = (ROOT / "problems/p01.yaml").read_text(encoding="utf-8")
+    (tmp_path / "no_tool.yaml").write_text(text.replace("wrench: {frame: 4", "wrench: {frame: tool")
+                                           .replace("tool: {frame: 4, position: [0, 0, 9]}", ""))
+    with pytest.raises(InputError, match="needs the problem's tool"):
+        load_problem(tmp_path / "no_tool.yaml")
+    (tmp_path / "far.yaml").write_text(text.replace("wrench: {frame: 4", "wrench: {frame: 7"))
+    with pytest.raises(InputError, match=r"0\.\.4, or 'tool' for the tool point"):
+        load_problem(tmp_path / "far.yaml")

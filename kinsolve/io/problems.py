@@ -124,6 +124,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                    rates=task not in NO_RATES)
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
+    _check_wrench(read, fields, robot)
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
                   path=str(path), robot=robot, robot_origin=origin,
                   source=fields["source"].string() if "source" in fields else "",
@@ -195,10 +196,30 @@ def _configuration(node: Node, robot: Robot) -> dict:
     return {q: expression(child, {}, angle=robot.is_angle(q)) for q, child in pairs}
 
 
+def _wrench_frame(node: Node, robot: Robot) -> int:
+    """A wrench's frame: a frame number 0..n, or ``tool`` (the tool frame, numbered n + 1)."""
+    tool = robot.n + 1
+    if node.value == "tool" or node.value == tool:
+        return tool
+    if isinstance(node.value, bool) or not isinstance(node.value, int) or not 0 <= node.value <= robot.n:
+        raise node.error(f"expected the frame the wrench is given in: a frame number of the robot, 0..{robot.n}, "
+                         f"or 'tool' for the tool point (the tool frame, {tool}: the problem's tool gives it), "
+                         f"got {yamlsource.describe(node.value)}")
+    return node.value
+
+
 def _wrench(node: Node, robot: Robot, names) -> Wrench:
     fields = node.mapping(required=("frame", "force", "moment"), what="a wrench {frame, force, moment}")
-    return Wrench(fields["frame"].integer(0, robot.n), matrix(fields["force"], names, (3, 1), declare=True),
+    return Wrench(_wrench_frame(fields["frame"], robot), matrix(fields["force"], names, (3, 1), declare=True),
                   matrix(fields["moment"], names, (3, 1), declare=True))
+
+
+def _check_wrench(read: dict, fields: dict, robot: Robot) -> None:
+    """A wrench at the tool point needs the tool."""
+    if "wrench" in read and read["wrench"].frame == robot.n + 1 and "tool" not in read:
+        raise fields["wrench"].child("frame").error(
+            "a wrench at the tool point (frame: tool) needs the problem's tool: give tool: {frame, position, "
+            "rotation}, or a frame number of the robot (0.." + str(robot.n) + ")")
 
 
 ROTATION_TOLERANCE = 1e-9

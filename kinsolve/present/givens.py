@@ -30,9 +30,12 @@ from .origin import report_origin_text
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {
     "statics": lambda p: ("Find the joint torques (forces, at prismatic joints) that hold the arm in static "
-                          "equilibrium against the given wrench, by propagating force and moment from frame "
-                          f"{p.spec.wrench.frame} to the base"
-                          + (", and the wrench the tool point exerts" if p.spec.tool else "") + "."),
+                          "equilibrium against the given wrench, by propagating force and moment from "
+                          + (f"the tool point (frame {p.spec.wrench.frame})"
+                             if p.spec.wrench.frame == p.robot.n + 1 else f"frame {p.spec.wrench.frame}")
+                          + " to the base"
+                          + (", and the wrench the tool point exerts" if p.spec.tool and
+                             p.spec.wrench.frame != p.robot.n + 1 else "") + "."),
     "velocity": lambda p: ("Propagate the angular and linear velocity from the base outward, link by link, and give "
                            f"the end point's velocity in frame {_end(p)} and in the base frame."),
     "jacobian": lambda p: (f"Find the Jacobian of the end point in frame {p.spec.frame or 0}"
@@ -127,6 +130,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
     for frame in dict.fromkeys(s.frame for s in steps):
         here = [s for s in steps if s.frame == frame]
         what = ("the velocity of the base" if here[0].quantity in (Quantity.OMEGA, Quantity.V)
+                else f"the wrench at the tool point" if frame == robot.n + 1
                 else f"the wrench at the origin of frame {frame}") + f", in frame {frame}: "
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _column(s.expression)) for s in here))
     items += _rates(problem, robot)

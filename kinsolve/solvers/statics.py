@@ -10,7 +10,7 @@ from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import StaticsResult
-from ..kinematics.statics import inward, joint_torque, tool_wrench
+from ..kinematics.statics import inward, inward_step, joint_torque, tool_wrench
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
 from .propagation import applied_step, given_wrench, inward_steps, joint_numbers, values_of
@@ -29,19 +29,35 @@ def torque_steps(robot: Robot, frame: int, wrenches: dict, values) -> list[Step]
     return steps
 
 
+def _at_tool_frame(robot: Robot, tool: Tool, f, n, values) -> tuple[int, object, object, list[Step]]:
+    r"""A wrench given at the tool point, in the tool frame $t$, moved to the origin of the tool's frame
+    $k$: ${}^kf_k = {}^k_tR\,{}^tf_t$, ${}^kn_k = {}^k_tR\,{}^tn_t + {}^kP_t	imes{}^kf_k$; (k, f, n, steps)."""
+    t, k = robot.n + 1, tool.frame
+    at_k = inward_step(tool.T, f, n, robot.convention.moment)
+    steps = given_wrench(t, f, n, values) + inward_steps({k: at_k}, t, values)
+    return k, at_k[0].value, at_k[1].value, steps
+
+
 def solve_statics(problem: Problem) -> Derivation:
     """The statics task of a problem: propagation steps, joint torques, tool wrench."""
     robot, spec, values = problem.robot, problem.spec, problem.values
     k, f, n = spec.wrench.frame, spec.wrench.force, spec.wrench.moment
+    if k == robot.n + 1:                                # at the tool point
+        k, f, n, steps = _at_tool_frame(robot, spec.tool, f, n, values)
+    else:
+        steps = given_wrench(k, f, n, values)
     applied = inward(robot, k, f, n)
     wrenches = values_of(applied, k, f, n)
-    steps = given_wrench(k, f, n, values) + inward_steps(applied, k, values)
+    steps += inward_steps(applied, k, values)
     torques = torque_steps(robot, k, wrenches, values)
     steps += torques
     tau = make_step("tau", Quantity.TAU, ImmutableMatrix.vstack(*(t.expression for t in torques)), values,
                     recursion=Recursion.STACK, inputs=tuple(t.name for t in torques),
                     components=joint_numbers(robot))
-    tool = _tool_results(robot, spec.tool, k, wrenches, values, steps) if spec.tool is not None else {}
+    if spec.wrench.frame == robot.n + 1:
+        tool = _given_at_tool(robot, steps, values)
+    else:
+        tool = _tool_results(robot, spec.tool, k, wrenches, values, steps) if spec.tool is not None else {}
     return Derivation("statics", problem.title, robot, tuple(steps), StaticsResult(tau, **tool),
                       tuple(values.items()))
 
@@ -63,14 +79,26 @@ def _tool_results(robot, tool, frame, wrenches, values, steps) -> dict:
     source, (ft, nt) = _tool_wrench(robot, tool, frame, wrenches)
     steps += [applied_step(f"f_{k}", Quantity.F, ft, (f"f_{source}",), values, frame=k, of=k),
               applied_step(f"n_{k}", Quantity.N, nt, (f"n_{source}", f"f_{source}"), values, frame=k, of=k)]
-    force = make_step("tool_force", Quantity.F, ft.value, values, frame=k, of=k,
-                      recursion=Recursion.SAME, inputs=(f"f_{k}",))
-    moment = make_step("tool_moment", Quantity.N, nt.value, values, frame=k, of=k,
-                       recursion=Recursion.SAME, inputs=(f"n_{k}",))
+    return _tool_quantities(k, ft.value, nt.value, values)
+
+
+def _given_at_tool(robot: Robot, steps: list[Step], values) -> dict:
+    """The tool's results where the wrench is given at the tool point: that wrench."""
+    k = robot.n + 1
+    f, n = (next(s for s in steps if s.name == f"{x}_{k}").expression for x in ("f", "n"))
+    return _tool_quantities(k, f, n, values)
+
+
+def _tool_quantities(k: int, ft, nt, values) -> dict:
+    """``tool_force``, ``tool_moment`` (the steps ``f_k``, ``n_k``) and their z components."""
+    force = make_step("tool_force", Quantity.F, ft, values, frame=k, of=k, recursion=Recursion.SAME,
+                      inputs=(f"f_{k}",))
+    moment = make_step("tool_moment", Quantity.N, nt, values, frame=k, of=k, recursion=Recursion.SAME,
+                       inputs=(f"n_{k}",))
     return dict(tool_force=force, tool_moment=moment,
-                tool_force_z=make_step("tool_force_z", Quantity.F_Z, ft.value[2], values, frame=k, of=k,
+                tool_force_z=make_step("tool_force_z", Quantity.F_Z, ft[2], values, frame=k, of=k,
                                        recursion=Recursion.Z_COMPONENT, inputs=("tool_force",),
                                        note=Note.of(NoteCode.TOOL_FORCE_Z)),
-                tool_moment_z=make_step("tool_moment_z", Quantity.N_Z, nt.value[2], values, frame=k, of=k,
+                tool_moment_z=make_step("tool_moment_z", Quantity.N_Z, nt[2], values, frame=k, of=k,
                                         recursion=Recursion.Z_COMPONENT, inputs=("tool_moment",),
                                         note=Note.of(NoteCode.TOOL_MOMENT_Z)))
