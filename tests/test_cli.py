@@ -139,7 +139,7 @@ BAD_PROBLEMS = {
     "missing wrench": (P01.replace("wrench: {frame: 4, force: [0, 6, 0], moment: [7, 0, 8]}", ""),
                        "needs the field 'wrench'"),
     "wrong shape": (P01.replace("force: [0, 6, 0]", "force: [0, 6]"), "vector of 3 entries"),
-    "frame out of range": (P01.replace("wrench: {frame: 4", "wrench: {frame: 7"), "out of range 0..4"),
+    "frame out of range": (P01.replace("wrench: {frame: 4", "wrench: {frame: 7"), "a frame number of the robot, 0..4, or 'tool'"),
     "frame not a number": (P01.replace("wrench: {frame: 4", "wrench: {frame: four"), "frame number"),
     "unknown configuration symbol": (P01.replace("theta4: 0}", "theta5: 0}"), "theta4"),
     "angle without unit": (P01.replace("theta2: 90 deg", "theta2: 1.5708"), "no unit"),
