@@ -63,6 +63,25 @@ def test_bad_inputs(value, reason):
     assert error_of(value).reason == reason
 
 
+@pytest.mark.parametrize("text, message", [
+    ("0x1F", "hexadecimal integer '0x1F' at position 0 in '0x1F': write numbers in decimal"),
+    ("2*0b101", "binary integer '0b101' at position 2 in '2*0b101': write numbers in decimal"),
+    ("0O17 + x", "octal integer '0O17' at position 0 in '0O17 + x': write numbers in decimal"),
+])
+def test_integers_in_another_base_are_refused_in_words(text, message):
+    error = error_of(text, NAMES)
+    assert (error.reason, str(error)) == ("syntax", message)
+
+
+def test_long_numbers_are_described_by_their_length_not_shown():
+    long = error_of("1" * 1500)
+    assert long.reason == "too_large" and str(long).startswith("a number of 1,500 digits: numbers of at most 60 ")
+    assert "1" * 41 not in str(long)
+    huge = error_of(16 ** 4000)                                         # an integer from a file: never converted
+    assert str(huge) == "an integer of about 4,817 digits: numbers of at most 60 digits are read"
+    assert parse_expression("0deg") == 0 and parse_expression("0.5e1") == 5    # a 0 before a unit or a fraction
+
+
 def test_digit_limit_is_configurable():
     assert parse_expression("1" * 61, limits=Limits(max_digits=61)) == int("1" * 61)
     assert parse_expression("1" * 60) == int("1" * 60)

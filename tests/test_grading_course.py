@@ -317,7 +317,9 @@ def test_ids_are_text_checked_alike_and_compared_without_case(hostile_run):
     assert "'1:30' is not allowed" in summary and "'g000 ' is not allowed" in summary
     for digits in (65, 239, 300, 1000, 4000):
         assert f"long-id-{digits}.yaml" in summary
-    assert "bigint-id.yaml" in summary and "too many digits" in summary
+    assert "bigint-id.yaml" in summary                                 # 5,000 digits: an id as written, too long
+    for student in ("bign", "bignj"):                                  # a 5,000-digit answer costs that answer only
+        assert student in rows and "an integer of 5,000 digits" in _feedback(hostile_run, student)
     assert "internal error" not in summary
 
 

@@ -7,6 +7,8 @@ import json
 import multiprocessing
 import os
 import signal
+import subprocess
+import sys
 import time
 from functools import lru_cache
 
@@ -140,7 +142,7 @@ def _files(folder):
 EXPECTED_ERRORS = {
     "binary.yaml": "binary", "huge.yaml": "larger than", "deep.yaml": "nested too deeply",
     "alias-bomb.yaml": "aliases", "python-tag.yml": "python/object/apply", "deep.json": "nested too deeply",
-    "dupkey.json": "duplicate key 'student'", "bignum.json": "too many digits", "traversal.yaml": "is not allowed",
+    "dupkey.json": "duplicate key 'student'", "traversal.yaml": "is not allowed",
     "long-id.yaml": "is not allowed", "no-id.yaml": "missing field 'student'", "list.yaml": "expected a mapping",
     "answers-list.yaml": "'answers' must be a mapping", "whitespace.yaml": "empty file",
     "link.yaml": "symbolic link", "fifo.yaml": "not a regular file",
@@ -165,14 +167,54 @@ def test_a_folder_of_broken_files_is_graded_and_each_one_reported(tmp_path):
     assert results["ok1.yaml"].total == 1
     assert results["bom.yaml"].total == 1
     assert results["octal-id.yaml"].student == "0123"
+    n_3 = next(i for i in results["bignum.json"].items if i.item == "n_3")   # only that answer is lost
+    assert (n_3.status, n_3.detail) == ("invalid", "x: an integer of 5,000 digits: numbers of at most 60 digits are read")
     for name, fragment in EXPECTED_ERRORS.items():
         if fragment is not None:
             assert results[name].error and fragment in results[name].error, (name, results[name].error)
             assert "\n" not in results[name].error and "Traceback" not in results[name].error
     assert not (tmp_path / "pwned").exists()
     exported = [r.student for r in CourseResult(tuple(results.values())).exported()]
-    assert exported == ["0123", "bom", "ok1"]          # "l" (answers not a mapping) is known but not graded
+    assert exported == ["0123", "bom", "n", "ok1"]     # "l" (answers not a mapping) is known but not graded
     assert results["answers-list.yaml"].student == "l"
+
+
+TAGGED_FILES = {
+    "set.yaml": "student: setty\nanswers:\n  p1:\n    f_3: !!set {a, b, c, d, e, f, g, h}\n",
+    "set-of-answers.yaml": "student: sets\nanswers: !!set {p1, p2, p3, p4, p5, p6}\n",
+    "omap.yaml": "student: om\nanswers:\n  p1: !!omap [{f_3: [0, 1, 2]}, {n_3: 1}]\n",
+    "pairs.yaml": "student: pa\nanswers:\n  p1: !!pairs [{f_3: 1}, {f_3: 2}]\n",
+    "binary.yaml": "student: bi\nanswers:\n  p1:\n    f_3: !!binary aGVsbG8=\n",
+    "date.yaml": "student: da\nanswers:\n  p1:\n    f_3: [2024-01-01, 6, 0]\n",
+    "own-tag.yaml": "student: ow\nanswers:\n  p1:\n    f_3: !vec [1, 2, 3]\n",
+}
+
+
+def test_a_course_with_yaml_tags_gives_the_same_bytes_whatever_the_hash_seed(tmp_path):
+    """Sets and other YAML kinds would be shown in an order that changes from run to run: they are
+    refused, so two runs with different hash seeds write the same bytes, file for file."""
+    course = tmp_path / "course"
+    course.mkdir()
+    for name in ("alice.yaml", "bob.yaml", "carol.json"):
+        (course / name).write_bytes((ROOT / "examples" / "submissions" / name).read_bytes())
+    for name, text in TAGGED_FILES.items():
+        (course / name).write_text(text)
+    outputs = []
+    for seed in ("1", "2"):
+        out = tmp_path / f"out{seed}"
+        proc = subprocess.run([sys.executable, "-m", "kinsolve", "grade", str(ROOT / "sheets" / "sheet03.yaml"),
+                               str(course), "-o", str(out), "--workers", "0"], capture_output=True, text=True,
+                              timeout=300, env={**os.environ, "PYTHONHASHSEED": seed})
+        assert proc.returncode == 0, proc.stderr
+        outputs.append({p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
+                        if p.is_file() and not p.name.startswith(".kinsolve")})
+    assert outputs[0] == outputs[1]
+    feedback = {name: data.decode() for name, data in outputs[0].items() if name.startswith("feedback/")}
+    for name in TAGGED_FILES:                               # each refused whole, saying why, none graded
+        text = next(t for f, t in feedback.items() if name in t)
+        assert "could not be graded" in text, name
+        assert "not supported" in text or "a date or time" in text, name
+    assert outputs[0]["feedback/alice.md"] == (tmp_path / "out1" / "feedback" / "alice.md").read_bytes()
 
 
 # --- the process pool ---------------------------------------------------------------------------

@@ -152,7 +152,7 @@ def test_an_id_is_the_text_as_written_whatever_yaml_makes_of_it(written, student
 
 @pytest.mark.parametrize("written, fragment", [
     ("1:30", "'1:30' is not allowed"), ('"alice "', "'alice ' is not allowed"), ('" alice"', "is not allowed"),
-    ("9" * 239, "is not allowed"), ("9" * 5000, "too many digits"), ("~", "missing field 'student'"),
+    ("9" * 239, "is not allowed"), ("9" * 5000, "is not allowed"), ("~", "missing field 'student'"),
     ("null", "missing field 'student'"), ("[a]", "must be an id"), ("-5", "is not allowed"),
 ])
 def test_ids_are_checked_alike_and_never_trimmed(written, fragment):
@@ -212,7 +212,10 @@ def test_feedback_names_from_file_names_are_safe_and_bounded():
     ("a: &x 1\nb: *x\n", "aliases"), ("a: &x [1]\nb: *x\n", "aliases"), ("&k a: 1\nb: {*k : 2}\n", "aliases"),
     ("? [a, b]\n: 1\n", "a key must be a plain value"), ("? {a: 1}\n: 1\n", "a key must be a plain value"),
     ("1: a\n0x1: b\n", "duplicate key 1"), ("a: 1\na: 2\n", "duplicate key 'a'"),
-    ("a: " + "9" * 5000 + "\n", "too many digits"), ("d: 2021-02-30\n", "cannot be read"),
+    ("a: " + "9" * 5000 + "\n", "an integer of 5,000 digits: numbers of at most 60 digits are read"),
+    ("a: 0x" + "f" * 4000 + "\n", "an integer of 4,002 digits (hexadecimal)"),
+    ("d: 2021-02-30\n", "a date or time"), ("d: !!int 1x\n", "cannot be read"),
+    ("s: !!set {a, b}\n", "tag '!!set' is not supported"),
 ])
 def test_yaml_that_could_amplify_or_break_the_grader_is_refused_with_a_message(text, fragment):
     with pytest.raises(InputError) as info:

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import ExpressionError
 from ..io.expressions import parse_expression
+from ..io.yamlsource import MAX_INTEGER_DIGITS, LongInteger
 from ..checking.entries import Entry, Target, check_entry
 from ..checking.exact import Budget
 from ..checking.numeric import Values, entry
@@ -60,7 +61,7 @@ def _layout(raw: Any) -> list[list[Any]]:
         raise _Invalid(f"more than {MAX_ENTRIES} entries", "too_big")
     for row in rows:
         for value in row:
-            if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            if isinstance(value, bool) or not isinstance(value, (int, float, str, LongInteger)):
                 what = "nothing" if value is None else type(value).__name__
                 raise _Invalid(f"an entry is {what}: expected a number or a formula in text", "type")
     return rows
@@ -68,7 +69,10 @@ def _layout(raw: Any) -> list[list[Any]]:
 
 def parsed_entry(pk: ProblemKey, value: int | float | str) -> Entry:
     """An entry parsed and evaluated (cached: many students write the same text, and one file
-    may repeat a long formula in every entry; long texts have a small memo of their own)."""
+    may repeat a long formula in every entry; long texts have a small memo of their own).  An integer
+    too long to convert is refused by its length, never converted."""
+    if isinstance(value, LongInteger):
+        raise ExpressionError(f"{value}: numbers of at most {MAX_INTEGER_DIGITS} digits are read", reason="too_large")
     long = isinstance(value, str) and len(value) > MAX_MEMO_TEXT
     memo = pk.parsed.setdefault("long", {}) if long else pk.parsed
     key = (type(value).__name__, value)

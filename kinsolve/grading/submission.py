@@ -122,6 +122,11 @@ class _JsonFloat(float):
         return float.__repr__(self)
 
 
+def _json_integer(text: str) -> int | yamlsource.LongInteger:
+    """A JSON integer, or -- too long to convert -- a description of it (as for YAML)."""
+    return yamlsource.LongInteger.of(text) if yamlsource.too_long(text) else int(text)
+
+
 def _json(text: str, file: str) -> Any:
     def pairs(items):
         found = dict(items)
@@ -131,7 +136,7 @@ def _json(text: str, file: str) -> Any:
             raise InputError(f"duplicate key {quoted(duplicate)}", file=file)
         return found
     try:
-        return json.loads(text, object_pairs_hook=pairs, parse_float=_JsonFloat)
+        return json.loads(text, object_pairs_hook=pairs, parse_float=_JsonFloat, parse_int=_json_integer)
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON: {exc.msg}", file=file, line=exc.lineno) from None
     except RecursionError:
@@ -232,7 +237,7 @@ def parse_submission(text: str, file: str) -> Submission:
         if file.lower().endswith(".json"):
             data = _json(text, file)
         else:
-            source = yamlsource.loads(text, file, raw=(("student",), ("lms_id",)))
+            source = yamlsource.loads(text, file, raw=(("student",), ("lms_id",)), untrusted=True)
             data = source.data
     except InputError as exc:
         return _refuse(file, exc.what + (f" (line {exc.line})" if exc.line else ""))

@@ -12,7 +12,8 @@ Python and decimals stay exact rationals.  Grammar (loosest binding first)::
     primary    := atom [unit]                  # unit: 'deg' | '°' | 'rad'
     atom       := number | name | 'π' | function '(' expression (',' expression)* ')'
                 | '(' expression ')'
-    number     := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (or '.5')
+    number     := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (or '.5'; decimal only:
+                                                                    '0x1F', '0o17', '0b101' are refused)
     name       := [A-Za-z_][A-Za-z_0-9]*
 
 So ``-x^2`` is ``-(x^2)``, ``2^-1`` is ``1/2`` and ``2^3^2`` is ``2^9``.  There
@@ -94,6 +95,7 @@ ANGLE_UNITS = ("deg", "rad")       # a misspelt one after a number ('30 degrees'
 
 _TOKEN_RE = re.compile(r"""
     (?P<ws>[ \t\r\n]+)
+  | (?P<based>0[xXoObB][0-9A-Za-z_]*)
   | (?P<num>(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)
   | (?P<name>[A-Za-z_][A-Za-z_0-9]*)
   | (?P<op>\*\*|[-+*/^(),°π])
@@ -132,12 +134,20 @@ def _bits(r: sympy.Expr) -> tuple[int, int]:
     return abs(r.p).bit_length() - 1, r.q.bit_length() - 1
 
 
+_BASES = {"x": "hexadecimal", "o": "octal", "b": "binary"}
+
+
+def _digits(count: int, limits: Limits, about: str = "", what: str = "a number") -> str:
+    """``a number of 4,002 digits: numbers of at most 60 digits are read`` (the digits are never printed)."""
+    return f"{what} of {about}{count:,} digits: numbers of at most {limits.max_digits} digits are read"
+
+
 def _number(text: str, tok: str, pos: int, limits: Limits) -> sympy.Rational:
     """The exact value of a numeric literal, refusing oversized ones."""
     mantissa, _, exponent = tok.lower().partition("e")
     whole, _, frac = mantissa.partition(".")
     if len(whole) + len(frac) > limits.max_digits:
-        _fail(f"number with more than {limits.max_digits} digits {_at(text, pos)}", "too_large", pos)
+        _fail(f"{_digits(len(whole) + len(frac), limits)} ({_at(text, pos)})", "too_large", pos)
     shift = 0
     if exponent:
         if len(exponent.lstrip("+-").lstrip("0")) > 9 or abs(int(exponent)) > limits.max_result_digits:
@@ -159,6 +169,9 @@ def _tokenize(text: str, limits: Limits) -> list[_Token]:
         if match is None:
             _fail(f"unexpected character {text[pos]!r} {_at(text, pos)}", "syntax", pos)
         kind, tok = match.lastgroup, match.group()
+        if kind == "based":
+            _fail(f"{_BASES[tok[1].lower()]} integer {_fragment(tok)} {_at(text, pos)}: write numbers in decimal",
+                  "syntax", pos)
         if kind != "ws":
             if len(tokens) >= limits.max_nodes:
                 _fail(f"more than {limits.max_nodes} tokens in {_fragment(text)}", "too_big", pos)
@@ -174,8 +187,9 @@ def _source(text: object, limits: Limits) -> str | sympy.Integer:
     if isinstance(text, bool) or not isinstance(text, (str, int, float)):
         _fail(f"expected text or a number, got {type(text).__name__}", "type")
     if isinstance(text, int):
-        if abs(text).bit_length() > limits.max_digits * _BITS_PER_DIGIT:
-            _fail(f"number with more than {limits.max_digits} digits", "too_large")
+        if abs(text).bit_length() > limits.max_digits * _BITS_PER_DIGIT:   # never converted to text
+            digits = int(abs(text).bit_length() * 30103 // 100000) + 1
+            _fail(_digits(digits, limits, "about ", "an integer"), "too_large")
         return sympy.Integer(int(text))
     if isinstance(text, float):
         if not math.isfinite(text):

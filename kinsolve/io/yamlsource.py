@@ -8,8 +8,14 @@ equally safe pass over the node tree records where each value stands, so that
 an error can name the file, the field and the line.  Duplicate keys, which
 ``safe_load`` would silently collapse, are refused, as are aliases (``*a``, of any
 value: they multiply what a small file costs) and keys that are lists or mappings.
-Messages never quote the content of a file beyond a short, escaped excerpt of the
-offending value.
+Only JSON's kinds of value are read -- text, numbers, true/false, null, lists and mappings:
+any other YAML tag (``!!set``, ``!!omap``, ``!!pairs``, ``!!binary``, a date that YAML reads
+as ``!!timestamp``, the merge key ``<<``, any tag of one's own) is refused before anything is
+constructed.  An integer of more than ``MAX_INTEGER_DIGITS`` digits (in any base: ``0x...``,
+``0o...``, ``0b...``, YAML 1.1's octal ``0...`` and sexagesimal ``1:30``) is never converted:
+in a file the user named it is an error, in an untrusted one a :class:`LongInteger` that
+only describes it.  Messages never quote the content of a file beyond a short, escaped
+excerpt of the offending value.
 """
 from __future__ import annotations
 
@@ -28,13 +34,51 @@ from ..errors import InputError
 
 MAX_FILE_BYTES = 2_000_000
 MAX_MESSAGE = 160       # characters of a parser's own message that are shown
-STR_TAG = "tag:yaml.org,2002:str"
+YAML_TAG = "tag:yaml.org,2002:"
+STR_TAG, INT_TAG, TIMESTAMP_TAG = YAML_TAG + "str", YAML_TAG + "int", YAML_TAG + "timestamp"
+JSON_TAGS = frozenset(YAML_TAG + kind for kind in ("str", "int", "float", "bool", "null", "seq", "map"))
+LONG_TAG = "tag:kinsolve,2025:long-integer"     # given, while reading, to an integer too long to convert
+MAX_INTEGER_DIGITS = 60  # digits of an integer as written that are converted (the expression parser's limit)
+_BASES = (("0x", "hexadecimal"), ("0b", "binary"), ("0o", "octal"))
 # one pass: compose the node tree (for lines, duplicates, aliases), then construct plain data
 # from it -- the safe constructor only; libyaml's parser when PyYAML has it
 SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 NUMBER_RE = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 
 FieldPath = tuple  # of str keys and int indices
+
+
+@dataclass(frozen=True)
+class LongInteger:
+    """An integer of more than ``MAX_INTEGER_DIGITS`` digits in an untrusted file, in place of its
+    value: converting it (and printing it) would cost time that grows with the square of its
+    length, and Python refuses it beyond 4,300 digits. It is only described.
+
+    >>> str(LongInteger.of("0x" + "f" * 4000)), str(LongInteger.of("-" + "9" * 70))
+    ('an integer of 4,002 digits (hexadecimal)', 'an integer of 70 digits')
+    """
+
+    digits: int          # characters of the literal as written, without its sign
+    base: str = ""       # "hexadecimal", "binary", "octal", "sexagesimal"; "" for decimal
+
+    @classmethod
+    def of(cls, text: str) -> "LongInteger":
+        written = text.strip().lstrip("+-")
+        lower = written.lower()
+        base = next((name for prefix, name in _BASES if lower.startswith(prefix)), "")
+        if not base and ":" in written:
+            base = "sexagesimal"
+        elif not base and len(written) > 1 and written.startswith("0"):
+            base = "octal"
+        return cls(len(written), base)
+
+    def __str__(self) -> str:
+        return f"an integer of {self.digits:,} digits" + (f" ({self.base})" if self.base else "")
+
+
+def too_long(text: str) -> bool:
+    """Whether an integer written as ``text`` has more than ``MAX_INTEGER_DIGITS`` digits (sign aside)."""
+    return len(text.strip().lstrip("+-")) > MAX_INTEGER_DIGITS
 
 
 def field_name(path: FieldPath) -> str:
@@ -158,6 +202,8 @@ def describe(value: Any, excerpt: bool = True) -> str:
     40 characters of it (``repr``: quotes and control characters escaped)."""
     if value is None:
         return "nothing (null)"
+    if isinstance(value, LongInteger):
+        return str(value)
     kind = {bool: "true/false", int: "a number", float: "a number", str: "the text",
             list: "a list", dict: "a mapping"}.get(type(value), type(value).__name__)
     if not excerpt:
@@ -206,25 +252,64 @@ def _alias(file: str, path: FieldPath, line: int) -> InputError:
                       file=file, field=field_name(path) or None, line=line)
 
 
-def _key(loader, key_node: yaml.Node, path: FieldPath, file: str):
-    """The key a mapping entry will have: its text, or for a number (``0x1F``, ``1:30``) its value."""
-    line = key_node.start_mark.line + 1
-    if not isinstance(key_node, yaml.ScalarNode):
-        raise InputError("a key must be a plain value (text or a number), not a list or a mapping",
-                         file=file, field=field_name(path) or None, line=line)
-    if key_node.tag == STR_TAG:
-        return key_node.value
-    return loader.construct_object(key_node)
+def _shown_tag(tag: str) -> str:
+    """A tag as one writes it (``!!set``), quoted, at most 40 characters."""
+    shown = repr("!!" + tag[len(YAML_TAG):] if tag.startswith(YAML_TAG) else tag)
+    return shown if len(shown) <= 40 else shown[:36] + "...'"
+
+
+def _tag(node: yaml.Node) -> str | None:
+    """Why a node's tag is refused (None: one of JSON's kinds)."""
+    if node.tag in JSON_TAGS:
+        return None
+    if node.tag == TIMESTAMP_TAG:
+        return ("a date or time, which YAML reads as such (a !!timestamp); kinsolve reads only text, numbers, "
+                "true/false, null, lists and mappings: put the value in quotes if it is text")
+    if node.tag == YAML_TAG + "merge":
+        return "the YAML merge key '<<' is not supported; write the fields out"
+    return (f"the YAML tag {_shown_tag(node.tag)} is not supported: kinsolve reads only text, numbers, "
+            "true/false, null, lists and mappings; write the value without the tag")
 
 
 class _Walk:
-    """The pass over the node tree: lines, duplicate keys, aliases, raw texts of chosen scalars."""
+    """The pass over the node tree: lines, duplicate keys, aliases, tags, integers too long to
+    convert, raw texts of chosen scalars (``untrusted``: long integers are kept as
+    :class:`LongInteger`, not refused)."""
 
-    def __init__(self, loader, file: str, wanted: tuple) -> None:
-        self.loader, self.file, self.wanted = loader, file, wanted
+    def __init__(self, loader, file: str, wanted: tuple, untrusted: bool = False) -> None:
+        self.loader, self.file, self.wanted, self.untrusted = loader, file, wanted, untrusted
         self.lines: dict = {}
         self.scalars: dict = {}
         self.seen: set[int] = set()          # ids of the nodes met: an alias is a node met twice
+
+    def _refuse(self, path: FieldPath, line: int, what: str) -> InputError:
+        return InputError(what, file=self.file, field=_short(field_name(path)) or None, line=line)
+
+    def _checked(self, node: yaml.Node, path: FieldPath, line: int, as_text: bool = False) -> None:
+        """Refuse a tag beyond JSON's kinds; give an integer too long to convert its own tag, or read
+        it (and a date) as the text it is where its text is what counts (``as_text``)."""
+        if as_text and isinstance(node, yaml.ScalarNode) and node.tag in (INT_TAG, TIMESTAMP_TAG):
+            node.tag = STR_TAG
+        why = _tag(node)
+        if why is not None:
+            raise self._refuse(path, line, why)
+        if node.tag == INT_TAG and too_long(node.value):
+            if not self.untrusted:
+                raise self._refuse(path, line, f"{LongInteger.of(node.value)}: numbers of at most "
+                                               f"{MAX_INTEGER_DIGITS} digits are read")
+            node.tag = LONG_TAG
+
+    def _key(self, key_node: yaml.Node, path: FieldPath):
+        """The key a mapping entry will have: its text, or for a number (``0x1F``, ``1:30``) its value
+        (an untrusted integer too long to convert: its text)."""
+        line = key_node.start_mark.line + 1
+        if not isinstance(key_node, yaml.ScalarNode):
+            raise self._refuse(path, line, "a key must be a plain value (text or a number), not a list or a mapping")
+        self._checked(key_node, path, line,
+                      as_text=self.untrusted and key_node.tag == INT_TAG and too_long(key_node.value))
+        if key_node.tag == STR_TAG:
+            return key_node.value
+        return self.loader.construct_object(key_node)
 
     def visit(self, node: yaml.Node, path: FieldPath, near: int | None = None) -> None:
         """``near``: the line of the key or list that holds the node (an alias has its anchor's marks)."""
@@ -232,22 +317,23 @@ class _Walk:
         if id(node) in self.seen:
             raise _alias(self.file, path, near or line)
         self.seen.add(id(node))
-        if isinstance(node, yaml.ScalarNode):
-            if path in self.wanted:
-                self.scalars[path] = (node.tag, node.value)
-        elif isinstance(node, yaml.MappingNode):
+        wanted = path in self.wanted
+        if wanted and isinstance(node, yaml.ScalarNode):
+            self.scalars[path] = (node.tag, node.value)
+        self._checked(node, path, line, as_text=wanted)
+        if isinstance(node, yaml.MappingNode):
             keys = set()
             for key_node, value_node in node.value:
                 if id(key_node) in self.seen:
                     raise _alias(self.file, path, key_node.start_mark.line + 1)
                 self.seen.add(id(key_node))
-                key = _key(self.loader, key_node, path, self.file)
+                key = self._key(key_node, path)
                 if key in keys:
                     raise InputError(f"duplicate key {_short(repr(key))}", file=self.file,
                                      field=_short(field_name(path + (key,))), line=key_node.start_mark.line + 1)
                 keys.add(key)
                 self.visit(value_node, path + (key,), key_node.start_mark.line + 1)
-        else:
+        elif isinstance(node, yaml.SequenceNode):
             for i, item in enumerate(node.value):
                 self.visit(item, path + (i,), line)
                 line = item.end_mark.line + 1
@@ -322,11 +408,20 @@ def load(path: str | Path) -> Source:
     return loads(text, file)
 
 
-def loads(text: str, file: str = "<text>", raw: tuple = ()) -> Source:
+class _Loader(SAFE_LOADER):
+    """The safe loader, and a :class:`LongInteger` for an integer the walk found too long to convert."""
+
+
+_Loader.add_constructor(LONG_TAG, lambda loader, node: LongInteger.of(node.value))
+
+
+def loads(text: str, file: str = "<text>", raw: tuple = (), untrusted: bool = False) -> Source:
     """Parse YAML text safely (see :func:`load`). ``raw``: paths of scalars whose text as written
-    (and resolved tag) the source keeps, in ``scalars`` -- ``0x1F`` stays ``0x1F``."""
-    loader = SAFE_LOADER(text)
-    walk = _Walk(loader, file, tuple(raw))
+    (and resolved tag) the source keeps, in ``scalars`` -- ``0x1F`` stays ``0x1F``, and a date or
+    an integer there is read as that text. ``untrusted`` (a submission): an integer too long to
+    convert is a :class:`LongInteger` in the data, not an error."""
+    loader = _Loader(text)
+    walk = _Walk(loader, file, tuple(raw), untrusted)
     try:
         root = loader.get_single_node()
         data = None
@@ -344,10 +439,8 @@ def loads(text: str, file: str = "<text>", raw: tuple = ()) -> Source:
         raise InputError(f"invalid YAML: {_short(exc)}", file=file) from None
     except RecursionError:
         raise InputError("invalid YAML: nested too deeply", file=file) from None
-    except ValueError as exc:            # int() of 5,000 digits, a date that does not exist ...
-        what = "a number with too many digits" if "digits" in str(exc) else \
-            f"a value that cannot be read ({_short(exc)})"
-        raise InputError(f"invalid YAML: {what}", file=file) from None
+    except ValueError as exc:            # '!!int abc', '!!float x' ...
+        raise InputError(f"invalid YAML: a value that cannot be read ({_short(exc)})", file=file) from None
     finally:
         loader.dispose()
     return Source(file, data, walk.lines, walk.scalars)
