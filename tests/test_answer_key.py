@@ -53,8 +53,10 @@ HALF_ANGLE = "a2*(1 - 2*sin((theta1 + theta2)/2)^2)"      # c12*a2 outside the e
     # rounded coefficients; a coefficient below the absolute tolerance
     ("c1*a1 + 1.0004*c12*a2", True, "numeric", "matches (row 2, column 1: equal within tolerance)"),
     ("c1*a1 + c12*a2 + 1e-7*a1", True, "numeric", "matches (row 2, column 1: equal within tolerance)"),
-    ("c1*a1 + " + HALF_ANGLE, True, "unconfirmed", "matches (row 2, column 1: equal at the random points; the exact "
-     "check did not finish, so this is not confirmed)"),
+    # equal at the points, not settled exactly, and with a form the derived formula does not have: for a person
+    ("c1*a1 + " + HALF_ANGLE, False, "unsettled", "row 2, column 1: agrees at the random points, but uses a half "
+     "angle (or another angle the exact check cannot expand), which the expected formula does not, and the exact "
+     "check cannot settle it: expected a1·c1 + a2·(1 - 2·sin(θ₁/2 + θ₂/2)^2), got a1·c1 + a2·c12"),
     ("c1*a1 + a1/100 + " + HALF_ANGLE, False, "differs", "row 2, column 1: formula differs: expected "
      "a1·c1 + a1/100 + a2·(1 - 2·sin(θ₁/2 + θ₂/2)^2), got a1·c1 + a2·c12"),
 ])
@@ -62,6 +64,16 @@ def test_a_formula_in_a_key_is_checked_by_the_core_rules(tmp_path, entry, passed
     check = _check(tmp_path, entry)
     assert (check.passed, check.reason, check_detail(check, check_robot(tmp_path))) == (passed, reason, detail)
     assert check.mismatches == (() if passed else ((1, 0),))
+
+
+def test_a_key_that_is_not_real_is_wrong_also_within_tolerance(tmp_path):
+    check = _check(tmp_path, "c1*a1 + c12*a2 + 1e-4*a1*sqrt(-1)")     # an imaginary part above 1e-6
+    assert (check.passed, check.reason, check.mismatches) == (False, "not_real", ((1, 0),))
+    detail = check_detail(check, check_robot(tmp_path))
+    assert detail.startswith("row 2, column 1: not a real number at the random points: expected ")
+    assert detail.endswith(", got a1·c1 + a2·c12")
+    # below the tolerance it is not "not real"; but sqrt(-1) is a form the derived formula lacks: for a person
+    assert _check(tmp_path, "c1*a1 + c12*a2 + 1e-9*a1*sqrt(-1)").reason == "unsettled"
 
 
 def test_a_number_for_a_symbolic_result_needs_a_configuration(tmp_path):

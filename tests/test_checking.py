@@ -10,8 +10,8 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from kinsolve.checking.entries import Entry, Target, check_entry, check_expected
-from kinsolve.checking.exact import Budget, Exact, compare
+from kinsolve.checking.entries import FORM_WORDS, Entry, Target, check_entry, check_expected
+from kinsolve.checking.exact import Budget, Exact, Form, compare, decidable, forms
 from kinsolve.checking.numeric import agree, entry, evaluate
 from kinsolve.checking.points import ANGLES, LENGTHS, OTHERS, POINTS, problem_points, sample
 from kinsolve.checking.verdicts import Reason, close
@@ -141,14 +141,66 @@ def test_a_rounded_coefficient_is_equal_within_tolerance_by_both_orders():
         assert (verdict.ok, verdict.reason) == (True, Reason.NUMERIC)
 
 
-def test_where_the_exact_test_cannot_decide_the_points_stand_by_both_orders():
-    expected = L2 * sympy.cos(T3)
-    answer = L2 * (1 - 2 * sympy.sin(T3 / 2) ** 2)                    # a half angle: outside the exact test
+def test_where_the_exact_test_cannot_decide_the_points_stand_for_forms_the_expected_formula_holds_too():
+    expected = L2 * sympy.cos(T3 / 2) ** 2                            # a half angle: outside the exact test
+    answer = L2 * (1 + sympy.cos(T3)) / 2                             # the same function, no form beyond it
     for verdict in _both(answer, expected):
         assert (verdict.ok, verdict.reason) == (True, Reason.UNCONFIRMED)
     wrong = answer + L1 / 10
     for verdict in _both(wrong, expected):
         assert (verdict.ok, verdict.reason) == (False, Reason.DIFFERS)
+
+
+# Each form the exact test cannot settle, in a term that is zero at every random point (the angles
+# lie in (-pi, pi), the lengths in (0.5, 2)), so l1*(zero + 1)/10000 stands for l1/10000 in disguise.
+DISGUISED_ZEROS = {
+    Form.ATAN2: sympy.atan2(sympy.sin(T2), sympy.cos(T2)) - T2,
+    Form.INVERSE: sympy.acos(sympy.cos(T2)) ** 2 - T2 ** 2,
+    Form.ANGLE: 1 - 2 * sympy.sin(T3 / 2) ** 2 - sympy.cos(T3),
+    Form.TANGENT: sympy.tan(T2) * sympy.cos(T2) - sympy.sin(T2),
+    Form.EXP_LOG: sympy.log(sympy.exp(L1)) - L1,
+    Form.ABS: sympy.Abs(L1) - L1,
+    Form.ROOT: sympy.sqrt(L1 ** 2) - L1,
+    Form.IMAGINARY: sympy.I * (sympy.sin(T2) ** 2 + sympy.cos(T2) ** 2 - 1),
+}
+
+
+@pytest.mark.parametrize("form", sorted(DISGUISED_ZEROS, key=list(Form).index), ids=lambda f: f.value)
+def test_an_answer_the_exact_test_cannot_settle_with_a_form_the_expected_lacks_is_for_a_person(form):
+    expected = L2 * sympy.cos(T3) + L2
+    answer = expected + L1 * (DISGUISED_ZEROS[form] + 1) / 10000     # within tolerance everywhere: l1/10000 more
+    assert forms(answer) - forms(expected) == {form}
+    for verdict in _both(answer, expected):
+        assert (verdict.ok, verdict.reason) == (None, Reason.UNSETTLED), verdict
+        assert FORM_WORDS[form] in verdict.detail
+    plain = expected + L1 / 10000                                     # the same, written plainly: wrong
+    for verdict in _both(plain, expected):
+        assert (verdict.ok, verdict.reason) == (False, Reason.DIFFERS)
+
+
+def test_a_high_power_is_settled_when_the_exact_test_has_the_time_and_for_a_person_when_not():
+    expected = L2 * sympy.cos(T3) + L2
+    one = (sympy.sin(T1) ** 2 + sympy.cos(T1) ** 2) ** 13
+    assert forms(one) == {Form.HIGH_POWER}
+    disguised, equal = expected + L1 * one / 10000, expected * one
+    for answer in (disguised, equal):          # no time for the exact test (first: its results are kept)
+        verdict = check_entry(entry(answer, POINTS_HERE), _target(expected), "either", TOL, Budget(total=0))
+        assert (verdict.ok, verdict.reason) == (None, Reason.UNSETTLED)
+    same_power = check_entry(entry(disguised, POINTS_HERE), _target(expected * one), "either", TOL, Budget(total=0))
+    assert (same_power.ok, same_power.reason) == (True, Reason.UNCONFIRMED)    # the expected one has it too
+    assert [v.reason for v in _both(disguised, expected)] == [Reason.DIFFERS, Reason.DIFFERS]
+    assert [v.reason for v in _both(equal, expected)] == [Reason.EXACT, Reason.EXACT]
+
+
+def test_the_forms_are_exactly_what_the_exact_test_cannot_decide():
+    decided = [sympy.sin(2 * T1) * L1 ** 12, sympy.cos(T1 - T2 + sympy.pi / 3), sympy.sqrt(2) * L2 / L1,
+               sympy.cos(sympy.Rational(5839, 36000) * sympy.pi)]
+    undecided = [sympy.sin(T1 / 2), sympy.sin(1) * L1, sympy.tan(T1), sympy.sqrt(L1), sympy.Integer(2) ** sympy.Rational(1, 3),
+                 sympy.atan2(L1, L2), sympy.asin(L1 / 2), sympy.exp(L1), sympy.E * L1, sympy.Abs(T1), sympy.I * L1,
+                 sympy.Float(0.5) * L1]
+    assert all(decidable(e) and not forms(e) for e in decided)
+    assert all(not decidable(e) and forms(e) - {Form.HIGH_POWER} for e in undecided)
+    assert decidable(L1 ** 13) and forms(L1 ** 13) == {Form.HIGH_POWER} == forms(L1 ** -13)
 
 
 def test_an_exact_check_out_of_time_leaves_the_points_to_decide():
@@ -169,6 +221,41 @@ def test_numbers_against_constants_and_values_at_the_configuration():
     assert number(18.6, 18.70710678, True).detail == "18.6 ≠ 18.7071"
     assert number(8, None, True).reason is Reason.FORMULA_EXPECTED            # no configuration
     assert number(8, 8.0, True, accept="formula").reason is Reason.FORMULA_EXPECTED
+
+
+def test_a_value_with_an_imaginary_part_above_the_absolute_tolerance_is_not_a_real_number():
+    eight = sympy.Integer(8)
+
+    def number(imaginary_part, accept="either", symbolic=False):
+        value = 8 + imaginary_part * 1j
+        return check_entry(Entry(eight + sympy.I * sympy.nsimplify(imaginary_part), False, None, value),
+                           Target(None, 8.0, symbolic), accept, TOL, _budget())
+    assert (number(0.005).ok, number(0.005).reason, number(0.005).detail) == (False, Reason.NOT_REAL,
+                                                                           "not a real number: 8 + 0.005i")
+    assert number(0.005, "number", symbolic=True).reason is Reason.NOT_REAL       # at the configuration
+    assert number(5 * TOL.absolute).reason is Reason.NOT_REAL
+    assert (number(TOL.absolute / 2).ok, number(TOL.absolute / 2).reason) == (True, Reason.NUMBER)   # round-off
+    expected = L2 * sympy.cos(T3) + L2
+    for verdict in _both(expected + sympy.I * L1 / 10000, expected):            # within tolerance, not real
+        assert (verdict.ok, verdict.reason, verdict.detail) == (False, Reason.NOT_REAL,
+                                                                "not a real number at the random points")
+
+
+def test_imaginary_round_off_at_the_points_is_fine_and_so_is_a_value_the_target_shares():
+    expected = L2 * sympy.cos(T3) + L2
+    values = evaluate(expected, POINTS_HERE.env, POINTS_HERE.size)
+    for off, want in ((TOL.absolute / 10, (True, Reason.EXACT)), (TOL.absolute * 10, (False, Reason.NOT_REAL))):
+        verdict = check_entry(Entry(expected, True, values + off * 1j, None), _target(expected), "either", TOL,
+                              _budget())
+        assert (verdict.ok, verdict.reason) == want
+    at_configuration = check_entry(Entry(expected, True, values, 1 + 0.01j), Target(values, 1.0, True, expected),
+                                   "either", TOL, _budget())
+    assert (at_configuration.ok, at_configuration.reason) == (False, Reason.NOT_REAL)
+    assert "at the configuration: 1 + 0.01i" in at_configuration.detail
+    root = sympy.sqrt(T2)                                    # not real where theta2 < 0, for the key as well
+    assert not all(abs(v.imag) < 1e-9 for v in evaluate(root, POINTS_HERE.env, POINTS_HERE.size))
+    for verdict in _both(root, root):                        # not real where the target is not: no verdict on it
+        assert (verdict.ok, verdict.reason) == (True, Reason.EXACT), verdict
 
 
 def test_one_tolerance_default_three_digits_and_a_floor_near_zero():

@@ -275,12 +275,20 @@ def _j_answer(entry: str) -> str:
     "-l1 - l2*cos(theta2) - l3*(cos(theta2)*cos(theta3) - sin(theta2)*sin(theta3))",
     "-l1 - l2*C2 - l3*cos(theta3 + theta2)",
     "(-1)*(l3*c23 + l2*c2) - l1",
-    "-(l1 + l2*c2 + l3*(1 - 2*sin((theta2 + theta3)/2)^2))",
 ])
 def test_equivalent_formulas_get_full_credit(entry):
     r = grade_submission(key(), parse_submission(_j_answer(entry), "x.json"))
     J = next(i for i in r.items if i.item == "J")
     assert (J.status, J.points) == ("correct", 6), J.detail
+
+
+def test_an_equivalent_formula_with_a_half_angle_the_key_lacks_is_left_for_a_person():
+    """Equal, but in a form the exact test cannot settle, which could as well hide a small term."""
+    r = grade_submission(key(), parse_submission(_j_answer("-(l1 + l2*c2 + l3*(1 - 2*sin((theta2 + theta3)/2)^2))"),
+                                                 "x.json"))
+    J = next(i for i in r.items if i.item == "J")
+    assert (J.status, J.code, J.points) == ("review", "unsettled", F(17, 3)), J.detail
+    assert "row 3, column 1" in J.detail and "half angle" in J.detail
 
 
 @pytest.mark.parametrize("entry", ["-(l1 + l2*c2 + l3*c3)", "l1 + l2*c2 + l3*c23", "-(l1 + l2*s2 + l3*c23)",

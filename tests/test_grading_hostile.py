@@ -102,16 +102,28 @@ def test_values_of_the_wrong_kind_are_refused(value, fragment):
     assert item.status == "invalid" and fragment in item.detail
 
 
-def test_a_slow_exact_check_is_interrupted_and_the_numbers_decide():
-    """Zero at every point, but the exact test would expand two 40th powers of 8 terms: the numeric
-    verdict stands, marked as not confirmed exactly."""
+def _bomb(power: int) -> str:
+    """Zero at every point, but the exact test would expand two powers of 8 terms."""
     x = "+".join(f"s{j} + c{j}" for j in (1, 2, 3, 4))
     y = x.replace("c1", "c1*(s1^2 + c1^2)")          # the same function, another expression
-    bomb = f"(({x})/8)^40 - (({y})/8)^40"
+    return f"(({x})/8)^{power} - (({y})/8)^{power}"
+
+
+def test_a_slow_exact_check_of_an_ordinary_formula_is_interrupted_and_the_numbers_decide():
+    """A trigonometric polynomial (powers up to 12) that the exact test has no time for: the numeric
+    verdict stands, marked as not confirmed exactly."""
     start = time.perf_counter()
-    item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + {bomb}"], budget=Budget(per_check=0.3, total=1))
+    item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + {_bomb(12)}"], budget=Budget(per_check=0.05, total=1))
     assert time.perf_counter() - start < 5
     assert (item.status, item.code) == ("correct", "unconfirmed")
+
+
+def test_a_power_above_twelve_that_the_exact_test_has_no_time_for_is_for_a_person():
+    """Zero at every point too, but a 40th power is a way to make the exact test give up: not credit."""
+    start = time.perf_counter()
+    item = grade_answer(["7*c4", "7*s4", f"8 + 6*sqrt(2)*c4 + {_bomb(40)}"], budget=Budget(per_check=0.3, total=1))
+    assert time.perf_counter() - start < 5
+    assert (item.status, item.code) == ("review", "unsettled") and "a power above 12" in item.detail
 
 
 # --- hostile and broken files -------------------------------------------------------------------

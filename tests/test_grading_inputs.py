@@ -19,6 +19,7 @@ from markdown_it import MarkdownIt
 
 from typer.testing import CliRunner
 
+from kinsolve.checking.exact import Budget
 from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
 from kinsolve.present.escape import code_span, csv_cell, markdown_text, terminal_text, visible, xml_text
@@ -281,16 +282,30 @@ def test_equal_or_rounded_formulas_keep_their_credit(entry, code):
     assert (item.status, item.code) == ("correct", code), item.detail
 
 
-@pytest.mark.parametrize("entry", ["l2*(1 - 2*sin(theta3/2)^2) + l3",            # equal, but a half angle
-                                   "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1"])  # ... where "differs" is no proof
-def test_where_the_exact_test_cannot_decide_the_numbers_stand_and_the_feedback_says_so(entry):
-    item = _J(entry)
-    assert (item.status, item.code) == ("correct", "unconfirmed")
+def test_a_term_the_exact_test_cannot_settle_that_the_key_lacks_is_for_a_person():
+    """The provably-different rule cannot be dodged with a form outside the exact test's reach."""
+    item = _J("l2*c3 + l3 + 0.001*l1*(atan2(s2,c2) - theta2 + 1)")   # atan2(s2, c2) = theta2 at every point
+    assert (item.status, item.code) == ("review", "unsettled") and "row 2, column 2" in item.detail
+    assert "uses atan2, which the expected formula does not" in item.detail
+    assert item.points == Fraction(17, 3)                               # that entry earns nothing meanwhile
+    for entry in ("l2*(1 - 2*sin(theta3/2)^2) + l3",                  # equal, but a half angle
+                  "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1"):       # ... where "differs" would be no proof
+        assert (_J(entry).status, _J(entry).code) == ("review", "unsettled")
     r = grade_submission(key(), parse_submission(json.dumps({"student": "x", "answers": {"p2": {"J": [
-        [0, "l2*s3", 0], [0, "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
+        [0, "l2*s3", 0], [0, "l2*(1 - 2*sin(theta3/2)^2) + l3", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
         ["s23", 0, 0], ["c23", 0, 0], [0, 1, 1]]}}}), "x.json"))
     text = feedback_files(key().sheet, CourseResult((r,)))["x.md"]
-    assert "not confirmed" in text
+    assert "left for a person to check" in text and "a half angle" in text
+
+
+def test_an_ordinary_formula_whose_exact_check_ran_out_of_time_keeps_its_credit_and_says_so():
+    answer = json.dumps({"student": "x", "answers": {"p2": {"J": [
+        [0, "l2*s3", 0], [0, "l2*c3 + l3*(s1^2 + c1^2)^2", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
+        ["s23", 0, 0], ["c23", 0, 0], [0, 1, 1]]}}})
+    r = grade_submission(key(), parse_submission(answer, "x.json"), Budget(total=0))   # no time for exact checks
+    item = next(i for i in r.items if i.item == "J")
+    assert (item.status, item.code, item.points) == ("correct", "unconfirmed", 6)
+    assert "not confirmed" in feedback_files(key().sheet, CourseResult((r,)))["x.md"]
 
 
 # --- the sheet's own files ------------------------------------------------------------------------

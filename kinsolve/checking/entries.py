@@ -11,7 +11,11 @@ problem's configuration, and by their expressions.  The rules, described once in
   exact test says so -- whatever the random points say.  A counterexample, a random point
   where the two differ by more than the tolerance, is a proof of "not equal" too.  Where
   the exact test cannot decide (forms outside its reach) or runs out of time, agreement at
-  the points stands (``unconfirmed``); when neither decides, the entry is for a person;
+  the points stands (``unconfirmed``) -- unless the answer holds a form the expected formula
+  does not (:class:`.exact.Form`: ``atan2``, a half angle, ``exp`` ...), which could hide a
+  small extra term: then, as when neither decides, the entry is for a person;
+* a value with an imaginary part above the absolute tolerance, where the target's is not, is
+  **not a real number** (at the configuration, or at any random point) -- never "close";
 * a **number** is compared with the target's value at the configuration (or with the
   target itself where that is a constant): $|a - b| \le \max(r\cdot\max(|a|,|b|), t)$;
 * ``accept`` (grading): ``number`` evaluates a formula at the configuration first;
@@ -33,10 +37,11 @@ from typing import Callable, Sequence
 import sympy
 
 from ..model.problem import Tolerance
-from .exact import Budget, Exact, exact
-from .verdicts import Reason, Verdict, close_value, show_number
+from .exact import MAX_POWER, Budget, Exact, Form, exact, forms
+from .verdicts import Reason, Verdict, close_value, imaginary, show_number
 
-__all__ = ["Entry", "Target", "check_entry", "constant_formula", "right_against", "check_expected", "settle", "ROUNDED_BUT_DIFFERENT"]
+__all__ = ["Entry", "Target", "check_entry", "constant_formula", "right_against", "check_expected", "settle",
+           "unsettled", "ROUNDED_BUT_DIFFERENT", "FORM_WORDS"]
 
 
 @dataclass(frozen=True)
@@ -61,11 +66,26 @@ class Target:
 
 ROUNDED_BUT_DIFFERENT = ("agrees within tolerance at the random points, but is not the expected formula "
                          "(checked exactly)")
+FORM_WORDS = {      # each form the exact test cannot settle, as the reason for a person names it
+    Form.ATAN2: "atan2", Form.INVERSE: "asin, acos or atan",
+    Form.ANGLE: "a half angle (or another angle the exact check cannot expand)", Form.TANGENT: "tan",
+    Form.EXP_LOG: "exp or log", Form.ABS: "abs", Form.ROOT: "a root (a power that is not whole)",
+    Form.HIGH_POWER: f"a power above {MAX_POWER}", Form.IMAGINARY: "sqrt(-1)", Form.OTHER: "another function",
+}
+
+
+def _unsettled_words(held: frozenset[Form]) -> str:
+    """Why an answer that agrees at the points is left for a person (:attr:`Reason.UNSETTLED`)."""
+    named = ", ".join(FORM_WORDS[f] for f in sorted(held, key=list(Form).index))
+    return (f"agrees at the random points, but uses {named}, which the expected formula does not, and the "
+            "exact check cannot settle it")
 
 
 def _numbers(a: complex | None, b: complex | None, tol: Tolerance, reason: Reason) -> Verdict:
     if a is None or b is None:
         return Verdict(False, Reason.NO_VALUE, "cannot be evaluated at the configuration")
+    if imaginary(a, tol) and not imaginary(b, tol):
+        return Verdict(False, Reason.NOT_REAL, f"not a real number: {show_number(a)}")
     if close_value(a, b, tol):
         return Verdict(True, reason)
     return Verdict(False, Reason.DIFFERS, f"{show_number(a)} ≠ {show_number(b)}")
@@ -97,9 +117,30 @@ def _counterexample(a: Entry, t: Target, tol: Tolerance) -> Verdict:
     return Verdict(False, Reason.DIFFERS, "formula differs")
 
 
-def settle(found: Exact | None, agreed: bool | None) -> Verdict:
+def _not_real(a: Entry, t: Target, tol: Tolerance) -> Verdict | None:
+    """:attr:`Reason.NOT_REAL` where a formula's value is not real at a random point or at the
+    configuration and the target's is (None: real wherever the target is)."""
+    if a.points is not None:
+        from .numeric import not_real
+        if not_real(a.points, t.points, tol):
+            return Verdict(False, Reason.NOT_REAL, "not a real number at the random points")
+    if imaginary(a.config, tol) and not imaginary(t.config, tol):
+        return Verdict(False, Reason.NOT_REAL, f"not a real number at the configuration: {show_number(a.config)}")
+    return None
+
+
+def unsettled(answer: sympy.Expr, expected: sympy.Expr | None, found: Exact | None) -> frozenset[Form]:
+    """The forms an answer holds that the expected formula does not, where the exact test did not
+    settle the two (it cannot decide, or ran out of time); empty where it did or was not run."""
+    if expected is None or found not in (Exact.UNKNOWN, Exact.TIMEOUT):
+        return frozenset()
+    return forms(answer) - forms(expected)
+
+
+def settle(found: Exact | None, agreed: bool | None, held: frozenset[Form] = frozenset()) -> Verdict:
     """The verdict on a formula from the exact test (None: not run) and the points (None: too
-    few finite values to decide), for a formula without a counterexample (see :func:`check_entry`)."""
+    few finite values to decide), for a formula without a counterexample (see :func:`check_entry`);
+    ``held``: the forms of :func:`unsettled`."""
     if found is Exact.EQUAL:
         return Verdict(True, Reason.EXACT)
     if found is Exact.ROUNDED:
@@ -112,13 +153,25 @@ def settle(found: Exact | None, agreed: bool | None) -> Verdict:
     if not agreed:
         return Verdict(None, Reason.TIMEOUT if found is Exact.TIMEOUT else Reason.UNDECIDED,
                        "could not be checked automatically")
+    if held:
+        return Verdict(None, Reason.UNSETTLED, _unsettled_words(held))
     return Verdict(True, Reason.UNCONFIRMED)   # the exact test did not finish, or cannot decide: the numbers stand
 
 
-def _formula(a: Entry, t: Target, agreed: bool | None, tol: Tolerance, budget: Budget) -> Verdict:
+def _decided(a: Entry, t: Target, agreed: bool | None, tol: Tolerance, found: Callable[[], Exact | None]) -> Verdict:
+    """A formula's verdict: not real, a counterexample, or what the exact test (``found()``) and the
+    points settle."""
+    unreal = _not_real(a, t, tol)
+    if unreal is not None:
+        return unreal
     if agreed is False:
         return _counterexample(a, t, tol)
-    return settle(exact(a.expr, t.expr, tol, budget) if t.expr is not None else None, agreed)
+    result = found()
+    return settle(result, agreed, unsettled(a.expr, t.expr, result) if agreed else frozenset())
+
+
+def _formula(a: Entry, t: Target, agreed: bool | None, tol: Tolerance, budget: Budget) -> Verdict:
+    return _decided(a, t, agreed, tol, lambda: exact(a.expr, t.expr, tol, budget) if t.expr is not None else None)
 
 
 def constant_formula(expr: sympy.Expr, t: Target) -> bool:
@@ -162,7 +215,4 @@ def check_expected(key: sympy.Expr, t: Target, tol: Tolerance, budget: Budget,
     if found is Exact.EQUAL:
         return settle(found, None)
     a, t = evaluated()
-    agreed = _agree(a, t, tol)
-    if agreed is False:
-        return _counterexample(a, t, tol)
-    return settle(found, agreed)
+    return _decided(a, t, _agree(a, t, tol), tol, lambda: found)

@@ -25,10 +25,11 @@ from ..symbolic.intermediates import Intermediate
 from ..symbolic.simplify import is_zero, trig_normal
 from .verdicts import close
 
-__all__ = ["Exact", "Budget", "PER_CHECK", "TOTAL", "compare", "decidable", "exact"]
+__all__ = ["Exact", "Form", "Budget", "PER_CHECK", "TOTAL", "MAX_POWER", "compare", "decidable", "forms", "exact"]
 
 PER_CHECK = 0.5   # seconds one exact check may take
 TOTAL = 3.0       # seconds the exact checks of one submission (or of one problem's answer key) may take
+MAX_POWER = 12    # a whole power above this is within the exact test's reach, but slow to expand
 
 
 class Exact(str, Enum):
@@ -122,6 +123,68 @@ def _angle(arg: sympy.Expr) -> bool:
     return True
 
 
+class Form(str, Enum):
+    """A form the exact test cannot settle: where a formula holds one, "not zero" proves nothing
+    (or, for a high power, the test may run out of time). An answer that agrees at the random points,
+    that the exact test did not settle, and that holds a form the expected formula does not hold
+    is left for a person (:func:`kinsolve.checking.entries.settle`)."""
+
+    ATAN2 = "atan2"
+    INVERSE = "inverse"          # asin, acos, atan (acot, asec, acsc)
+    ANGLE = "angle"              # a sine, cosine or tangent of anything but a whole combination of the
+    #                              symbols plus a rational multiple of pi: a half angle, sin(1)
+    TANGENT = "tangent"          # tan (cot, sec, csc)
+    EXP_LOG = "exp_log"          # exp, log, e
+    ABS = "abs"
+    ROOT = "root"                # a power that is not a whole number, but the square root of a rational
+    HIGH_POWER = "high_power"    # a whole power above MAX_POWER (or below -MAX_POWER)
+    IMAGINARY = "imaginary"      # i, the square root of -1
+    OTHER = "other"              # any other node (a float, a function the parser does not build)
+
+
+_TANGENTS = (sympy.tan, sympy.cot, sympy.sec, sympy.csc)
+_INVERSES = (sympy.asin, sympy.acos, sympy.atan, sympy.acot, sympy.asec, sympy.acsc)
+
+
+def _forms_of(node: sympy.Basic):
+    """The forms of one node of an expression (not of its arguments)."""
+    if isinstance(node, (sympy.sin, sympy.cos) + _TANGENTS):
+        if not _angle(node.args[0]):
+            yield Form.ANGLE
+        if isinstance(node, _TANGENTS):
+            yield Form.TANGENT
+    elif isinstance(node, sympy.atan2):
+        yield Form.ATAN2
+    elif isinstance(node, _INVERSES):
+        yield Form.INVERSE
+    elif isinstance(node, (sympy.exp, sympy.log)) or node is sympy.E:
+        yield Form.EXP_LOG
+    elif isinstance(node, sympy.Abs):
+        yield Form.ABS
+    elif node is sympy.I:
+        yield Form.IMAGINARY
+    elif node.is_Pow:
+        if node.exp.is_Integer:
+            if abs(node.exp) > MAX_POWER:
+                yield Form.HIGH_POWER
+        elif not (node.base.is_Rational and node.exp == sympy.S.Half):
+            yield Form.ROOT
+    elif not (node.is_Add or node.is_Mul or node.is_Symbol or node.is_Rational or node is sympy.pi):
+        yield Form.OTHER
+
+
+def forms(expr: sympy.Expr) -> frozenset[Form]:
+    """Every :class:`Form` an expression holds (an intermediate $u_k$ counts as a symbol here).
+
+    >>> t = sympy.Symbol("theta2")
+    >>> sorted(f.value for f in forms(sympy.atan2(sympy.sin(t), sympy.cos(t)) + sympy.sin(t / 2) + t**13))
+    ['angle', 'atan2', 'high_power']
+    >>> forms(sympy.sin(2*t)**2 + sympy.sqrt(2) * sympy.cos(t + sympy.pi/3))
+    frozenset()
+    """
+    return frozenset(f for node in sympy.preorder_traversal(expr) for f in _forms_of(node))
+
+
 def decidable(expr: sympy.Expr) -> bool:
     r"""Whether the exact zero test is complete for ``expr``: a rational function of symbols and of
     sines and cosines of integer combinations of them, with rational numbers, $\pi$ and square
@@ -129,22 +192,15 @@ def decidable(expr: sympy.Expr) -> bool:
     of a symbol, nested radicals, an intermediate $u_k$ of a generic arm, whose definition the
     canonical form does not look into) it may only mean "not recognised".
 
+    These are the expressions without a :class:`Form` other than a high power.
+
     >>> t = sympy.Symbol("theta2")
     >>> decidable(sympy.sin(2*t) + sympy.sqrt(2)), decidable(sympy.sin(t/2)), decidable(sympy.sqrt(t))
     (True, False, False)
     """
-    for node in sympy.preorder_traversal(expr):
-        if isinstance(node, Intermediate):      # a name for a long formula: "not zero" proves nothing
-            return False
-        if isinstance(node, (sympy.sin, sympy.cos)):
-            if not _angle(node.args[0]):
-                return False
-        elif node.is_Pow:
-            if not (node.exp.is_Integer or node.base.is_Rational and node.exp == sympy.S.Half):
-                return False
-        elif not (node.is_Add or node.is_Mul or node.is_Symbol or node.is_Rational or node is sympy.pi):
-            return False
-    return True
+    if any(isinstance(node, Intermediate) for node in sympy.preorder_traversal(expr)):
+        return False                            # a name for a long formula: "not zero" proves nothing
+    return forms(expr) <= {Form.HIGH_POWER}
 
 
 def compare(answer: sympy.Expr, expected: sympy.Expr, tol: Tolerance) -> Exact:

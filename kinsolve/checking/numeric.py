@@ -29,7 +29,8 @@ from ..symbolic.intermediates import Intermediate
 from .entries import Entry
 from .points import Points
 
-__all__ = ["Unsupported", "Values", "evaluate", "agree", "agree_rows", "matrix_values", "step_values", "entry", "MIN_POINTS"]
+__all__ = ["Unsupported", "Values", "evaluate", "agree", "agree_rows", "not_real", "matrix_values", "step_values",
+           "entry", "MIN_POINTS"]
 
 MIN_POINTS = 5   # finite points needed before the numbers may decide
 
@@ -138,6 +139,22 @@ def agree(a: np.ndarray, b: np.ndarray, tol: Tolerance) -> bool | None:
     a, b = a[finite], b[finite]
     scale = math.sqrt(float(np.mean(np.abs(b) ** 2)))
     return bool(np.all(_within(a, b, max(tol.relative * scale, tol.absolute), tol)))
+
+
+def not_real(a: np.ndarray, b: np.ndarray | None, tol: Tolerance) -> bool:
+    """Whether ``a`` has, at a finite point, an imaginary part above the absolute tolerance where
+    ``b`` (None: real everywhere) has none.
+
+    >>> not_real(np.array([8 + 0.005j, 8]), None, Tolerance()), not_real(np.array([8 + 1e-9j]), None, Tolerance())
+    (True, False)
+    >>> not_real(np.array([1j, 2]), np.array([1j, 2]), Tolerance())       # the target is not real there either
+    False
+    """
+    with np.errstate(all="ignore"):
+        bad = np.isfinite(a) & (np.abs(a.imag) > tol.absolute)
+        if b is not None:
+            bad &= ~(np.isfinite(b) & (np.abs(b.imag) > tol.absolute))
+    return bool(bad.any())
 
 
 def _within(a: np.ndarray, b: np.ndarray, floor, tol: Tolerance) -> np.ndarray:

@@ -16,7 +16,7 @@ from typing import Iterable
 
 from ..model.problem import Tolerance
 
-__all__ = ["Reason", "Verdict", "HOW", "weakest", "close", "close_value", "show_number", "shape_error"]
+__all__ = ["Reason", "Verdict", "HOW", "weakest", "close", "close_value", "imaginary", "show_number", "shape_error"]
 
 
 class Reason(str, Enum):
@@ -29,17 +29,20 @@ class Reason(str, Enum):
     AT_CONFIGURATION = "at_configuration"  # a number within tolerance of the value at the configuration
     FOLLOW_THROUGH = "follow_through"      # right from the student's own earlier values (grading)
     DIFFERS = "differs"                    # not equal: a counterexample, or the exact test
+    NOT_REAL = "not_real"                  # an imaginary part above the absolute tolerance (the target has none)
     FORMULA_EXPECTED = "formula_expected"  # a number where the quantity is a formula here
     NO_VALUE = "no_value"                  # not numeric at the configuration (the answer)
     SHAPE = "shape"                        # not the quantity's shape
     TIMEOUT = "timeout"                    # the exact test ran out of time and the points cannot decide
+    UNSETTLED = "unsettled"                # for a person: equal at the points, not settled exactly, and
+    #                                        holding a form the expected formula does not (exact.Form)
     UNDECIDED = "undecided"                # for a person: neither the numbers nor the exact test decide
 
 
 # weakest first: what an item's verdict rests on when its entries were decided differently
-ORDER = (Reason.UNDECIDED, Reason.TIMEOUT, Reason.SHAPE, Reason.DIFFERS, Reason.FORMULA_EXPECTED,
-         Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.FOLLOW_THROUGH, Reason.AT_CONFIGURATION, Reason.NUMERIC,
-         Reason.EXACT, Reason.NUMBER)
+ORDER = (Reason.UNDECIDED, Reason.UNSETTLED, Reason.TIMEOUT, Reason.SHAPE, Reason.DIFFERS, Reason.NOT_REAL,
+         Reason.FORMULA_EXPECTED, Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.FOLLOW_THROUGH,
+         Reason.AT_CONFIGURATION, Reason.NUMERIC, Reason.EXACT, Reason.NUMBER)
 
 # how a right entry was found right, where that is worth saying
 HOW = {Reason.EXACT: "exactly equal", Reason.NUMERIC: "equal within tolerance",
@@ -83,6 +86,15 @@ def close_value(a: complex | None, b: complex | None, tol: Tolerance) -> bool:
     (True, False, False)
     """
     return a is not None and b is not None and cmath.isfinite(a) and cmath.isfinite(b) and close(a, b, tol)
+
+
+def imaginary(value: complex | None, tol: Tolerance) -> bool:
+    """A finite value whose imaginary part is above the absolute tolerance: not a real number.
+
+    >>> imaginary(8 + 0.005j, Tolerance()), imaginary(8 + 1e-9j, Tolerance()), imaginary(None, Tolerance())
+    (True, False, False)
+    """
+    return value is not None and cmath.isfinite(value) and abs(complex(value).imag) > tol.absolute
 
 
 def _real(x: float) -> str:
