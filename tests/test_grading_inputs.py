@@ -207,6 +207,32 @@ def test_feedback_names_from_file_names_are_safe_and_bounded():
     assert names == ["unidentified/a_b.yaml-2.md", "unidentified/a_b.yaml-3.md", "unidentified/a_b.yaml.md"]
 
 
+WINDOWS_DEVICES = ["CON", "PRN", "AUX", "NUL"] + [f"COM{n}" for n in range(1, 10)] + [f"LPT{n}" for n in range(1, 10)]
+
+
+@pytest.mark.parametrize("student", WINDOWS_DEVICES + ["con", "Nul", "lpt1", "CON.x", "aux.tar.gz", "com9.md"])
+def test_a_windows_device_name_is_never_an_output_name(student):
+    results = tuple(grade_submission(key(), parse_submission(f"student: {s}\nanswers: {{}}\n", f"{n}.yaml"))
+                    for s, n in ((student, "a"), ("_" + student, "b"), ("x" + student, "c")))
+    assert results[1].error and results[0].error is None                  # no id starts with "_" ...
+    names = sorted(feedback_files(key().sheet, CourseResult(results)))
+    assert names == sorted([f"_{student}.md", f"x{student}.md", "unidentified/b.yaml.md"])   # "_CON.md": CON's
+    assert all(n.split("/")[-1].split(".")[0].upper() not in WINDOWS_DEVICES for n in names)
+
+
+@pytest.mark.parametrize("student", ["CONSOLE", "COM0", "COM10", "LPT", "NULLS", "s.CON", "CON_"])
+def test_names_that_only_look_like_devices_are_kept(student):
+    r = grade_submission(key(), parse_submission(f"student: {student}\nanswers: {{}}\n", "a.yaml"))
+    assert sorted(feedback_files(key().sheet, CourseResult((r,)))) == [f"{student}.md"]
+
+
+def test_a_file_name_that_is_a_device_name_is_renamed_and_kept_apart():
+    results = tuple(SubmissionResult(f, None, error="x") for f in ("CON.yaml", "_CON.yaml", "nul", "com1.json"))
+    names = sorted(feedback_files(key().sheet, CourseResult(results)))
+    assert names == ["unidentified/_CON.yaml-2.md", "unidentified/_CON.yaml.md", "unidentified/_com1.json.md",
+                     "unidentified/_nul.md"]
+
+
 # --- what YAML and JSON may hold ------------------------------------------------------------------
 
 @pytest.mark.parametrize("text, fragment", [

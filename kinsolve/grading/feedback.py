@@ -7,7 +7,9 @@ derivation's own text as escaped Markdown (:func:`~kinsolve.present.escape.markd
 submission can inject Markdown or HTML, break out of a table cell or a code span, or put a
 control character into the file. File names are derived from the student id (letters,
 digits and ``. _ - + @``, at most 64) or, for a file without a usable id, from its name,
-made safe and bounded (``unidentified/``; a long name is cut and given a hash).
+made safe and bounded (``unidentified/``; a long name is cut and given a hash). A name that
+Windows reserves for a device (``CON``, ``nul.txt``: :func:`output_stem`) gets a ``_`` in front;
+no student id starts with ``_``, so that name is no other student's.
 """
 from __future__ import annotations
 
@@ -28,6 +30,9 @@ VERDICTS = {
     "missing": "no answer", "review": "left for a person to check",
 }
 MAX_NAME = 100      # characters of a feedback file name made from a submission's file name
+# names Windows keeps for devices, alone or before any extension (``CON``, ``nul.txt``), in any case
+RESERVED_STEMS = frozenset({"CON", "PRN", "AUX", "NUL"}
+                           | {f"{port}{n}" for port in ("COM", "LPT") for n in range(1, 10)})
 
 # The sheet's and the derivation's texts (titles, labels, expected values, verdicts) recur in every
 # student's feedback: escaped once each (a pure function, so the memo cannot go stale).
@@ -120,6 +125,17 @@ def render_feedback(sheet: Sheet, results: list[SubmissionResult]) -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
+def output_stem(name: str) -> str:
+    """A file name's stem that no system takes for a device: a Windows device name (``CON``,
+    ``PRN``, ``AUX``, ``NUL``, ``COM1``-``COM9``, ``LPT1``-``LPT9``, in any case, alone or before a
+    dot) gets a ``_`` in front.
+
+    >>> output_stem("CON"), output_stem("con.x"), output_stem("Lpt9"), output_stem("console"), output_stem("COM0")
+    ('_CON', '_con.x', '_Lpt9', 'console', 'COM0')
+    """
+    return "_" + name if name.split(".", 1)[0].upper() in RESERVED_STEMS else name
+
+
 def safe_name(file: str) -> str:
     """A file name made from a submission's name: safe characters only, at most ``MAX_NAME``
     characters (a longer one is cut and ends in a hash of the whole name, so names stay apart).
@@ -150,12 +166,12 @@ def feedback_files(sheet: Sheet, course: CourseResult) -> dict[str, str]:
     files: dict[str, str] = {}
     for r in course.results:
         if r.student is None:
-            name = safe_name(r.file)
+            name = output_stem(safe_name(r.file))
             path, k = f"unidentified/{name}.md", 1
             while path in files:
                 k += 1
                 path = f"unidentified/{name}-{k}.md"
             files[path] = _rendered(sheet, [r])
     for student, results in course.claimants().items():
-        files[f"{student}.md"] = _rendered(sheet, list(results))
+        files[f"{output_stem(student)}.md"] = _rendered(sheet, list(results))
     return dict(sorted(files.items()))
