@@ -190,19 +190,85 @@ def test_no_worker_survives_its_parent_killed_and_the_callers_pipe_closes(tmp_pa
 
 
 @pytest.mark.skipif(not LINUX, reason="finds the worker processes in /proc")
-def test_sigterm_stops_the_run_its_workers_and_writes_nothing(previous):
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+def test_sigterm_or_a_hangup_stops_the_run_its_workers_and_writes_nothing(previous, stop):
     out, before = previous
     course = _slow_course(out.parent / "course", slow=2)
     proc = subprocess.Popen([sys.executable, "-m", "kinsolve", "grade", str(SHEET), str(course), "-o", str(out),
                              "--workers", "2", "--timeout", "60"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     workers = _workers_of(proc, 2)
     time.sleep(1)
-    proc.terminate()
+    proc.send_signal(stop)
     _, stderr = proc.communicate(timeout=10)
     assert proc.returncode == 130 and b"Traceback" not in stderr
     time.sleep(0.2)
     assert not any(_alive(w) for w in workers)
     assert _snapshot(out) == before and not (out / ".kinsolve-staging").exists()
+
+
+# --- the output folder is held from the start --------------------------------------------------------
+
+SLOW_SECONDS = 8        # --timeout of a slow course's runs, each of whose slow files takes seconds to grade
+
+
+def _slow_run(course: Path, out: Path, prefix=()) -> list[str]:
+    return [*prefix, sys.executable, "-m", "kinsolve", "grade", str(SHEET), str(course), "-o", str(out),
+            "--workers", "1", "--timeout", str(SLOW_SECONDS)]
+
+
+@pytest.mark.skipif(not LINUX, reason="finds the worker processes in /proc")
+def test_a_second_run_into_the_same_folder_stops_at_once_and_the_first_writes_its_set(tmp_path):
+    pytest.importorskip("fcntl")
+    course, out = _slow_course(tmp_path / "course", slow=1), tmp_path / "out"
+    slower = _slow_course(tmp_path / "slower", slow=3)           # graded, it would take three times as long
+    first = subprocess.Popen(_slow_run(course, out), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    _workers_of(first, 1)                                        # grading: its answer key is prepared
+    start = time.monotonic()
+    second = subprocess.run(_slow_run(slower, out), capture_output=True, text=True, timeout=300)
+    seconds = time.monotonic() - start
+    assert second.returncode == 2 and "another grading run is writing to" in second.stderr
+    assert seconds < SLOW_SECONDS - 2, seconds                   # stopped before grading anything
+    assert first.poll() is None                                  # and the first is still at work
+    first.communicate(timeout=120)
+    assert first.returncode == 0
+    assert sorted(p.name for p in (out / "feedback").iterdir()) == ["alice.md", "bob.md", "slow0.md"]
+
+
+def _read_only(folder: Path) -> tuple[str, ...]:
+    """What to run a command with so that ``folder`` cannot be written: a mode without write
+    permission, or -- for root, whom a mode does not stop -- a read-only bind mount of it in a
+    mount namespace of the command's own."""
+    if os.geteuid() != 0:
+        folder.chmod(0o555)
+        return ()
+    script = 'mount --bind "$0" "$0" && mount -o remount,bind,ro "$0" "$0" && exec "$@"'
+    usable = shutil.which("unshare") is not None and subprocess.run(
+        ["unshare", "-m", "sh", "-c", script, str(folder), "true"], capture_output=True).returncode == 0
+    if not usable:
+        pytest.skip("running as root without a way to make a folder read-only (unshare and mount)")
+    return ("unshare", "-m", "sh", "-c", script, str(folder))
+
+
+@pytest.mark.skipif(not LINUX, reason="makes a read-only folder the Linux way")
+def test_a_folder_that_cannot_be_written_is_reported_before_grading(previous):
+    out, before = previous
+    course = _slow_course(out.parent / "course", slow=3)
+    try:
+        prefix = _read_only(out)
+        start = time.monotonic()
+        proc = subprocess.run(_slow_run(course, out, prefix), capture_output=True, text=True, timeout=300)
+        seconds = time.monotonic() - start
+    finally:
+        out.chmod(0o755)
+    assert proc.returncode == 2 and f"cannot write the results to {out}" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr and seconds < SLOW_SECONDS - 2, seconds
+    assert _snapshot(out) == before
+
+
+def test_a_run_that_stops_after_taking_a_new_folder_leaves_no_folder(tmp_path):
+    proc = _kinsolve(tmp_path / "out", EXAMPLES, "--key-timeout", "0.001")    # the answer key takes longer
+    assert proc.returncode == 2 and "stopped after" in proc.stderr
+    assert not (tmp_path / "out").exists()
 
 
 # --- work done meanwhile in a child process (the histogram) ----------------------------------------------

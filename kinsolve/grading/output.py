@@ -12,19 +12,23 @@ marker, and the next run into the folder completes the move before anything else
 ``feedback/`` belongs to the run: Markdown files there that this run did not write
 (students no longer in the folder) are removed, so re-running over the same submissions
 gives the same files; so are temporary files an older, interrupted write left behind.
-One run at a time writes to a folder (a lock, where the system has ``flock``).
+One run at a time writes to a folder: :func:`claimed` takes the folder -- created if need be,
+locked (``flock``, where the system has it) and checked to be writable -- before the answer
+key is prepared, and holds it until the set is in place, so that a second run into it, or
+a folder that cannot be written, stops at once rather than after grading the course.
 """
 from __future__ import annotations
 
 import os
 import shutil
 import signal
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import IO, Iterator, Mapping
 
 from ..errors import GradingError
-from ..io.files import TEMPORARY_RE, new_file_mode, write_atomic
+from ..io.files import TEMPORARY_RE, new_file_mode, probe_writable, write_atomic
 
 STAGING = ".kinsolve-staging"
 COMPLETE = ".complete"           # in the staging folder: the list of the set's files
@@ -32,19 +36,27 @@ LOCK = ".kinsolve-lock"
 HELD = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
+def _cannot(folder: Path, exc: OSError) -> GradingError:
+    return GradingError(f"cannot write the results to {folder}: {exc.strerror or exc}")
+
+
 @contextmanager
-def _locked(folder: Path):
+def _locked(handle: IO, folder: Path) -> Iterator[None]:
+    """The folder's lock (``handle``: its lock file, open), released when the block ends -- also for the
+    processes forked meanwhile, which share the open file."""
     try:
         import fcntl
     except ImportError:                  # no flock here: runs into one folder are not kept apart
         yield
         return
-    with open(folder / LOCK, "a") as handle:
-        try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            raise GradingError(f"another grading run is writing to {folder}; wait for it to finish") from None
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        raise GradingError(f"another grading run is writing to {folder}; wait for it to finish") from None
+    try:
         yield
+    finally:
+        fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 @contextmanager
@@ -112,16 +124,22 @@ def _clean(folder: Path, owned: str) -> bool:
     return finished
 
 
-def write_outputs(folder: Path, files: Mapping[str, str | bytes], owned: str = "feedback") -> bool:
-    """Replace the outputs in ``folder`` by ``files`` (relative path -> text, written as UTF-8, or
-    bytes), as one set.
+@dataclass(frozen=True)
+class Claim:
+    """An output folder this run holds (:func:`claimed`)."""
 
-    Returns True when an earlier run had been interrupted while moving its outputs into
-    place and this call completed that first.
-    """
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        with _locked(folder):
+    folder: Path
+    owned: str = "feedback"
+
+    def write(self, files: Mapping[str, str | bytes]) -> bool:
+        """Replace the outputs in the folder by ``files`` (relative path -> text, written as UTF-8, or
+        bytes), as one set.
+
+        Returns True when an earlier run had been interrupted while moving its outputs into
+        place and this call completed that first.
+        """
+        folder, owned = self.folder, self.owned
+        try:
             finished = _clean(folder, owned)
             staging = folder / STAGING
             try:
@@ -131,5 +149,45 @@ def write_outputs(folder: Path, files: Mapping[str, str | bytes], owned: str = "
                 raise
             _commit(folder, staging, owned)
             return finished
+        except OSError as exc:
+            raise _cannot(folder, exc) from None
+
+
+def _probe(folder: Path, owned: str) -> None:
+    """A file created and removed in the folder (where the staging folder goes) and in every folder of
+    ``owned`` that files will be moved into."""
+    mine = folder / owned
+    inner = [mine, *(p for p in mine.rglob("*") if p.is_dir())] if mine.is_dir() and not mine.is_symlink() else []
+    for place in (folder, *inner):
+        probe_writable(place)
+
+
+@contextmanager
+def claimed(folder: Path, owned: str = "feedback") -> Iterator[Claim]:
+    """The output folder, held for one run: created if need be, locked and checked writable
+    (:func:`_probe`) at once -- a GradingError if another run holds it or it cannot be written --
+    and held until the block ends. A folder this run created and left empty is removed again."""
+    created = not os.path.lexists(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle = open(folder / LOCK, "a")
     except OSError as exc:
-        raise GradingError(f"cannot write the results to {folder}: {exc.strerror or exc}") from None
+        raise _cannot(folder, exc) from None
+    with handle, _locked(handle, folder):
+        try:
+            _probe(folder, owned)
+        except OSError as exc:
+            raise _cannot(folder, exc) from None
+        try:
+            yield Claim(folder, owned)
+        finally:
+            with suppress(OSError):
+                if created and [p.name for p in folder.iterdir()] == [LOCK]:
+                    os.unlink(folder / LOCK)        # while the lock is still held
+                    folder.rmdir()
+
+
+def write_outputs(folder: Path, files: Mapping[str, str | bytes], owned: str = "feedback") -> bool:
+    """:meth:`Claim.write` into a folder claimed for just this (:func:`claimed`)."""
+    with claimed(folder, owned) as claim:
+        return claim.write(files)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import signal
 import threading
-from contextlib import contextmanager
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 from rich.console import Console
@@ -24,7 +24,7 @@ from .export import LMS, gradebook, grades_csv
 from .feedback import feedback_files
 from .histogram import score_pictures
 from .key import AnswerKey, prepare
-from .output import write_outputs
+from .output import claimed
 from .results import CourseResult
 from .runner import grade_files, in_background
 from .sheet import load_sheet
@@ -75,17 +75,22 @@ def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
 
 
+STOPPING = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
 @contextmanager
 def _terminate_as_interrupt():
-    """SIGTERM stops a run the way Ctrl-C does: workers stopped, nothing half written."""
+    """SIGTERM and SIGHUP (the terminal closed) stop a run the way Ctrl-C does: workers stopped,
+    nothing half written, exit status 130."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    previous = {number: signal.signal(number, _interrupt) for number in STOPPING}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
 
 
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
@@ -97,17 +102,18 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
     errors = output_console(no_color, stderr=True, soft_wrap=True)
     finished_earlier = False
     try:
-        with _terminate_as_interrupt():
+        with _terminate_as_interrupt(), ExitStack() as held:
             if lms not in LMS:
                 raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
             files, skipped = collect(submissions)
             sheet = load_sheet(sheet_path, robots)
+            claim = held.enter_context(claimed(out)) if out is not None else None   # until it is written
             key = prepare(sheet, key_timeout)
             single = not submissions.is_dir()
             results = _grade(key, files, workers, timeout, errors, show_progress=not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
-            if out is not None:
-                finished_earlier = write_outputs(out, outputs(key, course, lms))
+            if claim is not None:
+                finished_earlier = claim.write(outputs(key, course, lms))
     except KinsolveError as exc:
         errors.print(f"error: {terminal_text(exc.message())}", markup=False)
         return exc.exit_code

@@ -139,14 +139,22 @@ def quiet() -> None:
     os.close(null)
 
 
+def child_signals() -> None:
+    """A child's signals: Ctrl-C and a closed terminal (SIGINT, SIGHUP, which reach the whole process
+    group) are the parent's to handle -- it stops its children --, SIGTERM ends the child."""
+    for name in ("SIGINT", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def _serve(conn, key: AnswerKey, parent: int, inherited: tuple, seconds: float) -> None:
     """A worker: grade tasks from the pipe until told to stop, or until the pipe ends."""
     for other in inherited:              # the parent's ends of pipes, inherited through fork
         other.close()
     die_with_parent(parent)
     quiet()
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    child_signals()
     while True:
         try:
             task = conn.recv()
@@ -213,8 +221,7 @@ def _background(conn, other, function: Callable, args: tuple, parent: int) -> No
     other.close()                        # the parent's end of the pipe
     die_with_parent(parent)
     quiet()
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    child_signals()
     try:
         message = ("done", function(*args))
     except BaseException:                # the parent computes it itself

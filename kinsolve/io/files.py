@@ -15,7 +15,7 @@ import re
 import tempfile
 from pathlib import Path
 
-__all__ = ["write_atomic", "new_file_mode", "TEMPORARY_RE"]
+__all__ = ["write_atomic", "new_file_mode", "probe_writable", "TEMPORARY_RE"]
 
 TEMPORARY_RE = re.compile(r"\..+\.[A-Za-z0-9_]{8}\.tmp")   # the names of write_atomic's temporary files
 
@@ -25,6 +25,15 @@ def new_file_mode() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return 0o666 & ~mask
+
+
+def probe_writable(folder: Path) -> None:
+    """Create a file in ``folder`` and remove it again: an OSError says the folder cannot be written
+    (read-only, no permission, a full or read-only file system). The file is named like
+    :func:`write_atomic`'s temporary files, so one a kill left behind is found as such."""
+    fd, name = tempfile.mkstemp(prefix=".kinsolve-probe.", suffix=".tmp", dir=folder)
+    os.close(fd)
+    os.unlink(name)
 
 
 def write_atomic(path: Path, data: bytes | str) -> Path:
