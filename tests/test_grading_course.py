@@ -2,7 +2,8 @@
 
 Each case an attacker tried (long ids and file names, markup, terminal escapes, YAML
 amplification, duplicate and rewritten ids, spreadsheet formulas, huge numbers, complex
-keys, links) is built here with variants, in one folder with 200 good submissions, and
+keys, links, YAML sets, complex values, a 4,000-digit hex integer, an id that is a Windows
+device name, a term the exact test cannot settle) is built here with variants, in one folder with 200 good submissions, and
 graded once with ``kinsolve grade`` in a subprocess (worker processes as in real use).
 The run must write the gradebook and the summary, give every good student the points a
 clean run of the same answers gives, let nothing of the markup, the escapes or a
@@ -140,6 +141,18 @@ def hostile_files() -> dict[str, bytes]:
     files["bigint-answer.json"] = b'{"student": "bignj", "answers": {"p1": {"tool_moment_z": ' + b"9" * 5000 + b"}}}"
     files["complex-key.yaml"] = _yaml("ck", answers="answers:\n  p1:\n    ? [a, b]\n    : 1\n")
     files["slow.yaml"] = _slow("slowpoke")
+    # 8. values that are not what they look like, and a name that is a device
+    files["set-answer.yaml"] = _yaml("setx", answers="answers:\n  p1:\n    f_3: !!set {a, b, c, d, e, f, g}\n"
+                                                    "    tool_force: [0, 6, 0]\n")
+    files["complex-answer.yaml"] = _yaml("cplx", answers="answers:\n  p1:\n    tool_moment_z: 8 + 0.005*sqrt(-1)\n"
+                                                         "    tool_force: [0, 6, 0]\n")
+    files["hex-answer.yaml"] = _yaml("hexy", answers="answers:\n  p1:\n    tool_moment_z: 0x" + "f" * 4000 + "\n"
+                                                     "    tool_force: [0, 6, 0]\n")
+    files["device.yaml"] = _yaml("CON")
+    files["device-lower.yaml"] = _yaml("lpt1.txt")
+    files["dodge.json"] = json.dumps({"student": "dodge", "answers": {"p2": {"J": [
+        [0, "l2*s3", 0], [0, "l2*c3 + l3 + 0.001*l1*(atan2(s2, c2) - theta2 + 1)", "l3"],
+        ["-(l1 + l2*c2 + l3*c23)", 0, 0], ["s23", 0, 0], ["c23", 0, 0], [0, 1, 1]]}}}).encode()
     return files
 
 
@@ -347,3 +360,21 @@ def test_markup_in_feedback_is_shown_as_text(hostile_run):
     assert "&lt;img src=x onerror=alert(1)&gt;" in html
     esc = _feedback(hostile_run, f"j{len(MARKUP)}")
     assert "\\x1b[2J\\x1b[H" in esc
+
+
+def test_values_that_are_not_what_they_seem_and_device_names_get_what_the_rules_say(hostile_run):
+    out = hostile_run["out"]
+    rows = {row[0]: row for row in csv.reader(io.StringIO((out / "grades.csv").read_text()))}
+    summary = (out / "summary.md").read_text(encoding="utf-8")
+    assert "setx" not in rows and "set-answer.yaml" in summary and "'!!set' is not supported" in summary
+    complex_value = _feedback(hostile_run, "cplx")      # 8 + 0.005i is within 1e-3 of 8, but not a number of ours
+    assert "not a real number" in complex_value and "**Total: 1 / 22 points**" in complex_value
+    hexadecimal = _feedback(hostile_run, "hexy")        # only that answer is lost, and it is never printed
+    assert "an integer of 4,002 digits (hexadecimal)" in hexadecimal and "**Total: 1 / 22 points**" in hexadecimal
+    assert "f" * 50 not in hexadecimal and "internal error" not in hexadecimal
+    feedback = {p.name for p in (out / "feedback").iterdir()}
+    assert "CON.md" not in feedback and "_CON.md" in feedback and "CON" in rows
+    assert "lpt1.txt.md" not in feedback and "_lpt1.txt.md" in feedback
+    assert "**Total: 1 / 22 points**" in _feedback(hostile_run, "_CON")
+    dodge = _feedback(hostile_run, "dodge")             # agrees at the points, atan2 hides 0.001*l1: a person's
+    assert "left for a person to check" in dodge and "uses atan2" in dodge and "dodge" in summary
