@@ -19,6 +19,7 @@ from markdown_it import MarkdownIt
 
 from typer.testing import CliRunner
 
+from kinsolve.checking.exact import Budget
 from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
 from kinsolve.present.escape import code_span, csv_cell, markdown_text, terminal_text, visible, xml_text
@@ -152,7 +153,7 @@ def test_an_id_is_the_text_as_written_whatever_yaml_makes_of_it(written, student
 
 @pytest.mark.parametrize("written, fragment", [
     ("1:30", "'1:30' is not allowed"), ('"alice "', "'alice ' is not allowed"), ('" alice"', "is not allowed"),
-    ("9" * 239, "is not allowed"), ("9" * 5000, "too many digits"), ("~", "missing field 'student'"),
+    ("9" * 239, "is not allowed"), ("9" * 5000, "is not allowed"), ("~", "missing field 'student'"),
     ("null", "missing field 'student'"), ("[a]", "must be an id"), ("-5", "is not allowed"),
 ])
 def test_ids_are_checked_alike_and_never_trimmed(written, fragment):
@@ -206,13 +207,42 @@ def test_feedback_names_from_file_names_are_safe_and_bounded():
     assert names == ["unidentified/a_b.yaml-2.md", "unidentified/a_b.yaml-3.md", "unidentified/a_b.yaml.md"]
 
 
+WINDOWS_DEVICES = ["CON", "PRN", "AUX", "NUL"] + [f"COM{n}" for n in range(1, 10)] + [f"LPT{n}" for n in range(1, 10)]
+
+
+@pytest.mark.parametrize("student", WINDOWS_DEVICES + ["con", "Nul", "lpt1", "CON.x", "aux.tar.gz", "com9.md"])
+def test_a_windows_device_name_is_never_an_output_name(student):
+    results = tuple(grade_submission(key(), parse_submission(f"student: {s}\nanswers: {{}}\n", f"{n}.yaml"))
+                    for s, n in ((student, "a"), ("_" + student, "b"), ("x" + student, "c")))
+    assert results[1].error and results[0].error is None                  # no id starts with "_" ...
+    names = sorted(feedback_files(key().sheet, CourseResult(results)))
+    assert names == sorted([f"_{student}.md", f"x{student}.md", "unidentified/b.yaml.md"])   # "_CON.md": CON's
+    assert all(n.split("/")[-1].split(".")[0].upper() not in WINDOWS_DEVICES for n in names)
+
+
+@pytest.mark.parametrize("student", ["CONSOLE", "COM0", "COM10", "LPT", "NULLS", "s.CON", "CON_"])
+def test_names_that_only_look_like_devices_are_kept(student):
+    r = grade_submission(key(), parse_submission(f"student: {student}\nanswers: {{}}\n", "a.yaml"))
+    assert sorted(feedback_files(key().sheet, CourseResult((r,)))) == [f"{student}.md"]
+
+
+def test_a_file_name_that_is_a_device_name_is_renamed_and_kept_apart():
+    results = tuple(SubmissionResult(f, None, error="x") for f in ("CON.yaml", "_CON.yaml", "nul", "com1.json"))
+    names = sorted(feedback_files(key().sheet, CourseResult(results)))
+    assert names == ["unidentified/_CON.yaml-2.md", "unidentified/_CON.yaml.md", "unidentified/_com1.json.md",
+                     "unidentified/_nul.md"]
+
+
 # --- what YAML and JSON may hold ------------------------------------------------------------------
 
 @pytest.mark.parametrize("text, fragment", [
     ("a: &x 1\nb: *x\n", "aliases"), ("a: &x [1]\nb: *x\n", "aliases"), ("&k a: 1\nb: {*k : 2}\n", "aliases"),
     ("? [a, b]\n: 1\n", "a key must be a plain value"), ("? {a: 1}\n: 1\n", "a key must be a plain value"),
     ("1: a\n0x1: b\n", "duplicate key 1"), ("a: 1\na: 2\n", "duplicate key 'a'"),
-    ("a: " + "9" * 5000 + "\n", "too many digits"), ("d: 2021-02-30\n", "cannot be read"),
+    ("a: " + "9" * 5000 + "\n", "an integer of 5,000 digits: numbers of at most 60 digits are read"),
+    ("a: 0x" + "f" * 4000 + "\n", "an integer of 4,002 digits (hexadecimal)"),
+    ("d: 2021-02-30\n", "a date or time"), ("d: !!int 1x\n", "cannot be read"),
+    ("s: !!set {a, b}\n", "tag '!!set' is not supported"),
 ])
 def test_yaml_that_could_amplify_or_break_the_grader_is_refused_with_a_message(text, fragment):
     with pytest.raises(InputError) as info:
@@ -278,16 +308,30 @@ def test_equal_or_rounded_formulas_keep_their_credit(entry, code):
     assert (item.status, item.code) == ("correct", code), item.detail
 
 
-@pytest.mark.parametrize("entry", ["l2*(1 - 2*sin(theta3/2)^2) + l3",            # equal, but a half angle
-                                   "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1"])  # ... where "differs" is no proof
-def test_where_the_exact_test_cannot_decide_the_numbers_stand_and_the_feedback_says_so(entry):
-    item = _J(entry)
-    assert (item.status, item.code) == ("correct", "unconfirmed")
+def test_a_term_the_exact_test_cannot_settle_that_the_key_lacks_is_for_a_person():
+    """The provably-different rule cannot be dodged with a form outside the exact test's reach."""
+    item = _J("l2*c3 + l3 + 0.001*l1*(atan2(s2,c2) - theta2 + 1)")   # atan2(s2, c2) = theta2 at every point
+    assert (item.status, item.code) == ("review", "unsettled") and "row 2, column 2" in item.detail
+    assert "uses atan2, which the expected formula does not" in item.detail
+    assert item.points == Fraction(17, 3)                               # that entry earns nothing meanwhile
+    for entry in ("l2*(1 - 2*sin(theta3/2)^2) + l3",                  # equal, but a half angle
+                  "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1"):       # ... where "differs" would be no proof
+        assert (_J(entry).status, _J(entry).code) == ("review", "unsettled")
     r = grade_submission(key(), parse_submission(json.dumps({"student": "x", "answers": {"p2": {"J": [
-        [0, "l2*s3", 0], [0, "l2*(1 - 2*sin(theta3/2)^2) + l3 + 1e-9*l1", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
+        [0, "l2*s3", 0], [0, "l2*(1 - 2*sin(theta3/2)^2) + l3", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
         ["s23", 0, 0], ["c23", 0, 0], [0, 1, 1]]}}}), "x.json"))
     text = feedback_files(key().sheet, CourseResult((r,)))["x.md"]
-    assert "not confirmed" in text
+    assert "left for a person to check" in text and "a half angle" in text
+
+
+def test_an_ordinary_formula_whose_exact_check_ran_out_of_time_keeps_its_credit_and_says_so():
+    answer = json.dumps({"student": "x", "answers": {"p2": {"J": [
+        [0, "l2*s3", 0], [0, "l2*c3 + l3*(s1^2 + c1^2)^2", "l3"], ["-(l1 + l2*c2 + l3*c23)", 0, 0],
+        ["s23", 0, 0], ["c23", 0, 0], [0, 1, 1]]}}})
+    r = grade_submission(key(), parse_submission(answer, "x.json"), Budget(total=0))   # no time for exact checks
+    item = next(i for i in r.items if i.item == "J")
+    assert (item.status, item.code, item.points) == ("correct", "unconfirmed", 6)
+    assert "not confirmed" in feedback_files(key().sheet, CourseResult((r,)))["x.md"]
 
 
 # --- the sheet's own files ------------------------------------------------------------------------
