@@ -110,10 +110,10 @@ def test_report_writes_one_file_per_sheet_with_pictures_and_an_index(here):
     assert result.exit_code == 0, result.output
     out = here / "deep/er/out"
     assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == [
-        "index.md", "p01.md", "p01_files/arm.png", "sheet.md", "sheet_files/part1-arm.png", "sheet_files/part2-arm.png"]
+        "index.md", "p01.md", "p01_files/arm.png", "sheet.md", "sheet_files/part-1-arm.png", "sheet_files/part-2-arm.png"]
     md = (out / "sheet.md").read_text()
     assert md.index("## Part 1 — statics") < md.index("## Part 2 — fk")
-    assert "](sheet_files/part1-arm.png)" in md and "](sheet_files/part2-arm.png)" in md
+    assert "](sheet_files/part-1-arm.png)" in md and "](sheet_files/part-2-arm.png)" in md
     assert "[sheet.yaml](../../../sheet.yaml)" in md
     assert "as above" not in md and md.count("### Given") == 2 and md.count("## Answer key") == 2
     index = (out / "index.md").read_text()
@@ -276,11 +276,11 @@ def test_a_sheet_draws_its_arm_once_when_the_parts_show_the_same(here):
     result = run("report", "same.yaml", "-o", "out")
     assert result.exit_code == 0, result.output
     md = (here / "out/same.md").read_text()
-    assert md.count("](same_files/part1-arm.png)") == 1 and "part2-arm" not in md and "part3-arm" not in md
+    assert md.count("](same_files/part-1-arm.png)") == 1 and "part-2-arm" not in md and "part-3-arm" not in md
     assert md.count("see Figure 1.") == 2                          # parts 2 and 3 refer to the first arm
-    assert "](same_files/part3-singularity-map.png)" in md and "*Figure 2.*" in md   # the map is new
-    assert sorted(p.name for p in (here / "out/same_files").iterdir()) == ["part1-arm.png",
-                                                                          "part3-singularity-map.png"]
+    assert "](same_files/part-3-singularity-map.png)" in md and "*Figure 2.*" in md   # the map is new
+    assert sorted(p.name for p in (here / "out/same_files").iterdir()) == ["part-1-arm.png",
+                                                                          "part-3-singularity-map.png"]
 
 
 def test_notes_abbreviate_as_the_formulas_do():

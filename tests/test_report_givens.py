@@ -172,3 +172,43 @@ def test_audiences(reports):
     assert "## Solution step by step" in solution and "## Answer key" not in solution and "| pass |" not in solution
     assert key.startswith(solution.split("\n")[0].replace('"solution"', '"key"').split('"checks"')[0])
     assert "## Answer key" in key and key.count("| pass |") == 14
+
+
+# --- a student's sheet gives away nothing ------------------------------------------------------------
+
+BUNDLED = sorted((ROOT / "problems").glob("*.yaml")) + sorted((ROOT / "problems/robots").glob("*_end.yaml"))[:2]
+VELOCITY_WITH_RATES = """title: SCARA — velocities at given joint rates
+robot: scara
+task: velocity
+configuration: {theta1: 30 deg, theta2: 45 deg, d3: 0.1, theta4: 20 deg}
+joint_velocities: {dtheta1: 0.5, dtheta2: -0.2, dd3: 0.05, dtheta4: 0.1}
+"""
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_a_students_sheet_links_no_problem_file_and_draws_no_result(path, tmp_path):
+    """The problem file holds the answer key: a student's sheet (and its index) does not link to it; its
+    pictures show the givens' arrows only, no result (the end point's velocity, a singularity map)."""
+    from kinsolve.app.report import write_reports
+    from kinsolve.present.figures import pictures
+    from kinsolve.present.scene import arm_scene
+    report = build_report(path, tmp_path, audience=Audience.STUDENT, pictures=False)
+    write_reports([report], tmp_path)
+    for text in (report.markdown, (tmp_path / "index.md").read_text(encoding="utf-8")):
+        assert not re.search(r"\]\([^)]*\.ya?ml\)", text), path
+    for solution in report.solutions:
+        given = {(s.quantity, s.frame) for s in solution.derivation.steps if s.recursion is None}
+        scene = arm_scene(solution.derivation, answers=False)
+        assert all(a.what in ("force", "moment") for a in scene.arrows)
+        assert len(scene.arrows) <= len(given)
+        assert [p.name for p in pictures(solution.derivation, answers=False)] == ["arm"]
+
+
+def test_each_given_is_stated_once(tmp_path):
+    """The joint rates of a velocity problem are given in one line, not again among the values."""
+    path = tmp_path / "scara_velocity.yaml"
+    path.write_text(VELOCITY_WITH_RATES, encoding="utf-8")
+    markdown = build_report(path, tmp_path, audience=Audience.STUDENT, pictures=False).markdown
+    given = markdown.split("## Given", 1)[1].split("## Notation", 1)[0]
+    for rate in (r"\dot{\theta}_{1} =", r"\dot{d}_{3} ="):
+        assert given.count(rate) == 1, rate

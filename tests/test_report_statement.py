@@ -69,8 +69,32 @@ tasks:
 """, encoding="utf-8")
     markdown = build_report(sheet, tmp_path, pictures=False).markdown
     assert markdown.count("The arm of sheet 03.") == 1 and markdown.count("Now where it loses rank.") == 1
-    parts = re.split(r"^## Part ", markdown, flags=re.M)[1:]
-    assert "The arm of sheet 03." in parts[0] and "Now where it loses rank." in parts[2]
+    preface, *parts = re.split(r"^## Part ", markdown, flags=re.M)
+    assert preface.startswith("<!--") and "\n# Two parts\n" in preface        # the sheet's own title
+    assert "The arm of sheet 03." in preface and "Now where it loses rank." in parts[2]
+    assert [p.split("\n", 1)[0] for p in parts] == ["1 — fk", "2 — jacobian", "3 — singularity"]
+
+
+def test_a_sheet_is_titled_by_its_title_and_its_parts_by_theirs(tmp_path):
+    """A sheet's own title and preface lead the document; a part with its own title is headed by it as
+    written, one without by its number and task."""
+    sheet = tmp_path / "sheet05.yaml"
+    sheet.write_text("""title: Exercise sheet 05
+description: Three questions on one arm.
+robot: tum_3r
+tasks:
+  - task: fk
+    part: 1
+    title: Problem 1 — where the end frame is
+    description: Its own words.
+  - task: jacobian
+    part: 2a
+""", encoding="utf-8")
+    markdown = build_report(sheet, tmp_path, pictures=False).markdown
+    assert markdown.split("\n")[1] == "# Exercise sheet 05"
+    assert "## Problem 1 — where the end frame is\n" in markdown and "## Part 2a — jacobian\n" in markdown
+    assert markdown.index("Three questions on one arm.") < markdown.index("## Problem 1")
+    assert markdown.count("Three questions on one arm.") == 1 and markdown.count("Its own words.") == 1
 
 
 def test_a_description_that_is_not_text_is_refused(tmp_path):

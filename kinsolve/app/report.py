@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -76,7 +77,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
     drawn: dict[tuple[str, str], int] = {}      # (alt, caption) -> its figure's number
     for k, solution in enumerate(solutions, start=1):
         figures = []
-        for picture in pictures_of(solution.derivation, solution.problem.picture):
+        answers = Audience(audience) is not Audience.STUDENT      # a student's sheet draws no result
+        for picture in pictures_of(solution.derivation, solution.problem.picture, answers):
             key = (picture.alt, picture.caption)
             if key in drawn:                    # the same picture as an earlier part's: refer to it
                 figures.append(Figure(None, picture.alt, picture.caption, same_as=drawn[key]))
@@ -85,7 +87,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
             link = None
             if pictures:
                 data = (svg_bytes if fmt == "html" else png_bytes)(picture)
-                link = f"{name}_files/{f'part{k}-' if multi else ''}{picture.name}.{'svg' if fmt == 'html' else 'png'}"
+                link = f"{name}_files/{part_stem(solution.problem, k) if multi else ''}{picture.name}." \
+                       + ("svg" if fmt == "html" else "png")
                 files[link] = data
             figures.append(Figure(link, picture.alt, picture.caption))
         parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures),
@@ -98,6 +101,16 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
         page = render_page(markdown, svgs, title=str(title.get("title", name)), meta_line=meta_line)
         return Report(name, page, (), tuple(solutions), "html")
     return Report(name, markdown, tuple(files.items()), tuple(solutions))
+
+
+def part_stem(problem, k: int) -> str:
+    """How a part's picture files begin: ``part-2a-`` after the part's name (letters, digits, ``-``, ``_``).
+
+    >>> from kinsolve.model.problem import Problem
+    >>> part_stem(Problem("t", "p", None, "fk", part="2a"), 3), part_stem(Problem("t", "p", None, "fk", part="a/b"), 3)
+    ('part-2a-', 'part-a_b-')
+    """
+    return "part-" + re.sub(r"[^A-Za-z0-9_-]", "_", problem.part or str(k))[:40] + "-"
 
 
 def check_names(paths: Iterable[str | Path]) -> None:

@@ -17,7 +17,7 @@ from . import yamlsource
 from ..errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, parse_angle, parse_expression
 from .fields import NAME_RE, expression, matrix, numeric_values
-from ..model.problem import Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
+from ..model.problem import Document, Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
@@ -53,10 +53,22 @@ def load_problems(path: str | Path, task: str | None = None,
         parts = shared.pop("tasks").items(what="a list of tasks")
         if not parts:
             raise root.child("tasks").error("expected at least one task")
-        return tuple(_problem(root, {**shared, **_part_fields(part)}, Path(path), part, i, robots=robots)
-                     for i, part in enumerate(parts, start=1))
+        document = _document(shared, Path(path))
+        problems = []
+        for i, part in enumerate(parts, start=1):
+            own = _part_fields(part)
+            problem = _problem(root, {**shared, **own}, Path(path), part, i, robots=robots)
+            problems.append(dataclasses.replace(problem, document=document, own_title="title" in own))
+        return tuple(problems)
     fields = task_fields(root, required=("robot", "task"), what="a problem mapping {title, robot, task, ...}")
-    return (_problem(root, fields, Path(path), as_task=task, robots=robots),)
+    problem = _problem(root, fields, Path(path), as_task=task, robots=robots)
+    return (dataclasses.replace(problem, document=_document(fields, Path(path))),)
+
+
+def _document(fields: dict, path: Path) -> Document:
+    """The file's own title (else its name), preface and source."""
+    text = {k: fields[k].string() if k in fields else "" for k in ("title", "description", "source")}
+    return Document(text["title"] or path.stem, text["description"], text["source"])
 
 
 # the fields of a field that is a mapping: a child written at the level of its parent is named as such

@@ -69,6 +69,17 @@ class RobotOrigin:
 
 
 @dataclass(frozen=True)
+class Document:
+    """The file a problem comes from, as a document: its title, its preface (``description:``) and its
+    source.  A file of several parts (``tasks:``) is a sheet whose own title and preface are not any
+    part's."""
+
+    title: str = ""
+    description: str = ""
+    source: str = ""
+
+
+@dataclass(frozen=True)
 class Problem:
     """Everything a solver needs, validated; ``values`` substitutes configuration and parameters.
 
@@ -94,6 +105,8 @@ class Problem:
     robot_origin: RobotOrigin = RobotOrigin()
     picture: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # joint values the pictures show (picture:)
     changed: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()   # values set in place of the file's (--set)
+    document: Document = Document()   # the file's own title and preface (a sheet's, for its parts)
+    own_title: bool = True            # the title is the part's own (not only the sheet's, shared)
 
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:

@@ -53,10 +53,10 @@ def arm_caption(geo: ArmScene) -> str:
     return " ".join(sentences + list(geo.assumptions))
 
 
-def arm_picture(derivation: Derivation, picture: tuple = ()) -> Picture:
+def arm_picture(derivation: Derivation, picture: tuple = (), answers: bool = True) -> Picture:
     """The arm picture of a derivation, ready to draw (``picture``: the joint values the problem
-    file asks its pictures to show)."""
-    geo = arm_scene(derivation, picture)
+    file asks its pictures to show; without ``answers``, only the givens' arrows)."""
+    geo = arm_scene(derivation, picture, answers)
     return Picture("arm", f"The arm {geo.robot} at {geo.configuration}", arm_caption(geo),
                    lambda: draw_arm(geo))
 
@@ -362,7 +362,9 @@ PICTURE_HOOKS: dict[str, Callable[[Derivation], tuple[Picture, ...]]] = {
 }
 
 
-def pictures(derivation: Derivation, picture: tuple = ()) -> tuple[Picture, ...]:
-    """Every picture of a derivation: the arm, then what its task's hook adds."""
-    hook = PICTURE_HOOKS.get(derivation.task)
-    return (arm_picture(derivation, picture), *(hook(derivation) if hook else ()))
+def pictures(derivation: Derivation, picture: tuple = (), answers: bool = True) -> tuple[Picture, ...]:
+    """Every picture of a derivation: the arm, then what its task's hook adds -- without ``answers``
+    (a student's sheet) the arm with the givens' arrows alone: no result drawn, no hook's picture of
+    results."""
+    hook = PICTURE_HOOKS.get(derivation.task) if answers else None
+    return (arm_picture(derivation, picture, answers), *(hook(derivation) if hook else ()))

@@ -63,9 +63,10 @@ def statement(problem: Problem) -> str:
     return words(problem) if words else f"Solve the task {problem.task}."
 
 
-def description_paragraphs(problem: Problem, escape) -> list[str]:
-    """The problem file's ``description:`` as Markdown paragraphs, each escaped with ``escape``: plain
-    text, a blank line starts a paragraph, the lines of one paragraph are joined.
+def description_paragraphs(problem, escape) -> list[str]:
+    """A ``description:`` (of a problem, or of a sheet's :class:`~kinsolve.model.problem.Document`) as
+    Markdown paragraphs, each escaped with ``escape``: plain text, a blank line starts a paragraph,
+    the lines of one paragraph are joined.
 
     >>> description_paragraphs(Problem("t", "p", None, "fk", description="a *b*\\nc\\n\\nd"), lambda t: t)
     ['a *b* c', 'd']
@@ -119,8 +120,9 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
     if open_:
         items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
+    listed = joints | set(robot.symbols) | set(robot.joint_rates)        # the joint rates: their own line
     others = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values
-              if s not in joints and s not in set(robot.symbols) and not isinstance(s, ConstantAngle)]
+              if s not in listed and not isinstance(s, ConstantAngle)]
     if others:
         items.append("values: " + ", ".join(_inline(c) for c in others))
     extra = [s for s in problem.symbols if s not in values and s.name not in FORCE_METHOD_SYMBOLS]

@@ -22,6 +22,7 @@ import json
 import re
 from dataclasses import dataclass
 from enum import Enum
+from pathlib import Path
 from typing import Sequence
 
 import sympy
@@ -351,19 +352,27 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
     """
     audience = Audience(audience)
     multi = len(parts) > 1
-    title = _shared([p.problem.title for p in parts], name)
-    source = _shared([p.problem.source for p in parts], "")
+    document = parts[0].problem.document
+    title = document.title if multi and document.title else _shared([p.problem.title for p in parts], name)
+    source = (document.source if multi else "") or _shared([p.problem.source for p in parts], "")
     lines = [meta_comment(report_meta(parts, title, problem_link, audience)), f"# {escape(title)}", ""]
-    facts = [f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({link_target(problem_link)})",
-             "task" + ("s" if multi else "") + ": " + ", ".join(f"`{p.problem.task}`" for p in parts)]
+    facts = ["task" + ("s" if multi else "") + ": " + ", ".join(f"`{p.problem.task}`" for p in parts)]
+    if audience is not Audience.STUDENT:        # the problem file holds the answer key
+        facts.insert(0, f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({link_target(problem_link)})")
+    facts[0] = facts[0][0].upper() + facts[0][1:]
     lines.append((f"Source: {escape(source)}  \n" if source else "") + " · ".join(facts) + ".")
+    preface = multi and document.description
+    if preface:
+        lines += [line for p in description_paragraphs(document, escape) for line in ("", p)]
     figure_number, robots = 1, []
     for k, part in enumerate(parts, start=1):
-        described = k > 1 and part.problem.description == parts[k - 2].problem.description
+        described = (k > 1 and part.problem.description == parts[k - 2].problem.description) or \
+            (preface and part.problem.description == document.description)
         level = 2
         if multi:
-            own = f": {escape(part.problem.title)}" if part.problem.title != title else ""
-            lines += [heading(2, f"Part {escape(part.problem.part or str(k))} — {part.problem.task}{own}")]
+            own = escape(part.problem.title) if part.problem.own_title else \
+                f"Part {escape(part.problem.part or str(k))} — {part.problem.task}"
+            lines += [heading(2, own)]
             level = 3
         lines += _part_lines(part, level, robots, figure_number, audience, described, problem_link)
         figure_number += sum(not f.same_as for f in part.figures)
@@ -415,9 +424,11 @@ def _tidy(lines: list[str]) -> list[str]:
 
 def report_meta(parts: Sequence[Part], title: str, problem_link: str,
                 audience: Audience = Audience.SOLUTION) -> dict:
-    """What the index shows of a report (the answer-key tally only in a key)."""
+    """What the index shows of a report (the answer-key tally only in a key; no path to the problem file,
+    which holds the answer key, in a student's sheet)."""
     checks = [c for p in parts for c in p.checks if not c.skipped] if audience is Audience.KEY else []
-    return {"title": title, "problem": problem_link, "audience": str(audience.value),
+    problem = Path(problem_link).name if audience is Audience.STUDENT else problem_link
+    return {"title": title, "problem": problem, "audience": str(audience.value),
             "tasks": [p.problem.task for p in parts],
             "robots": list(dict.fromkeys(p.derivation.robot.name for p in parts)),
             "checks": [sum(c.passed for c in checks), len(checks)],
@@ -477,8 +488,9 @@ def render_index(entries: Sequence[tuple[str, dict]]) -> str:
         tally = ""
         if keyed:
             tally = f" {_tally(meta) if meta.get('audience', 'key') == 'key' else '—'} |"
-        lines.append(f"| [{escape(str(meta.get('title', file)))}]({link_target(file)}) "
-                     f"| [{escape(problem.rsplit('/', 1)[-1])}]({link_target(problem)}) "
+        shown = escape(problem.rsplit('/', 1)[-1])
+        linked = shown if meta.get("audience") == "student" else f"[{shown}]({link_target(problem)})"
+        lines.append(f"| [{escape(str(meta.get('title', file)))}]({link_target(file)}) | {linked} "
                      f"| {', '.join(map(str, meta.get('tasks', [])))} "
                      f"| {escape(', '.join(map(str, meta.get('robots', []))))} |{tally}")
     return "\n".join(lines) + "\n"

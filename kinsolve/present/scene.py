@@ -140,15 +140,16 @@ def configuration_text(derivation: Derivation, values: dict) -> str:
                      for q in derivation.robot.joint_variables)
 
 
-def arm_scene(derivation: Derivation, picture: tuple = ()) -> ArmScene:
+def arm_scene(derivation: Derivation, picture: tuple = (), answers: bool = True) -> ArmScene:
     """Frames 0..n of the derivation's robot at the derivation's values (open ones filled in), and
-    the arrows of its task: the applied wrench at its frame, the end point's velocity."""
+    the arrows of its task: the applied wrench at its frame, the end point's velocity (a result: not
+    without ``answers``)."""
     robot = derivation.robot
     values, notes = drawing_values(derivation, picture)
     frames = tuple(_mark(i, P) for i, P in enumerate(frame_poses(robot, values)))
     scale = max(1.0, *(float(np.abs(f.origin).max()) for f in frames))
-    arrows, filled = _arrows(derivation, frames, values)
-    if derivation.task == "velocity" and not any(a.what == "velocity" for a in arrows) and any(
+    arrows, filled = _arrows(derivation, frames, values, answers)
+    if answers and derivation.task == "velocity" and not any(a.what == "velocity" for a in arrows) and any(
             s.quantity is Quantity.V and isinstance(s.of, int) and s.of >= len(frames) for s in derivation.results):
         notes += ("The velocity of the tool point is not drawn (the drawing shows frames 0 to n).",)
     if filled:
@@ -164,12 +165,12 @@ def _in_base(frame: FrameMark, vector) -> Vector:
     return tuple(float(x) + 0.0 for x in axes @ np.asarray(vector, dtype=float).reshape(3))
 
 
-def _arrows(derivation: Derivation, frames, values: dict) -> tuple[tuple[Arrow, ...], tuple]:
+def _arrows(derivation: Derivation, frames, values: dict, answers: bool = True) -> tuple[tuple[Arrow, ...], tuple]:
     """The given force and moment (steps without a formula) at their frame's origin, and for a
-    velocity derivation the end point's linear velocity; symbols left open are taken as 1."""
+    velocity derivation (with ``answers``) the end point's linear velocity; symbols left open are taken as 1."""
     picked = [(s, "force" if s.quantity is Quantity.F else "moment") for s in derivation.steps
               if s.recursion is None and s.quantity in (Quantity.F, Quantity.N) and s.frame is not None]
-    if derivation.task == "velocity":
+    if answers and derivation.task == "velocity":
         ends = [s for s in derivation.results if s.quantity is Quantity.V]
         picked += [(ends[0], "velocity")] if ends else []
     arrows, filled = [], set()
