@@ -61,7 +61,7 @@ def relative_link(target: str | Path, folder: str | Path) -> str:
 def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
                  audience: Audience | str = Audience.SOLUTION, fmt: str = "md",
                  solutions: Sequence[Solution] | None = None, robots: str | Path | None = None,
-                 settings: tuple[str, ...] = ()) -> Report:
+                 settings: tuple[str, ...] = (), steps: bool = True) -> Report:
     """Solve a problem file (unless ``solutions`` are given) and render its report for ``folder``
     (links are relative to it), for ``audience``, as Markdown with PNG files or as one HTML page
     with the pictures inside it as SVG.
@@ -78,7 +78,9 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
     for k, solution in enumerate(solutions, start=1):
         figures = []
         answers = Audience(audience) is not Audience.STUDENT      # a student's sheet draws no result
-        for picture in pictures_of(solution.derivation, solution.problem.picture, answers):
+        drawn_here = () if Audience(audience) is Audience.ANSWERS else \
+            pictures_of(solution.derivation, solution.problem.picture, answers)     # a tutor's page: results only
+        for picture in drawn_here:
             key = (picture.alt, picture.caption)
             if key in drawn:                    # the same picture as an earlier part's: refer to it
                 figures.append(Figure(None, picture.alt, picture.caption, same_as=drawn[key]))
@@ -93,7 +95,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
             figures.append(Figure(link, picture.alt, picture.caption))
         parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures),
                           solution.key_skipped))
-    markdown = render_report(parts, name=name, problem_link=relative_link(path, folder), audience=audience)
+    markdown = render_report(parts, name=name, problem_link=relative_link(path, folder), audience=audience,
+                             steps=steps)
     if fmt == "html":
         from ..present.html import inline_svg, render_page
         svgs = {link: inline_svg(data.decode()) for link, data in files.items()}

@@ -239,6 +239,7 @@ class ReportAudience(str, Enum):
     student = "student"
     solution = "solution"
     key = "key"
+    answers = "answers"
 
 
 @app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/",
@@ -252,7 +253,10 @@ def report(files: list[Path] = FilesArgument,
            audience: ReportAudience = typer.Option(ReportAudience.solution, "--audience",
                                                    help="student: the problem, givens and pictures, no answers; "
                                                         "solution: every step and the results; "
-                                                        "key: that and the answer-key check."),
+                                                        "key: that and the answer-key check; "
+                                                        "answers: each part's results, for tutors."),
+           steps: bool = typer.Option(True, "--steps/--no-steps",
+                                      help="The steps between the givens and the results (solution, key)."),
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown or HTML instead; no pictures."),
            settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
@@ -268,7 +272,7 @@ def report(files: list[Path] = FilesArgument,
         folder = Path.cwd() if stdout else output
         page = "md" if fmt is ReportFormat.md else "html"
         reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout,
-                                                                    audience=audience.value, fmt=page,
+                                                                    audience=audience.value, fmt=page, steps=steps,
                                                                     robots=robots,
                                                                     settings=tuple(settings or ())))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]

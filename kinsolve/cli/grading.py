@@ -39,6 +39,9 @@ def register(app: typer.Typer) -> None:
               key_timeout: float = typer.Option(DEFAULT_SECONDS, "--key-timeout", min=0, metavar="SECONDS",
                                                 help="Seconds each problem of the sheet may take to derive "
                                                      "(0: no limit)."),
+              feedback: str = typer.Option("with-key", "--feedback", metavar="with-key|without-key",
+                                           help="without-key: the feedback names what is wrong, never the "
+                                                "expected values (while late submissions are open)."),
               class_list: Optional[Path] = typer.Option(
                   None, "--class-list", metavar="FILE",
                   help="The course's participants (a Moodle or Canvas CSV export): names, emails and LMS ids "
@@ -50,4 +53,4 @@ def register(app: typer.Typer) -> None:
             raise typer.BadParameter("give -o/--output once (--out is its old spelling)", param_hint="--out")
         raise typer.Exit(run(sheet, submissions, output or out, lms=lms, workers=workers, timeout=timeout,
                              key_timeout=key_timeout, no_color=no_color, robots=robots,
-                             class_list=class_list))
+                             class_list=class_list, feedback=feedback))

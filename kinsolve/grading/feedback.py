@@ -56,16 +56,41 @@ def verdict_words(item: ItemResult) -> str:
     return words
 
 
-def verdict(item: ItemResult) -> str:
-    """The verdict as plain text: what happened and why (the why may quote the submission)."""
-    words = verdict_words(item)
-    if item.detail and item.status not in ("correct",):
-        words += ": " + item.detail
+# what is wrong with an entry, in words that do not give the expected value away (feedback without the key)
+REASON_WORDS = {
+    "differs": "not the expected value", "not_real": "not a real number",
+    "formula_expected": "a formula is asked for, not a number", "no_value": "has no value at the configuration",
+    "shape": "not the quantity's shape", "timeout": "could not be checked in time",
+    "unsettled": "left for a person to check", "undecided": "left for a person to check",
+}
+
+
+def keyless_detail(item: ItemResult) -> str:
+    """Which entries are wrong and how, without the expected values (and without the student's answer
+    quoted beside them); the parser's message of an answer that could not be read, which names only what
+    the student wrote."""
+    if item.status == "invalid":
+        return item.detail
+    words = "; ".join(f"{name}: {REASON_WORDS.get(reason, reason)}" if name else REASON_WORDS.get(reason, reason)
+                      for name, reason in item.reasons)
+    if item.follows_from:
+        words = "; ".join(filter(None, [item.detail.split(";")[0], words]))    # "follows from your ³n₃"
     return words
 
 
-def _verdict_cell(item: ItemResult) -> str:
-    detail = f": {code(item.detail)}" if item.detail and item.status != "correct" else ""
+def verdict(item: ItemResult, with_key: bool = True) -> str:
+    """The verdict as plain text: what happened and why (the why may quote the submission; without the
+    key it names what is wrong, never the expected value)."""
+    words = verdict_words(item)
+    detail = item.detail if with_key else keyless_detail(item)
+    if detail and item.status not in ("correct",):
+        words += ": " + detail
+    return words
+
+
+def _verdict_cell(item: ItemResult, with_key: bool = True) -> str:
+    detail = item.detail if with_key else keyless_detail(item)
+    detail = f": {code(detail)}" if detail and item.status != "correct" else ""
     return markdown_text(verdict_words(item)) + detail
 
 
@@ -80,7 +105,7 @@ def _head(sheet: Sheet, r: SubmissionResult) -> list[str]:
     return [f"# {markdown_text(sheet.title)} — feedback", "", f"Student: {who}  ", f"File: {code(r.file)}", ""]
 
 
-def _body(sheet: Sheet, r: SubmissionResult) -> list[str]:
+def _body(sheet: Sheet, r: SubmissionResult, with_key: bool = True) -> list[str]:
     if r.error is not None:
         lines = [f"**This submission could not be graded:** {code(r.error)}", "",
                  "No points were recorded for it. Fix the file and submit it again, or ask the teaching team."]
@@ -90,16 +115,18 @@ def _body(sheet: Sheet, r: SubmissionResult) -> list[str]:
               for p in sheet.problems]
     lines.append("")
     for fw in r.first_wrong:
-        why = f" ({code(fw.detail)})" if fw.detail else ""
+        why = f" ({code(fw.detail)})" if fw.detail and with_key else ""
+        correct = f"; correct: {markdown_text(fw.expected)}" if with_key else ""
         lines.append(f"**First wrong step** in {markdown_text(fw.problem)}: {markdown_text(fw.label)} "
-                     f"({code(fw.item)}){why} — you gave {code(fw.given)}; correct: {markdown_text(fw.expected)}.  ")
+                     f"({code(fw.item)}){why} — you gave {code(fw.given)}{correct}.  ")
+    head = "| item | given | expected | verdict | points |" if with_key else "| item | given | verdict | points |"
     for p in sheet.problems:
-        lines += ["", f"## {markdown_text(p.id)} — {markdown_text(p.title)}", "",
-                  "| item | given | expected | verdict | points |", "|---|---|---|---|---:|"]
+        lines += ["", f"## {markdown_text(p.id)} — {markdown_text(p.title)}", "", head,
+                  "|---|---|---|---|---:|" if with_key else "|---|---|---|---:|"]
         for item in (i for i in r.items if i.problem == p.id):
-            lines.append(f"| {markdown_text(item.label)} ({code(item.item)}) | {code(item.given)} | "
-                         f"{markdown_text(item.expected)} | {_verdict_cell(item)} | "
-                         f"{_points(item.points, item.max_points)} |")
+            expected = f"{markdown_text(item.expected)} | " if with_key else ""
+            lines.append(f"| {markdown_text(item.label)} ({code(item.item)}) | {code(item.given)} | {expected}"
+                         f"{_verdict_cell(item, with_key)} | {_points(item.points, item.max_points)} |")
     return lines + _notes(r)
 
 
@@ -109,8 +136,10 @@ def _notes(r: SubmissionResult) -> list[str]:
     return ["", "## Notes", ""] + [f"- {code(n)}" for n in r.notes]
 
 
-def render_feedback(sheet: Sheet, results: list[SubmissionResult]) -> str:
-    """One student's feedback; several results mean several files claim the same id."""
+def render_feedback(sheet: Sheet, results: list[SubmissionResult], with_key: bool = True) -> str:
+    """One student's feedback; several results mean several files claim the same id.  Without the key
+    (``with_key`` off, while late submissions are still open) it names what is wrong and never shows
+    an expected value."""
     lines = _head(sheet, results[0])
     if len(results) > 1:
         files = ", ".join(code(r.file) for r in results)
@@ -119,7 +148,7 @@ def render_feedback(sheet: Sheet, results: list[SubmissionResult]) -> str:
     for k, r in enumerate(results):
         if len(results) > 1:
             lines += [f"# File {code(r.file)}", ""]
-        lines += _body(sheet, r)
+        lines += _body(sheet, r, with_key)
         if k < len(results) - 1:
             lines.append("")
     return "\n".join(lines).rstrip() + "\n"
@@ -150,19 +179,20 @@ def safe_name(file: str) -> str:
     return name
 
 
-def _rendered(sheet: Sheet, results: list[SubmissionResult]) -> str:
+def _rendered(sheet: Sheet, results: list[SubmissionResult], with_key: bool = True) -> str:
     """The feedback, or -- should rendering one file ever fail -- a page that says so: one
     student's file never stops the others, the summary or the gradebook."""
     try:
-        return render_feedback(sheet, results)
+        return render_feedback(sheet, results, with_key)
     except Exception as exc:  # a defect, reported in that file only
         return (f"# {markdown_text(sheet.title)} — feedback\n\nFile: {code(results[0].file)}\n\n"
                 f"**This feedback could not be written** (internal error: {code(type(exc).__name__)}). "
                 "Your points are in the gradebook; ask the teaching team for the details.\n")
 
 
-def feedback_files(sheet: Sheet, course: CourseResult) -> dict[str, str]:
-    """Relative path -> Markdown, for every submission: ``<student>.md`` or ``unidentified/<file>.md``."""
+def feedback_files(sheet: Sheet, course: CourseResult, with_key: bool = True) -> dict[str, str]:
+    """Relative path -> Markdown, for every submission: ``<student>.md`` or ``unidentified/<file>.md``
+    (``with_key`` off: without the expected values)."""
     files: dict[str, str] = {}
     for r in course.results:
         if r.student is None:
@@ -171,7 +201,7 @@ def feedback_files(sheet: Sheet, course: CourseResult) -> dict[str, str]:
             while path in files:
                 k += 1
                 path = f"unidentified/{name}-{k}.md"
-            files[path] = _rendered(sheet, [r])
+            files[path] = _rendered(sheet, [r], with_key)
     for student, results in course.claimants().items():
-        files[f"{output_stem(student)}.md"] = _rendered(sheet, list(results))
+        files[f"{output_stem(student)}.md"] = _rendered(sheet, list(results), with_key)
     return dict(sorted(files.items()))

@@ -261,7 +261,9 @@ def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own
         detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in followed)
                                          + _share_words(ref.item.follow_through), detail]))
     wrong = _wrong_entries(rows, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
-    return dict(points=score, status=status, detail=detail, code=code, follows_from=followed, wrong=wrong)
+    reasons = tuple((name, v.reason.value) for name, v in zip(ref.entries, verdicts) if not v.ok)
+    return dict(points=score, status=status, detail=detail, code=code, follows_from=followed, wrong=wrong,
+                reasons=reasons)
 
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:

@@ -60,6 +60,8 @@ class ItemResult:
     follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
     wrong: tuple[tuple | None, ...] = ()  # an answer read but not right as given: per entry, None where that
                                           # entry is right as given, else WrongEntry.sent (for the summary)
+    reasons: tuple[tuple[str, str], ...] = ()   # (entry name, reason code) of every entry that is not right:
+                                                # what feedback without the key says (no expected value)
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,10 @@ from .summary import summary_csv, summary_markdown
 from .terminal import course_overview, student_view
 
 
-def outputs(key: AnswerKey, course: CourseResult, lms: str) -> dict[str, str | bytes]:
+FEEDBACK = ("with-key", "without-key")
+
+
+def outputs(key: AnswerKey, course: CourseResult, lms: str, with_key: bool = True) -> dict[str, str | bytes]:
     """Every file of a run: relative path -> text (or bytes, for the PNG picture).  The histogram is
     drawn in a child process meanwhile, where one can be forked (matplotlib's import is most of it)."""
     sheet = key.sheet
@@ -45,7 +48,7 @@ def outputs(key: AnswerKey, course: CourseResult, lms: str) -> dict[str, str | b
             "grades.csv": grades_csv(sheet, course, lms),
             "summary.md": summary_markdown(sheet, course, analysis, gradebook(sheet, course, lms)),
             "summary.csv": summary_csv(analysis)}
-        files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course).items()})
+        files.update({f"feedback/{name}": text for name, text in feedback_files(sheet, course, with_key).items()})
         files.update(pictures())
     return files
 
@@ -97,9 +100,10 @@ def _terminate_as_interrupt():
 
 def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "moodle", workers: int | None = None,
         timeout: float = 20.0, key_timeout: float = DEFAULT_SECONDS, no_color: bool = False,
-        robots: Path | None = None, class_list: Path | None = None) -> int:
+        robots: Path | None = None, class_list: Path | None = None, feedback: str = "with-key") -> int:
     """The whole run; returns the exit status (messages for bad input go to stderr); ``robots``: the
-    file of ``--robots``; ``class_list``: the file of ``--class-list``."""
+    file of ``--robots``; ``class_list``: the file of ``--class-list``; ``feedback``: ``with-key`` or
+    ``without-key`` (what the students read names no expected value)."""
     console = output_console(no_color)          # NO_COLOR, FORCE_COLOR; ASCII where stdout cannot encode symbols
     errors = output_console(no_color, stderr=True, soft_wrap=True)
     finished_earlier = False
@@ -107,6 +111,9 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
         with _terminate_as_interrupt(), ExitStack() as held:
             if lms not in LMS:
                 raise InputError(f"expected one of {', '.join(LMS)}, got {lms!r}", field="--lms")
+            if feedback not in FEEDBACK:
+                raise InputError(f"expected one of {', '.join(FEEDBACK)}, got {feedback!r}", field="--feedback")
+            with_key = feedback == "with-key"
             files, skipped = collect(submissions)
             sheet = load_sheet(sheet_path, robots)
             roster = None if class_list is None else read_class_list(
@@ -121,7 +128,7 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
             if roster is not None:
                 course = with_class_list(course, roster)
             if claim is not None:
-                finished_earlier = claim.write(outputs(key, course, lms))
+                finished_earlier = claim.write(outputs(key, course, lms, with_key))
     except KinsolveError as exc:
         errors.print(f"error: {terminal_text(exc.message())}", markup=False)
         return exc.exit_code
@@ -130,7 +137,7 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
                                    "outputs; that was completed before this run's outputs were written"),
                      markup=False)
     if single:
-        console.print(student_view(sheet, course.results[0]))
+        console.print(student_view(sheet, course.results[0], with_key))
         return 2 if course.results[0].error is not None else 0
     if not files:
         errors.print(terminal_text(f"note: no .yaml, .yml or .json files in {submissions}"), markup=False)

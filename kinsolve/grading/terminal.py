@@ -65,18 +65,20 @@ def course_overview(sheet: Sheet, course: CourseResult, left_out: Mapping[str, s
     return Group(*parts)
 
 
-def _item_rows(item: ItemResult) -> list[tuple]:
-    """The verdict on one item, then -- unless it is right -- what was given and what was expected."""
+def _item_rows(item: ItemResult, with_key: bool = True) -> list[tuple]:
+    """The verdict on one item, then -- unless it is right -- what was given and (``with_key``) what was
+    expected."""
     points = f"{rounded(item.points)} / {rounded(item.max_points)}"
     rows = [(Text(shown(f"{item.problem}.{item.item}")),
-             Text.assemble((shown(f"{item.label}: "), "bold"), (shown(verdict(item)), STYLES[item.status])), points)]
+             Text.assemble((shown(f"{item.label}: "), "bold"), (shown(verdict(item, with_key)), STYLES[item.status])),
+             points)]
     if item.status != "correct":
-        rows += [("", Text.assemble(("given: ", "dim"), shown(item.given or "—")), ""),
-                 ("", Text.assemble(("expected: ", "dim"), shown(item.expected)), "")]
+        rows += [("", Text.assemble(("given: ", "dim"), shown(item.given or "—")), "")]
+        rows += [("", Text.assemble(("expected: ", "dim"), shown(item.expected)), "")] if with_key else []
     return rows
 
 
-def student_view(sheet: Sheet, r: SubmissionResult) -> Group:
+def student_view(sheet: Sheet, r: SubmissionResult, with_key: bool = True) -> Group:
     """One submission, readable in 80 columns: per item the verdict and the points, and what was given
     and expected where it is not right (words wrap between words; only a word longer than the
     line is folded)."""
@@ -90,12 +92,12 @@ def student_view(sheet: Sheet, r: SubmissionResult) -> Group:
     table.add_column("verdict", overflow="fold", ratio=1)
     table.add_column("points", justify="right", no_wrap=True)
     for item in r.items:
-        for row in _item_rows(item):
+        for row in _item_rows(item, with_key):
             table.add_row(*row)
     parts: list = [head, table, Text(f"total {rounded(r.total)} / {rounded(sheet.points)} points", style="bold")]
     for fw in r.first_wrong:
-        parts.append(Text(shown(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}); correct: {fw.expected}"),
-                          style="yellow"))
+        correct = f"; correct: {fw.expected}" if with_key else ""
+        parts.append(Text(shown(f"first wrong step in {fw.problem}: {fw.label} ({fw.item}){correct}"), style="yellow"))
     for note in r.notes:
         parts.append(Text(shown(f"note: {note}"), style="yellow"))
     return Group(*parts)

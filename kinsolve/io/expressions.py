@@ -100,7 +100,7 @@ _TOKEN_RE = re.compile(r"""
   | (?P<name>[A-Za-z_][A-Za-z_0-9]*)
   | (?P<op>\*\*|[-+*/^(),°π])
 """, re.VERBOSE)
-_ABBREVIATION_RE = re.compile(r"([scSC])([0-9]+)")
+_ABBREVIATION_RE = re.compile(r"([scSC])([0-9]+(?:_[0-9]+)*)")
 
 
 class _Token(NamedTuple):
@@ -401,9 +401,15 @@ class _Parser:
         return f"unknown name {name!r}{hint} (known: {listed})"
 
     def _abbreviation(self, tok: _Token) -> sympy.Expr:
-        """``s23`` -> sin(theta2 + theta3), ``C4`` -> cos(theta4)."""
+        """``s23`` -> sin(theta2 + theta3), ``C4`` -> cos(theta4); on an arm with a joint numbered 10 or
+        more, the joints of a sum are separated by ``_`` (``s1_10``) and ``s12`` is sin(theta12)."""
         letter, digits = tok.text[0].lower(), tok.text[1:]
-        joints = [int(d) for d in digits]
+        if "_" in digits:
+            joints = [int(d) for d in digits.split("_")]
+        elif self.joints and max(self.joints) >= 10:
+            joints = [int(digits)]
+        else:
+            joints = [int(d) for d in digits]
         for j in joints:
             if j not in self.joints:
                 have = ", ".join(str(i) for i in sorted(self.joints))

@@ -13,10 +13,15 @@ from sympy import ImmutableMatrix
 
 from . import yamlsource
 from ..errors import ExpressionError
+from ..model.units import FORCES, LENGTHS, SYSTEMS, TIMES, Units
 from .expressions import identifiers, parse_angle, parse_expression
 from .yamlsource import Node
 
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+DECIMAL_RE = re.compile(r"(?<![\w.])(\d+\.\d*|\.\d+)(?![\w.])")
+# what is not a given of the problem: its words, its answer key (rounded numbers), the checks' settings
+NOT_GIVENS = frozenset({"title", "source", "description", "task", "part", "robot", "symbols", "expected",
+                        "tolerance", "threshold", "damping", "picture"})
 
 
 def expression(node: Node, names: Mapping[str, sympy.Basic], *, angle: bool = False,
@@ -77,3 +82,38 @@ def numeric_values(node: Node, known: Mapping[str, sympy.Symbol], what: str) -> 
             raise child.error(f"unknown symbol {key!r}: expected {what} ({choices})")
         result[known[key]] = expression(child, {})
     return result
+
+
+def writes_decimals(value) -> bool:
+    """Whether a file's givens (any field but its words -- title, source, description … -- its answer key
+    and the checks' settings) are written with a decimal point (``0.412``, ``-29.195 deg``): its results
+    then show terminating fractions as decimals too (docs/conventions.md, *Numbers as written*).
+
+    >>> writes_decimals({"title": "0.5", "links": [{"d": 0.412}]}), writes_decimals({"a": "1/2", "expected": [0.5]})
+    (True, False)
+    """
+    if isinstance(value, dict):
+        return any(writes_decimals(v) for k, v in value.items() if k not in NOT_GIVENS)
+    if isinstance(value, list):
+        return any(writes_decimals(v) for v in value)
+    if isinstance(value, float):
+        return True
+    return isinstance(value, str) and bool(DECIMAL_RE.search(value))
+
+
+def units_field(node: Node) -> Units:
+    """``units: SI``, or the base units one by one: ``units: {length: mm, force: N, time: s}`` (what is
+    left out is SI's)."""
+    if isinstance(node.value, str):
+        if node.value not in SYSTEMS:
+            raise node.error(yamlsource.unknown("system of units", node.value, SYSTEMS)
+                             + " (or give them one by one: {length: m, force: N, time: s})")
+        return SYSTEMS[node.value]
+    allowed = {"length": LENGTHS, "force": FORCES, "time": TIMES}
+    fields = node.mapping(optional=tuple(allowed), what="SI, or units {length, force, time}")
+    chosen = {}
+    for key, child in fields.items():
+        if child.value not in allowed[key]:
+            raise child.error(yamlsource.unknown(f"{key} unit", child.value, allowed[key]))
+        chosen[key] = child.value
+    return Units(**chosen)

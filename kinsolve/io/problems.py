@@ -16,7 +16,7 @@ from sympy import ImmutableMatrix
 from . import yamlsource
 from ..errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, parse_angle, parse_expression
-from .fields import NAME_RE, expression, matrix, numeric_values
+from .fields import NAME_RE, expression, matrix, numeric_values, units_field, writes_decimals
 from ..model.problem import Document, Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
@@ -26,7 +26,7 @@ from .robots import find_robot, robot_from_node
 from .yamlsource import Node
 
 COMMON_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols", "expected",
-                 "tolerance", "description", "picture")
+                 "tolerance", "description", "picture", "units")
 PROBLEM_FIELDS = COMMON_FIELDS + TASK_FIELDS
 JACOBIAN_METHODS = ("all",) + tuple(m.value for m in Method)
 # the row names a file or --rows may use, and the row each one means
@@ -129,6 +129,10 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     if "robot" not in fields:
         raise where.error("missing field 'robot'")
     robot, origin = _problem_robot(fields["robot"], path, robots)
+    if not robot.decimals and writes_decimals({k: node.value for k, node in fields.items()}):
+        robot = dataclasses.replace(robot, decimals=True)     # the problem writes decimals: so do its results
+    if "units" in fields:
+        robot = dataclasses.replace(robot, units=units_field(fields["units"]))   # the problem's, for its robot
     task = fields["task"].value
     if task not in TASKS:
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))

@@ -18,13 +18,13 @@ import sympy
 from . import yamlsource
 from ..errors import InputError
 from .expressions import RESERVED_NAMES
-from .fields import NAME_RE, expression, identifiers_of, numeric_values
+from .fields import NAME_RE, expression, identifiers_of, numeric_values, units_field, writes_decimals
 from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
                            joint_variable, rate_scale)
 from ..model.problem import RobotOrigin
 from .yamlsource import Node, unknown
 
-ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description")
+ROBOT_FIELDS = ("title", "source", "convention", "links", "parameters", "description", "units")
 ROW_FIELDS = ("joint", "theta", "d", "a", "alpha")
 ROBOTS_FILE = "robots.yaml"
 ROBOTS_ENV = "KINSOLVE_ROBOTS"
@@ -74,7 +74,7 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) ->
 def robot_from_node(name: str, node: Node) -> Robot:
     """One robot mapping -> Robot (the name is its key in robots.yaml, or 'inline')."""
     rows, convention, options = _robot_spec(name, node)
-    return Robot.from_rows(name, convention, rows, **options)
+    return Robot.from_rows(name, convention, rows, decimals=writes_decimals(node.value), **options)
 
 
 def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
@@ -99,7 +99,8 @@ def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
         parameters = numeric_values(fields["parameters"], parameter_names, "a parameter of this robot")
     title = fields["title"].string() if "title" in fields else name
     source = fields["source"].string() if "source" in fields else ""
-    return rows, convention, dict(title=title, parameters=parameters, source=source)
+    units = units_field(fields["units"]) if "units" in fields else None
+    return rows, convention, dict(title=title, parameters=parameters, source=source, units=units)
 
 
 def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:

@@ -294,12 +294,15 @@ class Robot:
     source: str = ""
     symbols: tuple[sympy.Symbol, ...] = field(default=())
     constants: tuple[Constant, ...] = ()   # the atoms standing for generic constant angles
+    decimals: bool = False                 # its numbers (or its problem's) are written as decimals: so are results'
+    units: object = None                   # kinsolve.model.units.Units its numbers are in (None: not said)
 
     @classmethod
     def from_rows(cls, name: str, convention: str, rows: Sequence[DHRow], *, title: str = "",
                   parameters: Mapping[sympy.Symbol, sympy.Expr] | None = None,
-                  source: str = "", atoms: bool = True) -> "Robot":
-        """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.symbolic.constants`)."""
+                  source: str = "", atoms: bool = True, decimals: bool = False, units=None) -> "Robot":
+        """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.symbolic.constants`);
+        ``decimals``: the table's numbers are written as decimals (results show theirs so)."""
         conv = CONVENTIONS[convention]
         rows = tuple(rows)
         variables = {q for i, row in enumerate(rows, start=1)
@@ -317,7 +320,7 @@ class Robot:
         links = tuple(_resolve(i, row, conv, k) for i, (row, k) in enumerate(zip(resolved, scales), start=1))
         return cls(name, title or name, conv, rows, links,
                    tuple(sorted((parameters or {}).items(), key=lambda kv: kv[0].name)),
-                   source, tuple(sorted(free, key=lambda s: s.name)), constants)
+                   source, tuple(sorted(free, key=lambda s: s.name)), constants, decimals, units)
 
     @property
     def n(self) -> int:

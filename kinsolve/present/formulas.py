@@ -181,7 +181,7 @@ def _wrench_part(step: Step, ctx) -> Formula:
 def _rows(step: Step, ctx) -> Formula:
     rows = ", ".join(ROW_LATEX[r] for r in step.components)
     return Formula(rf"\text{{rows }} {rows} \text{{ of }} {{}}^{{{step.frame}}}J",
-                   f"rows {', '.join(step.components)} of {step.frame}J")
+                   f"rows {', '.join(step.components)} of {sup(step.frame)}J")
 
 
 def _measure(step: Step, ctx) -> Formula | None:

@@ -26,6 +26,7 @@ from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .labels import in_frame, label, pair
 from .notation import latex, length_text, value_latex
 from .origin import report_origin_text
+from .units import entry_units, joint_units, symbol_unit, unit_latex
 
 # the task in words: what a student is asked (the frames and rows follow from the spec)
 STATEMENTS: dict[str, Callable[[Problem], str]] = {
@@ -89,12 +90,12 @@ def _inline(tex: str) -> str:
     return "$" + tex.replace("|", r"\vert ") + "$"
 
 
-def _column(m) -> str:
-    return latex(sympy.ImmutableMatrix(m))
+def _column(m, robot=None) -> str:
+    return latex(sympy.ImmutableMatrix(m), robot)
 
 
 def _angle(robot, q, v, angle_latex) -> str:
-    return angle_latex(v) if robot.is_angle(q) else latex(v)
+    return angle_latex(v) if robot.is_angle(q) else latex(v, robot)
 
 
 def given_steps(derivation: Derivation) -> tuple[Step, ...]:
@@ -104,24 +105,35 @@ def given_steps(derivation: Derivation) -> tuple[Step, ...]:
                  if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V))
 
 
+def _unit(unit: str | None) -> str:
+    return rf"\,{unit_latex(unit)}" if unit else ""
+
+
+def _with_unit(tex: str, unit: str | None) -> str:
+    return tex + (rf"\;{unit_latex(unit)}" if unit else "")
+
+
 def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -> list[str]:
-    """Bullet items (Markdown) of every input the steps use, in the lecture's notation."""
+    """Bullet items (Markdown) of every input the steps use, in the lecture's notation -- numbers as the
+    file writes them and, where it names its units, each with its unit."""
     robot, spec = derivation.robot, problem.spec
     joints = set(robot.joint_variables)
     items = []
-    config = [f"{latex(q)} = {_angle(robot, q, v, angle_latex)}" for q, v in derivation.values if q in joints]
+    config = [f"{latex(q)} = {_angle(robot, q, v, angle_latex)}"
+              + ("" if robot.is_angle(q) else _unit(symbol_unit(robot, q))) for q, v in derivation.values if q in joints]
     items.append("the configuration: " + ", ".join(_inline(c) for c in config) if config else
                  "the configuration: not given; the joint variables "
                  + ", ".join(_inline(latex(q)) for q in robot.joint_variables) + " stay symbolic")
     values = dict(derivation.values)
-    known = [f"{latex(s)} = {value_latex(values[s])}" for s in robot.symbols if s in values]
+    known = [f"{latex(s)} = {value_latex(values[s])}{_unit(symbol_unit(robot, s))}" for s in robot.symbols
+             if s in values]
     open_ = [_inline(latex(s)) for s in robot.symbols if s not in values]
     if known:
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
     if open_:
         items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
     listed = joints | set(robot.symbols) | set(robot.joint_rates)        # the joint rates: their own line
-    others = [f"{latex(s)} = {latex(v)}" for s, v in derivation.values
+    others = [f"{latex(s)} = {latex(v, robot)}" for s, v in derivation.values
               if s not in listed and not isinstance(s, ConstantAngle)]
     if others:
         items.append("values: " + ", ".join(_inline(c) for c in others))
@@ -134,7 +146,8 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         what = ("the velocity of the base" if here[0].quantity in (Quantity.OMEGA, Quantity.V)
                 else f"the wrench at the tool point" if frame == robot.n + 1
                 else f"the wrench at the origin of frame {frame}") + f", in frame {frame}: "
-        items.append(what + ", ".join(_inline(label(s).latex + " = " + _column(s.expression)) for s in here))
+        items.append(what + ", ".join(_inline(label(s).latex + " = " + _with_unit(
+            _column(s.expression, robot), (entry_units(s, robot) or (None,))[0])) for s in here))
     items += _rates(problem, robot)
     items += _tool(spec, robot)
     if problem.changed:
@@ -143,7 +156,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
     wanted = getattr(spec, "cartesian_velocity", None)
     if wanted is not None:
         rows = ", ".join(spec.rows) if spec.rows else "the rows of the Jacobian"
-        ydot = _inline(r"\dot y = " + _column(wanted))
+        ydot = _inline(r"\dot y = " + _column(wanted, robot))
         items.append(f"the wanted Cartesian velocity {ydot} (rows {escape(rows)}, in frame {spec.frame or 0})")
     return [f"- {item[0].upper()}{item[1:]}." for item in items]
 
@@ -154,7 +167,9 @@ def _rates(problem: Problem, robot) -> list[str]:
     if problem.task not in ("velocity", "jacobian"):
         return []
     if rates:
-        return ["the joint rates: " + ", ".join(_inline(f"{latex(r)} = {latex(v)}") for r, v in rates.items())]
+        units = joint_units(robot, load=False) if robot.units else (None,) * len(rates)
+        return ["the joint rates: " + ", ".join(_inline(f"{latex(r)} = {latex(v, robot)}{_unit(u)}")
+                                                for (r, v), u in zip(rates.items(), units))]
     return ["the joint rates " + ", ".join(_inline(latex(r)) for r in robot.joint_rates) + ": symbolic"]
 
 
@@ -165,7 +180,8 @@ def _tool(spec, robot) -> list[str]:
     k, t = tool.frame, robot.n + 1
     P, R = in_frame("P", k, t), pair("R", k, t)
     rotation = "I" if tool.rotation == sympy.eye(3) else latex(tool.rotation)
-    return [f"the tool frame {{{t}}}, fixed to frame {k}: {_inline(P.latex + ' = ' + _column(tool.position))}, "
+    position = _with_unit(_column(tool.position, robot), robot.units.length if robot.units else None)
+    return [f"the tool frame {{{t}}}, fixed to frame {k}: {_inline(P.latex + ' = ' + position)}, "
             f"{_inline(R.latex + ' = ' + rotation)}"]
 
 

@@ -20,6 +20,7 @@ from .formulas import formula
 from ..symbolic.constants import has_atoms
 from .labels import check_detail, group_title, label, note_text, step_note
 from .notation import latex
+from .units import entry_units
 
 
 def _sstr(e) -> str:
@@ -56,8 +57,18 @@ def step_json(step: Step, derivation: Derivation) -> dict:
             "formula": applied.latex if applied else None,
             "recursion": step.recursion.value if step.recursion else None, "inputs": list(step.inputs),
             "expression": _expression(step), "value": _value(step),
+            **_unit(step, derivation.robot),
             **({"note": note} if note else {}),
             **({"factored": _factored(step)} if isinstance(step.factored, Factored) else {})}
+
+
+def _unit(step: Step, robot) -> dict:
+    """``unit``: the quantity's unit (a list, entry by entry, where they differ, as in τ), where the
+    robot or problem names its units; nothing otherwise."""
+    units = entry_units(step, robot)
+    if not units:
+        return {}
+    return {"unit": units[0] if len(set(units)) == 1 else list(units)}
 
 
 def _factored(step: Step) -> dict:
@@ -96,9 +107,10 @@ def _data(value):
     return value
 
 
-def result_json(result) -> dict:
-    """A typed result: {name: {expression, value}} for its quantities, then its data fields."""
-    out = {step.name: {"expression": _expression(step), "value": _value(step)} for step in result.steps()}
+def result_json(result, robot=None) -> dict:
+    """A typed result: {name: {expression, value (, unit)}} for its quantities, then its data fields."""
+    out = {step.name: {"expression": _expression(step), "value": _value(step), **_unit(step, robot)}
+           for step in result.steps()}
     for f in fields(result):
         value = getattr(result, f.name)
         if value is None or isinstance(value, Step) or (isinstance(value, tuple) and value
@@ -128,7 +140,7 @@ def derivation_json(derivation: Derivation, checks: tuple[Check, ...] = (), *,
     out = {"task": derivation.task, "title": derivation.title, "robot": robot.name,
            "convention": robot.convention.name,
            "steps": [step_json(s, derivation) for s in derivation.steps] if steps else [],
-           "result": result_json(derivation.result)}
+           "result": result_json(derivation.result, robot)}
     if robot.constants:
         out["constants"] = [constant_json(c) for c in robot.constants]
     if derivation.intermediates:

@@ -27,6 +27,7 @@ from rich.cells import cell_len
 
 from ..derivation import Factored, Step
 from .notation import number, text
+from .units import entry_units, suffix
 
 MIN_SYMBOLIC = 20      # the narrowest the symbolic column may get (the tests check it at 60 columns)
 LABEL_WIDTH = 14       # a longer label goes to the head of the symbolic column
@@ -76,7 +77,9 @@ def cells(step: Step, robot) -> Cells:
         e, value = f.matrix, f.matrix_value
         factor = (text(f.factor, robot) + " ·", number(f.factor_value) if step.value else "")
     symbolic = tuple(tuple(text(e[i, j], robot) for j in range(e.cols)) for i in range(e.rows))
-    numeric = tuple(tuple(number(v) for v in row) for row in value) if value else None
+    units = entry_units(step, robot) if factor is None else None
+    numeric = tuple(tuple(number(v) + (suffix(units[i * e.cols + j]) if units and v is not None else "")
+                          for j, v in enumerate(row)) for i, row in enumerate(value)) if value else None
     return Cells(symbolic, numeric, factor)
 
 

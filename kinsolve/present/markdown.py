@@ -37,17 +37,20 @@ from .givens import (INTERMEDIATES_HEADING, description_paragraphs, given_lines,
                      notation_lines, origin_line, statement)
 from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, pair, step_note
 from .notation import decimal, latex, number
+from .units import entry_units, unit_latex
 
 MARKER = "kinsolve report"
 
 
 class Audience(str, Enum):
     """Who a report is for: *student* (the problem, the givens, the pictures; no answers),
-    *solution* (every step and the results) or *key* (that and the answer-key check)."""
+    *solution* (every step and the results), *key* (that and the answer-key check) or *answers*
+    (each part's task in words and its results: a page or two for a tutor)."""
 
     STUDENT = "student"
     SOLUTION = "solution"
     KEY = "key"
+    ANSWERS = "answers"
 
 
 @dataclass(frozen=True)
@@ -135,18 +138,24 @@ def symbolic_latex(step: Step, robot) -> str:
     return latex(e[0, 0], robot) if step.is_scalar else latex(e, robot)
 
 
-def numeric_latex(step: Step) -> str | None:
-    """The step's value at the configuration, or ``None`` when it would say nothing new.
+def numeric_latex(step: Step, robot=None) -> str | None:
+    """The step's value at the configuration, or ``None`` when it would say nothing new; in the units the
+    robot's problem names (one after the vector, or each entry's where they differ, as in τ).
 
-    It says something new when an entry that is not already an integer has a value.
+    It says something new when an entry that is not already an integer has a value (or a unit).
     """
     if step.value is None:
         return None
     values = [v for row in step.value for v in row]
-    if not any(v is not None and not x.is_Integer for x, v in zip(step.expression, values)):
+    units = entry_units(step, robot)
+    if not units and not any(v is not None and not x.is_Integer for x, v in zip(step.expression, values)):
         return None
-    rows = [[number_latex(v) for v in row] for row in step.value]
-    return rows[0][0] if step.is_scalar else _pmatrix(rows)
+    cols = step.expression.cols
+    each = units is not None and len(set(units)) > 1
+    rows = [[number_latex(v) + (rf"\,{unit_latex(units[i * cols + j])}" if each and v is not None else "")
+             for j, v in enumerate(row)] for i, row in enumerate(step.value)]
+    shown = rows[0][0] if step.is_scalar else _pmatrix(rows)
+    return shown + (rf"\;{unit_latex(units[0])}" if units and not each else "")
 
 
 def _is_prose(tex: str) -> bool:
@@ -193,7 +202,7 @@ def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: st
         words[0] = words[0] + f" ({escape(note)})" if head else f"{inline(label_)}: {escape(note)}"
     line = " — ".join(w for w in words if w)
     lines = ["", line.strip(), *blocks, *display(equation)]
-    numeric = numeric_latex(step)
+    numeric = numeric_latex(step, derivation.robot)
     if numeric is not None:
         lines += [lead_in, *display(f"{label_} = {numeric}")]
     return lines
@@ -228,7 +237,7 @@ def _stacked(step: Step, derivation: Derivation, numbers: dict[str, int]) -> lis
         return None
     entries = [label(derivation.quantity(name) or step).latex for name in step.inputs]
     lines = display(f"{label(step).latex} = " + _pmatrix([[e] for e in entries]))
-    numeric = numeric_latex(step)
+    numeric = numeric_latex(step, derivation.robot)
     if numeric is not None:
         lines += [_lead_in(derivation), *display(f"{label(step).latex} = {numeric}")]
     return lines
@@ -278,7 +287,9 @@ def heading(level: int, text: str) -> str:
 def dh_table(robot) -> list[str]:
     """The DH table as on the sheet, in the convention's column order; angles in degrees."""
     columns = dh_columns(robot.convention)
-    lines = ["| $i$ | joint | " + " | ".join(inline(tex) for _, _, tex in columns) + " |",
+    length = f" ({robot.units.length})" if getattr(robot, "units", None) else ""
+    lines = ["| $i$ | joint | " + " | ".join(inline(tex) + (length if name in ("d", "a") else "")
+                                             for name, _, tex in columns) + " |",
              "|---:|---|" + "---|" * len(columns)]
     for i, row in enumerate(robot.rows, start=1):
         cells = [angle_latex(getattr(row, name)) if name in ("theta", "alpha") else (
@@ -344,11 +355,12 @@ def _shared(values: Sequence[str], fallback: str) -> str:
 
 
 def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
-                  audience: Audience = Audience.SOLUTION) -> str:
+                  audience: Audience = Audience.SOLUTION, steps: bool = True) -> str:
     """The Markdown of one problem file: every part (task) of it, in order, for ``audience``.
 
     ``name`` is the file's stem (the fallback title); ``problem_link`` the path
-    of the problem file relative to the report.
+    of the problem file relative to the report; without ``steps`` a solution or key shows the
+    givens and the results, not the steps between them.
     """
     audience = Audience(audience)
     multi = len(parts) > 1
@@ -374,15 +386,26 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
                 f"Part {escape(part.problem.part or str(k))} — {part.problem.task}"
             lines += [heading(2, own)]
             level = 3
-        lines += _part_lines(part, level, robots, figure_number, audience, described, problem_link)
+        if audience is Audience.ANSWERS:
+            lines += _answer_lines(part, level)
+            continue
+        lines += _part_lines(part, level, robots, figure_number, audience, described, problem_link, steps)
         figure_number += sum(not f.same_as for f in part.figures)
     return "\n".join(_tidy(lines)) + "\n"
 
 
+def _answer_lines(part: Part, level: int) -> list[str]:
+    """One part for a tutor: what it asks, then its results (the intermediates they use defined first)."""
+    d = part.derivation
+    named = intermediate_lines(d, number_latex)
+    return (["", escape(statement(part.problem)), *([heading(level, INTERMEDIATES_HEADING), *named] if named else []),
+             *result_section(d, level)])
+
+
 def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience,
-                described: bool = False, problem_link: str = "") -> list[str]:
+                described: bool = False, problem_link: str = "", steps: bool = True) -> list[str]:
     """One part; ``described``: its description is the previous part's, not repeated; ``problem_link``:
-    the problem file relative to the report."""
+    the problem file relative to the report; ``steps``: the link transforms and the steps."""
     d, robot = part.derivation, part.derivation.robot
     about = [] if described else [line for p in description_paragraphs(part.problem, escape) for line in ("", p)]
     lines = [heading(level, "Problem"), *about, "", escape(statement(part.problem)), heading(level, "Given")]
@@ -398,11 +421,12 @@ def _part_lines(part: Part, level: int, robots: list, figure_number: int, audien
         return lines + ([heading(level, "Notation"), "", *notation] if notation else [])
     named = intermediate_lines(d, number_latex)        # defined before any step uses them
     solution = [heading(level, INTERMEDIATES_HEADING), *named] if named else []
-    solution += link_transform_lines(robot, d, level)
     numbers: dict[str, int] = {}
-    if d.steps:
-        steps, numbers = steps_section(d, level)
-        solution += steps
+    if steps:
+        solution += link_transform_lines(robot, d, level)
+    if d.steps and steps:
+        shown, numbers = steps_section(d, level)
+        solution += shown
     solution += result_section(d, level, numbers)
     notation = notation_lines("\n".join(lines + solution), d)
     lines += ([heading(level, "Notation"), "", *notation] if notation else []) + solution
@@ -470,7 +494,8 @@ def _tally(meta: dict) -> str:
 
 INDEX_INTRO = {"student": "Problem sheets: the problem, the givens and the pictures, without answers",
                "solution": "Worked solutions of the problem files, step by step",
-               "key": "Worked solutions of the problem files, step by step, with the answer-key checks"}
+               "key": "Worked solutions of the problem files, step by step, with the answer-key checks",
+               "answers": "The results of the problem files, for tutors"}
 
 
 def render_index(entries: Sequence[tuple[str, dict]]) -> str:

@@ -90,19 +90,56 @@ def _factor_rank(factor) -> tuple:
     return (3, sympy.default_sort_key(factor))
 
 
+MAX_DECIMAL_DIGITS = 10     # a terminating fraction with more digits is shown as a fraction
+
+
+def _decimal_coefficient(c) -> str | None:
+    """A non-integer rational as a decimal of at most ``MAX_DECIMAL_DIGITS`` significant digits, else None."""
+    shown = decimal(c)
+    return shown if shown is not None and len(shown.lstrip("-0.").replace(".", "")) <= MAX_DECIMAL_DIGITS \
+        else None
+
+
 class _LecturePrinter:
-    """Shared by the text and LaTeX printers: abbreviations, factor order, coefficient first."""
+    """Shared by the text and LaTeX printers: abbreviations, factor order, coefficient first; with
+    ``decimals`` (a robot or problem that writes its numbers as decimals), terminating fractions as
+    decimals: ``0.325·θ̇₁·s2``, not ``13·θ̇₁·s2/40``."""
 
     brackets = ("(", ")")
     times = "*"
     joint_numbers: dict = {}
+    joint_variables: frozenset = frozenset()
+    decimals = False
+
+    def _print_Rational(self, expr, *args, **kwargs):
+        shown = _decimal_coefficient(expr) if self.decimals else None
+        return shown if shown is not None else super()._print_Rational(expr, *args, **kwargs)
+
+    def _decimal_product(self, expr) -> str | None:
+        """``0.325·θ̇₁·s2``: a product with a terminating fraction in front, when ``decimals``."""
+        c, rest = expr.as_coeff_Mul()
+        if not self.decimals or not c.is_Rational or c.is_Integer or rest == 1:
+            return None
+        shown = _decimal_coefficient(abs(c))
+        if shown is None or any((f.is_Pow and f.exp.is_negative) or f.is_number for f in sympy.Mul.make_args(rest)):
+            return None             # 7·√2/2, not 3.5·√2: a surd keeps its fraction
+        factors = sorted(sympy.Mul.make_args(rest), key=_factor_rank)
+        sums = [f for f in factors if f.is_Add]
+        if c.q > 100 and len(sums) == 1:      # 0.0001·(203·s3 + 4318), nested: 0.0203·s3 + 0.4318, as written
+            inner = sympy.Add(*(c * t for t in sums[0].args), evaluate=False)
+            others = [f for f in factors if f is not sums[0]]
+            return self._print(sympy.Mul(*others, inner, evaluate=False)) if others else self._print(inner)
+        parts = [self.parenthesize(f, PRECEDENCE["Mul"], strict=True) for f in factors]
+        return ("-" if c < 0 else "") + self.times.join([shown, *parts])
 
     def _abbreviation(self, f) -> str | None:
         if isinstance(f.args[0], ConstantAngle):        # s_{alpha2}: an atom's sine, as the legend defines it
             return self._print(f.args[0])
         terms = sympy.Add.make_args(f.args[0])
         if terms and all(t in self.joint_numbers for t in terms) and len(set(terms)) == len(terms):
-            return "".join(sorted((self.joint_numbers[t] for t in terms), key=int))
+            # s23 is sin(θ2 + θ3); where a joint is numbered 10 or more, s1_10 (s_{1,10}): never misread
+            wide = any(len(n) > 1 for n in self.joint_numbers.values())
+            return ("_" if wide else "").join(sorted((self.joint_numbers[t] for t in terms), key=int))
         return None
 
     def _print_sin(self, expr, exp=None):
@@ -114,6 +151,9 @@ class _LecturePrinter:
         return self._short("c", digits, exp) if digits else self._function(expr, exp)
 
     def _print_Mul(self, expr):
+        written = self._decimal_product(expr)
+        if written is not None:
+            return written
         split = _split_coefficient(expr)
         if split is not None:
             coeff, rest = split
@@ -142,12 +182,14 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
         return "π"
 
     def _print_Symbol(self, expr):
-        """θ₁, θ̇₁, ḋ₃ as the formulas write them (a Greek or dotted name's index as a subscript);
-        the Latin names a file writes (a1, l2, d3, F1) as written."""
+        """θ₁, θ̇₁, d₃, ḋ₃ as the formulas write them (the index of a Greek or dotted name, and of the
+        robot's joint variables, as a subscript); the other Latin names a file writes (a1, l2, F1) as
+        written."""
         dot, base, index = _split_name(expr.name)
         greek = base in GREEK
         base = GREEK.get(base, base)
-        return base + ("\u0307" if dot else "") + (sub(index) if dot or greek else index)
+        joint = expr in self.joint_variables
+        return base + ("\u0307" if dot else "") + (sub(index) if dot or greek or joint else index)
 
     def _print_Intermediate(self, expr):
         """``u₁₂``: an intermediate quantity's number as a subscript."""
@@ -164,7 +206,7 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
     times = " "
 
     def _short(self, letter, digits, exp=None):
-        return f"{letter}_{{{digits}}}" + (f"^{{{exp}}}" if exp else "")
+        return f"{letter}_{{{digits.replace('_', ',')}}}" + (f"^{{{exp}}}" if exp else "")
 
     def _function(self, expr, exp=None):
         r"""``\cos^{2}{\left(\theta_{2} - \theta_{4} \right)}`` (sympy's own form, without its
@@ -185,6 +227,8 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
 def _printer(cls, angles, settings: dict):
     printer = cls(settings)
     printer.joint_numbers = _angle_numbers(angles)
+    printer.decimals = bool(getattr(angles, "decimals", False))
+    printer.joint_variables = frozenset(getattr(angles, "joint_variables", ()))
     return printer
 
 
@@ -314,7 +358,7 @@ _ASCII_SIGNS = {"·": "*", "×": "x", "—": "-", "–": "-", "−": "-", "…":
                 "⊙": "(.)", "⊗": "(x)", "○": "o", "□": "[]", "✓": "ok", "✗": "x", "‖": "||", "ᵀ": "^T",
                 "“": '"', "”": '"', "‘": "'", "’": "'", "\u00a0": " "}
 _ROOT_OF_ATOM = re.compile(r"√(\d+|[A-Za-z]\w*)")      # √2 -> sqrt(2); √(…) -> sqrt(…)
-_JOINT_INDEXED = {"θ", "τ", "ḋ", "ẋ", "ẏ", "ż"}   # their subscript is a joint number: theta1, tau1, dd3
+_JOINT_INDEXED = {"θ", "τ", "d", "ḋ", "ẋ", "ẏ", "ż"}   # their number subscript is a joint's: theta1, tau1, d3, dd3
 
 
 def _intermediate_u(text_: str, i: int) -> bool:
@@ -348,7 +392,8 @@ def ascii_notation(text_: str) -> str:
             j = i
             while j < len(text_) and text_[j] in table:
                 j += 1
-            mark = "^" if table is _ASCII_SUPERSCRIPTS else "" if joint_indexed else "_"
+            digits = all(c in "₀₁₂₃₄₅₆₇₈₉" for c in text_[i:j])
+            mark = "^" if table is _ASCII_SUPERSCRIPTS else "" if joint_indexed and digits else "_"
             out.append(mark + "".join(table[c] for c in text_[i:j]))
             i, joint_indexed = j, False
             continue

@@ -182,13 +182,14 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     """The derivation on ``console``, laid out for ``width`` columns (default: the console's)."""
     robot = derivation.robot
     width = width or console.width
+    named = f"robot {robot.name}" + (f" ({robot.title})" if robot.title != robot.name else "")
     head = Text.assemble((terminal_text(derivation.title), "bold"), "\n",
-                         terminal_text(f"{derivation.task} · robot {robot.name} ({robot.title}) · "
-                                       f"{robot.convention.title}"))
+                         terminal_text(f"{derivation.task} · {'an inline robot' if robot.name == 'inline' else named}"
+                                       f" · {robot.convention.title}"))
     given = [(s, v) for s, v in derivation.values if not isinstance(s, ConstantAngle)]
     if given:
-        head.append("\nat " + ", ".join(f"{text(s)} = {angle_text(v) if robot.is_angle(s) else length_text(v)}"
-                                         for s, v in given))
+        head.append("\nat " + ", ".join(f"{text(s, robot)} = "
+                                         f"{angle_text(v) if robot.is_angle(s) else length_text(v)}" for s, v in given))
     console.print(Panel(head, expand=False))
     if robot.constants:
         console.print(legend(robot))
