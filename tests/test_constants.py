@@ -340,11 +340,9 @@ def test_a_measure_or_inverse_too_large_gives_way_to_the_numbers_with_a_note(con
     (here: no time at all), the configuration is still analysed and solved, numerically, and the
     output says why the symbolic part is missing -- it never pretends there is no singularity."""
     import kinsolve.kinematics.singular as singular
-    import kinsolve.solvers.inverse as inverse
     import kinsolve.symbolic.intermediates as intermediates
     from tests.conftest import note_texts, result_json
-    monkeypatch.setattr(singular, "MEASURE_SECONDS", 0.0)
-    monkeypatch.setattr(inverse, "MEASURE_SECONDS", 0.0)
+    monkeypatch.setattr(singular, "MEASURE_SECONDS", 0.0)       # the singularity's and the inverse's budget
     monkeypatch.setattr(intermediates, "LIMIT", 10 ** 9)    # J written out: the timed attempt, not the u's, decides
     R = sympy.Rational
     rows = [("revolute", 0, R(3, 10), R(1, 2), R(29195, 1000) * DEG),

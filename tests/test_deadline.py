@@ -96,3 +96,26 @@ def test_someone_elses_timer_is_left_alone():
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
     assert available()
+
+
+def test_an_allowance_gives_each_part_its_time_and_all_of_them_their_total():
+    from kinsolve.symbolic.deadline import Allowance
+    allowance = Allowance.starting(0.3, per_call=0.2)
+    start = time.monotonic()
+    assert allowance.attempt(_spin, 5) == (False, None)           # stopped after its 0.2 s
+    assert 0.15 < time.monotonic() - start < 0.5
+    assert allowance.attempt(_spin, 5) == (False, None)           # the 0.1 s that were left
+    assert allowance.attempt(sum, (1, 2)) == (False, None)        # none left: not even tried
+    assert time.monotonic() - start < 0.6 and available()
+
+
+def test_an_allowance_leaves_half_of_an_enclosing_deadline_to_what_follows():
+    from kinsolve.symbolic.deadline import Allowance, remaining
+    with deadline(1.0, Outer):
+        left = remaining()
+        assert 0.9 < left <= 1.0
+        start = time.monotonic()
+        assert Allowance.starting(10, per_call=10).attempt(_spin, 5) == (False, None)
+        assert time.monotonic() - start < 0.6                    # half of the second left, not ten
+        _spin(0.2)                                               # the enclosing deadline still holds
+    assert remaining() is None

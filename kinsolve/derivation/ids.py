@@ -58,6 +58,17 @@ class NoteCode(Identifier):
                                                # generic constant angles; solved numerically instead
     IN_INTERMEDIATES = "in_intermediates"      # recursion (the measure, or INVERSE), joints: J is written
                                                # with intermediates u_k; solved numerically instead
+    UNFINISHED = "unfinished"                  # parts ((Unfinished, factor or set number or None), ...),
+                                               # recursion (the measure), seconds: done numerically instead
+    NEVER_ZERO = "never_zero"                  # factor, joints, bound: no configuration makes it zero
+
+
+class Unfinished(Identifier):
+    """A symbolic part of the singularity analysis that did not finish in its time (its detail)."""
+
+    FACTORS = "factors"            # the factorisation of the rank measure (None): split where it is a product
+    CLOSED_FORM = "closed_form"    # the closed-form solution of a factor (the factor): kept as a condition
+    DIRECTION = "direction"        # the symbolic lost direction of singular set k (k): numeric instead
 
 
 @dataclass(frozen=True)

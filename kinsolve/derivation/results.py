@@ -75,6 +75,7 @@ class Conditioning:
     manipulability: float              # Yoshikawa: sqrt(det(J J^T)), or sqrt(det(J^T J)) for tall J
     det_value: float | None            # square J only
     near_singular: bool
+    sigma_min_direction: tuple[float, ...] = ()   # the unit row-space direction of sigma_min: lost when singular
 
 
 class SingularKind(Identifier):
@@ -99,6 +100,17 @@ class Singularity:
 
 
 @dataclass(frozen=True)
+class NoZero:
+    r"""A factor of the rank measure that no configuration makes zero: over every turn of its
+    joints $|f| \ge$ ``lower_bound`` (proved from a grid and a bound of its slope,
+    :mod:`kinsolve.kinematics.zeros`), and $|f|$ = ``smallest`` somewhere."""
+
+    factor: sympy.Expr
+    lower_bound: float
+    smallest: float
+
+
+@dataclass(frozen=True)
 class SingularityResult(Result):
     det: Step | None                       # the rank measure (None: too large to derive, see the notes)
     lost_directions: tuple[Step, ...]      # singularity_1, ...: one per singular set
@@ -108,6 +120,7 @@ class SingularityResult(Result):
     factors: Product | None                # None with det
     singularities: tuple[Singularity, ...]
     conditioning: Conditioning | None = None   # at the configuration, when it is numeric
+    never_zero: tuple[NoZero, ...] = ()        # factors of the measure without a real zero: no singular set
 
 
 class InverseMethod(Identifier):

@@ -3,7 +3,7 @@
 ``recursions`` (each recursion step as one pure function, sympy or numpy), ``applied`` (a
 recursion applied and simplified), ``statics`` (inward), ``velocity`` (outward), ``jacobian``
 (the pieces of the three methods), ``taskspace`` (rows, conditioning), ``singular``
-(singularities), ``inverse``, ``poses`` (the frames in numbers), ``batch`` (many configurations).
+(singularities), ``zeros`` (where a factor of the rank measure vanishes), ``inverse``, ``poses`` (the frames in numbers), ``batch`` (many configurations).
 
 May import: ``kinsolve.derivation``, ``kinsolve.model``, ``kinsolve.symbolic``, ``kinsolve.errors``.
 """

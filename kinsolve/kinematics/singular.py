@@ -8,7 +8,12 @@ form exists, else kept as a condition. Each singular configuration is classified
 by the lost Cartesian direction $u$ ($J^Tu = 0$): a **boundary** singularity when
 $u\cdot p(q)$ has a local extremum there (the end point cannot cross the surface:
 arm stretched or folded), otherwise **interior**. Factors free of joint variables
-(link lengths) are reported as parameter conditions, not as configurations.
+(link lengths) are reported as parameter conditions, not as configurations; a factor
+that no configuration makes zero (:mod:`kinsolve.kinematics.zeros`) is no singular set.
+
+Every symbolic step that can run away -- the measure, its factorisation, ``solveset``, a null
+vector with ``simplify=True`` -- has a time of its own (:class:`~kinsolve.symbolic.deadline.Allowance`):
+one that does not finish gives way to the numbers, and the result says which.
 """
 from __future__ import annotations
 
@@ -19,21 +24,27 @@ from typing import Callable
 import numpy as np
 import sympy
 
-from ..derivation.results import SingularKind, Singularity
+from ..derivation.ids import Unfinished
+from ..derivation.results import NoZero, SingularKind, Singularity
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
-from ..symbolic import deadline
 from ..symbolic.constants import has_atoms
+from ..symbolic.deadline import Allowance
+from ..symbolic.floats import exact_float
 from ..symbolic.intermediates import jacobian, lambdify
 from ..symbolic.simplify import compact_det, compact_matrix
 from ..symbolic.sizes import count_ops
 from .jacobian import end_transform
+from .zeros import Outcome, Zeros, point_on, search, trig_form
 
 SINGULAR_SIGMA = 1e-9
 TURN = sympy.Interval.Lopen(-sympy.pi, sympy.pi)
 MEASURE_SECONDS = 1.5   # the symbolic rank measure (or J^-1) of an arm with constant angles may take this long
+EXACT_MEASURE_SECONDS = 5.0   # ... and of an arm without them
+PART_SECONDS = 1.5      # each later part: the factors, a closed form, a lost direction, a search for zeros
+PARTS_SECONDS = 5.0     # all of those of one analysis together
 FACTOR_OPS = 400        # a measure of constant angles larger than this is split only where it is a product
 
 
@@ -72,6 +83,16 @@ def factor_measure(measure) -> tuple[sympy.Expr, list]:
     """
     if not has_atoms(measure) or count_ops(measure) <= FACTOR_OPS:
         return sympy.factor_list(measure)
+    return product_factors(measure)
+
+
+def product_factors(measure) -> tuple[sympy.Expr, list]:
+    """(coefficient, [(factor, multiplicity)]) as the measure is written: its product's factors.
+
+    >>> a, t2 = sympy.symbols("a theta2")
+    >>> product_factors(3*a*sympy.sin(t2)**2)
+    (3, [(a, 1), (sin(theta2), 2)])
+    """
     coeff, factors = sympy.Integer(1), {}
     for f in sympy.Mul.make_args(measure):
         base, exp = f.as_base_exp()
@@ -84,43 +105,76 @@ def factor_measure(measure) -> tuple[sympy.Expr, list]:
     return coeff, list(factors.items())
 
 
-def measure_and_factors(J):
-    """((measure, recursion), (coefficient, factors)) of the rows ``J``: :func:`rank_measure`, :func:`factor_measure`."""
-    measure, recursion = rank_measure(J)
-    return (measure, recursion), factor_measure(measure)
+def _numbers_in_front(coeff, factors) -> tuple[sympy.Expr, list]:
+    """Factors that are numbers (``8*sqrt(3) - 35``, which ``factor_list`` keeps apart over the
+    rationals) belong to the coefficient: they are no condition on anything."""
+    for f, k in factors:
+        if f.is_number:
+            coeff *= f ** k
+    return coeff, [(f, k) for f, k in factors if not f.is_number]
 
 
-def timed_for_atoms(function, J):
-    """``function(J)``; for a J with constant-angle atoms, None when that takes longer than
-    :data:`MEASURE_SECONDS` (an arm without them has no such limit)."""
-    if not has_atoms(J):
-        return function(J)
-    return deadline.attempt(MEASURE_SECONDS, function, J)
+def measure_seconds(J) -> float:
+    """The time the symbolic rank measure (or J^-1) of ``J`` may take: :data:`MEASURE_SECONDS`
+    with constant-angle atoms, else :data:`EXACT_MEASURE_SECONDS`."""
+    return MEASURE_SECONDS if has_atoms(J) else EXACT_MEASURE_SECONDS
+
+
+def part_seconds() -> float:
+    """The time each later symbolic part may take (:data:`PART_SECONDS`)."""
+    return PART_SECONDS
+
+
+def timed_symbolic(function, J, *args):
+    """``function(J, *args)``, or None when that takes longer than :func:`measure_seconds` (or than
+    half of what the command's time limit leaves)."""
+    seconds = measure_seconds(J)
+    done, value = Allowance.starting(seconds, seconds).attempt(function, J, *args)
+    return value if done else None
 
 
 def symbolic_measure(J):
-    """:func:`measure_and_factors`, or None when an arm with generic constant angles gives a measure
-    too large to derive within :data:`MEASURE_SECONDS` (:func:`timed_for_atoms`)."""
-    return timed_for_atoms(measure_and_factors, J)
+    """((measure, recursion), (coefficient, factors), unfinished), or None when the measure takes
+    longer than :func:`measure_seconds` -- with constant angles, the measure and its factors
+    together. Without them the factorisation has :data:`PART_SECONDS` of its own; when it does not
+    finish, the measure is split where it is a product and ``unfinished`` says so."""
+    if has_atoms(J):
+        both = timed_symbolic(_measured_and_factored, J)
+        return None if both is None else (both[0], _numbers_in_front(*both[1]), ())
+    measured = timed_symbolic(rank_measure, J)
+    if measured is None:
+        return None
+    done, factored = Allowance.starting(PART_SECONDS, PART_SECONDS).attempt(factor_measure, measured[0])
+    unfinished = () if done else ((Unfinished.FACTORS, None),)
+    return measured, _numbers_in_front(*(factored if done else product_factors(measured[0]))), unfinished
+
+
+def _measured_and_factored(J):
+    measured = rank_measure(J)
+    return measured, factor_measure(measured[0])
 
 
 def solve_factor(robot: Robot, factor) -> tuple[sympy.Symbol, list] | None:
-    """(variable, values over one turn) when the factor depends on one joint and has a closed form."""
+    r"""(variable, values over one turn) when the factor depends on one joint and has a closed form:
+    $A\sin q + B\cos q$ (:func:`harmonic_roots`), else what ``solveset`` finds (bound its time:
+    it can run for minutes, on sines of constant angles or on a quadratic in $c_q$ with surds)."""
     involved = [q for q in robot.joint_variables if factor.has(q)]
     if len(involved) != 1:
         return None
     q = involved[0]
     domain = TURN if robot.is_angle(q) else sympy.S.Reals
-    found = None
-    if not has_atoms(factor):          # solveset can run for minutes on sines of constant angles
-        try:
-            found = sympy.solveset(factor, q, domain)
-        except (NotImplementedError, ValueError, TypeError):
-            found = None
+    roots = harmonic_roots(factor, q) if domain is TURN else None
+    if roots:
+        return q, roots
+    if has_atoms(factor):
+        return None
+    try:
+        found = sympy.solveset(factor, q, domain)
+    except (NotImplementedError, ValueError, TypeError):
+        return None
     if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
         return q, sorted(found, key=lambda v: float(sympy.N(v)))
-    roots = harmonic_roots(factor, q) if domain is TURN else None
-    return (q, roots) if roots else None
+    return None
 
 
 def harmonic_roots(factor, q) -> list | None:
@@ -237,104 +291,122 @@ def _lost_direction(Jn: np.ndarray) -> np.ndarray:
     return d / np.sign(d[k]) if d[k] else d
 
 
-def _configurations(robot: Robot, factor) -> list[dict]:
-    """The singular sets of one factor: {joint: value} per closed-form value, else one set without."""
-    closed = solve_factor(robot, factor)
-    if closed:
-        q, vals = closed
-        return [{q: v} for v in vals]
-    return [{}]
+@dataclass(frozen=True)
+class Analysis:
+    """What :func:`analyse` found: the singular sets, the factors free of joint variables
+    (parameter conditions), the factors no configuration makes zero, and the symbolic parts that
+    did not finish in their time -- ``(Unfinished, factor or singular set number or None)``."""
 
-
-def _point_on(robot: Robot, factor, fixed: dict, values, rng) -> np.ndarray | None:
-    """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found."""
-    q = robot.joint_variables
-    parameters = {k: v for k, v in values.items() if k not in q}
-    f = lambdify([q], factor, "numpy", fixed=parameters)
-    at = {v: float(sympy.N(sympy.sympify(value).xreplace(parameters))) for v, value in fixed.items()}
-    free = [i for i, v in enumerate(q) if v not in fixed]
-    grid = np.linspace(-np.pi, np.pi, 721)
-    for _ in range(20):
-        x = np.array([at[v] if v in at else rng.uniform(-np.pi, np.pi) for v in q])
-        if abs(f(x)) < 1e-12:
-            return x
-        for k in free:
-            def g(t, x=x, k=k):
-                y = x.copy()
-                y[k] = t
-                return float(f(y))
-            line = np.repeat(x[:, None], len(grid), axis=1)    # the whole grid in one call
-            line[k] = grid
-            ys = np.broadcast_to(np.asarray(f(line), dtype=float), grid.shape)
-            change = np.where(np.sign(ys[:-1]) * np.sign(ys[1:]) < 0)[0]
-            if len(change):
-                a, b = grid[change[0]], grid[change[0] + 1]
-                ga = g(a)
-                for _ in range(100):
-                    m = (a + b) / 2
-                    if np.sign(g(m)) == np.sign(ga):
-                        a, ga = m, g(m)
-                    else:
-                        b = m
-                x[k] = (a + b) / 2
-                return x
-    return None
+    found: tuple[Singularity, ...]
+    parameters: tuple[sympy.Expr, ...]
+    never_zero: tuple[NoZero, ...]
+    unfinished: tuple[tuple[Unfinished, object], ...]
 
 
 def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, values, measured=None,
-            seed: int = 0) -> tuple[list[Singularity], list]:
+            seed: int = 0, sampled=frozenset()) -> Analysis:
     """Every singular configuration (factor, joint value, kind, lost direction, and the check
-    sigma_min < 1e-9), and the factors free of joint variables (parameter conditions).
+    sigma_min < 1e-9), the factors free of joint variables (parameter conditions) and the factors
+    that vanish nowhere (:mod:`.zeros`; claimed only when none of their parameters is among the
+    ``sampled`` ones, :func:`sample_values`).
 
     ``selection`` holds the rows of $J$ in ``frame``, the frame the lost directions are given in;
     ``measured`` (frame, selection) the same rows in the frame of the rank measure, where a
-    symbolic lost direction is cheapest to find (it is then turned into ``frame``).
+    symbolic lost direction is cheapest to find (it is then turned into ``frame``). The symbolic
+    parts -- closed forms, lost directions -- share :data:`PARTS_SECONDS`, each at most
+    :data:`PART_SECONDS`; one that does not finish is done numerically and listed as unfinished.
+    The numeric searches for a factor's zeros (:func:`~.zeros.search`) have a time of their own, alike.
     """
     measured = measured or (frame, selection)
     turn = robot.rotation(frame, measured[0]) if measured[0] != frame else None
     arm = numeric_arm(robot, tool, selection.J, frame, values)
+    symbolic = Allowance.starting(PARTS_SECONDS, PART_SECONDS)
+    searches = Allowance.starting(PARTS_SECONDS, PART_SECONDS)    # the numeric searches for zeros
     rng = random.Random(seed)
-    found, parameters = [], []
+    found, parameters, never, unfinished = [], [], [], []
     for factor, _ in factors:
         if not factor.has(*robot.joint_variables):
             parameters.append(factor)
             continue
-        for fixed in _configurations(robot, factor):
-            at = tuple(fixed.items())
-            x = _point_on(robot, factor, fixed, values, rng)
+        done, closed = symbolic.attempt(solve_factor, robot, factor)
+        if not done:
+            unfinished.append((Unfinished.CLOSED_FORM, factor))
+        for fixed in ([{closed[0]: v} for v in closed[1]] if closed else [{}]):
+            x = point_on(robot, factor, fixed, values, rng)
+            if x is None and not fixed:
+                zeros, x = _searched(robot, factor, values, rng, searches)
+                if zeros.outcome is Outcome.NONE and not factor.free_symbols & sampled:
+                    never.append(NoZero(factor, zeros.bound, zeros.smallest))
+                    continue
             if x is None:
-                found.append(Singularity(factor, at, SingularKind.UNKNOWN, "", (), False))
+                found.append(Singularity(factor, tuple(fixed.items()), SingularKind.UNKNOWN, "", (), False))
                 continue
-            Jn = np.array(arm.J(x), dtype=float)
-            sigma = np.linalg.svd(Jn, compute_uv=False)
-            lost = _lost_direction(Jn)
-            kind = classify(arm, x, lost, selection.rows)
-            shape = _shape(robot, arm.p, values, fixed, x) if kind is SingularKind.BOUNDARY else ""
-            found.append(Singularity(factor, at, kind, shape,
-                                     tuple(_symbolic_direction(measured[1], turn, fixed, lost)),
-                                     bool(sigma.min() < SINGULAR_SIGMA)))
-    return found, parameters
+            done, direction = symbolic.attempt(symbolic_direction, measured[1], turn, fixed) if fixed else (True, None)
+            if not done:
+                unfinished.append((Unfinished.DIRECTION, len(found) + 1))
+            found.append(_singular_set(robot, arm, selection.rows, values, factor, fixed, x, direction))
+    return Analysis(tuple(found), tuple(parameters), tuple(never), tuple(unfinished))
 
 
-def _symbolic_direction(selection, turn, fixed: dict, lost: np.ndarray) -> list:
-    """The lost direction: a symbolic null vector of J^T with the singular value put in, when small,
-    turned by ``turn`` (a rotation, or None) into the frame of ``lost``; else ``lost``, the numeric
-    one (entries near whole numbers shown as such)."""
-    if fixed and selection.J.rows <= 3 and not has_atoms(selection.J):    # (simplify=True: slow with atoms)
-        M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
-        try:
-            null = M.nullspace(simplify=True)
-        except (NotImplementedError, ValueError):
-            null = []
-        if len(null) == 1:
-            entries = [sympy.together(x) for x in null[0]]
-            denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
-            v = compact_matrix(sympy.Matrix(entries) * denominator)
-            if turn is not None:
-                v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
-            if sum(sympy.count_ops(x) for x in v) <= 40:
-                return list(v)
-    return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else sympy.Float(x, 4) for x in lost]
+def _singular_set(robot: Robot, arm: NumericArm, rows, values, factor, fixed: dict, x: np.ndarray,
+                  direction: list | None) -> Singularity:
+    """The singular set of ``factor`` (at ``fixed``) classified at its point ``x``, with the
+    symbolic lost ``direction`` where there is one, else the numeric one there."""
+    Jn = np.array(arm.J(x), dtype=float)
+    sigma = np.linalg.svd(Jn, compute_uv=False)
+    lost = _lost_direction(Jn)
+    kind = classify(arm, x, lost, rows)
+    shape = _shape(robot, arm.p, values, fixed, x) if kind is SingularKind.BOUNDARY else ""
+    return Singularity(factor, tuple(fixed.items()), kind, shape, tuple(direction or numeric_direction(lost)),
+                       bool(sigma.min() < SINGULAR_SIGMA))
+
+
+def _searched(robot: Robot, factor, values, rng, allowance: Allowance):
+    """(:class:`~.zeros.Zeros`, a configuration on the factor's zero set or None) from the search
+    over one turn of the revolute joints the factor involves (undecided with a prismatic one,
+    or when the search does not finish within the ``allowance``)."""
+    joints = [q for q in robot.joint_variables if factor.has(q)]
+    parameters = {k: v for k, v in values.items() if k not in robot.joint_variables}
+    zeros = None
+    if all(robot.is_angle(q) for q in joints):
+        _, zeros = allowance.attempt(_search, factor, joints, parameters)
+    if zeros is None or zeros.point is None:
+        return zeros or Zeros(Outcome.UNDECIDED), None
+    at = dict(zip(joints, zeros.point))
+    return zeros, np.array([at[q] if q in at else rng.uniform(-np.pi, np.pi) for q in robot.joint_variables])
+
+
+def _search(factor, joints, parameters):
+    form = trig_form(factor, joints, parameters)
+    return search(form) if form is not None else None
+
+
+def symbolic_direction(selection, turn, fixed: dict) -> list | None:
+    """The lost direction at a closed-form singular set: a null vector of J^T there, scaled to
+    clear its denominators and turned by ``turn`` (a rotation, or None) into the frame asked;
+    None when J has more than three rows or constant angles (``simplify=True`` is slow then) or
+    the vector is not short."""
+    if selection.J.rows > 3 or has_atoms(selection.J):
+        return None
+    M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
+    try:
+        null = M.nullspace(simplify=True)
+    except (NotImplementedError, ValueError):
+        return None
+    if len(null) != 1:
+        return None
+    entries = [sympy.together(x) for x in null[0]]
+    denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
+    v = compact_matrix(sympy.Matrix(entries) * denominator)
+    if turn is not None:
+        v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
+    return list(v) if sum(sympy.count_ops(x) for x in v) <= 40 else None
+
+
+def numeric_direction(lost: np.ndarray) -> list:
+    """A numeric lost direction as exact numbers for its expression: entries within 1e-9 of a whole
+    number as that number, the others as the very floats (the presenters round them for display)."""
+    return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else exact_float(x) for x in lost]
 
 
 def _turn_rows(v, rows, R) -> sympy.ImmutableMatrix:

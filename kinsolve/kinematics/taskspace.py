@@ -79,7 +79,9 @@ def numeric(M, values) -> np.ndarray | None:
 
 
 def conditioning(J: np.ndarray, threshold: float) -> Conditioning:
-    r"""Rank, singular values, condition number and manipulability of a numeric J.
+    r"""Rank, singular values, condition number and manipulability of a numeric J, and the
+    direction of the task space that goes with $\sigma_{min}$ (the left singular vector: the end
+    point moves least that way, and not at all when the rank drops).
 
     ``near_singular`` when $\sigma_{min} \le$ ``threshold`` $\cdot\,\sigma_{max}$.
 
@@ -87,7 +89,7 @@ def conditioning(J: np.ndarray, threshold: float) -> Conditioning:
     >>> c.rank, c.near_singular, c.condition_number
     (1, True, None)
     """
-    sigma = np.linalg.svd(J, compute_uv=False)
+    U, sigma, _ = np.linalg.svd(J)
     smax = float(sigma.max()) if sigma.size else 0.0
     smin = float(sigma.min()) if sigma.size == min(J.shape) and sigma.size else 0.0
     tol = 1e-9 * max(smax, 1.0)
@@ -97,4 +99,8 @@ def conditioning(J: np.ndarray, threshold: float) -> Conditioning:
     square = J @ J.T if J.shape[0] <= J.shape[1] else J.T @ J
     manip = float(np.sqrt(max(np.linalg.det(square), 0.0)))
     det = float(np.linalg.det(J)) if J.shape[0] == J.shape[1] else None
-    return Conditioning(rank, smin, smax, cond, manip, det, rank < full or smin <= threshold * smax)
+    weakest = U[:, full - 1] if full else np.zeros(0)
+    if weakest.size and weakest[np.argmax(np.abs(weakest))] < 0:
+        weakest = -weakest                 # its largest entry positive, as the lost directions are
+    return Conditioning(rank, smin, smax, cond, manip, det, rank < full or smin <= threshold * smax,
+                        tuple(float(x) for x in weakest))

@@ -15,7 +15,7 @@ import sympy
 
 from ..checking.answer_key import Check
 from ..derivation import Derivation, Factored, Product, Step, flat
-from ..derivation.results import Singularity
+from ..derivation.results import NoZero, Singularity
 from .formulas import formula
 from ..symbolic.constants import has_atoms
 from .labels import check_detail, group_title, label, note_text, step_note
@@ -74,11 +74,11 @@ def _singularity(item: Singularity) -> dict:
     else:
         condition = f"{sympy.sstr(item.factor)} = 0"
     return {"condition": condition, "kind": str(item.kind), "shape": item.shape,
-            "lost_direction": [sympy.sstr(x) if x.free_symbols else round(float(x), 6) for x in item.lost_direction],
+            "lost_direction": [sympy.sstr(x) if x.free_symbols else float(x) for x in item.lost_direction],
             "verified": item.verified}
 
 
-CONVERTED = (Enum, Singularity, Product, sympy.Basic, tuple)
+CONVERTED = (Enum, Singularity, NoZero, Product, sympy.Basic, tuple)
 
 
 def _data(value):
@@ -87,6 +87,8 @@ def _data(value):
         return value.value
     if isinstance(value, Singularity):
         return _singularity(value)
+    if isinstance(value, NoZero):
+        return {"factor": sympy.sstr(value.factor), "lower_bound": value.lower_bound, "smallest": value.smallest}
     if isinstance(value, Product):
         return [sympy.sstr(f) for f, _ in value.factors]
     if isinstance(value, sympy.Basic):

@@ -17,9 +17,10 @@ from __future__ import annotations
 from ..checking.answer_key import Skip
 from ..checking.verdicts import HOW, Reason, show_number
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step
+from ..derivation.ids import Unfinished
 from ..model.robot import Convention
 from ..model.tasks import TASK_ROWS, Method
-from .notation import Formula, frame_label, length_text, sub, sup, text
+from .notation import Formula, frame_label, length_text, number, sub, sup, text
 
 # the task-space rows as the notation writes them
 ROW_LATEX = dict(zip(TASK_ROWS, ("v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z")))
@@ -141,12 +142,33 @@ def _refused(note: Note) -> str:
 
 
 def _too_large(n) -> str:
+    generic = "generic constant angles, " if n.get("generic", True) else ""
     if n["recursion"] is Recursion.INVERSE:
-        return (f"the symbolic J⁻¹ of this arm (generic constant angles) is too large to derive within "
+        return (f"the symbolic J⁻¹ of this arm ({generic}{n['joints']} joints) is too large to derive within "
                 f"{n['seconds']:g} s: the joint rates are solved numerically")
-    return (f"the symbolic {DET_LABELS[n['recursion']].text} of this arm (generic constant angles, {n['joints']} "
+    return (f"the symbolic {DET_LABELS[n['recursion']].text} of this arm ({generic}{n['joints']} "
             f"joints) is too large to derive within {n['seconds']:g} s: singular configurations are not derived; "
             "the configuration is analysed numerically")
+
+
+def _unfinished_part(part, detail, measure: str, robot) -> str:
+    if part is Unfinished.FACTORS:
+        return f"the factors of {measure} (it is split only where it is a product: exact factors, perhaps not irreducible)"
+    if part is Unfinished.CLOSED_FORM:
+        return f"a closed-form solution of {text(detail, robot)} = 0 (the condition is decided numerically)"
+    return f"the symbolic lost direction of singularity {detail} (given numerically)"
+
+
+def _unfinished(n, robot=None) -> str:
+    measure = DET_LABELS[n["recursion"]].text
+    parts = "; ".join(_unfinished_part(part, detail, measure, robot) for part, detail in n["parts"])
+    return f"not finished within {n['seconds']:g} s each, and done numerically instead: {parts}"
+
+
+def _never_zero(n, robot=None) -> str:
+    joints = ", ".join(text(q, robot) for q in n["joints"])
+    return (f"no configuration satisfies {text(n['factor'], robot)} = 0: over every turn of {joints} it keeps its "
+            f"sign and |…| ≥ {n['bound']:.3g} (a grid with a bound on its slope), so it is no singular set")
 
 
 def _in_intermediates(n) -> str:
@@ -178,6 +200,8 @@ NOTES = {
                                         "and are shown as derived: exact, not simplified"),
     NoteCode.SYMBOLIC_TOO_LARGE: _too_large,
     NoteCode.IN_INTERMEDIATES: _in_intermediates,
+    NoteCode.UNFINISHED: _unfinished,
+    NoteCode.NEVER_ZERO: _never_zero,
 }
 
 
@@ -192,7 +216,24 @@ def note_text(note: Note, robot=None) -> str:
 
 
 # notes that print an expression of joint angles: abbreviated ($s_3$) for the robot, as everywhere else
-ROBOT_NOTES = (NoteCode.PARAMETER_SINGULAR,)
+ROBOT_NOTES = (NoteCode.PARAMETER_SINGULAR, NoteCode.UNFINISHED, NoteCode.NEVER_ZERO)
+
+
+def conditioning_rows(c, rows: tuple[str, ...], joints: int) -> list[tuple[str, str]]:
+    """(what, value) of the numbers at the configuration (a :class:`Conditioning` of J on ``rows``
+    with ``joints`` columns), in words: the rank, the singular values, the condition number, the
+    manipulability, det J (square J) and the direction of σ_min (lost there when the rank drops)."""
+    gram = "JᵀJ" if len(rows) > joints else "JJᵀ"
+    out = [("rank", f"{c.rank} of {min(len(rows), joints)}"), ("σ_min", number(c.sigma_min)),
+           ("σ_max", number(c.sigma_max)),
+           ("condition number σ_max/σ_min", number(c.condition_number) if c.condition_number else "∞ (singular)"),
+           (f"manipulability √det({gram})", number(c.manipulability))]
+    if c.det_value is not None:
+        out.append(("det J", number(c.det_value)))
+    if c.sigma_min_direction:
+        names = ", ".join(ROW_TEXT[r] for r in rows)
+        out.append((f"direction of σ_min ({names})", "(" + ", ".join(number(x) for x in c.sigma_min_direction) + ")"))
+    return out
 
 
 KINDS = {"boundary": "workspace boundary", "interior": "inside the workspace", "unknown": "no point found to classify"}

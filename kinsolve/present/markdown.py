@@ -34,8 +34,9 @@ from .escape import link_target, markdown_text
 from .formulas import formula as formula_of
 from .givens import (INTERMEDIATES_HEADING, description_paragraphs, given_lines, given_steps, intermediate_lines,
                      notation_lines, origin_line, statement)
-from .labels import check_detail, dh_columns, group_title, label, link_transform, note_text, pair, step_note
-from .notation import decimal, latex, number
+from .labels import (ROW_TEXT, check_detail, conditioning_rows, dh_columns, group_title, label, link_transform,
+                     note_text, pair, step_note)
+from .notation import decimal, latex, number, number_latex as float_latex
 
 MARKER = "kinsolve report"
 
@@ -112,13 +113,7 @@ def number_latex(x: float | None) -> str:
     >>> number_latex(18.70710678), number_latex(-2.5e-07), number_latex(None)
     ('18.7071', '-2.5 \\times 10^{-7}', '\\text{--}')
     """
-    if x is None:
-        return r"\text{--}"
-    s = number(x)
-    if "e" in s:
-        mantissa, exponent = s.split("e")
-        return f"{mantissa} \\times 10^{{{int(exponent)}}}"
-    return s
+    return r"\text{--}" if x is None else float_latex(x)
 
 
 def _pmatrix(rows: Sequence[Sequence[str]]) -> str:
@@ -137,12 +132,13 @@ def symbolic_latex(step: Step, robot) -> str:
 def numeric_latex(step: Step) -> str | None:
     """The step's value at the configuration, or ``None`` when it would say nothing new.
 
-    It says something new when an entry that is not already an integer has a value.
+    It says something new when an entry that is not already a number written out (an integer, or
+    a computed float such as a numeric lost direction) has a value.
     """
     if step.value is None:
         return None
     values = [v for row in step.value for v in row]
-    if not any(v is not None and not x.is_Integer for x, v in zip(step.expression, values)):
+    if not any(v is not None and not (x.is_Integer or x.is_Float) for x, v in zip(step.expression, values)):
         return None
     rows = [[number_latex(v) for v in row] for row in step.value]
     return rows[0][0] if step.is_scalar else _pmatrix(rows)
@@ -249,11 +245,22 @@ def result_section(derivation: Derivation, level: int, numbers: dict[str, int] |
         lines += _stacked(step, derivation, numbers) or step_lines(step, derivation, None, lead_in)
     if shown:
         lines[1:1] = ["", "Shown above: " + ", ".join(shown) + "."]
+    conditioning = getattr(derivation.result, "conditioning", None)
+    if conditioning is not None:
+        lines += _conditioning_lines(conditioning, derivation)
     for failure in derivation.failures:
         lines += ["", f"> **FAILED:** {escape(note_text(failure, derivation.robot))}"]
     for note in derivation.notes:
         lines += ["", f"> Note: {escape(note_text(note, derivation.robot))}"]
     return lines
+
+
+def _conditioning_lines(c, derivation: Derivation) -> list[str]:
+    """The numbers at the configuration as a table (:func:`.labels.conditioning_rows`)."""
+    rows = derivation.result.rows
+    table = conditioning_rows(c, rows, len(derivation.robot.joints))
+    return ["", "At the configuration (rows " + ", ".join(ROW_TEXT[r] for r in rows) + "):", "",
+            "| quantity | value |", "|---|---|", *(f"| {escape(what)} | {escape(value)} |" for what, value in table)]
 
 
 def checks_section(part: Part, level: int) -> list[str]:

@@ -141,6 +141,11 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
     def _print_Pi(self, expr):
         return "π"
 
+    def _print_Float(self, expr):
+        """A computed number (a numeric lost direction, joint rates): kept to its last digit in
+        the expression, shown as the numbers are (:func:`number`)."""
+        return number(float(expr))
+
     def _print_Symbol(self, expr):
         """θ₁, θ̇₁, ḋ₃ as the formulas write them (a Greek or dotted name's index as a subscript);
         the Latin names a file writes (a1, l2, d3, F1) as written."""
@@ -181,6 +186,9 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
     def _print_Intermediate(self, expr, style="plain"):
         return f"u_{{{expr.number}}}"
 
+    def _print_Float(self, expr):
+        return number_latex(float(expr))
+
 
 def _printer(cls, angles, settings: dict):
     printer = cls(settings)
@@ -210,6 +218,19 @@ def number(x: float | None, digits: int = 6) -> str:
         x = 0.0
     s = f"{x:.{digits}g}"
     return "0" if s in ("-0", "0") else s
+
+
+def number_latex(x: float) -> str:
+    r"""A float in LaTeX, rounded as :func:`number` rounds it.
+
+    >>> number_latex(18.70710678), number_latex(-2.5e-07)
+    ('18.7071', '-2.5 \\times 10^{-7}')
+    """
+    shown = number(x)
+    if "e" not in shown:
+        return shown
+    mantissa, exponent = shown.split("e")
+    return f"{mantissa} \\times 10^{{{int(exponent)}}}"
 
 
 def frame_label(symbol: str, frame: int | str, index: int | str | None = None) -> tuple[str, str]:

@@ -18,7 +18,8 @@ from ..model.tasks import TASK_ROWS
 from . import layout
 from .escape import terminal_text
 from .formulas import formula
-from .labels import ROW_TEXT, check_detail, dh_columns, group_title, label, note_text, step_note
+from .labels import (ROW_TEXT, check_detail, conditioning_rows, dh_columns, group_title, label, note_text,
+                     step_note)
 from .notation import angle_text, length_text, number, text
 
 
@@ -177,6 +178,16 @@ def shown_results(derivation: Derivation, steps: bool) -> list[Step]:
                     and not any(s.quantity == r.quantity and s.expression == r.expression for s in shown)]
 
 
+def conditioning_table(c, derivation: Derivation) -> Table:
+    """The numbers at the configuration: rank, singular values, … (:func:`.labels.conditioning_rows`)."""
+    rows = derivation.result.rows
+    table = Table(title=Text(f"at the configuration (rows {', '.join(ROW_TEXT[r] for r in rows)})"),
+                  title_justify="left", show_header=False, show_edge=False)
+    for what, value in conditioning_rows(c, rows, len(derivation.robot.joints)):
+        table.add_row(*plain(what, value))
+    return table
+
+
 def render_terminal(derivation: Derivation, console: Console, checks: tuple[Check, ...] = (), *,
                     steps: bool = True, width: int | None = None) -> None:
     """The derivation on ``console``, laid out for ``width`` columns (default: the console's)."""
@@ -201,6 +212,9 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
         for group, group_steps in grouped(derivation.steps):
             parts.append(step_table(group_steps, derivation, group or "steps", numeric, width=width))
     parts.append(step_table(results, derivation, "result", numeric, result=True, width=width))
+    conditioning = getattr(derivation.result, "conditioning", None)
+    if conditioning is not None:
+        parts.append(conditioning_table(conditioning, derivation))
     for failure in derivation.failures:
         parts.append(Text(terminal_text(f"FAILED: {note_text(failure, robot)}"), style="bold red"))
     for note in derivation.notes:

@@ -13,9 +13,11 @@ from ..derivation.results import InverseMethod, InverseResult
 from ..errors import InputError
 from ..kinematics.inverse import solve_rates, symbolic_inverse
 from ..kinematics.jacobian import velocity_jacobian
-from ..kinematics.singular import MEASURE_SECONDS, timed_for_atoms
+from ..kinematics.singular import measure_seconds, timed_symbolic
 from ..kinematics.taskspace import numeric, select_rows
 from ..model.problem import Problem
+from ..symbolic.constants import has_atoms
+from ..symbolic.floats import exact_float
 from ..symbolic.intermediates import has_intermediates
 from ..symbolic.simplify import common_factor, compact_matrix
 from .propagation import joint_numbers
@@ -38,34 +40,40 @@ def solve_inverse(problem: Problem) -> Derivation:
              make_step("y", Quantity.TWIST_RATE, y, values, components=rows)]
     notes = [n for n in (selection.note,) if n]
     square = J.rows == J.cols
-    symbolic = _symbolic_inverse(J, notes) if square else None
+    symbolic = _symbolic_inverse(J, y, notes) if square else None
     if symbolic is not None:
-        det, adj = symbolic
+        det, inverse, factored, _ = symbolic
         steps.append(make_step("det", Quantity.DET, det, values, recursion=Recursion.DET, inputs=("J",)))
-        inverse = compact_matrix(adj / det)
-        steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=common_factor(inverse),
+        steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
                                recursion=Recursion.INVERSE, inputs=("J", "det")))
     rates, method, residual = _numeric_rates(problem, J, y, square, notes)
     if symbolic is not None and method is InverseMethod.INVERSE:
-        rates = make_step("joint_rates", Quantity.JOINT_RATES, compact_matrix((adj / det) * y), values,
+        rates = make_step("joint_rates", Quantity.JOINT_RATES, symbolic[3], values,
                           components=joint_numbers(robot), recursion=Recursion.INVERSE_RATES, inputs=("J_inv", "y"))
     steps.append(rates)
     return Derivation("inverse", problem.title, robot, tuple(steps),
                       InverseResult(rates, frame, rows, method, residual), tuple(values.items()), notes=tuple(notes))
 
 
-def _symbolic_inverse(J, notes: list):
-    """(det J, adj J), or None -- with a note -- when J is written with intermediates, or an arm
-    with generic constant angles makes them too large to derive within
-    :data:`~kinsolve.kinematics.singular.MEASURE_SECONDS`."""
+def _symbolic_inverse(J, y, notes: list):
+    """(det J, J^-1, its common factor, J^-1 y), or None -- with a note -- when J is written with
+    intermediates, or they take longer to derive than
+    :func:`~kinsolve.kinematics.singular.measure_seconds` allows."""
     if has_intermediates(J):                # adj J / det J in u's: no form to read or check
         notes.append(Note.of(NoteCode.IN_INTERMEDIATES, recursion=Recursion.INVERSE, joints=J.cols))
         return None
-    found = timed_for_atoms(symbolic_inverse, J)
+    found = timed_symbolic(_inverse_and_rates, J, y)
     if found is None:
         notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=Recursion.INVERSE, joints=J.cols,
-                             seconds=MEASURE_SECONDS))
+                             seconds=measure_seconds(J), generic=has_atoms(J)))
     return found
+
+
+def _inverse_and_rates(J, y):
+    """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted."""
+    det, adj = symbolic_inverse(J)
+    inverse = compact_matrix(adj / det)
+    return det, inverse, common_factor(inverse), compact_matrix((adj / det) * y)
 
 
 def _numeric_rates(problem: Problem, J, y, square: bool, notes: list):
@@ -85,10 +93,10 @@ def _numeric_rates(problem: Problem, J, y, square: bool, notes: list):
     if solution.method is InverseMethod.DAMPED:
         notes.append(Note.of(NoteCode.INVERSE_REFUSED, singular=c.rank < min(Jn.shape), sigma_min=c.sigma_min,
                              sigma_max=c.sigma_max, damping=solution.damping))
-        operands = (("lambda", [[sympy.Float(solution.damping, 15)]]),)
+        operands = (("lambda", [[exact_float(solution.damping)]]),)
     elif solution.method is InverseMethod.MINIMUM_NORM:
         notes.append(Note.of(NoteCode.NULL_SPACE, count=Jn.shape[1] - c.rank))
-    exact = sympy.Matrix([sympy.Float(x, 15) for x in solution.rates])
+    exact = sympy.Matrix([exact_float(x) for x in solution.rates])
     step = make_step("joint_rates", Quantity.JOINT_RATES, exact, values, components=components,
                      recursion=FORMULAS[solution.method], inputs=("J", "y"), operands=operands)
     return step, solution.method, solution.residual

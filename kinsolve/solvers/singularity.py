@@ -13,7 +13,7 @@ import sympy
 from ..derivation import Derivation, Note, NoteCode, Product, Quantity, Recursion, make_step
 from ..derivation.results import SingularityResult
 from ..kinematics.jacobian import velocity_jacobian
-from ..kinematics.singular import MEASURE_SECONDS, analyse, sample_values, symbolic_measure
+from ..kinematics.singular import analyse, measure_seconds, part_seconds, sample_values, symbolic_measure
 from ..kinematics.taskspace import Selection, conditioning, numeric, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
@@ -36,20 +36,33 @@ def solve_singularity(problem: Problem) -> Derivation:
     symbolic = symbolic_measure(measured.J)
     if symbolic is None:
         return _numeric_only(problem, frame, selection, J, NoteCode.SYMBOLIC_TOO_LARGE)
-    (measure, recursion), (coefficient, factors) = symbolic
+    (measure, recursion), (coefficient, factors), unfinished = symbolic
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
     det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
-    found, parameters = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values),
-                                (shown, measured))
-    lost = tuple(_lost_step(i, item, selection.rows, frame) for i, item in enumerate(found, start=1))
-    notes = [n for n in (measured.note,) if n] + [Note.of(NoteCode.PARAMETER_SINGULAR, factor=f) for f in parameters]
-    if not found:
-        notes.append(Note.of(NoteCode.NO_SINGULARITY))
+    sampled = frozenset(s for s in robot.symbols if s not in values or sympy.sympify(values[s]).free_symbols)
+    found = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values), (shown, measured),
+                    sampled=sampled)
+    lost = tuple(_lost_step(i, item, selection.rows, frame) for i, item in enumerate(found.found, start=1))
+    notes = _analysis_notes(robot, measured.note, found, unfinished + found.unfinished, recursion)
     at = _at_configuration(problem, selection, notes)
     result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion), lost, frame,
-                               shown, selection.rows, product, tuple(found), at)
+                               shown, selection.rows, product, found.found, at, found.never_zero)
     return Derivation("singularity", problem.title, robot, (J, det), result, tuple(values.items()),
                       notes=tuple(notes))
+
+
+def _analysis_notes(robot, selection_note, found, unfinished, recursion) -> list[Note]:
+    """The notes on the analysis: the rows, the parameter conditions, the factors without a zero,
+    the parts not finished in their time, and that nothing is singular when nothing is."""
+    notes = [n for n in (selection_note,) if n]
+    notes += [Note.of(NoteCode.PARAMETER_SINGULAR, factor=f) for f in found.parameters]
+    notes += [Note.of(NoteCode.NEVER_ZERO, factor=z.factor, bound=z.lower_bound,
+                      joints=tuple(q for q in robot.joint_variables if z.factor.has(q))) for z in found.never_zero]
+    if unfinished:
+        notes.append(Note.of(NoteCode.UNFINISHED, parts=unfinished, recursion=recursion, seconds=part_seconds()))
+    if not found.found:
+        notes.append(Note.of(NoteCode.NO_SINGULARITY))
+    return notes
 
 
 def _lost_step(i: int, item, rows: tuple[str, ...], frame: int):
@@ -72,7 +85,8 @@ def _numeric_only(problem: Problem, frame: int, selection: Selection, J, why: No
     rows, cols = selection.J.shape
     recursion = Recursion.DET if rows == cols else Recursion.DET_JTJ if rows > cols else Recursion.DET_JJT
     notes = [n for n in (selection.note,) if n]
-    timed = {"seconds": MEASURE_SECONDS} if why is NoteCode.SYMBOLIC_TOO_LARGE else {}
+    timed = {"seconds": measure_seconds(selection.J), "generic": has_atoms(selection.J)} \
+        if why is NoteCode.SYMBOLIC_TOO_LARGE else {}
     notes.append(Note.of(why, recursion=recursion, joints=cols, **timed))
     at = _at_configuration(problem, selection, notes)
     result = SingularityResult(None, (), frame, frame, selection.rows, None, (), at)

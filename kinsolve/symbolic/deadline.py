@@ -1,7 +1,8 @@
 """Deadlines for a computation: a timer signal that raises an exception in the main thread.
 
 Used by the command-line time limit, the simplifier's time budget, grading's budget per
-submission and its exact checks. Deadlines nest: an inner block (one simplification) may
+submission and its exact checks, and the singularity analysis's symbolic parts, which give way
+to the numbers when their :class:`Allowance` runs out. Deadlines nest: an inner block (one simplification) may
 have its own, shorter or longer, deadline inside an outer one (the whole command); the
 timer is always set for the soonest, and when several have passed the outermost one's
 exception is raised, so that an inner handler (``except`` of the simplifier) cannot
@@ -28,6 +29,7 @@ from __future__ import annotations
 import signal
 import threading
 import time
+from dataclasses import dataclass
 
 REPEAT = 0.05   # seconds between expiries once the deadline has passed
 
@@ -103,6 +105,12 @@ class _TooLong(Exception):
     """Raised by :func:`attempt`'s deadline; never leaves it."""
 
 
+def remaining() -> float | None:
+    """Seconds until the soonest open deadline passes (0 when one has), None outside every block."""
+    ends = [e.end for e in _active if e.open]
+    return max(min(ends) - time.monotonic(), 0.0) if ends else None
+
+
 def attempt(seconds: float, function, *args):
     """``function(*args)``, or None when it does not finish within ``seconds``; where no timer
     can be set (:func:`available` is false) it runs to the end.
@@ -110,10 +118,54 @@ def attempt(seconds: float, function, *args):
     >>> attempt(5.0, sum, (1, 2))
     3
     """
+    return _within(seconds, function, *args)[1]
+
+
+def _within(seconds: float, function, *args) -> tuple[bool, object]:
+    """(True, ``function(*args)``), or (False, None) when it does not finish within ``seconds``
+    (where no timer can be set it runs to the end)."""
     if not available():
-        return function(*args)
+        return True, function(*args)
     try:
         with deadline(seconds, _TooLong):
-            return function(*args)
+            return True, function(*args)
     except _TooLong:
-        return None
+        return False, None
+
+
+@dataclass(frozen=True)
+class Allowance:
+    """Time for the parts of a computation that may be given up: each :meth:`attempt` may take
+    ``per_call`` seconds, all of them together last until ``end`` (a :func:`time.monotonic`
+    time), and none more than ``SHARE`` of what an enclosing deadline (the command's time
+    limit) leaves, so that what is done instead still has time to run.
+
+    >>> a = Allowance.starting(5.0, per_call=1.0)
+    >>> a.attempt(sum, (1, 2))
+    (True, 3)
+    >>> Allowance.starting(0.0, per_call=1.0).attempt(sum, (1, 2))
+    (False, None)
+    """
+
+    end: float
+    per_call: float
+
+    SHARE = 0.5
+
+    @classmethod
+    def starting(cls, total: float, per_call: float) -> "Allowance":
+        return cls(time.monotonic() + total, per_call)
+
+    def seconds(self) -> float:
+        """The time the next attempt may take (0: none left)."""
+        left = min(self.per_call, self.end - time.monotonic())
+        outer = remaining()
+        return max(0.0, left if outer is None else min(left, self.SHARE * outer))
+
+    def attempt(self, function, *args) -> tuple[bool, object]:
+        """(True, ``function(*args)``), or (False, None) when it did not finish in time or no
+        time was left. Where no timer can be set (:func:`available` is false) it runs to the end."""
+        budget = self.seconds()
+        if budget <= 0 and available():
+            return False, None
+        return _within(budget, function, *args)
