@@ -25,7 +25,7 @@ from tests.conftest import ROOT
 from tests.needs import on_this_machine
 
 DOCUMENTS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-FENCE_RE = re.compile(r"```(\w*)\n(.*?)```\n?\n?([^\n]*)", re.S)
+FENCE_RE = re.compile(r"```(\w*)\n(.*?)```\n?\n?((?!```)[^\n]*)", re.S)   # the line after: not a fence
 INLINE_RE = re.compile(r"(?<!`)`(kinsolve [^`]+)`")
 SENTENCE_END_RE = re.compile(r"\.\s|\n\n")
 STATUS_RE = re.compile(r"exit status `?(\d)`?")
