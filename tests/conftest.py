@@ -63,6 +63,22 @@ def numeric_frames(rows, convention, q, scales=None):
     return frames
 
 
+def numeric_stick(rows, convention, q, scales=None):
+    """The DH stick figure o_0, e_1, o_1, ..., e_n, o_n for rows as ``numeric_frames`` takes them: each
+    row's first translation, then its second -- standard: 0T_{i-1}·Rz(θ)·Tz(d) is the elbow e_i, then
+    Tx(a)·Rx(α); modified: 0T_{i-1}·Rx(α)·Tx(a) is e_i, then Rz(θ)·Tz(d)."""
+    frames = numeric_frames(rows, convention, q, scales)
+    points, k = [frames[0][:3, 3]], 0
+    for i, (joint, theta, d, a, alpha) in enumerate(rows):
+        scale = 1.0 if scales is None else float(scales[i])
+        theta = theta + scale * q[k] if joint == "revolute" else theta
+        d = d + scale * q[k] if joint == "prismatic" else d
+        k += joint != "fixed"
+        first = _rz(theta) @ _t(z=d) if convention == "standard" else _rx(alpha) @ _t(x=a)
+        points += [(frames[i] @ first)[:3, 3], frames[i + 1][:3, 3]]
+    return np.array(points)
+
+
 def numeric_jacobian(rows, convention, q, frame=None, h=1e-6, scales=None, point=None):
     """6xn base-frame Jacobian of the origin of ``frame`` (default: the last), rows (v, ω);
     with ``point`` (coordinates in that frame), of that point fixed to the frame instead."""
@@ -119,6 +135,49 @@ def float_table(robot):
     variables at 0, its parameter values) -- data only, none of kinsolve's kinematics."""
     zero = {**{q: 0 for q in robot.joint_variables}, **robot.parameter_values}
     return [(r.joint, *(float(getattr(r, f).xreplace(zero)) for f in ("theta", "d", "a", "alpha"))) for r in robot.rows]
+
+
+def rows_at(robot, values):
+    """A robot's DH table as float rows for the functions above, at ``values`` (its parameters and any
+    other symbol; the joint variables at 0) -- data only, none of kinsolve's kinematics."""
+    zero = {q: sympy.Integer(0) for q in robot.joint_variables}
+    return [(r.joint, *(float(sympy.sympify(getattr(r, f)).xreplace(zero).xreplace(values))
+                        for f in ("theta", "d", "a", "alpha"))) for r in robot.rows]
+
+
+# arms whose pictures the tests look at besides the bundled problems: a SCARA velocity problem with
+# joint rates, and an RPR arm in the modified convention (a robots.yaml beside its problem)
+SCARA_VELOCITY = """title: SCARA velocity
+robot: scara
+task: velocity
+frame: 4
+configuration: {theta1: 30 deg, theta2: -45 deg, d3: 0.1, theta4: 60 deg}
+joint_velocities: {dtheta1: 0.5, dtheta2: -0.2, dd3: 0.05, dtheta4: 0.1}
+"""
+RPR_ROBOT = """rpr:
+  convention: modified
+  links:
+    - {joint: revolute,  alpha: 0,       a: 0,  d: 0,  theta: theta1}
+    - {joint: prismatic, alpha: 90 deg,  a: l1, d: d2, theta: 0}
+    - {joint: revolute,  alpha: -90 deg, a: 0,  d: 0,  theta: theta3}
+    - {joint: fixed,     alpha: 0,       a: l3, d: 0,  theta: 0}
+"""
+RPR_VELOCITY = """title: RPR velocity
+robot: rpr
+task: velocity
+frame: 4
+configuration: {theta1: 30 deg, d2: 0.6, theta3: 45 deg}
+"""
+
+
+@pytest.fixture(scope="module")
+def arm_problems(tmp_path_factory) -> list[Path]:
+    """The SCARA velocity and the RPR problem files above, written to a folder of their own."""
+    folder = tmp_path_factory.mktemp("arms")
+    for name, text in (("robots.yaml", RPR_ROBOT), ("scara_velocity.yaml", SCARA_VELOCITY),
+                       ("rpr_velocity.yaml", RPR_VELOCITY)):
+        (folder / name).write_text(text, encoding="utf-8")
+    return [folder / "scara_velocity.yaml", folder / "rpr_velocity.yaml"]
 
 
 def result_json(derivation) -> dict:
