@@ -16,26 +16,28 @@ from kinsolve.present.figures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, 
                                       singular_curves)
 from kinsolve.present.scene import drawing_values, singularity_map
 from kinsolve.solvers.registry import solve
-from tests.conftest import LIBRARY, ROOT, numeric_frames
+from tests.conftest import LIBRARY, ROOT, numeric_frames, rows_at
 
 PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
-
-
-def _float(x, values) -> float:
-    return float(sympy.sympify(x).xreplace(values))
+ROBOT_PROBLEMS = [ROOT / "problems/robots" / name for name in ("scara_jacobian.yaml", "stanford_jacobian.yaml")]
 
 
 def reference_frames(robot, values) -> list[np.ndarray]:
     """0T_i from the independent numpy DH of the tests, fed the table rows with the values put in."""
-    rows = [(r.joint, _float(r.theta.xreplace({q: 0 for q in robot.joint_variables}), values),
-             _float(r.d.xreplace({q: 0 for q in robot.joint_variables}), values),
-             _float(r.a, values), _float(r.alpha, values)) for r in robot.rows]
-    return numeric_frames(rows, robot.convention.name, [_float(q, values) for q in robot.joint_variables])
+    return numeric_frames(rows_at(robot, values), robot.convention.name,
+                          [float(sympy.sympify(q).xreplace(values)) for q in robot.joint_variables])
 
 
 @pytest.fixture(scope="module")
 def derivations():
     return [(path.name, solve(problem)) for path in PROBLEMS for problem in load_problems(path)]
+
+
+@pytest.fixture(scope="module")
+def arms(derivations, arm_problems):
+    """The bundled problems' arms, and the SCARA, the Stanford arm and the RPR arm: (name, derivation)."""
+    return derivations + [(path.name, solve(problem)) for path in ROBOT_PROBLEMS + arm_problems
+                          for problem in load_problems(path)]
 
 
 def test_plotted_frame_origins_are_the_forward_kinematics(derivations):
@@ -82,10 +84,11 @@ def test_png_is_a_real_deterministic_image(derivations):
 def test_captions_name_what_the_picture_assumes():
     problem = load_problems(ROOT / "problems/tum_3r_fk.yaml")[0]
     caption = arm_picture(solve(problem)).caption
-    assert "3D view" in caption and "l1, l2, l3" in caption
-    assert "No configuration given: drawn at θ₁ = 30°, θ₂ = 30°, θ₃ = 30°, a configuration that is not singular" in caption
+    assert "3D view" in caption and "$l_{1}$, $l_{2}$, $l_{3}$" in caption
+    assert (r"No configuration given: drawn at $\theta_{1}$ = 30°, $\theta_{2}$ = 30°, $\theta_{3}$ = 30°, "
+            "a configuration that is not singular") in caption
     planar = arm_picture(solve(load_problems(ROOT / "problems/planar_2r_statics.yaml")[0])).caption
-    assert "top view" in planar and "a1, a2" in planar
+    assert "top view" in planar and "$a_{1}$, $a_{2}$" in planar
 
 
 # --- the singularity hook, on a synthetic derivation with the lecture's det J --------------------------
@@ -120,8 +123,8 @@ def test_singularity_hook_maps_det_j_and_marks_the_lectures_singular_curves():
 def test_singularity_hook_without_values_and_for_other_tasks():
     d = _planar_singularity(values={})
     m = singularity_map(d)
-    assert m.at is None and any("a1, a2" in n for n in m.assumptions)
-    assert PICTURE_HOOKS["singularity"](d)[0].caption.endswith("drawn as 1: a1, a2.")
+    assert m.at is None and any("$a_{1}$, $a_{2}$" in n for n in m.assumptions)
+    assert PICTURE_HOOKS["singularity"](d)[0].caption.endswith("drawn as 1: $a_{1}$, $a_{2}$.")
     fk = Derivation("fk", "t", d.robot, (), None, ())
     assert [p.name for p in pictures(fk)] == ["arm"]
     no_measure = Derivation("singularity", "t", d.robot, (), None, ())
@@ -154,7 +157,7 @@ def test_the_problem_file_may_choose_the_pictures_configuration(tmp_path):
     problem = load_problems(tmp_path / "p.yaml")[0]
     d = solve(problem)
     picture = arm_picture(d, problem.picture)
-    assert "θ₁ = 10°, θ₂ = 80°" in picture.caption and "No configuration given" not in picture.caption
+    assert r"$\theta_{1}$ = 10°, $\theta_{2}$ = 80°" in picture.caption and "No configuration given" not in picture.caption
     values, _ = drawing_values(d, problem.picture)
     reference = [T[:3, 3] for T in reference_frames(d.robot, values)]
     np.testing.assert_allclose(plotted_origins(picture.draw())[:, :2], np.array(reference)[:, :2], atol=1e-9)
@@ -192,44 +195,165 @@ def test_velocity_pictures_draw_the_end_points_velocity():
     t1, t2 = (float(values[q]) for q in d.robot.joint_variables)
     expected = [-np.sin(t1) - 2 * np.sin(t1 + t2), np.cos(t1) + 2 * np.cos(t1 + t2), 0]   # a = 1, rates 1
     np.testing.assert_allclose(arrow.vector, expected, atol=1e-9)
-    assert "θ̇₁, θ̇₂" in arm_picture(d).caption                        # the rates it filled in are named
+    assert r"$\dot{\theta}_{1}$, $\dot{\theta}_{2}$" in arm_picture(d).caption    # the rates it filled in are named
 
 
-def _boxes(figure, fmt: str):
-    """The label boxes as the PNG (Agg) or the SVG renderer lays them out."""
-    from kinsolve.present.figures import label_boxes
+def _renderer(figure, fmt: str):
+    """Lay the figure out as the PNG (Agg) or the SVG renderer does; that renderer."""
     if fmt == "png":
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         canvas = FigureCanvasAgg(figure)
         canvas.draw()
-        return label_boxes(figure, canvas.get_renderer())
+        return canvas.get_renderer()
     from matplotlib.backends.backend_svg import RendererSVG
     figure.set_dpi(72)                                       # the SVG backend lays out at 72 dpi
     width, height = figure.get_size_inches() * 72
     renderer = RendererSVG(width, height, io.StringIO())
     figure.draw(renderer)
-    return label_boxes(figure, renderer)
+    return renderer
+
+
+def _boxes(figure, fmt: str):
+    """The label boxes as the PNG (Agg) or the SVG renderer lays them out."""
+    from kinsolve.present.placement import label_boxes
+    return label_boxes(figure, _renderer(figure, fmt))
+
+
+MARKS = ("joint", "elbow", "sleeve", "z-mark")     # joints, elbow points, prismatic joints' boxes, a top view's ⊙/⊗
+
+
+def _marks(figure, renderer) -> list:
+    return [line.get_window_extent(renderer) for ax in figure.axes for line in ax.get_lines()
+            if line.get_gid() in MARKS]
 
 
 @pytest.mark.parametrize("fmt", ["png", "svg"])
-def test_no_two_labels_overlap(derivations, fmt):
+def test_no_label_overlaps_another_or_a_drawn_mark(arms, fmt):
+    """Frame labels and the arrows' labels (with their values) overlap neither each other nor a joint
+    marker, an elbow point or a prismatic joint's box -- in every bundled problem's picture and in the
+    SCARA's, the Stanford arm's and the RPR arm's."""
     import matplotlib.style
-    for name, d in derivations:
+    from kinsolve.present.placement import label_boxes
+    for name, d in arms:
         with matplotlib.style.context("default"):
-            boxes = _boxes(arm_picture(d).draw(), fmt)
-        assert len(boxes) >= 3, name
+            figure = arm_picture(d).draw()
+            renderer = _renderer(figure, fmt)
+            boxes, marks = label_boxes(figure, renderer), _marks(figure, renderer)
+        assert len(boxes) >= 3 and marks, name
         for i, a in enumerate(boxes):
             for b in boxes[i + 1:]:
                 assert not a.overlaps(b), f"{name} ({fmt}): labels at {a.bounds} and {b.bounds} overlap"
+            for m in marks:
+                assert not a.overlaps(m), f"{name} ({fmt}): the label at {a.bounds} covers a mark at {m.bounds}"
 
 
 def test_the_overlap_check_has_teeth(monkeypatch):
     """With every label at the head of its arrow (no placement), labels of p01 overlap, and the check says so."""
-    import kinsolve.present.figures as figures
-    monkeypatch.setattr(figures, "_candidates", lambda tail, head, size: [head])
+    import kinsolve.present.placement as placement
+    monkeypatch.setattr(placement, "candidates", lambda tail, head, size: [head])
     d = solve(load_problems(ROOT / "problems/p01.yaml")[0])
     boxes = _boxes(arm_picture(d).draw(), "png")
     assert any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
+def test_the_marks_check_has_teeth(monkeypatch, arms):
+    """Placed without regard to the drawn marks, some label covers one, and the check says so."""
+    import kinsolve.present.placement as placement
+    monkeypatch.setattr(placement, "OBSTACLE_GIDS", ())
+    covered = []
+    for name, d in arms:
+        figure = arm_picture(d).draw()
+        renderer = _renderer(figure, "png")
+        covered += [name for a in placement.label_boxes(figure, renderer) for m in _marks(figure, renderer)
+                    if a.overlaps(m)]
+    assert covered
+
+
+def _screen(ax, point) -> np.ndarray:
+    if hasattr(ax, "get_proj"):
+        from mpl_toolkits.mplot3d import proj3d
+        x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
+        return ax.transData.transform((x, y))
+    return ax.transData.transform(np.asarray(point)[:2])
+
+
+def _to_segment(p, a, b) -> float:
+    ab = b - a
+    t = 0.0 if ab @ ab < 1e-12 else float(np.clip((p - a) @ ab / (ab @ ab), 0, 1))
+    return float(np.linalg.norm(p - a - t * ab))
+
+
+def _strays(d) -> list[str]:
+    """The labels of a picture that lie nearer to another frame's origin (the tests' numpy DH) than to
+    their own arrow."""
+    from kinsolve.present.placement import LABEL_GID
+    from kinsolve.present.scene import arm_scene
+    from kinsolve.present.figures import draw_arm
+    scene = arm_scene(d)
+    values, _ = drawing_values(d)
+    figure = draw_arm(scene)
+    renderer = _renderer(figure, "png")
+    ax = figure.axes[0]
+    arrows = {f"${'xyz'[m.axis]}_{{{m.frames}}}$": (m.origin, np.add(m.origin, np.multiply(m.length, m.direction)))
+              for m in scene.axes}
+    arrows.update({f"${a.label} = {a.value}$": (a.origin, np.add(a.origin, a.drawn)) for a in scene.arrows})
+    origins = [T[:3, 3] for T in reference_frames(d.robot, values)]
+    strays = []
+    for t in (t for t in figure.texts if t.get_gid() == LABEL_GID):
+        tail, head = arrows[t.get_text().removesuffix(" ⊙").removesuffix(" ⊗")]
+        tail_px, head_px = _screen(ax, tail), _screen(ax, head)
+        box = t.get_window_extent(renderer)
+        centre = np.array([(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2])
+        others = [p for p in (_screen(ax, o) for o in origins) if np.linalg.norm(p - tail_px) > 1.0]
+        if any(np.linalg.norm(centre - p) <= _to_segment(centre, tail_px, head_px) for p in others):
+            strays.append(t.get_text())
+    return strays
+
+
+def test_each_label_is_nearer_to_its_own_arrow_than_to_another_frames_origin(arms):
+    """A label is read as the frame's whose origin it is nearest: each lies nearer to its own arrow than
+    to any other frame's origin (frames that share an origin share it)."""
+    for name, d in arms:
+        assert not _strays(d), name
+
+
+def test_the_nearness_check_has_teeth(monkeypatch):
+    """Placed without regard to which origin is near, p01's labels of x_{0,1} and frame 2 (whose
+    arrows point at the next origin) stray, and the check says so."""
+    import kinsolve.present.placement as placement
+    monkeypatch.setattr(placement, "owned", lambda *args: True)
+    assert _strays(solve(load_problems(ROOT / "problems/p01.yaml")[0]))
+
+
+def test_tick_labels_do_not_collide(arms):
+    """The tick labels of each axis, as drawn, overlap no other of that axis (round ticks, a few per axis)."""
+    _check_ticks(arms)
+
+
+def test_the_ticks_check_has_teeth(monkeypatch, arms):
+    """With matplotlib's default ticks, the long tick labels of generic_3r's 3D view collide, and the check says so."""
+    import kinsolve.present.figures as figures
+    monkeypatch.setattr(figures, "_ticks", lambda *args, **kwargs: None)
+    with pytest.raises(AssertionError, match="tick labels overlap"):
+        _check_ticks([a for a in arms if a[0] == "generic_3r.yaml"])
+
+
+def _check_ticks(arms) -> None:
+    import matplotlib.style
+    for name, d in arms:
+        with matplotlib.style.context("default"):
+            figure = arm_picture(d).draw()
+            renderer = _renderer(figure, "png")
+        for ax in figure.axes:
+            for axis in (getattr(ax, a, None) for a in ("xaxis", "yaxis", "zaxis")):
+                if axis is None:
+                    continue
+                low, high = sorted(axis.get_view_interval())
+                boxes = [t.label1.get_window_extent(renderer) for t in axis.get_major_ticks()
+                         if low <= t.get_loc() <= high and t.label1.get_text()]
+                assert len(boxes) >= 2, name
+                for i, a in enumerate(boxes):
+                    assert not any(a.overlaps(b) for b in boxes[i + 1:]), f"{name}: tick labels overlap"
 
 
 def test_coincident_frames_share_one_label():

@@ -1,9 +1,11 @@
 r"""Pictures for reports, drawn from scenes with matplotlib: the arm, and the maps some tasks add.
 
-A scene (:mod:`kinsolve.present.scene`) holds the numbers; here they are only drawn, on a bare
-``Figure`` on the Agg canvas (matplotlib imported lazily, no pyplot state).
-:func:`plotted_origins` and :func:`singular_curves` read back what was drawn, so that a test
-can hold a picture against the forward kinematics.
+A scene (:mod:`kinsolve.present.scene`) holds the numbers -- the DH stick figure, the prismatic
+joints' boxes, the axis and task arrows as drawn, the view; here they are only drawn, on a bare
+``Figure`` on the Agg canvas (matplotlib imported lazily, no pyplot state), and the labels are
+placed by :mod:`kinsolve.present.placement`.  :func:`plotted_stick`, :func:`plotted_origins` and
+:func:`singular_curves` read back what was drawn, so that a test can hold a picture against the
+forward kinematics.
 
 Tasks may add pictures through ``PICTURE_HOOKS`` (task -> function of the derivation returning
 pictures).  The one registered here, for ``singularity``, maps $|\det J|$ over two varying
@@ -19,7 +21,8 @@ import numpy as np
 
 from ..derivation import Derivation
 from ..model.robot import Joint
-from .scene import ArmScene, FrameMark, SingularityMap, arm_scene, singularity_map
+from .placement import Label, place_labels
+from .scene import ArmScene, SingularityMap, arm_scene, singularity_map
 
 FIGSIZE = (6.4, 5.2)          # inches; with DPI fixed, every PNG has the same pixel size
 DPI = 100
@@ -37,19 +40,26 @@ class Picture:
     draw: Callable[[], object]                 # -> matplotlib Figure
 
 
+STEPS = {"standard": "$d_i$ along $z_{i-1}$, then $a_i$ along $x_i$",
+         "modified": "$a_{i-1}$ along $x_{i-1}$, then $d_i$ along $z_i$"}
+
+
 def arm_caption(geo: ArmScene) -> str:
     """The caption: what is shown, the view, the configuration, and every assumption."""
     view = "top view (the arm is planar; z axes point out of the page ⊙ or into it ⊗)" if geo.planar \
         else "3D view"
-    sentences = [f"The arm {geo.robot} at {geo.configuration}: links, joints (○ revolute, □ prismatic) "
-                 f"and the x/y/z axes of every frame (red/green/blue), labelled with the frame number "
-                 f"(frames that share an axis share its label, x_{{0,1}}); {view}."]
+    sentences = [f"The arm {geo.robot} at {geo.configuration_math}: each link as its DH row's two steps "
+                 f"({STEPS[geo.convention]}), a dot where they bend; joints (○ revolute, □ prismatic: a box "
+                 "around its axis, on the link before it); the x/y/z axes of every frame (red/green/blue), "
+                 "labelled with the frame number (frames that share an axis share its label, $x_{0,1}$); "
+                 f"{view}."]
     kinds = {"force": "the applied force (orange)", "moment": "the applied moment (purple)",
              "velocity": "the end point's velocity (black)"}
     shown = [kinds[w] for w in kinds if any(a.what == w for a in geo.arrows)]
     if shown:
-        sentences.append(f"Arrows: {', '.join(shown)}, at the origin of their frame; their lengths are "
-                         "scaled to the picture (each kind on its own), their directions are exact.")
+        sentences.append(f"Arrows: {', '.join(shown)}, at the origin of their frame, labelled with their value "
+                         "in the frame of their symbol; their lengths are scaled to the picture (each kind on "
+                         "its own), their directions are exact.")
     return " ".join(sentences + list(geo.assumptions))
 
 
@@ -71,91 +81,81 @@ def _figure():
     return figure
 
 
-def _axis_marks(frames: tuple[FrameMark, ...], axes=(0, 1, 2)) -> list[tuple[np.ndarray, int, np.ndarray, str]]:
-    """One arrow per axis direction at each origin: (origin, axis 0/1/2, direction, frame numbers
-    ``"0,1"``) -- frames that share an origin and an axis share its arrow and its label."""
-    marks: list[tuple[np.ndarray, int, np.ndarray, list[int]]] = []
-    for f in frames:
-        for k in axes:
-            o, d = np.array(f.origin), np.array(f.axes[k])
-            same = next((m for m in marks if m[1] == k and np.allclose(m[0], o, atol=1e-9)
-                         and np.allclose(m[2], d, atol=1e-9)), None)
-            if same is not None:
-                same[3].append(f.index)
-            else:
-                marks.append((o, k, d, [f.index]))
-    return [(o, k, d, ",".join(map(str, numbers))) for o, k, d, numbers in marks]
-
-
-def _axis_length(geo: ArmScene) -> float:
-    origins = np.array([f.origin for f in geo.frames])
-    extent = float(np.ptp(origins, axis=0).max()) if len(origins) > 1 else 0.0
-    return 0.22 * extent if extent > 1e-9 else 0.5
-
-
 ARROW_COLORS = {"force": "#ff7f0e", "moment": "#9467bd", "velocity": "black"}
-LABEL_GID = "frame-label"
-
-
-@dataclass(frozen=True)
-class _Label:
-    """A label to place: its text and colour, and the arrow it names (tail and head, 3D)."""
-
-    text: str
-    color: str
-    tail: np.ndarray
-    head: np.ndarray
+SLEEVE_PATH = (0, 1, 3, 2, 0, 4, 5, 7, 6, 4, 5, 1, 3, 7, 6, 2)    # every edge of a box's corners (Sleeve)
+SLEEVE_FACES = ((0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5))
 
 
 def draw_arm(geo: ArmScene):
     """A matplotlib Figure of the arm: 3D view for spatial arms, top view for planar ones; the
-    labels placed last, in screen space, where they overlap no other label."""
+    labels placed last, in screen space, where they overlap no other label and no drawn mark."""
     figure = _figure()
-    length = _axis_length(geo)
-    ax, labels = (_draw_top if geo.planar else _draw_3d)(figure, geo, length)
-    figure.suptitle(f"{geo.robot} at {geo.configuration}", fontsize=11)
-    place_labels(figure, ax, labels)
+    ax, labels = (_draw_top if geo.planar else _draw_3d)(figure, geo)
+    figure.suptitle(f"{geo.robot} at {geo.configuration_math}", fontsize=11)
+    place_labels(figure, ax, labels, [f.origin for f in geo.frames])
     return figure
 
 
 def _joint_style(kind: Joint) -> dict:
     return dict(marker="o" if kind is Joint.REVOLUTE else "s", markersize=11, markerfacecolor="none",
-                markeredgecolor="0.15", markeredgewidth=1.5, linestyle="none", zorder=3)
+                markeredgecolor="0.15", markeredgewidth=1.5, linestyle="none", zorder=3, gid="joint")
 
 
-def _arrow_vectors(geo: ArmScene, length: float) -> list[tuple[np.ndarray, np.ndarray, str, str]]:
-    """(tail, vector, colour, label) of each task arrow, scaled per kind: the longest 1.6 axis lengths."""
-    out = []
-    for what in ARROW_COLORS:
-        mine = [a for a in geo.arrows if a.what == what]
-        biggest = max((float(np.linalg.norm(a.vector)) for a in mine), default=0.0)
-        for a in mine:
-            v = np.array(a.vector) * (1.6 * length / biggest)
-            out.append((np.array(a.origin), v, ARROW_COLORS[what], f"${a.label}$"))
-    return out
+ELBOW_STYLE = dict(marker="o", markersize=4.5, color="0.3", linestyle="none", zorder=3, gid="elbow")
 
 
-def _draw_3d(figure, geo: ArmScene, length: float):
+def _arrow_labels(geo: ArmScene) -> list[tuple[np.ndarray, np.ndarray, str, str]]:
+    """(tail, drawn vector, colour, label with its value) of each task arrow."""
+    return [(np.array(a.origin), np.array(a.drawn), ARROW_COLORS[a.what], f"${a.label} = {a.value}$")
+            for a in geo.arrows]
+
+
+def _draw_3d(figure, geo: ArmScene):
     ax = figure.add_subplot(projection="3d")
-    ax.view_init(elev=24, azim=-56)
-    origins = np.array([f.origin for f in geo.frames])
-    ax.plot(*origins.T, color=LINK_COLOR, linewidth=4, gid="links")
+    ax.view_init(*geo.view)
+    ax.set_proj_type("ortho")
+    stick = np.array(geo.stick)
+    ax.plot(*stick.T, color=LINK_COLOR, linewidth=4, gid="links")
+    for e in geo.elbows:
+        ax.plot(*([c] for c in e), **ELBOW_STYLE)
     for frame, kind in geo.joints:
-        ax.plot(*([c] for c in geo.frames[frame].origin), **_joint_style(kind))
-    points, labels = [origins], []
-    for o, k, axis, numbers in _axis_marks(geo.frames):
-        d = length * axis
+        if kind is Joint.REVOLUTE:
+            ax.plot(*([c] for c in geo.frames[frame].origin), **_joint_style(kind))
+    for sleeve in geo.sleeves:
+        _draw_sleeve(ax, np.array(sleeve.corners))
+    points, labels = [stick], []
+    for mark in geo.axes:
+        o, k, numbers = np.array(mark.origin), mark.axis, mark.frames
+        d = mark.length * np.array(mark.direction)
         ax.quiver(*o, *d, color=AXIS_COLORS[k], linewidth=1.6, arrow_length_ratio=0.18)
-        labels.append(_Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
+        labels.append(Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
         points.append([o + 1.2 * d])
-    for o, v, color, text in _arrow_vectors(geo, length):
+    for o, v, color, text in _arrow_labels(geo):
         ax.quiver(*o, *v, color=color, linewidth=2.2, arrow_length_ratio=0.15, gid="task-arrow")
-        labels.append(_Label(text, color, o, o + v))
+        labels.append(Label(text, color, o, o + v))
         points.append([o + v])
     _equal_box(ax, np.vstack(points))
+    _ticks(ax, (ax.xaxis, ax.yaxis, ax.zaxis), bins=5)
     for setter, name in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
         setter(f"${name}_0$")
     return ax, labels
+
+
+def _draw_sleeve(ax, corners: np.ndarray) -> None:
+    """A prismatic joint's box: light faces, dark edges."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    ax.add_collection3d(Poly3DCollection([corners[list(f)] for f in SLEEVE_FACES], facecolor="0.85",
+                                         edgecolor="none", alpha=0.6))
+    ax.plot(*corners[list(SLEEVE_PATH)].T, color="0.15", linewidth=1.3, gid="sleeve", zorder=3)
+
+
+def _ticks(ax, axes, bins: int, steps=(1, 2, 5, 10)) -> None:
+    """At most ``bins`` + 1 round ticks per axis, in small type, without an offset: labels that do not collide."""
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+    for axis in axes:
+        axis.set_major_locator(MaxNLocator(nbins=bins, steps=list(steps)))
+        axis.set_major_formatter(ScalarFormatter(useOffset=False))
+    ax.tick_params(labelsize=8)
 
 
 def _equal_box(ax, points: np.ndarray) -> None:
@@ -168,115 +168,53 @@ def _equal_box(ax, points: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
-def _draw_top(figure, geo: ArmScene, length: float):
+def _draw_top(figure, geo: ArmScene):
     ax = figure.add_subplot()
-    origins = np.array([f.origin for f in geo.frames])
-    ax.plot(origins[:, 0], origins[:, 1], color=LINK_COLOR, linewidth=4, gid="links", zorder=1)
-    for frame, kind in geo.joints:
+    stick = np.array(geo.stick)
+    ax.plot(stick[:, 0], stick[:, 1], color=LINK_COLOR, linewidth=4, gid="links", zorder=1)
+    for e in geo.elbows:
+        ax.plot([e[0]], [e[1]], **ELBOW_STYLE)
+    for frame, kind in geo.joints:          # a prismatic joint's box seen along its axis (z): a square
         o = geo.frames[frame].origin
         ax.plot([o[0]], [o[1]], **_joint_style(kind))
-    points, labels = [origins[:, :2]], []
-    for o, k, axis, numbers in _axis_marks(geo.frames):
+    points, labels = [stick[:, :2]], []
+    for mark in geo.axes:
+        o, k, numbers = np.array(mark.origin), mark.axis, mark.frames
         if k == 2:                  # z along ±z0: a circle with a dot (out of the page) or a cross (into it)
-            out = axis[2] > 0
+            out = mark.direction[2] > 0
             ax.plot([o[0]], [o[1]], marker="o", markersize=7, markerfacecolor="white",
-                    markeredgecolor=AXIS_COLORS[2], linestyle="none", zorder=5)
+                    markeredgecolor=AXIS_COLORS[2], linestyle="none", zorder=5, gid="z-mark")
             ax.plot([o[0]], [o[1]], marker="." if out else "x", markersize=5 if out else 4,
                     color=AXIS_COLORS[2], linestyle="none", zorder=6)
-            labels.append(_Label(f"$z_{{{numbers}}}$", AXIS_COLORS[2], o, o))
+            labels.append(Label(f"$z_{{{numbers}}}$", AXIS_COLORS[2], o, o))
             continue
-        d = length * axis
+        d = mark.length * np.array(mark.direction)
         ax.annotate("", xy=(o + d)[:2], xytext=o[:2], zorder=4,
                     arrowprops=dict(arrowstyle="-|>", color=AXIS_COLORS[k], linewidth=1.6, shrinkA=0, shrinkB=0))
-        labels.append(_Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
+        labels.append(Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
         points.append([(o + 1.3 * d)[:2]])
-    for o, v, color, text in _arrow_vectors(geo, length):
+    for o, v, color, text in _arrow_labels(geo):
         if np.linalg.norm(v[:2]) < 1e-9 * max(1.0, float(np.linalg.norm(v))):     # along z: ⊙ / ⊗ at the point
-            text = text + (" ⊙" if v[2] > 0 else " ⊗")
-            labels.append(_Label(text, color, o, o))
+            labels.append(Label(text + (" ⊙" if v[2] > 0 else " ⊗"), color, o, o))
             continue
         ax.annotate("", xy=(o + v)[:2], xytext=o[:2], zorder=4, gid="task-arrow",
                     arrowprops=dict(arrowstyle="-|>", color=color, linewidth=2.2, shrinkA=0, shrinkB=0))
-        labels.append(_Label(text, color, o, o + v))
+        labels.append(Label(text, color, o, o + v))
         points.append([(o + 1.2 * v)[:2]])
     ax.update_datalim(np.vstack(points))
     ax.set_aspect("equal", adjustable="datalim")
     ax.margins(0.12)
     ax.autoscale_view()
+    _ticks(ax, (ax.xaxis, ax.yaxis), bins=6, steps=(1, 2, 2.5, 5, 10))
     ax.grid(True, alpha=0.3)
     ax.set_xlabel("$x_0$")
     ax.set_ylabel("$y_0$")
     return ax, labels
 
 
-# --- labels ----------------------------------------------------------------------------------------
-
-def _screen(ax, point: np.ndarray) -> np.ndarray:
-    """A point of the scene in display pixels, in a 2D or a 3D axes."""
-    if hasattr(ax, "get_proj"):
-        from mpl_toolkits.mplot3d import proj3d
-        x, y, _ = proj3d.proj_transform(*point, ax.get_proj())
-        return ax.transData.transform((x, y))
-    return ax.transData.transform(point[:2])
-
-
-def _candidates(tail: np.ndarray, head: np.ndarray, size: np.ndarray) -> list[np.ndarray]:
-    """Centres to try for a label of ``size`` naming the arrow tail -> head (pixels): beyond the
-    head along the arrow, farther and farther, then beside it, then beside the shaft."""
-    d = head - tail
-    n = float(np.linalg.norm(d))
-    d = d / n if n > 1.0 else np.array([-0.7071, -0.7071])
-    normal = np.array([-d[1], d[0]])
-    half = 0.5 * (abs(d[0]) * size[0] + abs(d[1]) * size[1])
-    side = 0.5 * (abs(normal[0]) * size[0] + abs(normal[1]) * size[1]) + 3
-    out = [head + d * (half + r) for r in (4, 12, 22, 34, 48)]
-    out += [head + d * (half + 2) + s * normal * side for s in (1, -1)]
-    out += [tail + f * (head - tail) + s * normal * side for f in (0.6, 0.35, 0.8) for s in (1, -1)]
-    out += [head + d * (half + 4) + s * normal * (side + k * size[1]) for k in (1, 2, 3) for s in (1, -1)]
-    return out
-
-
-def _overlap(a: np.ndarray, b: np.ndarray) -> float:
-    """The overlap area of two boxes (x0, y0, x1, y1)."""
-    w = min(a[2], b[2]) - max(a[0], b[0])
-    h = min(a[3], b[3]) - max(a[1], b[1])
-    return max(w, 0.0) * max(h, 0.0)
-
-
-def place_labels(figure, ax, labels: list[_Label]) -> None:
-    """Put each label at the first of its candidate places whose box (with a margin) overlaps no
-    label placed before it -- or, if every place does, where it overlaps least.  Positions are
-    figure fractions, so PNG and SVG show the same layout."""
-    figure.draw_without_rendering()
-    renderer = figure.canvas.get_renderer()
-    placed: list[np.ndarray] = []
-    to_figure = figure.transFigure.inverted()
-    for item in labels:
-        text = figure.text(0, 0, item.text, color=item.color, fontsize=10, ha="center", va="center",
-                           gid=LABEL_GID, transform=figure.transFigure)
-        box = text.get_window_extent(renderer)
-        size = np.array([box.width, box.height]) + 2.0
-        tail, head = _screen(ax, item.tail), _screen(ax, item.head)
-        best, best_cost = None, None
-        for centre in _candidates(tail, head, size):
-            bbox = np.r_[centre - size / 2, centre + size / 2]
-            cost = sum(_overlap(bbox, other) for other in placed)
-            if best_cost is None or cost < best_cost:
-                best, best_cost = (centre, bbox), cost
-            if cost == 0:
-                break
-        centre, bbox = best
-        text.set_position(to_figure.transform(centre))
-        placed.append(bbox)
-
-
-def label_boxes(figure, renderer) -> list:
-    """The display boxes of the placed labels, as ``renderer`` draws them (PNG: Agg, SVG: the SVG renderer)."""
-    return [t.get_window_extent(renderer) for t in figure.texts if t.get_gid() == LABEL_GID]
-
-
-def plotted_origins(figure) -> np.ndarray:
-    """The frame origins 0..n as drawn (read back from the link line); z is NaN in a top view."""
+def plotted_stick(figure) -> np.ndarray:
+    """The stick figure as drawn, o_0, e_1, o_1, …, e_n, o_n (read back from the link line); z is NaN in
+    a top view."""
     for ax in figure.axes:
         for line in ax.get_lines():
             if line.get_gid() == "links":
@@ -285,6 +223,11 @@ def plotted_origins(figure) -> np.ndarray:
                 xy = np.asarray(line.get_xydata(), dtype=float)
                 return np.column_stack([xy, np.full(len(xy), np.nan)])
     raise ValueError("no arm in this figure")
+
+
+def plotted_origins(figure) -> np.ndarray:
+    """The frame origins 0..n as drawn: every other point of the stick figure."""
+    return plotted_stick(figure)[0::2]
 
 
 def png_bytes(picture: Picture) -> bytes:
