@@ -406,8 +406,10 @@ def _answer_lines(part: Part, level: int) -> list[str]:
     """One part for a tutor: what it asks, then its results (the intermediates they use defined first)."""
     d = part.derivation
     named = intermediate_lines(d, number_latex)
-    return (["", escape(statement(part.problem)), *([heading(level, INTERMEDIATES_HEADING), *named] if named else []),
-             *result_section(d, level)])
+    answers = [*([heading(level, INTERMEDIATES_HEADING), *named] if named else []), *result_section(d, level)]
+    notation = notation_lines("\n".join(answers), d)          # stated before the results that use it
+    return ["", escape(statement(part.problem)), *([heading(level, "Notation"), "", *notation] if notation else []),
+            *answers]
 
 
 def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience,

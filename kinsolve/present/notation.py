@@ -211,7 +211,8 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
     times = " "
 
     def _short(self, letter, digits, exp=None):
-        return f"{letter}_{{{digits.replace('_', ',')}}}" + (f"^{{{exp}}}" if exp else "")
+        joints = digits.replace("_", ",") if re.fullmatch(r"[0-9_]+", digits) else digits   # s_{1,10}; s_{\alpha_{2}}
+        return f"{letter}_{{{joints}}}" + (f"^{{{exp}}}" if exp else "")
 
     def _function(self, expr, exp=None):
         r"""``\cos^{2}{\left(\theta_{2} - \theta_{4} \right)}`` (sympy's own form, without its
