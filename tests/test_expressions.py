@@ -168,7 +168,7 @@ def test_functions(text, expected):
 
 def test_function_whitelist():
     assert set(FUNCTIONS) == {"sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log",
-                              "abs", "deg"}
+                              "abs", "deg", "arcsin", "arccos", "arctan"}
 
 
 @pytest.mark.parametrize("text, reason", [

@@ -141,3 +141,15 @@ def test_an_abbreviation_reads_back_as_the_sum_it_abbreviates(joints):
         shown = text(expr, angles)
         assert sympy.simplify(parse_expression(shown, names, joint_angles=angles) - expr) == 0, shown
         assert re.fullmatch(r"[sc]\d+(_\d+)*", shown) and ("_" in shown) == (joints >= 10 and len(picked) > 1)
+
+
+def test_latex_keeps_a_constant_angles_subscript_and_separates_joints_numbered_ten():
+    """A constant angle's sine is s_{\\alpha_{1}} (the atom's own subscript kept), a sum of joints 1 and
+    10 is s_{1,10}; the inverse functions are written as the lecture writes them, arccos and \\arccos."""
+    from kinsolve.symbolic.constants import ConstantAngle
+    alpha = ConstantAngle("alpha1", sympy.Rational(-5839, 36000) * sympy.pi)
+    assert latex(sympy.sin(alpha), {1: sympy.Symbol("theta1")}) == r"s_{\alpha_{1}}"
+    angles = {i: sympy.Symbol(f"theta{i}") for i in range(1, 11)}
+    assert latex(sympy.sin(angles[1] + angles[10]), angles) == "s_{1,10}"
+    l1, l3 = sympy.symbols("l1 l3")
+    assert text(sympy.acos(-l1 / l3)) == "arccos(-l1/l3)" and latex(sympy.asin(l1)).startswith(r"\arcsin")

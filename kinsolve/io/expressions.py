@@ -87,6 +87,7 @@ FUNCTIONS: Mapping[str, Function] = MappingProxyType({
     "sin": Function(1, sympy.sin), "cos": Function(1, sympy.cos), "tan": Function(1, sympy.tan),
     "asin": Function(1, sympy.asin), "acos": Function(1, sympy.acos),
     "atan": Function(1, sympy.atan), "atan2": Function(2, sympy.atan2),
+    "arcsin": Function(1, sympy.asin), "arccos": Function(1, sympy.acos), "arctan": Function(1, sympy.atan),
     "exp": Function(1, sympy.exp, _exp_powers), "log": Function(1, sympy.log),
     "abs": Function(1, sympy.Abs), "deg": Function(1, lambda x: x * sympy.pi / 180),
 })

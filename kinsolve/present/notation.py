@@ -181,6 +181,19 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
     def _print_Pi(self, expr):
         return "π"
 
+    def _inverse(self, expr, name: str) -> str:
+        return f"{name}({self._print(expr.args[0])})"
+
+    def _print_acos(self, expr):
+        """``arccos(-l1/l3)``, as the lecture writes it (the expression parser reads it too)."""
+        return self._inverse(expr, "arccos")
+
+    def _print_asin(self, expr):
+        return self._inverse(expr, "arcsin")
+
+    def _print_atan(self, expr):
+        return self._inverse(expr, "arctan")
+
     def _print_Float(self, expr):
         """A computed number (a numeric lost direction, joint rates): kept to its last digit in
         the expression, shown as the numbers are (:func:`number`)."""
@@ -211,7 +224,9 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
     times = " "
 
     def _short(self, letter, digits, exp=None):
-        return f"{letter}_{{{digits.replace('_', ',')}}}" + (f"^{{{exp}}}" if exp else "")
+        r"""``s_{23}``, ``s_{1,10}`` for joints numbered 10 and more; ``s_{\alpha_{1}}`` for a constant angle."""
+        shown = digits.replace("_", ",") if re.fullmatch(r"[0-9_]+", digits) else digits
+        return f"{letter}_{{{shown}}}" + (f"^{{{exp}}}" if exp else "")
 
     def _function(self, expr, exp=None):
         r"""``\cos^{2}{\left(\theta_{2} - \theta_{4} \right)}`` (sympy's own form, without its
@@ -249,7 +264,7 @@ def text(expr, angles: "Mapping[int, sympy.Symbol] | object" = None) -> str:
 
 def latex(expr, angles: "Mapping[int, sympy.Symbol] | object" = None) -> str:
     r"""LaTeX of an expression or matrix in lecture notation (matrices as ``pmatrix``)."""
-    printer = _printer(_LatexPrinter, angles, {"mat_delim": "(", "mat_str": "matrix"})
+    printer = _printer(_LatexPrinter, angles, {"mat_delim": "(", "mat_str": "matrix", "inv_trig_style": "full"})
     return printer.doprint(expr).replace(r"\left(\begin{matrix}", r"\begin{pmatrix}") \
         .replace(r"\end{matrix}\right)", r"\end{pmatrix}")
 
