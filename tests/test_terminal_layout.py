@@ -83,8 +83,12 @@ def symbolic_columns(output: str) -> list[int]:
 
 
 def _numbers(file: str) -> set[str]:
+    """Every number of every step -- where there is a configuration: without one, none is shown."""
     found = set()
     for solution in solved(file):
+        joints = set(solution.derivation.robot.joint_variables)
+        if not any(s in joints for s, _ in solution.derivation.values):
+            continue
         for step in solution.derivation.steps:
             factored = step.factored if isinstance(step.factored, Factored) else None
             for row in (factored.matrix_value if factored else step.value) or ():

@@ -166,7 +166,7 @@ def _squeeze(tex: str) -> str:
 
 # --- steps ----------------------------------------------------------------------------------------
 
-def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: str) -> list[str]:
+def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: str | None) -> list[str]:
     r"""A step: a head line, the formula applied with the symbolic value, then the numeric value.
 
     Without ``head`` (results) the head line appears only to carry a note or a word.
@@ -199,15 +199,16 @@ def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: st
         words[0] = words[0] + f" ({escape(note)})" if head else f"{inline(label_)}: {escape(note)}"
     line = " — ".join(w for w in words if w)
     lines = ["", line.strip(), *blocks, *display(equation)]
-    numeric = numeric_latex(step, derivation.robot)
+    numeric = numeric_latex(step, derivation.robot) if lead_in else None
     if numeric is not None:
         lines += [lead_in, *display(f"{label_} = {numeric}")]
     return lines
 
 
-def _lead_in(derivation: Derivation) -> str:
+def _lead_in(derivation: Derivation) -> str | None:
+    """What introduces a step's numbers: the configuration; None without one (then there are none)."""
     joints = set(derivation.robot.joint_variables)
-    return "At the configuration:" if any(s in joints for s, _ in derivation.values) else "With the given values:"
+    return "At the configuration:" if any(s in joints for s, _ in derivation.values) else None
 
 
 def steps_section(derivation: Derivation, level: int) -> tuple[list[str], dict[str, int]]:
@@ -234,9 +235,10 @@ def _stacked(step: Step, derivation: Derivation, numbers: dict[str, int]) -> lis
         return None
     entries = [label(derivation.quantity(name) or step).latex for name in step.inputs]
     lines = display(f"{label(step).latex} = " + _pmatrix([[e] for e in entries]))
-    numeric = numeric_latex(step, derivation.robot)
+    lead_in = _lead_in(derivation)
+    numeric = numeric_latex(step, derivation.robot) if lead_in else None
     if numeric is not None:
-        lines += [_lead_in(derivation), *display(f"{label(step).latex} = {numeric}")]
+        lines += [lead_in, *display(f"{label(step).latex} = {numeric}")]
     return lines
 
 

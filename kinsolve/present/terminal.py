@@ -207,7 +207,8 @@ def render_terminal(derivation: Derivation, console: Console, checks: tuple[Chec
     results = shown_results(derivation, steps)
     if derivation.intermediates:
         console.print(intermediates_table(derivation, width, None if steps else results))
-    numeric = bool(derivation.values)
+    joints = set(robot.joint_variables)
+    numeric = any(s in joints for s, _ in derivation.values)    # numbers only at a configuration
     parts = []
     if steps:
         for group, group_steps in grouped(derivation.steps):
