@@ -116,11 +116,12 @@ def test_a_measure_without_constant_angles_that_takes_too_long_is_analysed_numer
 def test_factors_and_closed_forms_out_of_time_are_found_numerically_and_named(monkeypatch):
     """With no time for the symbolic parts, the lecture's planar arm still has its singular
     set sin θ2 = 0 (split from a1·a2·s2, not factored), found numerically and verified, and the
-    note names each part that was not finished."""
+    note names each part that was not finished -- the set's symbolic lost direction too (a row of
+    adj J), which is then numeric."""
     monkeypatch.setattr(singular, "PART_SECONDS", 0.0)
     d = solve(load_problem(ROOT / "problems/planar_2r_singularity.yaml"))
     note = next(n for n in d.notes if n.code is NoteCode.UNFINISHED)
-    assert {part for part, _ in note["parts"]} == {Unfinished.FACTORS, Unfinished.CLOSED_FORM}
+    assert {part for part, _ in note["parts"]} == {Unfinished.FACTORS, Unfinished.CLOSED_FORM, Unfinished.DIRECTION}
     (item,) = d.result.singularities
     assert item.verified and item.fixed == () and item.factor.has(sympy.Symbol("theta2"))
     assert any("not finished within 0 s" in t for t in note_texts(d))

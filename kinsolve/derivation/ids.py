@@ -61,6 +61,11 @@ class NoteCode(Identifier):
     UNFINISHED = "unfinished"                  # parts ((Unfinished, factor or set number or None), ...),
                                                # recursion (the measure), seconds: done numerically instead
     NEVER_ZERO = "never_zero"                  # factor, joints, bound: no configuration makes it zero
+    NO_REAL_SOLUTION = "no_real_solution"      # factor, trig, ratio, value, given: trig = ratio has no real
+                                               # solution for the given lengths (|value| > 1)
+    REAL_WHERE = "real_where"                  # factor, joint, ratio, values, sets: the closed form holds
+                                               # where |ratio| <= 1 (lengths without values)
+    ALWAYS_SINGULAR = "always_singular"        # recursion: the rank measure is identically zero
 
 
 class Unfinished(Identifier):

@@ -89,7 +89,13 @@ class Singularity:
     r"""One singular set: where ``factor`` of the rank measure vanishes -- at ``fixed``
     (joint, value) when it has a closed form -- its kind, the shape of a boundary one
     (``stretched``, ``folded`` or ``""``), the lost direction (in the result's frame) and
-    whether $\sigma_{min} < 10^{-9}$ was confirmed there."""
+    whether $\sigma_{min} < 10^{-9}$ was confirmed there.
+
+    ``at`` is the configuration (every joint, exact or a computed float) the numbers of the lost
+    direction belong to: the problem's own, completed with the set's joint value, or else the point
+    of the set the analysis used (``chosen``) -- with ``drawn`` the lengths it drew for them where the
+    problem gives none; empty where there are no numbers. ``real_where`` ($r$): a closed form
+    $\cos q = r$ or $\sin q = r$ of lengths without values, real only where $|r| \le 1$."""
 
     factor: sympy.Expr
     fixed: tuple[tuple[sympy.Symbol, sympy.Expr], ...]
@@ -97,17 +103,32 @@ class Singularity:
     shape: str
     lost_direction: tuple[sympy.Expr, ...]
     verified: bool
+    at: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    chosen: bool = False
+    drawn: tuple[tuple[sympy.Symbol, sympy.Expr], ...] = ()
+    real_where: sympy.Expr | None = None
+
+
+@dataclass(frozen=True)
+class Unreal:
+    r"""Why a factor $A + B\cos q$ (or $\sin q$) has no real zero: it needs ``trig`` $= r$ =
+    ``ratio``, which is ``value`` with the given lengths, $|r| > 1$."""
+
+    trig: sympy.Expr
+    ratio: sympy.Expr
+    value: float
 
 
 @dataclass(frozen=True)
 class NoZero:
     r"""A factor of the rank measure that no configuration makes zero: over every turn of its
     joints $|f| \ge$ ``lower_bound`` (proved from a grid and a bound of its slope,
-    :mod:`kinsolve.kinematics.zeros`), and $|f|$ = ``smallest`` somewhere."""
+    :mod:`kinsolve.kinematics.zeros`, or exactly: ``unreal``), and $|f|$ = ``smallest`` somewhere."""
 
     factor: sympy.Expr
     lower_bound: float
     smallest: float
+    unreal: Unreal | None = None
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,12 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import sympy
 
 from ..derivation.ids import Unfinished
-from ..derivation.results import NoZero, SingularKind, Singularity
+from ..derivation.results import NoZero, SingularKind, Singularity, Unreal
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Robot
@@ -33,14 +32,14 @@ from ..model.tasks import TASK_ROWS
 from ..symbolic.constants import has_atoms
 from ..symbolic.deadline import Allowance
 from ..symbolic.floats import exact_float
-from ..symbolic.intermediates import jacobian, lambdify
+from ..symbolic.intermediates import lambdify
 from ..symbolic.simplify import compact_det, compact_matrix
 from ..symbolic.sizes import count_ops
-from .jacobian import end_transform
+from .folds import NumericArm, classify, numeric_arm, shape
+from .roots import ClosedForm, Linear, solve_factor
 from .zeros import Outcome, Zeros, point_on, search, trig_form
 
 SINGULAR_SIGMA = 1e-9
-TURN = sympy.Interval.Lopen(-sympy.pi, sympy.pi)
 MEASURE_SECONDS = 1.5   # the symbolic rank measure (or J^-1) of an arm with constant angles may take this long
 EXACT_MEASURE_SECONDS = 5.0   # ... and of an arm without them
 PART_SECONDS = 1.5      # each later part: the factors, a closed form, a lost direction, a search for zeros
@@ -154,44 +153,6 @@ def _measured_and_factored(J):
     return measured, factor_measure(measured[0])
 
 
-def solve_factor(robot: Robot, factor) -> tuple[sympy.Symbol, list] | None:
-    r"""(variable, values over one turn) when the factor depends on one joint and has a closed form:
-    $A\sin q + B\cos q$ (:func:`harmonic_roots`), else what ``solveset`` finds (bound its time:
-    it can run for minutes, on sines of constant angles or on a quadratic in $c_q$ with surds)."""
-    involved = [q for q in robot.joint_variables if factor.has(q)]
-    if len(involved) != 1:
-        return None
-    q = involved[0]
-    domain = TURN if robot.is_angle(q) else sympy.S.Reals
-    roots = harmonic_roots(factor, q) if domain is TURN else None
-    if roots:
-        return q, roots
-    if has_atoms(factor):
-        return None
-    try:
-        found = sympy.solveset(factor, q, domain)
-    except (NotImplementedError, ValueError, TypeError):
-        return None
-    if isinstance(found, sympy.FiniteSet) and found and all(v.is_number for v in found):
-        return q, sorted(found, key=lambda v: float(sympy.N(v)))
-    return None
-
-
-def harmonic_roots(factor, q) -> list | None:
-    r"""The two roots per turn of $A\sin q + B\cos q = 0$ ($A$, $B$ free of $q$, neither zero):
-    $q = \operatorname{atan2}(-B, A)$ and $q = \operatorname{atan2}(B, -A)$, half a turn apart.
-
-    >>> a3, d4, t3 = sympy.symbols("a3 d4 theta3")
-    >>> harmonic_roots(a3*sympy.sin(t3) + d4*sympy.cos(t3), t3)
-    [atan2(-d4, a3), atan2(d4, -a3)]
-    """
-    e = sympy.expand(sympy.expand_trig(factor))
-    A, B = e.coeff(sympy.sin(q)), e.coeff(sympy.cos(q))
-    if A == 0 or B == 0 or A.has(q) or B.has(q) or sympy.expand(e - A * sympy.sin(q) - B * sympy.cos(q)) != 0:
-        return None
-    return [sympy.atan2(-B, A), sympy.atan2(B, -A)]
-
-
 def sample_values(robot: Robot, values: dict, seed: int = 0) -> dict:
     """Numbers for every symbol: the given ``values``, else seeded random lengths in [0.5, 1.5]."""
     rng = random.Random(seed)
@@ -199,89 +160,6 @@ def sample_values(robot: Robot, values: dict, seed: int = 0) -> dict:
     for s in robot.symbols:
         values.setdefault(s, sympy.Rational(rng.randint(50, 150), 100))
     return values
-
-
-@dataclass(frozen=True)
-class NumericArm:
-    r"""What the analysis evaluates at many configurations, compiled once (parameters fixed):
-    ``J`` the selected rows of ${}^mJ$, ``p`` the end point (the tool point when there is a
-    tool) in the base, ``dp`` its derivative $\partial p/\partial q$ and ``R`` ${}^0_mR$, the
-    axes of the frame $m$ that $J$ is expressed in."""
-
-    J: Callable
-    p: Callable
-    dp: Callable
-    R: Callable
-
-
-def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values) -> NumericArm:
-    q = robot.joint_variables
-    fixed = {k: v for k, v in values.items() if k not in q}
-    p = sympy.Matrix(end_transform(robot, tool)[:3, 3])
-    compiled = [lambdify([q], sympy.Matrix(M), "numpy", fixed=fixed) for M in
-                (J, p, jacobian(list(p), q), robot.rotation(0, frame))]
-    return NumericArm(*compiled)
-
-
-def classify(arm: NumericArm, q0: np.ndarray, lost: np.ndarray, rows: tuple[str, ...]) -> SingularKind:
-    r"""'boundary' (a fold: the end point stays on one side) or 'interior'.
-
-    With $u$ the lost direction and $K$ a basis of the joint motions that do not move the
-    end point to first order ($JK = 0$), the singularity is a fold of the workspace --
-    its boundary, arm stretched or folded -- when the Hessian of $u\cdot p(q)$ restricted
-    to $K$ is semi-definite and not zero; otherwise (indefinite or zero, e.g. the end point
-    on a joint axis) the arm is singular inside its workspace. $u$ is found in the frame
-    of $J$ and turned into the base, where $p$ is: ${}^0u = {}^0_mR(q_0)\,{}^mu$. The
-    Hessian along $K$ is the central difference of the exact gradient $(\partial p/\partial q)^Tu$,
-    so that a shallow fold (the PUMA's folded elbow) is told from a flat one.
-    """
-    translational = [i for i, r in enumerate(rows) if r in TASK_ROWS[:3]]
-    if not translational or np.linalg.norm(lost[translational]) < 1e-6:
-        return SingularKind.INTERIOR
-    u_m = np.zeros(3)
-    for i in translational:
-        u_m[TASK_ROWS.index(rows[i])] = lost[i]
-    u = np.array(arm.R(q0), dtype=float) @ u_m
-    n = len(q0)
-    _, sigma, vt = np.linalg.svd(np.array(arm.J(q0), dtype=float))
-    sigma = np.concatenate([sigma, np.zeros(n - len(sigma))])
-    K = vt.T[:, sigma < 1e-6 * max(1.0, sigma.max())]
-    if K.shape[1] == 0:
-        return SingularKind.INTERIOR
-    gradient = lambda x: np.array(arm.dp(x), dtype=float).T @ u  # noqa: E731  the gradient of u·p
-    h = 1e-5
-    HK = np.column_stack([(gradient(q0 + h * d) - gradient(q0 - h * d)) / (2 * h) for d in K.T])
-    M = K.T @ HK
-    eig = np.linalg.eigvalsh((M + M.T) / 2)
-    tol = 1e-8 * max(1.0, float(np.abs(np.array(arm.dp(q0), dtype=float)).max()))
-    # semi-definite and not zero: joints that never move the end point (a wrist, when only
-    # the position rows are analysed) add zero eigenvalues, not a second side
-    one_sided = (eig.min() > -tol and eig.max() > tol) or (eig.max() < tol and eig.min() < -tol)
-    return SingularKind.BOUNDARY if one_sided else SingularKind.INTERIOR
-
-
-def _shape(robot, p_of, values, fixed: dict, x: np.ndarray) -> str:
-    """'stretched' or 'folded': the end's distance from the previous joint's axis is a local max or min."""
-    if len(fixed) != 1:
-        return ""
-    (q, _), = fixed.items()
-    joints = robot.joints
-    k = next(i for i, link in enumerate(joints) if link.q == q)
-    if k == 0 or not joints[k].revolute:
-        return ""
-    origin = robot.transform(0, joints[k - 1].axis_frame)[:3, 3]
-    o_of = lambdify([robot.joint_variables], origin, "numpy",
-                    fixed={s: v for s, v in values.items() if s not in robot.joint_variables})
-    def distance(y):
-        return float(np.linalg.norm(np.ravel(p_of(y)) - np.ravel(o_of(y))))
-    d0, h = distance(x), 1e-3
-    dx = np.eye(len(x))[k] * h
-    up, down = distance(x + dx) - d0, distance(x - dx) - d0
-    if up < 0 and down < 0:
-        return "stretched"
-    if up > 0 and down > 0:
-        return "folded"
-    return ""
 
 
 def _lost_direction(Jn: np.ndarray) -> np.ndarray:
@@ -303,12 +181,24 @@ class Analysis:
     unfinished: tuple[tuple[Unfinished, object], ...]
 
 
+@dataclass(frozen=True)
+class Numbers:
+    """What the numbers of a singular set are computed with: the compiled arm, every symbol's value,
+    the lengths among them drawn because the problem gives none (``drawn``), and the problem's
+    configuration (None: it gives none)."""
+
+    arm: NumericArm
+    values: dict
+    drawn: tuple[tuple[sympy.Symbol, sympy.Expr], ...]
+    configuration: dict | None
+
+
 def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, values, measured=None,
-            seed: int = 0, sampled=frozenset()) -> Analysis:
+            seed: int = 0, sampled=frozenset(), configuration: dict | None = None) -> Analysis:
     """Every singular configuration (factor, joint value, kind, lost direction, and the check
     sigma_min < 1e-9), the factors free of joint variables (parameter conditions) and the factors
-    that vanish nowhere (:mod:`.zeros`; claimed only when none of their parameters is among the
-    ``sampled`` ones, :func:`sample_values`).
+    that vanish nowhere (:mod:`.zeros`, or a linear factor's closed form; claimed only when none of
+    their parameters is among the ``sampled`` ones, :func:`sample_values`).
 
     ``selection`` holds the rows of $J$ in ``frame``, the frame the lost directions are given in;
     ``measured`` (frame, selection) the same rows in the frame of the rank measure, where a
@@ -316,49 +206,135 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
     parts -- closed forms, lost directions -- share :data:`PARTS_SECONDS`, each at most
     :data:`PART_SECONDS`; one that does not finish is done numerically and listed as unfinished.
     The numeric searches for a factor's zeros (:func:`~.zeros.search`) have a time of their own, alike.
+    Numbers of a lost direction belong to the problem's ``configuration`` where it lies on the set
+    (completed with the set's joint value), else to the point used, which the result names.
     """
     measured = measured or (frame, selection)
     turn = robot.rotation(frame, measured[0]) if measured[0] != frame else None
-    arm = numeric_arm(robot, tool, selection.J, frame, values)
+    lengths = sorted(sampled & selection.J.free_symbols, key=lambda s: s.name)
+    numbers = Numbers(numeric_arm(robot, tool, selection.J, frame, values), values,
+                      tuple((s, values[s]) for s in lengths), configuration)
     symbolic = Allowance.starting(PARTS_SECONDS, PART_SECONDS)
     searches = Allowance.starting(PARTS_SECONDS, PART_SECONDS)    # the numeric searches for zeros
+    given = {k: v for k, v in values.items() if k not in sampled and k not in robot.joint_variables}
     rng = random.Random(seed)
     found, parameters, never, unfinished = [], [], [], []
     for factor, _ in factors:
         if not factor.has(*robot.joint_variables):
             parameters.append(factor)
             continue
-        done, closed = symbolic.attempt(solve_factor, robot, factor)
+        done, closed = symbolic.attempt(solve_factor, robot, factor, given)
         if not done:
             unfinished.append((Unfinished.CLOSED_FORM, factor))
-        for fixed in ([{closed[0]: v} for v in closed[1]] if closed else [{}]):
-            x = point_on(robot, factor, fixed, values, rng)
+        if closed is not None and not closed.values:          # no real zero for the given lengths
+            never.append(unreal(closed.linear, factor, given))
+            continue
+        own = _real_lengths(robot, tool, selection, frame, numbers, closed, sampled, seed)
+        for fixed in ([{closed.joint: v} for v in closed.values] if closed else [{}]):
+            x = point_on(robot, factor, fixed, own.values, rng)
             if x is None and not fixed:
-                zeros, x = _searched(robot, factor, values, rng, searches)
+                zeros, x = _searched(robot, factor, own.values, rng, searches)
                 if zeros.outcome is Outcome.NONE and not factor.free_symbols & sampled:
                     never.append(NoZero(factor, zeros.bound, zeros.smallest))
                     continue
             if x is None:
                 found.append(Singularity(factor, tuple(fixed.items()), SingularKind.UNKNOWN, "", (), False))
                 continue
-            done, direction = symbolic.attempt(symbolic_direction, measured[1], turn, fixed) if fixed else (True, None)
+            done, direction = _direction(robot, measured[1], turn, own, factor, fixed, x, rng, symbolic)
             if not done:
                 unfinished.append((Unfinished.DIRECTION, len(found) + 1))
-            found.append(_singular_set(robot, arm, selection.rows, values, factor, fixed, x, direction))
+            bounded = closed.linear.ratio if closed is not None and closed.bounded else None
+            found.append(_singular_set(robot, own, selection.rows, factor, fixed, x, direction, bounded))
     return Analysis(tuple(found), tuple(parameters), tuple(never), tuple(unfinished))
 
 
-def _singular_set(robot: Robot, arm: NumericArm, rows, values, factor, fixed: dict, x: np.ndarray,
-                  direction: list | None) -> Singularity:
+def _direction(robot: Robot, measured, turn, numbers: Numbers, factor, fixed: dict, x: np.ndarray, rng,
+               allowance: Allowance):
+    """(done, the symbolic lost direction or None) of a singular set, within the ``allowance``: at a
+    closed form :func:`symbolic_direction`, else :func:`set_direction`, checked at ``x`` and two more
+    points of the set."""
+    if fixed:
+        return allowance.attempt(symbolic_direction, measured, turn, fixed)
+    points = [x] + [y for y in (point_on(robot, factor, {}, numbers.values, rng) for _ in range(2)) if y is not None]
+    return allowance.attempt(set_direction, robot, measured, turn, numbers, points)
+
+
+def unreal(linear: Linear, factor, given: dict) -> NoZero:
+    r"""A linear factor without a real zero for the ``given`` lengths: $|A + B\cos q| \ge |A| - |B|$
+    everywhere, and equal somewhere."""
+    least = linear.smallest(given)
+    return NoZero(factor, least, least, Unreal(linear.trig, linear.ratio,
+                                               float(sympy.N(linear.ratio.xreplace(given)))))
+
+
+def _real_lengths(robot: Robot, tool, selection, frame: int, numbers: Numbers, closed: ClosedForm | None,
+                  sampled, seed: int) -> Numbers:
+    r"""The numbers for the sets of ``closed``: where its values are real only for some lengths
+    ($|r| \le 1$) and the drawn lengths miss them, lengths drawn again (seeded) until $|r| < 1$."""
+    if closed is None or not closed.bounded:
+        return numbers
+    ratio, values = closed.linear.ratio, numbers.values
+    drawn = sorted(sampled & ratio.free_symbols, key=lambda s: s.name)
+    for attempt in range(50):
+        r = complex(sympy.N(ratio.xreplace(values)))
+        if abs(r.imag) < 1e-12 and abs(r.real) < 0.999:
+            break
+        rng = random.Random(seed + attempt + 1)
+        values = {**values, **{s: sympy.Rational(rng.randint(50, 150), 100) for s in drawn}}
+    if values is numbers.values:
+        return numbers
+    lengths = tuple((s, values[s]) for s, _ in numbers.drawn)
+    return Numbers(numeric_arm(robot, tool, selection.J, frame, values), values, lengths, numbers.configuration)
+
+
+def _singular_set(robot: Robot, numbers: Numbers, rows, factor, fixed: dict, x: np.ndarray,
+                  direction: list | None, bounded) -> Singularity:
     """The singular set of ``factor`` (at ``fixed``) classified at its point ``x``, with the
-    symbolic lost ``direction`` where there is one, else the numeric one there."""
+    symbolic lost ``direction`` where there is one (numbers at the problem's configuration, where
+    it has one), else the numeric one at the configuration :func:`_numbers_at` names."""
+    arm = numbers.arm
     Jn = np.array(arm.J(x), dtype=float)
     sigma = np.linalg.svd(Jn, compute_uv=False)
-    lost = _lost_direction(Jn)
-    kind = classify(arm, x, lost, rows)
-    shape = _shape(robot, arm.p, values, fixed, x) if kind is SingularKind.BOUNDARY else ""
-    return Singularity(factor, tuple(fixed.items()), kind, shape, tuple(direction or numeric_direction(lost)),
-                       bool(sigma.min() < SINGULAR_SIGMA))
+    kind = classify(arm, x, _lost_direction(Jn), rows)
+    joint = _singular_joint(robot, factor, fixed)
+    form = shape(robot, arm, joint, x) if kind is SingularKind.BOUNDARY else ""
+    at, point, chosen = _numbers_at(robot, numbers, factor, fixed, x)
+    if direction is not None:
+        at, chosen, drawn = (() if chosen else at), False, ()
+    else:
+        direction, drawn = numeric_direction(_lost_direction(np.array(arm.J(point), dtype=float))), numbers.drawn
+    return Singularity(factor, tuple(fixed.items()), kind, form, tuple(direction), bool(sigma.min() < SINGULAR_SIGMA),
+                       at, chosen, drawn, bounded)
+
+
+def _singular_joint(robot: Robot, factor, fixed: dict):
+    """The one joint a singular set is a condition on (its closed form's), else None."""
+    if fixed:
+        return next(iter(fixed)) if len(fixed) == 1 else None
+    involved = [q for q in robot.joint_variables if factor.has(q)]
+    return involved[0] if len(involved) == 1 else None
+
+
+def _numbers_at(robot: Robot, numbers: Numbers, factor, fixed: dict, x: np.ndarray):
+    """(configuration, its numbers, chosen): the problem's configuration completed with the set's
+    joint value (``fixed``) where that lies on the set with one direction lost, else the point ``x``
+    the analysis found on it (``chosen``)."""
+    joints = robot.joint_variables
+    if numbers.configuration is not None:
+        completed = {**numbers.configuration, **fixed}
+        parameters = {k: v for k, v in numbers.values.items() if k not in joints}
+        point = np.array([complex(sympy.N(sympy.sympify(completed[q]).xreplace(parameters))) for q in joints])
+        if np.all(np.abs(point.imag) < 1e-12) and _one_lost(numbers.arm, point.real):
+            return tuple((q, completed[q]) for q in joints), point.real, False
+    return tuple((q, exact_float(float(v))) for q, v in zip(joints, x)), x, True
+
+
+def _one_lost(arm: NumericArm, point: np.ndarray) -> bool:
+    """Whether J loses exactly one direction at ``point``."""
+    sigma = np.linalg.svd(np.array(arm.J(point), dtype=float), compute_uv=False)
+    if sigma.min() >= SINGULAR_SIGMA:
+        return False
+    return len(sigma) < 2 or np.sort(sigma)[1] > 1e-6 * max(1.0, sigma.max())
 
 
 def _searched(robot: Robot, factor, values, rng, allowance: Allowance):
@@ -401,6 +377,47 @@ def symbolic_direction(selection, turn, fixed: dict) -> list | None:
     if turn is not None:
         v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
     return list(v) if sum(sympy.count_ops(x) for x in v) <= 40 else None
+
+
+def set_direction(robot: Robot, measured, turn, numbers: Numbers, points: list) -> list | None:
+    r"""The lost direction on a singular set without a closed form, symbolic: a row of $\operatorname{adj}J$
+    ($\operatorname{adj}J\,J = \det J\,I$, so each row is a null vector of $J^T$ wherever $\det J = 0$),
+    cleared of the factors its entries share, turned into the frame asked -- the shortest one that is
+    no longer than a few terms, checked at the set's ``points`` (in the frame asked, with the numbers'
+    lengths): not zero there, and $u^TJ = 0$ (a shared factor that vanishes on the set would fail).
+    None for J not square, of more than three rows or with constant angles."""
+    J = sympy.Matrix(measured.J)
+    if not J.is_square or J.rows > 3 or has_atoms(J):
+        return None
+    fixed = {k: v for k, v in numbers.values.items() if k not in robot.joint_variables}
+    checks = [np.array(numbers.arm.J(x), dtype=float) for x in points]
+    for v in sorted(_adjugate_rows(J), key=lambda v: sum(sympy.count_ops(x) for x in v)):
+        v = _turn_rows(v, measured.rows, sympy.Matrix(turn)) if turn is not None else v
+        if sum(sympy.count_ops(x) for x in v) > 40:
+            return None
+        f = lambdify([robot.joint_variables], sympy.Matrix(v), "numpy", fixed=fixed)
+        if all(_null_at(np.ravel(np.array(f(x), dtype=float)), Jn) for x, Jn in zip(points, checks)):
+            return list(v)
+    return None
+
+
+def _adjugate_rows(J) -> list:
+    """The rows of adj J that are not zero, each divided by what its entries share."""
+    rows = []
+    adjugate = compact_matrix(J.adjugate())
+    for r in range(adjugate.rows):
+        row = [sympy.factor(x) for x in adjugate.row(r)]
+        if all(x == 0 for x in row):
+            continue
+        shared = sympy.gcd_list([x for x in row if x != 0])
+        rows.append(compact_matrix([sympy.cancel(x / shared) for x in row]))
+    return rows
+
+
+def _null_at(u: np.ndarray, Jn: np.ndarray) -> bool:
+    """``u`` is not zero and $u^TJ = 0$ (within rounding)."""
+    size = float(np.linalg.norm(u))
+    return size > 1e-9 and float(np.linalg.norm(u @ Jn)) <= 1e-9 * size * max(1.0, float(np.linalg.norm(Jn)))
 
 
 def numeric_direction(lost: np.ndarray) -> list:

@@ -100,11 +100,15 @@ class TrigForm:
 
 
 def point_on(robot: Robot, factor, fixed: dict, values, rng) -> np.ndarray | None:
-    """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found."""
+    """A numeric configuration on the factor's zero set: the fixed joints, others random, one root-found
+    (None when a fixed value is not real with these ``values``)."""
     q = robot.joint_variables
     parameters = {k: v for k, v in values.items() if k not in q}
     f = lambdify([q], factor, "numpy", fixed=parameters)
-    at = {v: float(sympy.N(sympy.sympify(value).xreplace(parameters))) for v, value in fixed.items()}
+    at = {v: complex(sympy.N(sympy.sympify(value).xreplace(parameters))) for v, value in fixed.items()}
+    if any(abs(v.imag) > 1e-12 for v in at.values()):
+        return None                 # a closed form that is not real with these lengths
+    at = {v: value.real for v, value in at.items()}
     free = [i for i, v in enumerate(q) if v not in fixed]
     grid = np.linspace(-np.pi, np.pi, 721)
     for _ in range(20):

@@ -84,9 +84,30 @@ def _singularity(item: Singularity) -> dict:
         condition = f"{q.name} = {sympy.sstr(v)}"
     else:
         condition = f"{sympy.sstr(item.factor)} = 0"
-    return {"condition": condition, "kind": str(item.kind), "shape": item.shape,
-            "lost_direction": [sympy.sstr(x) if x.free_symbols else float(x) for x in item.lost_direction],
-            "verified": item.verified}
+    out = {"condition": condition, "kind": str(item.kind), "shape": item.shape,
+           "lost_direction": [_number_or_text(x) for x in item.lost_direction], "verified": item.verified}
+    if item.real_where is not None:
+        out["real_where"] = f"Abs({sympy.sstr(item.real_where)}) <= 1"
+    if item.at:
+        out["at"] = {q.name: _number_or_text(v) for q, v in item.at}
+        out["at_chosen"] = item.chosen
+    if item.drawn:
+        out["drawn"] = {s.name: _number_or_text(v) for s, v in item.drawn}
+    return out
+
+
+def _number_or_text(x):
+    """A float where the expression is a number, else its sympify-able text."""
+    x = sympy.sympify(x)
+    return sympy.sstr(x) if x.free_symbols else float(x)
+
+
+def _no_zero(value: NoZero) -> dict:
+    out = {"factor": sympy.sstr(value.factor), "lower_bound": value.lower_bound, "smallest": value.smallest}
+    if value.unreal is not None:
+        out["no_real_solution"] = {"trig": sympy.sstr(value.unreal.trig), "ratio": sympy.sstr(value.unreal.ratio),
+                                   "value": value.unreal.value}
+    return out
 
 
 CONVERTED = (Enum, Singularity, NoZero, Product, sympy.Basic, tuple)
@@ -99,7 +120,7 @@ def _data(value):
     if isinstance(value, Singularity):
         return _singularity(value)
     if isinstance(value, NoZero):
-        return {"factor": sympy.sstr(value.factor), "lower_bound": value.lower_bound, "smallest": value.smallest}
+        return _no_zero(value)
     if isinstance(value, Product):
         return [sympy.sstr(f) for f, _ in value.factors]
     if isinstance(value, sympy.Basic):

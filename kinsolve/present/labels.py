@@ -14,6 +14,8 @@ Formula(latex='{}^{3}n_{3}', text='³n₃')
 """
 from __future__ import annotations
 
+import math
+
 from ..checking.answer_key import Skip
 from ..checking.verdicts import HOW, Reason, show_number
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step
@@ -171,6 +173,29 @@ def _never_zero(n, robot=None) -> str:
             f"sign and |…| ≥ {n['bound']:.3g} (a grid with a bound on its slope), so it is no singular set")
 
 
+def _no_real_solution(n, robot=None) -> str:
+    given = ", ".join(f"{text(s)} = {length_text(v)}" for s, v in n["given"])
+    return (f"no real solution for the given lengths: {text(n['factor'], robot)} = 0 needs "
+            f"{text(n['trig'], robot)} = {text(n['ratio'], robot)} = {number(n['value'], 4)} ({given}), "
+            "beyond ±1, so it is no singular set")
+
+
+def closed_form_text(joint, values, robot=None) -> str:
+    """``θ₃ = ±arccos(-l1/l3)`` for two values of opposite sign, else ``θ₃ = a, b``."""
+    values = tuple(values)
+    if len(values) == 2 and values[1] == -values[0]:
+        return f"{text(joint)} = ±{text(values[0], robot)}"
+    return f"{text(joint)} = " + ", ".join(text(v, robot) for v in values)
+
+
+def _real_where(n, robot=None) -> str:
+    ratio = -n["ratio"] if n["ratio"].could_extract_minus_sign() else n["ratio"]
+    sets = ", ".join(str(i) for i in n["sets"])
+    return (f"{closed_form_text(n['joint'], n['values'], robot)} (singularit{'ies' if len(n['sets']) > 1 else 'y'} "
+            f"{sets}) holds where |{text(ratio, robot)}| ≤ 1; for other lengths {text(n['factor'], robot)} = 0 "
+            "has no real solution")
+
+
 def _in_intermediates(n) -> str:
     if n["recursion"] is Recursion.INVERSE:
         what, then = "J⁻¹", "the joint rates are solved numerically"
@@ -202,6 +227,10 @@ NOTES = {
     NoteCode.IN_INTERMEDIATES: _in_intermediates,
     NoteCode.UNFINISHED: _unfinished,
     NoteCode.NEVER_ZERO: _never_zero,
+    NoteCode.NO_REAL_SOLUTION: _no_real_solution,
+    NoteCode.REAL_WHERE: _real_where,
+    NoteCode.ALWAYS_SINGULAR: lambda n: (f"{DET_LABELS[n['recursion']].text} is identically zero: the selected rows "
+                                         "lose rank at every configuration"),
 }
 
 
@@ -216,7 +245,8 @@ def note_text(note: Note, robot=None) -> str:
 
 
 # notes that print an expression of joint angles: abbreviated ($s_3$) for the robot, as everywhere else
-ROBOT_NOTES = (NoteCode.PARAMETER_SINGULAR, NoteCode.UNFINISHED, NoteCode.NEVER_ZERO)
+ROBOT_NOTES = (NoteCode.PARAMETER_SINGULAR, NoteCode.UNFINISHED, NoteCode.NEVER_ZERO, NoteCode.NO_REAL_SOLUTION,
+               NoteCode.REAL_WHERE)
 
 
 def conditioning_rows(c, rows: tuple[str, ...], joints: int) -> list[tuple[str, str]]:
@@ -246,8 +276,30 @@ def step_note(step: Step, derivation) -> str:
         item = derivation.result.singularities[step.of - 1]
         kind = KINDS[str(item.kind)] + (f" (arm {item.shape})" if item.shape else "")
         check = "rank drops there (σ_min < 1e-9)" if item.verified else "not confirmed numerically"
-        return f"singularity {step.of}, {kind}; {check}; below: the condition, then the lost direction in frame {step.frame}"
+        return (f"singularity {step.of}, {kind}; {check}; below: the condition, then the lost direction in frame "
+                f"{step.frame}{numbers_at(item, derivation.robot)}")
     return note_text(step.note, derivation.robot) if step.note is not None else ""
+
+
+def numbers_at(item, robot) -> str:
+    """Where the numbers of a lost direction belong: '' where it has none; ', numbers at the given
+    configuration, θ₃ on the set' (completed with the set's value); ', in numbers at θ₁ = -28.6°, … (a
+    point of the set)'; with the lengths drawn for them."""
+    if not item.at:
+        return ""
+    drawn = ", ".join(f"{text(s)} = {length_text(v)}" for s, v in item.drawn)
+    drawn = f"lengths drawn, the problem gives none: {drawn}" if drawn else ""
+    if not item.chosen:
+        fixed = ", ".join(text(q) for q, _ in item.fixed)
+        return ", numbers at the given configuration" + (f", {fixed} on the set" if fixed else "") + \
+            (f" ({drawn})" if drawn else "")
+    point = ", ".join(f"{text(q)} = {_value_text(q, v, robot)}" for q, v in item.at)
+    return f", in numbers at {point} (a point of the set" + (f"; {drawn})" if drawn else ")")
+
+
+def _value_text(q, value: float, robot) -> str:
+    """A computed joint value: an angle in degrees (4 digits)."""
+    return f"{number(float(value) * 180 / math.pi, 4)}°" if robot.is_angle(q) else number(float(value), 4)
 
 
 # --- answer-key checks ----------------------------------------------------------------------------

@@ -40,10 +40,11 @@ def solve_singularity(problem: Problem) -> Derivation:
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
     det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
     sampled = frozenset(s for s in robot.symbols if s not in values or sympy.sympify(values[s]).free_symbols)
+    configuration = dict(problem.configuration) if problem.has_configuration else None
     found = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values), (shown, measured),
-                    sampled=sampled)
-    lost = tuple(_lost_step(i, item, selection.rows, frame) for i, item in enumerate(found.found, start=1))
-    notes = _analysis_notes(robot, measured.note, found, unfinished + found.unfinished, recursion)
+                    sampled=sampled, configuration=configuration)
+    lost = tuple(_lost_step(i, item, selection.rows, frame, values) for i, item in enumerate(found.found, start=1))
+    notes = _analysis_notes(robot, values, measured.note, found, unfinished + found.unfinished, recursion, coefficient)
     at = _at_configuration(problem, selection, notes)
     result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion), lost, frame,
                                shown, selection.rows, product, found.found, at, found.never_zero)
@@ -51,24 +52,53 @@ def solve_singularity(problem: Problem) -> Derivation:
                       notes=tuple(notes))
 
 
-def _analysis_notes(robot, selection_note, found, unfinished, recursion) -> list[Note]:
-    """The notes on the analysis: the rows, the parameter conditions, the factors without a zero,
-    the parts not finished in their time, and that nothing is singular when nothing is."""
+def _analysis_notes(robot, values, selection_note, found, unfinished, recursion, coefficient) -> list[Note]:
+    """The notes on the analysis: the rows, the parameter conditions, the closed forms real only for
+    some lengths, the factors without a zero, the parts not finished in their time, and that nothing
+    is singular when nothing is (or everything, when the measure is identically zero)."""
     notes = [n for n in (selection_note,) if n]
     notes += [Note.of(NoteCode.PARAMETER_SINGULAR, factor=f) for f in found.parameters]
-    notes += [Note.of(NoteCode.NEVER_ZERO, factor=z.factor, bound=z.lower_bound,
-                      joints=tuple(q for q in robot.joint_variables if z.factor.has(q))) for z in found.never_zero]
+    notes += _real_where_notes(found.found)
+    notes += [_no_zero_note(robot, values, z) for z in found.never_zero]
     if unfinished:
         notes.append(Note.of(NoteCode.UNFINISHED, parts=unfinished, recursion=recursion, seconds=part_seconds()))
-    if not found.found:
+    if coefficient == 0:
+        notes.append(Note.of(NoteCode.ALWAYS_SINGULAR, recursion=recursion))
+    elif not found.found:
         notes.append(Note.of(NoteCode.NO_SINGULARITY))
     return notes
 
 
-def _lost_step(i: int, item, rows: tuple[str, ...], frame: int):
-    """``singularity_i``: the direction singular set i loses, in ``frame`` (0 where none was found)."""
+def _no_zero_note(robot, values: dict, z) -> Note:
+    """Why a factor is no singular set: no real solution for the given lengths, or the search's proof."""
+    joints = tuple(q for q in robot.joint_variables if z.factor.has(q))
+    if z.unreal is not None:
+        return Note.of(NoteCode.NO_REAL_SOLUTION, factor=z.factor, trig=z.unreal.trig, ratio=z.unreal.ratio,
+                       value=z.unreal.value, given=tuple((s, values[s]) for s in sorted(z.unreal.ratio.free_symbols,
+                                                                                           key=lambda s: s.name)))
+    return Note.of(NoteCode.NEVER_ZERO, factor=z.factor, bound=z.lower_bound, joints=joints)
+
+
+def _real_where_notes(found) -> list[Note]:
+    """One note per factor whose closed form is real only where |r| <= 1 (lengths without values)."""
+    notes, seen = [], {}
+    for i, item in enumerate(found, start=1):
+        if item.real_where is not None:
+            seen.setdefault(item.factor, []).append((i, item))
+    for factor, sets in seen.items():
+        (q, _), = sets[0][1].fixed
+        notes.append(Note.of(NoteCode.REAL_WHERE, factor=factor, joint=q, ratio=sets[0][1].real_where,
+                             values=tuple(item.fixed[0][1] for _, item in sets), sets=tuple(i for i, _ in sets)))
+    return notes
+
+
+def _lost_step(i: int, item, rows: tuple[str, ...], frame: int, values: dict):
+    """``singularity_i``: the direction singular set i loses, in ``frame`` (0 where none was found);
+    a symbolic one has numbers at the configuration its set names (none where it names none)."""
     shown = sympy.Matrix(item.lost_direction) if item.lost_direction else sympy.Matrix([0])
-    return make_step(f"singularity_{i}", Quantity.LOST_DIRECTION, shown, {}, of=i, frame=frame,
+    joints = set(dict(item.at))
+    at = {**{s: v for s, v in values.items() if s not in joints}, **dict(item.at)} if item.at else {}
+    return make_step(f"singularity_{i}", Quantity.LOST_DIRECTION, shown, at, of=i, frame=frame,
                      recursion=Recursion.LOST_DIRECTION, inputs=("J",),
                      components=rows if len(rows) == len(shown) else ())
 
