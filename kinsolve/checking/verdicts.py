@@ -28,6 +28,8 @@ class Reason(str, Enum):
     NUMBER = "number"                      # a number within tolerance of a constant
     AT_CONFIGURATION = "at_configuration"  # a number within tolerance of the value at the configuration
     FOLLOW_THROUGH = "follow_through"      # right from the student's own earlier values (grading)
+    ON_SET = "on_set"                      # a condition that vanishes on the singular set, proportional to
+    #                                        its factor (at points of the set and pairs of random points)
     DIFFERS = "differs"                    # not equal: a counterexample, or the exact test
     NOT_REAL = "not_real"                  # an imaginary part above the absolute tolerance (the target has none)
     FORMULA_EXPECTED = "formula_expected"  # a number where the quantity is a formula here
@@ -41,7 +43,7 @@ class Reason(str, Enum):
 
 # weakest first: what an item's verdict rests on when its entries were decided differently
 ORDER = (Reason.UNDECIDED, Reason.UNSETTLED, Reason.TIMEOUT, Reason.SHAPE, Reason.DIFFERS, Reason.NOT_REAL,
-         Reason.FORMULA_EXPECTED, Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.FOLLOW_THROUGH,
+         Reason.FORMULA_EXPECTED, Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.ON_SET, Reason.FOLLOW_THROUGH,
          Reason.AT_CONFIGURATION, Reason.NUMERIC, Reason.EXACT, Reason.NUMBER)
 
 # how a right entry was found right, where that is worth saying

@@ -10,7 +10,7 @@ The data flows one way, as in the rest of kinsolve::
 
 Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
 (reading untrusted files), ``followthrough`` (a step's own recursion re-applied to a
-student's values: follow-through from the step graph), ``grade`` (one submission), ``runner`` (worker processes and a
+student's values: follow-through from the step graph), ``grade`` (one submission), ``sets`` (items that grade a singular set), ``runner`` (worker processes and a
 time budget per submission), ``results``, ``analytics`` (what the course did per item),
 ``export``, ``feedback``, ``summary``, ``histogram`` (matplotlib), ``terminal`` (every
 piece of text through :mod:`kinsolve.present.escape`), ``output`` (the outputs replaced as

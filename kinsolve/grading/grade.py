@@ -28,6 +28,7 @@ from ..symbolic.intermediates import has_intermediates
 from .followthrough import OwnSteps, follows
 from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, SubmissionResult, WrongEntry, rounded
+from .sets import SetReference, grade_set
 from .submission import Submission, names_note
 
 MAX_ENTRIES = 100
@@ -202,6 +203,8 @@ def show_value(raw: Any) -> str:
     """A submitted value as text, shortened."""
     if isinstance(raw, list):
         text = "[" + ", ".join(show_value(v) for v in raw) + "]"
+    elif isinstance(raw, dict):
+        text = "{" + ", ".join(f"{k}: {show_value(v)}" for k, v in raw.items()) + "}"
     elif isinstance(raw, float):
         text = repr(raw)
     else:
@@ -210,10 +213,12 @@ def show_value(raw: Any) -> str:
     return text if len(text) <= MAX_GIVEN else text[:MAX_GIVEN - 1] + "…"
 
 
-def expected_text(ref: Reference) -> str:
+def expected_text(ref: Reference | SetReference) -> str:
     """The expected value: formulas, or numbers at the configuration for ``accept: number`` --
     and for a formula written with intermediates $u_k$ (a long generic arm), which would mean
-    nothing to a student without their definitions."""
+    nothing to a student without their definitions; a singular set's values and condition."""
+    if isinstance(ref, SetReference):
+        return ref.expected
     named = has_intermediates(ref.step.expression) and ref.values.config is not None
     if ref.item.accept == "number" or named:
         parts = [show_number(complex(v)) for v in ref.values.config.ravel()]
@@ -255,7 +260,7 @@ def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own
     score = _score(ref, verdicts)
     status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
     if followed:
-        labels = {r.item.key: label(r.step).text for r in pk.references.values()}
+        labels = {r.item.key: label(r.step).text for r in pk.references.values() if isinstance(r, Reference)}
         status = "follow_through" if status == "correct" else status
         code = Reason.FOLLOW_THROUGH.value
         detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in followed)
@@ -270,7 +275,7 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
     """Every item of one problem: parsed first (a later step may need an earlier one), then checked."""
     parsed, answered, tolerances = {}, {}, {}
     for name, ref in pk.references.items():
-        if name in answers:
+        if name in answers and not isinstance(ref, SetReference):
             try:
                 rows = _rows(ref, answers[name])
                 parsed[name] = (rows, _parsed_rows(pk, ref, rows))
@@ -285,6 +290,9 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
         if name not in answers:
             results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))
+        elif isinstance(ref, SetReference):
+            given = show_value(answers[name])
+            results.append(ItemResult(given=given, **grade_set(pk, ref, answers[name], given, budget), **base))
         elif isinstance(parsed[name], _Invalid):
             results.append(ItemResult(points=Fraction(0), status="invalid", given=show_value(answers[name]),
                                       detail=parsed[name].detail, code=parsed[name].code, **base))

@@ -23,6 +23,7 @@ from ..solvers.timelimit import within
 from ..checking.numeric import Unsupported, Values, step_values
 from ..checking.points import Points, problem_points, variables
 from .followthrough import StepGraph, step_graph
+from .sets import SetReference, is_set_key, set_reference
 from .sheet import Sheet, SheetItem, SheetProblem, sheet_error
 
 
@@ -55,7 +56,7 @@ class ProblemKey:
     joint_angles: Mapping[int, sympy.Symbol]  # for the abbreviations s2, c23, ...
     joint_variables: tuple[sympy.Symbol, ...]
     points: Points                            # every symbol's values at the random points, the configuration
-    references: Mapping[str, Reference]       # item name -> reference
+    references: Mapping[str, "Reference | SetReference"]   # item name -> reference
     graph: StepGraph                          # what follow-through recomputes, and from what
     parsed: dict = field(default_factory=dict, compare=False, repr=False)  # answer text -> entry, a memo
 
@@ -104,8 +105,15 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     points = problem_points(problem, f"{sheet.title}/{sp.id}", values=dict(derivation.values))
     symbols = variables(problem)
     joints = problem.robot.joint_variables
-    references = {}
+    references: dict[str, Reference | SetReference] = {}
     for item in sp.items:
+        if is_set_key(item.key):
+            try:
+                references[item.name] = set_reference(item, problem, derivation, f"{sheet.title}/{sp.id}/{item.name}",
+                                                      points.config)
+            except ValueError as exc:
+                raise sheet_error(sheet, str(exc), item.field, item.line) from None
+            continue
         step = derivation.quantity(item.key)
         if step is None:
             raise sheet_error(sheet, f"unknown result or step {item.key!r} for a {problem.task} problem; "
@@ -116,8 +124,9 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
                               "has none (give the problem a configuration, or accept formulas)",
                               item.field, item.line)
         references[item.name] = ref
-    graph = step_graph(derivation, [item.key for item in sp.items],
-                       [item.key for item in sp.items if item.follow_through], points)
+    steps = [item for item in sp.items if not is_set_key(item.key)]
+    graph = step_graph(derivation, [item.key for item in steps],
+                       [item.key for item in steps if item.follow_through], points)
     names = {s.name: s for s in (*symbols, *(c.symbol for c in problem.robot.constants))}
     return ProblemKey(sp, names, problem.robot.angles, joints, points, references,
                       graph)
