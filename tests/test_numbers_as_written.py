@@ -153,3 +153,25 @@ def test_latex_keeps_a_constant_angles_subscript_and_separates_joints_numbered_t
     assert latex(sympy.sin(angles[1] + angles[10]), angles) == "s_{1,10}"
     l1, l3 = sympy.symbols("l1 l3")
     assert text(sympy.acos(-l1 / l3)) == "arccos(-l1/l3)" and latex(sympy.asin(l1)).startswith(r"\arcsin")
+
+
+def test_the_bundled_sheets_scara_shows_decimals_units_and_its_column(tmp_path):
+    """Sheet 05, problem 3: joint rates given as decimals and ``units: SI``: the table's a₁ = 0.325 and the
+    rate ḋ₃ = 0.05 stay decimals in the givens, the steps and the results, every given and every value at
+    the configuration has its unit, and the picture draws the SCARA's column (0.387 up the base z axis
+    before the first link)."""
+    from kinsolve.app.pipeline import solve_file
+    from kinsolve.app.report import build_report
+    from kinsolve.present.scene import arm_scene
+    from tests.conftest import ROOT
+    path = ROOT / "problems/sheet05.yaml"
+    report = build_report(path, tmp_path, pictures=False).markdown
+    part = report.split("## Problem 3", 1)[1]
+    given = part.split("### Given", 1)[1].split("### Notation", 1)[0]
+    assert r"\dot{d}_{3} = 0.05\,\mathrm{m/s}" in given and r"$a_i$ (m)" in given and "| $0.325$ |" in given
+    assert "0.325" in part.split("### Solution", 1)[-1] and r"\frac{13" not in part and r"\frac{1}{20}" not in part
+    for block in re.findall(r"At the configuration:\n\n\$\$\n(.*?)\n\$\$", part, re.S):
+        assert r"\mathrm{" in block, block
+    scara = [s for s in solve_file(path) if s.problem.part == "3"][0].derivation
+    column = arm_scene(scara).stick[1]                      # e₁: the column's top, above the base origin
+    assert column == pytest.approx((0.0, 0.0, 0.387), abs=1e-9)
