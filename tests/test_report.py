@@ -88,8 +88,9 @@ def test_one_report_per_problem_file_and_an_index(generated):
     index = (generated / "index.md").read_text()
     for stem in problems:
         assert f"]({stem}.md)" in index and f"](../problems/{stem}.yaml)" in index
-        assert (generated / f"{stem}_files" / "arm.png").is_file()
-        assert f"]({stem}_files/arm.png)" in (generated / f"{stem}.md").read_text()
+        arms = sorted(p.name for p in (generated / f"{stem}_files").glob("*arm.png"))   # a sheet: part-1-arm.png …
+        assert arms == ["arm.png"] or arms and all(re.fullmatch(r"part-[\w-]+-arm\.png", a) for a in arms), arms
+        assert all(f"]({stem}_files/{a})" in (generated / f"{stem}.md").read_text() for a in arms)
 
 
 # --- LaTeX validity: every math block through KaTeX ------------------------------------------------

@@ -142,13 +142,36 @@ class _LecturePrinter:
             return ("_" if wide else "").join(sorted((self.joint_numbers[t] for t in terms), key=int))
         return None
 
+    def _difference(self, f, exp=None) -> str | None:
+        r"""sin(θ₂ − θ₄) in the lecture's abbreviations, which name sums only: ``(s2·c4 - c2·s4)``
+        -- sin(P − N) = sin P cos N − cos P sin N, cos(P − N) = cos P cos N + sin P sin N, P and N
+        sums of joint angles (in brackets, so that it stays one factor of a product)."""
+        terms = sympy.Add.make_args(f.args[0])
+        plus = [t for t in terms if t in self.joint_numbers]
+        minus = [-t for t in terms if -t in self.joint_numbers]
+        if not plus or not minus or len(plus) + len(minus) != len(terms):
+            return None
+        P, N = sympy.Add(*plus), sympy.Add(*minus)
+        if isinstance(f, sympy.sin):
+            expanded = sympy.Add(sympy.Mul(sympy.sin(P), sympy.cos(N), evaluate=False),
+                                 -sympy.Mul(sympy.cos(P), sympy.sin(N), evaluate=False), evaluate=False)
+        else:
+            expanded = sympy.Add(sympy.Mul(sympy.cos(P), sympy.cos(N), evaluate=False),
+                                 sympy.Mul(sympy.sin(P), sympy.sin(N), evaluate=False), evaluate=False)
+        shown = self.brackets[0] + self._print(expanded) + self.brackets[1]
+        return shown + (f"^{{{exp}}}" if exp and self.times == " " else f"**{exp}" if exp else "")
+
     def _print_sin(self, expr, exp=None):
         digits = self._abbreviation(expr)
-        return self._short("s", digits, exp) if digits else self._function(expr, exp)
+        if digits:
+            return self._short("s", digits, exp)
+        return self._difference(expr, exp) or self._function(expr, exp)
 
     def _print_cos(self, expr, exp=None):
         digits = self._abbreviation(expr)
-        return self._short("c", digits, exp) if digits else self._function(expr, exp)
+        if digits:
+            return self._short("c", digits, exp)
+        return self._difference(expr, exp) or self._function(expr, exp)
 
     def _print_Mul(self, expr):
         written = self._decimal_product(expr)
