@@ -41,6 +41,11 @@ ELSEWHERE = {
     "python3 -m venv /tmp/rtbvenv": "regenerating the reference data needs Robotics Toolbox from the network",
     "/tmp/rtbvenv/bin/pip install roboticstoolbox-python numpy pyyaml": "as above",
     "/tmp/rtbvenv/bin/python tools/make_reference.py": "as above; tests/test_reference.py checks its output",
+    "python3 -m venv /tmp/dynvenv": "regenerating the dynamics reference needs Pinocchio and Robotics Toolbox "
+                                    "from the network",
+    "/tmp/dynvenv/bin/pip install pin roboticstoolbox-python numpy pyyaml": "as above",
+    "/tmp/dynvenv/bin/python tools/make_dynamics_reference.py": "as above; tests/test_dynamics_reference.py "
+                                                                "checks its output",
 }
 
 
