@@ -10,7 +10,8 @@ import pytest
 import sympy
 from hypothesis import given, settings, strategies as st
 
-from kinsolve.checking.entries import FORM_WORDS, Entry, Target, check_entry, check_expected
+from kinsolve.checking.entries import Entry, Target, check_entry, check_expected
+from kinsolve.present.verdicts import FORM_WORDS, verdict_text
 from kinsolve.checking.exact import Budget, Exact, Form, compare, decidable, forms
 from kinsolve.checking.numeric import agree, entry, evaluate
 from kinsolve.checking.points import ANGLES, LENGTHS, OTHERS, POINTS, problem_points, sample
@@ -129,7 +130,7 @@ def test_the_exact_test_and_the_points_agree_wherever_both_decide(pair):
     if agreed is False:
         assert found in (Exact.DIFFERS, Exact.ROUNDED)   # ROUNDED only where rounding breaks the points
     first, second = _both(answer, expected)
-    assert (first.ok, first.reason, first.detail) == (second.ok, second.reason, second.detail)
+    assert (first.ok, first.reason, first.why, first.values) == (second.ok, second.reason, second.why, second.values)
 
 
 # --- the rules one by one -------------------------------------------------------------------------
@@ -172,7 +173,7 @@ def test_an_answer_the_exact_test_cannot_settle_with_a_form_the_expected_lacks_i
     assert forms(answer) - forms(expected) == {form}
     for verdict in _both(answer, expected):
         assert (verdict.ok, verdict.reason) == (None, Reason.UNSETTLED), verdict
-        assert FORM_WORDS[form] in verdict.detail
+        assert FORM_WORDS[form] in verdict_text(verdict)
     plain = expected + L1 / 10000                                     # the same, written plainly: wrong
     for verdict in _both(plain, expected):
         assert (verdict.ok, verdict.reason) == (False, Reason.DIFFERS)
@@ -218,7 +219,7 @@ def test_numbers_against_constants_and_values_at_the_configuration():
                            Target(None, target_config, symbolic), accept, TOL, _budget())
     assert number(18.707, 18.70710678, True).reason is Reason.AT_CONFIGURATION
     assert number(8, 8.0, False).reason is Reason.NUMBER
-    assert number(18.6, 18.70710678, True).detail == "18.6 ≠ 18.7071"
+    assert verdict_text(number(18.6, 18.70710678, True)) == "18.6 ≠ 18.7071"
     assert number(8, None, True).reason is Reason.FORMULA_EXPECTED            # no configuration
     assert number(8, 8.0, True, accept="formula").reason is Reason.FORMULA_EXPECTED
 
@@ -230,14 +231,14 @@ def test_a_value_with_an_imaginary_part_above_the_absolute_tolerance_is_not_a_re
         value = 8 + imaginary_part * 1j
         return check_entry(Entry(eight + sympy.I * sympy.nsimplify(imaginary_part), False, None, value),
                            Target(None, 8.0, symbolic), accept, TOL, _budget())
-    assert (number(0.005).ok, number(0.005).reason, number(0.005).detail) == (False, Reason.NOT_REAL,
+    assert (number(0.005).ok, number(0.005).reason, verdict_text(number(0.005))) == (False, Reason.NOT_REAL,
                                                                            "not a real number: 8 + 0.005i")
     assert number(0.005, "number", symbolic=True).reason is Reason.NOT_REAL       # at the configuration
     assert number(5 * TOL.absolute).reason is Reason.NOT_REAL
     assert (number(TOL.absolute / 2).ok, number(TOL.absolute / 2).reason) == (True, Reason.NUMBER)   # round-off
     expected = L2 * sympy.cos(T3) + L2
     for verdict in _both(expected + sympy.I * L1 / 10000, expected):            # within tolerance, not real
-        assert (verdict.ok, verdict.reason, verdict.detail) == (False, Reason.NOT_REAL,
+        assert (verdict.ok, verdict.reason, verdict_text(verdict)) == (False, Reason.NOT_REAL,
                                                                 "not a real number at the random points")
 
 
@@ -251,7 +252,7 @@ def test_imaginary_round_off_at_the_points_is_fine_and_so_is_a_value_the_target_
     at_configuration = check_entry(Entry(expected, True, values, 1 + 0.01j), Target(values, 1.0, True, expected),
                                    "either", TOL, _budget())
     assert (at_configuration.ok, at_configuration.reason) == (False, Reason.NOT_REAL)
-    assert "at the configuration: 1 + 0.01i" in at_configuration.detail
+    assert "at the configuration: 1 + 0.01i" in verdict_text(at_configuration)
     root = sympy.sqrt(T2)                                    # not real where theta2 < 0, for the key as well
     assert not all(abs(v.imag) < 1e-9 for v in evaluate(root, POINTS_HERE.env, POINTS_HERE.size))
     for verdict in _both(root, root):                        # not real where the target is not: no verdict on it

@@ -119,3 +119,36 @@ def test_an_allowance_leaves_half_of_an_enclosing_deadline_to_what_follows():
         assert time.monotonic() - start < 0.6                    # half of the second left, not ten
         _spin(0.2)                                               # the enclosing deadline still holds
     assert remaining() is None
+
+
+def test_a_deadline_never_fires_inside_the_garbage_collector_and_fires_right_after():
+    """A callback of the garbage collector (a profiler's, a test framework's) that runs past the deadline
+    is not interrupted -- an exception there would be unraisable, or surface from a place no block
+    expects -- and the block is stopped as soon as the collection is over."""
+    import gc
+    import time as _time
+    from kinsolve.symbolic.deadline import deadline as _deadline
+
+    class Late(Exception):
+        pass
+
+    finished = []
+
+    def slow_callback(phase, info):
+        if phase == "start":
+            _time.sleep(0.15)
+            finished.append(True)
+
+    gc.callbacks.append(slow_callback)
+    try:
+        start = _time.monotonic()
+        try:
+            with _deadline(0.02, Late):
+                gc.collect()
+                while True:
+                    _time.sleep(0.005)
+        except Late:
+            pass
+        assert finished == [True] and _time.monotonic() - start < 1.0
+    finally:
+        gc.callbacks.remove(slow_callback)

@@ -20,7 +20,7 @@ from ..symbolic.intermediates import has_intermediates
 from ..symbolic.simplify import is_zero
 from .exact import Budget
 from .entries import Entry, Target, check_expected
-from .verdicts import Reason, Verdict, shape_error, weakest
+from .verdicts import Reason, Verdict, Why, shape_error, weakest
 
 __all__ = ["Check", "EntryCheck", "Question", "Skip", "check_answers", "check_item", "skipped"]
 
@@ -49,7 +49,7 @@ class Question:
 class EntryCheck:
     """One entry of an item that is wrong, undecided or right in a way worth saying: its (row,
     column) counted from 0, the reason, the key's entry, the derived one and its value at the
-    configuration, and the verdict's own detail (e.g. two numbers that differ)."""
+    configuration, and what the verdict saw (``why``, ``values``: e.g. two numbers that differ)."""
 
     row: int
     column: int
@@ -58,7 +58,8 @@ class EntryCheck:
     expected: sympy.Expr
     got: sympy.Expr
     value: complex | None = None
-    detail: str = ""
+    why: Why | None = None
+    values: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -130,7 +131,7 @@ def check_item(item: Expected, quantity: Step, tol: Tolerance, budget: Budget, p
         if not verdict.ok or verdict.reason in (Reason.NUMERIC, Reason.UNCONFIRMED):
             value = quantity.value[i][j] if quantity.value is not None else None
             noted.append(EntryCheck(i, j, verdict.reason, verdict.ok, item.value[i, j], quantity.expression[i, j],
-                                    value, verdict.detail))
+                                    value, verdict.why, verdict.values))
     reason = weakest(v.reason for _, v in verdicts).value if verdicts else ""
     mismatches = tuple(at for at, v in verdicts if not v.ok)
     return Check(item.name, not mismatches, item.line, reason=reason, mismatches=mismatches,

@@ -38,10 +38,10 @@ import sympy
 
 from ..model.problem import Tolerance
 from .exact import MAX_POWER, Budget, Exact, Form, exact, forms
-from .verdicts import Reason, Verdict, close_value, imaginary, show_number
+from .verdicts import Reason, Verdict, Why, close_value, imaginary
 
 __all__ = ["Entry", "Target", "check_entry", "constant_formula", "right_against", "check_expected", "settle",
-           "unsettled", "ROUNDED_BUT_DIFFERENT", "FORM_WORDS"]
+           "unsettled"]
 
 
 @dataclass(frozen=True)
@@ -64,31 +64,14 @@ class Target:
     expr: sympy.Expr | None = None  # for the exact test (derived values only, not recomputed ones)
 
 
-ROUNDED_BUT_DIFFERENT = ("agrees within tolerance at the random points, but is not the expected formula "
-                         "(checked exactly)")
-FORM_WORDS = {      # each form the exact test cannot settle, as the reason for a person names it
-    Form.ATAN2: "atan2", Form.INVERSE: "asin, acos or atan",
-    Form.ANGLE: "a half angle (or another angle the exact check cannot expand)", Form.TANGENT: "tan",
-    Form.EXP_LOG: "exp or log", Form.ABS: "abs", Form.ROOT: "a root (a power that is not whole)",
-    Form.HIGH_POWER: f"a power above {MAX_POWER}", Form.IMAGINARY: "sqrt(-1)", Form.OTHER: "another function",
-}
-
-
-def _unsettled_words(held: frozenset[Form]) -> str:
-    """Why an answer that agrees at the points is left for a person (:attr:`Reason.UNSETTLED`)."""
-    named = ", ".join(FORM_WORDS[f] for f in sorted(held, key=list(Form).index))
-    return (f"agrees at the random points, but uses {named}, which the expected formula does not, and the "
-            "exact check cannot settle it")
-
-
 def _numbers(a: complex | None, b: complex | None, tol: Tolerance, reason: Reason) -> Verdict:
     if a is None or b is None:
-        return Verdict(False, Reason.NO_VALUE, "cannot be evaluated at the configuration")
+        return Verdict(False, Reason.NO_VALUE, Why.NO_VALUE_HERE)
     if imaginary(a, tol) and not imaginary(b, tol):
-        return Verdict(False, Reason.NOT_REAL, f"not a real number: {show_number(a)}")
+        return Verdict(False, Reason.NOT_REAL, Why.NOT_REAL_NUMBER, (a,))
     if close_value(a, b, tol):
         return Verdict(True, reason)
-    return Verdict(False, Reason.DIFFERS, f"{show_number(a)} ≠ {show_number(b)}")
+    return Verdict(False, Reason.DIFFERS, Why.NUMBERS_DIFFER, (a, b))
 
 
 def _number(a: Entry, t: Target, accept: str, tol: Tolerance) -> Verdict:
@@ -97,10 +80,9 @@ def _number(a: Entry, t: Target, accept: str, tol: Tolerance) -> Verdict:
         reference = t.config if t.config is not None else (t.points[0] if t.points is not None else None)
         return _numbers(a.config, reference, tol, Reason.NUMBER)
     if accept == "formula":
-        return Verdict(False, Reason.FORMULA_EXPECTED, "a formula is asked for, not a number")
+        return Verdict(False, Reason.FORMULA_EXPECTED, Why.FORMULA_ASKED)
     if t.config is None:
-        return Verdict(False, Reason.FORMULA_EXPECTED,
-                       "a formula is asked for (there is no configuration to check a number at)")
+        return Verdict(False, Reason.FORMULA_EXPECTED, Why.FORMULA_ASKED_NO_CONFIGURATION)
     return _numbers(a.config, t.config, tol, Reason.AT_CONFIGURATION)
 
 
@@ -113,8 +95,8 @@ def _agree(a: Entry, t: Target, tol: Tolerance) -> bool | None:
 
 def _counterexample(a: Entry, t: Target, tol: Tolerance) -> Verdict:
     if close_value(a.config, t.config, tol):
-        return Verdict(False, Reason.DIFFERS, "right at the configuration, but not as a formula")
-    return Verdict(False, Reason.DIFFERS, "formula differs")
+        return Verdict(False, Reason.DIFFERS, Why.RIGHT_AT_CONFIGURATION_ONLY)
+    return Verdict(False, Reason.DIFFERS, Why.FORMULA_DIFFERS)
 
 
 def _not_real(a: Entry, t: Target, tol: Tolerance) -> Verdict | None:
@@ -123,9 +105,9 @@ def _not_real(a: Entry, t: Target, tol: Tolerance) -> Verdict | None:
     if a.points is not None:
         from .numeric import not_real
         if not_real(a.points, t.points, tol):
-            return Verdict(False, Reason.NOT_REAL, "not a real number at the random points")
+            return Verdict(False, Reason.NOT_REAL, Why.NOT_REAL_AT_POINTS)
     if imaginary(a.config, tol) and not imaginary(t.config, tol):
-        return Verdict(False, Reason.NOT_REAL, f"not a real number at the configuration: {show_number(a.config)}")
+        return Verdict(False, Reason.NOT_REAL, Why.NOT_REAL_AT_CONFIGURATION, (a.config,))
     return None
 
 
@@ -146,15 +128,13 @@ def settle(found: Exact | None, agreed: bool | None, held: frozenset[Form] = fro
     if found is Exact.ROUNDED:
         return Verdict(True, Reason.NUMERIC)
     if found is Exact.DIFFERS:
-        return Verdict(False, Reason.DIFFERS, ROUNDED_BUT_DIFFERENT if agreed else "formula differs")
+        return Verdict(False, Reason.DIFFERS, Why.ROUNDED_BUT_DIFFERENT if agreed else Why.FORMULA_DIFFERS)
     if found is Exact.REVIEW and agreed:
-        return Verdict(None, Reason.UNDECIDED, "agrees within tolerance at the random points but is not "
-                       "exactly equal, and its coefficients cannot be compared")
+        return Verdict(None, Reason.UNDECIDED, Why.NO_COEFFICIENTS)
     if not agreed:
-        return Verdict(None, Reason.TIMEOUT if found is Exact.TIMEOUT else Reason.UNDECIDED,
-                       "could not be checked automatically")
+        return Verdict(None, Reason.TIMEOUT if found is Exact.TIMEOUT else Reason.UNDECIDED, Why.NOT_CHECKED)
     if held:
-        return Verdict(None, Reason.UNSETTLED, _unsettled_words(held))
+        return Verdict(None, Reason.UNSETTLED, Why.UNSETTLED_FORMS, tuple(sorted(held, key=list(Form).index)))
     return Verdict(True, Reason.UNCONFIRMED)   # the exact test did not finish, or cannot decide: the numbers stand
 
 

@@ -27,12 +27,9 @@ import sympy
 from ..model.problem import Tolerance
 from .entries import Entry, Target, check_entry
 from .exact import Budget
-from .verdicts import Reason, Verdict
+from .verdicts import Reason, Verdict, Why
 
-__all__ = ["SetTarget", "check_values", "check_condition", "MISSING", "EXTRA"]
-
-MISSING = "no value given matches it"
-EXTRA = "not a value of this singular set"
+__all__ = ["SetTarget", "check_values", "check_condition"]
 TURN = 2 * math.pi
 
 
@@ -94,20 +91,20 @@ def check_values(given: Sequence[Entry], target: SetTarget, accept: str, tol: To
             if best is not None:
                 verdicts[best[0]] = best[1]
             else:
-                extra.append(Verdict(False, Reason.DIFFERS, EXTRA))
-    return [v or Verdict(False, Reason.DIFFERS, MISSING) for v in verdicts] + extra
+                extra.append(Verdict(False, Reason.DIFFERS, Why.EXTRA_VALUE))
+    return [v or Verdict(False, Reason.DIFFERS, Why.MISSING_VALUE) for v in verdicts] + extra
 
 
 def check_condition(on: np.ndarray | None, off: np.ndarray | None, target: SetTarget, tol: Tolerance) -> Verdict:
     """The verdict on a condition ``g`` known by its values at the set's points (``on``) and at the
     ``off`` points (see the module docstring)."""
     if on is None or off is None or not (np.all(np.isfinite(on)) and np.all(np.isfinite(off))):
-        return Verdict(None, Reason.UNDECIDED, "the condition cannot be evaluated at every point")
+        return Verdict(None, Reason.UNDECIDED, Why.CONDITION_NOT_EVALUABLE)
     scale = math.sqrt(float(np.mean(np.abs(off) ** 2)))
     if scale <= tol.absolute:
-        return Verdict(False, Reason.DIFFERS, "vanishes identically: it is no condition")
+        return Verdict(False, Reason.DIFFERS, Why.VANISHES_IDENTICALLY)
     if np.any(np.abs(on) > max(tol.relative * scale, tol.absolute)):
-        return Verdict(False, Reason.DIFFERS, "does not vanish on the whole singular set")
+        return Verdict(False, Reason.DIFFERS, Why.NOT_ON_WHOLE_SET)
     half = len(off) // 2
     size = np.abs(target.off)
     usable = np.minimum(size[:half], size[half:2 * half]) > 1e-6 * math.sqrt(float(np.mean(size ** 2)))
@@ -115,8 +112,7 @@ def check_condition(on: np.ndarray | None, off: np.ndarray | None, target: SetTa
         ratio = off / target.off
     first, second = ratio[:half][usable], ratio[half:2 * half][usable]
     if len(first) < 3:
-        return Verdict(None, Reason.UNDECIDED, "the condition cannot be compared at enough points")
+        return Verdict(None, Reason.UNDECIDED, Why.TOO_FEW_POINTS)
     if np.any(np.abs(first - second) > tol.relative * np.maximum(np.abs(first), np.abs(second))):
-        return Verdict(False, Reason.DIFFERS, "vanishes on the singular set, but is not proportional to its "
-                       "condition (it vanishes elsewhere too, or to another order)")
+        return Verdict(False, Reason.DIFFERS, Why.NOT_PROPORTIONAL)
     return Verdict(True, Reason.ON_SET)

@@ -16,7 +16,7 @@ from typing import Iterable
 
 from ..model.problem import Tolerance
 
-__all__ = ["Reason", "Verdict", "HOW", "weakest", "close", "close_value", "imaginary", "show_number", "shape_error"]
+__all__ = ["Reason", "Why", "Verdict", "weakest", "close", "close_value", "imaginary", "shape_error"]
 
 
 class Reason(str, Enum):
@@ -46,19 +46,42 @@ ORDER = (Reason.UNDECIDED, Reason.UNSETTLED, Reason.TIMEOUT, Reason.SHAPE, Reaso
          Reason.FORMULA_EXPECTED, Reason.NO_VALUE, Reason.UNCONFIRMED, Reason.ON_SET, Reason.FOLLOW_THROUGH,
          Reason.AT_CONFIGURATION, Reason.NUMERIC, Reason.EXACT, Reason.NUMBER)
 
-# how a right entry was found right, where that is worth saying
-HOW = {Reason.EXACT: "exactly equal", Reason.NUMERIC: "equal within tolerance",
-       Reason.AT_CONFIGURATION: "at the configuration",
-       Reason.UNCONFIRMED: "equal at the random points; the exact check did not finish, so this is not confirmed"}
+class Why(str, Enum):
+    """What exactly was seen, beside the reason code: the data a verdict's words are made of (worded by
+    :mod:`kinsolve.present.verdicts`, the one place its text is written).  ``Verdict.values`` holds
+    the numbers or forms it names."""
+
+    NO_VALUE_HERE = "no_value_here"                  # the answer has no value at the configuration
+    NOT_REAL_NUMBER = "not_real_number"              # values: (the number,)
+    NUMBERS_DIFFER = "numbers_differ"                # values: (the answer's number, the target's)
+    FORMULA_ASKED = "formula_asked"                  # a number where a formula is asked for
+    FORMULA_ASKED_NO_CONFIGURATION = "formula_asked_no_configuration"   # a number, and no configuration
+    RIGHT_AT_CONFIGURATION_ONLY = "right_at_configuration_only"         # a counterexample, right there
+    FORMULA_DIFFERS = "formula_differs"              # a counterexample, or the exact test
+    ROUNDED_BUT_DIFFERENT = "rounded_but_different"  # within tolerance at the points, another formula
+    NOT_REAL_AT_POINTS = "not_real_at_points"
+    NOT_REAL_AT_CONFIGURATION = "not_real_at_configuration"             # values: (the number,)
+    NO_COEFFICIENTS = "no_coefficients"              # within tolerance at the points, not exact, no coefficients
+    NOT_CHECKED = "not_checked"                      # neither the points nor the exact test decide
+    UNSETTLED_FORMS = "unsettled_forms"              # values: the forms (exact.Form) the key does not hold
+    MISSING_VALUE = "missing_value"                  # a value of a singular set no given value matches
+    EXTRA_VALUE = "extra_value"                      # a given value that is no value of the set
+    CONDITION_NOT_EVALUABLE = "condition_not_evaluable"
+    VANISHES_IDENTICALLY = "vanishes_identically"
+    NOT_ON_WHOLE_SET = "not_on_whole_set"
+    TOO_FEW_POINTS = "too_few_points"
+    NOT_PROPORTIONAL = "not_proportional"
 
 
 @dataclass(frozen=True)
 class Verdict:
-    """``ok`` True (right), False (wrong) or None (undecided: for a person to review)."""
+    """``ok`` True (right), False (wrong) or None (undecided: for a person to review); ``why`` and
+    ``values``: what was seen, as codes and data (no text)."""
 
     ok: bool | None
     reason: Reason
-    detail: str = ""
+    why: Why | None = None
+    values: tuple = ()
 
     @property
     def code(self) -> str:
@@ -97,28 +120,6 @@ def imaginary(value: complex | None, tol: Tolerance) -> bool:
     (True, False, False)
     """
     return value is not None and cmath.isfinite(value) and abs(complex(value).imag) > tol.absolute
-
-
-def _real(x: float) -> str:
-    """Up to 6 significant digits, no ``-0`` (the way the terminal shows numbers)."""
-    if abs(x) < 1e-9:
-        x = 0.0
-    s = f"{x:.6g}"
-    return "0" if s in ("-0", "0") else s
-
-
-def show_number(value: complex | None) -> str:
-    """A value for messages: 6 significant digits, the imaginary part only when there is one.
-
-    >>> show_number(18.70710678), show_number(-1e-12), show_number(1 + 2j), show_number(None)
-    ('18.7071', '0', '1 + 2i', '—')
-    """
-    if value is None or not cmath.isfinite(value):
-        return "—"
-    value = complex(value)
-    if abs(value.imag) <= 1e-12 * max(1.0, abs(value.real)):
-        return _real(value.real)
-    return f"{_real(value.real)} + {_real(value.imag)}i"
 
 
 def _describe(shape: tuple[int, int]) -> str:

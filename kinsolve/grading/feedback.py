@@ -18,11 +18,12 @@ import re
 
 from functools import lru_cache
 
-from ..checking.verdicts import HOW
 from ..present.escape import code_span
 from ..present.escape import markdown_text as _markdown_text
+from ..present.verdicts import how
 from .results import CourseResult, ItemResult, SubmissionResult, rounded
 from .sheet import Sheet
+from .words import share_words
 
 VERDICTS = {
     "correct": "right", "follow_through": "right from your own earlier steps (follow-through)",
@@ -51,8 +52,8 @@ def code(text: str) -> str:
 def verdict_words(item: ItemResult) -> str:
     """What happened, in our words: the status and, when right, how it was found right."""
     words = VERDICTS[item.status]
-    if item.status == "correct" and item.code in HOW:
-        words += f" ({HOW[item.code]})"
+    if item.status == "correct" and how(item.code):
+        words += f" ({how(item.code)})"
     return words
 
 
@@ -73,9 +74,8 @@ def keyless_detail(item: ItemResult) -> str:
         return item.detail
     words = "; ".join(f"{name}: {REASON_WORDS.get(reason, reason)}" if name else REASON_WORDS.get(reason, reason)
                       for name, reason in item.reasons)
-    if item.follows_from:
-        words = "; ".join(filter(None, [item.detail.split(";")[0], words]))    # "follows from your ³n₃"
-    return words
+    follows = ("follows from your " + ", ".join(item.follows) + share_words(item.share)) if item.follows else ""
+    return "; ".join(filter(None, [follows, words]))
 
 
 def verdict(item: ItemResult, with_key: bool = True) -> str:

@@ -22,12 +22,14 @@ from ..io.yamlsource import MAX_INTEGER_DIGITS, LongInteger
 from ..checking.entries import Entry, Target, check_entry
 from ..checking.exact import Budget
 from ..checking.numeric import Values, entry
-from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
+from ..checking.verdicts import Reason, Verdict, shape_error, weakest
 from ..present.labels import label
+from ..present.notation import entries_text
+from ..present.verdicts import value_text
 from ..symbolic.intermediates import has_intermediates
 from .followthrough import OwnSteps, follows
 from .key import AnswerKey, ProblemKey, Reference
-from .results import ItemResult, SubmissionResult, WrongEntry, rounded
+from .results import ItemResult, Status, SubmissionResult, WrongEntry, coded
 from .sets import SetReference, grade_set
 from .submission import Submission, names_note
 
@@ -160,9 +162,6 @@ def _score(ref: Reference, verdicts: list[Verdict]) -> Fraction:
     return ref.item.points * (right + share * followed) / len(verdicts)
 
 
-def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
-    wrong = [(name, v) for name, v in zip(ref.entries, verdicts) if not v.ok]
-    return "; ".join(f"{name}: {v.detail or v.code}" if name else (v.detail or v.code) for name, v in wrong)
 
 
 def _code(verdicts: list[Verdict]) -> str:
@@ -221,23 +220,18 @@ def expected_text(ref: Reference | SetReference) -> str:
         return ref.expected
     named = has_intermediates(ref.step.expression) and ref.values.config is not None
     if ref.item.accept == "number" or named:
-        parts = [show_number(complex(v)) for v in ref.values.config.ravel()]
+        parts = [value_text(complex(v)) for v in ref.values.config.ravel()]
     else:
         parts = list(ref.expected_text)
-    rows, cols = ref.shape
-    if (rows, cols) == (1, 1):
-        return parts[0]
-    if cols == 1:
-        return "(" + ", ".join(parts) + ")"
-    return "[" + "; ".join(", ".join(parts[i * cols:(i + 1) * cols]) for i in range(rows)) + "]"
+    return entries_text(parts, ref.shape)
 
 
-def _status(score: Fraction, verdicts: list[Verdict]) -> str:
+def _status(score: Fraction, verdicts: list[Verdict]) -> Status:
     if any(v.ok is None for v in verdicts):
-        return "review"
+        return Status.REVIEW
     if all(v.ok for v in verdicts):
-        return "correct"
-    return "partial" if score > 0 else "wrong"
+        return Status.CORRECT
+    return Status.PARTIAL if score > 0 else Status.WRONG
 
 
 def _wrong_entries(rows: list[list[Any]], entries, direct: list[Verdict]) -> tuple[tuple | None, ...]:
@@ -247,10 +241,6 @@ def _wrong_entries(rows: list[list[Any]], entries, direct: list[Verdict]) -> tup
     return tuple(None if v.ok else WrongEntry.sent(value, e) for value, e, v in zip(values, flat, direct))
 
 
-def _share_words(share: Fraction) -> str:
-    return "" if share == 1 else f" (follow-through earns {rounded(100 * share)} % of the credit)"
-
-
 def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own: OwnSteps, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
     direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
@@ -258,17 +248,16 @@ def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own
     if ref.item.follow_through and not all(v.ok for v in verdicts):
         verdicts, followed = _credit(verdicts, _follow_through(pk, ref, entries, own))
     score = _score(ref, verdicts)
-    status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
+    status, code, follows = _status(score, verdicts), _code(verdicts), ()
     if followed:
         labels = {r.item.key: label(r.step).text for r in pk.references.values() if isinstance(r, Reference)}
-        status = "follow_through" if status == "correct" else status
+        status = Status.FOLLOW_THROUGH if status is Status.CORRECT else status
         code = Reason.FOLLOW_THROUGH.value
-        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in followed)
-                                         + _share_words(ref.item.follow_through), detail]))
-    wrong = _wrong_entries(rows, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
-    reasons = tuple((name, v.reason.value) for name, v in zip(ref.entries, verdicts) if not v.ok)
-    return dict(points=score, status=status, detail=detail, code=code, follows_from=followed, wrong=wrong,
-                reasons=reasons)
+        follows = tuple(labels[f] for f in followed)
+    wrong = _wrong_entries(rows, entries, direct) if status in (Status.PARTIAL, Status.WRONG,
+                                                                Status.FOLLOW_THROUGH) else ()
+    return dict(points=score, status=status, entries=coded(ref.entries, verdicts), code=code, follows_from=followed,
+                follows=follows, share=ref.item.follow_through, wrong=wrong)
 
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
@@ -289,13 +278,13 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
         base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
         if name not in answers:
-            results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))
+            results.append(ItemResult(points=Fraction(0), status=Status.MISSING, given="", **base))
         elif isinstance(ref, SetReference):
             given = show_value(answers[name])
             results.append(ItemResult(given=given, **grade_set(pk, ref, answers[name], given, budget), **base))
         elif isinstance(parsed[name], _Invalid):
-            results.append(ItemResult(points=Fraction(0), status="invalid", given=show_value(answers[name]),
-                                      detail=parsed[name].detail, code=parsed[name].code, **base))
+            results.append(ItemResult(points=Fraction(0), status=Status.INVALID, given=show_value(answers[name]),
+                                      message=parsed[name].detail, code=parsed[name].code, **base))
         else:
             results.append(ItemResult(given=show_value(answers[name]),
                                       **_checked(pk, ref, *parsed[name], own, budget), **base))

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
+from enum import Enum
 from functools import cached_property
 from fractions import Fraction
 from typing import TYPE_CHECKING, NamedTuple
@@ -14,7 +15,22 @@ from typing import TYPE_CHECKING, NamedTuple
 if TYPE_CHECKING:
     from ..checking.entries import Entry
 
-STATUSES = ("correct", "follow_through", "partial", "wrong", "invalid", "missing", "review")
+class Status(str, Enum):
+    """The verdict on an item, as a code (worded by :mod:`.words`)."""
+
+    CORRECT = "correct"
+    FOLLOW_THROUGH = "follow_through"
+    PARTIAL = "partial"
+    WRONG = "wrong"
+    INVALID = "invalid"          # could not be read
+    MISSING = "missing"          # no answer
+    REVIEW = "review"            # left for a person
+
+    def __str__(self) -> str:
+        return self.value
+
+
+STATUSES = tuple(s.value for s in Status)
 
 
 class WrongEntry(NamedTuple):
@@ -41,6 +57,12 @@ class WrongEntry(NamedTuple):
         return Entry(expr, self.formula, points, self.config)
 
 
+def coded(names, verdicts) -> tuple[tuple, ...]:
+    """Every entry that is not right, as codes: (name, reason, what the checking core saw, its values)."""
+    return tuple((name, v.reason.value, v.why.value if v.why else None, v.values)
+                 for name, v in zip(names, verdicts) if not v.ok)
+
+
 @dataclass(frozen=True)
 class ItemResult:
     """The verdict on one answered (or unanswered) item."""
@@ -50,18 +72,30 @@ class ItemResult:
     label: str              # the quantity in the lecture's notation: ³n₃, τ
     points: Fraction
     max_points: Fraction
-    status: str             # one of STATUSES
+    status: Status
     given: str              # the answer as written (shortened)
     expected: str           # the expected value in the lecture's notation
-    detail: str = ""        # which entries differ and why, or why the answer could not be read
     code: str = ""          # a reason code for statistics: the checking core's (exact, numeric, differs ...,
                             # kinsolve.checking.verdicts.Reason) or why it could not be read (syntax, too_large ...)
     order: int = 0          # position of the quantity in the derivation
-    follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from
+    follows_from: tuple[str, ...] = ()   # follow-through: the student's earlier steps it follows from (keys)
     wrong: tuple[tuple | None, ...] = ()  # an answer read but not right as given: per entry, None where that
                                           # entry is right as given, else WrongEntry.sent (for the summary)
-    reasons: tuple[tuple[str, str], ...] = ()   # (entry name, reason code) of every entry that is not right:
-                                                # what feedback without the key says (no expected value)
+    entries: tuple[tuple, ...] = ()   # every entry not right: (entry name, reason code, Why code or None, values)
+    follows: tuple[str, ...] = ()     # the labels of the answers it follows from (³n₃), for the words
+    share: Fraction = Fraction(1)     # what follow-through earns of an entry's credit
+    message: str = ""                 # why the answer could not be read (the reader's message)
+
+    @property
+    def detail(self) -> str:
+        """Which entries differ and why, or why the answer could not be read -- in words (:mod:`.words`)."""
+        from .words import item_detail
+        return item_detail(self)
+
+    @property
+    def reasons(self) -> tuple[tuple[str, str], ...]:
+        """(entry name, reason code) of every entry that is not right."""
+        return tuple((name, reason) for name, reason, *_ in self.entries)
 
 
 @dataclass(frozen=True)

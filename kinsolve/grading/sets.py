@@ -34,6 +34,7 @@ from ..kinematics.zeros import point_on
 from ..model.problem import Problem
 from ..present.labels import closed_form_text
 from ..present.notation import text
+from .results import Status, coded
 from .sheet import SheetItem
 
 SET_KEY = re.compile(r"singularity_([0-9]+)_at")
@@ -185,18 +186,16 @@ def grade_set(pk, ref: SetReference, raw: Any, given: str, budget: Budget) -> di
     try:
         verdicts, names = _verdicts(pk, ref, raw, budget)
     except _Unread as exc:
-        return dict(points=Fraction(0), status="invalid", detail=exc.detail, code=exc.code)
+        return dict(points=Fraction(0), status=Status.INVALID, message=exc.detail, code=exc.code)
     right = sum(1 for v in verdicts if v.ok)
     item = ref.item
     score = item.points * Fraction(right, len(verdicts)) if item.partial else \
         (item.points if right == len(verdicts) else Fraction(0))
-    status = "review" if any(v.ok is None for v in verdicts) else "correct" if right == len(verdicts) else \
-        "partial" if score > 0 else "wrong"
-    wrong = [(name, v) for name, v in zip(names, verdicts) if not v.ok]
-    detail = "; ".join(f"{name}: {v.detail or v.code}" if name else (v.detail or v.code) for name, v in wrong)
-    return dict(points=score, status=status, detail=detail, code=weakest(v.reason for v in verdicts).value,
-                reasons=tuple((name, v.reason.value) for name, v in wrong),
-                wrong=((given, False, None, None),) if status in ("partial", "wrong") else ())
+    status = Status.REVIEW if any(v.ok is None for v in verdicts) else Status.CORRECT if right == len(verdicts) \
+        else Status.PARTIAL if score > 0 else Status.WRONG
+    return dict(points=score, status=status, entries=coded(names, verdicts),
+                code=weakest(v.reason for v in verdicts).value,
+                wrong=((given, False, None, None),) if status in (Status.PARTIAL, Status.WRONG) else ())
 
 
 __all__ = ["SetReference", "is_set_key", "set_reference", "grade_set"]

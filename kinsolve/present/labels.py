@@ -17,12 +17,13 @@ from __future__ import annotations
 import math
 
 from ..checking.answer_key import Skip
-from ..checking.verdicts import HOW, Reason, show_number
+from ..checking.verdicts import Reason
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step
 from ..derivation.ids import Unfinished
 from ..model.robot import Convention
 from ..model.tasks import TASK_ROWS, Method
 from .notation import Formula, frame_label, length_text, number, sub, sup, text
+from .verdicts import how, value_text, why_text
 
 # the task-space rows as the notation writes them
 ROW_LATEX = dict(zip(TASK_ROWS, ("v_x", "v_y", "v_z", r"\omega_x", r"\omega_y", r"\omega_z")))
@@ -346,7 +347,7 @@ def _entry_place(entry, shape: tuple[int, int]) -> str:
 def _entry_text(entry, robot) -> str:
     """One entry of a check in words, with the key's and the derived value."""
     if entry.ok:
-        return HOW[entry.reason]
+        return how(entry.reason) or entry.reason.value
     expected = length_text(entry.expected) if not entry.expected.free_symbols else text(entry.expected, robot)
     got = text(entry.got, robot)
     if entry.reason is Reason.FORMULA_EXPECTED:
@@ -355,9 +356,9 @@ def _entry_text(entry, robot) -> str:
     constant = not entry.got.free_symbols
     if not entry.expected.free_symbols and (constant or entry.value is not None):   # compared as numbers
         value = entry.value if entry.value is not None else complex(entry.got)
-        shown = f"expected {show_number(complex(entry.expected))}, got {show_number(value)}"
+        shown = f"expected {value_text(complex(entry.expected))}, got {value_text(value)}"
         return shown if constant else f"{shown} (the value of {got} at the configuration)"
-    return f"{entry.detail or entry.reason.value}: expected {expected}, got {got}"
+    return f"{why_text(entry.why, entry.values) or entry.reason.value}: expected {expected}, got {got}"
 
 
 def check_detail(check, robot=None) -> str:

@@ -315,6 +315,21 @@ def number_latex(x: float) -> str:
     return f"{mantissa} \\times 10^{{{int(exponent)}}}"
 
 
+def entries_text(parts, shape: tuple[int, int]) -> str:
+    """A quantity's entries (texts, row by row) on one line: a scalar as it is, a vector ``(a, b, c)``,
+    a matrix ``[a, b; c, d]``.
+
+    >>> entries_text(["1"], (1, 1)), entries_text(["a", "b"], (2, 1)), entries_text(["a", "b", "c", "d"], (2, 2))
+    ('1', '(a, b)', '[a, b; c, d]')
+    """
+    parts, (rows, cols) = list(parts), shape
+    if (rows, cols) == (1, 1):
+        return parts[0]
+    if cols == 1:
+        return "(" + ", ".join(parts) + ")"
+    return "[" + "; ".join(", ".join(parts[i * cols:(i + 1) * cols]) for i in range(rows)) + "]"
+
+
 def frame_label(symbol: str, frame: int | str, index: int | str | None = None) -> tuple[str, str]:
     r"""A quantity in a frame: ('{}^{3}f_{3}', '³f₃') for ``frame_label('f', 3)``.
 

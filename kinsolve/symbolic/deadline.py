@@ -12,7 +12,9 @@ Python discards an exception raised by a signal handler while a finalizer runs (
 a generator's ``close``, a weakref callback -- the garbage collector can start one anywhere),
 so a single timer expiry can be lost and the computation run on without limit. The timer
 therefore fires again every 50 ms until the block ends. The handler never raises while this
-module's own bookkeeping runs (entering or leaving a block); the next expiry does.
+module's own bookkeeping runs (entering or leaving a block), nor while the garbage collector
+runs (its callbacks -- a profiler's, a test framework's -- would report the exception as
+unraisable, or pass it on from a place no block expects); it tries again 1 ms later.
 
 >>> class Late(Exception): pass
 >>> import time
@@ -26,6 +28,7 @@ interrupted
 """
 from __future__ import annotations
 
+import gc
 import signal
 import threading
 import time
@@ -59,13 +62,26 @@ def _arm() -> None:
         signal.setitimer(signal.ITIMER_REAL, max(min(ends) - time.monotonic(), 1e-6), REPEAT)
 
 
+_collecting = [False]           # the garbage collector is running (its callbacks with it)
+
+
+def _gc_start(phase: str, info) -> None:
+    if phase == "start":
+        _collecting[0] = True
+
+
+def _gc_stop(phase: str, info) -> None:
+    if phase == "stop":
+        _collecting[0] = False
+
+
 def _interrupt(signum, frame) -> None:
     now = time.monotonic()
     due = next((e for e in _active if e.open and now >= e.end), None)   # outermost first: it wins
     if due is None:
         _arm()                           # early (timer and clock differ slightly): wait for the rest
-    elif frame is not None and frame.f_code.co_filename == __file__:
-        signal.setitimer(signal.ITIMER_REAL, 0.001, REPEAT)   # inside enter/exit: again in 1 ms
+    elif _collecting[0] or frame is not None and frame.f_code.co_filename == __file__:
+        signal.setitimer(signal.ITIMER_REAL, 0.001, REPEAT)   # inside enter/exit or a collection: in 1 ms
     else:
         raise due.error()
 
@@ -78,6 +94,12 @@ class deadline:
         self.entry: _Entry | None = None
 
     def __enter__(self) -> "deadline":
+        if _gc_start not in gc.callbacks:       # around every other callback: the first at the start,
+            gc.callbacks.insert(0, _gc_start)   # the last at the stop
+        if gc.callbacks[-1] is not _gc_stop:
+            if _gc_stop in gc.callbacks:
+                gc.callbacks.remove(_gc_stop)
+            gc.callbacks.append(_gc_stop)
         if not _active:
             _previous.append(signal.signal(signal.SIGALRM, _interrupt))
         self.entry = _Entry(time.monotonic() + max(self.seconds, 0.0), self.error)
