@@ -1,7 +1,8 @@
 """What some tests need of the machine besides Python, and the one way they skip without it.
 
 Chromium renders the HTML reports and prints the PDFs, and draws the pages' text with a font the
-system has; Node.js runs KaTeX, which checks the reports' LaTeX, and npm installs it on first use.
+system has; poppler reads the printed pages back (their size, their text); Node.js runs KaTeX,
+which checks the reports' LaTeX, and npm installs it on first use.
 A test marked ``@needs("rendering the HTML reports", "chromium", "font")`` -- or a fixture that calls
 ``require(...)`` the same way -- is skipped when one of them is absent, with a reason that says what
 was not done, what it needs and where it was looked for.  Programs are looked for on ``PATH``
@@ -15,7 +16,7 @@ from typing import Callable
 
 import pytest
 
-from kinsolve.app.report import BROWSERS
+from kinsolve.app.printing import BROWSERS
 
 
 def _names(programs: tuple[str, ...]) -> str:
@@ -44,6 +45,8 @@ TOOLS: dict[str, tuple[str, str, Callable[[], str | None]]] = {
     "npm": ("npm", "npm on PATH", _program("npm")),
     "font": ("a font to draw the pages' text with", "fontconfig's fc-list, else the usual font folders",
              _font),
+    "poppler": ("poppler's pdfinfo and pdftotext (Debian: poppler-utils)", "pdfinfo and pdftotext on PATH",
+                lambda: _program("pdftotext")() if _program("pdfinfo")() else None),
 }
 
 

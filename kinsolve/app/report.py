@@ -40,6 +40,7 @@ class Report:
     pictures: tuple[tuple[str, bytes], ...]     # (path relative to the folder, PNG bytes); none in HTML
     solutions: tuple[Solution, ...]
     fmt: str = "md"
+    paper: str = "a4"                           # the paper an HTML page is printed on (--paper)
 
     @property
     def file(self) -> str:
@@ -61,13 +62,14 @@ def relative_link(target: str | Path, folder: str | Path) -> str:
 def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
                  audience: Audience | str = Audience.SOLUTION, fmt: str = "md",
                  solutions: Sequence[Solution] | None = None, robots: str | Path | None = None,
-                 settings: tuple[str, ...] = ()) -> Report:
+                 settings: tuple[str, ...] = (), paper: str = "a4") -> Report:
     """Solve a problem file (unless ``solutions`` are given) and render its report for ``folder``
     (links are relative to it), for ``audience``, as Markdown with PNG files or as one HTML page
     with the pictures inside it as SVG.
 
     Without ``pictures`` nothing is drawn and the report says where each picture would be;
-    ``robots``: the file of ``--robots``; ``settings``: ``--set NAME=VALUE`` (the report says so).
+    ``robots``: the file of ``--robots``; ``settings``: ``--set NAME=VALUE`` (the report says so);
+    ``paper``: the paper an HTML page is printed on (``a4`` or ``letter``).
     """
     from ..present.figures import pictures as pictures_of, png_bytes, svg_bytes
     solutions = tuple(solutions) if solutions is not None else solve_file(path, robots, settings)
@@ -98,8 +100,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
         from ..present.html import inline_svg, render_page
         svgs = {link: inline_svg(data.decode()) for link, data in files.items()}
         meta_line, title = markdown.split("\n", 1)[0], read_meta(markdown.split("\n", 1)[0]) or {}
-        page = render_page(markdown, svgs, title=str(title.get("title", name)), meta_line=meta_line)
-        return Report(name, page, (), tuple(solutions), "html")
+        page = render_page(markdown, svgs, title=str(title.get("title", name)), meta_line=meta_line, paper=paper)
+        return Report(name, page, (), tuple(solutions), "html", paper)
     return Report(name, markdown, tuple(files.items()), tuple(solutions))
 
 
@@ -142,7 +144,8 @@ def write_reports(reports: Sequence[Report], folder: str | Path) -> tuple[Path, 
             if report.fmt == "md":
                 remove_stale_pictures(folder, report)
         for fmt in dict.fromkeys(r.fmt for r in reports):
-            written.append(write_atomic(folder / f"index.{fmt}", index_page(folder, fmt).encode()))
+            paper = next(r.paper for r in reports if r.fmt == fmt)
+            written.append(write_atomic(folder / f"index.{fmt}", index_page(folder, fmt, paper).encode()))
     except OSError as exc:
         raise InputError(f"cannot write the report: {exc.strerror or exc}",
                          file=str(exc.filename or folder)) from None
@@ -177,43 +180,10 @@ def index_markdown(folder: Path, fmt: str = "md") -> str:
     return render_index(entries)
 
 
-def index_page(folder: Path, fmt: str) -> str:
-    """``index.md`` or ``index.html`` of the folder."""
+def index_page(folder: Path, fmt: str, paper: str = "a4") -> str:
+    """``index.md`` or ``index.html`` of the folder (a page printed on ``paper``)."""
     markdown = index_markdown(folder, fmt)
     if fmt != "html":
         return markdown
     from ..present.html import render_page
-    return render_page(markdown, {}, title="Reports")
-
-
-def print_pdf(report: Report, folder: Path, browser: str) -> Path:
-    """Print an HTML report to ``folder/<stem>.pdf`` with a headless Chromium; the path written."""
-    import subprocess
-    import tempfile
-    folder.mkdir(parents=True, exist_ok=True)
-    target = folder / f"{report.name}.pdf"
-    with tempfile.TemporaryDirectory() as tmp:
-        page, pdf = Path(tmp) / f"{report.name}.html", Path(tmp) / "out.pdf"
-        page.write_text(report.markdown, encoding="utf-8")
-        command = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--no-pdf-header-footer",
-                   f"--user-data-dir={tmp}/profile", f"--print-to-pdf={pdf}", page.as_uri()]
-        done = subprocess.run(command, capture_output=True, text=True, timeout=120)
-        if done.returncode != 0 or not pdf.is_file():
-            raise InputError(f"{Path(browser).name} could not print the report: "
-                             f"{(done.stderr or '').strip().splitlines()[-1:] or 'no output'}", file=str(target))
-        return write_atomic(target, pdf.read_bytes())
-
-
-BROWSERS = ("chromium", "chromium-browser", "google-chrome")
-
-
-def find_browser() -> str:
-    """The headless browser that prints PDFs: the first of ``BROWSERS`` on PATH."""
-    import shutil
-    for name in BROWSERS:
-        found = shutil.which(name)
-        if found:
-            return found
-    raise InputError("--format pdf prints the HTML report with headless Chromium, and none was found on PATH "
-                     f"(looked for {', '.join(BROWSERS)}); install it (Debian: apt-get install chromium) "
-                     "or use --format html", field="--format")
+    return render_page(markdown, {}, title="Reports", paper=paper)

@@ -235,6 +235,11 @@ class ReportFormat(str, Enum):
     pdf = "pdf"
 
 
+class Paper(str, Enum):
+    a4 = "a4"
+    letter = "letter"
+
+
 class ReportAudience(str, Enum):
     student = "student"
     solution = "solution"
@@ -253,30 +258,35 @@ def report(files: list[Path] = FilesArgument,
                                                    help="student: the problem, givens and pictures, no answers; "
                                                         "solution: every step and the results; "
                                                         "key: that and the answer-key check."),
+           paper: Optional[Paper] = typer.Option(None, "--paper", show_default=False,
+                                                 help="The paper an HTML or PDF page is printed on: a4 "
+                                                      "(the default) or letter."),
            stdout: bool = typer.Option(False, "--stdout", help="Print the Markdown or HTML instead; no pictures."),
            settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
     """One report per problem file (Markdown, HTML or PDF), with pictures of the arm, and an index."""
     from ..present.terminal import progress
-    from ..app.report import build_report, find_browser, print_pdf, write_reports
+    from ..app.printing import find_browser, print_pdfs
+    from ..app.report import build_report, write_reports
     try:
         if stdout == (output is not None):
             raise InputError("name an output folder with -o DIR or print with --stdout (one of them)", field="-o")
         if stdout and fmt is ReportFormat.pdf:
             raise InputError("a PDF is written to a folder: use -o DIR", field="--stdout")
+        if paper is not None and fmt is ReportFormat.md:
+            raise InputError("Markdown has no pages: --paper is for --format html or pdf", field="--paper")
         browser = find_browser() if fmt is ReportFormat.pdf else None
         folder = Path.cwd() if stdout else output
         page = "md" if fmt is ReportFormat.md else "html"
         reports = [within(timeout, str(f), lambda f=f: build_report(f, folder, pictures=not stdout,
                                                                     audience=audience.value, fmt=page,
-                                                                    robots=robots,
+                                                                    robots=robots, paper=(paper or Paper.a4).value,
                                                                     settings=tuple(settings or ())))
                    for f in progress(files, "reporting", _console(no_color, stderr=True))]
         if browser is not None:
             from ..app.report import check_names
             check_names(r.solutions[0].problem.path for r in reports if r.solutions)
-            for r in reports:
-                print_pdf(r, output, browser)
+            print_pdfs([(r.name, r.markdown) for r in reports], output, browser)
         elif not stdout:
             write_reports(reports, output)
     except KinsolveError as exc:

@@ -25,19 +25,31 @@ _INLINE_RE = re.compile(r"(?<![\\$])\$(?!\$)((?:[^$\\\n]|\\.)+?)(?<!\\)\$")
 _TOKEN_RE = re.compile(r"KSMATH(\d+)X")
 _IMAGE_RE = re.compile(r'<p><img src="([^"]*)" alt="[^"]*" /></p>')
 
+PAPERS = {"a4": "A4", "letter": "letter"}       # --paper: the CSS page size
+# top, sides, bottom: the side margins leave A4 a text column of 174 mm, the bottom one room for the
+# footer with the page number (app/printing.py)
+MARGINS = "18mm 18mm 20mm"
 STYLE = """
 body { font-family: "DejaVu Sans", "Helvetica", "Arial", sans-serif; max-width: 56rem; margin: 2rem auto;
        padding: 0 1rem; line-height: 1.5; color: #1a1a1a; }
 math { font-size: 1.1em; font-family: "DejaVu Math TeX Gyre", "STIX Two Math", "Latin Modern Math",
        "Cambria Math", math; }
-math[display="block"] { margin: 0.8em 0; overflow-x: auto; }
+math[display="block"] { margin: 0.8em 0; }
+/* on screen a formula wider than the window scrolls sideways; the padding holds the ink of tall brackets */
+@media screen { math[display="block"] { overflow-x: auto; overflow-y: hidden; padding: 0.3em 0; } }
 table { border-collapse: collapse; margin: 1em 0; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; }
 figure.picture { margin: 1em 0; }
 figure.picture svg { max-width: 100%; height: auto; }
 blockquote { border-left: 4px solid #ccc; margin: 1em 0; padding: 0.1em 1em; color: #333; }
 code { background: #f3f3f3; padding: 0 0.2em; }
-@media print { body { max-width: none; margin: 0; } figure.picture, math[display="block"] { break-inside: avoid; } }
+@media print {
+  body { max-width: none; margin: 0; padding: 0; }
+  figure.picture, math[display="block"], tr { break-inside: avoid; }
+  /* a heading, a step's label, "At the configuration:" and a picture stay with what follows */
+  h1, h2, h3, h4, figure.picture { break-after: avoid; }
+  p:not(:has(> math[display="block"])):has(+ p > math[display="block"]) { break-after: avoid; }
+}
 """
 
 
@@ -93,12 +105,18 @@ def _figure(link: str, svgs: Mapping[str, str]) -> str:
     return f'<figure class="picture">{svg}</figure>' if svg is not None else f"<p>(picture {link} missing)</p>"
 
 
-def render_page(markdown: str, svgs: Mapping[str, str], *, title: str, meta_line: str = "") -> str:
+def page_style(paper: str = "a4") -> str:
+    """The page's style sheet, printed on ``paper`` (a key of :data:`PAPERS`) with its margins."""
+    return STYLE + f"@page {{ size: {PAPERS[paper]}; margin: {MARGINS}; }}\n"
+
+
+def render_page(markdown: str, svgs: Mapping[str, str], *, title: str, meta_line: str = "",
+                paper: str = "a4") -> str:
     """A whole page: doctype, the metadata comment (for the index), title, style, body."""
     return "\n".join(["<!DOCTYPE html>", meta_line or "<!-- -->",
                       '<html lang="en"><head><meta charset="utf-8">',
                       '<meta name="viewport" content="width=device-width, initial-scale=1">',
-                      f"<title>{xml_text(title)}</title><style>{STYLE}</style></head>",
+                      f"<title>{xml_text(title)}</title><style>{page_style(paper)}</style></head>",
                       "<body>", render_body(markdown, svgs), "</body></html>", ""])
 
 
