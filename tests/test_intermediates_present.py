@@ -16,6 +16,7 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from kinsolve.app.pipeline import solve_file
+from kinsolve.present.breaking import joined
 from kinsolve.cli.commands import app
 from kinsolve.present.ascii import AsciiConsole
 from kinsolve.present.json import derivation_json
@@ -154,7 +155,8 @@ def test_reports_define_the_intermediates_before_the_steps(audience, tmp_path):
     start = md.index("## Intermediate quantities")
     assert md.index("## Notation") < start < md.index("## Solution step by step")
     n = len(solutions()[0].derivation.intermediates)
-    heads = re.findall(r"^u_\{(\d+)\} = ", md[start:], re.MULTILINE)
+    displays = [joined(tex) for tex in re.findall(r"^\$\$\n(.*?)\n\$\$$", md[start:], re.M | re.S)]  # lines joined
+    heads = [m.group(1) for tex in displays if (m := re.match(r"u_\{(\d+)\} = ", tex))]
     assert heads == [str(k) for k in range(1, n + 1)]
     assert "$u_{1} = " in md[start:md.index("## Solution step by step")]     # its value at the configuration
     if audience == "solution":

@@ -20,6 +20,7 @@ import pytest
 import sympy
 from sympy.parsing.sympy_parser import implicit_multiplication, parse_expr, standard_transformations
 
+from kinsolve.present.breaking import joined
 from kinsolve.present.markdown import angle_latex, dh_table, read_meta
 from kinsolve.app.pipeline import solve_file
 from kinsolve.app.report import build_report, write_reports
@@ -163,8 +164,9 @@ def test_every_math_block_of_every_report_is_valid_katex(generated, katex):
 # --- the sheet's own values, read back from the Markdown --------------------------------------------
 
 def displays(markdown: str) -> list[tuple[str, str]]:
-    """(the text line before it, LaTeX) of every display block."""
-    return re.findall(r"([^\n]*)\n\n\$\$\n(.*?)\n\$\$", markdown, re.S)
+    """(the text line before it, LaTeX) of every display block, its lines joined (a formula broken to
+    fit the page, present/fitting.py)."""
+    return [(before, joined(tex)) for before, tex in re.findall(r"([^\n]*)\n\n\$\$\n(.*?)\n\$\$", markdown, re.S)]
 
 
 def values_of(markdown: str, label: str, numeric: bool = False) -> list[str]:
@@ -288,6 +290,7 @@ def test_lecture_notation_only(generated):
 
 
 JOINT_TRIG = re.compile(r"\\(?:sin|cos)\{\\left\((?:[^()]|\([^()]*\))*?\\theta")   # \sin{\left(\theta_{2} ...
+PROSE = re.compile(r"\\text\{[^{}]*\}")
 UNIT_COEFFICIENT = re.compile(r"(?<![\w.{}^])1\s*(?:\\,)?\s+(?=[A-Za-z(]|\\(?!\\|end\b|right\b))")   # 1 a_{1}
 
 
@@ -299,8 +302,9 @@ def test_every_latex_block_writes_the_lecture_notation(generated):
                 for tex, _ in math_snippets(path.read_text())]
     assert len(snippets) > 100
     for name, tex in snippets:
-        assert not JOINT_TRIG.search(tex), (name, tex)
-        assert not UNIT_COEFFICIENT.search(tex), (name, tex)
+        formula = PROSE.sub("", tex)            # words in a formula (\text{, columns 1 to 3}) are not maths
+        assert not JOINT_TRIG.search(formula), (name, tex)
+        assert not UNIT_COEFFICIENT.search(formula), (name, tex)
 
 
 def test_the_lecture_notation_check_has_teeth():

@@ -23,6 +23,7 @@ from ..derivation import Derivation, Quantity, Step
 from ..model.problem import Problem
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
+from .fitting import display
 from .labels import in_frame, label, pair
 from .notation import latex, length_text, value_latex
 from .origin import report_origin_text
@@ -185,7 +186,7 @@ def intermediate_lines(derivation: Derivation, number_latex) -> list[str]:
                  "models: each $u_k$ is defined from the joint variables, the constant angles and the "
                  "$u$'s before it, and stands for its definition exactly."]
     for u in named:
-        lines += ["", "$$", f"{latex(u.symbol)} = {latex(u.definition, robot)}", "$$", ""]
+        lines += display(f"{latex(u.symbol)} = {latex(u.definition, robot)}")
     if any(u.value is not None for u in named):
         lines += ["At the configuration: " + ", ".join(_inline(f"{latex(u.symbol)} = {number_latex(u.value)}")
                                                        for u in named) + "."]

@@ -26,8 +26,8 @@ _TOKEN_RE = re.compile(r"KSMATH(\d+)X")
 _IMAGE_RE = re.compile(r'<p><img src="([^"]*)" alt="[^"]*" /></p>')
 
 PAPERS = {"a4": "A4", "letter": "letter"}       # --paper: the CSS page size
-# top, sides, bottom: the side margins leave A4 a text column of 174 mm, the bottom one room for the
-# footer with the page number (app/printing.py)
+# top, sides, bottom: the side margins leave A4 a text column of 174 mm (present/fitting.py's WIDTH),
+# the bottom one room for the footer with the page number (app/printing.py)
 MARGINS = "18mm 18mm 20mm"
 STYLE = """
 body { font-family: "DejaVu Sans", "Helvetica", "Arial", sans-serif; max-width: 56rem; margin: 2rem auto;
@@ -37,6 +37,10 @@ math { font-size: 1.1em; font-family: "DejaVu Math TeX Gyre", "STIX Two Math", "
 math[display="block"] { margin: 0.8em 0; }
 /* on screen a formula wider than the window scrolls sideways; the padding holds the ink of tall brackets */
 @media screen { math[display="block"] { overflow-x: auto; overflow-y: hidden; padding: 0.3em 0; } }
+/* the lines of a broken formula (split, from aligned): MathML Core ignores columnalign and columnspacing */
+mtable[columnspacing="0em"] > mtr > mtd { padding-left: 0; padding-right: 0; }
+mtd[columnalign="left"] { text-align: left; }
+mtd[columnalign="right"] { text-align: right; }
 table { border-collapse: collapse; margin: 1em 0; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.6em; }
 figure.picture { margin: 1em 0; }
@@ -62,6 +66,8 @@ def mathml(tex: str, display: bool) -> str:
     """LaTeX -> MathML (``display``: a block).  A formula the converter cannot read is shown as
     its LaTeX source in a ``<code class="tex">`` rather than as something it does not say."""
     from latex2mathml.converter import convert
+    # latex2mathml knows amsmath's split, not aligned: the same pairs of columns, right and left aligned
+    tex = tex.replace(r"\begin{aligned}", r"\begin{split}").replace(r"\end{aligned}", r"\end{split}")
     try:
         converted = convert(tex, display="block" if display else "inline")
     except Exception:                       # noqa: BLE001 - any converter failure shows the source

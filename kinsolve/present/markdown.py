@@ -32,6 +32,7 @@ from ..derivation import Derivation, Factored, Recursion, Step
 from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
 from .escape import link_target, markdown_text
+from .fitting import display
 from .formulas import formula as formula_of
 from .givens import (INTERMEDIATES_HEADING, description_paragraphs, given_lines, given_steps, intermediate_lines,
                      notation_lines, origin_line, statement)
@@ -87,11 +88,6 @@ def escape(text: str) -> str:
 def inline(tex: str) -> str:
     r"""Inline math, safe inside a table cell (``|`` written ``\vert``)."""
     return "$" + tex.replace("|", r"\vert ") + "$"
-
-
-def display(tex: str) -> list[str]:
-    """A display-math block on lines of its own, with blank lines around it."""
-    return ["", "$$", tex, "$$", ""]
 
 
 def angle_latex(angle) -> str:
