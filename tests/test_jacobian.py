@@ -51,8 +51,8 @@ def test_sheet03_p02_geometric_steps_match_the_sheet():
 
 def test_lecture_planar_2r_velocity():
     d = solve_velocity(load_problem(ROOT / "problems/planar_2r_velocity.yaml"))
-    t1, t2 = sympy.symbols("theta1 theta2")
-    a1, a2, w1, w2 = sympy.symbols("a1 a2 dtheta1 dtheta2")
+    (t1, t2), (w1, w2) = d.robot.joint_variables, d.robot.joint_rates
+    a1, a2 = sympy.symbols("a1 a2")
     v0 = sympy.Matrix([-s(t1) * a1 * w1 - s(t1 + t2) * a2 * (w1 + w2),
                        c(t1) * a1 * w1 + c(t1 + t2) * a2 * (w1 + w2), 0])
     assert _zero(d.quantity("v_0").expression - v0)

@@ -91,7 +91,8 @@ def test_the_bracket_is_the_velocity_of_the_next_origin_in_the_previous_frame(se
 def test_the_inverse_jacobian_has_the_lectures_factor_in_front():
     problem = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
     d = solve_inverse(problem)
-    a1, a2, t1, t2 = sympy.symbols("a1 a2 theta1 theta2")
+    a1, a2 = sympy.symbols("a1 a2")
+    t1, t2 = problem.robot.joint_variables
     s, c = sympy.sin, sympy.cos
     step = d.quantity("J_inv")
     assert step.factored.factor == 1 / (a1 * a2 * s(t2))

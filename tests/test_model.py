@@ -52,7 +52,8 @@ def test_joint_axes_follow_the_convention():
     mod = Robot.from_rows("m", "modified", rows)
     assert [l.axis_frame for l in std.joints] == [0, 1]
     assert [l.axis_frame for l in mod.joints] == [1, 2]
-    assert mod.joint_variables == (t1, sympy.Symbol("d2"))
+    assert [(q.name, q.joint, q.joint_type) for q in mod.joint_variables] == [("theta1", 1, "revolute"),
+                                                                              ("d2", 2, "prismatic")]
     # standard: joint 1 turns about z0, which seen from frame 1 is R^T z
     R = std.link(1).R
     assert sympy.simplify(std.link(1).axis - R.T * sympy.Matrix([0, 0, 1])) == sympy.zeros(3, 1)

@@ -290,7 +290,8 @@ def test_notes_abbreviate_as_the_formulas_do():
     from kinsolve.io.robots import load_robots
     from kinsolve.present.labels import note_text
     robot = load_robots(LIBRARY)["tum_3r"]
-    l2, t2, t3 = sympy.symbols("l2 theta2 theta3")
+    l2 = sympy.Symbol("l2")
+    _, t2, t3 = robot.joint_variables
     note = Note.of(NoteCode.PARAMETER_SINGULAR, factor=l2 * sympy.cos(t2) + sympy.sin(t3))
     assert note_text(note, robot) == "J is singular for every configuration when l2·c2 + s3 = 0"
 

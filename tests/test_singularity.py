@@ -20,7 +20,8 @@ from tests.conftest import (LIBRARY, ROOT, float_rows, float_table, fold_kind, n
 
 def test_lecture_planar_2r_singularities():
     d = solve_singularity(load_problem(ROOT / "problems/planar_2r_singularity.yaml"))
-    a1, a2, t2 = sympy.symbols("a1 a2 theta2")
+    a1, a2 = sympy.symbols("a1 a2")
+    t2 = d.robot.joint_variables[1]
     assert sympy.simplify(d.quantity("det").expression[0] - a1 * a2 * sympy.sin(t2)) == 0
     meta = result_json(d)
     found = {s["condition"]: s for s in meta["singularities"]}
@@ -35,7 +36,7 @@ def test_lecture_planar_2r_singularities():
 def test_lecture_planar_2r_inverse_equals_the_slide():
     p = load_problem(ROOT / "problems/planar_2r_inverse.yaml")
     d = solve_inverse(p)
-    t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
+    (t1, t2), (a1, a2) = p.robot.joint_variables, sympy.symbols("a1 a2")
     s, c = sympy.sin, sympy.cos
     slide = sympy.Matrix([[a2 * c(t1 + t2), a2 * s(t1 + t2)],
                           [-a1 * c(t1) - a2 * c(t1 + t2), -a1 * s(t1) - a2 * s(t1 + t2)]]) / (a1 * a2 * s(t2))
@@ -161,7 +162,7 @@ def test_puma_position_rows_give_elbow_and_shoulder():
     from kinsolve.io.robots import load_robots
     puma = load_robots(LIBRARY, only="puma560")["puma560"]
     d = solve_singularity(make_problem("t", "t.yaml", puma, "singularity", rows=("vx", "vy", "vz")))
-    t2, t3 = sympy.symbols("theta2 theta3")
+    t2, t3 = puma.joint_variables[1:3]
     a2, a3, d4 = sympy.symbols("a2 a3 d4")
     s, c = sympy.sin, sympy.cos
     expected = a2 * (a3 * s(t3) + d4 * c(t3)) * (a2 * c(t2) + a3 * c(t2 + t3) - d4 * s(t2 + t3))
@@ -304,7 +305,7 @@ def test_a_symbolic_lost_direction_is_turned_into_the_asked_frame():
     meta = result_json(d)
     assert meta["frame"] == 0 and meta["measure_frame"] != 0
     item = next(v for v in meta["singularities"] if v["condition"] == "theta3 = 0")
-    t1, t2, _ = p.robot.joint_variables
+    t1, t2 = sympy.symbols("theta1 theta2")            # sympify reads JSON's names as plain symbols
     rows = [("revolute", 0, 0, 0, 0), ("revolute", 0, 0, 0.7, np.pi / 2), ("revolute", 0, 0, 1.1, 0),
             ("fixed", 0, 0, 0.9, 0)]
     rng = np.random.default_rng(2)

@@ -122,7 +122,7 @@ def test_factors_and_closed_forms_out_of_time_are_found_numerically_and_named(mo
     note = next(n for n in d.notes if n.code is NoteCode.UNFINISHED)
     assert {part for part, _ in note["parts"]} == {Unfinished.FACTORS, Unfinished.CLOSED_FORM}
     (item,) = d.result.singularities
-    assert item.verified and item.fixed == () and item.factor.has(sympy.Symbol("theta2"))
+    assert item.verified and item.fixed == () and item.factor.has(d.robot.joint_variables[1])
     assert any("not finished within 0 s" in t for t in note_texts(d))
 
 

@@ -43,7 +43,8 @@ def test_sheet03_p01_symbolic_torque_is_the_sheets_for_every_theta():
 
 def test_lecture_planar_2r_statics():
     d = solve_statics(load_problem(ROOT / "problems/planar_2r_statics.yaml"))
-    a1, a2, f2x, f2y, t2 = sympy.symbols("a1 a2 f2x f2y theta2")
+    a1, a2, f2x, f2y = sympy.symbols("a1 a2 f2x f2y")
+    t2 = d.robot.joint_variables[1]
     tau1, tau2 = d.quantity("tau").expression
     assert sympy.simplify(tau1 - (a2 * f2y + sympy.sin(t2) * a1 * f2x + sympy.cos(t2) * a1 * f2y)) == 0
     assert sympy.simplify(tau2 - a2 * f2y) == 0

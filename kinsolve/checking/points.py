@@ -3,9 +3,12 @@
 One scheme for the answer key and for grading.  Joint angles (the variables of revolute
 joints) are drawn from (-π, π), a whole turn; the robot's parameters (lengths, offsets)
 from (0.5, 2), positive and of the size of a link, so that no length is near zero where
-terms would vanish and a wrong formula could look right; every other symbol (joint rates,
-wrench components, prismatic joint variables, the problem's own symbols) from (-2, 2), as
-WeBWorK does.  The points are seeded from a text (grading: the sheet's title and the
+terms would vanish and a wrong formula could look right; every other symbol (joint rates and
+accelerations, wrench components, prismatic joint variables, the problem's own symbols) from
+(-2, 2), as WeBWorK does.  What a joint's symbol is -- its joint's type, its derivative order --
+is read off the symbol (:class:`~kinsolve.model.joints.JointSymbol`), never off its name; a plain
+symbol named like one of the robot's joint symbols is refused, since it would be drawn apart
+from the joint's own.  The points are seeded from a text (grading: the sheet's title and the
 problem id; the answer key: the problem's title and part), so a re-run gives the same
 verdicts and every student is checked at the same points.  A constant angle of the DH table
 (an atom such as ``alpha2``, :mod:`kinsolve.symbolic.constants`) is never drawn: it keeps its
@@ -28,6 +31,7 @@ from typing import Iterable, Mapping
 import numpy as np
 import sympy
 
+from ..model.joints import ORDERS, Joint, JointSymbol
 from ..model.problem import Problem
 from ..symbolic.constants import ConstantAngle
 from ..symbolic.intermediates import Intermediate
@@ -61,9 +65,30 @@ def sample(symbols: Iterable[sympy.Symbol], ranges: Mapping[sympy.Symbol, tuple[
 
 
 def variables(problem: Problem) -> tuple[sympy.Symbol, ...]:
-    """The symbols a problem's quantities depend on, in the order they are drawn."""
+    """The symbols a problem's quantities depend on, in the order they are drawn (the joint
+    accelerations, for a task that has them, last: the others keep their values)."""
     robot = problem.robot
-    return tuple(dict.fromkeys((*robot.joint_variables, *robot.joint_rates, *robot.symbols, *problem.symbols)))
+    accelerations = robot.joint_accelerations if problem.joint_order >= 2 else ()
+    return tuple(dict.fromkeys((*robot.joint_variables, *robot.joint_rates, *robot.symbols, *problem.symbols,
+                                *accelerations)))
+
+
+def _range(symbol: sympy.Symbol, parameters: frozenset) -> tuple[float, float]:
+    """Where a symbol's values are drawn: a revolute joint's variable a whole turn, a parameter a
+    link's length, anything else (-2, 2)."""
+    if isinstance(symbol, JointSymbol):
+        return ANGLES if symbol.order == 0 and symbol.joint_type is Joint.REVOLUTE else OTHERS
+    return LENGTHS if symbol in parameters else OTHERS
+
+
+def _refuse_plain_joint_names(symbols, robot) -> None:
+    """A plain ``sympy.Symbol("theta1")`` beside the robot's joint variable would be drawn as another
+    symbol: a formula in it would differ from the same formula in the robot's symbols."""
+    family = {q.name for order in ORDERS for q in robot.joint_symbols(order)}
+    plain = sorted(s.name for s in symbols if s.name in family and not isinstance(s, JointSymbol))
+    if plain:
+        raise ValueError(f"{', '.join(plain)}: plain symbols named like the robot's joint symbols; build "
+                         "expressions with the robot's own (joint_variables, joint_rates, joint_accelerations)")
 
 
 def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = (),
@@ -72,12 +97,13 @@ def problem_points(problem: Problem, seed: str, extra: Iterable[sympy.Symbol] = 
     configuration every given value of the derivation, ``values`` -- the configuration, the parameters
     and the task's own givens such as the joint rates (default: the problem's ``values``)."""
     robot = problem.robot
-    ranges = {link.q: ANGLES for link in robot.joints if link.joint == "revolute"}
-    ranges.update({s: LENGTHS for s in robot.symbols})
     own = variables(problem)
     # constant angles stay at their values; an intermediate u_k is its definition's value
     extra = {s for s in extra if not isinstance(s, (ConstantAngle, Intermediate))}
     symbols = own + tuple(sorted(extra - set(own), key=lambda s: s.name))
+    _refuse_plain_joint_names(symbols, robot)
+    parameters = frozenset(robot.symbols)
+    ranges = {s: _range(s, parameters) for s in symbols}
     config = None
     if problem.has_configuration:
         given = problem.values if values is None else values

@@ -4,6 +4,7 @@ r"""The arm at one configuration, in numbers: ${}^0T_i$ for every frame, from th
 >>> from kinsolve.model.robot import DHRow, Robot
 >>> t1 = sympy.Symbol("theta1")
 >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, 2, 0)])
+>>> t1, = arm.joint_variables             # the robot's own: values are keyed by its joint symbols
 >>> frame_poses(arm, {t1: sympy.pi / 2})[1][:2, 3].round(12).tolist()
 [0.0, 2.0]
 """

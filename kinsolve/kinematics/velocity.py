@@ -87,19 +87,21 @@ def outward(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO, collect_on=(), *,
     r"""{j: the recursions over link j} for every link, from the base twist (``omega0``, ``v0``):
     ``links[j].omega.value``, ``links[j].v.value`` are ${}^j\omega_j$, ${}^jv_j$ (3x1, in frame j).
 
-    ``rates`` maps each joint variable to its rate (a symbol such as ``dtheta1`` or a number).
+    ``rates`` maps each joint variable (the robot's own) to its rate (a symbol such as ``dtheta1`` or a
+    number); a joint without one is an error, never a joint at rest.
 
     >>> from kinsolve.model.robot import DHRow
     >>> t1, a1 = sympy.symbols("theta1 a1")
     >>> arm = Robot.from_rows("r", "standard", [DHRow("revolute", t1, 0, a1, 0)])
-    >>> link = outward(arm, {t1: sympy.Symbol("dtheta1")})[1]
+    >>> link = outward(arm, rates_of(arm))[1]
     >>> list(link.omega.value), list(link.v.value), str(link.v_before.recursion)
     ([0, 0, dtheta1], [0, a1*dtheta1, 0], 'lever_u')
     """
     links: dict[int, OutwardLink] = {}
     omega, v = ImmutableMatrix(omega0), ImmutableMatrix(v0)
     for link in robot.links:
-        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown)
+        rate = rates[link.q] if link.movable else 0
+        links[link.index] = outward_link(robot, link, omega, v, rate, collect_on, shown=shown)
         omega, v = links[link.index].omega.value, links[link.index].v.value
     return links
 

@@ -1,6 +1,7 @@
 """The constant model: DH conventions, joints, links, robots, problems, task specs, formula names.
 
-``robot`` (Joint, DHRow, Link, Convention, Robot), ``problem`` (Wrench, Tool, Tolerance,
+``joints`` (Joint, JointSymbol: each joint's variable, rate and acceleration), ``robot`` (DHRow,
+Link, Convention, Robot; it creates the joints' symbols), ``problem`` (Wrench, Tool, Tolerance,
 Problem), ``tasks`` (one spec per task, the task-space rows), ``formulas`` (the Recursion
 identifiers).
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import sympy
 from sympy import ImmutableMatrix
 
+from .joints import JointSymbol
 from .robot import Robot
 
 
@@ -108,6 +109,17 @@ class Problem:
     document: Document = Document()   # the file's own title and preface (a sheet's, for its parts)
     own_title: bool = True            # the title is the part's own (not only the sheet's, shared)
 
+    def __post_init__(self) -> None:
+        # joint values keyed by plain symbols (``sympy.Symbol("theta1")`` in code) are the joints' own
+        if not (self.configuration or self.picture):
+            return
+        named = {q.name: q for q in self.robot.joint_variables}
+        for table in ("configuration", "picture"):
+            pairs = getattr(self, table)
+            adopted = tuple((q if isinstance(q, JointSymbol) else named.get(q.name, q), v) for q, v in pairs)
+            if any(a is not q for (a, _), (q, _) in zip(adopted, pairs)):
+                object.__setattr__(self, table, adopted)
+
     @property
     def values(self) -> dict[sympy.Symbol, sympy.Expr]:
         """Numeric values to substitute: the robot's constant angles and parameters, the problem's,
@@ -121,3 +133,9 @@ class Problem:
     @property
     def has_configuration(self) -> bool:
         return bool(self.configuration)
+
+    @property
+    def joint_order(self) -> int:
+        """How far its task's expressions reach into the joints' symbols (the spec's ``joint_order``:
+        0 the variables, 1 the rates too, 2 the accelerations too); 1 without a spec."""
+        return self.spec.joint_order if self.spec is not None else 1

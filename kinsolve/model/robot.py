@@ -12,8 +12,12 @@ convention-free form, so the algorithms never ask which convention they run on:
   (or force) about its axis.  Anything not affine in $q_i$ is refused
   (:class:`JointFieldError`).
 
-What kind a joint is, is its :class:`Joint` -- never read off a symbol's name.  Each
-convention names the formulas it propagates with (:class:`Convention`, ``recursions``).
+What kind a joint is, is its :class:`Joint` -- never read off a symbol's name.  The robot
+creates each movable joint's symbols (:class:`~kinsolve.model.joints.JointSymbol`): its variable,
+rate and acceleration (``joint_variables``, ``joint_rates``, ``joint_accelerations``); a plain
+symbol written in a row for its joint variable (``sympy.Symbol("theta1")`` in code) is adopted
+as that joint's.  Each convention names the formulas it propagates with (:class:`Convention`,
+``recursions``).
 
 >>> import sympy
 >>> t1, t2, a1, a2 = sympy.symbols("theta1 theta2 a1 a2")
@@ -28,7 +32,6 @@ a1*cos(theta1) + a2*cos(theta1 + theta2)
 """
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from typing import Callable, Mapping, Sequence
 
@@ -38,23 +41,10 @@ from sympy import ImmutableMatrix
 from ..errors import KinsolveError
 from ..symbolic.constants import Constant, atomize_rows
 from ..symbolic.simplify import compact_matrix, compact_product
-from .formulas import Identifier, Recursion
+from .formulas import Recursion
+from .joints import JOINT_TYPES, Joint, JointSymbol, is_angle_name, joint_variable  # noqa: F401 (re-exported)
 
 
-class Joint(Identifier):
-    """What a table row's joint does: turns (``theta`` varies), slides (``d`` varies) or nothing."""
-
-    REVOLUTE = "revolute"
-    PRISMATIC = "prismatic"
-    FIXED = "fixed"
-
-    @property
-    def field(self) -> str | None:
-        """The row field that holds the joint variable: ``theta``, ``d``, or none for a fixed row."""
-        return {Joint.REVOLUTE: "theta", Joint.PRISMATIC: "d"}.get(self)
-
-
-JOINT_TYPES = tuple(j.value for j in Joint)
 Z = ImmutableMatrix([0, 0, 1])
 
 
@@ -171,7 +161,7 @@ class Link:
 
     index: int
     joint: Joint
-    q: sympy.Symbol | None
+    q: JointSymbol | None
     T: ImmutableMatrix
     axis_frame: int
     axis: ImmutableMatrix
@@ -194,32 +184,6 @@ class Link:
     @property
     def revolute(self) -> bool:
         return self.joint is Joint.REVOLUTE
-
-
-def joint_variable(index: int, joint: Joint | str) -> sympy.Symbol | None:
-    """The variable of joint ``index``: ``theta<i>`` (revolute), ``d<i>`` (prismatic), none (fixed)."""
-    if joint not in JOINT_TYPES:
-        return None
-    field = Joint(joint).field
-    return sympy.Symbol(f"{field}{index}") if field else None
-
-
-_ANGLE_NAME = re.compile(r"theta\d+")
-
-
-def is_angle_name(name: str) -> bool:
-    """Whether ``name`` is the name kinsolve gives a joint angle (``theta<i>``): no parameter may
-    take it.
-
-    >>> is_angle_name("theta12"), is_angle_name("thetas")
-    (True, False)
-    """
-    return bool(_ANGLE_NAME.fullmatch(name))
-
-
-def joint_rate(q: sympy.Symbol) -> sympy.Symbol:
-    r"""The rate symbol of a joint variable: ``dtheta1`` ($\dot\theta_1$), ``dd3`` ($\dot d_3$)."""
-    return sympy.Symbol(f"d{q.name}")
 
 
 class JointFieldError(KinsolveError, ValueError):
@@ -256,7 +220,7 @@ def rate_scale(expr: sympy.Expr, q: sympy.Symbol) -> sympy.Expr:
     return k
 
 
-def _check_fields(row: DHRow, q: sympy.Symbol | None, others: frozenset) -> sympy.Expr:
+def _check_fields(row: DHRow, q: JointSymbol | None, others: frozenset) -> sympy.Expr:
     """The row's rate scale, after checking that only its own field holds its own variable."""
     own = row.joint.field
     for name in ("theta", "d", "a", "alpha"):
@@ -272,6 +236,19 @@ def _check_fields(row: DHRow, q: sympy.Symbol | None, others: frozenset) -> symp
         return rate_scale(getattr(row, own), q)
     except JointFieldError as exc:
         raise JointFieldError(exc.what, own) from None
+
+
+def _adopt(rows: tuple[DHRow, ...]) -> tuple[DHRow, ...]:
+    """The rows with every plain symbol named like a row's joint variable (``sympy.Symbol("theta1")``
+    written in code) replaced by that joint's symbol: the robot's variables are its joint symbols."""
+    own = {q.name: q for i, row in enumerate(rows, start=1) for q in [joint_variable(i, row.joint)] if q is not None}
+    adopted = []
+    for row in rows:
+        values = {name: getattr(row, name) for name in ("theta", "d", "a", "alpha")}
+        plain = {s: own[s.name] for v in values.values() for s in v.free_symbols
+                 if s.name in own and not isinstance(s, JointSymbol)}
+        adopted.append(DHRow(row.joint, **{k: v.xreplace(plain) for k, v in values.items()}) if plain else row)
+    return tuple(adopted)
 
 
 def _resolve(index: int, row: DHRow, convention: Convention, k: sympy.Expr) -> Link:
@@ -304,7 +281,7 @@ class Robot:
         """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.symbolic.constants`);
         ``decimals``: the table's numbers are written as decimals (results show theirs so)."""
         conv = CONVENTIONS[convention]
-        rows = tuple(rows)
+        rows = _adopt(tuple(rows))
         variables = {q for i, row in enumerate(rows, start=1)
                      for q in [joint_variable(i, row.joint)] if q is not None}
         scales = []
@@ -332,13 +309,22 @@ class Robot:
         """The movable links, in order: one Jacobian column and one torque each."""
         return tuple(link for link in self.links if link.movable)
 
-    @property
-    def joint_variables(self) -> tuple[sympy.Symbol, ...]:
-        return tuple(link.q for link in self.joints)
+    def joint_symbols(self, order: int) -> tuple[JointSymbol, ...]:
+        """Every joint's symbol of derivative ``order``, in joint order: the variables (0), rates (1)
+        or accelerations (2)."""
+        return tuple(link.q.derivative(order) for link in self.joints)
 
     @property
-    def joint_rates(self) -> tuple[sympy.Symbol, ...]:
-        return tuple(joint_rate(q) for q in self.joint_variables)
+    def joint_variables(self) -> tuple[JointSymbol, ...]:
+        return self.joint_symbols(0)
+
+    @property
+    def joint_rates(self) -> tuple[JointSymbol, ...]:
+        return self.joint_symbols(1)
+
+    @property
+    def joint_accelerations(self) -> tuple[JointSymbol, ...]:
+        return self.joint_symbols(2)
 
     @property
     def angles(self) -> dict[int, sympy.Symbol]:

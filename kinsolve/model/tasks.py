@@ -3,7 +3,10 @@ r"""What each task is asked: one frozen dataclass per task (its *spec*), with th
 A :class:`~kinsolve.model.problem.Problem` holds the robot, the configuration and the answer
 key, and the spec of its task.  The task registry (:mod:`kinsolve.solvers.registry`) ties each
 spec type to its task's solver and result type; the loader reads a problem file's task fields
-into the spec (a field without a default is required).
+into the spec (a field without a default is required).  Each spec type says how far its task's
+expressions reach into the joints' symbols, ``joint_order``: 0 the joint variables only (no
+rates), 1 their rates too, 2 their accelerations too -- the names a problem file, an answer key
+and a submission of the task may use (:class:`~kinsolve.model.joints.JointSymbol`).
 
 >>> JacobianSpec().frame is None, [str(m) for m in JacobianSpec().methods]
 (True, ['velocity', 'force', 'geometric'])
@@ -11,6 +14,7 @@ into the spec (a field without a default is required).
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from typing import ClassVar
 
 from sympy import ImmutableMatrix
 
@@ -34,10 +38,14 @@ class Method(Identifier):
 class FkSpec:
     """Forward kinematics: nothing to choose."""
 
+    joint_order: ClassVar[int] = 0
+
 
 @dataclass(frozen=True)
 class StaticsSpec:
     """Propagate ``wrench`` (at the origin of its frame) to the base; ``tool``: the wrench also at a tool point."""
+
+    joint_order: ClassVar[int] = 0
 
     wrench: Wrench
     tool: Tool | None = None
@@ -51,6 +59,8 @@ class VelocitySpec:
     $({}^0\omega_0, {}^0v_0)$ of a moving base.
     """
 
+    joint_order: ClassVar[int] = 1
+
     frame: int | None = None
     joint_velocities: tuple[tuple[object, object], ...] = ()
     base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None
@@ -61,6 +71,8 @@ class VelocitySpec:
 class JacobianSpec:
     r"""${}^mJ$ with ``frame`` $m$ (None: the base) by ``method`` (None: all three, which must
     agree); ``rows`` and ``threshold`` are those of the ``--samples`` survey."""
+
+    joint_order: ClassVar[int] = 1
 
     frame: int | None = None
     method: Method | None = None
@@ -77,6 +89,8 @@ class JacobianSpec:
 class SingularitySpec:
     """Singularities on ``rows`` (None: automatic) with lost directions in ``frame`` (None: the base)."""
 
+    joint_order: ClassVar[int] = 1
+
     frame: int | None = None
     rows: tuple[str, ...] | None = None
     threshold: float = DEFAULT_THRESHOLD
@@ -87,6 +101,8 @@ class SingularitySpec:
 class InverseSpec:
     """Joint rates for ``cartesian_velocity`` on ``rows``; ``damping``: the damped least-squares
     $\\lambda$ (None: chosen)."""
+
+    joint_order: ClassVar[int] = 1
 
     cartesian_velocity: ImmutableMatrix
     frame: int | None = None

@@ -22,6 +22,7 @@ parameters without a value (symbolic lengths) as ``DEFAULT_PARAMETER`` = 1.
 >>> from kinsolve.model.robot import DHRow, Robot
 >>> t1, t2 = sympy.symbols("theta1 theta2")
 >>> arm = Robot.from_rows("r2", "standard", [DHRow("revolute", t1, 0, 1, 0), DHRow("revolute", t2, 0, 1, 0)])
+>>> t1, t2 = arm.joint_variables          # the robot's own: values are keyed by its joint symbols
 >>> scene = arm_scene(Derivation("fk", "t", arm, (), None, ((t1, sympy.pi / 2), (t2, 0))))
 >>> [tuple(round(c, 9) + 0.0 for c in f.origin) for f in scene.frames]
 [(0.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 2.0, 0.0)]
