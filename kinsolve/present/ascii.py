@@ -62,7 +62,7 @@ def asciified(renderable):
     return renderable
 
 
-SYMBOLS = "θ̇₁³ⁱτω·×√≠≤—…°ẑ"          # what the lecture's notation needs of an output
+SYMBOLS = "θ̇₁θ̈₁³ⁱτω·×√≠≤—…°ẑ"        # what the lecture's notation needs of an output
 
 
 def encodes_symbols(stream: TextIO) -> bool:

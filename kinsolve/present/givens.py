@@ -226,6 +226,7 @@ def _kinds() -> dict[str, re.Pattern]:
         "cosine": re.compile(r"(?<![A-Za-z\\])c_\{\d+\}"),
         "jacobian": re.compile(r"\{\}\^\{[^{}]+\}J(?!_[v\\])"),
         "dot": re.compile(r"\\dot\{\\theta\}|\\dot\{d\}"),
+        "ddot": re.compile(r"\\ddot\{\\theta\}|\\ddot\{d\}"),
     }
 
 
@@ -274,6 +275,9 @@ def notation_lines(tex: str, derivation: Derivation) -> list[str]:
                      + _joint_axes(robot))
     if "dot" in used:
         items.append(_inline(r"\dot\theta_i") + ", " + _inline(r"\dot d_i") + ": the rate of joint i (revolute, prismatic)")
+    if "ddot" in used:
+        items.append(_inline(r"\ddot\theta_i") + ", " + _inline(r"\ddot d_i")
+                     + ": the acceleration of joint i (revolute, prismatic)")
     if "jacobian" in used:
         items.append(_inline(r"{}^{m}J") + ": the Jacobian of the end point in frame {m}, "
                      + _inline(r"\begin{pmatrix}{}^{m}v\\{}^{m}\omega\end{pmatrix} = {}^{m}J\,\dot q"))

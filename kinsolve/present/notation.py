@@ -24,6 +24,7 @@ from sympy.printing.latex import LatexPrinter
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
+from ..model.joints import JointSymbol
 from ..symbolic.constants import ConstantAngle
 
 SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
@@ -56,15 +57,26 @@ def _angle_numbers(angles) -> dict:
     return {q: str(i) for i, q in (angles or {}).items()}
 
 
-def _split_name(name: str) -> tuple[str, str, str]:
-    """'dtheta12' -> ('d', 'theta', '12'); 'l1' -> ('', 'l', '1'); 'F1' -> ('', 'F', '1')."""
-    m = re.fullmatch(r"(d?)([A-Za-z]+?)(\d*)", name)
-    if not m:
-        return "", name, ""
-    dot, base, index = m.groups()
-    if dot and not (base in GREEK or len(base) == 1) or not index and dot:
-        return "", dot + base, index
-    return dot, base, index
+def _split_name(name: str) -> tuple[str, str]:
+    """A plain symbol's letters and index: 'alpha2' -> ('alpha', '2'); 'l1' -> ('l', '1'); 'dx1' -> ('dx', '1')
+    (a rate is a joint's symbol, never a name that looks like one)."""
+    m = re.fullmatch(r"([A-Za-z]+?)(\d*)", name)
+    return m.groups() if m else (name, "")
+
+
+DOTS = ("", "\u0307", "\u0308")            # a joint symbol's derivative order: q, q̇ (dot), q̈ (two dots)
+LATEX_DOTS = ("", "\\dot", "\\ddot")
+
+
+def _joint_text(q: JointSymbol) -> str:
+    """θ₁, θ̇₁, θ̈₁, d₃, ḋ₃, d̈₃: the joint's letter, a dot per derivative, the joint's number below."""
+    return GREEK.get(q.joint_type.field, q.joint_type.field) + DOTS[q.order] + sub(q.joint)
+
+
+def _joint_latex(q: JointSymbol) -> str:
+    r"""``\theta_{1}``, ``\dot{\theta}_{1}``, ``\ddot{d}_{3}``."""
+    letter = "\\" + q.joint_type.field if q.joint_type.field in GREEK else q.joint_type.field
+    return (f"{LATEX_DOTS[q.order]}{{{letter}}}" if q.order else letter) + f"_{{{q.joint}}}"
 
 
 def _split_coefficient(expr: sympy.Mul) -> tuple[sympy.Expr, sympy.Expr] | None:
@@ -108,7 +120,6 @@ class _LecturePrinter:
     brackets = ("(", ")")
     times = "*"
     joint_numbers: dict = {}
-    joint_variables: frozenset = frozenset()
     decimals = False
 
     def _print_Rational(self, expr, *args, **kwargs):
@@ -187,14 +198,13 @@ class _TextPrinter(_LecturePrinter, StrPrinter):
         return number(float(expr))
 
     def _print_Symbol(self, expr):
-        """θ₁, θ̇₁, d₃, ḋ₃ as the formulas write them (the index of a Greek or dotted name, and of the
-        robot's joint variables, as a subscript); the other Latin names a file writes (a1, l2, F1) as
+        """θ₁, θ̇₁, θ̈₁, d₃, ḋ₃ as the formulas write them (a joint's symbol from its joint and order, the
+        index of a Greek name as a subscript); the other Latin names a file writes (a1, l2, F1) as
         written."""
-        dot, base, index = _split_name(expr.name)
-        greek = base in GREEK
-        base = GREEK.get(base, base)
-        joint = expr in self.joint_variables
-        return base + ("\u0307" if dot else "") + (sub(index) if dot or greek or joint else index)
+        if isinstance(expr, JointSymbol):
+            return _joint_text(expr)
+        base, index = _split_name(expr.name)
+        return GREEK[base] + sub(index) if base in GREEK else expr.name
 
     def _print_Intermediate(self, expr):
         """``u₁₂``: an intermediate quantity's number as a subscript."""
@@ -220,10 +230,10 @@ class _LatexPrinter(_LecturePrinter, LatexPrinter):
         return f"{head}{{\\left({self._print(expr.args[0])} \\right)}}"
 
     def _print_Symbol(self, expr, style="plain"):
-        dot, base, index = _split_name(expr.name)
-        base = "\\" + base if base in GREEK else base
-        core = f"\\dot{{{base}}}" if dot else base
-        return core + (f"_{{{index}}}" if index else "")
+        if isinstance(expr, JointSymbol):
+            return _joint_latex(expr)
+        base, index = _split_name(expr.name)
+        return ("\\" + base if base in GREEK else base) + (f"_{{{index}}}" if index else "")
 
     def _print_Intermediate(self, expr, style="plain"):
         return f"u_{{{expr.number}}}"
@@ -236,7 +246,6 @@ def _printer(cls, angles, settings: dict):
     printer = cls(settings)
     printer.joint_numbers = _angle_numbers(angles)
     printer.decimals = bool(getattr(angles, "decimals", False))
-    printer.joint_variables = frozenset(getattr(angles, "joint_variables", ()))
     return printer
 
 
@@ -380,6 +389,7 @@ _ASCII_SIGNS = {"·": "*", "×": "x", "—": "-", "–": "-", "−": "-", "…":
                 "“": '"', "”": '"', "‘": "'", "’": "'", "\u00a0": " "}
 _ROOT_OF_ATOM = re.compile(r"√(\d+|[A-Za-z]\w*)")      # √2 -> sqrt(2); √(…) -> sqrt(…)
 _JOINT_INDEXED = {"θ", "τ", "d", "ḋ", "ẋ", "ẏ", "ż"}   # their number subscript is a joint's: theta1, tau1, d3, dd3
+_ASCII_DOTS = {DOTS[1]: "d", DOTS[2]: "dd"}   # a dot or two above: a rate or an acceleration, named as in files
 
 
 def _intermediate_u(text_: str, i: int) -> bool:
@@ -391,7 +401,8 @@ def _intermediate_u(text_: str, i: int) -> bool:
 
 def ascii_notation(text_: str) -> str:
     """The lecture's Unicode notation in ASCII, for an output that cannot encode it: ``θ̇₁`` is
-    ``dtheta1`` (the name of the rate in a problem file), ``τ₁`` ``tau1``, ``³n₃`` ``^3n_3``,
+    ``dtheta1`` and ``θ̈₁`` ``ddtheta1`` (the names of the rate and the acceleration in a problem
+    file), ``τ₁`` ``tau1``, ``³n₃`` ``^3n_3``,
     ``³₄R`` ``^3_4R``, ``·`` ``*``; anything else that is not ASCII becomes its closest ASCII
     letters (NFKD) or ``?``.
 
@@ -399,6 +410,8 @@ def ascii_notation(text_: str) -> str:
     '^3n_3 = ^3_4R*^4n_4 + ^3P_4 x ^3f_3, tau1 = dtheta1*sqrt(2), theta2 = 90 deg'
     >>> ascii_notation("⁰ω₁ = ⁰ω₀ + θ̇₁·⁰ẑ₀, ḋ₃, J⁻¹, Rᵀ")
     '^0omega_1 = ^0omega_0 + dtheta1*^0zhat_0, dd3, J^-1, R^T'
+    >>> ascii_notation("τ₁ = a₁·θ̈₁ + m·d̈₃")
+    'tau1 = a_1*ddtheta1 + m*ddd3'
     >>> ascii_notation("¹v₂ = ¹v₁ + ¹ω₂ × ¹u₂, θ̇₁·u₁₂ + u₃")     # an intermediate: u12, its name
     '^1v_2 = ^1v_1 + ^1omega_2 x ^1u_2, dtheta1*u12 + u3'
     """
@@ -418,14 +431,14 @@ def ascii_notation(text_: str) -> str:
             out.append(mark + "".join(table[c] for c in text_[i:j]))
             i, joint_indexed = j, False
             continue
-        dotted = text_[i + 1:i + 2] == "\u0307"
+        dots = _ASCII_DOTS.get(text_[i + 1:i + 2], "")
         if ch.isascii():
             shown = ch
         elif ch in _ASCII_GREEK or ch in _ASCII_SIGNS:
             shown = _ASCII_GREEK.get(ch) or _ASCII_SIGNS[ch]
         else:
             shown = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode() or "?"
-        out.append("d" + shown if dotted else shown)
-        joint_indexed = dotted or ch in _JOINT_INDEXED or ch == "u" and _intermediate_u(text_, i)
-        i += 2 if dotted else 1
+        out.append(dots + shown)
+        joint_indexed = bool(dots) or ch in _JOINT_INDEXED or ch == "u" and _intermediate_u(text_, i)
+        i += 2 if dots else 1
     return "".join(out)
