@@ -18,6 +18,7 @@ from ..errors import ExpressionError, InputError
 from .expressions import RESERVED_NAMES, parse_angle, parse_expression
 from .fields import NAME_RE, expression, matrix, numeric_values, units_field, writes_decimals
 from ..model.problem import Document, Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
+from ..model.joints import ORDER_WORDS, ORDERS, JointSymbol
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
@@ -137,7 +138,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     if task not in TASKS:
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
-                   rates=task not in NO_RATES)
+                   order=TASKS[task].spec.joint_order)
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
     _check_wrench(read, fields, robot)
@@ -146,8 +147,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
                   source=fields["source"].string() if "source" in fields else "",
                   description=fields["description"].string() if "description" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
-                                | set(robot.joint_variables) | set(robot.joint_rates)
-                                and not isinstance(s, ConstantAngle)),
+                                and not isinstance(s, (ConstantAngle, JointSymbol))),
                   **{k: read[k] for k in ("configuration", "parameters", "expected", "tolerance", "picture")
                      if k in read})
     if part_node is not None:
@@ -173,15 +173,14 @@ def _problem_robot(node: Node, path: Path, robots: str | Path | None) -> tuple[R
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
-NO_RATES = ("statics", "fk")        # tasks whose expressions never hold joint rates
-
-
 def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None,
-           rates: bool = True) -> dict[str, sympy.Symbol]:
-    """The names a problem's expressions may use: the robot's symbols and joint variables, its joint
-    rates (``rates``), the task's own symbols and those declared under ``symbols:``."""
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *(robot.joint_rates if rates else ()),
-                                 *(c.symbol for c in robot.constants))}
+           order: int = 1) -> dict[str, sympy.Symbol]:
+    """The names a problem's expressions may use: the robot's symbols, its joints' symbols up to the
+    derivative ``order`` of the task (the variables; from 1 the rates, ``dtheta1``; from 2 the
+    accelerations, ``ddtheta1``), the task's own symbols and those declared under ``symbols:``."""
+    joints = (q for k in range(order + 1) for q in robot.joint_symbols(k))
+    names = {s.name: s for s in (*robot.symbols, *joints, *(c.symbol for c in robot.constants))}
+    beyond = {q.name: ORDER_WORDS[k] for k in ORDERS[order + 1:] for q in robot.joint_symbols(k)}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -194,8 +193,9 @@ def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=N
                 raise child.error(f"expected a symbol name (a word such as f2x), got {yamlsource.describe(name)}")
             if name in names:
                 raise child.error(f"symbol {name!r} is already defined by the robot")
-            if name in {r.name for r in robot.joint_rates}:
-                raise child.error(f"{name!r} is the robot's joint rate; this task's expressions have no joint rates")
+            if name in beyond:
+                raise child.error(f"{name!r} is the robot's {beyond[name]}; this task's expressions have no "
+                                  f"{beyond[name]}s")
             names[name] = sympy.Symbol(name)
     return names
 
@@ -315,16 +315,25 @@ def _parameters(node: Node, robot: Robot, names, joint_angles) -> tuple:
     return tuple(numeric_values(node, known, "a parameter of the robot").items())
 
 
-def _joint_velocities(node: Node, robot: Robot, names, joint_angles) -> tuple:
-    """Joint rates: a mapping {dtheta1: 0.5, dd3: 0.1} naming every joint, or a list in joint order."""
-    rates = robot.joint_rates
-    if isinstance(node.value, list):
-        items = node.items(len(rates), what=f"a list of joint rates ({', '.join(r.name for r in rates)})")
-        pairs = list(zip(rates, items))
-    else:
-        fields = node.mapping(required=tuple(r.name for r in rates), what="a mapping joint rate -> value")
-        pairs = [(r, fields[r.name]) for r in rates]
-    return tuple((r, expression(child, {})) for r, child in pairs)
+# the spec fields that give the joints' symbols of a derivative order their values
+GIVEN_ORDERS = {"joint_velocities": 1, "joint_accelerations": 2}
+
+
+def _joint_values(order: int):
+    """The reader of the values of every joint's symbol of derivative ``order``: a mapping naming every
+    joint (``{dtheta1: 0.5, dd3: 0.1}``, ``{ddtheta1: 2, ddd3: 0}``) or a list in joint order."""
+    word = ORDER_WORDS[order]
+
+    def read(node: Node, robot: Robot, names, joint_angles) -> tuple:
+        symbols = robot.joint_symbols(order)
+        if isinstance(node.value, list):
+            items = node.items(len(symbols), what=f"a list of {word}s ({', '.join(q.name for q in symbols)})")
+            pairs = list(zip(symbols, items))
+        else:
+            fields = node.mapping(required=tuple(q.name for q in symbols), what=f"a mapping {word} -> value")
+            pairs = [(q, fields[q.name]) for q in symbols]
+        return tuple((q, expression(child, {})) for q, child in pairs)
+    return read
 
 
 def _base_velocity(node: Node, robot: Robot, names, joint_angles) -> tuple:
@@ -376,7 +385,8 @@ FIELD_READERS = {
     "picture": lambda node, robot, names, ja: _picture(node, robot),
     "expected": lambda node, robot, names, ja: _expected(node, names, ja),
     "frame": lambda node, robot, names, ja: node.integer(0, robot.n),
-    "joint_velocities": _joint_velocities,
+    "joint_velocities": _joint_values(1),
+    "joint_accelerations": _joint_values(2),
     "base_velocity": _base_velocity,
     "method": _method,
     "rows": _rows,
@@ -412,13 +422,15 @@ def apply_overrides(problem: Problem, **overrides) -> Problem:
     return dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, **changes))
 
 
-def _settable(problem: Problem) -> tuple[dict[str, sympy.Symbol], bool]:
-    """The names ``--set`` may change in ``problem`` (joint variables, robot parameters, and joint rates
-    where its task has them), and whether it has joint rates."""
+def _settable(problem: Problem) -> tuple[dict[str, sympy.Symbol], dict[str, int]]:
+    """The names ``--set`` may change in ``problem`` -- joint variables, robot parameters, and the joints'
+    symbols whose values its task's spec gives (the rates where it has ``joint_velocities``) -- and
+    those spec fields with the derivative order each gives."""
     robot = problem.robot
-    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
-    names = (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))
-    return {q.name: q for q in names}, rates
+    fields = {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else set()
+    given = {f: k for f, k in GIVEN_ORDERS.items() if f in fields}
+    names = (*robot.joint_variables, *robot.symbols, *(q for k in given.values() for q in robot.joint_symbols(k)))
+    return {q.name: q for q in names}, given
 
 
 def setting_name(setting: str) -> str:
@@ -426,19 +438,28 @@ def setting_name(setting: str) -> str:
     return setting.partition("=")[0].strip()
 
 
+def _what_is_settable(given: dict[str, int]) -> str:
+    """' (a joint variable, a robot parameter or a joint rate)'; without given rates, that it has none."""
+    if not given:
+        return " (a joint variable, a robot parameter; this task has no joint rates)"
+    kinds = ["a joint variable", "a robot parameter", *(f"a {ORDER_WORDS[k]}" for k in given.values())]
+    return f" ({', '.join(kinds[:-1])} or {kinds[-1]})"
+
+
 def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> Problem:
     """The problem with ``--set NAME=VALUE`` settings applied: a joint variable sets the configuration,
-    a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate.  Values go
-    through the whitelist parser (angles with a unit, as in a file); an unknown name is refused with
-    the names this problem can set.  A changed problem is another question: its answer key is dropped,
-    and ``changed`` records the values set.
+    a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate, a joint
+    acceleration (tasks with ``joint_accelerations``) that acceleration.  Values go through the
+    whitelist parser (angles with a unit, as in a file); an unknown name is refused with the names
+    this problem can set.  A changed problem is another question: its answer key is dropped, and
+    ``changed`` records the values set.
     """
     if not settings:
         return problem
     robot = problem.robot
-    settable, rates = _settable(problem)
+    settable, given = _settable(problem)
     configuration, parameters = dict(problem.configuration), dict(problem.parameters)
-    velocities = dict(problem.spec.joint_velocities) if rates else {}
+    derived = {k: dict(getattr(problem.spec, f)) for f, k in given.items()}   # order -> {symbol: value}
     changed = {}
     for setting in settings:
         where = dict(file=problem.path, field=f"--set {setting}")
@@ -446,23 +467,23 @@ def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> P
         if not equals or not name or not text:
             raise InputError("expected NAME=VALUE, e.g. --set 'theta2=30 deg'", **where)
         if name not in settable:
-            raise InputError(yamlsource.unknown("name", name, settable) + " (a joint variable, a robot parameter"
-                             + (" or a joint rate)" if rates else "; this task has no joint rates)"), **where)
+            raise InputError(yamlsource.unknown("name", name, settable) + _what_is_settable(given), **where)
         symbol = settable[name]
         try:
             value = (parse_angle if robot.is_angle(symbol) else parse_expression)(text, {})
         except ExpressionError as exc:
             raise InputError(exc.what, **where) from None
-        target = configuration if symbol in robot.joint_variables else \
-            velocities if symbol in robot.joint_rates else parameters
+        order = symbol.order if isinstance(symbol, JointSymbol) else None
+        target = parameters if order is None else configuration if order == 0 else derived[order]
         target[symbol] = changed[symbol] = value
-    for given, symbols, what in ((configuration, robot.joint_variables, "configuration"),
-                                 (velocities, robot.joint_rates if rates else (), "joint rates")):
-        missing = [q.name for q in symbols if given and q not in given]
+    for values, order in ((configuration, 0), *((derived[k], k) for k in given.values())):
+        missing = [q.name for q in robot.joint_symbols(order) if values and q not in values]
         if missing:
+            what = "configuration" if order == 0 else ORDER_WORDS[order] + "s"
             raise InputError(f"the problem has no {what}: set all of them ({', '.join(missing)} missing)",
                              file=problem.path, field="--set")
-    spec = dataclasses.replace(problem.spec, joint_velocities=tuple(velocities.items())) if rates else problem.spec
+    spec = dataclasses.replace(problem.spec, **{f: tuple(derived[k].items()) for f, k in given.items()}) \
+        if given else problem.spec
     return dataclasses.replace(problem, spec=spec, expected=(), parameters=tuple(parameters.items()),
                                configuration=tuple((q, configuration[q]) for q in robot.joint_variables
                                                    if q in configuration),

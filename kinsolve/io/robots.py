@@ -21,6 +21,7 @@ from .expressions import RESERVED_NAMES
 from .fields import NAME_RE, expression, identifiers_of, numeric_values, units_field, writes_decimals
 from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
                            joint_variable, rate_scale)
+from ..model.joints import ORDER_WORDS, ORDERS
 from ..model.problem import RobotOrigin
 from .yamlsource import Node, unknown
 
@@ -31,8 +32,9 @@ ROBOTS_ENV = "KINSOLVE_ROBOTS"
 BUNDLED_FILE = "kinsolve/library/robots.yaml"     # how messages name the library that ships with kinsolve
 
 
-def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) -> DHRow:
-    """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>)."""
+def _row(node: Node, index: int, parameter_names: dict, variables: frozenset, derived: dict) -> DHRow:
+    """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>),
+    ``derived`` those of their rates and accelerations (dtheta<i>, ddd<i>) and what each is."""
     fields = node.mapping(required=ROW_FIELDS, what="a DH row {joint, theta, d, a, alpha}")
     joint = fields["joint"].value
     if joint not in JOINT_TYPES:
@@ -50,6 +52,8 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset) ->
                 if name != own:
                     raise field.error(f"the joint variable {q.name} belongs in the {own} field")
                 names[ident] = q
+            elif ident in derived:
+                raise field.error(f"{ident!r} is the name of {derived[ident]}; no parameter may take it")
             elif ident in variables or is_angle_name(ident):
                 raise field.error(f"{ident!r} is " + ("another row's joint variable" if ident in variables
                                                        else "the name of a joint angle") + f"; row {index} is "
@@ -89,9 +93,12 @@ def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
     if not rows_nodes:
         raise fields["links"].error("a robot needs at least one row")
     parameter_names: dict = {}
-    variables = frozenset(q.name for i, r in enumerate(rows_nodes, start=1) if isinstance(r.value, dict)
-                          for q in [joint_variable(i, r.value.get("joint"))] if q is not None)
-    rows = [_row(r, i, parameter_names, variables) for i, r in enumerate(rows_nodes, start=1)]
+    joints = [q for i, r in enumerate(rows_nodes, start=1) if isinstance(r.value, dict)
+              for q in [joint_variable(i, r.value.get("joint"))] if q is not None]
+    variables = frozenset(q.name for q in joints)
+    derived = {q.derivative(k).name: f"joint {q.joint}'s {ORDER_WORDS[k].split()[-1]}"
+               for q in joints for k in ORDERS[1:]}
+    rows = [_row(r, i, parameter_names, variables, derived) for i, r in enumerate(rows_nodes, start=1)]
     if not any(r.joint is not Joint.FIXED for r in rows):
         raise fields["links"].error("a robot needs at least one revolute or prismatic joint")
     parameters = {}
