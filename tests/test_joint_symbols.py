@@ -24,7 +24,8 @@ from kinsolve.cli.commands import app
 from kinsolve.errors import InputError
 from kinsolve.io import yamlsource
 from kinsolve.io.expressions import parse_expression
-from kinsolve.io.problems import FIELD_READERS, apply_settings, load_problem
+from kinsolve.io.problems import FIELD_READERS, load_problem
+from kinsolve.io.settings import apply_settings
 from kinsolve.model.joints import Joint, JointSymbol
 from kinsolve.model.problem import Problem
 from kinsolve.model.robot import DHRow, Robot

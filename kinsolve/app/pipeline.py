@@ -47,7 +47,8 @@ def solve_file(path: str | Path, robots: str | Path | None = None,
                settings: tuple[str, ...] = ()) -> tuple[Solution, ...]:
     """Load a problem file and solve every part of it, in order, through its task's solver (``robots``:
     the file of ``--robots``; ``settings``: ``--set NAME=VALUE``, applied to the parts that have the name)."""
-    from ..io.problems import apply_settings_to_parts, load_problems
+    from ..io.problems import load_problems
+    from ..io.settings import apply_settings_to_parts
     given = load_problems(path, robots=robots)
     problems = apply_settings_to_parts(given, settings)
     return tuple(dataclasses.replace(solve_problem(p), key_skipped=bool(g.expected) and not p.expected)
@@ -71,7 +72,8 @@ def solve_task(path: str | Path, task: str, robots: str | Path | None = None, se
     for that comparison, unless only the way to the quantities (``--method``) changed. A value
     changed by ``--set`` changes every quantity: the key is not checked at all.
     """
-    from ..io.problems import apply_overrides, apply_settings, load_problem
+    from ..io.problems import load_problem
+    from ..io.settings import apply_overrides, apply_settings
     from ..solvers.registry import solve
     own = load_problem(path, robots=robots)
     if own.task != task:
