@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from kinsolve.derivation import Quantity
-from kinsolve.kinematics.recursions import RECURSIONS
+from kinsolve.kinematics.recursions import RECURSIONS, SYMBOLIC_ONLY, NotNumeric, apply
 from kinsolve.model.problem import Tool, Wrench
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.registry import make_problem
@@ -66,6 +66,14 @@ def check_graph(derivation, seed: int) -> int:
         inputs = [at_points(by_name[name]) for name in step.inputs]
         operands = {k: np.stack([_number(v, p) for p in points]) for k, v in step.operands}
         function, want = RECURSIONS[step.recursion], at_points(step)
+        if step.recursion in SYMBOLIC_ONLY:          # a derivative: refused on numbers, applied to formulas
+            with pytest.raises(NotNumeric):
+                function(*[x[0] for x in inputs], **{n: v[0] for n, v in operands.items()})
+            again = apply(step, [by_name[name].expression for name in step.inputs])
+            np.testing.assert_allclose(np.stack([_number(again, p) for p in points]), want, atol=1e-9,
+                                       err_msg=step.name)
+            checked += 1
+            continue
         one_by_one = np.stack([function(*[x[k] for x in inputs], **{n: v[k] for n, v in operands.items()})
                                for k in range(len(points))])
         batch = function(*inputs, **operands)
@@ -117,6 +125,22 @@ def test_jacobian_steps_of_every_method_are_their_recursions_applied(seed):
     d = solve_jacobian(make_problem("t", "t.yaml", robot, "jacobian", frame=rng.randint(0, robot.n),
                                     tool=_tool(rng, robot)))
     assert check_graph(d, seed) >= 4 * robot.n
+
+
+@settings(max_examples=4, deadline=None, database=None)
+@given(st.integers(0, 10_000))
+def test_singularity_and_inverse_steps_are_their_recursions_applied(seed):
+    """The rows analysed (S J), the rank measure of a square, tall or wide J, the inverse from adj J
+    and det J, and the rates from it -- on numbers as on formulas."""
+    from kinsolve.solvers.inverse import solve_inverse
+    from kinsolve.solvers.singularity import solve_singularity
+    rng, robot = _arm(seed, 2)
+    rows = rng.choice([None, ("vx", "vy"), ("vx", "vy", "vz"), ("vx",)])
+    d = solve_singularity(make_problem("t", "t.yaml", robot, "singularity", rows=rows))
+    assert check_graph(d, seed) >= 1 + (d.result.det is not None)
+    y = sympy.ImmutableMatrix(sympy.symbols("y1 y2"))
+    d = solve_inverse(make_problem("t", "t.yaml", robot, "inverse", rows=("vx", "vy"), cartesian_velocity=y))
+    assert check_graph(d, seed) >= 1
 
 
 def test_the_lectures_planar_arm_records_the_lectures_graph():

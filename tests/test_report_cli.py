@@ -242,7 +242,7 @@ def test_the_readmes_report_commands_run(tmp_path, monkeypatch):
     shutil.copy(LIBRARY, tmp_path / "robots.yaml")
     monkeypatch.chdir(tmp_path)
     commands = _commands((ROOT / "README.md").read_text(encoding="utf-8"), "## Reports")
-    assert len(commands) == 8
+    assert len(commands) == 9
     for command in commands:
         args = [str(p) for a in shlex.split(command)[1:]
                 for p in (sorted(tmp_path.glob(a)) if "*" in a else [a])]

@@ -150,6 +150,13 @@ class Derivation:
             name, first, second = clash[0]
             raise ValueError(f"two quantities of one derivation are named {name!r}: {first.quantity.name} in frame "
                              f"{first.frame} and {second.quantity.name} in frame {second.frame}")
+        for step, found in zip(self.computed(), self.sources()):
+            unknown = [name for name, k in zip(step.inputs, found) if k is None]
+            if unknown:
+                raise ValueError(f"step {step.name!r} reads {', '.join(map(repr, unknown))}, which no step before "
+                                 "it computes")
+            if step.inputs and step.recursion is None:
+                raise ValueError(f"step {step.name!r} reads {step.inputs} by no formula")
 
     def clashes(self) -> tuple[tuple[str, Step, Step], ...]:
         """Every name that two different quantities share, with both (none in a derivation that could be
@@ -173,13 +180,16 @@ class Derivation:
 
     def sources(self) -> tuple[tuple[int | None, ...], ...]:
         """The step graph: for each quantity of :meth:`computed`, the positions there of its
-        inputs -- each input the last quantity of its name computed before it; None for a name
-        nothing before it has.
+        inputs -- each input the last quantity of its name computed before it (a derivation whose
+        step reads a name nothing before it has cannot be built).
 
-        >>> z = ImmutableMatrix([0])
-        >>> a, b = Step("a", Quantity.F, z), Step("b", Quantity.F, z, inputs=("a", "c"))
-        >>> Derivation("t", "t", None, (a, b, Step("a", Quantity.F, z, inputs=("a",))), None).sources()
-        ((), (0, None), (0,))
+        >>> z, same = ImmutableMatrix([0]), Recursion.SAME
+        >>> a, b = Step("a", Quantity.F, z), Step("b", Quantity.F, z, recursion=same, inputs=("a",))
+        >>> Derivation("t", "t", None, (a, b, Step("a", Quantity.F, z, recursion=same, inputs=("b",))), None).sources()
+        ((), (0,), (1,))
+        >>> Derivation("t", "t", None, (a, Step("b", Quantity.F, z, recursion=same, inputs=("c",))), None)
+        Traceback (most recent call last):
+        ValueError: step 'b' reads 'c', which no step before it computes
         """
         last: dict[str, int] = {}
         found = []

@@ -19,6 +19,13 @@ items read: each step's operands at the points and the configuration, and its ex
 values.  A step whose recursion, fed the expected inputs, does not reproduce the expected
 step at the points (within 10⁻⁹) is left out, and so is one whose constants cannot be
 evaluated: the student's value there is then the expected one, never a guess.
+
+A formula with no form on numbers -- a derivative: ${}^0J_v = \partial p/\partial q$, the columns
+of J from the twist or from the torques -- is re-applied to the student's *formulas*: their answers
+where they wrote formulas, the expected steps elsewhere, and the steps between recomputed on the
+formulas by the same functions; the result is then evaluated like any answer.  Where an input is
+only numbers, nothing follows.  A lost direction is known up to its scale and graded as a set: it is
+not re-applied to a student's values.
 """
 from __future__ import annotations
 
@@ -27,8 +34,11 @@ from typing import Callable, Iterable, Mapping
 
 import numpy as np
 
+import sympy
+
 from ..derivation import Derivation, Recursion
-from ..kinematics.recursions import RECURSIONS
+from ..derivation.step import Operands
+from ..kinematics.recursions import RECURSIONS, SYMBOLIC_ONLY
 from ..model.problem import DEFAULT_TOLERANCE, Tolerance
 from ..checking.entries import Entry
 from ..checking.numeric import Unsupported, Values, agree, matrix_values, step_values
@@ -38,6 +48,9 @@ from ..checking.verdicts import close_value
 __all__ = ["Node", "StepGraph", "step_graph", "reapply", "OwnSteps", "vanishes", "follows"]
 
 EXACT_ENOUGH = Tolerance(relative=1e-9, absolute=1e-9)   # a recursion reproduces its step
+NOT_REAPPLIED = frozenset({Recursion.LOST_DIRECTION})     # a direction: any multiple is as right
+ON_FORMULAS = SYMBOLIC_ONLY - NOT_REAPPLIED                # derivatives: re-applied to formulas
+FAILED = (ValueError, TypeError, ArithmeticError, NotImplementedError, AttributeError, IndexError)
 
 
 @dataclass(frozen=True)
@@ -45,28 +58,54 @@ class Node:
     """A step that can be recomputed: ``RECURSIONS[recursion]`` applied to the values of the
     steps at ``inputs`` (positions in :meth:`~kinsolve.derivation.Derivation.computed`) and to
     the step's constants, giving a ``shape`` matrix.  The constants are kept as the recursions
-    read them: ``batch`` at the points, (N, rows, cols), and ``config`` at the configuration."""
+    read them: ``batch`` at the points, (N, rows, cols), ``config`` at the configuration, and
+    ``formulas`` as the step holds them (to re-apply the formula to formulas)."""
 
     recursion: Recursion
     inputs: tuple[int, ...]
     batch: Mapping[str, np.ndarray | None]
     config: Mapping[str, np.ndarray | None]
     shape: tuple[int, int]
+    formulas: Operands = ()
 
     @classmethod
-    def of(cls, recursion: Recursion, inputs: tuple[int, ...], operands: Mapping[str, Values], shape) -> "Node":
+    def of(cls, recursion: Recursion, inputs: tuple[int, ...], operands: Mapping[str, Values], shape,
+           formulas: Operands = ()) -> "Node":
         batch = {k: None if v.points is None else v.points.transpose(2, 0, 1) for k, v in operands.items()}
-        return cls(recursion, inputs, batch, {k: v.config for k, v in operands.items()}, tuple(shape))
+        return cls(recursion, inputs, batch, {k: v.config for k, v in operands.items()}, tuple(shape), formulas)
+
+    @property
+    def on_formulas(self) -> bool:
+        """Whether the formula has no form on numbers (it is re-applied to formulas)."""
+        return self.recursion in ON_FORMULAS
+
+    def apply_to_formulas(self, inputs: Iterable[sympy.ImmutableMatrix]) -> sympy.ImmutableMatrix | None:
+        """The node's step from formulas of its inputs (None where the formula does not apply to them)."""
+        try:
+            out = sympy.ImmutableMatrix(RECURSIONS[self.recursion](*inputs, **dict(self.formulas)))
+        except FAILED:
+            return None
+        return out if out.shape == self.shape else None
 
 
 @dataclass(frozen=True)
 class StepGraph:
     """What follow-through reads of a derivation: the steps that can be recomputed, the expected
-    values of every step they read, and where each item's key is (item key -> position)."""
+    values (and formulas) of every step they read, where each item's key is (item key -> position),
+    and the points to evaluate a formula at."""
 
     nodes: Mapping[int, Node]
     expected: Mapping[int, Values]
     positions: Mapping[str, int]
+    formulas: Mapping[int, sympy.ImmutableMatrix] = None
+    points: Points | None = None
+
+    def evaluated(self, formula: sympy.ImmutableMatrix) -> Values | None:
+        """A formula's values at the points and the configuration (None where it cannot be evaluated)."""
+        try:
+            return matrix_values(formula, self.points.env, self.points.config, self.points.size)
+        except (Unsupported, *FAILED):
+            return None
 
 
 def _call(function: Callable, inputs: list, operands: Mapping, shape) -> np.ndarray | None:
@@ -95,8 +134,8 @@ def reapply(node: Node, inputs: Iterable[Values]) -> Values:
                   config.ndim == 2 else None)
 
 
-def _reproduces(out: Values, want: Values) -> bool:
-    if out.points is None or want.points is None or out.points.shape != want.points.shape:
+def _reproduces(out: Values | None, want: Values) -> bool:
+    if out is None or out.points is None or want.points is None or out.points.shape != want.points.shape:
         return False
     rows, cols = want.points.shape[:2]
     return all(agree(out.points[i, j], want.points[i, j], EXACT_ENOUGH) for i in range(rows) for j in range(cols))
@@ -131,12 +170,28 @@ def step_graph(derivation: Derivation, keys: Iterable[str], follow: Iterable[str
         except Unsupported:
             continue
         inputs = sources[k]
-        if step.recursion not in RECURSIONS or any(i not in expected for i in inputs):
+        if step.recursion is None or step.recursion in NOT_REAPPLIED or any(i not in expected for i in inputs):
             continue
-        node = Node.of(step.recursion, inputs, operands, step.expression.shape)
-        if _reproduces(reapply(node, [expected[i] for i in inputs]), expected[k]):
+        node = Node.of(step.recursion, inputs, operands, step.expression.shape, step.operands)
+        if _reproduces(_expected_again(node, [computed[i].expression for i in inputs],
+                                       [expected[i] for i in inputs], points), expected[k]):
             nodes[k] = node
-    return StepGraph(nodes, expected, positions)
+    formulas = {k: computed[k].expression for k in expected}
+    return StepGraph(nodes, expected, positions, formulas, points)
+
+
+def _expected_again(node: Node, formulas: list, values: list, points: Points) -> Values | None:
+    """The node's step from the expected steps it reads: on their formulas for a derivative, else on
+    their values."""
+    if not node.on_formulas:
+        return reapply(node, values)
+    out = node.apply_to_formulas(formulas)
+    if out is None:
+        return None
+    try:
+        return matrix_values(out, points.env, points.config, points.size)
+    except (Unsupported, *FAILED):
+        return None
 
 
 def _zero(values: np.ndarray | complex | None, tol: Tolerance) -> bool | None:
@@ -181,16 +236,20 @@ class OwnSteps:
     other step recomputed from their values of its inputs, or expected when none is theirs.
 
     ``answered`` maps positions to the student's values (``tolerances``: the tolerance of the item
-    each was answered for).  Each value comes with the positions of the student's own answers it was
+    each was answered for; ``formulas``: the student's answer as formulas, where every entry was a
+    formula or a constant).  Each value comes with the positions of the student's own answers it was
     computed from (empty: it is the expected one).  Nothing follows from a value of the student's that
     is zero in every entry where the expected one is not (:meth:`recomputed`).
     """
 
     def __init__(self, graph: StepGraph, answered: Mapping[int, Values],
-                 tolerances: Mapping[int, Tolerance] | None = None) -> None:
+                 tolerances: Mapping[int, Tolerance] | None = None,
+                 formulas: Mapping[int, sympy.ImmutableMatrix] | None = None) -> None:
         self.graph, self.answered, self.tolerances = graph, answered, tolerances or {}
+        self.formulas = formulas or {}
         self._asked = set(graph.positions.values())
         self._memo: dict[int, tuple[Values, tuple[int, ...]]] = {}
+        self._formula_memo: dict[int, tuple[sympy.ImmutableMatrix | None, tuple[int, ...]]] = {}
 
     def value(self, k: int) -> tuple[Values, tuple[int, ...]]:
         """The student's value of the step at ``k`` and the answers it comes from."""
@@ -214,7 +273,35 @@ class OwnSteps:
         used = tuple(dict.fromkeys(p for _, own in inputs for p in own))
         if not used or any(own and self._degenerate(i, v) for i, (v, own) in zip(node.inputs, inputs)):
             return None
-        return reapply(node, [v for v, _ in inputs]), used
+        if not node.on_formulas:
+            return reapply(node, [v for v, _ in inputs]), used
+        formula, used = self.formula(k)
+        values = self.graph.evaluated(formula) if formula is not None and used else None
+        return (values, used) if values is not None else None
+
+    def formula(self, k: int) -> tuple[sympy.ImmutableMatrix | None, tuple[int, ...]]:
+        """The student's value of the step at ``k`` as a formula, and the answers it comes from: their
+        answer (None where they gave numbers), the expected step where it is not theirs, or the step
+        recomputed on the formulas of its inputs."""
+        if k in self.answered:
+            return self.formulas.get(k), (k,)
+        if k in self._asked:
+            return self.graph.formulas[k], ()
+        if k not in self._formula_memo:
+            self._formula_memo[k] = self._formula_again(k)
+        return self._formula_memo[k]
+
+    def _formula_again(self, k: int) -> tuple[sympy.ImmutableMatrix | None, tuple[int, ...]]:
+        node = self.graph.nodes.get(k)
+        if node is None:
+            return self.graph.formulas[k], ()
+        inputs = [self.formula(i) for i in node.inputs]
+        used = tuple(dict.fromkeys(p for _, own in inputs for p in own))
+        if not used:
+            return self.graph.formulas[k], ()
+        if any(f is None for f, _ in inputs):
+            return None, used
+        return node.apply_to_formulas([f for f, _ in inputs]), used
 
     def _degenerate(self, k: int, values: Values) -> bool:
         """A student's value of step ``k`` that is zero in every entry where the expected one is not:

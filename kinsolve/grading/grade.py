@@ -15,6 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import sympy
 
 from ..errors import ExpressionError
 from ..io.expressions import parse_expression
@@ -126,12 +127,23 @@ def _parsed_rows(pk: ProblemKey, ref: Reference, rows: list[list[Any]]) -> list[
     return entries
 
 
+def _functional(ref: Reference, entries: list[list[Entry]]) -> bool:
+    """Whether every entry is a function of the variables where the expected one is."""
+    return all(e.points is not None and (e.is_formula or not ref.symbolic[i, j])
+               for i, row in enumerate(entries) for j, e in enumerate(row))
+
+
+def student_formula(ref: Reference, entries: list[list[Entry]]) -> sympy.ImmutableMatrix | None:
+    """The student's answer as a formula (None unless every entry is a function of the variables
+    where the expected one is: numbers are no formula to differentiate)."""
+    return sympy.ImmutableMatrix([[e.expr for e in row] for row in entries]) if _functional(ref, entries) else None
+
+
 def student_values(ref: Reference, entries: list[list[Entry]]) -> Values:
     """The student's answer as :class:`Values`; no point values unless every entry is a function
     of the variables where the expected one is (numbers stand only for the configuration)."""
     rows, cols = ref.shape
-    functional = all(e.points is not None and (e.is_formula or not ref.symbolic[i, j])
-                     for i, row in enumerate(entries) for j, e in enumerate(row))
+    functional = _functional(ref, entries)
     points = np.array([[e.points for e in row] for row in entries]) if functional else None
     config = np.array([[e.config if e.config is not None else complex(np.nan) for e in row]
                        for row in entries]).reshape(rows, cols)
@@ -262,7 +274,7 @@ def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
     """Every item of one problem: parsed first (a later step may need an earlier one), then checked."""
-    parsed, answered, tolerances = {}, {}, {}
+    parsed, answered, tolerances, formulas = {}, {}, {}, {}
     for name, ref in pk.references.items():
         if name in answers and not isinstance(ref, SetReference):
             try:
@@ -271,9 +283,12 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
                 at = pk.graph.positions[ref.item.key]
                 if at not in answered:
                     answered[at], tolerances[at] = student_values(ref, parsed[name][1]), ref.item.tolerance
+                    formula = student_formula(ref, parsed[name][1])
+                    if formula is not None:
+                        formulas[at] = formula
             except _Invalid as exc:
                 parsed[name] = exc
-    own, results = OwnSteps(pk.graph, answered, tolerances), []
+    own, results = OwnSteps(pk.graph, answered, tolerances, formulas), []
     for name, ref in pk.references.items():
         base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)

@@ -102,7 +102,9 @@ def _reference(item: SheetItem, step: Step, order: int, points: Points, robot) -
 def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     problem = sp.problem
     derivation = solve(problem)
-    points = problem_points(problem, f"{sheet.title}/{sp.id}", values=dict(derivation.values))
+    # the symbols of the derivation's own (the force method's wrench) are drawn after the problem's
+    own = set().union(*(step.expression.free_symbols for step in derivation.computed()))
+    points = problem_points(problem, f"{sheet.title}/{sp.id}", extra=own, values=dict(derivation.values))
     symbols = variables(problem)
     joints = problem.robot.joint_variables
     references: dict[str, Reference | SetReference] = {}
@@ -127,7 +129,7 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
     steps = [item for item in sp.items if not is_set_key(item.key)]
     graph = step_graph(derivation, [item.key for item in steps],
                        [item.key for item in steps if item.follow_through], points)
-    names = {s.name: s for s in (*symbols, *(c.symbol for c in problem.robot.constants))}
+    names = {s.name: s for s in (*symbols, *points.env, *(c.symbol for c in problem.robot.constants))}
     return ProblemKey(sp, names, problem.robot.angles, joints, points, references,
                       graph)
 

@@ -110,6 +110,15 @@ def axes_jacobian(robot: Robot, frames, end: int) -> ImmutableMatrix:
     return compact_matrix(sympy.Matrix.hstack(*(joint_axis(frames, link, end) for link in robot.joints)))
 
 
+def axes_operands(robot: Robot, frames, end: int) -> tuple[tuple[str, ImmutableMatrix], ...]:
+    r"""The constants of ${}^0J_\omega$ (:func:`~kinsolve.kinematics.matrices.joint_axes`): ``Z``, each
+    joint's axis ${}^0\hat z_a$ (a zero column for a prismatic joint or one beyond frame ``end``), and
+    ``k``, each joint's rate scale."""
+    Z = sympy.Matrix.hstack(*(joint_axis(frames, link, end) / link.rate_scale for link in robot.joints))
+    k = sympy.Matrix([[link.rate_scale for link in robot.joints]])
+    return (("Z", ImmutableMatrix(compact_matrix(Z))), ("k", ImmutableMatrix(k)))
+
+
 def position_jacobian(p, q) -> ImmutableMatrix:
     r"""${}^0J_v = \partial\,{}^0p/\partial q$. Shapes: p (3, 1), n variables -> (3, n).
 

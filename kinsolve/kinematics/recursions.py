@@ -20,37 +20,10 @@ from __future__ import annotations
 from typing import Callable, Mapping
 
 from ..model.formulas import Recursion
-
-
-def _symbolic(x) -> bool:
-    # asked of the type: on a sympy matrix the property would collect every entry's symbols
-    return hasattr(type(x), "free_symbols")
-
-
-def _cross(a, b):
-    if _symbolic(a):
-        return a.cross(b)
-    import numpy as np                   # by components: np.cross costs ~50x more on 3x1 columns
-    a0, a1, a2 = a[..., 0, :], a[..., 1, :], a[..., 2, :]
-    b0, b1, b2 = b[..., 0, :], b[..., 1, :], b[..., 2, :]
-    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-2)
-
-
-def _scalar(k):
-    """A 1x1 operand as a factor: the entry of a sympy matrix, a numpy array as it is (it broadcasts)."""
-    return k[0, 0] if _symbolic(k) else k
-
-
-def _rows(x, start: int, stop: int):
-    return x[start:stop, :] if _symbolic(x) else x[..., start:stop, :]
-
-
-def _stack(parts):
-    if _symbolic(parts[0]):
-        import sympy
-        return sympy.ImmutableMatrix.vstack(*parts)
-    import numpy as np
-    return np.concatenate(parts, axis=-2)
+from .arrays import cross as _cross, rows as _rows, scalar as _scalar, stack as _stack, symbolic as _symbolic
+from .matrices import (NotNumeric, damped_least_squares, det, det_jjt, det_jtj, inverse, jacobian_of_torques, jacobian_of_twist,
+                       joint_axes, least_squares, link_transform_modified, link_transform_standard, lost_direction,
+                       minimum_norm, position_derivative, selected_rows)
 
 
 # --- frames and forces ---------------------------------------------------------------------------
@@ -331,7 +304,18 @@ RECURSIONS: Mapping[Recursion, Callable] = {
     Recursion.TRANSFORM_PRODUCT: transform_product, Recursion.TRANSLATION: translation,
     Recursion.TRANSPOSE: transpose, Recursion.STACK_BLOCKS: stack_blocks,
     Recursion.INVERSE_RATES: inverse_rates,
+    Recursion.LINK_TRANSFORM_STANDARD: link_transform_standard, Recursion.LINK_TRANSFORM_MODIFIED: link_transform_modified,
+    Recursion.POSITION_DERIVATIVE: position_derivative, Recursion.JACOBIAN_OF_TWIST: jacobian_of_twist,
+    Recursion.JACOBIAN_OF_TORQUES: jacobian_of_torques, Recursion.JOINT_AXES: joint_axes,
+    Recursion.SELECT_ROWS: selected_rows, Recursion.DET: det, Recursion.DET_JTJ: det_jtj, Recursion.DET_JJT: det_jjt,
+    Recursion.INVERSE: inverse, Recursion.LEAST_SQUARES: least_squares, Recursion.MINIMUM_NORM: minimum_norm,
+    Recursion.DAMPED_LEAST_SQUARES: damped_least_squares, Recursion.LOST_DIRECTION: lost_direction,
 }
+
+# The formulas that have no form on numbers (derivatives, and a direction found by solving on the
+# symbols): follow-through re-applies them to the student's formulas.
+SYMBOLIC_ONLY = frozenset({Recursion.POSITION_DERIVATIVE, Recursion.JACOBIAN_OF_TWIST,
+                           Recursion.JACOBIAN_OF_TORQUES, Recursion.LOST_DIRECTION})
 
 
 def apply(step, inputs, operands: Mapping | None = None):

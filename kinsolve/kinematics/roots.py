@@ -68,11 +68,12 @@ def solve_factor(robot: Robot, factor, given: dict | None = None) -> ClosedForm 
     minutes, on sines of constant angles or on a quadratic in $c_q$ with surds).
 
     >>> from kinsolve.model.robot import DHRow
-    >>> l1, l3, t3 = sympy.symbols("l1 l3 theta3")
-    >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", t3, 0, 0, 0)])
-    >>> solve_factor(arm, l1 + l3*sympy.cos(t3)).values
+    >>> l1, l3 = sympy.symbols("l1 l3")
+    >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", sympy.Symbol("theta1"), 0, 0, 0)])
+    >>> t1, = arm.joint_variables
+    >>> solve_factor(arm, l1 + l3*sympy.cos(t1)).values
     (acos(-l1/l3), -acos(-l1/l3))
-    >>> solve_factor(arm, l1 + l3*sympy.cos(t3), {l1: 1, l3: sympy.Rational(1, 2)}).values
+    >>> solve_factor(arm, l1 + l3*sympy.cos(t1), {l1: 1, l3: sympy.Rational(1, 2)}).values
     ()
     """
     involved = [q for q in robot.joint_variables if factor.has(q)]

@@ -32,6 +32,14 @@ class Selection:
     dropped: tuple[str, ...] = ()
     reduced: tuple[int, int] | None = None       # (rows before, joints) when the translational rows were chosen
     measure_frame: tuple[int, int] | None = None  # (frame taken, frame asked)
+    whole: sympy.ImmutableMatrix | None = None    # the 6xn J the rows were picked from
+
+    @property
+    def operands(self) -> tuple[tuple[str, sympy.ImmutableMatrix], ...]:
+        """The constants of the rows' step (:func:`~kinsolve.kinematics.matrices.selected_rows`):
+        the whole ``J`` and ``S``, the 0/1 matrix that picks the rows."""
+        S = sympy.ImmutableMatrix(len(self.rows), 6, lambda r, c: int(ROWS[c] == self.rows[r]))
+        return (("J", self.whole), ("S", S))
 
     @property
     def note(self) -> Note | None:
@@ -63,7 +71,22 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
             reduced = (len(chosen), J.cols)
             chosen = translational
     picked = sympy.ImmutableMatrix.vstack(*(J.row(ROWS.index(r)) for r in chosen))
-    return Selection(chosen, picked, dropped, reduced)
+    return Selection(chosen, picked, dropped, reduced, whole=sympy.ImmutableMatrix(J))
+
+
+def row_turn(rows: tuple[str, ...], R) -> sympy.ImmutableMatrix:
+    r"""The rotation ``R`` acting on a direction given on ``rows`` (whole $v$ and/or $\omega$ blocks,
+    in any order): entry $(a, b)$ is $R$'s entry for rows $a$ and $b$ of one block, else 0.
+
+    >>> row_turn(("vy", "vx"), sympy.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]))
+    Matrix([
+    [0, 1],
+    [-1, 0]])
+    """
+    def entry(a: int, b: int):
+        (ka, ia), (kb, ib) = divmod(ROWS.index(rows[a]), 3), divmod(ROWS.index(rows[b]), 3)
+        return R[ia, ib] if ka == kb else 0
+    return sympy.ImmutableMatrix(len(rows), len(rows), entry)
 
 
 def numeric(M, values) -> np.ndarray | None:

@@ -202,7 +202,7 @@ def _condition(step: Step, ctx) -> Formula:
 
 
 def _damped(step: Step, ctx) -> Formula:
-    lam = float(step.operand("lambda")[0, 0])
+    lam = float(step.operand("damping")[0, 0])
     return Formula(rf"\dot q = J^T(JJ^T + \lambda^2 I)^{{-1}}\dot y,\ \lambda = {lam:.3g}",
                    f"q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ẏ, λ = {lam:.3g}")
 

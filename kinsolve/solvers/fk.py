@@ -10,8 +10,9 @@ def solve_fk(problem: Problem) -> Derivation:
     """Link transforms from the DH rows, then ${}^0T_n = \\prod {}^{i-1}T_i$."""
     robot, values = problem.robot, problem.values
     steps = [make_step(f"T_{link.index - 1}_{link.index}", Quantity.T, link.T, values, frame=link.index - 1,
-                       of=(link.index - 1, link.index), recursion=robot.convention.transform)
-             for link in robot.links]
+                       of=(link.index - 1, link.index), recursion=robot.convention.transform,
+                       operands=tuple((name, getattr(row, name)) for name in ("theta", "d", "a", "alpha")))
+             for link, row in zip(robot.links, robot.rows)]
     n = robot.n
     total = robot.transform(0, n)
     end = make_step(f"T_0_{n}", Quantity.T, total, values, frame=0, of=(0, n), chain=tuple(range(n + 1)),

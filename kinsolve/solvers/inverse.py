@@ -36,7 +36,8 @@ def solve_inverse(problem: Problem) -> Derivation:
     if y.shape != (len(rows), 1):
         raise InputError(f"expected {len(rows)} entries, one per row ({', '.join(rows)}), got {y.shape[0]}",
                          file=problem.path, field="cartesian_velocity")
-    steps = [make_step("J", Quantity.J, J, values, frame=frame, components=rows, note=selection.note),
+    steps = [make_step("J", Quantity.J, J, values, frame=frame, components=rows, note=selection.note,
+                       recursion=Recursion.SELECT_ROWS, operands=selection.operands),
              make_step("y", Quantity.TWIST_RATE, y, values, components=rows)]
     notes = [n for n in (selection.note,) if n]
     square = J.rows == J.cols
@@ -93,7 +94,7 @@ def _numeric_rates(problem: Problem, J, y, square: bool, notes: list):
     if solution.method is InverseMethod.DAMPED:
         notes.append(Note.of(NoteCode.INVERSE_REFUSED, singular=c.rank < min(Jn.shape), sigma_min=c.sigma_min,
                              sigma_max=c.sigma_max, damping=solution.damping))
-        operands = (("lambda", [[exact_float(solution.damping)]]),)
+        operands = (("damping", [[exact_float(solution.damping)]]),)
     elif solution.method is InverseMethod.MINIMUM_NORM:
         notes.append(Note.of(NoteCode.NULL_SPACE, count=Jn.shape[1] - c.rank))
     exact = sympy.Matrix([exact_float(x) for x in solution.rates])

@@ -18,7 +18,7 @@ from sympy import ImmutableMatrix
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import JacobianResult
 from ..kinematics.applied import Applied, apply
-from ..kinematics.jacobian import (WRENCH, axes_jacobian, differences, end_transform, position_jacobian,
+from ..kinematics.jacobian import (WRENCH, axes_jacobian, axes_operands, differences, end_transform, position_jacobian,
                                    torques_jacobian, twist_jacobian)
 from ..kinematics.statics import inward, inward_step, joint_torque
 from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of, turned
@@ -53,7 +53,8 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     steps.append(applied_step("twist", Quantity.TWIST, twist, (frame_twist("v", k), frame_twist("omega", k)),
                               values, frame=frame, of=end_frame(robot, tool), method=method))
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
-                           recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",)))
+                           recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",),
+                           operands=(("rates", ImmutableMatrix(rates)),)))
     return J, steps
 
 
@@ -81,7 +82,8 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Immut
     steps.append(tau)
     J = torques_jacobian(tau.expression)
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
-                           recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",)))
+                           recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",),
+                           operands=(("wrench", ImmutableMatrix(WRENCH)),)))
     return J, steps
 
 
@@ -123,8 +125,10 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
              make_step("p", Quantity.POINT, T[:3, 3], values, frame=0, method=method,
                        recursion=Recursion.TRANSLATION, inputs=(f"T_0_{end}",)),
              make_step("J_v", Quantity.J_V, Jv, values, frame=0, method=method,
-                       recursion=Recursion.POSITION_DERIVATIVE, inputs=("p",)),
-             make_step("J_w", Quantity.J_W, Jw, values, frame=0, method=method, recursion=Recursion.JOINT_AXES)]
+                       recursion=Recursion.POSITION_DERIVATIVE, inputs=("p",),
+                       operands=(("q", ImmutableMatrix(robot.joint_variables)),)),
+             make_step("J_w", Quantity.J_W, Jw, values, frame=0, method=method, recursion=Recursion.JOINT_AXES,
+                       operands=axes_operands(robot, frames, k))]
     blocks = ("J_v", "J_w")
     if frame != 0:
         R0 = frames[frame][:3, :3]
@@ -156,7 +160,8 @@ def solve_jacobian(problem: Problem) -> Derivation:
         results[method], method_steps = BY_METHOD[method](robot, frame, spec.tool, values)
         steps += method_steps
     first = methods[0]
-    J = make_step("J", Quantity.J, results[first], values, frame=frame)
+    J = make_step("J", Quantity.J, results[first], values, frame=frame, recursion=Recursion.SAME,
+                  inputs=(method_jacobian(first),))
     failures, by_method, agree = [], (), None
     if len(methods) > 1:
         by_method = tuple(make_step(method_jacobian(m), Quantity.J, results[m], values, frame=frame, method=m,

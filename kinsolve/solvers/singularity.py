@@ -14,7 +14,7 @@ from ..derivation import Derivation, Note, NoteCode, Product, Quantity, Recursio
 from ..derivation.results import SingularityResult
 from ..kinematics.jacobian import velocity_jacobian
 from ..kinematics.singular import analyse, measure_seconds, part_seconds, sample_values, symbolic_measure
-from ..kinematics.taskspace import Selection, conditioning, numeric, select_rows
+from ..kinematics.taskspace import Selection, conditioning, numeric, row_turn, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
 from ..symbolic.intermediates import has_intermediates
@@ -30,7 +30,7 @@ def solve_singularity(problem: Problem) -> Derivation:
     # with constant angles every frame's J costs as much as this one: no search for the simplest
     shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection)
     J = make_step("J", Quantity.J, measured.J, values, frame=shown, components=measured.rows,
-                  recursion=Recursion.SELECT_ROWS, note=measured.note)
+                  recursion=Recursion.SELECT_ROWS, operands=measured.operands, note=measured.note)
     if has_intermediates(measured.J):       # a measure in u's hides its factors: nothing to solve
         return _numeric_only(problem, frame, selection, J, NoteCode.IN_INTERMEDIATES)
     symbolic = symbolic_measure(measured.J)
@@ -43,10 +43,12 @@ def solve_singularity(problem: Problem) -> Derivation:
     configuration = dict(problem.configuration) if problem.has_configuration else None
     found = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values), (shown, measured),
                     sampled=sampled, configuration=configuration)
-    lost = tuple(_lost_step(i, item, selection.rows, frame, values) for i, item in enumerate(found.found, start=1))
+    turn = row_turn(selection.rows, robot.rotation(frame, shown)) if shown != frame else sympy.eye(len(selection.rows))
+    lost = tuple(_lost_step(i, item, selection.rows, frame, values, turn) for i, item in enumerate(found.found, start=1))
     notes = _analysis_notes(robot, values, measured.note, found, unfinished + found.unfinished, recursion, coefficient)
     at = _at_configuration(problem, selection, notes)
-    result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion), lost, frame,
+    result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",)),
+                               lost, frame,
                                shown, selection.rows, product, found.found, at, found.never_zero)
     return Derivation("singularity", problem.title, robot, (J, det), result, tuple(values.items()),
                       notes=tuple(notes))
@@ -92,14 +94,19 @@ def _real_where_notes(found) -> list[Note]:
     return notes
 
 
-def _lost_step(i: int, item, rows: tuple[str, ...], frame: int, values: dict):
+def _lost_step(i: int, item, rows: tuple[str, ...], frame: int, values: dict, turn):
     """``singularity_i``: the direction singular set i loses, in ``frame`` (0 where none was found);
-    a symbolic one has numbers at the configuration its set names (none where it names none)."""
+    a symbolic one has numbers at the configuration its set names (none where it names none).  Its
+    constants: the symbols the set fixes, their values there, and ``turn`` from the frame of J."""
     shown = sympy.Matrix(item.lost_direction) if item.lost_direction else sympy.Matrix([0])
     joints = set(dict(item.at))
     at = {**{s: v for s, v in values.items() if s not in joints}, **dict(item.at)} if item.at else {}
+    symbolic = any(sympy.sympify(x).free_symbols for x in item.lost_direction)
+    fixed = dict(item.fixed) if symbolic or not at else {**at, **dict(item.drawn)}
+    operands = (("q", sympy.Matrix(list(fixed)) if fixed else sympy.zeros(0, 1)),
+                ("at", sympy.Matrix(list(fixed.values())) if fixed else sympy.zeros(0, 1)), ("R", turn))
     return make_step(f"singularity_{i}", Quantity.LOST_DIRECTION, shown, at, of=i, frame=frame,
-                     recursion=Recursion.LOST_DIRECTION, inputs=("J",),
+                     recursion=Recursion.LOST_DIRECTION, inputs=("J",), operands=operands,
                      components=rows if len(rows) == len(shown) else ())
 
 
