@@ -190,3 +190,19 @@ def test_every_quantity_of_every_task_has_a_name_of_its_own(seed):
         for name, steps in distinct.items():
             assert all(s.quantity == steps[0].quantity and s.frame == steps[0].frame and s.of == steps[0].of
                        for s in steps), (task, name)
+
+
+def test_an_inverse_of_rows_that_lose_rank_everywhere_is_refused_not_written_with_infinities():
+    """vz and ωz of a planar arm: det J is identically zero, so adj J / det J does not exist -- no
+    J⁻¹ step, a note that says why, joint rates from the numbers (least squares or damped)."""
+    from kinsolve.derivation import NoteCode
+    from kinsolve.solvers.inverse import solve_inverse
+    robot = robot_from([("revolute", 0, 0, 1, 0), ("revolute", 0, 0, 1, 0)], "standard")
+    q = robot.joint_variables
+    d = solve_inverse(make_problem("t", "t.yaml", robot, "inverse", rows=("vz", "wz"),
+                                   cartesian_velocity=sympy.ImmutableMatrix([0, 1]),
+                                   configuration=((q[0], sympy.pi / 6), (q[1], sympy.pi / 3))))
+    assert "J_inv" not in d.names() and NoteCode.ALWAYS_SINGULAR in [n.code for n in d.notes]
+    assert not any(s.expression.has(sympy.zoo, sympy.oo, sympy.nan) for s in d.steps)
+    rates = np.array(d.result.joint_rates.value, dtype=float).ravel()
+    assert rates.sum() == pytest.approx(1.0, abs=1e-2)      # ω_z = θ̇₁ + θ̇₂, the one row J can reach

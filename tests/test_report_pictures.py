@@ -12,7 +12,7 @@ from kinsolve.derivation import Derivation, Product, Quantity, Recursion, make_s
 from kinsolve.derivation.results import SingularityResult
 from kinsolve.io.problems import load_problems
 from kinsolve.io.robots import load_robots
-from kinsolve.present.figures import (DPI, FIGSIZE, PICTURE_HOOKS, arm_picture, pictures, plotted_origins, png_bytes,
+from kinsolve.present.figures import (DPI, FIGSIZE, PICTURE_KINDS, arm_picture, pictures, plotted_origins, png_bytes,
                                       singular_curves)
 from kinsolve.present.scene import drawing_values, singularity_map
 from kinsolve.solvers.registry import solve
@@ -108,12 +108,12 @@ def _planar_singularity(measure=Recursion.DET, values=None):
 def test_singularity_hook_maps_det_j_and_marks_the_lectures_singular_curves():
     d = _planar_singularity()
     assert [p.name for p in pictures(d)] == ["arm", "singularity-map"]
-    assert PICTURE_HOOKS["singularity"](d)[0].caption.startswith("|det J| over $\\theta_{1}$ and $\\theta_{2}$")
+    assert PICTURE_KINDS["singularity-map"](d)[0].caption.startswith("|det J| over $\\theta_{1}$ and $\\theta_{2}$")
     m = singularity_map(d)
     t1, t2 = np.meshgrid(np.radians(m.grid[0]), np.radians(m.grid[1]))
     np.testing.assert_allclose(m.values, 1 * 0.5 * np.sin(t2), atol=1e-12)       # independent numpy
     assert m.at == pytest.approx((30.0, 60.0))
-    points = singular_curves(PICTURE_HOOKS["singularity"](d)[0].draw())
+    points = singular_curves(PICTURE_KINDS["singularity-map"](d)[0].draw())
     assert len(points) > 100
     assert np.abs(np.sin(np.radians(points[:, 1]))).max() < 0.02           # every marked point: sin θ2 = 0
     found = {round(y) for y in points[:, 1]}
@@ -124,7 +124,7 @@ def test_singularity_hook_without_values_and_for_other_tasks():
     d = _planar_singularity(values={})
     m = singularity_map(d)
     assert m.at is None and any("$a_{1}$, $a_{2}$" in n for n in m.assumptions)
-    assert PICTURE_HOOKS["singularity"](d)[0].caption.endswith("drawn as 1: $a_{1}$, $a_{2}$.")
+    assert PICTURE_KINDS["singularity-map"](d)[0].caption.endswith("drawn as 1: $a_{1}$, $a_{2}$.")
     fk = Derivation("fk", "t", d.robot, (), None, ())
     assert [p.name for p in pictures(fk)] == ["arm"]
     no_measure = Derivation("singularity", "t", d.robot, (), None, ())
@@ -133,7 +133,7 @@ def test_singularity_hook_without_values_and_for_other_tasks():
 
 def test_singularity_map_of_a_measure_that_only_touches_zero_marks_near_zero():
     d = _planar_singularity(Recursion.DET_JJT)
-    points = singular_curves(PICTURE_HOOKS["singularity"](d)[0].draw())
+    points = singular_curves(PICTURE_KINDS["singularity-map"](d)[0].draw())
     assert np.abs(np.sin(np.radians(points[:, 1]))).max() < 0.05
 
 

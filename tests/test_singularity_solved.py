@@ -159,6 +159,7 @@ def test_a_condition_linear_in_a_sine_has_arcsin_and_pi_minus_arcsin():
     two values, -30° and -150°."""
     l1, l3, t3 = sympy.symbols("l1 l3 theta1")         # one joint: the closed form is the joint's
     robot = Robot.from_rows("r", "modified", [DHRow("revolute", t3, 0, 0, 0)])
+    t3, = robot.joint_variables                         # the joint's own symbol, which the factors hold
     closed = solve_factor(robot, 2 + 4 * sympy.sin(t3))
     assert [float(v) for v in closed.values] == pytest.approx([-math.pi / 6, -5 * math.pi / 6])
     closed = solve_factor(robot, l1 - l3 * sympy.sin(t3))

@@ -2,7 +2,7 @@
 
 ``kinsolve statics FILE`` and the other task commands, ``kinsolve solve`` and ``kinsolve
 report`` all read problem files with :mod:`kinsolve.io.problems`, derive them through the task
-registry (:func:`kinsolve.solvers.registry.solve`) and check their answer keys with
+registry (:func:`kinsolve.solvers.registry.solve`, the solver of the task registered in :mod:`kinsolve.tasks`) and check their answer keys with
 :func:`kinsolve.checking.answer_key.check_answers`; grading prepares its answer key from the
 same loader and the same solve.
 """

@@ -21,17 +21,9 @@ from ..present.escape import terminal_text
 from .console import (OutputClosed, console as _console, echo, encodes_symbols, end_closed, fail as _fail,
                       message, whole_writes)
 from .grading import register as register_grading
-from .options import (ColorOption, FileArgument, FilesArgument, FrameOption, JsonOption, MethodOption,
-                      RobotsOption, RowsOption, SetOption, StepsOption, ThresholdOption, TimeoutOption,
-                      Command, Group, examples, output_option)
+from .options import (TASK_OPTIONS, ColorOption, FileArgument, FilesArgument, JsonOption, RobotsOption,
+                      SetOption, StepsOption, TimeoutOption, Command, Group, examples, output_option)
 from ..solvers.timelimit import DEFAULT_SECONDS, within
-
-app = typer.Typer(cls=Group, no_args_is_help=True, rich_markup_mode=None,
-                  context_settings={"help_option_names": ["-h", "--help"]},
-                  help="Step-by-step solutions of serial-manipulator kinematics exercises.",
-                  epilog=examples("kinsolve statics problems/p01.yaml", "kinsolve robots",
-                                  "kinsolve COMMAND --help"))
-
 
 def _version(value: bool) -> None:
     if value:
@@ -39,7 +31,6 @@ def _version(value: bool) -> None:
         raise typer.Exit()
 
 
-@app.callback()
 def _options(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
                                           help="Show the version and exit.")) -> None:
     """Step-by-step solutions of serial-manipulator kinematics exercises."""
@@ -106,69 +97,32 @@ def _print_origin(console, problem) -> None:
                        style="dim"), soft_wrap=True)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve statics problems/p01.yaml",
-                                          "kinsolve statics problems/p01.yaml --no-steps --set 'theta2=30 deg'",
-                                          "kinsolve statics problems/p01.yaml --json"))
-def statics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-            settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
-            no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
-    """Static force/moment propagation from a wrench to the base, and the joint torques."""
-    _run_task(file, "statics", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
+# every task command takes these, after FILE and the task's own options (kinsolve.tasks.Cli.options)
+COMMON_OPTIONS = (("as_json", bool, JsonOption), ("steps", bool, StepsOption),
+                  ("settings", Optional[List[str]], SetOption), ("robots", Optional[Path], RobotsOption),
+                  ("no_color", bool, ColorOption), ("timeout", float, TimeoutOption))
 
 
-@app.command(cls=Command, epilog=examples("kinsolve fk problems/tum_3r_fk.yaml",
-                                          "kinsolve fk problems/tum_3r_fk.yaml --set l1=1 --set l2=1 --set l3=0.5"))
-def fk(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
-       settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
-       no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
-    """Forward kinematics: every link transform and the end frame in the base."""
-    _run_task(file, "fk", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
+def task_command(task):
+    """The command of a registered task (:class:`kinsolve.tasks.Task`): FILE, the options its
+    :class:`~kinsolve.tasks.Cli` names (:data:`~kinsolve.cli.options.TASK_OPTIONS`), then the
+    options every task command has; its help and examples are the task's."""
+    from inspect import Parameter, Signature
 
+    def command(**given) -> None:
+        common = {name: given.pop(name) for name, _, _ in COMMON_OPTIONS}
+        _run_task(given.pop("file"), task.name, common["as_json"], common["steps"], common["no_color"],
+                  samples=given.pop("samples", 0), timeout=common["timeout"], robots=common["robots"],
+                  settings=common["settings"], **given)
 
-@app.command(cls=Command, epilog=examples("kinsolve velocity problems/planar_2r_velocity.yaml",
-                                          "kinsolve velocity problems/planar_2r_velocity.yaml --frame 0"))
-def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_json: bool = JsonOption,
-             steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
-             robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-             timeout: float = TimeoutOption) -> None:
-    """Outward velocity propagation, link by link; the end twist in a frame and in the base."""
-    _run_task(file, "velocity", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
-              frame=frame)
-
-
-@app.command(cls=Command, epilog=examples("kinsolve jacobian problems/p02.yaml",
-                                          "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
-                                          "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))
-def jacobian(file: Path = FileArgument, frame: Optional[int] = FrameOption, method: Optional[str] = MethodOption,
-             samples: int = typer.Option(0, "--samples", min=0, max=10_000_000, metavar="N",
-                                         help="Also evaluate J at N random configurations: a manipulability survey."),
-             as_json: bool = JsonOption, steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
-             robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-             timeout: float = TimeoutOption) -> None:
-    """The Jacobian in any frame, by velocity propagation, force propagation and geometry."""
-    _run_task(file, "jacobian", as_json, steps, no_color, samples=samples, timeout=timeout, robots=robots,
-              settings=settings, frame=frame, method=method)
-
-
-def _rows_task(task: str, doc: str, *example_lines: str) -> None:
-    """A command on task-space rows (``singularity``, ``inverse``): the same options, one task each."""
-    def command(file: Path = FileArgument, frame: Optional[int] = FrameOption, rows: Optional[str] = RowsOption,
-                threshold: Optional[float] = ThresholdOption, as_json: bool = JsonOption,
-                steps: bool = StepsOption, settings: Optional[List[str]] = SetOption,
-                robots: Optional[Path] = RobotsOption, no_color: bool = ColorOption,
-                timeout: float = TimeoutOption) -> None:
-        _run_task(file, task, as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings,
-                  frame=frame, rows=rows, threshold=threshold)
-    command.__doc__ = doc
-    app.command(task, cls=Command, epilog=examples(*example_lines))(command)
-
-
-_rows_task("singularity", "Where the arm loses a degree of freedom: det J factored, each singular configuration "
-           "classified.", "kinsolve singularity problems/planar_2r_singularity.yaml",
-           "kinsolve singularity problems/p02.yaml --rows vx,vy,wz")
-_rows_task("inverse", "Joint rates from a wanted Cartesian velocity: J⁻¹, least squares, minimum norm or damped.",
-           "kinsolve inverse problems/planar_2r_inverse.yaml",
-           "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'")
+    rows = [("file", Path, FileArgument), *((name, *TASK_OPTIONS[name]) for name in task.cli.options),
+            *COMMON_OPTIONS]
+    command.__signature__ = Signature([Parameter(name, Parameter.KEYWORD_ONLY, default=default, annotation=kind)
+                                       for name, kind, default in rows])
+    command.__annotations__ = {name: kind for name, kind, _ in rows}
+    command.__name__ = command.__qualname__ = task.name
+    command.__doc__ = task.cli.help
+    return command
 
 
 def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[Path],
@@ -193,9 +147,6 @@ def _exit_on_findings(solutions) -> None:
         raise typer.Exit(1)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml",
-                                          "kinsolve solve problems/*.yaml --no-steps",
-                                          "kinsolve solve problems/p01.yaml --set 'theta2=30 deg'"))
 def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
           settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
           no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
@@ -247,9 +198,6 @@ class ReportAudience(str, Enum):
     answers = "answers"
 
 
-@app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/",
-                                          "kinsolve report problems/p02.yaml --stdout",
-                                          "kinsolve report problems/p01.yaml --stdout --set 'theta2=30 deg'"))
 def report(files: list[Path] = FilesArgument,
            output: Optional[Path] = output_option("the reports, their pictures and the index"),
            fmt: ReportFormat = typer.Option(ReportFormat.md, "--format",
@@ -309,8 +257,6 @@ def report(files: list[Path] = FilesArgument,
     _exit_on_findings(solutions)
 
 
-@app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",
-                                          "kinsolve robots --robots my_robots.yaml"))
 def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Show only this robot.",
                                                 show_default=False),
            robots_file: Optional[Path] = RobotsOption, no_color: bool = ColorOption) -> None:
@@ -333,7 +279,31 @@ def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Sh
         console.print(renderable)
 
 
-register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
+def build_app() -> typer.Typer:
+    """The ``kinsolve`` application: a command per registered task (:mod:`kinsolve.tasks`), then
+    ``solve``, ``report``, ``robots`` and ``grade``."""
+    from ..tasks import TASKS
+    app = typer.Typer(cls=Group, no_args_is_help=True, rich_markup_mode=None,
+                      context_settings={"help_option_names": ["-h", "--help"]},
+                      help="Step-by-step solutions of serial-manipulator kinematics exercises.",
+                      epilog=examples("kinsolve statics problems/p01.yaml", "kinsolve robots",
+                                      "kinsolve COMMAND --help"))
+    app.callback()(_options)
+    for task in TASKS.values():
+        app.command(task.name, cls=Command, epilog=examples(*task.cli.examples))(task_command(task))
+    app.command(cls=Command, epilog=examples("kinsolve solve problems/p01.yaml",
+                                          "kinsolve solve problems/*.yaml --no-steps",
+                                          "kinsolve solve problems/p01.yaml --set 'theta2=30 deg'"))(solve)
+    app.command(cls=Command, epilog=examples("kinsolve report problems/*.yaml -o reports/",
+                                          "kinsolve report problems/p02.yaml --stdout",
+                                          "kinsolve report problems/p01.yaml --stdout --set 'theta2=30 deg'"))(report)
+    app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",
+                                          "kinsolve robots --robots my_robots.yaml"))(robots)
+    register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
+    return app
+
+
+app = build_app()
 
 
 def main() -> None:  # console-script entry point

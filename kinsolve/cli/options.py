@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import re
+from typing import Optional
 
 import typer
 from typer.core import TyperCommand, TyperGroup
@@ -37,6 +38,16 @@ ThresholdOption = typer.Option(None, "--threshold", metavar="RATIO",
                                help="Near-singular when σ_min ≤ threshold·σ_max (default 0.01).")
 MethodOption = typer.Option(None, "--method", "-m", metavar="all|velocity|force|geometric",
                             help="How to derive J (default: the file's, else all three).")
+
+
+SamplesOption = typer.Option(0, "--samples", min=0, max=10_000_000, metavar="N",
+                             help="Also evaluate J at N random configurations: a manipulability survey.")
+
+# the options a task's command may take besides those every task command has (the names a task's
+# kinsolve.tasks.Cli lists): each its type and its option
+TASK_OPTIONS = {"frame": (Optional[int], FrameOption), "method": (Optional[str], MethodOption),
+                "samples": (int, SamplesOption), "rows": (Optional[str], RowsOption),
+                "threshold": (Optional[float], ThresholdOption)}
 
 
 def examples(*lines: str) -> str:

@@ -275,7 +275,7 @@ class OwnSteps:
             return None
         if not node.on_formulas:
             return reapply(node, [v for v, _ in inputs]), used
-        formula, used = self.formula(k)
+        formula, used = self._formula_again(k)      # from the inputs' formulas, never the answer itself
         values = self.graph.evaluated(formula) if formula is not None and used else None
         return (values, used) if values is not None else None
 

@@ -184,7 +184,7 @@ def _load_problem(fields: dict, sheet_path: Path, where: Node, robots: str | Pat
         raise where.error("give either 'file' (a problem file) or 'problem' (the problem inline)")
     if "problem" in fields:
         node = fields["problem"]
-        inline = node.mapping(required=("robot", "task"), optional=loading.PROBLEM_FIELDS,
+        inline = node.mapping(required=("robot", "task"), optional=loading.problem_fields(),
                               what="a problem mapping {title, robot, task, ...}")
         return loading._problem(node, inline, sheet_path, robots=robots)  # the loader's own validation, no file
     file_node = fields["file"]

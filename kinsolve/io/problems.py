@@ -2,7 +2,7 @@
 
 A problem file names its robot (in a ``robots.yaml`` next to it or above it, or inline) and
 its task; the fields a task reads are those of its spec type
-(:mod:`kinsolve.model.tasks`, tied to the task by :mod:`kinsolve.solvers.registry`).  Every
+(:mod:`kinsolve.model.tasks`, tied to the task by the registry, :mod:`kinsolve.tasks`).  Every
 failure is an :class:`~kinsolve.errors.InputError` that names the file, the field and the line.
 """
 from __future__ import annotations
@@ -22,13 +22,19 @@ from ..model.joints import ORDER_WORDS, ORDERS, JointSymbol
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
-from ..solvers.registry import TASK_FIELDS, TASKS
+from ..tasks import TASKS, all_task_fields
 from .robots import find_robot, robot_from_node
 from .yamlsource import Node
 
 COMMON_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols", "expected",
                  "tolerance", "description", "picture", "units")
-PROBLEM_FIELDS = COMMON_FIELDS + TASK_FIELDS
+
+
+def problem_fields() -> tuple[str, ...]:
+    """Every field a problem mapping may have: the common ones and those of every registered task."""
+    return COMMON_FIELDS + all_task_fields()
+
+
 JACOBIAN_METHODS = ("all",) + tuple(m.value for m in Method)
 # the row names a file or --rows may use, and the row each one means
 ROW_NAMES = {**{r: r for r in TASK_ROWS}, **{f"ω{r[1]}": r for r in TASK_ROWS[3:]},
@@ -48,8 +54,8 @@ def load_problems(path: str | Path, task: str | None = None,
     source = yamlsource.load(path)
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
-        _misplaced(root, PROBLEM_FIELDS + ("tasks",))
-        shared = root.mapping(required=("tasks",), optional=PROBLEM_FIELDS,
+        _misplaced(root, problem_fields() + ("tasks",))
+        shared = root.mapping(required=("tasks",), optional=problem_fields(),
                               what="a sheet mapping {title, robot, tasks: [...]}")
         parts = shared.pop("tasks").items(what="a list of tasks")
         if not parts:
@@ -84,11 +90,11 @@ def task_fields(node: Node, required: tuple, what: str, extra: tuple = ()) -> di
     task = node.value.get("task") if isinstance(node.value, dict) else None
     if isinstance(node.value, dict) and "task" in node.value and task not in TASKS:
         raise node.child("task").error(yamlsource.unknown("task", task, TASKS))
-    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else TASK_FIELDS) + extra
+    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else all_task_fields()) + extra
     _misplaced(node, allowed)
     if task in TASKS and isinstance(node.value, dict):
         for key in node.value:
-            if key in TASK_FIELDS and key not in allowed:
+            if key in all_task_fields() and key not in allowed:
                 others = [t for t in TASKS if key in TASKS[t].fields]
                 raise node.child(key).error(f"field {key!r} is not read by task {task!r} (it belongs to "
                                             f"{', '.join(others)}); fields of {task}: "
@@ -140,7 +146,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
                    order=TASKS[task].spec.joint_order)
     context = (robot, names, robot.angles)
-    read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
+    readers = {**FIELD_READERS, **dict(TASKS[task].readers)}
+    read = {key: readers[key](node, *context) for key, node in fields.items() if key in readers}
     _check_wrench(read, fields, robot)
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
                   path=str(path), robot=robot, robot_origin=origin,
@@ -153,7 +160,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     if part_node is not None:
         common["part"] = str(fields["part"].value) if "part" in fields else str(number)
     if as_task is not None and as_task != task:
-        if task not in TASKS[as_task].accepts:
+        if not TASKS[as_task].accepts(task):
             raise InputError(f"the task is {task!r}; run 'kinsolve {task} {path}'", file=str(path), field="task")
         task, common["expected"] = as_task, ()
     for key in TASKS[task].required:

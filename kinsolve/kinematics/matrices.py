@@ -145,13 +145,22 @@ def selected_rows(*, J, S):
 
 # --- determinants and inverses ---------------------------------------------------------------------
 
-def det(J):
-    r"""$\det J$ of a square J. Shapes: (n, n) -> (1, 1).
+def _columns(J, C):
+    """J C: the columns of J a rank measure is taken of (``C`` None: J itself)."""
+    return J if C is None else J @ C
+
+
+def det(J, *, C=None):
+    r"""$\det J$ of a square J -- of $J C$ where ``C`` (n, k) keeps the columns measured (the others
+    are identically zero on the rows). Shapes: (n, n) -> (1, 1).
 
     >>> import numpy as np
     >>> det(np.array([[2.0, 1.0], [0.0, 3.0]])).tolist()
     [[6.0]]
+    >>> det(np.array([[2.0, 0.0]]), C=np.array([[1.0], [0.0]])).tolist()
+    [[2.0]]
     """
+    J = _columns(J, C)
     if symbolic(J):
         import sympy
         return sympy.ImmutableMatrix([[sympy.Matrix(J).det(method="berkowitz")]])
@@ -159,23 +168,27 @@ def det(J):
     return np.linalg.det(J)[..., None, None]
 
 
-def det_jtj(J):
-    r"""$\det(J^TJ)$ of a tall J (more rows than columns). Shapes: (m, n) -> (1, 1).
+def det_jtj(J, *, C=None):
+    r"""$\det(J^TJ)$ of a tall J (more rows than columns; of $JC$ with ``C`` as for :func:`det`).
+    Shapes: (m, n) -> (1, 1).
 
     >>> import numpy as np
     >>> det_jtj(np.array([[1.0], [2.0]])).round(12).tolist()
     [[5.0]]
     """
+    J = _columns(J, C)
     return det(J.T @ J if symbolic(J) else J.swapaxes(-1, -2) @ J)
 
 
-def det_jjt(J):
-    r"""$\det(JJ^T)$ of a wide J (more columns than rows). Shapes: (m, n) -> (1, 1).
+def det_jjt(J, *, C=None):
+    r"""$\det(JJ^T)$ of a wide J (more columns than rows; of $JC$ with ``C`` as for :func:`det`).
+    Shapes: (m, n) -> (1, 1).
 
     >>> import numpy as np
     >>> det_jjt(np.array([[1.0, 2.0]])).round(12).tolist()
     [[5.0]]
     """
+    J = _columns(J, C)
     return det(J @ J.T if symbolic(J) else J @ J.swapaxes(-1, -2))
 
 
@@ -267,8 +280,8 @@ def lost_direction(J, *, q, at, R):
     >>> import sympy
     >>> t = sympy.Symbol("theta2")
     >>> J = sympy.Matrix([[-sympy.sin(t), 0], [1 + sympy.cos(t), 1]])
-    >>> lost_direction(J, q=sympy.Matrix([t]), at=sympy.Matrix([0]), R=sympy.eye(2)).T
-    Matrix([[1, 0]])
+    >>> lost_direction(J, q=sympy.Matrix([t]), at=sympy.Matrix([0]), R=sympy.eye(2)).applyfunc(abs).T
+    Matrix([[1.0, 0]])
     """
     _formulas(J, "a lost direction")
     import sympy

@@ -58,15 +58,40 @@ def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
     (sin(theta2), <Recursion.DET: 'det'>)
     """
     J = sympy.Matrix(J)
-    nonzero = [c for c in range(J.cols) if any(x != 0 for x in J.col(c))]
-    if 0 < len(nonzero) < J.cols and len(nonzero) >= J.rows:
-        J = J.extract(list(range(J.rows)), nonzero)
+    kept = measured_columns(J)
+    if len(kept) < J.cols:
+        J = J.extract(list(range(J.rows)), list(kept))
     rows, cols = J.shape
     if rows == cols:
         return compact_det(J), Recursion.DET
     if rows > cols:
         return compact_det(compact_matrix(J.T * J)), Recursion.DET_JTJ
     return compact_det(compact_matrix(J * J.T)), Recursion.DET_JJT
+
+
+def measured_columns(J) -> tuple[int, ...]:
+    """The columns of J the rank measure is taken of: all, or -- when some are identically zero
+    on the selected rows and enough others are left -- the others (a zero column changes no rank).
+
+    >>> measured_columns(sympy.Matrix([[sympy.Symbol("x"), 0]])), measured_columns(sympy.Matrix([[1, 0], [0, 0]]))
+    ((0,), (0, 1))
+    """
+    nonzero = tuple(c for c in range(J.cols) if any(x != 0 for x in J.col(c)))
+    return nonzero if 0 < len(nonzero) < J.cols and len(nonzero) >= J.rows else tuple(range(J.cols))
+
+
+def column_selection(J) -> sympy.ImmutableMatrix | None:
+    """C with J C the columns :func:`measured_columns` keeps (None: all of them).
+
+    >>> column_selection(sympy.Matrix([[sympy.Symbol("x"), 0]]))
+    Matrix([
+    [1],
+    [0]])
+    """
+    kept = measured_columns(J)
+    if len(kept) == J.cols:
+        return None
+    return sympy.ImmutableMatrix(J.cols, len(kept), lambda i, k: int(i == kept[k]))
 
 
 def factor_measure(measure) -> tuple[sympy.Expr, list]:

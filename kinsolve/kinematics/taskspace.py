@@ -80,7 +80,7 @@ def row_turn(rows: tuple[str, ...], R) -> sympy.ImmutableMatrix:
 
     >>> row_turn(("vy", "vx"), sympy.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]]))
     Matrix([
-    [0, 1],
+    [ 0, 1],
     [-1, 0]])
     """
     def entry(a: int, b: int):

@@ -1,7 +1,7 @@
 r"""What each task is asked: one frozen dataclass per task (its *spec*), with the fields it reads.
 
 A :class:`~kinsolve.model.problem.Problem` holds the robot, the configuration and the answer
-key, and the spec of its task.  The task registry (:mod:`kinsolve.solvers.registry`) ties each
+key, and the spec of its task.  The task registry (:mod:`kinsolve.tasks`) ties each
 spec type to its task's solver and result type; the loader reads a problem file's task fields
 into the spec (a field without a default is required).  Each spec type says how far its task's
 expressions reach into the joints' symbols, ``joint_order``: 0 the joint variables only (no

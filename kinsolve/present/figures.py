@@ -7,9 +7,10 @@ placed by :mod:`kinsolve.present.placement`.  :func:`plotted_stick`, :func:`plot
 :func:`singular_curves` read back what was drawn, so that a test can hold a picture against the
 forward kinematics.
 
-Tasks may add pictures through ``PICTURE_HOOKS`` (task -> function of the derivation returning
-pictures).  The one registered here, for ``singularity``, maps $|\det J|$ over two varying
-joints and marks the singular curves $\det J = 0$.
+A task names the kinds of extra picture it has (:attr:`kinsolve.tasks.Task.pictures`); each kind
+is a function in ``PICTURE_KINDS`` of the derivation returning pictures.  The one here,
+``singularity-map``, maps $|\det J|$ over two varying joints and marks the singular curves
+$\det J = 0$.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ import numpy as np
 
 from ..derivation import Derivation
 from ..model.robot import Joint
+from ..tasks import TASKS
 from .placement import Label, place_labels
 from .scene import ArmScene, SingularityMap, arm_scene, singularity_map
 
@@ -251,7 +253,7 @@ def _encode(picture: Picture, fmt: str, metadata: dict) -> bytes:
     return buffer.getvalue()
 
 
-# --- task hook: singularity map -------------------------------------------------------------------
+# --- picture kind: singularity map ----------------------------------------------------------------
 
 def draw_singularity_map(m: SingularityMap):
     """|measure| as a colour map, the singular curves in red, the problem's configuration as a star."""
@@ -287,7 +289,7 @@ def singular_curves(figure) -> np.ndarray:
 
 
 def singularity_pictures(derivation: Derivation) -> tuple[Picture, ...]:
-    """The hook for ``singularity`` derivations: the map, when exactly two joints vary."""
+    """The picture kind ``singularity-map``: the map, when exactly two joints vary."""
     m = singularity_map(derivation)
     if m is None:
         return ()
@@ -300,8 +302,10 @@ def singularity_pictures(derivation: Derivation) -> tuple[Picture, ...]:
     return (Picture("singularity-map", f"{what} over two joints", caption, lambda: draw_singularity_map(m)),)
 
 
-PICTURE_HOOKS: dict[str, Callable[[Derivation], tuple[Picture, ...]]] = {
-    "singularity": singularity_pictures,
+# the kinds of extra picture a task may have (its :attr:`kinsolve.tasks.Task.pictures`), each a
+# function of the derivation giving its pictures (none where it does not apply)
+PICTURE_KINDS: dict[str, Callable[[Derivation], tuple[Picture, ...]]] = {
+    "singularity-map": singularity_pictures,
 }
 
 
@@ -309,5 +313,6 @@ def pictures(derivation: Derivation, picture: tuple = (), answers: bool = True) 
     """Every picture of a derivation: the arm, then what its task's hook adds -- without ``answers``
     (a student's sheet) the arm with the givens' arrows alone: no result drawn, no hook's picture of
     results."""
-    hook = PICTURE_HOOKS.get(derivation.task) if answers else None
-    return (arm_picture(derivation, picture, answers), *(hook(derivation) if hook else ()))
+    task = TASKS.get(derivation.task)
+    kinds = task.pictures if task and answers else ()
+    return (arm_picture(derivation, picture, answers), *(p for kind in kinds for p in PICTURE_KINDS[kind](derivation)))

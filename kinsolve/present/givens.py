@@ -14,8 +14,6 @@ the notation layer (:mod:`kinsolve.present.notation`, :mod:`kinsolve.present.lab
 from __future__ import annotations
 
 import re
-from typing import Callable
-
 import sympy
 
 from ..symbolic.constants import ConstantAngle   # given under the DH table, in the legend
@@ -23,46 +21,17 @@ from ..derivation import Derivation, Quantity, Step
 from ..model.problem import Problem
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
+from ..tasks import TASKS
 from .fitting import display
 from .labels import in_frame, label, pair
 from .notation import latex, length_text, value_latex
 from .origin import report_origin_text
 from .units import entry_units, joint_units, symbol_unit, unit_latex
 
-# the task in words: what a student is asked (the frames and rows follow from the spec)
-STATEMENTS: dict[str, Callable[[Problem], str]] = {
-    "statics": lambda p: ("Find the joint torques (forces, at prismatic joints) that hold the arm in static "
-                          "equilibrium against the given wrench, by propagating force and moment from "
-                          + (f"the tool point (frame {p.spec.wrench.frame})"
-                             if p.spec.wrench.frame == p.robot.n + 1 else f"frame {p.spec.wrench.frame}")
-                          + " to the base"
-                          + (", and the wrench the tool point exerts" if p.spec.tool and
-                             p.spec.wrench.frame != p.robot.n + 1 else "") + "."),
-    "velocity": lambda p: ("Propagate the angular and linear velocity from the base outward, link by link, and give "
-                           f"the end point's velocity in frame {_end(p)} and in the base frame."),
-    "jacobian": lambda p: (f"Find the Jacobian of the end point in frame {p.spec.frame or 0}"
-                           + (" by the velocity propagation, the force propagation and the derivative of "
-                              "the forward kinematics; the three must agree." if p.spec.method is None
-                              else f" by the {p.spec.method} method.")),
-    "singularity": lambda p: ("Find the configurations where the Jacobian"
-                              + (f" (rows {', '.join(p.spec.rows)})" if p.spec.rows else "")
-                              + " loses rank, and the direction lost at each."),
-    "inverse": lambda p: "Find the joint rates that give the wanted Cartesian velocity of the end point.",
-    "fk": lambda p: "Find the pose of the end frame in the base frame, link by link (forward kinematics).",
-}
-
-
-def _end(problem: Problem) -> int:
-    frame = getattr(problem.spec, "frame", None)
-    if frame is not None:
-        return frame
-    return problem.robot.n + 1 if getattr(problem.spec, "tool", None) else problem.robot.n
-
-
 def statement(problem: Problem) -> str:
-    """The task in words (plain text)."""
-    words = STATEMENTS.get(problem.task)
-    return words(problem) if words else f"Solve the task {problem.task}."
+    """The task in words (plain text): its task's own statement (:mod:`kinsolve.tasks`)."""
+    task = TASKS.get(problem.task)
+    return task.statement(problem) if task else f"Solve the task {problem.task}."
 
 
 def description_paragraphs(problem, escape) -> list[str]:
@@ -165,7 +134,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
 def _rates(problem: Problem, robot) -> list[str]:
     spec = problem.spec
     rates = dict(getattr(spec, "joint_velocities", ()) or ())
-    if problem.task not in ("velocity", "jacobian"):
+    if not TASKS[problem.task].lists_rates:
         return []
     if rates:
         units = joint_units(robot, load=False) if robot.units else (None,) * len(rates)

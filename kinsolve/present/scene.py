@@ -41,6 +41,7 @@ from ..derivation.results import SingularityResult
 from ..kinematics.poses import frame_poses, regular_configuration
 from ..model.robot import Joint
 from ..symbolic.constants import free_variables, value_at
+from ..tasks import TASKS
 from .labels import label
 from .notation import angle_text, latex, number, text
 
@@ -212,7 +213,7 @@ def arm_scene(derivation: Derivation, picture: tuple = (), answers: bool = True)
     extent = _extent(stick)
     arrows, filled = _arrows(derivation, frames, values, answers)
     arrows = _scaled(arrows, extent)
-    if answers and derivation.task == "velocity" and not any(a.what == "velocity" for a in arrows) and any(
+    if answers and Quantity.V in _answer_arrows(derivation) and not any(a.what == "velocity" for a in arrows) and any(
             s.quantity is Quantity.V and isinstance(s.of, int) and s.of >= len(frames) for s in derivation.results):
         notes += ("The velocity of the tool point is not drawn (the drawing shows frames 0 to n).",)
     if filled:
@@ -304,14 +305,25 @@ def _in_base(frame: FrameMark, vector) -> Vector:
     return _vec(axes @ np.asarray(vector, dtype=float).reshape(3))
 
 
+# what an arrow of a step's quantity shows: a force or a moment at its frame, a velocity at its point
+ARROW_KINDS = {Quantity.F: "force", Quantity.N: "moment", Quantity.V: "velocity"}
+
+
+def _answer_arrows(derivation: Derivation) -> tuple[Quantity, ...]:
+    """The result quantities the derivation's task draws on the arm (:attr:`kinsolve.tasks.Task.arrows`)."""
+    task = TASKS.get(derivation.task)
+    return task.arrows if task else ()
+
+
 def _arrows(derivation: Derivation, frames, values: dict, answers: bool = True) -> tuple[tuple[Arrow, ...], tuple]:
-    """The given force and moment (steps without a formula) at their frame's origin, and for a
-    velocity derivation (with ``answers``) the end point's linear velocity; symbols left open are taken as 1."""
-    picked = [(s, "force" if s.quantity is Quantity.F else "moment") for s in derivation.steps
+    """The given force and moment (steps without a formula) at their frame's origin, and (with
+    ``answers``) the first result of each quantity the task draws (a velocity task: the end
+    point's linear velocity, at that point); symbols left open are taken as 1."""
+    picked = [(s, ARROW_KINDS[s.quantity]) for s in derivation.steps
               if s.recursion is None and s.quantity in (Quantity.F, Quantity.N) and s.frame is not None]
-    if answers and derivation.task == "velocity":
-        ends = [s for s in derivation.results if s.quantity is Quantity.V]
-        picked += [(ends[0], "velocity")] if ends else []
+    for quantity in _answer_arrows(derivation) if answers else ():
+        ends = [s for s in derivation.results if s.quantity is quantity]
+        picked += [(ends[0], ARROW_KINDS[quantity])] if ends else []
     arrows, filled = [], set()
     for step, what in picked:
         if (step.of if what == "velocity" else step.frame) >= len(frames):

@@ -45,8 +45,12 @@ def solve_inverse(problem: Problem) -> Derivation:
     if symbolic is not None:
         det, inverse, factored, _ = symbolic
         steps.append(make_step("det", Quantity.DET, det, values, recursion=Recursion.DET, inputs=("J",)))
-        steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
-                               recursion=Recursion.INVERSE, inputs=("J", "det")))
+        if inverse is None:                 # singular everywhere: no J^-1 to write, the numbers decide
+            notes.append(Note.of(NoteCode.ALWAYS_SINGULAR, recursion=Recursion.DET))
+            symbolic = None
+        else:
+            steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
+                                   recursion=Recursion.INVERSE, inputs=("J", "det")))
     rates, method, residual = _numeric_rates(problem, J, y, square, notes)
     if symbolic is not None and method is InverseMethod.INVERSE:
         rates = make_step("joint_rates", Quantity.JOINT_RATES, symbolic[3], values,
@@ -71,8 +75,11 @@ def _symbolic_inverse(J, y, notes: list):
 
 
 def _inverse_and_rates(J, y):
-    """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted."""
+    """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted; (0, None, None, None)
+    when det J is identically zero (J has no inverse at any configuration)."""
     det, adj = symbolic_inverse(J)
+    if det == 0:
+        return det, None, None, None
     inverse = compact_matrix(adj / det)
     return det, inverse, common_factor(inverse), compact_matrix((adj / det) * y)
 

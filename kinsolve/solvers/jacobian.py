@@ -15,6 +15,7 @@ from __future__ import annotations
 import sympy
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import JacobianResult
 from ..kinematics.applied import Applied, apply
@@ -25,7 +26,7 @@ from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of,
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
 from ..model.tasks import Method
-from .propagation import (applied_step, base_steps, frame_twist, given_wrench, inward_steps, joint_numbers,
+from .propagation import (applied_step, base_steps, given_wrench, inward_steps, joint_numbers,
                           values_of, velocity_steps)
 
 WRENCH_ENTRIES = ("fx", "fy", "fz", "nx", "ny", "nz")
@@ -38,7 +39,7 @@ def method_jacobian(method: Method) -> str:
     >>> method_jacobian(Method.FORCE)
     'J_force'
     """
-    return f"J_{method.value}"
+    return names.method_jacobian(method.value)
 
 
 def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
@@ -50,7 +51,7 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     J = twist_jacobian(twist.value, rates)
     k = tool.frame if tool else robot.n
     steps = base_steps(ZERO, ZERO, values, method) + velocity_steps(links, values, method)
-    steps.append(applied_step("twist", Quantity.TWIST, twist, (frame_twist("v", k), frame_twist("omega", k)),
+    steps.append(applied_step("twist", Quantity.TWIST, twist, (names.twist("v", k), names.twist("omega", k)),
                               values, frame=frame, of=end_frame(robot, tool), method=method))
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
                            recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",),
@@ -95,7 +96,7 @@ def _joint_loads(robot: Robot, frame: int, wrenches: dict, values) -> Step:
         if link.index > frame:
             weights.append(None)
             continue
-        name = f"{'n' if link.joint is Joint.REVOLUTE else 'f'}_{link.axis_frame}"
+        name = names.load(link.joint is Joint.REVOLUTE, link.axis_frame)
         if name not in sources:
             sources.append(name)
         weights.append((sources.index(name), link.rate_scale))
@@ -117,13 +118,13 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     end = end_frame(robot, tool)
     T = end_transform(robot, tool, frames)
     chain = tuple(range(k + 1)) + ((end,) if tool else ())
-    factors = [(f"T_{i - 1}_{i}", robot.link(i).T) for i in range(1, k + 1)] + ([("tool", tool.T)] if tool else [])
+    factors = [(names.transform(i - 1, i), robot.link(i).T) for i in range(1, k + 1)] + ([("tool", tool.T)] if tool else [])
     Jv = position_jacobian(T[:3, 3], robot.joint_variables)
     Jw = axes_jacobian(robot, frames, k)
-    steps = [make_step(f"T_0_{end}", Quantity.T, T, values, frame=0, of=(0, end), chain=chain, method=method,
+    steps = [make_step(names.transform(0, end), Quantity.T, T, values, frame=0, of=(0, end), chain=chain, method=method,
                        recursion=Recursion.TRANSFORM_PRODUCT, operands=factors),
              make_step("p", Quantity.POINT, T[:3, 3], values, frame=0, method=method,
-                       recursion=Recursion.TRANSLATION, inputs=(f"T_0_{end}",)),
+                       recursion=Recursion.TRANSLATION, inputs=(names.transform(0, end),)),
              make_step("J_v", Quantity.J_V, Jv, values, frame=0, method=method,
                        recursion=Recursion.POSITION_DERIVATIVE, inputs=("p",),
                        operands=(("q", ImmutableMatrix(robot.joint_variables)),)),
@@ -136,8 +137,8 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
         Jv_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jv, 0, frame))
         Jw_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jw, 0, frame))
         Jv, Jw = Jv_m.value, Jw_m.value
-        blocks = (f"J_v_{frame}", f"J_w_{frame}")
-        steps += [make_step(f"R_{frame}_0", Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),
+        blocks = (names.block("J_v", frame), names.block("J_w", frame))
+        steps += [make_step(names.rotation(frame, 0), Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),
                             method=method, recursion=Recursion.TRANSPOSE, operands=(("R", R0),)),
                   applied_step(blocks[0], Quantity.J_V, Jv_m, ("J_v",), values, frame=frame, method=method),
                   applied_step(blocks[1], Quantity.J_W, Jw_m, ("J_w",), values, frame=frame, method=method)]

@@ -9,22 +9,12 @@ from typing import Callable
 
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation import Quantity, Step, make_step
 from ..kinematics.applied import Applied
 from ..kinematics.velocity import OutwardLink
 from ..model.robot import Robot
 from ..model.tasks import Method
-
-
-def frame_twist(name: str, frame: int) -> str:
-    r"""The name of ${}^i\omega_i$ or ${}^iv_i$ (``name`` ``omega`` or ``v``) of ``frame`` $i$: ``omega_2``;
-    the base's is ``omega_0_0`` (${}^0\omega_0$), as ``omega_0_1`` is ${}^0\omega_1$ -- ``omega_0`` and
-    ``v_0`` name the end point's twist in the base, a result of the velocity task.
-
-    >>> frame_twist("v", 3), frame_twist("v", 0)
-    ('v_3', 'v_0_0')
-    """
-    return f"{name}_0_0" if frame == 0 else f"{name}_{frame}"
 
 
 def joint_numbers(robot: Robot) -> tuple[str, ...]:
@@ -42,7 +32,7 @@ def applied_step(name: str, quantity: Quantity, applied: Applied, inputs: tuple[
 
 def base_steps(omega0, v0, values, method: Method | None = None) -> list[Step]:
     """The base's twist, given (at rest unless the problem moves it)."""
-    return [make_step(frame_twist(name, 0), quantity, vec, values, frame=0, of=0, method=method)
+    return [make_step(names.twist(name, 0), quantity, vec, values, frame=0, of=0, method=method)
             for name, quantity, vec in (("omega", Quantity.OMEGA, omega0), ("v", Quantity.V, v0))]
 
 
@@ -57,20 +47,20 @@ def velocity_steps(links: dict[int, OutwardLink], values, method: Method | None 
     steps = []
     for j, out in sorted(links.items()):
         i = j - 1
-        omega_in, v_in = frame_twist("omega", i), frame_twist("v", i)
+        omega_in, v_in = names.twist("omega", i), names.twist("v", i)
         if out.omega_before is not None:
-            steps.append(applied_step(f"omega_{i}_{j}", Quantity.OMEGA, out.omega_before, (omega_in,), values,
+            steps.append(applied_step(names.before("omega", i, j), Quantity.OMEGA, out.omega_before, (omega_in,), values,
                                       shown=shown, frame=i, of=j, method=method))
-        omega_j_in = f"omega_{i}_{j}" if out.omega_before is not None else omega_in
-        steps.append(applied_step(f"omega_{j}", Quantity.OMEGA, out.omega, (omega_j_in,), values,
+        omega_j_in = names.before("omega", i, j) if out.omega_before is not None else omega_in
+        steps.append(applied_step(names.twist("omega", j), Quantity.OMEGA, out.omega, (omega_j_in,), values,
                                   shown=shown, frame=j, of=j, method=method))
         if out.v_before is not None:
-            steps.append(applied_step(f"v_{i}_{j}", Quantity.V, out.v_before, (v_in, omega_j_in), values,
+            steps.append(applied_step(names.before("v", i, j), Quantity.V, out.v_before, (v_in, omega_j_in), values,
                                       shown=shown, frame=i, of=j, method=method))
-            v_inputs = (f"v_{i}_{j}",)
+            v_inputs = (names.before("v", i, j),)
         else:
             v_inputs = (v_in, omega_in)
-        steps.append(applied_step(f"v_{j}", Quantity.V, out.v, v_inputs, values, shown=shown,
+        steps.append(applied_step(names.twist("v", j), Quantity.V, out.v, v_inputs, values, shown=shown,
                                   frame=j, of=j, method=method))
     return steps
 
@@ -80,20 +70,19 @@ def given_wrench(frame: int, f, n, values, method: Method | None = None, *, sour
     """The wrench the propagation starts from, at the origin of ``frame``: given, or (``applied``)
     computed from the wrench step ``source``."""
     if applied is None:
-        return [make_step(f"f_{frame}", Quantity.F, f, values, frame=frame, of=frame, method=method),
-                make_step(f"n_{frame}", Quantity.N, n, values, frame=frame, of=frame, method=method)]
-    return [applied_step(f"{name}_{frame}", quantity, a, (source.name,), values, frame=frame, of=frame,
-                         method=method)
-            for name, quantity, a in (("f", Quantity.F, applied[0]), ("n", Quantity.N, applied[1]))]
+        return [make_step(names.force(frame), Quantity.F, f, values, frame=frame, of=frame, method=method),
+                make_step(names.moment(frame), Quantity.N, n, values, frame=frame, of=frame, method=method)]
+    return [applied_step(name(frame), quantity, a, (source.name,), values, frame=frame, of=frame, method=method)
+            for name, quantity, a in ((names.force, Quantity.F, applied[0]), (names.moment, Quantity.N, applied[1]))]
 
 
 def wrench_steps(frame: int, source: int, applied: tuple[Applied, Applied], values,
                  method: Method | None = None) -> list[Step]:
     r"""${}^if_i$ and ${}^in_i$ of ``frame`` $i$ from the wrench at frame ``source``."""
     f, n = applied
-    return [applied_step(f"f_{frame}", Quantity.F, f, (f"f_{source}",), values, frame=frame, of=frame,
+    return [applied_step(names.force(frame), Quantity.F, f, (names.force(source),), values, frame=frame, of=frame,
                          method=method),
-            applied_step(f"n_{frame}", Quantity.N, n, (f"n_{source}", f"f_{frame}"), values, frame=frame,
+            applied_step(names.moment(frame), Quantity.N, n, (names.moment(source), names.force(frame)), values, frame=frame,
                          of=frame, method=method)]
 
 

@@ -1,96 +1,20 @@
-"""The one task registry: per task its spec type, solver, result type, the files it accepts.
+"""Running a task: its solver from the task registry (:mod:`kinsolve.tasks`) under the
+simplification budget, and problems built in code.
 
-The loader reads a problem file's task fields into the task's spec, the command line runs a
-task on a file of another task it accepts, ``solve`` and reports derive any file through it,
-and answer keys may name the symbols a task introduces (the force method's F1 ... N3).
-Each solver is imported when first used, so that a command pays only for what it runs.
-
->>> TASKS["statics"].spec.__name__, TASKS["jacobian"].symbols[:3]
-('StaticsSpec', ('F1', 'F2', 'F3'))
 >>> solver("fk").__name__
 'solve_fk'
 """
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
 
 from ..derivation import Note, NoteCode
-from ..derivation.results import (FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
-                                  VelocityResult)
-from ..model.tasks import (FORCE_METHOD_SYMBOLS, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
-                           VelocitySpec, field_names, required_fields)
+from ..tasks import TASKS
 
 if TYPE_CHECKING:
     from ..derivation import Derivation
     from ..model.problem import Problem
-
-
-def _statics():
-    from .statics import solve_statics
-    return solve_statics
-
-
-def _fk():
-    from .fk import solve_fk
-    return solve_fk
-
-
-def _velocity():
-    from .velocity import solve_velocity
-    return solve_velocity
-
-
-def _jacobian():
-    from .jacobian import solve_jacobian
-    return solve_jacobian
-
-
-def _singularity():
-    from .singularity import solve_singularity
-    return solve_singularity
-
-
-def _inverse():
-    from .inverse import solve_inverse
-    return solve_inverse
-
-
-@dataclass(frozen=True)
-class TaskSpec:
-    """One task: its name, what a problem of it reads (``spec``), its solver (imported on first
-    use), what it returns, the tasks whose files it may run on, the symbols it introduces."""
-
-    name: str
-    spec: type
-    load_solver: Callable[[], Callable[["Problem"], "Derivation"]]
-    result: type
-    accepts: tuple[str, ...] = ()
-    symbols: tuple[str, ...] = ()
-
-    @property
-    def fields(self) -> tuple[str, ...]:
-        return field_names(self.spec)
-
-    @property
-    def required(self) -> tuple[str, ...]:
-        return required_fields(self.spec)
-
-
-# every task runs on a problem file of any task: the file has a robot (and maybe a configuration);
-# what the task needs beyond that (a wrench, a wanted velocity) the file must give
-ANY_TASK = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse")
-
-TASKS: dict[str, TaskSpec] = {t.name: t for t in (
-    TaskSpec("statics", StaticsSpec, _statics, StaticsResult, accepts=ANY_TASK),
-    TaskSpec("fk", FkSpec, _fk, FkResult, accepts=ANY_TASK),
-    TaskSpec("velocity", VelocitySpec, _velocity, VelocityResult, accepts=ANY_TASK),
-    TaskSpec("jacobian", JacobianSpec, _jacobian, JacobianResult, accepts=ANY_TASK, symbols=FORCE_METHOD_SYMBOLS),
-    TaskSpec("singularity", SingularitySpec, _singularity, SingularityResult, accepts=ANY_TASK),
-    TaskSpec("inverse", InverseSpec, _inverse, InverseResult, accepts=ANY_TASK),
-)}
-TASK_FIELDS = tuple(dict.fromkeys(f for t in TASKS.values() for f in t.fields))   # every task field, once
 
 
 def solver(task: str) -> Callable[["Problem"], "Derivation"]:

@@ -10,10 +10,12 @@ import dataclasses
 
 import sympy
 
+from ..derivation import names
 from ..derivation import Derivation, Note, NoteCode, Product, Quantity, Recursion, make_step
 from ..derivation.results import SingularityResult
 from ..kinematics.jacobian import velocity_jacobian
-from ..kinematics.singular import analyse, measure_seconds, part_seconds, sample_values, symbolic_measure
+from ..kinematics.singular import (analyse, column_selection, measure_seconds, part_seconds, sample_values,
+                                   symbolic_measure)
 from ..kinematics.taskspace import Selection, conditioning, numeric, row_turn, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
@@ -38,7 +40,10 @@ def solve_singularity(problem: Problem) -> Derivation:
         return _numeric_only(problem, frame, selection, J, NoteCode.SYMBOLIC_TOO_LARGE)
     (measure, recursion), (coefficient, factors), unfinished = symbolic
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
-    det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
+    C = column_selection(measured.J)            # columns identically zero on the rows: left out
+    columns = () if C is None else (("C", C),)
+    det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product,
+                    operands=columns)
     sampled = frozenset(s for s in robot.symbols if s not in values or sympy.sympify(values[s]).free_symbols)
     configuration = dict(problem.configuration) if problem.has_configuration else None
     found = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values), (shown, measured),
@@ -47,7 +52,8 @@ def solve_singularity(problem: Problem) -> Derivation:
     lost = tuple(_lost_step(i, item, selection.rows, frame, values, turn) for i, item in enumerate(found.found, start=1))
     notes = _analysis_notes(robot, values, measured.note, found, unfinished + found.unfinished, recursion, coefficient)
     at = _at_configuration(problem, selection, notes)
-    result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",)),
+    result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",),
+                                         operands=columns),
                                lost, frame,
                                shown, selection.rows, product, found.found, at, found.never_zero)
     return Derivation("singularity", problem.title, robot, (J, det), result, tuple(values.items()),
@@ -105,7 +111,7 @@ def _lost_step(i: int, item, rows: tuple[str, ...], frame: int, values: dict, tu
     fixed = dict(item.fixed) if symbolic or not at else {**at, **dict(item.drawn)}
     operands = (("q", sympy.Matrix(list(fixed)) if fixed else sympy.zeros(0, 1)),
                 ("at", sympy.Matrix(list(fixed.values())) if fixed else sympy.zeros(0, 1)), ("R", turn))
-    return make_step(f"singularity_{i}", Quantity.LOST_DIRECTION, shown, at, of=i, frame=frame,
+    return make_step(names.lost_direction(i), Quantity.LOST_DIRECTION, shown, at, of=i, frame=frame,
                      recursion=Recursion.LOST_DIRECTION, inputs=("J",), operands=operands,
                      components=rows if len(rows) == len(shown) else ())
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import sympy
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import StaticsResult
 from ..kinematics.statics import inward, inward_step, joint_torque, tool_wrench
@@ -22,8 +23,8 @@ def torque_steps(robot: Robot, frame: int, wrenches: dict, values) -> list[Step]
     for link in robot.joints:
         applied = joint_torque(link, frame, wrenches)
         beyond = link.index > frame
-        source = () if beyond else (f"{'n' if link.joint is Joint.REVOLUTE else 'f'}_{link.axis_frame}",)
-        steps.append(applied_step(f"tau_{link.index}", Quantity.TAU, applied, source, values, of=link.index,
+        source = () if beyond else (names.load(link.joint is Joint.REVOLUTE, link.axis_frame),)
+        steps.append(applied_step(names.torque(link.index), Quantity.TAU, applied, source, values, of=link.index,
                                   note=Note.of(NoteCode.BEYOND_WRENCH, joint=link.index, frame=frame)
                                   if beyond else None))
     return steps
@@ -77,24 +78,24 @@ def _tool_wrench(robot: Robot, tool: Tool, frame: int, wrenches: dict):
 def _tool_results(robot, tool, frame, wrenches, values, steps) -> dict:
     k = robot.n + 1
     source, (ft, nt) = _tool_wrench(robot, tool, frame, wrenches)
-    steps += [applied_step(f"f_{k}", Quantity.F, ft, (f"f_{source}",), values, frame=k, of=k),
-              applied_step(f"n_{k}", Quantity.N, nt, (f"n_{source}", f"f_{source}"), values, frame=k, of=k)]
+    steps += [applied_step(names.force(k), Quantity.F, ft, (names.force(source),), values, frame=k, of=k),
+              applied_step(names.moment(k), Quantity.N, nt, (names.moment(source), names.force(source)), values, frame=k, of=k)]
     return _tool_quantities(k, ft.value, nt.value, values)
 
 
 def _given_at_tool(robot: Robot, steps: list[Step], values) -> dict:
     """The tool's results where the wrench is given at the tool point: that wrench."""
     k = robot.n + 1
-    f, n = (next(s for s in steps if s.name == f"{x}_{k}").expression for x in ("f", "n"))
+    f, n = (next(s for s in steps if s.name == name(k)).expression for name in (names.force, names.moment))
     return _tool_quantities(k, f, n, values)
 
 
 def _tool_quantities(k: int, ft, nt, values) -> dict:
     """``tool_force``, ``tool_moment`` (the steps ``f_k``, ``n_k``) and their z components."""
     force = make_step("tool_force", Quantity.F, ft, values, frame=k, of=k, recursion=Recursion.SAME,
-                      inputs=(f"f_{k}",))
+                      inputs=(names.force(k),))
     moment = make_step("tool_moment", Quantity.N, nt, values, frame=k, of=k, recursion=Recursion.SAME,
-                       inputs=(f"n_{k}",))
+                       inputs=(names.moment(k),))
     return dict(tool_force=force, tool_moment=moment,
                 tool_force_z=make_step("tool_force_z", Quantity.F_Z, ft[2], values, frame=k, of=k,
                                        recursion=Recursion.Z_COMPONENT, inputs=("tool_force",),

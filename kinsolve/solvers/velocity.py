@@ -6,12 +6,13 @@ a_2(\dot\theta_1 + \dot\theta_2)$, when that is no longer than collecting on eac
 """
 from __future__ import annotations
 
+from ..derivation import names
 from ..derivation import Derivation, Quantity, Recursion
 from ..derivation.results import VelocityResult
 from ..kinematics.velocity import ZERO, end_frame, end_quantities, outward, rates_of
 from ..model.problem import Problem
 from ..symbolic.simplify import group_matrix_on_sums
-from .propagation import applied_step, base_steps, frame_twist, velocity_steps
+from .propagation import applied_step, base_steps, velocity_steps
 
 
 def solve_velocity(problem: Problem) -> Derivation:
@@ -34,9 +35,9 @@ def solve_velocity(problem: Problem) -> Derivation:
         omega, v, k = end_quantities(robot, twists, target, spec.tool, rates)
         twice = suffix and target == frame          # frame 0 asked for: one quantity, two names
         at_point = v.recursion is Recursion.END_VELOCITY   # the tool point: v + ω × P
-        for name, quantity, applied, inputs in (("omega", Quantity.OMEGA, omega, (frame_twist("omega", k),)),
-                                                ("v", Quantity.V, v, (frame_twist("v", k), frame_twist("omega", k))
-                                                 if at_point else (frame_twist("v", k),))):
+        for name, quantity, applied, inputs in (("omega", Quantity.OMEGA, omega, (names.twist("omega", k),)),
+                                                ("v", Quantity.V, v, (names.twist("v", k), names.twist("omega", k))
+                                                 if at_point else (names.twist("v", k),))):
             result[name + suffix] = applied_step(name + suffix, quantity, applied, inputs, values, shown=shown,
                                                  frame=target, of=end, same_as=name if twice else "")
     return Derivation("velocity", problem.title, robot, tuple(steps), VelocityResult(frame=frame, **result),
