@@ -227,3 +227,15 @@ def fold_kind(rows, convention, q0, selected, frame=None, point=None, eps=1e-3, 
     eig = np.linalg.eigvalsh((H + H.T) / 2)
     one_sided = (eig.min() > -tol and eig.max() > tol) or (eig.max() < tol and eig.min() < -tol)
     return "boundary" if one_sided else "interior"
+
+
+# the fast tier (-m "not slow") also leaves out the tests listed here: those that take a second or
+# more (tools/slow_tests.py writes the list from a timed run); they still run by default
+SLOW_TESTS = ROOT / "tests" / "data" / "slow_tests.txt"
+
+
+def pytest_collection_modifyitems(config, items):
+    listed = {line.strip() for line in SLOW_TESTS.read_text().splitlines() if line.strip() and line[0] != "#"}
+    for item in items:
+        if item.nodeid in listed:
+            item.add_marker(pytest.mark.slow)
