@@ -52,8 +52,8 @@ def _json(data) -> None:
 
 def _derive(path: Path, task: str, samples: int, robots, settings, overrides: dict) -> tuple:
     """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
-    from ..app.pipeline import solve_task
-    solution = solve_task(path, task, robots, tuple(settings or ()), **overrides)
+    from ..api.loading import derive
+    solution = derive(path, task, robots, tuple(settings or ()), **overrides).solution
     survey = None
     if samples:
         from ..kinematics.batch import jacobian_survey
@@ -65,45 +65,21 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
               timeout: float = DEFAULT_SECONDS, robots: Optional[Path] = None,
               settings: Optional[List[str]] = None, **overrides) -> None:
     """Derive one problem within ``timeout`` seconds, then render it."""
-    from ..present.origin import origin_json
+    from ..api.outputs import print_solution, task_json
     try:
         solution, survey = within(timeout, str(path), _derive, path, task, samples, robots, settings, overrides)
     except KinsolveError as exc:
         _fail(exc)
-    derivation, checks, problem = solution.derivation, solution.checks, solution.problem
-    skipped = KEY_SKIPPED if solution.key_skipped else ""
     if as_json:
-        from ..present.json import derivation_json
-        out = derivation_json(derivation, checks, steps=steps)
-        out["robot_from"] = origin_json(problem.robot_origin, problem.path)
-        if skipped:
-            out.setdefault("notes", []).append(skipped)
+        out = task_json(solution, steps=steps)
         if survey:
             out["survey"] = {"rows": list(survey[1]), **dataclasses.asdict(survey[0])}
         _json(out)
     else:
-        from rich.text import Text
-        from ..present.terminal import render_terminal, survey_table
-        console = _console(no_color)
-        _print_origin(console, problem)
-        render_terminal(derivation, console, checks, steps=steps)
-        if survey:
-            console.print(survey_table(*survey))
-        if skipped:
-            console.print(Text(f"note: {skipped}", style="yellow"))
-    if derivation.failures or any(not c.passed for c in checks):
+        from ..present.terminal import survey_table
+        print_solution(_console(no_color), solution, steps=steps, extra=[survey_table(*survey)] if survey else ())
+    if solution.derivation.failures or any(not c.passed for c in solution.checks):
         raise typer.Exit(1)
-
-
-KEY_SKIPPED = "answer key not checked: --set changed the problem"
-
-
-def _print_origin(console, problem) -> None:
-    """The line that says where the problem's robot came from (``robot tum_4r from the bundled library``)."""
-    from rich.text import Text
-    from ..present.origin import robot_line
-    console.print(Text(terminal_text(robot_line(problem.robot.name, problem.robot_origin, problem.path)),
-                       style="dim"), soft_wrap=True)
 
 
 @app.command(cls=Command, epilog=examples("kinsolve statics problems/p01.yaml",
@@ -175,11 +151,11 @@ def _solved(files: list[Path], no_color: bool, timeout: float, robots: Optional[
             settings: Optional[List[str]]) -> list:
     """Every part of every file, solved in order (progress shown on a terminal), with the ``--set``
     settings applied; bad input stops here.  Each file is derived within ``timeout`` seconds."""
-    from ..app.pipeline import solve_file
+    from ..api.loading import derive_files
     from ..present.terminal import progress
     try:
-        return [s for f in progress(files, "solving", _console(no_color, stderr=True))
-                for s in within(timeout, str(f), solve_file, f, robots, tuple(settings or ()))]
+        return [d.solution for f in progress(files, "solving", _console(no_color, stderr=True))
+                for d in within(timeout, str(f), derive_files, f, robots, tuple(settings or ()))]
     except KinsolveError as exc:
         _fail(exc)
 
@@ -202,31 +178,18 @@ def solve(files: list[Path] = FilesArgument, as_json: bool = JsonOption, steps: 
     """Solve problem files of any task; every part of a sheet (tasks: [...]) in order."""
     solutions = _solved(files, no_color, timeout, robots, settings)
     if as_json:
-        _json([_solution_json(s, steps) for s in solutions])
+        from ..api.outputs import part_json
+        _json([part_json(s, steps=steps) for s in solutions])
     else:
         from rich.text import Text
-        from ..present.terminal import render_terminal
+        from ..api.outputs import print_solution
         console = _console(no_color)
         for s in solutions:
             if s.problem.part:
                 title = terminal_text(f"{s.problem.path} · part {s.problem.part} · {s.problem.task}")
                 console.rule(Text(title), align="left")
-            _print_origin(console, s.problem)
-            render_terminal(s.derivation, console, s.checks, steps=steps)
-            if s.key_skipped:
-                console.print(Text(f"note: {KEY_SKIPPED}", style="yellow"))
+            print_solution(console, s, steps=steps)
     _exit_on_findings(solutions)
-
-
-def _solution_json(s, steps: bool) -> dict:
-    """One part in ``solve --json``: its file and part, the derivation, where its robot came from."""
-    from ..present.json import derivation_json
-    from ..present.origin import origin_json
-    out = {"file": s.problem.path, "part": s.problem.part, **derivation_json(s.derivation, s.checks, steps=steps),
-           "robot_from": origin_json(s.problem.robot_origin, s.problem.path)}
-    if s.key_skipped:
-        out.setdefault("notes", []).append(KEY_SKIPPED)
-    return out
 
 
 class ReportFormat(str, Enum):
@@ -302,6 +265,7 @@ def report(files: list[Path] = FilesArgument,
     else:
         _console(no_color).print(f"wrote {len(reports)} report(s) and index.{page} to {output}", markup=False)
     solutions = [s for r in reports for s in r.solutions]
+    from ..api.outputs import KEY_SKIPPED
     for s in solutions:
         if s.key_skipped:
             message(terminal_text(f"note: {s.problem.path}" + (f", part {s.problem.part}" if s.problem.part else "")

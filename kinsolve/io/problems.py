@@ -45,7 +45,15 @@ def load_problems(path: str | Path, task: str | None = None,
     task, is dropped). ``robots``: the file of ``--robots`` (:func:`kinsolve.io.robots.libraries`,
     the lookup order).
     """
-    source = yamlsource.load(path)
+    return problems_of(yamlsource.load(path), Path(path), task, robots)
+
+
+def problems_of(source: yamlsource.Source, path: Path, task: str | None = None,
+                robots: str | Path | None = None, robot: tuple[Robot, RobotOrigin] | None = None
+                ) -> tuple[Problem, ...]:
+    """The problems of a loaded document (:func:`load_problems`), which may also be a mapping built in
+    Python (its source named ``<python>``); ``path``: where its robot is looked up from; ``robot``: the
+    robot, and where it came from, in place of the one its ``robot`` field names."""
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
         _misplaced(root, PROBLEM_FIELDS + ("tasks",))
@@ -58,11 +66,11 @@ def load_problems(path: str | Path, task: str | None = None,
         problems = []
         for i, part in enumerate(parts, start=1):
             own = _part_fields(part)
-            problem = _problem(root, {**shared, **own}, Path(path), part, i, robots=robots)
+            problem = _problem(root, {**shared, **own}, Path(path), part, i, robots=robots, robot=robot)
             problems.append(dataclasses.replace(problem, document=document, own_title="title" in own))
         return tuple(problems)
     fields = task_fields(root, required=("robot", "task"), what="a problem mapping {title, robot, task, ...}")
-    problem = _problem(root, fields, Path(path), as_task=task, robots=robots)
+    problem = _problem(root, fields, Path(path), as_task=task, robots=robots, robot=robot)
     return (dataclasses.replace(problem, document=_document(fields, Path(path))),)
 
 
@@ -125,11 +133,12 @@ def _part_fields(part: Node) -> dict:
 
 
 def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None, number: int = 0,
-             as_task: str | None = None, robots: str | Path | None = None) -> Problem:
+             as_task: str | None = None, robots: str | Path | None = None,
+             robot: tuple[Robot, RobotOrigin] | None = None) -> Problem:
     where = part_node or root
-    if "robot" not in fields:
+    if "robot" not in fields and robot is None:
         raise where.error("missing field 'robot'")
-    robot, origin = _problem_robot(fields["robot"], path, robots)
+    robot, origin = robot or _problem_robot(fields["robot"], path, robots)
     if not robot.decimals and writes_decimals({k: node.value for k, node in fields.items()}):
         robot = dataclasses.replace(robot, decimals=True)     # the problem writes decimals: so do its results
     if "units" in fields:

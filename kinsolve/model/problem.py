@@ -63,7 +63,8 @@ DEFAULT_TOLERANCE = Tolerance()
 class RobotOrigin:
     """Where a problem's robot was found: ``kind`` is ``inline`` (in the problem file), ``nearby`` (a
     robots.yaml in the problem's folder or above it), ``option`` (``--robots FILE``), ``environment``
-    (``KINSOLVE_ROBOTS``) or ``bundled`` (the library that ships with kinsolve); ``file`` the file read."""
+    (``KINSOLVE_ROBOTS``), ``bundled`` (the library that ships with kinsolve) or ``python`` (built in
+    Python from its rows, :func:`kinsolve.robot_from_dict`); ``file`` the file read."""
 
     kind: str = "inline"
     file: str = ""

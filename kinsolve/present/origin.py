@@ -27,6 +27,8 @@ def origin_text(origin: RobotOrigin, problem_path: str = "", shown: Callable[[st
         return "from the bundled library"
     if origin.kind == "inline":
         return "inline in the problem file"
+    if origin.kind == "python":
+        return "built in Python"
     if origin.kind == "nearby":
         folder = Path(problem_path).resolve().parent if problem_path else None
         if folder is not None and Path(origin.file).resolve().parent == folder:
