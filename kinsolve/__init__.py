@@ -20,7 +20,7 @@ __version__ = "0.1.0"
 # the API, and one function per task of the registry (kinsolve.solvers.registry.TASKS)
 __all__ = [
     "Derivation", "Problem", "Result", "Robot", "Sheet", "Step", "Steps",
-    "load", "robot", "robot_from_dict", "compile", "from_rtb", "to_rtb",
+    "load", "robot", "robot_from_dict", "compile", "from_rtb", "to_rtb", "KinsolveError", "InputError",
     "statics", "fk", "velocity", "jacobian", "singularity", "inverse",
 ]
 

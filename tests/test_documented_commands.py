@@ -38,6 +38,7 @@ ELSEWHERE = {
         "virtual environment and runs kinsolve statics on a copy of p01.yaml",
     ".venv/bin/python -m pytest": "the suite itself",
     "lint-imports": "tests/test_architecture.py",
+    "pdoc kinsolve -o site/api": "tests/test_python_docs.py (into a temporary folder)",
     "python3 -m venv /tmp/rtbvenv": "regenerating the reference data needs Robotics Toolbox from the network",
     "/tmp/rtbvenv/bin/pip install roboticstoolbox-python numpy pyyaml": "as above",
     "/tmp/rtbvenv/bin/python tools/make_reference.py": "as above; tests/test_reference.py checks its output",

@@ -24,7 +24,8 @@ import importlib
 NAMES = {"compile": "compiled", "Derivation": "derived", "Result": "derived", "Step": "derived",
          "Steps": "derived", "Problem": "loading", "Robot": "loading", "Sheet": "loading", "derive": "loading",
          "derive_files": "loading", "load": "loading", "robot": "loading", "robot_from_dict": "loading",
-         "task_function": "loading", "from_rtb": "rtb", "to_rtb": "rtb"}
+         "task_function": "loading", "from_rtb": "rtb", "to_rtb": "rtb", "KinsolveError": "..errors",
+         "InputError": "..errors"}
 # one function per task of the registry (kinsolve.solvers.registry.TASKS), made when first asked for
 TASK_NAMES = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse")
 
@@ -33,7 +34,9 @@ __all__ = [*NAMES, *TASK_NAMES]
 
 def __getattr__(name: str):
     if name in NAMES:
-        value = getattr(importlib.import_module(f"{__name__}.{NAMES[name]}"), name)
+        module = NAMES[name]
+        value = getattr(importlib.import_module("kinsolve." + module[2:] if module.startswith("..") else
+                                                f"{__name__}.{module}"), name)
     else:
         from ..solvers.registry import TASKS
         if name not in TASKS:

@@ -190,6 +190,11 @@ class Derivation:
         return self.solution.checks
 
     @property
+    def key_skipped(self) -> bool:
+        """True when other values were set (:meth:`at`, ``--set``): the file's answer key was not checked."""
+        return self.solution.key_skipped
+
+    @property
     def passed(self) -> bool:
         """True when nothing failed and every answer-key item that was checked matches."""
         return not self.findings()

@@ -43,7 +43,7 @@ class Robot:
         return getattr(self.model, name)
 
     def __repr__(self) -> str:
-        return f"<Robot {self.model.name}: {self.model.n} joints, {self.model.convention.value}>"
+        return f"<Robot {self.model.name}: {self.model.n} joints, {self.model.convention.name} DH>"
 
     def _repr_html_(self) -> str:
         from .display import robot_html
