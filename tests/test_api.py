@@ -18,7 +18,7 @@ import kinsolve as ks
 from kinsolve.cli.commands import app
 from kinsolve.errors import InputError, KinsolveError
 from kinsolve.solvers.registry import TASKS
-from tests import test_cli, test_messages
+from tests import test_cli, test_cli_conventions, test_messages
 from tests.conftest import ROOT, float_rows, numeric_jacobian, random_rows, robot_from
 
 P01 = ROOT / "problems" / "p01.yaml"
@@ -116,6 +116,7 @@ def test_steps_by_name_and_the_result_fields():
     n1 = d.steps["n_1"]
     assert n1.label == "¹n₁" and n1.expression.shape == (3, 1) and n1.value.shape == (3, 1)
     assert n1.formula and "n_{1}" in n1.latex
+    assert d.step("¹n₁").name == "n_1" and d.step("τ").name == "tau"
     with pytest.raises(KeyError, match="unknown step 'n1_'.*Known steps: f_4, n_4"):
         d.steps["n1_"]
     with pytest.raises(AttributeError, match="has no field 'taus'"):
@@ -124,8 +125,9 @@ def test_steps_by_name_and_the_result_fields():
 
 # --- bad input: the command line's cases, the same messages -------------------------------------
 
-def _cli_message(path, command="statics") -> str:
-    result = cli(command, path)
+def _cli_message(*args) -> str:
+    """The message the command line prints for bad input (exit status 2)."""
+    result = cli(*args)
     assert result.exit_code == 2, result.output
     return result.output.strip().removeprefix("error: ")
 
@@ -141,7 +143,7 @@ def test_the_clis_bad_problem_files_raise_the_same_message(tmp_path, case):
     text, _ = test_cli.BAD_PROBLEMS[case]
     path = test_cli._write(tmp_path, text)
     error = _api_error(lambda: ks.load(path).solve())
-    assert error.message() == _cli_message(path)
+    assert error.message() == _cli_message("statics", path)
 
 
 @pytest.mark.parametrize("case", sorted(test_messages.CASES))
@@ -150,7 +152,7 @@ def test_the_clis_message_cases_raise_the_same_message(tmp_path, case):
     path = tmp_path / "p.yaml"
     path.write_text(text, encoding="utf-8")
     error = _api_error(lambda: ks.derive(path, command))
-    assert error.message() == _cli_message(path, command)
+    assert error.message() == _cli_message(command, path)
 
 
 def _as_fields(text: str):
@@ -193,6 +195,13 @@ def test_the_clis_bad_robots_built_in_python_get_the_same_words(tmp_path, case):
     assert from_dict.file == "<python>"
     assert (from_dict.field.removeprefix("planar_2r."), from_dict.what) == \
         (from_file.field.removeprefix("planar_2r."), from_file.what)
+
+
+@pytest.mark.parametrize("setting", [s for s, _ in test_cli_conventions.BAD_SETTINGS if "=" in s])
+def test_the_clis_bad_settings_raise_the_same_message_through_at(setting):
+    name, _, value = setting.partition("=")
+    error = _api_error(lambda: ks.load(P01).solve().at(**{name: value}))
+    assert error.message() == _cli_message("statics", P01, "--set", setting)
 
 
 def test_an_unknown_keyword_gets_a_did_you_mean_and_nothing_is_printed(capsys):

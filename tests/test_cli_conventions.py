@@ -159,14 +159,17 @@ def test_set_parameters_and_joint_rates():
     assert json.loads(changed.output)["result"] != base["result"]
 
 
-@pytest.mark.parametrize("setting, words", [
+BAD_SETTINGS = [
     ("thta2=30 deg", "unknown name 'thta2'; did you mean 'theta2'"),
     ("dtheta1=1", "this task has no joint rates"),
     ("theta2=30 degrees", "did you mean '30 deg'?"),
     ("theta2=__import__('os')", "unexpected character"),           # the whitelist parser, never sympify
     ("theta2=1.2", "has no unit"),
     ("theta2", "expected NAME=VALUE"),
-])
+]
+
+
+@pytest.mark.parametrize("setting, words", BAD_SETTINGS)
 def test_set_refuses_what_it_cannot_use_with_exit_2(setting, words):
     result = run("statics", P01, "--set", setting)
     assert result.exit_code == 2

@@ -165,6 +165,14 @@ def test_an_installed_wheel_solves_a_problem_outside_the_clone(tmp_path):
     where = subprocess.run([str(python), "-c", "import kinsolve; print(kinsolve.__file__)"], cwd=folder, env=env,
                            capture_output=True, text=True, check=True).stdout
     assert where.startswith(str(venv)), where                # the installed copy, not the clone
+    typed = subprocess.run([str(python), "-c", "import importlib.resources as r; "
+                            "print(r.files('kinsolve').joinpath('py.typed').is_file())"], cwd=folder, env=env,
+                           capture_output=True, text=True, check=True).stdout
+    assert typed.strip() == "True"                           # its annotations are its types (PEP 561)
+    api = subprocess.run([str(python), "-c", "import kinsolve as ks; d = ks.load('p01.yaml').solve(); "
+                          "print(d.result.tau)"], cwd=folder, env=env, capture_output=True, text=True, timeout=120)
+    assert api.returncode == 0, api.stderr                   # the Python API of the installed copy
+    assert api.stdout.startswith("Matrix([[") and "sin(theta2)" in api.stdout and "[8]])" in api.stdout
     solved = subprocess.run([str(kinsolve), "statics", "p01.yaml", "--no-steps"], cwd=folder, env=env,
                             capture_output=True, text=True, timeout=120)
     assert solved.returncode == 0, solved.stderr             # exit status 0: the answer key holds

@@ -12,6 +12,9 @@ The Python face of the pipeline the command line runs (it is a thin layer over t
 - :func:`compile` a closed form into a vectorised numpy function;
 - :func:`from_rtb`/:func:`to_rtb`, Robotics Toolbox models in and out.
 
+Layer: above the use cases (``app``, ``grading``) and everything below them; only the command
+line (``cli``) imports it (``docs/architecture.md``).
+
 Bad input raises :class:`kinsolve.errors.KinsolveError` kinds with the command line's messages;
 nothing here prints or exits.
 """

@@ -76,19 +76,25 @@ class Step:
 
 
 class Steps(Mapping[str, Step]):
-    """A derivation's steps by name, in the order they were computed (the result's quantities after)."""
+    """A derivation's steps by name, in the order they were computed (the result's quantities after);
+    a step is also found by its symbol as the terminal writes it (``steps["¹n₁"]``)."""
 
     def __init__(self, derivation) -> None:
         self._derivation = derivation
         self._names = tuple(dict.fromkeys(s.name for s in derivation.computed()))
 
     def __getitem__(self, name: str) -> Step:
-        step = self._derivation.quantity(name)
+        step = self._derivation.quantity(name) or self._labelled(name)
         if step is None:
             from ..errors import InputError
             from ..io.yamlsource import unknown
             raise KeyError(InputError(unknown("step", name, self._names)).message())
         return Step(step, self._derivation)
+
+    def _labelled(self, text: str):
+        """The last step whose symbol is written ``text`` (``¹n₁``), if any."""
+        from ..present.labels import label
+        return next((s for s in reversed(self._derivation.computed()) if label(s).text == text), None)
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._names)
@@ -181,7 +187,7 @@ class Derivation:
         return Steps(self.model)
 
     def step(self, name: str) -> Step:
-        """A step (or a result quantity) by name: ``d.step("n_1")``."""
+        """A step (or a result quantity) by name, ``d.step("n_1")``, or by its symbol, ``d.step("¹n₁")``."""
         return self.steps[name]
 
     @property
