@@ -243,6 +243,12 @@ def test_import_kinsolve_loads_neither_sympy_nor_numpy():
     assert out.stdout.strip() == "[]", out.stderr
 
 
+def test_a_time_limit_stops_a_solve_with_the_commands_error():
+    from kinsolve.errors import TimeLimitError
+    with pytest.raises(TimeLimitError, match="stopped after 0.01 s"):
+        ks.load(ROOT / "problems" / "robots" / "panda_jacobian.yaml").solve(timeout=0.01)
+
+
 def test_a_derivation_is_frozen():
     import dataclasses
     d = ks.load(P01).solve()

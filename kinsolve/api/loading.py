@@ -101,10 +101,14 @@ class Problem:
     def title(self) -> str:
         return self.model.title
 
-    def solve(self) -> Derivation:
-        """Derive the problem with its task's solver and check its answer key, as the command line does."""
+    def solve(self, timeout: float | None = None) -> Derivation:
+        """Derive the problem with its task's solver and check its answer key, as the command line does;
+        ``timeout``: stop after that many seconds with a :class:`kinsolve.errors.TimeLimitError`, as
+        ``--timeout`` does (default: no limit; where no timer can be set, as outside the main thread,
+        none is kept)."""
         from ..app.pipeline import solve_problem
-        return Derivation(solve_problem(self.model))
+        from ..solvers.timelimit import within
+        return Derivation(within(timeout, self.model.path, solve_problem, self.model))
 
     def __repr__(self) -> str:
         return f"<Problem {self.task}: {self.title}>"
