@@ -311,6 +311,19 @@ def test_what_a_user_names_reaches_the_page_escaped():
     assert "<script>" not in markdown
 
 
+def test_a_problem_built_in_python_has_a_title_and_no_file_to_link():
+    d = ks.statics("planar_2r", parameters={"a1": 1, "a2": 1}, configuration=[0, "90 deg"],
+                   wrench={"frame": 2, "force": [1, 0, 0], "moment": [0, 0, 0]})
+    markdown = d.to_markdown()
+    assert markdown.splitlines()[1] == "# statics · planar\\_2r"
+    assert "Problem file" not in markdown and "<python>" not in markdown and "&lt;python&gt;" not in markdown
+    assert d.as_dict()["robot_from"]["kind"] == "bundled"
+    assert "robot two_link built in Python" in ks.statics(
+        ks.robot_from_dict({"convention": "standard", "links": [
+            {"joint": "revolute", "theta": "theta1", "d": 0, "a": 1, "alpha": 0}]}, "two_link"),
+        wrench={"frame": 1, "force": [0, 1, 0], "moment": [0, 0, 0]}).to_text()
+
+
 def test_a_robot_a_step_and_a_result_show_themselves():
     arm = ks.robot("puma560")
     assert "<table>" in arm._repr_html_() and "<math" in arm._repr_html_() and "| $i$ |" in arm._repr_markdown_()

@@ -175,7 +175,8 @@ def problem_of(task: str, robot: Union[str, Robot, Any], fields: Mapping[str, An
         given = (robot.model, robot.origin)
     elif isinstance(robot, ModelRobot):
         given = (robot, PYTHON)
-    document = {"robot": robot.name if given else robot, "task": task,
+    name = robot.name if given else robot
+    document = {"robot": name, "task": task, "title": f"{task} · {name}" if isinstance(name, str) else task,
                 **{k: v for k, v in fields.items() if v is not None}}
     return Problem(problems_of(source(document), Path(SOURCE), robots=robots, robot=given)[0])
 

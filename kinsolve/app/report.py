@@ -97,7 +97,8 @@ def build_report(path: str | Path, folder: str | Path, *, pictures: bool = True,
             figures.append(Figure(link, picture.alt, picture.caption))
         parts.append(Part(solution.problem, solution.derivation, solution.checks, tuple(figures),
                           solution.key_skipped))
-    markdown = render_report(parts, name=name, problem_link=relative_link(path, folder), audience=audience,
+    problem_link = relative_link(path, folder) if Path(path).is_file() else ""     # built in Python: no file
+    markdown = render_report(parts, name=name, problem_link=problem_link, audience=audience,
                              steps=steps)
     if fmt == "html":
         from ..present.html import inline_svg, render_page

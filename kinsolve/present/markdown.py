@@ -365,7 +365,7 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
     """The Markdown of one problem file: every part (task) of it, in order, for ``audience``.
 
     ``name`` is the file's stem (the fallback title); ``problem_link`` the path
-    of the problem file relative to the report; without ``steps`` a solution or key shows the
+    of the problem file relative to the report ("" for a problem built in Python, which has none); without ``steps`` a solution or key shows the
     givens and the results, not the steps between them.
     """
     audience = Audience(audience)
@@ -375,7 +375,7 @@ def render_report(parts: Sequence[Part], *, name: str, problem_link: str,
     source = (document.source if multi else "") or _shared([p.problem.source for p in parts], "")
     lines = [meta_comment(report_meta(parts, title, problem_link, audience)), f"# {escape(title)}", ""]
     facts = ["task" + ("s" if multi else "") + ": " + ", ".join(f"`{p.problem.task}`" for p in parts)]
-    if audience is not Audience.STUDENT:        # the problem file holds the answer key
+    if audience is not Audience.STUDENT and problem_link:     # the problem file holds the answer key
         facts.insert(0, f"Problem file: [{escape(problem_link.rsplit('/', 1)[-1])}]({link_target(problem_link)})")
     facts[0] = facts[0][0].upper() + facts[0][1:]
     lines.append((f"Source: {escape(source)}  \n" if source else "") + " · ".join(facts) + ".")
