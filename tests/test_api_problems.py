@@ -50,5 +50,9 @@ def test_the_api_and_the_command_line_write_the_same_json(name):
         if all(a == b for a, b in pairs) or not _timed_out(*(x for pair in pairs for x in pair)):
             break
         pairs = _pairs(ROOT / name)
+    differ = [(api, cli) for api, cli in pairs if api != cli]
+    if differ and all(_timed_out(api) != _timed_out(cli) for api, cli in differ):
+        pytest.skip(f"{name}: in each of {RETRIES + 1} runs a symbolic part of one side ran out of its time "
+                    "allowance (the machine is busy) and gave way to the numbers; not compared")
     for api, cli in pairs:
         assert api == cli

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -45,7 +46,8 @@ def alone(tmp_path, monkeypatch):
 def test_there_is_one_library_and_it_is_in_the_package():
     assert not (ROOT / "robots.yaml").exists()
     assert LIBRARY.is_file()
-    assert 'kinsolve = ["library/robots.yaml"]' in (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    assert re.search(r'^kinsolve = \[.*"library/robots.yaml"', (ROOT / "pyproject.toml").read_text(encoding="utf-8"),
+                     re.M)
 
 
 def test_a_problem_alone_in_a_folder_finds_its_robot_in_the_bundled_library(alone):
