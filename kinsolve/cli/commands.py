@@ -136,6 +136,15 @@ def velocity(file: Path = FileArgument, frame: Optional[int] = FrameOption, as_j
               frame=frame)
 
 
+@app.command(cls=Command, epilog=examples("kinsolve dynamics problems/craig_two_link_dynamics.yaml",
+                                          "kinsolve dynamics problems/three_link_dynamics.yaml --no-steps"))
+def dynamics(file: Path = FileArgument, as_json: bool = JsonOption, steps: bool = StepsOption,
+             settings: Optional[List[str]] = SetOption, robots: Optional[Path] = RobotsOption,
+             no_color: bool = ColorOption, timeout: float = TimeoutOption) -> None:
+    """Inverse dynamics by Newton–Euler: ω, ω̇, v̇ outward, each link's F and N, f and n inward, τ."""
+    _run_task(file, "dynamics", as_json, steps, no_color, timeout=timeout, robots=robots, settings=settings)
+
+
 @app.command(cls=Command, epilog=examples("kinsolve jacobian problems/p02.yaml",
                                           "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
                                           "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"))

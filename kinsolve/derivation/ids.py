@@ -35,6 +35,11 @@ class Quantity(Identifier):
     J_INV = "J_inv"               # J⁻¹
     TWIST_RATE = "y_dot"          # a wanted Cartesian velocity ẏ
     JOINT_RATES = "q_dot"         # joint rates q̇
+    OMEGA_DOT = "omega_dot"       # angular acceleration ⁱω̇ⱼ
+    V_DOT = "v_dot"               # linear acceleration of a frame's origin ⁱv̇ⱼ
+    VC_DOT = "vc_dot"             # linear acceleration of a link's centre of mass ⁱv̇_Cᵢ
+    F_INERTIAL = "F"              # a link's inertial force ⁱFᵢ = mᵢ ⁱv̇_Cᵢ
+    N_INERTIAL = "N"              # a link's inertial moment ⁱNᵢ about its centre of mass
 
 
 class NoteCode(Identifier):
@@ -66,6 +71,9 @@ class NoteCode(Identifier):
     REAL_WHERE = "real_where"                  # factor, joint, ratio, values, sets: the closed form holds
                                                # where |ratio| <= 1 (lengths without values)
     ALWAYS_SINGULAR = "always_singular"        # recursion: the rank measure is identically zero
+    GRAVITY_AS_ACCELERATION = "gravity_as_acceleration"   # the base accelerates at -g: every link's weight
+    INERTIA_INCONSISTENT = "inertia_inconsistent"  # row, reason ('not_psd' | 'triangle'), moments: not a body's
+    GRAVITY_LOAD = "gravity_load"              # links: each link's weight m g at its centre of mass, inward
 
 
 class Unfinished(Identifier):

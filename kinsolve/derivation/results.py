@@ -47,6 +47,12 @@ class StaticsResult(Result):
 
 
 @dataclass(frozen=True)
+class DynamicsResult(Result):
+    tau: Step                            # one torque (or force) per movable joint: inverse dynamics
+    gravity: tuple = ()                  # the acceleration of gravity in frame 0, as used (exact entries)
+
+
+@dataclass(frozen=True)
 class VelocityResult(Result):
     omega: Step         # the end point's twist in ``frame``
     omega_0: Step       # and in the base

@@ -18,6 +18,7 @@ from ..errors import InputError
 from .expressions import RESERVED_NAMES
 from .fields import NAME_RE, expression, matrix, numeric_values, units_field, writes_decimals
 from ..model.problem import Document, Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
+from ..model.inertia import GRAVITY_SYMBOL
 from ..model.joints import ORDER_WORDS, ORDERS, JointSymbol
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
@@ -139,6 +140,8 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
                    order=TASKS[task].spec.joint_order)
+    if "gravity" in TASKS[task].fields and robot.has_inertia:
+        names.setdefault(GRAVITY_SYMBOL.name, GRAVITY_SYMBOL)      # the default gravity's g, given a value below
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
     _check_wrench(read, fields, robot)
@@ -312,6 +315,8 @@ def _expected(node: Node, names, joint_angles) -> tuple[Expected, ...]:
 
 def _parameters(node: Node, robot: Robot, names, joint_angles) -> tuple:
     known = {s.name: s for s in robot.symbols}
+    if names.get(GRAVITY_SYMBOL.name) is GRAVITY_SYMBOL:
+        known.setdefault(GRAVITY_SYMBOL.name, GRAVITY_SYMBOL)       # g of the gravity (9.81 unless given)
     return tuple(numeric_values(node, known, "a parameter of the robot").items())
 
 
@@ -390,6 +395,7 @@ FIELD_READERS = {
     "method": _method,
     "rows": _rows,
     "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names, declare=True),
+    "gravity": lambda node, robot, names, ja: matrix(node, names, (3, 1), declare=True),
     "threshold": _positive,
     "damping": _positive,
 }

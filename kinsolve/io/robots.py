@@ -18,6 +18,7 @@ import sympy
 from . import yamlsource
 from ..errors import InputError
 from .expressions import RESERVED_NAMES
+from .inertial import INERTIAL_FIELDS, link_inertia
 from .fields import NAME_RE, expression, identifiers_of, numeric_values, units_field, writes_decimals
 from ..model.robot import (CONVENTIONS, JOINT_TYPES, DHRow, Joint, JointFieldError, Robot, is_angle_name,
                            joint_variable, rate_scale)
@@ -32,10 +33,12 @@ ROBOTS_ENV = "KINSOLVE_ROBOTS"
 BUNDLED_FILE = "kinsolve/library/robots.yaml"     # how messages name the library that ships with kinsolve
 
 
-def _row(node: Node, index: int, parameter_names: dict, variables: frozenset, derived: dict) -> DHRow:
-    """One DH row; ``variables`` are the names of every row's joint variable (theta<i>, d<i>),
-    ``derived`` those of their rates and accelerations (dtheta<i>, ddd<i>) and what each is."""
-    fields = node.mapping(required=ROW_FIELDS, what="a DH row {joint, theta, d, a, alpha}")
+def _row(node: Node, index: int, parameter_names: dict, variables: frozenset, derived: dict) -> tuple:
+    """One DH row and its link's inertia (None without inertial fields); ``variables`` are the names of
+    every row's joint variable (theta<i>, d<i>), ``derived`` those of their rates and accelerations
+    (dtheta<i>, ddd<i>) and what each is."""
+    fields = node.mapping(required=ROW_FIELDS, optional=INERTIAL_FIELDS,
+                          what="a DH row {joint, theta, d, a, alpha} (and its link's mass, com, inertia …)")
     joint = fields["joint"].value
     if joint not in JOINT_TYPES:
         raise fields["joint"].error(f"expected one of {', '.join(JOINT_TYPES)}, got {yamlsource.describe(joint)}")
@@ -72,7 +75,8 @@ def _row(node: Node, index: int, parameter_names: dict, variables: frozenset, de
             raise fields[own].error(f"row {index} is {joint}: {exc.what}; write its {own} as k*{q.name} + c "
                                     f"with a non-zero number k and a constant c (e.g. '{q.name}', "
                                     f"'-{q.name}', '2*{q.name} + {offset}')") from None
-    return DHRow(joint, **values)
+    inertia = link_inertia(fields, index, q is not None, parameter_names, variables | frozenset(derived))
+    return DHRow(joint, **values), inertia
 
 
 def robot_from_node(name: str, node: Node) -> Robot:
@@ -98,7 +102,7 @@ def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
     variables = frozenset(q.name for q in joints)
     derived = {q.derivative(k).name: f"joint {q.joint}'s {ORDER_WORDS[k].split()[-1]}"
                for q in joints for k in ORDERS[1:]}
-    rows = [_row(r, i, parameter_names, variables, derived) for i, r in enumerate(rows_nodes, start=1)]
+    rows, inertias = zip(*(_row(r, i, parameter_names, variables, derived) for i, r in enumerate(rows_nodes, start=1)))
     if not any(r.joint is not Joint.FIXED for r in rows):
         raise fields["links"].error("a robot needs at least one revolute or prismatic joint")
     parameters = {}
@@ -107,7 +111,10 @@ def _robot_spec(name: str, node: Node) -> tuple[list, str, dict]:
     title = fields["title"].string() if "title" in fields else name
     source = fields["source"].string() if "source" in fields else ""
     units = units_field(fields["units"]) if "units" in fields else None
-    return rows, convention, dict(title=title, parameters=parameters, source=source, units=units)
+    options = dict(title=title, parameters=parameters, source=source, units=units)
+    if any(i is not None for i in inertias):
+        options["inertias"] = inertias
+    return list(rows), convention, options
 
 
 def load_robots(path: str | Path, only: str | None = None) -> dict[str, Robot]:

@@ -24,6 +24,7 @@ from .arrays import cross as _cross, rows as _rows, scalar as _scalar, stack as 
 from .matrices import (NotNumeric, damped_least_squares, det, det_jjt, det_jtj, inverse, jacobian_of_torques, jacobian_of_twist,
                        joint_axes, least_squares, link_transform_modified, link_transform_standard, lost_direction,
                        minimum_norm, position_derivative, selected_rows)
+from . import newton_euler as _ne
 
 
 # --- frames and forces ---------------------------------------------------------------------------
@@ -310,6 +311,17 @@ RECURSIONS: Mapping[Recursion, Callable] = {
     Recursion.SELECT_ROWS: selected_rows, Recursion.DET: det, Recursion.DET_JTJ: det_jtj, Recursion.DET_JJT: det_jjt,
     Recursion.INVERSE: inverse, Recursion.LEAST_SQUARES: least_squares, Recursion.MINIMUM_NORM: minimum_norm,
     Recursion.DAMPED_LEAST_SQUARES: damped_least_squares, Recursion.LOST_DIRECTION: lost_direction,
+    # dynamics (kinsolve.kinematics.newton_euler)
+    Recursion.ROTATE_ANGULAR_ACCELERATION: _ne.rotate_angular_acceleration,
+    Recursion.ANGULAR_ACCELERATION: _ne.angular_acceleration,
+    Recursion.ROTATE_LEVER_ACCELERATION: _ne.rotate_lever_acceleration,
+    Recursion.ROTATE_LEVER_ACCELERATION_SLIDE: _ne.rotate_lever_acceleration_slide,
+    Recursion.LEVER_ACCELERATION: _ne.lever_acceleration, Recursion.LEVER_ACCELERATION_SLIDE: _ne.lever_acceleration_slide,
+    Recursion.COM_ACCELERATION: _ne.com_acceleration,
+    Recursion.INERTIAL_FORCE: _ne.inertial_force, Recursion.INERTIAL_MOMENT: _ne.inertial_moment,
+    Recursion.FORCE_BALANCE_P: _ne.force_balance_p, Recursion.MOMENT_BALANCE_P: _ne.moment_balance_p,
+    Recursion.FORCE_BALANCE_U: _ne.force_balance_u, Recursion.MOMENT_BALANCE_U: _ne.moment_balance_u,
+    Recursion.JOINT_DRIVE: _ne.joint_drive,
 }
 
 # The formulas that have no form on numbers (derivatives, and a direction found by solving on the

@@ -49,6 +49,21 @@ class Recursion(Identifier):
     ROTATE_LEVER = "rotate_lever"                          # ʲvⱼ = ʲᵢR (ⁱvᵢ + ⁱωᵢ × ⁱPⱼ) (modified)
     ROTATE_LEVER_SLIDE = "rotate_lever_slide"              # … + kḋⱼ ẑ (modified, prismatic)
     END_VELOCITY = "end_velocity"                          # ᵐv = ᵐₖR (ᵏvₖ + ᵏωₖ × ᵏP) at the end point
+    # -- dynamics: Newton–Euler, outward then inward ---------------------------------------------
+    ROTATE_ANGULAR_ACCELERATION = "rotate_angular_acceleration"   # ʲω̇ⱼ = ʲᵢR ⁱω̇ᵢ + ʲᵢR ⁱωᵢ × kθ̇ⱼ ẑ + kθ̈ⱼ ẑ (modified)
+    ANGULAR_ACCELERATION = "angular_acceleration"         # ⁱω̇ⱼ = ⁱω̇ᵢ + ⁱωᵢ × kθ̇ⱼ ⁱẑᵢ + kθ̈ⱼ ⁱẑᵢ (standard, in frame i)
+    ROTATE_LEVER_ACCELERATION = "rotate_lever_acceleration"   # ʲv̇ⱼ = ʲᵢR (ⁱω̇ᵢ × ⁱPⱼ + ⁱωᵢ × (ⁱωᵢ × ⁱPⱼ) + ⁱv̇ᵢ)
+    ROTATE_LEVER_ACCELERATION_SLIDE = "rotate_lever_acceleration_slide"   # … + 2ʲωⱼ × kḋⱼẑ + kd̈ⱼẑ (modified)
+    LEVER_ACCELERATION = "lever_acceleration"             # ⁱv̇ⱼ = ⁱv̇ᵢ + ⁱω̇ⱼ × ⁱuⱼ + ⁱωⱼ × (ⁱωⱼ × ⁱuⱼ) (standard)
+    LEVER_ACCELERATION_SLIDE = "lever_acceleration_slide"   # … + 2ⁱωᵢ × kḋⱼ ⁱẑᵢ + kd̈ⱼ ⁱẑᵢ (standard, prismatic)
+    COM_ACCELERATION = "com_acceleration"                 # ⁱv̇_Cᵢ = ⁱω̇ᵢ × ⁱP_Cᵢ + ⁱωᵢ × (ⁱωᵢ × ⁱP_Cᵢ) + ⁱv̇ᵢ
+    INERTIAL_FORCE = "inertial_force"                     # ⁱFᵢ = mᵢ ⁱv̇_Cᵢ
+    INERTIAL_MOMENT = "inertial_moment"                   # ⁱNᵢ = ᶜⁱIᵢ ⁱω̇ᵢ + ⁱωᵢ × ᶜⁱIᵢ ⁱωᵢ
+    FORCE_BALANCE_P = "force_balance_p"                   # ⁱfᵢ = ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁ + ⁱFᵢ (modified)
+    MOMENT_BALANCE_P = "moment_balance_p"                 # ⁱnᵢ = ⁱNᵢ + ⁱᵢ₊₁R ⁱ⁺¹nᵢ₊₁ + ⁱP_Cᵢ × ⁱFᵢ + ⁱPᵢ₊₁ × ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁
+    FORCE_BALANCE_U = "force_balance_u"                   # ⁱfᵢ = ⁱᵢ₊₁R (ⁱ⁺¹fᵢ₊₁ + ⁱ⁺¹Fᵢ₊₁) (standard)
+    MOMENT_BALANCE_U = "moment_balance_u"                 # ⁱnᵢ = ⁱᵢ₊₁R (ⁱ⁺¹nᵢ₊₁ + ⁱ⁺¹Nᵢ₊₁ + ⁱ⁺¹P_C × ⁱ⁺¹Fᵢ₊₁) + ⁱuᵢ₊₁ × ⁱfᵢ
+    JOINT_DRIVE = "joint_drive"                           # τⱼ = k ᵃnₐ·ẑ + G²I_m q̈ⱼ + B q̇ⱼ + T_c sign q̇ⱼ
     # -- the Jacobian -----------------------------------------------------------------------------
     END_TWIST = "end_twist"                                # (ᵉvₑ; ᵉωₑ), turned into frame m
     JACOBIAN_OF_TWIST = "jacobian_of_twist"                # J_rj = ∂ẏ_r/∂q̇_j

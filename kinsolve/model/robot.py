@@ -42,6 +42,7 @@ from ..errors import KinsolveError
 from ..symbolic.constants import Constant, atomize_rows
 from ..symbolic.simplify import compact_matrix, compact_product
 from .formulas import Recursion
+from .inertia import LinkInertia
 from .joints import JOINT_TYPES, Joint, JointSymbol, is_angle_name, joint_variable  # noqa: F401 (re-exported)
 
 
@@ -118,6 +119,9 @@ class Convention:
     transform: Recursion                   # the formula of a row's transform
     moment: Recursion                      # the inward moment recursion (offset u or P)
     outward: Mapping[Joint, Outward]       # the outward velocity recursions, per kind of joint
+    accelerations: Mapping[Joint, Outward] = None   # the outward ω̇, v̇ of the Newton–Euler recursion
+    force_balance: Recursion | None = None          # the inward f with a link's inertial force
+    moment_balance: Recursion | None = None         # the inward n with its inertial force and moment
 
 
 _R = Recursion
@@ -127,13 +131,21 @@ CONVENTIONS: Mapping[str, Convention] = {
         _R.LINK_TRANSFORM_STANDARD, _R.MOMENT_U,
         {Joint.REVOLUTE: Outward(_R.ANGULAR_RATE, _R.LEVER_U, _R.ROTATE, _R.ROTATE),
          Joint.PRISMATIC: Outward(None, _R.LEVER_U_SLIDE, _R.ROTATE, _R.ROTATE),
-         Joint.FIXED: Outward(None, _R.LEVER_U, _R.ROTATE, _R.ROTATE)}),
+         Joint.FIXED: Outward(None, _R.LEVER_U, _R.ROTATE, _R.ROTATE)},
+        {Joint.REVOLUTE: Outward(_R.ANGULAR_ACCELERATION, _R.LEVER_ACCELERATION, _R.ROTATE, _R.ROTATE),
+         Joint.PRISMATIC: Outward(None, _R.LEVER_ACCELERATION_SLIDE, _R.ROTATE, _R.ROTATE),
+         Joint.FIXED: Outward(None, _R.LEVER_ACCELERATION, _R.ROTATE, _R.ROTATE)},
+        _R.FORCE_BALANCE_U, _R.MOMENT_BALANCE_U),
     "modified": Convention(
         "modified", "modified (proximal, Craig) DH", modified_transform, 0, ("alpha", "a", "d", "theta"),
         _R.LINK_TRANSFORM_MODIFIED, _R.MOMENT_P,
         {Joint.REVOLUTE: Outward(None, None, _R.ROTATE_RATE, _R.ROTATE_LEVER),
          Joint.PRISMATIC: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER_SLIDE),
-         Joint.FIXED: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER)}),
+         Joint.FIXED: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER)},
+        {Joint.REVOLUTE: Outward(None, None, _R.ROTATE_ANGULAR_ACCELERATION, _R.ROTATE_LEVER_ACCELERATION),
+         Joint.PRISMATIC: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER_ACCELERATION_SLIDE),
+         Joint.FIXED: Outward(None, None, _R.ROTATE, _R.ROTATE_LEVER_ACCELERATION)},
+        _R.FORCE_BALANCE_P, _R.MOMENT_BALANCE_P),
 }
 
 
@@ -166,6 +178,12 @@ class Link:
     axis_frame: int
     axis: ImmutableMatrix
     rate_scale: sympy.Expr = sympy.Integer(1)
+    inertia: LinkInertia | None = None     # the link's mass, centre of mass, tensor; its joint's drive
+
+    @property
+    def loaded(self) -> bool:
+        """Whether the link has mass or inertia (its weight and inertial force and moment)."""
+        return self.inertia is not None and self.inertia.loaded
 
     @property
     def R(self) -> ImmutableMatrix:
@@ -251,11 +269,13 @@ def _adopt(rows: tuple[DHRow, ...]) -> tuple[DHRow, ...]:
     return tuple(adopted)
 
 
-def _resolve(index: int, row: DHRow, convention: Convention, k: sympy.Expr) -> Link:
+def _resolve(index: int, row: DHRow, convention: Convention, k: sympy.Expr,
+             inertia: LinkInertia | None = None) -> Link:
     T = ImmutableMatrix(compact_matrix(convention.link_transform(row.theta, row.d, row.a, row.alpha)))
     R = T[:3, :3]
     axis = Z if convention.axis_offset == 0 else ImmutableMatrix(compact_matrix(R.T * Z))
-    return Link(index, row.joint, joint_variable(index, row.joint), T, index - convention.axis_offset, axis, k)
+    return Link(index, row.joint, joint_variable(index, row.joint), T, index - convention.axis_offset, axis, k,
+                inertia)
 
 
 @dataclass(frozen=True)
@@ -277,9 +297,11 @@ class Robot:
     @classmethod
     def from_rows(cls, name: str, convention: str, rows: Sequence[DHRow], *, title: str = "",
                   parameters: Mapping[sympy.Symbol, sympy.Expr] | None = None,
-                  source: str = "", atoms: bool = True, decimals: bool = False, units=None) -> "Robot":
+                  source: str = "", atoms: bool = True, decimals: bool = False, units=None,
+                  inertias: Sequence[LinkInertia | None] | None = None) -> "Robot":
         """``atoms=False`` keeps generic constant angles as numbers (see :mod:`kinsolve.symbolic.constants`);
-        ``decimals``: the table's numbers are written as decimals (results show theirs so)."""
+        ``decimals``: the table's numbers are written as decimals (results show theirs so); ``inertias``:
+        each row's :class:`~kinsolve.model.inertia.LinkInertia` (or None), for the dynamics."""
         conv = CONVENTIONS[convention]
         rows = _adopt(tuple(rows))
         variables = {q for i, row in enumerate(rows, start=1)
@@ -294,7 +316,12 @@ class Robot:
         free = set().union(*(r.theta.free_symbols | r.d.free_symbols | r.a.free_symbols
                              | r.alpha.free_symbols for r in rows)) - variables
         resolved, constants = atomize_rows(rows, convention, {s.name for s in free}) if atoms else (rows, ())
-        links = tuple(_resolve(i, row, conv, k) for i, (row, k) in enumerate(zip(resolved, scales), start=1))
+        inertias = tuple(inertias) if inertias is not None else (None,) * len(rows)
+        if len(inertias) != len(rows):
+            raise ValueError(f"{len(inertias)} inertias for {len(rows)} rows")
+        free |= set().union(*(i.free_symbols for i in inertias if i is not None)) - variables
+        links = tuple(_resolve(i, row, conv, k, inertia)
+                      for i, (row, k, inertia) in enumerate(zip(resolved, scales, inertias), start=1))
         return cls(name, title or name, conv, rows, links,
                    tuple(sorted((parameters or {}).items(), key=lambda kv: kv[0].name)),
                    source, tuple(sorted(free, key=lambda s: s.name)), constants, decimals, units)
@@ -303,6 +330,11 @@ class Robot:
     def n(self) -> int:
         """Number of frames after the base (one per table row, fixed rows included)."""
         return len(self.links)
+
+    @property
+    def has_inertia(self) -> bool:
+        """Whether any link has inertial parameters (its dynamics can be derived)."""
+        return any(link.inertia is not None for link in self.links)
 
     @property
     def joints(self) -> tuple[Link, ...]:

@@ -49,6 +49,7 @@ class StaticsSpec:
 
     wrench: Wrench
     tool: Tool | None = None
+    gravity: ImmutableMatrix | None = None    # with the links' masses: their weights too (gravity load)
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,20 @@ class VelocitySpec:
     joint_velocities: tuple[tuple[object, object], ...] = ()
     base_velocity: tuple[ImmutableMatrix, ImmutableMatrix] | None = None
     tool: Tool | None = None
+
+
+@dataclass(frozen=True)
+class DynamicsSpec:
+    r"""Inverse dynamics by Newton–Euler: the joint torques at the configuration, ``joint_velocities``
+    and ``joint_accelerations`` (symbols where not given), under ``gravity`` (frame 0; None: $(0, 0, -g)$),
+    with the end ``wrench`` (at the last frame; None: none)."""
+
+    joint_order: ClassVar[int] = 2
+
+    joint_velocities: tuple[tuple[object, object], ...] = ()
+    joint_accelerations: tuple[tuple[object, object], ...] = ()
+    gravity: ImmutableMatrix | None = None
+    wrench: Wrench | None = None
 
 
 @dataclass(frozen=True)

@@ -47,7 +47,9 @@ def _given(step: Step, ctx) -> Formula | None:
     q = step.quantity
     if q in (Quantity.F, Quantity.N):
         return GIVEN
-    if q in (Quantity.OMEGA, Quantity.V):
+    if q is Quantity.V_DOT:
+        return Formula(r"-\vec g\;\text{(gravity as the base's acceleration)}", "−g⃗ (gravity as the base's acceleration)")
+    if q in (Quantity.OMEGA, Quantity.V, Quantity.OMEGA_DOT):
         return Formula("given (the base)", "given (the base)")
     if q is Quantity.WRENCH:
         return Formula(f"a wrench at the end point, in frame {step.frame}",
@@ -111,6 +113,89 @@ OUTWARD = {
 def _outward(step: Step, ctx) -> Formula:
     j = step.of
     return _equation(step, _fill(OUTWARD[step.recursion], j - 1, j, ctx.robot.link(j).rate_scale))
+
+
+# --- the Newton–Euler formulas (i, j: the frames as each template says) -----------------------------------
+
+_W = r"{}^{@i}\omega_{@i}"
+_DW = r"{}^{@i}\dot\omega_{@i}"
+_LEVER_ACC = (rf"{_DW}\times{{}}^{{@i}}P_{{@j}} + {_W}\times({_W}\times{{}}^{{@i}}P_{{@j}}) + {{}}^{{@i}}\dot v_{{@i}}",
+              "^@iω̇_@i × ^@iP_@j + ^@iω_@i × (^@iω_@i × ^@iP_@j) + ^@iv̇_@i")
+# outward: i = j - 1, j the row (as OUTWARD)
+ACCELERATIONS = {
+    R_.ROTATE_ANGULAR_ACCELERATION: (
+        r"{}^{@j}_{@i}R\,{}^{@i}\dot\omega_{@i} + {}^{@j}_{@i}R\,{}^{@i}\omega_{@i}\times @k\dot\theta_{@j}\,\hat z"
+        r" + @k\ddot\theta_{@j}\,\hat z",
+        "^@j_@iR·^@iω̇_@i + ^@j_@iR·^@iω_@i × @kθ̇_@j·ẑ + @kθ̈_@j·ẑ"),
+    R_.ANGULAR_ACCELERATION: (
+        r"{}^{@i}\dot\omega_{@i} + {}^{@i}\omega_{@i}\times @k\dot\theta_{@j}\,{}^{@i}\hat z_{@i}"
+        r" + @k\ddot\theta_{@j}\,{}^{@i}\hat z_{@i}",
+        "^@iω̇_@i + ^@iω_@i × @kθ̇_@j·^@iẑ_@i + @kθ̈_@j·^@iẑ_@i"),
+    R_.ROTATE_LEVER_ACCELERATION: (rf"{{}}^{{@j}}_{{@i}}R\,({_LEVER_ACC[0]})", f"^@j_@iR·({_LEVER_ACC[1]})"),
+    R_.ROTATE_LEVER_ACCELERATION_SLIDE: (
+        rf"{{}}^{{@j}}_{{@i}}R\,({_LEVER_ACC[0]}) + 2\,{{}}^{{@j}}\omega_{{@j}}\times @k\dot d_{{@j}}\,\hat z"
+        r" + @k\ddot d_{@j}\,\hat z",
+        f"^@j_@iR·({_LEVER_ACC[1]}) + 2·^@jω_@j × @kḋ_@j·ẑ + @kd̈_@j·ẑ"),
+    R_.LEVER_ACCELERATION_SLIDE: (
+        r"{}^{@i}\dot v_{@i} + {}^{@i}\dot\omega_{@i}\times{}^{@i}u_{@j} + {}^{@i}\omega_{@i}\times({}^{@i}\omega_{@i}"
+        r"\times{}^{@i}u_{@j}) + 2\,{}^{@i}\omega_{@i}\times @k\dot d_{@j}\,{}^{@i}\hat z_{@i} + @k\ddot d_{@j}\,{}^{@i}\hat z_{@i}",
+        "^@iv̇_@i + ^@iω̇_@i × ^@iu_@j + ^@iω_@i × (^@iω_@i × ^@iu_@j) + 2·^@iω_@i × @kḋ_@j·^@iẑ_@i + @kd̈_@j·^@iẑ_@i"),
+}
+# a link's own: i = the link
+LINK_LOADS = {
+    R_.COM_ACCELERATION: (rf"{_DW}\times{{}}^{{@i}}P_{{C_{{@i}}}} + {_W}\times({_W}\times{{}}^{{@i}}P_{{C_{{@i}}}})"
+                          r" + {}^{@i}\dot v_{@i}",
+                          "^@iω̇_@i × ^@iP_C_@i + ^@iω_@i × (^@iω_@i × ^@iP_C_@i) + ^@iv̇_@i"),
+    R_.INERTIAL_FORCE: (r"m_{@i}\,{}^{@i}\dot v_{C_{@i}}", "m_@i·^@iv̇_C_@i"),
+    R_.INERTIAL_MOMENT: (rf"{{}}^{{C_{{@i}}}}I_{{@i}}\,{_DW} + {_W}\times{{}}^{{C_{{@i}}}}I_{{@i}}\,{_W}",
+                         "^C_@iI_@i·^@iω̇_@i + ^@iω_@i × ^C_@iI_@i·^@iω_@i"),
+}
+# inward: i = the frame, j = i + 1
+BALANCES = {
+    R_.FORCE_BALANCE_P: (r"{}^{@i}_{@j}R\,{}^{@j}f_{@j} + {}^{@i}F_{@i}", "^@i_@jR·^@jf_@j + ^@iF_@i"),
+    R_.MOMENT_BALANCE_P: (r"{}^{@i}N_{@i} + {}^{@i}_{@j}R\,{}^{@j}n_{@j} + {}^{@i}P_{C_{@i}}\times{}^{@i}F_{@i}"
+                          r" + {}^{@i}P_{@j}\times{}^{@i}_{@j}R\,{}^{@j}f_{@j}",
+                          "^@iN_@i + ^@i_@jR·^@jn_@j + ^@iP_C_@i × ^@iF_@i + ^@iP_@j × ^@i_@jR·^@jf_@j"),
+    R_.FORCE_BALANCE_U: (r"{}^{@i}_{@j}R\,({}^{@j}f_{@j} + {}^{@j}F_{@j})", "^@i_@jR·(^@jf_@j + ^@jF_@j)"),
+    R_.MOMENT_BALANCE_U: (r"{}^{@i}_{@j}R\,({}^{@j}n_{@j} + {}^{@j}N_{@j} + {}^{@j}P_{C_{@j}}\times{}^{@j}F_{@j})"
+                          r" + {}^{@i}u_{@j}\times{}^{@i}f_{@i}",
+                          "^@i_@jR·(^@jn_@j + ^@jN_@j + ^@jP_C_@j × ^@jF_@j) + ^@iu_@j × ^@if_@i"),
+}
+
+
+def _acceleration(step: Step, ctx) -> Formula:
+    j = step.of
+    return _equation(step, _fill(ACCELERATIONS[step.recursion], j - 1, j, ctx.robot.link(j).rate_scale))
+
+
+def _lever_acceleration(step: Step, ctx) -> Formula:
+    """${}^i\dot v_j = {}^i\dot v_i + {}^i\dot\omega_j\times{}^iu_j + {}^i\omega_j\times({}^i\omega_j\times{}^iu_j)$,
+    with the inputs' own labels (link j's in frame i; link i's for a fixed row)."""
+    dv, dw, w = (label(ctx.input(step, k)) for k in range(3))
+    u = in_frame("u", step.frame, step.of)
+    return _equation(step, Formula(rf"{dv.latex} + {dw.latex}\times{u.latex} + {w.latex}\times({w.latex}\times{u.latex})",
+                                   f"{dv.text} + {dw.text} × {u.text} + {w.text} × ({w.text} × {u.text})"))
+
+
+def _link_load(step: Step, ctx) -> Formula:
+    return _equation(step, _fill(LINK_LOADS[step.recursion], step.of, step.of))
+
+
+def _balance(step: Step, ctx) -> Formula:
+    return _equation(step, _fill(BALANCES[step.recursion], step.frame, step.frame + 1))
+
+
+def _joint_drive(step: Step, ctx) -> Formula:
+    link = ctx.robot.link(step.of)
+    a, j = link.axis_frame, link.index
+    q, letter = ("n", r"\theta") if link.joint is Joint.REVOLUTE else ("f", "d")
+    k_tex, k_txt = coefficient(link.rate_scale)
+    t = "θ" if link.joint is Joint.REVOLUTE else "d"
+    return _equation(step, Formula(
+        rf"{k_tex}{{}}^{{{a}}}{q}_{{{a}}}\cdot{{}}^{{{a}}}\hat z_{{{a}}} + G_{{{j}}}^2I_{{m{j}}}\,\ddot {letter}_{{{j}}}"
+        rf" + B_{{{j}}}\,\dot {letter}_{{{j}}} + T_{{c{j}}}\operatorname{{sgn}}\dot {letter}_{{{j}}}",
+        f"{k_txt}{in_frame(q, a).text} · ẑ + G{sub(j)}²·I_m{sub(j)}·{t}̈{sub(j)} + B{sub(j)}·{t}̇{sub(j)}"
+        f" + T_c{sub(j)}·sgn {t}̇{sub(j)}"))
 
 
 # --- transforms and the Jacobian ---------------------------------------------------------------------
@@ -237,6 +322,8 @@ FORMULAS: dict[Recursion, Callable] = {
     R_.LEAST_SQUARES: _fixed(r"\dot q = (J^TJ)^{-1}J^T\dot y", "q̇ = (JᵀJ)⁻¹Jᵀ·ẏ"),
     R_.MINIMUM_NORM: _fixed(r"\dot q = J^T(JJ^T)^{-1}\dot y", "q̇ = Jᵀ(JJᵀ)⁻¹·ẏ"),
     R_.DAMPED_LEAST_SQUARES: _damped,
+    **{r: _acceleration for r in ACCELERATIONS}, R_.LEVER_ACCELERATION: _lever_acceleration,
+    **{r: _link_load for r in LINK_LOADS}, **{r: _balance for r in BALANCES}, R_.JOINT_DRIVE: _joint_drive,
 }
 FORMULAS[R_.LINK_TRANSFORM_MODIFIED] = FORMULAS[R_.LINK_TRANSFORM_STANDARD]
 SILENT = (R_.STACK, R_.SAME, R_.Z_COMPONENT, R_.END_VELOCITY)   # bookkeeping: nothing to write

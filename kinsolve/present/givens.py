@@ -49,6 +49,10 @@ STATEMENTS: dict[str, Callable[[Problem], str]] = {
                               + " loses rank, and the direction lost at each."),
     "inverse": lambda p: "Find the joint rates that give the wanted Cartesian velocity of the end point.",
     "fk": lambda p: "Find the pose of the end frame in the base frame, link by link (forward kinematics).",
+    "dynamics": lambda p: ("Find the joint torques (forces, at prismatic joints) that give the arm the stated joint "
+                           "rates and accelerations, by the Newton–Euler equations: the angular velocity and "
+                           "acceleration and the linear acceleration carried outward from the base, each link's "
+                           "inertial force and moment, then the forces and moments gathered inward."),
 }
 
 
@@ -103,7 +107,21 @@ def given_steps(derivation: Derivation) -> tuple[Step, ...]:
     """The steps that only state an input (a wrench at its frame, the base's velocity): the Given
     section shows them, the steps do not repeat them."""
     return tuple(s for s in derivation.steps
-                 if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V))
+                 if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V,
+                                                           Quantity.OMEGA_DOT, Quantity.V_DOT))
+
+
+def _given_what(derivation: Derivation, here: list, frame: int) -> str:
+    """What a group of given steps at ``frame`` is, in words."""
+    robot = derivation.robot
+    if here[0].quantity in (Quantity.OMEGA, Quantity.V, Quantity.OMEGA_DOT, Quantity.V_DOT):
+        if derivation.task == "dynamics":
+            return "the base at rest, given the acceleration opposite to gravity (its weight on every link)"
+        return "the velocity of the base"
+    if derivation.task == "dynamics":
+        return "the wrench the end exerts on its environment" + (f" (frame {frame} is frame {robot.n})"
+                                                                   if frame == robot.n + 1 else "")
+    return "the wrench at the tool point" if frame == robot.n + 1 else f"the wrench at the origin of frame {frame}"
 
 
 def _unit(unit: str | None) -> str:
@@ -133,7 +151,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
     if open_:
         items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
-    listed = joints | set(robot.symbols) | set(robot.joint_rates)        # the joint rates: their own line
+    listed = joints | set(robot.symbols) | set(robot.joint_rates) | set(robot.joint_accelerations)      # the joint rates: their own line
     others = [f"{latex(s)} = {latex(v, robot)}" for s, v in derivation.values
               if s not in listed and not isinstance(s, ConstantAngle)]
     if others:
@@ -144,12 +162,11 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
     steps = given_steps(derivation)
     for frame in dict.fromkeys(s.frame for s in steps):
         here = [s for s in steps if s.frame == frame]
-        what = ("the velocity of the base" if here[0].quantity in (Quantity.OMEGA, Quantity.V)
-                else f"the wrench at the tool point" if frame == robot.n + 1
-                else f"the wrench at the origin of frame {frame}") + f", in frame {frame}: "
+        what = _given_what(derivation, here, frame) + f", in frame {frame}: "
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _with_unit(
             _column(s.expression, robot), (entry_units(s, robot) or (None,))[0])) for s in here))
     items += _rates(problem, robot)
+    items += _inertias(robot)
     items += _tool(spec, robot)
     if problem.changed:
         items.append("set on the command line in place of the problem file's values (`--set`): "
@@ -164,14 +181,38 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
 
 def _rates(problem: Problem, robot) -> list[str]:
     spec = problem.spec
-    rates = dict(getattr(spec, "joint_velocities", ()) or ())
-    if problem.task not in ("velocity", "jacobian"):
+    if problem.task not in ("velocity", "jacobian", "dynamics"):
         return []
-    if rates:
-        units = joint_units(robot, load=False) if robot.units else (None,) * len(rates)
-        return ["the joint rates: " + ", ".join(_inline(f"{latex(r)} = {latex(v, robot)}{_unit(u)}")
-                                                for (r, v), u in zip(rates.items(), units))]
-    return ["the joint rates " + ", ".join(_inline(latex(r)) for r in robot.joint_rates) + ": symbolic"]
+    lines = []
+    for field, symbols, what in (("joint_velocities", robot.joint_rates, "rates"),
+                                 ("joint_accelerations", robot.joint_accelerations, "accelerations")):
+        if field == "joint_accelerations" and problem.task != "dynamics":
+            continue
+        rates = dict(getattr(spec, field, ()) or ())
+        if rates:
+            units = joint_units(robot, load=False) if robot.units and field == "joint_velocities" \
+                else (None,) * len(rates)
+            lines.append(f"the joint {what}: " + ", ".join(_inline(f"{latex(r)} = {latex(v, robot)}{_unit(u)}")
+                                                          for (r, v), u in zip(rates.items(), units)))
+        else:
+            lines.append(f"the joint {what} " + ", ".join(_inline(latex(r)) for r in symbols) + ": symbolic")
+    return lines
+
+
+def _inertias(robot) -> list[str]:
+    """Each loaded link's mass, centre of mass and tensor about it (frame i's axes)."""
+    lines = []
+    for link in robot.links:
+        inertia = link.inertia
+        if inertia is None or not inertia.loaded:
+            continue
+        i = link.index
+        parts = [f"m_{{{i}}} = {latex(inertia.mass, robot)}",
+                 f"{{}}^{{{i}}}P_{{C_{{{i}}}}} = {_column(inertia.com, robot)}"]
+        if any(x != 0 for x in inertia.inertia):
+            parts.append(f"{{}}^{{C_{{{i}}}}}I_{{{i}}} = {latex(inertia.inertia, robot)}")
+        lines.append(f"link {i}: " + ", ".join(_inline(p) for p in parts))
+    return lines
 
 
 def _tool(spec, robot) -> list[str]:

@@ -58,11 +58,30 @@ def in_frame(symbol: str, frame, of=None) -> Formula:
     return Formula(*frame_label(symbol, frame, of))
 
 
+# the accelerations and a link's loads: (LaTeX, text) of the letter; the centre of mass's is subscripted C_j
+DYNAMIC = {Quantity.OMEGA_DOT: (r"\dot\omega", "ω̇"), Quantity.V_DOT: (r"\dot v", "v̇"),
+           Quantity.F_INERTIAL: ("F", "F"), Quantity.N_INERTIAL: ("N", "N")}
+
+
+def dynamic_label(q: Quantity, frame, of) -> Formula:
+    r"""${}^i\dot\omega_j$, ${}^i\dot v_j$, ${}^iF_i$, ${}^iN_i$ and ${}^i\dot v_{C_i}$.
+
+    >>> dynamic_label(Quantity.VC_DOT, 2, 2)
+    Formula(latex='{}^{2}\\dot v_{C_{2}}', text='²v̇_C₂')
+    """
+    if q is Quantity.VC_DOT:
+        return Formula(rf"{{}}^{{{frame}}}\dot v_{{C_{{{of}}}}}", f"{sup(frame)}v̇_C{sub(of)}")
+    tex, txt = DYNAMIC[q]
+    return Formula(f"{{}}^{{{frame}}}{tex}_{{{of}}}", f"{sup(frame)}{txt}{sub(of)}")
+
+
 def label(step: Step) -> Formula:
     """The step's symbol: its quantity with its frame (superscript) and what it belongs to (subscript)."""
     q, m = step.quantity, step.frame
     if q in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V):
         return in_frame({Quantity.F: "f", Quantity.N: "n", Quantity.OMEGA: "omega", Quantity.V: "v"}[q], m, step.of)
+    if q in DYNAMIC or q is Quantity.VC_DOT:
+        return dynamic_label(q, m, step.of)
     if q in (Quantity.F_Z, Quantity.N_Z):
         letter = "f" if q is Quantity.F_Z else "n"
         base = in_frame(letter, m, step.of)
@@ -230,6 +249,16 @@ NOTES = {
     NoteCode.NEVER_ZERO: _never_zero,
     NoteCode.NO_REAL_SOLUTION: _no_real_solution,
     NoteCode.REAL_WHERE: _real_where,
+    NoteCode.GRAVITY_AS_ACCELERATION: lambda n: ("gravity as an acceleration: the base is given ⁰v̇₀ = −g⃗, so "
+                                                 "every link's inertial force carries its weight"),
+    NoteCode.INERTIA_INCONSISTENT: lambda n: (f"the inertia tensor of link {n['row']} is not a body's: "
+                                              + ("it is not positive semidefinite" if n['reason'] == "not_psd"
+                                                 else "its principal moments break the triangle inequality "
+                                                      "I₁ + I₂ ≥ I₃")
+                                              + f" (principal moments {', '.join(f'{x:g}' for x in n['moments'])}); "
+                                              "derived as given"),
+    NoteCode.GRAVITY_LOAD: lambda n: ("each link's weight mᵢ·g⃗ acts at its centre of mass (links "
+                                      + ", ".join(map(str, n['links'])) + "): τ holds the arm against gravity too"),
     NoteCode.ALWAYS_SINGULAR: lambda n: (f"{DET_LABELS[n['recursion']].text} is identically zero: the selected rows "
                                          "lose rank at every configuration"),
 }

@@ -17,9 +17,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
 
 from ..derivation import Note, NoteCode
-from ..derivation.results import (FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
+from ..derivation.results import (DynamicsResult, FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
                                   VelocityResult)
-from ..model.tasks import (FORCE_METHOD_SYMBOLS, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
+from ..model.tasks import (FORCE_METHOD_SYMBOLS, DynamicsSpec, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
                            VelocitySpec, field_names, required_fields)
 
 if TYPE_CHECKING:
@@ -57,6 +57,11 @@ def _inverse():
     return solve_inverse
 
 
+def _dynamics():
+    from .dynamics import solve_dynamics
+    return solve_dynamics
+
+
 @dataclass(frozen=True)
 class TaskSpec:
     """One task: its name, what a problem of it reads (``spec``), its solver (imported on first
@@ -80,7 +85,7 @@ class TaskSpec:
 
 # every task runs on a problem file of any task: the file has a robot (and maybe a configuration);
 # what the task needs beyond that (a wrench, a wanted velocity) the file must give
-ANY_TASK = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse")
+ANY_TASK = ("statics", "fk", "velocity", "jacobian", "singularity", "inverse", "dynamics")
 
 TASKS: dict[str, TaskSpec] = {t.name: t for t in (
     TaskSpec("statics", StaticsSpec, _statics, StaticsResult, accepts=ANY_TASK),
@@ -89,6 +94,7 @@ TASKS: dict[str, TaskSpec] = {t.name: t for t in (
     TaskSpec("jacobian", JacobianSpec, _jacobian, JacobianResult, accepts=ANY_TASK, symbols=FORCE_METHOD_SYMBOLS),
     TaskSpec("singularity", SingularitySpec, _singularity, SingularityResult, accepts=ANY_TASK),
     TaskSpec("inverse", InverseSpec, _inverse, InverseResult, accepts=ANY_TASK),
+    TaskSpec("dynamics", DynamicsSpec, _dynamics, DynamicsResult, accepts=ANY_TASK),
 )}
 TASK_FIELDS = tuple(dict.fromkeys(f for t in TASKS.values() for f in t.fields))   # every task field, once
 

@@ -1,0 +1,82 @@
+r"""The dynamics task: inverse dynamics by the recursive Newton–Euler equations, step by step.
+
+See :mod:`kinsolve.kinematics.dynamics` for the recursions of each convention and
+:mod:`kinsolve.kinematics.newton_euler` for the formulas.  The steps are symbolic first (the joint
+variables, rates and accelerations as symbols where the problem gives no numbers), compacted in
+the lecture's way, then evaluated at the configuration; $g$ is 9.81 unless the problem's (or the
+robot's) ``parameters`` give it.
+"""
+from __future__ import annotations
+
+from sympy import ImmutableMatrix
+
+from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, make_step
+from ..derivation.results import DynamicsResult
+from ..errors import InputError
+from ..kinematics.dynamics import ZERO, end_frame, newton_euler
+from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE, consistency
+from ..model.problem import Problem
+from ..model.robot import Robot
+from .propagation import applied_step, joint_numbers
+
+_GIVEN = (("omega_0_0", Quantity.OMEGA), ("domega_0_0", Quantity.OMEGA_DOT), ("dv_0_0", Quantity.V_DOT))
+
+
+def dynamics_values(problem: Problem, *orders) -> dict:
+    """The values to evaluate at: $g = 9.81$ unless given, the problem's, and the given joint rates and
+    accelerations (the spec fields named in ``orders``)."""
+    values = {GRAVITY_SYMBOL: GRAVITY_VALUE, **problem.values}
+    for name in orders:
+        values.update(dict(getattr(problem.spec, name, ()) or ()))
+    return values
+
+
+def inertia_notes(robot: Robot) -> tuple[Note, ...]:
+    """A coded note for each link whose tensor no body can have (not positive semidefinite, or its
+    principal moments break the triangle inequality): derived all the same."""
+    notes = []
+    for link in robot.links:
+        if link.inertia is not None and (wrong := consistency(link.inertia.inertia)) is not None:
+            notes.append(Note.of(NoteCode.INERTIA_INCONSISTENT, row=link.index, reason=wrong[0], moments=wrong[1]))
+    return tuple(notes)
+
+
+def _wrench(problem: Problem) -> tuple:
+    robot, wrench = problem.robot, problem.spec.wrench
+    if wrench is None:
+        return ZERO, ZERO
+    if wrench.frame != robot.n:
+        raise InputError(f"the dynamics take the end wrench at the last frame, {robot.n} (the wrench the robot "
+                         f"exerts, in that frame's axes): give wrench.frame: {robot.n}",
+                         file=problem.path, field="wrench.frame")
+    return wrench.force, wrench.moment
+
+
+def solve_dynamics(problem: Problem) -> Derivation:
+    """Outward ω, ω̇, v̇ (gravity as the base's acceleration), each link's v̇_C, F, N; inward f, n; τ."""
+    robot, spec = problem.robot, problem.spec
+    if not robot.has_inertia:
+        raise InputError(f"robot {robot.name!r} has no inertial parameters: give its rows mass, com and inertia "
+                         "(docs/formats.md, Inertial parameters)", file=problem.path, field="robot")
+    values = dynamics_values(problem, "joint_velocities", "joint_accelerations")
+    gravity = ImmutableMatrix(spec.gravity if spec.gravity is not None else DEFAULT_GRAVITY)
+    rates = dict(zip(robot.joint_variables, robot.joint_rates))
+    accels = dict(zip(robot.joint_variables, robot.joint_accelerations))
+    force, moment = _wrench(problem)
+    given, terms = newton_euler(robot, rates, accels, gravity, (force, moment),
+                                collect_on=(*robot.joint_accelerations, *robot.joint_rates))
+    steps = [make_step(name, quantity, given[name], values, frame=0, of=0,
+                       note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if name == "dv_0_0" else None)
+             for name, quantity in _GIVEN]
+    e = end_frame(robot)
+    steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
+              for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
+    steps += [applied_step(t.name, t.quantity, t.applied, t.inputs, values,
+                           frame=None if t.quantity is Quantity.TAU else t.frame, of=t.of) for t in terms]
+    torques = [s for s in steps if s.quantity is Quantity.TAU]
+    tau = make_step("tau", Quantity.TAU, ImmutableMatrix.vstack(*(t.expression for t in torques)), values,
+                    recursion=Recursion.STACK, inputs=tuple(t.name for t in torques),
+                    components=joint_numbers(robot))
+    result = DynamicsResult(tau, gravity=tuple(gravity))
+    return Derivation("dynamics", problem.title, robot, tuple(steps), result, tuple(values.items()),
+                      notes=inertia_notes(robot))
