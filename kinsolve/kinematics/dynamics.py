@@ -23,11 +23,13 @@ from ..derivation.ids import Quantity
 from ..model.formulas import Recursion
 from ..model.robot import Z, Joint, Link, Robot
 from .applied import Applied, apply
-from .velocity import operands as velocity_operands
+from .batch import compile_matrix
+from .recursions import RECURSIONS
 
 _R = Recursion
 ZERO = ImmutableMatrix.zeros(3, 1)
 EYE = ImmutableMatrix.eye(3)
+DEFAULT_NUMERIC_GRAVITY = [[0.0], [0.0], [-9.81]]
 
 
 @dataclass(frozen=True)
@@ -52,102 +54,137 @@ def first_loaded(robot: Robot) -> int:
     return robot.joints[0].index
 
 
-def _acceleration_operands(recursion: Recursion, link: Link, rate, accel) -> dict:
-    R, P, k_rate, k_accel = link.R.T, link.P, [[rate]], [[accel]]
-    return {_R.ROTATE: {"R": R},
-            _R.ANGULAR_ACCELERATION: {"rate": k_rate, "accel": k_accel, "axis": Z},
-            _R.ROTATE_ANGULAR_ACCELERATION: {"R": R, "rate": k_rate, "accel": k_accel, "axis": Z},
-            _R.LEVER_ACCELERATION: {"u": P},
-            _R.LEVER_ACCELERATION_SLIDE: {"u": P, "rate": k_rate, "accel": k_accel, "axis": Z},
-            _R.ROTATE_LEVER_ACCELERATION: {"R": R, "P": P},
-            _R.ROTATE_LEVER_ACCELERATION_SLIDE: {"R": R, "P": P, "rate": k_rate, "accel": k_accel,
-                                                 "axis": Z}}[recursion]
-
-
 class _Chain:
-    """The terms applied so far and their values, by name."""
+    """The recursions applied so far, by name: symbolically (each one a :class:`Term`, compacted) or on
+    numbers (``numeric``: numpy arrays with a leading batch dimension, the same functions, no records)."""
 
-    def __init__(self, collect_on):
+    def __init__(self, robot: Robot, collect_on=(), numeric: "_Numbers | None" = None):
+        self.robot, self.numeric = robot, numeric
         self.terms: list[Term] = []
-        self.values: dict[str, ImmutableMatrix] = {}
+        self.values: dict = {}
         self.collect_on = tuple(collect_on)
 
+    def const(self, M):
+        """A constant operand (a sympy matrix or nested list) as the chain computes with it."""
+        return ImmutableMatrix(M) if self.numeric is None else self.numeric.array(M)
+
+    def rotation(self, link: Link, inverse: bool = False):
+        r"""${}^{i-1}_iR$ of ``link`` (its transpose ${}^i_{i-1}R$ with ``inverse``)."""
+        if self.numeric is None:
+            return link.R.T if inverse else link.R
+        R = self.numeric.transforms[link.index][..., :3, :3]
+        return R.swapaxes(-1, -2) if inverse else R
+
+    def offset(self, link: Link):
+        r"""${}^{i-1}P_i$ of ``link``."""
+        return link.P if self.numeric is None else self.numeric.transforms[link.index][..., :3, 3:4]
+
+    def joint(self, link: Link, order: int):
+        r"""$k\dot q_j$ (``order`` 1) or $k\ddot q_j$ (2) of the link's joint, 1x1 (0 for a fixed row);
+        order -1 and -2: the rate and acceleration themselves (no scale)."""
+        if not link.movable:
+            return self.const([[0]])
+        k = 1 if order < 0 else link.rate_scale
+        if self.numeric is None:
+            return ImmutableMatrix([[k * link.q.derivative(abs(order))]])
+        return float(k) * self.numeric.joint(link, abs(order))
+
     def add(self, name, quantity, frame, of, recursion, inputs, operands, *, simplify=True) -> None:
-        applied = apply(recursion, tuple(self.values[x] for x in inputs), operands, self.collect_on,
-                        simplify=simplify)
+        args = tuple(self.values[x] for x in inputs)
+        if self.numeric is not None:
+            self.values[name] = RECURSIONS[recursion](*args, **operands)
+            return
+        applied = apply(recursion, args, operands, self.collect_on, simplify=simplify)
         self.terms.append(Term(name, quantity, frame, of, applied, tuple(inputs)))
         self.values[name] = applied.value
 
 
-def _outward_link(chain: _Chain, robot: Robot, link: Link, rates: dict, accels: dict) -> None:
+def _acceleration_operands(chain: _Chain, recursion: Recursion, link: Link) -> dict:
+    R, P, z = chain.rotation(link, inverse=True), chain.offset(link), chain.const(Z)
+    rate, accel = chain.joint(link, 1), chain.joint(link, 2)
+    return {_R.ROTATE: lambda: {"R": R},
+            _R.ANGULAR_ACCELERATION: lambda: {"rate": rate, "accel": accel, "axis": z},
+            _R.ROTATE_ANGULAR_ACCELERATION: lambda: {"R": R, "rate": rate, "accel": accel, "axis": z},
+            _R.ROTATE_RATE: lambda: {"R": R, "rate": rate, "axis": z},
+            _R.LEVER_ACCELERATION: lambda: {"u": P},
+            _R.LEVER_ACCELERATION_SLIDE: lambda: {"u": P, "rate": rate, "accel": accel, "axis": z},
+            _R.ROTATE_LEVER_ACCELERATION: lambda: {"R": R, "P": P},
+            _R.ROTATE_LEVER_ACCELERATION_SLIDE: lambda: {"R": R, "P": P, "rate": rate, "accel": accel, "axis": z},
+            _R.ANGULAR_RATE: lambda: {"rate": rate, "axis": z}}[recursion]()
+
+
+def _outward_link(chain: _Chain, link: Link) -> None:
     """ω, ω̇ and v̇ of link j = ``link.index`` from those of link i = j - 1."""
+    robot = chain.robot
     j, i = link.index, link.index - 1
-    rate = link.rate_scale * rates[link.q] if link.movable else 0
-    accel = link.rate_scale * accels[link.q] if link.movable else 0
     w_i, dw_i, dv_i = base_name("omega", i), base_name("domega", i), base_name("dv", i)
     # ω, as the velocity task propagates it
     steps = robot.convention.outward[link.joint]
     w_in = w_i
     if steps.omega_before is not None:
         chain.add(f"omega_{i}_{j}", Quantity.OMEGA, i, j, steps.omega_before, (w_i,),
-                  velocity_operands(steps.omega_before, link, rate))
+                  _acceleration_operands(chain, steps.omega_before, link))
         w_in = f"omega_{i}_{j}"
-    chain.add(f"omega_{j}", Quantity.OMEGA, j, j, steps.omega, (w_in,), velocity_operands(steps.omega, link, rate))
+    chain.add(f"omega_{j}", Quantity.OMEGA, j, j, steps.omega, (w_in,), _acceleration_operands(chain, steps.omega, link))
     # ω̇
     acc = robot.convention.accelerations[link.joint]
     dw_in = dw_i
     if acc.omega_before is not None:                        # standard, revolute: in frame i first
         chain.add(f"domega_{i}_{j}", Quantity.OMEGA_DOT, i, j, acc.omega_before, (dw_i, w_i),
-                  _acceleration_operands(acc.omega_before, link, rate, accel))
+                  _acceleration_operands(chain, acc.omega_before, link))
         dw_in = f"domega_{i}_{j}"
     inputs = (dw_i, w_i) if acc.omega is _R.ROTATE_ANGULAR_ACCELERATION else (dw_in,)
-    chain.add(f"domega_{j}", Quantity.OMEGA_DOT, j, j, acc.omega, inputs,
-              _acceleration_operands(acc.omega, link, rate, accel))
+    chain.add(f"domega_{j}", Quantity.OMEGA_DOT, j, j, acc.omega, inputs, _acceleration_operands(chain, acc.omega, link))
     # v̇
     if acc.v_before is not None:                            # standard: in frame i first, then turned
         pair = (dv_i, dw_in, w_in) if acc.v_before is _R.LEVER_ACCELERATION else (dv_i, dw_i, w_i)
         chain.add(f"dv_{i}_{j}", Quantity.V_DOT, i, j, acc.v_before, pair,
-                  _acceleration_operands(acc.v_before, link, rate, accel))
-        chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, (f"dv_{i}_{j}",), {"R": link.R.T})
+                  _acceleration_operands(chain, acc.v_before, link))
+        chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, (f"dv_{i}_{j}",), {"R": chain.rotation(link, inverse=True)})
         return
     inputs = (dv_i, dw_i, w_i) + ((f"omega_{j}",) if acc.v is _R.ROTATE_LEVER_ACCELERATION_SLIDE else ())
-    chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, inputs, _acceleration_operands(acc.v, link, rate, accel))
+    chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, inputs, _acceleration_operands(chain, acc.v, link))
 
 
 def _link_load(chain: _Chain, link: Link) -> None:
     """${}^j\\dot v_{C_j}$, ${}^jF_j$ and ${}^jN_j$ of a link with mass or inertia."""
     j, inertia = link.index, link.inertia
     chain.add(f"dvc_{j}", Quantity.VC_DOT, j, j, _R.COM_ACCELERATION, (f"dv_{j}", f"domega_{j}", f"omega_{j}"),
-              {"P": inertia.com})
-    chain.add(f"F_{j}", Quantity.F_INERTIAL, j, j, _R.INERTIAL_FORCE, (f"dvc_{j}",), {"m": [[inertia.mass]]})
+              {"P": chain.const(inertia.com)})
+    chain.add(f"F_{j}", Quantity.F_INERTIAL, j, j, _R.INERTIAL_FORCE, (f"dvc_{j}",), {"m": chain.const([[inertia.mass]])})
     chain.add(f"N_{j}", Quantity.N_INERTIAL, j, j, _R.INERTIAL_MOMENT, (f"domega_{j}", f"omega_{j}"),
-              {"I": inertia.inertia})
+              {"I": chain.const(inertia.inertia)})
 
 
-def _inward_modified(chain: _Chain, robot: Robot, start: int) -> None:
+def _inward_modified(chain: _Chain, start: int) -> None:
     """${}^if_i$, ${}^in_i$ for i = n … ``start`` (Craig 6.51–6.52; the end wrench is frame n+1's)."""
+    robot = chain.robot
     for i in range(robot.n, start - 1, -1):
         link = robot.link(i)
-        R, P = (EYE, ZERO) if i == robot.n else (robot.link(i + 1).R, robot.link(i + 1).P)
+        if i == robot.n:
+            R, P = chain.const(EYE), chain.const(ZERO)
+        else:
+            R, P = chain.rotation(robot.link(i + 1)), chain.offset(robot.link(i + 1))
         f_next, n_next = f"f_{i + 1}", f"n_{i + 1}"
         if link.loaded:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_P, (f_next, f"F_{i}"), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_P, (n_next, f_next, f"F_{i}", f"N_{i}"),
-                      {"R": R, "P": P, "C": link.inertia.com})
+                      {"R": R, "P": P, "C": chain.const(link.inertia.com)})
         else:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.ROTATE, (f_next,), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_P, (n_next, f"f_{i}"), {"R": R, "P": P})
 
 
-def _inward_standard(chain: _Chain, robot: Robot, start: int) -> None:
+def _inward_standard(chain: _Chain, start: int) -> None:
     """${}^if_i$, ${}^in_i$ for i = n-1 … ``start`` - 1, each with link i+1's load."""
+    robot = chain.robot
     for i in range(robot.n - 1, start - 2, -1):
         j, link = i + 1, robot.link(i + 1)
-        R, u = link.R, link.P
+        R, u = chain.rotation(link), chain.offset(link)
         if link.loaded:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_U, (f"f_{j}", f"F_{j}"), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_U, (f"n_{j}", f"F_{j}", f"N_{j}", f"f_{i}"),
-                      {"R": R, "u": u, "C": link.inertia.com})
+                      {"R": R, "u": u, "C": chain.const(link.inertia.com)})
         else:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.ROTATE, (f"f_{j}",), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_U, (f"n_{j}", f"f_{i}"), {"R": R, "P": u})
@@ -158,17 +195,37 @@ def end_frame(robot: Robot) -> int:
     return robot.n + 1 if robot.convention.force_balance is _R.FORCE_BALANCE_P else robot.n
 
 
-def _joint_torque(chain: _Chain, link: Link, rates: dict, accels: dict) -> None:
+def _joint_torque(chain: _Chain, link: Link) -> None:
     a, j = link.axis_frame, link.index
     source = (f"n_{a}",) if link.joint is Joint.REVOLUTE else (f"f_{a}",)
-    inertia = link.inertia
+    inertia, k = link.inertia, chain.const([[link.rate_scale]])
     if inertia is not None and inertia.has_drive:
-        operands = {"k": [[link.rate_scale]], "armature": [[inertia.armature]], "rate": [[rates[link.q]]],
-                    "accel": [[accels[link.q]]], "viscous": [[inertia.viscous]], "coulomb": list(inertia.coulomb)}
+        operands = {"k": k, "armature": chain.const([[inertia.armature]]), "rate": chain.joint(link, -1),
+                    "accel": chain.joint(link, -2), "viscous": chain.const([[inertia.viscous]]),
+                    "coulomb": chain.const([[c] for c in inertia.coulomb])}
         chain.add(f"tau_{j}", Quantity.TAU, j, j, _R.JOINT_DRIVE, source, operands)
         return
     recursion = _R.JOINT_TORQUE if link.joint is Joint.REVOLUTE else _R.JOINT_FORCE
-    chain.add(f"tau_{j}", Quantity.TAU, j, j, recursion, source, {"k": [[link.rate_scale]]}, simplify=False)
+    chain.add(f"tau_{j}", Quantity.TAU, j, j, recursion, source, {"k": k}, simplify=False)
+
+
+def _run(chain: _Chain, gravity, wrench) -> dict:
+    """Every recursion of the Newton–Euler equations, in order, on ``chain``; the given values."""
+    robot = chain.robot
+    e = end_frame(robot)
+    zero = chain.const(ZERO)
+    given = {"omega_0_0": zero, "domega_0_0": zero, "dv_0_0": -chain.const(gravity),
+             f"f_{e}": chain.const(wrench[0]), f"n_{e}": chain.const(wrench[1])}
+    chain.values.update(given)
+    start = first_loaded(robot)
+    for link in robot.links:
+        _outward_link(chain, link)
+        if link.index >= start and link.loaded:
+            _link_load(chain, link)
+    (_inward_modified if e == robot.n + 1 else _inward_standard)(chain, start)
+    for link in robot.joints:
+        _joint_torque(chain, link)
+    return given
 
 
 def newton_euler(robot: Robot, rates: dict, accels: dict, gravity, wrench=(ZERO, ZERO), collect_on=()
@@ -192,20 +249,62 @@ def newton_euler(robot: Robot, rates: dict, accels: dict, gravity, wrench=(ZERO,
     >>> sympy.factor(terms[-1].applied.value[0])        # τ = m l² θ̈ + m g l cos θ
     l*m*(ddtheta1*l + g*cos(theta1))
     """
-    chain = _Chain(collect_on)
-    given = {"omega_0_0": ZERO, "domega_0_0": ZERO, "dv_0_0": ImmutableMatrix(-ImmutableMatrix(gravity))}
-    e = end_frame(robot)
-    given.update({f"f_{e}": ImmutableMatrix(wrench[0]), f"n_{e}": ImmutableMatrix(wrench[1])})
-    chain.values.update(given)
-    start = first_loaded(robot)
-    for link in robot.links:
-        _outward_link(chain, robot, link, rates, accels)
-        if link.index >= start and link.loaded:
-            _link_load(chain, link)
-    if e == robot.n + 1:
-        _inward_modified(chain, robot, start)
-    else:
-        _inward_standard(chain, robot, start)
-    for link in robot.joints:
-        _joint_torque(chain, link, rates, accels)
+    chain = _Chain(robot, collect_on)
+    given = _run(chain, gravity, wrench)
     return given, chain.terms
+
+
+class _Numbers:
+    """The numbers the numeric chain computes with: every link's transform at each point, and the joints'
+    rates and accelerations (N points; arrays of shape (N, ...))."""
+
+    def __init__(self, robot: Robot, q, qd, qdd, values):
+        import numpy as np
+        self.np, self.values = np, {**robot.constant_values, **dict(values or {})}
+        q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+        self.size = q.shape[0]
+        columns = {link.index: k for k, link in enumerate(robot.joints)}
+        self.columns, self.rates = columns, {1: qd, 2: qdd}
+        self.transforms = {}
+        for link in robot.links:
+            if link.movable:
+                f = compile_matrix(link.T, (link.q,), self.values)
+                self.transforms[link.index] = f(q[:, columns[link.index]:columns[link.index] + 1])
+            else:
+                self.transforms[link.index] = self.array(link.T)
+
+    def array(self, M):
+        """A constant (sympy matrix or nested list) at the values, as floats."""
+        M = ImmutableMatrix(M).xreplace(self.values)
+        if M.free_symbols:
+            raise ValueError("symbols without values: " + ", ".join(sorted(s.name for s in M.free_symbols)))
+        return self.np.array(M.tolist(), dtype=float)
+
+    def joint(self, link: Link, order: int):
+        return self.rates[order][:, self.columns[link.index]][:, None, None]
+
+
+def inverse_dynamics(robot: Robot, q, qd, qdd, gravity=None, wrench=None, values=None):
+    r"""τ (N, joints) at N points at once: the same recursions as :func:`newton_euler`, on numpy arrays.
+
+    ``q``, ``qd``, ``qdd``: (N, joints) or (joints,); ``gravity`` 3 entries in frame 0 (default
+    $(0, 0, -9.81)$); ``wrench`` (f, n) at the last frame; ``values``: the robot's symbols' values.
+    The mass matrix follows from unit accelerations at rest without gravity
+    ($M e_k = 	au(q, 0, e_k)$), the gravity torques from the arm at rest.
+
+    >>> import sympy
+    >>> from kinsolve.model.robot import DHRow
+    >>> from kinsolve.model.inertia import LinkInertia
+    >>> arm = Robot.from_rows("pendulum", "modified", [DHRow("revolute", sympy.Symbol("theta1"), 0, 0, 0)],
+    ...                       inertias=[LinkInertia(2, [sympy.Rational(1, 2), 0, 0])])
+    >>> inverse_dynamics(arm, [0.0], [0.0], [1.0], gravity=[0, -10, 0]).round(12).tolist()   # m l² + m g l
+    [[10.5]]
+    """
+    numbers = _Numbers(robot, q, qd, qdd, values)
+    np = numbers.np
+    chain = _Chain(robot, numeric=numbers)
+    gravity = DEFAULT_NUMERIC_GRAVITY if gravity is None else [[float(x)] for x in np.ravel(gravity)]
+    wrench = (ZERO, ZERO) if wrench is None else tuple([[float(x)] for x in np.ravel(w)] for w in wrench)
+    _run(chain, gravity, wrench)
+    torques = [np.broadcast_to(chain.values[f"tau_{link.index}"], (numbers.size, 1, 1)) for link in robot.joints]
+    return np.concatenate(torques, axis=-2)[..., 0]
