@@ -24,7 +24,8 @@ from kinsolve.model.inertia import LinkInertia
 from kinsolve.model.robot import DHRow, Robot, joint_variable
 from kinsolve.solvers.registry import make_problem, solve
 from tests import dynamics_reference as dyn
-from tests.conftest import ROOT
+from tests.conftest import ROOT, random_rows
+from tests.test_recursions import check_graph
 
 REFERENCE = json.loads((ROOT / "tests/data/dynamics_reference.json").read_text(encoding="utf-8"))
 ARMS = REFERENCE["arms"]
@@ -202,3 +203,33 @@ def test_symbolic_derivation_at_a_point(seed, convention):
     ours = np.array([float(e.xreplace(values)) for e in derivation.result.tau.expression])
     theirs = dyn.inverse_dynamics(dyn.Arm.from_json(entry), q, qd, qdd)
     assert dyn.relative(ours, theirs) < 1e-9
+
+
+# --- the step graph ------------------------------------------------------------------------------------
+
+@settings(max_examples=6, deadline=None, database=None)
+@given(st.integers(0, 10_000))
+def test_dynamics_steps_are_their_recursions_applied(seed):
+    """Every step re-applied to numbers, one point at a time and in one batch, gives the step again
+    (random arms of both conventions with prismatic and fixed rows, rate scales, symbolic masses,
+    full tensors, motors and friction)."""
+    rng = random.Random(seed)
+    rows = random_rows(rng, 3, fixed=rng.random() < 0.5)
+    scales = [rng.choice([1, 1, -1, 2]) for _ in rows]
+    inertias = []
+    for i, (joint, *_ ) in enumerate(rows, start=1):
+        r = [sympy.Rational(rng.randint(-5, 5), 10) for _ in range(6)]
+        tensor = sympy.Matrix([[2 + r[0], r[3], r[5]], [r[3], 2 + r[1], r[4]], [r[5], r[4], 2 + r[2]]])
+        drive = {} if joint == "fixed" or rng.random() < 0.5 else dict(
+            motor_inertia=sympy.Rational(1, 100), gear_ratio=rng.choice([1, -20]), viscous=sympy.Symbol(f"B{i}"),
+            coulomb=(sympy.Rational(1, 5), -sympy.Rational(1, 10)))
+        inertias.append(LinkInertia(sympy.Symbol(f"m{i}"), [sympy.Rational(rng.randint(-3, 3), 10) for _ in range(3)],
+                                    tensor, **drive))
+    dh = []
+    for i, ((joint, theta, d, a, alpha), k) in enumerate(zip(rows, scales), start=1):
+        q = joint_variable(i, joint)
+        dh.append(DHRow(joint, theta + k * q if joint == "revolute" else theta,
+                        d + k * q if joint == "prismatic" else d, a, alpha))
+    robot = Robot.from_rows("r", rng.choice(["standard", "modified"]), dh, inertias=inertias)
+    d = solve(make_problem("t", "t.yaml", robot, "dynamics"))
+    assert check_graph(d, seed) >= 4 * robot.n + len(robot.joints)

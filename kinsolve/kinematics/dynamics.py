@@ -203,7 +203,7 @@ def _joint_torque(chain: _Chain, link: Link) -> None:
         operands = {"k": k, "armature": chain.const([[inertia.armature]]), "rate": chain.joint(link, -1),
                     "accel": chain.joint(link, -2), "viscous": chain.const([[inertia.viscous]]),
                     "coulomb": chain.const([[c] for c in inertia.coulomb])}
-        chain.add(f"tau_{j}", Quantity.TAU, j, j, _R.JOINT_DRIVE, source, operands)
+        chain.add(f"tau_{j}", Quantity.TAU, j, j, _R.JOINT_DRIVE, source, operands, simplify=False)   # sign q̇
         return
     recursion = _R.JOINT_TORQUE if link.joint is Joint.REVOLUTE else _R.JOINT_FORCE
     chain.add(f"tau_{j}", Quantity.TAU, j, j, recursion, source, {"k": k}, simplify=False)
