@@ -233,3 +233,41 @@ def test_dynamics_steps_are_their_recursions_applied(seed):
     robot = Robot.from_rows("r", rng.choice(["standard", "modified"]), dh, inertias=inertias)
     d = solve(make_problem("t", "t.yaml", robot, "dynamics"))
     assert check_graph(d, seed) >= 4 * robot.n + len(robot.joints)
+
+
+# --- the gravity load in statics -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["craig_two_link", "craig_two_link_standard", "three_link", "random_standard_rpr",
+                                  "random_modified_fixed_end", "random_standard_fixed_first"])
+def test_statics_gravity_load_is_the_reference_g(name):
+    """Statics with the links' masses and gravity, no wrench: τ = the reference's g(q) = the dynamics'
+    τ at rest (q̇ = q̈ = 0)."""
+    from kinsolve.model.problem import Wrench
+    entry = ARMS[name]
+    robot = robot_of(entry)
+    zero = sympy.ImmutableMatrix.zeros(3, 1)
+    for case in entry["cases"][:2]:
+        configuration = tuple(zip(robot.joint_variables, (sympy.Float(x) for x in case["q"])))
+        gravity = sympy.ImmutableMatrix([sympy.Float(x) for x in entry["gravity_in_frame_0"]])
+        statics = solve(make_problem("s", "s.yaml", robot, "statics", configuration=configuration,
+                                     wrench=Wrench(robot.n, zero, zero), gravity=gravity))
+        tau = np.array(statics.result.tau.value, dtype=float).ravel()
+        assert dyn.relative(tau, case["g"]) < TOLERANCE, name
+        n = len(case["q"])
+        at_rest = inverse_dynamics(robot, case["q"], np.zeros(n), np.zeros(n), gravity=entry["gravity_in_frame_0"])[0]
+        assert dyn.relative(tau, at_rest) < TOLERANCE
+
+
+def test_statics_gravity_steps_are_their_recursions_applied():
+    from kinsolve.model.problem import Wrench
+    for seed, convention in ((5, "standard"), (6, "modified")):
+        rng = random.Random(seed)
+        entry = _random_arm(rng, 3, convention)
+        for row in entry["rows"]:
+            for key in ("theta", "d", "a", "alpha", "mass"):
+                row[key] = round(row[key], 1)
+        robot = robot_of(entry)
+        F = sympy.ImmutableMatrix(sympy.symbols("F1:4"))
+        d = solve(make_problem("s", "s.yaml", robot, "statics", wrench=Wrench(robot.n, F, F),
+                               gravity=sympy.ImmutableMatrix([0, 0, -sympy.Symbol("g")])))
+        assert check_graph(d, seed) >= 2 * len(robot.joints)

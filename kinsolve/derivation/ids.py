@@ -40,6 +40,8 @@ class Quantity(Identifier):
     VC_DOT = "vc_dot"             # linear acceleration of a link's centre of mass ⁱv̇_Cᵢ
     F_INERTIAL = "F"              # a link's inertial force ⁱFᵢ = mᵢ ⁱv̇_Cᵢ
     N_INERTIAL = "N"              # a link's inertial moment ⁱNᵢ about its centre of mass
+    GRAVITY = "g"                 # the acceleration of gravity in a frame, ⁱg
+    WEIGHT = "W"                  # a link's weight ⁱWᵢ = mᵢ ⁱg, at its centre of mass
 
 
 class NoteCode(Identifier):

@@ -156,8 +156,9 @@ def _link_load(chain: _Chain, link: Link) -> None:
               {"I": chain.const(inertia.inertia)})
 
 
-def _inward_modified(chain: _Chain, start: int) -> None:
-    """${}^if_i$, ${}^in_i$ for i = n … ``start`` (Craig 6.51–6.52; the end wrench is frame n+1's)."""
+def _inward_modified(chain: _Chain, start: int, weights: bool = False) -> None:
+    """${}^if_i$, ${}^in_i$ for i = n … ``start`` (Craig 6.51–6.52; the end wrench is frame n+1's); with
+    ``weights`` each link's weight $W_i$ in place of its inertial force and moment (statics)."""
     robot = chain.robot
     for i in range(robot.n, start - 1, -1):
         link = robot.link(i)
@@ -166,7 +167,11 @@ def _inward_modified(chain: _Chain, start: int) -> None:
         else:
             R, P = chain.rotation(robot.link(i + 1)), chain.offset(robot.link(i + 1))
         f_next, n_next = f"f_{i + 1}", f"n_{i + 1}"
-        if link.loaded:
+        if link.loaded and weights:
+            chain.add(f"f_{i}", Quantity.F, i, i, _R.WEIGHT_FORCE_P, (f_next, f"W_{i}"), {"R": R})
+            chain.add(f"n_{i}", Quantity.N, i, i, _R.WEIGHT_MOMENT_P, (n_next, f_next, f"W_{i}"),
+                      {"R": R, "P": P, "C": chain.const(link.inertia.com)})
+        elif link.loaded:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_P, (f_next, f"F_{i}"), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_P, (n_next, f_next, f"F_{i}", f"N_{i}"),
                       {"R": R, "P": P, "C": chain.const(link.inertia.com)})
@@ -175,13 +180,17 @@ def _inward_modified(chain: _Chain, start: int) -> None:
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_P, (n_next, f"f_{i}"), {"R": R, "P": P})
 
 
-def _inward_standard(chain: _Chain, start: int) -> None:
-    """${}^if_i$, ${}^in_i$ for i = n-1 … ``start`` - 1, each with link i+1's load."""
+def _inward_standard(chain: _Chain, start: int, weights: bool = False) -> None:
+    """${}^if_i$, ${}^in_i$ for i = n-1 … ``start`` - 1, each with link i+1's load (its weight, ``weights``)."""
     robot = chain.robot
     for i in range(robot.n - 1, start - 2, -1):
         j, link = i + 1, robot.link(i + 1)
         R, u = chain.rotation(link), chain.offset(link)
-        if link.loaded:
+        if link.loaded and weights:
+            chain.add(f"f_{i}", Quantity.F, i, i, _R.WEIGHT_FORCE_U, (f"f_{j}", f"W_{j}"), {"R": R})
+            chain.add(f"n_{i}", Quantity.N, i, i, _R.WEIGHT_MOMENT_U, (f"n_{j}", f"W_{j}", f"f_{i}"),
+                      {"R": R, "u": u, "C": chain.const(link.inertia.com)})
+        elif link.loaded:
             chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_U, (f"f_{j}", f"F_{j}"), {"R": R})
             chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_U, (f"n_{j}", f"F_{j}", f"N_{j}", f"f_{i}"),
                       {"R": R, "u": u, "C": chain.const(link.inertia.com)})
@@ -193,6 +202,41 @@ def _inward_standard(chain: _Chain, start: int) -> None:
 def end_frame(robot: Robot) -> int:
     """The frame the end wrench is named in: n+1 (modified, Craig's) or n (standard)."""
     return robot.n + 1 if robot.convention.force_balance is _R.FORCE_BALANCE_P else robot.n
+
+
+def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()) -> tuple[dict, list[Term]]:
+    r"""(the given values, the terms) of statics under gravity: gravity turned into every frame,
+    ${}^ig = {}^i_{i-1}R\,{}^{i-1}g$, each loaded link's weight ${}^iW_i = m_i\,{}^ig$ at its centre of
+    mass, the wrenches inward from the end ``wrench`` with the weights, and every joint's torque
+    (RTB's ``gravload`` with a wrench: $\tau = g(q) + J^T\mathcal F$).
+
+    >>> import sympy
+    >>> from kinsolve.model.robot import DHRow
+    >>> from kinsolve.model.inertia import LinkInertia
+    >>> t1, m, l, g = sympy.symbols("theta1 m l g")
+    >>> arm = Robot.from_rows("pendulum", "modified", [DHRow("revolute", t1, 0, 0, 0)],
+    ...                       inertias=[LinkInertia(m, [l, 0, 0])])
+    >>> given, terms = gravity_load(arm, sympy.Matrix([0, -g, 0]))
+    >>> terms[-1].applied.value[0]
+    g*l*m*cos(theta1)
+    """
+    chain = _Chain(robot, collect_on)
+    e = end_frame(robot)
+    given = {"g_0": chain.const(gravity), f"f_{e}": chain.const(wrench[0]), f"n_{e}": chain.const(wrench[1])}
+    chain.values.update(given)
+    start = first_loaded(robot)
+    for link in robot.links:
+        j = link.index
+        chain.add(f"g_{j}", Quantity.GRAVITY, j, j, _R.ROTATE, (f"g_{j - 1}",), {"R": chain.rotation(link, inverse=True)})
+        if j >= start and link.loaded:
+            chain.add(f"W_{j}", Quantity.WEIGHT, j, j, _R.WEIGHT, (f"g_{j}",), {"m": chain.const([[link.inertia.mass]])})
+    (_inward_modified if e == robot.n + 1 else _inward_standard)(chain, start, weights=True)
+    for link in robot.joints:
+        recursion = _R.JOINT_TORQUE if link.joint is Joint.REVOLUTE else _R.JOINT_FORCE
+        source = f"n_{link.axis_frame}" if link.joint is Joint.REVOLUTE else f"f_{link.axis_frame}"
+        chain.add(f"tau_{link.index}", Quantity.TAU, link.index, link.index, recursion, (source,),
+                  {"k": [[link.rate_scale]]}, simplify=False)
+    return given, chain.terms
 
 
 def _joint_torque(chain: _Chain, link: Link) -> None:

@@ -198,6 +198,53 @@ def moment_balance_u(n, F, N, f_i, *, R, u, C):
     return R @ (n + N + _cross(C, F)) + _cross(u, f_i)
 
 
+# --- statics under gravity: each link's weight at its centre of mass ------------------------------------
+
+def weight_force_p(f, W, *, R):
+    r"""${}^if_i = {}^i_{i+1}R\,{}^{i+1}f_{i+1} - {}^iW_i$ (modified DH; ${}^iW_i = m_i\,{}^ig$ the link's weight).
+    Shapes: (3, 1).
+
+    >>> import sympy
+    >>> weight_force_p(sympy.zeros(3, 1), sympy.Matrix([0, -5, 0]), R=sympy.eye(3)).T
+    Matrix([[0, 5, 0]])
+    """
+    return force_balance_p(f, -W, R=R)
+
+
+def weight_moment_p(n, f, W, *, R, P, C):
+    r"""${}^in_i = {}^i_{i+1}R\,{}^{i+1}n_{i+1} + {}^iP_{i+1}\times{}^i_{i+1}R\,{}^{i+1}f_{i+1} - {}^iP_{C_i}\times{}^iW_i$
+    (modified DH). Shapes: (3, 1).
+
+    >>> import sympy
+    >>> o = sympy.zeros(3, 1)
+    >>> weight_moment_p(o, o, sympy.Matrix([0, -5, 0]), R=sympy.eye(3), P=o, C=sympy.Matrix([2, 0, 0])).T
+    Matrix([[0, 0, 10]])
+    """
+    return moment_balance_p(n, f, -W, 0 * n, R=R, P=P, C=C)
+
+
+def weight_force_u(f, W, *, R):
+    r"""${}^if_i = {}^i_{i+1}R\,({}^{i+1}f_{i+1} - {}^{i+1}W_{i+1})$ (standard DH). Shapes: (3, 1).
+
+    >>> import sympy
+    >>> weight_force_u(sympy.zeros(3, 1), sympy.Matrix([0, -5, 0]), R=sympy.eye(3)).T
+    Matrix([[0, 5, 0]])
+    """
+    return force_balance_u(f, -W, R=R)
+
+
+def weight_moment_u(n, W, f_i, *, R, u, C):
+    r"""${}^in_i = {}^i_{i+1}R\,({}^{i+1}n_{i+1} - {}^{i+1}P_{C_{i+1}}\times{}^{i+1}W_{i+1}) + {}^iu_{i+1}\times{}^if_i$
+    (standard DH). Shapes: (3, 1).
+
+    >>> import sympy
+    >>> o = sympy.zeros(3, 1)
+    >>> weight_moment_u(o, sympy.Matrix([0, -5, 0]), o, R=sympy.eye(3), u=o, C=sympy.Matrix([2, 0, 0])).T
+    Matrix([[0, 0, 10]])
+    """
+    return moment_balance_u(n, -W, 0 * n, f_i, R=R, u=u, C=C)
+
+
 def _sign(x):
     if _symbolic(x):
         import sympy

@@ -321,7 +321,9 @@ RECURSIONS: Mapping[Recursion, Callable] = {
     Recursion.INERTIAL_FORCE: _ne.inertial_force, Recursion.INERTIAL_MOMENT: _ne.inertial_moment,
     Recursion.FORCE_BALANCE_P: _ne.force_balance_p, Recursion.MOMENT_BALANCE_P: _ne.moment_balance_p,
     Recursion.FORCE_BALANCE_U: _ne.force_balance_u, Recursion.MOMENT_BALANCE_U: _ne.moment_balance_u,
-    Recursion.JOINT_DRIVE: _ne.joint_drive,
+    Recursion.JOINT_DRIVE: _ne.joint_drive, Recursion.WEIGHT: _ne.inertial_force,
+    Recursion.WEIGHT_FORCE_P: _ne.weight_force_p, Recursion.WEIGHT_MOMENT_P: _ne.weight_moment_p,
+    Recursion.WEIGHT_FORCE_U: _ne.weight_force_u, Recursion.WEIGHT_MOMENT_U: _ne.weight_moment_u,
 }
 
 # The formulas that have no form on numbers (derivatives, and a direction found by solving on the

@@ -63,6 +63,11 @@ class Recursion(Identifier):
     MOMENT_BALANCE_P = "moment_balance_p"                 # ⁱnᵢ = ⁱNᵢ + ⁱᵢ₊₁R ⁱ⁺¹nᵢ₊₁ + ⁱP_Cᵢ × ⁱFᵢ + ⁱPᵢ₊₁ × ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁
     FORCE_BALANCE_U = "force_balance_u"                   # ⁱfᵢ = ⁱᵢ₊₁R (ⁱ⁺¹fᵢ₊₁ + ⁱ⁺¹Fᵢ₊₁) (standard)
     MOMENT_BALANCE_U = "moment_balance_u"                 # ⁱnᵢ = ⁱᵢ₊₁R (ⁱ⁺¹nᵢ₊₁ + ⁱ⁺¹Nᵢ₊₁ + ⁱ⁺¹P_C × ⁱ⁺¹Fᵢ₊₁) + ⁱuᵢ₊₁ × ⁱfᵢ
+    WEIGHT = "weight"                                     # ⁱWᵢ = mᵢ ⁱg (statics with gravity)
+    WEIGHT_FORCE_P = "weight_force_p"                     # ⁱfᵢ = ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁ − ⁱWᵢ (modified)
+    WEIGHT_MOMENT_P = "weight_moment_p"                   # ⁱnᵢ = ⁱᵢ₊₁R ⁱ⁺¹nᵢ₊₁ + ⁱPᵢ₊₁ × ⁱᵢ₊₁R ⁱ⁺¹fᵢ₊₁ − ⁱP_Cᵢ × ⁱWᵢ
+    WEIGHT_FORCE_U = "weight_force_u"                     # ⁱfᵢ = ⁱᵢ₊₁R (ⁱ⁺¹fᵢ₊₁ − ⁱ⁺¹Wᵢ₊₁) (standard)
+    WEIGHT_MOMENT_U = "weight_moment_u"                   # ⁱnᵢ = ⁱᵢ₊₁R (ⁱ⁺¹nᵢ₊₁ − ⁱ⁺¹P_C × ⁱ⁺¹Wᵢ₊₁) + ⁱuᵢ₊₁ × ⁱfᵢ
     JOINT_DRIVE = "joint_drive"                           # τⱼ = k ᵃnₐ·ẑ + G²I_m q̈ⱼ + B q̇ⱼ + T_c sign q̇ⱼ
     # -- the Jacobian -----------------------------------------------------------------------------
     END_TWIST = "end_twist"                                # (ᵉvₑ; ᵉωₑ), turned into frame m

@@ -47,6 +47,8 @@ def _given(step: Step, ctx) -> Formula | None:
     q = step.quantity
     if q in (Quantity.F, Quantity.N):
         return GIVEN
+    if q is Quantity.GRAVITY:
+        return Formula("given (gravity, in the base frame)", "given (gravity, in the base frame)")
     if q is Quantity.V_DOT:
         return Formula(r"-\vec g\;\text{(gravity as the base's acceleration)}", "−g⃗ (gravity as the base's acceleration)")
     if q in (Quantity.OMEGA, Quantity.V, Quantity.OMEGA_DOT):
@@ -147,6 +149,7 @@ LINK_LOADS = {
                           r" + {}^{@i}\dot v_{@i}",
                           "^@iω̇_@i × ^@iP_C_@i + ^@iω_@i × (^@iω_@i × ^@iP_C_@i) + ^@iv̇_@i"),
     R_.INERTIAL_FORCE: (r"m_{@i}\,{}^{@i}\dot v_{C_{@i}}", "m_@i·^@iv̇_C_@i"),
+    R_.WEIGHT: (r"m_{@i}\,{}^{@i}g", "m_@i·^@ig"),
     R_.INERTIAL_MOMENT: (rf"{{}}^{{C_{{@i}}}}I_{{@i}}\,{_DW} + {_W}\times{{}}^{{C_{{@i}}}}I_{{@i}}\,{_W}",
                          "^C_@iI_@i·^@iω̇_@i + ^@iω_@i × ^C_@iI_@i·^@iω_@i"),
 }
@@ -156,6 +159,13 @@ BALANCES = {
     R_.MOMENT_BALANCE_P: (r"{}^{@i}N_{@i} + {}^{@i}_{@j}R\,{}^{@j}n_{@j} + {}^{@i}P_{C_{@i}}\times{}^{@i}F_{@i}"
                           r" + {}^{@i}P_{@j}\times{}^{@i}_{@j}R\,{}^{@j}f_{@j}",
                           "^@iN_@i + ^@i_@jR·^@jn_@j + ^@iP_C_@i × ^@iF_@i + ^@iP_@j × ^@i_@jR·^@jf_@j"),
+    R_.WEIGHT_FORCE_P: (r"{}^{@i}_{@j}R\,{}^{@j}f_{@j} - {}^{@i}W_{@i}", "^@i_@jR·^@jf_@j - ^@iW_@i"),
+    R_.WEIGHT_MOMENT_P: (r"{}^{@i}_{@j}R\,{}^{@j}n_{@j} + {}^{@i}P_{@j}\times{}^{@i}_{@j}R\,{}^{@j}f_{@j}"
+                         r" - {}^{@i}P_{C_{@i}}\times{}^{@i}W_{@i}",
+                         "^@i_@jR·^@jn_@j + ^@iP_@j × ^@i_@jR·^@jf_@j - ^@iP_C_@i × ^@iW_@i"),
+    R_.WEIGHT_FORCE_U: (r"{}^{@i}_{@j}R\,({}^{@j}f_{@j} - {}^{@j}W_{@j})", "^@i_@jR·(^@jf_@j - ^@jW_@j)"),
+    R_.WEIGHT_MOMENT_U: (r"{}^{@i}_{@j}R\,({}^{@j}n_{@j} - {}^{@j}P_{C_{@j}}\times{}^{@j}W_{@j}) + {}^{@i}u_{@j}\times{}^{@i}f_{@i}",
+                         "^@i_@jR·(^@jn_@j - ^@jP_C_@j × ^@jW_@j) + ^@iu_@j × ^@if_@i"),
     R_.FORCE_BALANCE_U: (r"{}^{@i}_{@j}R\,({}^{@j}f_{@j} + {}^{@j}F_{@j})", "^@i_@jR·(^@jf_@j + ^@jF_@j)"),
     R_.MOMENT_BALANCE_U: (r"{}^{@i}_{@j}R\,({}^{@j}n_{@j} + {}^{@j}N_{@j} + {}^{@j}P_{C_{@j}}\times{}^{@j}F_{@j})"
                           r" + {}^{@i}u_{@j}\times{}^{@i}f_{@i}",

@@ -108,17 +108,19 @@ def given_steps(derivation: Derivation) -> tuple[Step, ...]:
     section shows them, the steps do not repeat them."""
     return tuple(s for s in derivation.steps
                  if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V,
-                                                           Quantity.OMEGA_DOT, Quantity.V_DOT))
+                                                           Quantity.OMEGA_DOT, Quantity.V_DOT, Quantity.GRAVITY))
 
 
 def _given_what(derivation: Derivation, here: list, frame: int) -> str:
     """What a group of given steps at ``frame`` is, in words."""
     robot = derivation.robot
+    if here[0].quantity is Quantity.GRAVITY:
+        return "gravity, the acceleration of a falling body (each link's weight mᵢ·g⃗ at its centre of mass)"
     if here[0].quantity in (Quantity.OMEGA, Quantity.V, Quantity.OMEGA_DOT, Quantity.V_DOT):
         if derivation.task == "dynamics":
             return "the base at rest, given the acceleration opposite to gravity (its weight on every link)"
         return "the velocity of the base"
-    if derivation.task == "dynamics":
+    if derivation.task == "dynamics" or any(s.quantity is Quantity.GRAVITY for s in derivation.steps):
         return "the wrench the end exerts on its environment" + (f" (frame {frame} is frame {robot.n})"
                                                                    if frame == robot.n + 1 else "")
     return "the wrench at the tool point" if frame == robot.n + 1 else f"the wrench at the origin of frame {frame}"

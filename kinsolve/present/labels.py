@@ -60,7 +60,7 @@ def in_frame(symbol: str, frame, of=None) -> Formula:
 
 # the accelerations and a link's loads: (LaTeX, text) of the letter; the centre of mass's is subscripted C_j
 DYNAMIC = {Quantity.OMEGA_DOT: (r"\dot\omega", "ω̇"), Quantity.V_DOT: (r"\dot v", "v̇"),
-           Quantity.F_INERTIAL: ("F", "F"), Quantity.N_INERTIAL: ("N", "N")}
+           Quantity.F_INERTIAL: ("F", "F"), Quantity.N_INERTIAL: ("N", "N"), Quantity.WEIGHT: ("W", "W")}
 
 
 def dynamic_label(q: Quantity, frame, of) -> Formula:
@@ -82,6 +82,8 @@ def label(step: Step) -> Formula:
         return in_frame({Quantity.F: "f", Quantity.N: "n", Quantity.OMEGA: "omega", Quantity.V: "v"}[q], m, step.of)
     if q in DYNAMIC or q is Quantity.VC_DOT:
         return dynamic_label(q, m, step.of)
+    if q is Quantity.GRAVITY:
+        return Formula(f"{{}}^{{{m}}}g", f"{sup(m)}g")
     if q in (Quantity.F_Z, Quantity.N_Z):
         letter = "f" if q is Quantity.F_Z else "n"
         base = in_frame(letter, m, step.of)

@@ -15,7 +15,8 @@ __all__ = ["entry_units", "joint_units", "symbol_unit", "unit_latex", "suffix"]
 
 _VECTOR = {Quantity.F: "force", Quantity.F_Z: "force", Quantity.N: "moment", Quantity.N_Z: "moment",
            Quantity.OMEGA: "angular_velocity", Quantity.V: "velocity", Quantity.P: "length",
-           Quantity.POINT: "length", Quantity.F_INERTIAL: "force", Quantity.N_INERTIAL: "moment"}
+           Quantity.POINT: "length", Quantity.F_INERTIAL: "force", Quantity.N_INERTIAL: "moment",
+           Quantity.WEIGHT: "force"}
 
 
 def joint_units(robot, load: bool) -> tuple[str, ...]:

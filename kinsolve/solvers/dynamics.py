@@ -10,14 +10,13 @@ from __future__ import annotations
 
 from sympy import ImmutableMatrix
 
-from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, make_step
+from ..derivation import Derivation, Note, NoteCode, Quantity, make_step
 from ..derivation.results import DynamicsResult
 from ..errors import InputError
 from ..kinematics.dynamics import ZERO, end_frame, newton_euler
-from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE, consistency
+from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE
 from ..model.problem import Problem
-from ..model.robot import Robot
-from .propagation import applied_step, joint_numbers
+from .propagation import inertia_notes, term_steps, torque_vector
 
 _GIVEN = (("omega_0_0", Quantity.OMEGA), ("domega_0_0", Quantity.OMEGA_DOT), ("dv_0_0", Quantity.V_DOT))
 
@@ -29,16 +28,6 @@ def dynamics_values(problem: Problem, *orders) -> dict:
     for name in orders:
         values.update(dict(getattr(problem.spec, name, ()) or ()))
     return values
-
-
-def inertia_notes(robot: Robot) -> tuple[Note, ...]:
-    """A coded note for each link whose tensor no body can have (not positive semidefinite, or its
-    principal moments break the triangle inequality): derived all the same."""
-    notes = []
-    for link in robot.links:
-        if link.inertia is not None and (wrong := consistency(link.inertia.inertia)) is not None:
-            notes.append(Note.of(NoteCode.INERTIA_INCONSISTENT, row=link.index, reason=wrong[0], moments=wrong[1]))
-    return tuple(notes)
 
 
 def _wrench(problem: Problem) -> tuple:
@@ -71,12 +60,7 @@ def solve_dynamics(problem: Problem) -> Derivation:
     e = end_frame(robot)
     steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
               for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
-    steps += [applied_step(t.name, t.quantity, t.applied, t.inputs, values,
-                           frame=None if t.quantity is Quantity.TAU else t.frame, of=t.of) for t in terms]
-    torques = [s for s in steps if s.quantity is Quantity.TAU]
-    tau = make_step("tau", Quantity.TAU, ImmutableMatrix.vstack(*(t.expression for t in torques)), values,
-                    recursion=Recursion.STACK, inputs=tuple(t.name for t in torques),
-                    components=joint_numbers(robot))
-    result = DynamicsResult(tau, gravity=tuple(gravity))
+    steps += term_steps(terms, values)
+    result = DynamicsResult(torque_vector(robot, steps, values), gravity=tuple(gravity))
     return Derivation("dynamics", problem.title, robot, tuple(steps), result, tuple(values.items()),
                       notes=inertia_notes(robot))

@@ -9,9 +9,10 @@ from typing import Callable
 
 from sympy import ImmutableMatrix
 
-from ..derivation import Quantity, Step, make_step
+from ..derivation import Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..kinematics.applied import Applied
 from ..kinematics.velocity import OutwardLink
+from ..model.inertia import consistency
 from ..model.robot import Robot
 from ..model.tasks import Method
 
@@ -112,3 +113,28 @@ def values_of(inward: dict[int, tuple[Applied, Applied]], frame: int, f, n) -> d
     out = {frame: (ImmutableMatrix(f), ImmutableMatrix(n))}
     out.update({i: (fa.value, na.value) for i, (fa, na) in inward.items()})
     return out
+
+
+def inertia_notes(robot: Robot) -> tuple[Note, ...]:
+    """A coded note for each link whose tensor no body can have (not positive semidefinite, or its
+    principal moments break the triangle inequality): derived all the same."""
+    notes = []
+    for link in robot.links:
+        if link.inertia is not None and (wrong := consistency(link.inertia.inertia)) is not None:
+            notes.append(Note.of(NoteCode.INERTIA_INCONSISTENT, row=link.index, reason=wrong[0], moments=wrong[1]))
+    return tuple(notes)
+
+
+def term_steps(terms, values) -> list[Step]:
+    """The Newton–Euler (or gravity-load) terms of :mod:`kinsolve.kinematics.dynamics` as steps (a joint's
+    torque belongs to its joint, in no frame)."""
+    return [applied_step(t.name, t.quantity, t.applied, t.inputs, values,
+                         frame=None if t.quantity is Quantity.TAU else t.frame, of=t.of) for t in terms]
+
+
+def torque_vector(robot: Robot, steps: list[Step], values) -> Step:
+    """τ: the joints' torque steps stacked, in joint order."""
+    torques = [s for s in steps if s.quantity is Quantity.TAU]
+    return make_step("tau", Quantity.TAU, ImmutableMatrix.vstack(*(t.expression for t in torques)), values,
+                     recursion=Recursion.STACK, inputs=tuple(t.name for t in torques),
+                     components=joint_numbers(robot))

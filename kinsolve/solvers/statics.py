@@ -10,10 +10,14 @@ from sympy import ImmutableMatrix
 
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import StaticsResult
+from ..errors import InputError
+from ..kinematics.dynamics import end_frame, gravity_load
 from ..kinematics.statics import inward, inward_step, joint_torque, tool_wrench
+from ..model.inertia import GRAVITY_SYMBOL, GRAVITY_VALUE
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
-from .propagation import applied_step, given_wrench, inward_steps, joint_numbers, values_of
+from .propagation import (applied_step, given_wrench, inertia_notes, inward_steps, joint_numbers, term_steps,
+                          torque_vector, values_of)
 
 
 def torque_steps(robot: Robot, frame: int, wrenches: dict, values) -> list[Step]:
@@ -41,6 +45,8 @@ def _at_tool_frame(robot: Robot, tool: Tool, f, n, values) -> tuple[int, object,
 def solve_statics(problem: Problem) -> Derivation:
     """The statics task of a problem: propagation steps, joint torques, tool wrench."""
     robot, spec, values = problem.robot, problem.spec, problem.values
+    if spec.gravity is not None and any(link.loaded for link in robot.links):
+        return _under_gravity(problem)
     k, f, n = spec.wrench.frame, spec.wrench.force, spec.wrench.moment
     if k == robot.n + 1:                                # at the tool point
         k, f, n, steps = _at_tool_frame(robot, spec.tool, f, n, values)
@@ -102,3 +108,24 @@ def _tool_quantities(k: int, ft, nt, values) -> dict:
                 tool_moment_z=make_step("tool_moment_z", Quantity.N_Z, nt[2], values, frame=k, of=k,
                                         recursion=Recursion.Z_COMPONENT, inputs=("tool_moment",),
                                         note=Note.of(NoteCode.TOOL_MOMENT_Z)))
+
+
+def _under_gravity(problem: Problem) -> Derivation:
+    r"""Statics with the links' weights: gravity turned into each frame, each link's weight $m_i\,{}^ig$ at its
+    centre of mass gathered inward with the wrench (at the last frame), the torques ($g(q) + J^T\mathcal F$)."""
+    robot, spec = problem.robot, problem.spec
+    if spec.wrench.frame != robot.n or spec.tool is not None:
+        raise InputError(f"with gravity the wrench is taken at the last frame, {robot.n}, and without a tool "
+                         f"(the weights of every link load the joints): give wrench.frame: {robot.n}",
+                         file=problem.path, field="wrench.frame" if spec.tool is None else "tool")
+    values = {GRAVITY_SYMBOL: GRAVITY_VALUE, **problem.values}
+    given, terms = gravity_load(robot, spec.gravity, (spec.wrench.force, spec.wrench.moment))
+    e = end_frame(robot)
+    steps = [make_step("g_0", Quantity.GRAVITY, given["g_0"], values, frame=0, of=0,
+                       note=Note.of(NoteCode.GRAVITY_LOAD, links=tuple(l.index for l in robot.links if l.loaded)))]
+    steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
+              for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
+    steps += term_steps(terms, values)
+    return Derivation("statics", problem.title, robot, tuple(steps), StaticsResult(torque_vector(robot, steps, values)),
+                      tuple(values.items()),
+                      notes=inertia_notes(robot))
