@@ -47,7 +47,7 @@ def _non_negative(node: Node, value: sympy.Expr, what: str) -> sympy.Expr:
 
 
 def _vector(node: Node, read: _Names) -> ImmutableMatrix:
-    items = node.items(3, what="the centre of mass [x, y, z] in the row's frame")
+    items = node.items(3, what="the centre of mass [x, y, z] (in the row's frame), a list")
     return ImmutableMatrix([read(child) for child in items])
 
 

@@ -232,18 +232,16 @@ def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()) -> t
             chain.add(f"W_{j}", Quantity.WEIGHT, j, j, _R.WEIGHT, (f"g_{j}",), {"m": chain.const([[link.inertia.mass]])})
     (_inward_modified if e == robot.n + 1 else _inward_standard)(chain, start, weights=True)
     for link in robot.joints:
-        recursion = _R.JOINT_TORQUE if link.joint is Joint.REVOLUTE else _R.JOINT_FORCE
-        source = f"n_{link.axis_frame}" if link.joint is Joint.REVOLUTE else f"f_{link.axis_frame}"
-        chain.add(f"tau_{link.index}", Quantity.TAU, link.index, link.index, recursion, (source,),
-                  {"k": [[link.rate_scale]]}, simplify=False)
+        _joint_torque(chain, link, drive=False)
     return given, chain.terms
 
 
-def _joint_torque(chain: _Chain, link: Link) -> None:
+def _joint_torque(chain: _Chain, link: Link, drive: bool = True) -> None:
+    """τⱼ from the load about (along) the joint's axis; with ``drive``, its motor and friction too."""
     a, j = link.axis_frame, link.index
     source = (f"n_{a}",) if link.joint is Joint.REVOLUTE else (f"f_{a}",)
     inertia, k = link.inertia, chain.const([[link.rate_scale]])
-    if inertia is not None and inertia.has_drive:
+    if drive and inertia is not None and inertia.has_drive:
         operands = {"k": k, "armature": chain.const([[inertia.armature]]), "rate": chain.joint(link, -1),
                     "accel": chain.joint(link, -2), "viscous": chain.const([[inertia.viscous]]),
                     "coulomb": chain.const([[c] for c in inertia.coulomb])}
@@ -272,14 +270,13 @@ def _run(chain: _Chain, gravity, wrench) -> dict:
     return given
 
 
-def newton_euler(robot: Robot, rates: dict, accels: dict, gravity, wrench=(ZERO, ZERO), collect_on=()
+def newton_euler(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()
                  ) -> tuple[dict[str, ImmutableMatrix], list[Term]]:
     r"""(the given values by name, the terms applied): ω, ω̇, v̇ outward from a base at rest that
     accelerates at $-\vec g$ (``gravity``, 3x1 in frame 0), each loaded link's $\dot v_C$, $F$, $N$, the
     wrenches inward from the end ``wrench`` (f, n at the last frame, in its axes: what the robot
-    exerts), and every joint's torque ``tau_j``.
-
-    ``rates``, ``accels``: each joint variable -> its rate, its acceleration (symbols or numbers).
+    exerts), and every joint's torque ``tau_j`` -- in the joints' symbols: their variables, rates
+    (``dtheta1``) and accelerations (``ddtheta1``).
 
     >>> import sympy
     >>> from kinsolve.model.robot import DHRow
@@ -287,9 +284,7 @@ def newton_euler(robot: Robot, rates: dict, accels: dict, gravity, wrench=(ZERO,
     >>> t1, m, l, g = sympy.symbols("theta1 m l g")
     >>> arm = Robot.from_rows("pendulum", "modified", [DHRow("revolute", t1, 0, 0, 0)],
     ...                       inertias=[LinkInertia(m, [l, 0, 0])])
-    >>> q, = arm.joint_variables
-    >>> given, terms = newton_euler(arm, {q: arm.joint_rates[0]}, {q: arm.joint_accelerations[0]},
-    ...                             sympy.Matrix([0, -g, 0]))
+    >>> given, terms = newton_euler(arm, sympy.Matrix([0, -g, 0]))
     >>> sympy.factor(terms[-1].applied.value[0])        # τ = m l² θ̈ + m g l cos θ
     l*m*(ddtheta1*l + g*cos(theta1))
     """

@@ -179,7 +179,7 @@ def _acceleration(step: Step, ctx) -> Formula:
 
 
 def _lever_acceleration(step: Step, ctx) -> Formula:
-    """${}^i\dot v_j = {}^i\dot v_i + {}^i\dot\omega_j\times{}^iu_j + {}^i\omega_j\times({}^i\omega_j\times{}^iu_j)$,
+    r"""${}^i\dot v_j = {}^i\dot v_i + {}^i\dot\omega_j\times{}^iu_j + {}^i\omega_j\times({}^i\omega_j\times{}^iu_j)$,
     with the inputs' own labels (link j's in frame i; link i's for a fixed row)."""
     dv, dw, w = (label(ctx.input(step, k)) for k in range(3))
     u = in_frame("u", step.frame, step.of)

@@ -21,6 +21,7 @@ import sympy
 from ..symbolic.constants import ConstantAngle   # given under the DH table, in the legend
 from ..derivation import Derivation, Quantity, Step
 from ..model.problem import Problem
+from ..model.inertia import GRAVITY_SYMBOL
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from .fitting import display
@@ -155,7 +156,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
     listed = joints | set(robot.symbols) | set(robot.joint_rates) | set(robot.joint_accelerations)      # the joint rates: their own line
     others = [f"{latex(s)} = {latex(v, robot)}" for s, v in derivation.values
-              if s not in listed and not isinstance(s, ConstantAngle)]
+              if s not in listed and not isinstance(s, ConstantAngle) and s != GRAVITY_SYMBOL]
     if others:
         items.append("values: " + ", ".join(_inline(c) for c in others))
     extra = [s for s in problem.symbols if s not in values and s.name not in FORCE_METHOD_SYMBOLS]
@@ -168,7 +169,7 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _with_unit(
             _column(s.expression, robot), (entry_units(s, robot) or (None,))[0])) for s in here))
     items += _rates(problem, robot)
-    items += _inertias(robot)
+    items += _inertias(robot) + _gravity(derivation)
     items += _tool(spec, robot)
     if problem.changed:
         items.append("set on the command line in place of the problem file's values (`--set`): "
@@ -201,6 +202,15 @@ def _rates(problem: Problem, robot) -> list[str]:
     return lines
 
 
+def _gravity(derivation: Derivation) -> list[str]:
+    """The number of g, where the derivation uses it."""
+    values = dict(derivation.values)
+    uses = any(GRAVITY_SYMBOL in s.expression.free_symbols for s in derivation.steps)
+    if not uses or GRAVITY_SYMBOL not in values:
+        return []
+    return [f"the acceleration of gravity {_inline('g = ' + value_latex(values[GRAVITY_SYMBOL]))}"]
+
+
 def _inertias(robot) -> list[str]:
     """Each loaded link's mass, centre of mass and tensor about it (frame i's axes)."""
     lines = []
@@ -209,11 +219,13 @@ def _inertias(robot) -> list[str]:
         if inertia is None or not inertia.loaded:
             continue
         i = link.index
-        parts = [f"m_{{{i}}} = {latex(inertia.mass, robot)}",
-                 f"{{}}^{{{i}}}P_{{C_{{{i}}}}} = {_column(inertia.com, robot)}"]
+        mass = inertia.mass
+        parts = ["mass " + _inline(f"m_{{{i}}}" + ("" if isinstance(mass, sympy.Symbol) and mass.name == f"m{i}"
+                                                   else f" = {latex(mass, robot)}")),
+                 "centre of mass " + _inline(f"{{}}^{{{i}}}P_{{C_{{{i}}}}} = {_column(inertia.com, robot)}")]
         if any(x != 0 for x in inertia.inertia):
-            parts.append(f"{{}}^{{C_{{{i}}}}}I_{{{i}}} = {latex(inertia.inertia, robot)}")
-        lines.append(f"link {i}: " + ", ".join(_inline(p) for p in parts))
+            parts.append("inertia " + _inline(f"{{}}^{{C_{{{i}}}}}I_{{{i}}} = {latex(inertia.inertia, robot)}"))
+        lines.append(f"link {i}: " + ", ".join(parts))
     return lines
 
 
@@ -290,6 +302,22 @@ def _joint_axes(robot) -> str:
     return ", ".join(parts)
 
 
+# the symbols of the dynamics: (what the report's LaTeX holds, its definition)
+DYNAMICS_NOTATION = (
+    (r"P_{C_", r"{}^{i}P_{C_i}", "the centre of mass of link i, in frame {i}"),
+    (r"I_{", r"{}^{C_i}I_i", "the inertia tensor of link i about its centre of mass, in frame {i}'s axes"),
+    (r"\dot\omega", r"{}^{i}\dot\omega_{i}", "the angular acceleration of link i, in frame {i}"),
+    (r"\dot v_{C_", r"{}^{i}\dot v_{C_i}", "the acceleration of link i's centre of mass, in frame {i}"),
+    (r"F_{", r"{}^{i}F_{i} = m_i\,{}^{i}\dot v_{C_i}", "the inertial force of link i"),
+    (r"N_{", r"{}^{i}N_{i}", "the inertial moment of link i about its centre of mass"),
+    (r"W_{", r"{}^{i}W_{i} = m_i\,{}^{i}g", "the weight of link i, at its centre of mass"),
+)
+
+
+def _dynamics_notation(tex: str) -> list[str]:
+    return [f"{_inline(symbol)}: {words}" for mark, symbol, words in DYNAMICS_NOTATION if mark in tex]
+
+
 def notation_lines(tex: str, derivation: Derivation) -> list[str]:
     """Bullet items defining the kinds of symbol ``tex`` (the report's LaTeX) uses, and nothing else."""
     robot, used = derivation.robot, set(notation_used(tex))
@@ -325,6 +353,7 @@ def notation_lines(tex: str, derivation: Derivation) -> list[str]:
     if "jacobian" in used:
         items.append(_inline(r"{}^{m}J") + ": the Jacobian of the end point in frame {m}, "
                      + _inline(r"\begin{pmatrix}{}^{m}v\\{}^{m}\omega\end{pmatrix} = {}^{m}J\,\dot q"))
+    items += _dynamics_notation(tex)
     lost = [s for s in derivation.results if s.quantity is Quantity.LOST_DIRECTION]
     if lost:
         items.append(_inline(label(lost[0]).latex.replace(f"{{{lost[0].of}}}", "{k}", 1)

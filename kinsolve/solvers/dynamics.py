@@ -49,10 +49,8 @@ def solve_dynamics(problem: Problem) -> Derivation:
                          "(docs/formats.md, Inertial parameters)", file=problem.path, field="robot")
     values = dynamics_values(problem, "joint_velocities", "joint_accelerations")
     gravity = ImmutableMatrix(spec.gravity if spec.gravity is not None else DEFAULT_GRAVITY)
-    rates = dict(zip(robot.joint_variables, robot.joint_rates))
-    accels = dict(zip(robot.joint_variables, robot.joint_accelerations))
     force, moment = _wrench(problem)
-    given, terms = newton_euler(robot, rates, accels, gravity, (force, moment),
+    given, terms = newton_euler(robot, gravity, (force, moment),
                                 collect_on=(*robot.joint_accelerations, *robot.joint_rates))
     steps = [make_step(name, quantity, given[name], values, frame=0, of=0,
                        note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if name == "dv_0_0" else None)
