@@ -271,3 +271,44 @@ def test_statics_gravity_steps_are_their_recursions_applied():
         d = solve(make_problem("s", "s.yaml", robot, "statics", wrench=Wrench(robot.n, F, F),
                                gravity=sympy.ImmutableMatrix([0, 0, -sympy.Symbol("g")])))
         assert check_graph(d, seed) >= 2 * len(robot.joints)
+
+
+def test_the_library_puma560_has_the_toolbox_parameters():
+    """The bundled PUMA 560 (Craig's table with the toolbox's inertial parameters, motors and friction
+    moved into Craig's frames) gives the reference's τ (Pinocchio's, frozen) at its states; the published
+    tensors of links 1 (0 + 0 < 0.35) and 3 (0.066 + 0.0125 < 0.086) break the triangle inequality: noted."""
+    from kinsolve.io.robots import load_library
+    from kinsolve.model.problem import RobotOrigin
+    from kinsolve.solvers.propagation import inertia_notes
+    robot = load_library(RobotOrigin("bundled", "kinsolve/library/robots.yaml"), only="puma560")["puma560"]
+    entry = ARMS["puma560_craig"]
+    for case in entry["cases"]:
+        w = case["wrench"]
+        tau = inverse_dynamics(robot, case["q"], case["qd"], case["qdd"], gravity=entry["gravity_in_frame_0"],
+                               wrench=(w[:3], w[3:]), values=robot.parameter_values)[0]
+        assert dyn.relative(tau, case["tau"]) < TOLERANCE
+    assert {(n["row"], n["reason"]) for n in inertia_notes(robot)} == {(1, "triangle"), (3, "triangle")}
+
+
+def test_the_library_panda_has_feasible_parameters_and_the_routes_torques():
+    """The bundled Panda's identified parameters (Gaz et al. 2019) are physically consistent (no note),
+    and kinsolve's τ on it equals the reference's route on the same numbers."""
+    from kinsolve.io.robots import load_library
+    from kinsolve.model.problem import RobotOrigin
+    from kinsolve.solvers.propagation import inertia_notes
+    robot = load_library(RobotOrigin("bundled", "kinsolve/library/robots.yaml"), only="panda")["panda"]
+    assert inertia_notes(robot) == () and sum(float(l.inertia.mass) for l in robot.joints) == pytest.approx(16.062132, abs=1e-9)   # the tables' masses, summed
+    rows = []
+    for row, link in zip(robot.rows, robot.links):
+        fields = {k: float(getattr(row, k).subs(link.q, 0)) if link.q is not None else float(getattr(row, k))
+                  for k in ("theta", "d", "a", "alpha")}
+        entry = {"joint": row.joint.value, **fields}
+        if link.inertia is not None:
+            I = np.array(link.inertia.inertia, dtype=float)
+            entry.update(mass=float(link.inertia.mass), com=[float(x) for x in link.inertia.com],
+                         inertia=dyn.tensor_entries(I))
+        rows.append(entry)
+    arm = dyn.Arm.from_json({"convention": "modified", "rows": rows})
+    rng = np.random.default_rng(4)
+    q, qd, qdd = (rng.uniform(-2, 2, (5, 7)) for _ in range(3))
+    assert dyn.relative(inverse_dynamics(robot, q, qd, qdd), dyn.inverse_dynamics(arm, q, qd, qdd)) < 1e-9

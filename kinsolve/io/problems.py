@@ -140,7 +140,7 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
                    order=TASKS[task].spec.joint_order)
-    if "gravity" in TASKS[task].fields and robot.has_inertia:
+    if "gravity" in TASKS[task].fields and robot.has_inertia and ("gravity" in fields or task == "dynamics"):
         names.setdefault(GRAVITY_SYMBOL.name, GRAVITY_SYMBOL)      # the default gravity's g, given a value below
     context = (robot, names, robot.angles)
     read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
