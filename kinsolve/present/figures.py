@@ -54,12 +54,14 @@ def arm_caption(geo: ArmScene) -> str:
                  "labelled with the frame number (frames that share an axis share its label, $x_{0,1}$); "
                  f"{view}."]
     kinds = {"force": "the applied force (orange)", "moment": "the applied moment (purple)",
-             "velocity": "the end point's velocity (black)"}
+             "velocity": "the end point's velocity (black)", "gravity": "gravity (brown)"}
     shown = [kinds[w] for w in kinds if any(a.what == w for a in geo.arrows)]
     if shown:
         sentences.append(f"Arrows: {', '.join(shown)}, at the origin of their frame, labelled with their value "
                          "in the frame of their symbol; their lengths are scaled to the picture (each kind on "
                          "its own), their directions are exact.")
+    if geo.centres:
+        sentences.append("Each link's centre of mass: a ringed dot.")
     return " ".join(sentences + list(geo.assumptions))
 
 
@@ -81,7 +83,10 @@ def _figure():
     return figure
 
 
-ARROW_COLORS = {"force": "#ff7f0e", "moment": "#9467bd", "velocity": "black"}
+ARROW_COLORS = {"force": "#ff7f0e", "moment": "#9467bd", "velocity": "black", "gravity": "#8c564b"}
+CENTRE_STYLE = dict(marker="o", markersize=8, markerfacecolor="white", markeredgecolor="black",
+                    markeredgewidth=1.5, linestyle="none", zorder=6, gid="centre-of-mass")
+CENTRE_DOT = dict(marker=".", markersize=5, color="black", linestyle="none", zorder=7)
 SLEEVE_PATH = (0, 1, 3, 2, 0, 4, 5, 7, 6, 4, 5, 1, 3, 7, 6, 2)    # every edge of a box's corners (Sleeve)
 SLEEVE_FACES = ((0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5))
 
@@ -130,6 +135,10 @@ def _draw_3d(figure, geo: ArmScene):
         ax.quiver(*o, *d, color=AXIS_COLORS[k], linewidth=1.6, arrow_length_ratio=0.18)
         labels.append(Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
         points.append([o + 1.2 * d])
+    for c in geo.centres:
+        ax.plot(*([x] for x in c), **CENTRE_STYLE)
+        ax.plot(*([x] for x in c), **CENTRE_DOT)
+        points.append([np.array(c)])
     for o, v, color, text in _arrow_labels(geo):
         ax.quiver(*o, *v, color=color, linewidth=2.2, arrow_length_ratio=0.15, gid="task-arrow")
         labels.append(Label(text, color, o, o + v))
@@ -193,6 +202,10 @@ def _draw_top(figure, geo: ArmScene):
                     arrowprops=dict(arrowstyle="-|>", color=AXIS_COLORS[k], linewidth=1.6, shrinkA=0, shrinkB=0))
         labels.append(Label(f"${'xyz'[k]}_{{{numbers}}}$", AXIS_COLORS[k], o, o + d))
         points.append([(o + 1.3 * d)[:2]])
+    for c in geo.centres:
+        ax.plot([c[0]], [c[1]], **CENTRE_STYLE)
+        ax.plot([c[0]], [c[1]], **CENTRE_DOT)
+        points.append([np.array(c)[:2]])
     for o, v, color, text in _arrow_labels(geo):
         if np.linalg.norm(v[:2]) < 1e-9 * max(1.0, float(np.linalg.norm(v))):     # along z: ⊙ / ⊗ at the point
             labels.append(Label(text + (" ⊙" if v[2] > 0 else " ⊗"), color, o, o))

@@ -99,7 +99,7 @@ class Arrow:
     origin: Vector
     vector: Vector                             # in the base frame, in its own units
     label: str                                 # LaTeX of its symbol
-    what: str                                  # "force", "moment" or "velocity"
+    what: str                                  # "force", "moment", "velocity" or "gravity"
     value: str = ""                            # its components in its own frame, rounded: "(0, 6, 0)"
     drawn: Vector = (0.0, 0.0, 0.0)            # the arrow as drawn: along ``vector``, scaled to the picture
 
@@ -122,6 +122,7 @@ class ArmScene:
     configuration_math: str = ""               # the configuration, its joint variables in LaTeX
     axes: tuple[AxisMark, ...] = ()
     convention: str = "standard"               # the DH convention's name: how a row's steps go
+    centres: tuple[Vector, ...] = ()           # the centres of mass of the links with mass (dynamics, gravity)
 
     @property
     def elbows(self) -> tuple[Vector, ...]:
@@ -219,11 +220,37 @@ def arm_scene(derivation: Derivation, picture: tuple = (), answers: bool = True)
         notes += (f"Symbols of the arrows without a value, drawn as {DEFAULT_PARAMETER}: "
                   + ", ".join(_math(s) for s in filled) + ".",)
     sleeves = _sleeves(robot, frames, stick, extent)
+    centres = _centres(derivation, frames, values)
     return ArmScene(robot.name, frames, tuple((link.axis_frame, link.joint) for link in robot.joints),
                     _is_planar(frames, scale), configuration_text(derivation, values), notes, arrows,
                     stick, sleeves, extent, _view([a.drawn for a in arrows] + [s.axis for s in sleeves]),
                     configuration_text(derivation, values, _math), axis_marks(frames, extent),
-                    robot.convention.name)
+                    robot.convention.name, centres)
+
+
+def _loads(derivation: Derivation) -> bool:
+    """Whether the derivation weighs the links: dynamics, or statics under gravity."""
+    return any(s.quantity in (Quantity.GRAVITY, Quantity.V_DOT) and s.recursion is None for s in derivation.steps)
+
+
+def _centres(derivation: Derivation, frames, values: dict) -> tuple[Vector, ...]:
+    """The centre of mass of each link with mass, in the base frame (${}^0P_i + {}^0_iR\\,{}^iP_{C_i}$); symbols
+    without a value taken as 1, as for the arrows."""
+    if not _loads(derivation):
+        return ()
+    out = []
+    for link in derivation.robot.links:
+        if not link.loaded or link.index >= len(frames):
+            continue
+        com = link.inertia.com
+        open_ = {s for e in com for s in free_variables(e)} - set(values)
+        at = {**values, **{s: sympy.Integer(DEFAULT_PARAMETER) for s in open_}}
+        entries = [value_at(e, at) for e in com]
+        if any(v is None for v in entries):
+            continue
+        frame = frames[link.index]
+        out.append(_vec(np.array(frame.origin) + np.array(_in_base(frame, entries))))
+    return tuple(out)
 
 
 def axis_marks(frames: tuple[FrameMark, ...], extent: float) -> tuple[AxisMark, ...]:
@@ -309,6 +336,8 @@ def _arrows(derivation: Derivation, frames, values: dict, answers: bool = True) 
     velocity derivation (with ``answers``) the end point's linear velocity; symbols left open are taken as 1."""
     picked = [(s, "force" if s.quantity is Quantity.F else "moment") for s in derivation.steps
               if s.recursion is None and s.quantity in (Quantity.F, Quantity.N) and s.frame is not None]
+    picked += [(s, "gravity") for s in derivation.steps       # gravity, or the base's acceleration −g⃗
+               if s.recursion is None and s.quantity in (Quantity.GRAVITY, Quantity.V_DOT)]
     if answers and derivation.task == "velocity":
         ends = [s for s in derivation.results if s.quantity is Quantity.V]
         picked += [(ends[0], "velocity")] if ends else []
@@ -327,8 +356,10 @@ def _arrows(derivation: Derivation, frames, values: dict, answers: bool = True) 
         if not np.any(np.abs(vector) > 1e-12):
             continue
         at = frames[step.of if what == "velocity" else step.frame]
-        arrows.append(Arrow(at.origin, _in_base(frames[step.frame], vector), label(step).latex, what,
-                            vector_text(vector)))
+        symbol = label(step).latex
+        if step.quantity is Quantity.V_DOT:       # the trick's −g⃗: drawn as gravity itself
+            vector, symbol = -vector, r"\vec g"
+        arrows.append(Arrow(at.origin, _in_base(frames[step.frame], vector), symbol, what, vector_text(vector)))
     return tuple(arrows), tuple(sorted(filled, key=lambda s: s.name))
 
 
