@@ -131,7 +131,7 @@ def field_names(spec_type: type) -> tuple[str, ...]:
     """The fields of a spec type, in order.
 
     >>> field_names(StaticsSpec)
-    ('wrench', 'tool')
+    ('wrench', 'tool', 'gravity')
     """
     return tuple(f.name for f in fields(spec_type))
 

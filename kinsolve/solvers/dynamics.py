@@ -2,8 +2,9 @@ r"""The dynamics task: inverse dynamics by the recursive Newton–Euler equation
 
 See :mod:`kinsolve.kinematics.dynamics` for the recursions of each convention and
 :mod:`kinsolve.kinematics.newton_euler` for the formulas.  The steps are symbolic first (the joint
-variables, rates and accelerations as symbols where the problem gives no numbers), compacted in
-the lecture's way, then evaluated at the configuration; $g$ is 9.81 unless the problem's (or the
+variables, rates and accelerations as symbols where the problem gives no numbers), compacted and
+shown as the lecture groups them (a sum of accelerations that terms share kept,
+$m_2l_2^2(\ddot\theta_1 + \ddot\theta_2)$), then evaluated at the configuration; $g$ is 9.81 unless the problem's (or the
 robot's) ``parameters`` give it.
 """
 from __future__ import annotations
@@ -16,6 +17,7 @@ from ..errors import InputError
 from ..kinematics.dynamics import ZERO, end_frame, newton_euler
 from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE
 from ..model.problem import Problem
+from ..symbolic.simplify import group_matrix_on_sums
 from .propagation import inertia_notes, term_steps, torque_vector
 
 _GIVEN = (("omega_0_0", Quantity.OMEGA), ("domega_0_0", Quantity.OMEGA_DOT), ("dv_0_0", Quantity.V_DOT))
@@ -58,7 +60,12 @@ def solve_dynamics(problem: Problem) -> Derivation:
     e = end_frame(robot)
     steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
               for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
-    steps += term_steps(terms, values)
+    accelerations = robot.joint_accelerations
+
+    def shown(vector):        # the lecture's form: common sums of accelerations kept, m2·l2²·(θ̈1 + θ̈2)
+        return group_matrix_on_sums(vector, accelerations)
+
+    steps += term_steps(terms, values, shown)
     result = DynamicsResult(torque_vector(robot, steps, values), gravity=tuple(gravity))
     return Derivation("dynamics", problem.title, robot, tuple(steps), result, tuple(values.items()),
                       notes=inertia_notes(robot))

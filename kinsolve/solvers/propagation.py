@@ -125,10 +125,10 @@ def inertia_notes(robot: Robot) -> tuple[Note, ...]:
     return tuple(notes)
 
 
-def term_steps(terms, values) -> list[Step]:
+def term_steps(terms, values, shown: Callable | None = None) -> list[Step]:
     """The Newton–Euler (or gravity-load) terms of :mod:`kinsolve.kinematics.dynamics` as steps (a joint's
-    torque belongs to its joint, in no frame)."""
-    return [applied_step(t.name, t.quantity, t.applied, t.inputs, values,
+    torque belongs to its joint, in no frame), each shown as ``shown`` makes it when given."""
+    return [applied_step(t.name, t.quantity, t.applied, t.inputs, values, shown=shown,
                          frame=None if t.quantity is Quantity.TAU else t.frame, of=t.of) for t in terms]
 
 
