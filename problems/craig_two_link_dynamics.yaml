@@ -12,6 +12,11 @@ robot:
 task: dynamics
 gravity: [0, -g, 0]
 expected:
+  # Craig's outward steps of the example
+  dv_1: [g*s1, g*c1, 0]
+  dvc_1: [-l1*dtheta1**2 + g*s1, l1*ddtheta1 + g*c1, 0]
+  domega_2: [0, 0, ddtheta1 + ddtheta2]
+  dv_2: [l1*ddtheta1*s2 - l1*dtheta1**2*c2 + g*s12, l1*ddtheta1*c2 + l1*dtheta1**2*s2 + g*c12, 0]
   # Craig's closed forms (6.60)
   tau:
     - m2*l2**2*(ddtheta1 + ddtheta2) + m2*l1*l2*c2*(2*ddtheta1 + ddtheta2) + (m1 + m2)*l1**2*ddtheta1

@@ -85,3 +85,12 @@ def test_g_takes_the_problem_parameter(tmp_path):
                                      encoding="utf-8")
     d = solve(load_problem(tmp_path / "q.yaml"))
     assert [round(v[0], 9) for v in d.result.tau.value] == [30.0, 10.0]      # (m1 + m2) g l1 + m2 g (l1 + l2)… at l=1
+
+
+def test_a_wrong_key_on_a_dynamics_step_fails(tmp_path):
+    """An answer key on an inner step (²ω̇₂ without θ̈₁): the check fails, exit status 1."""
+    (tmp_path / "p.yaml").write_text(CRAIG + "expected:\n  domega_2: [0, 0, ddtheta2]\n", encoding="utf-8")
+    result = CliRunner().invoke(app, ["dynamics", str(tmp_path / "p.yaml"), "--no-steps"])
+    assert result.exit_code == 1 and "domega_2" in result.output
+    (tmp_path / "q.yaml").write_text(CRAIG + "expected:\n  domega_2: [0, 0, ddtheta1 + ddtheta2]\n", encoding="utf-8")
+    assert CliRunner().invoke(app, ["dynamics", str(tmp_path / "q.yaml"), "--no-steps"]).exit_code == 0
