@@ -110,7 +110,7 @@ def test_answer_keys_and_sheets_share_one_default_tolerance(tmp_path):
 
 
 @pytest.mark.parametrize("file", ["p01.yaml", "p02.yaml", "planar_2r_inverse.yaml", "planar_2r_velocity.yaml",
-                                  "tum_3r_fk.yaml"])
+                                  "tum_3r_fk.yaml", "craig_two_link_dynamics.yaml", "planar_2r_gravity.yaml"])
 def test_the_bundled_keys_are_confirmed_exactly_or_as_numbers(file):
     problem = load_problem(ROOT / "problems" / file)
     checks = check_answers(problem, solve(problem))
