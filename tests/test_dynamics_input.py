@@ -94,3 +94,15 @@ def test_a_wrong_key_on_a_dynamics_step_fails(tmp_path):
     assert result.exit_code == 1 and "domega_2" in result.output
     (tmp_path / "q.yaml").write_text(CRAIG + "expected:\n  domega_2: [0, 0, ddtheta1 + ddtheta2]\n", encoding="utf-8")
     assert CliRunner().invoke(app, ["dynamics", str(tmp_path / "q.yaml"), "--no-steps"]).exit_code == 0
+
+
+def test_g_can_be_set_on_the_command_line(tmp_path):
+    """Stretched along x₀ at rest, gravity along −y₀: τ₁ = g (m₁l₁ + m₂(l₁ + l₂)), τ₂ = g m₂ l₂ -- by hand."""
+    (tmp_path / "p.yaml").write_text(CRAIG + "gravity: [0, -g, 0]\n", encoding="utf-8")
+    values = ["g=10", "theta1=0", "theta2=0", "dtheta1=0", "dtheta2=0", "ddtheta1=0", "ddtheta2=0",
+              "m1=2", "m2=1", "l1=1", "l2=0.5"]
+    result = CliRunner().invoke(app, ["dynamics", str(tmp_path / "p.yaml"), "--no-steps", "--json",
+                                      *(x for v in values for x in ("--set", v))])
+    assert result.exit_code == 0, result.output
+    import json
+    assert json.loads(result.output)["result"]["tau"]["value"] == [35.0, 5.0]

@@ -12,6 +12,7 @@ import sympy
 
 from . import yamlsource
 from ..errors import ExpressionError, InputError
+from ..model.inertia import GRAVITY_SYMBOL
 from ..model.joints import ORDER_WORDS, JointSymbol
 from ..model.problem import Problem
 from .expressions import parse_angle, parse_expression
@@ -51,7 +52,8 @@ def _settable(problem: Problem) -> tuple[dict[str, sympy.Symbol], dict[str, int]
     robot = problem.robot
     fields = {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else set()
     given = {f: k for f, k in GIVEN_ORDERS.items() if f in fields}
-    names = (*robot.joint_variables, *robot.symbols, *(q for k in given.values() for q in robot.joint_symbols(k)))
+    names = (*robot.joint_variables, *robot.symbols, *(q for k in given.values() for q in robot.joint_symbols(k)),
+             *(s for s in problem.symbols if s == GRAVITY_SYMBOL))     # g, where the problem's gravity uses it
     return {q.name: q for q in names}, given
 
 
