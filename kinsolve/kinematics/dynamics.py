@@ -12,6 +12,13 @@ Names: ``omega_j``, ``omega_i_j`` (link $j$'s in frame $i$, standard DH), ``dome
 the base's ``omega_0_0``, ``domega_0_0``, ``dv_0_0``.  The end wrench is ``f_{n+1}``, ``n_{n+1}``
 in the modified convention (Craig's ${}^{n+1}f_{n+1}$, frame $n+1$ at frame $n$) and ``f_n``, ``n_n``
 in the standard one (the statics' wrench at frame $n$).
+
+The same chain runs on numbers (:func:`inverse_dynamics`: the very recursion functions on numpy
+arrays, a batch of states per call), which is the way to the equations of motion
+$\tau = M\ddot q + C\dot q + g + \dots$: $M(q)e_k = \tau(q, 0, e_k)$ without gravity, $g(q) = \tau(q, 0, 0)$,
+$C(q,\dot q)\dot q = \tau(q, \dot q, 0) - g(q)$ (friction off: a robot without drives), and symbolically the
+coefficients of $\ddot q_k$ in :func:`newton_euler`'s τ.  :func:`gravity_load` is the statics' chain with
+each link's weight.
 """
 from __future__ import annotations
 
