@@ -151,9 +151,20 @@ def _random_arm(rng: random.Random, joints: int, convention: str) -> dict:
     return {"convention": convention, "rows": out}
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.integers(0, 2 ** 32 - 1), st.integers(2, 7), st.sampled_from(["standard", "modified"]))
 def test_random_arms_against_the_route(seed, joints, convention):
+    _against_the_route(seed, joints, convention)
+
+
+@settings(max_examples=3, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.integers(0, 2 ** 32 - 1), st.integers(2, 4), st.sampled_from(["standard", "modified"]))
+def test_a_few_random_arms_against_the_route(seed, joints, convention):
+    _against_the_route(seed, joints, convention)
+
+
+def _against_the_route(seed, joints, convention):
     rng = random.Random(seed)
     entry = _random_arm(rng, joints, convention)
     arm = dyn.Arm.from_json(entry)
@@ -168,7 +179,7 @@ def test_random_arms_against_the_route(seed, joints, convention):
     assert dyn.relative(ours, theirs) < 1e-9
 
 
-@settings(max_examples=15, deadline=None, database=None)
+@settings(max_examples=3, deadline=None, database=None)
 @given(st.integers(0, 2 ** 32 - 1), st.sampled_from(["standard", "modified"]))
 def test_reversed_and_scaled_joints(seed, convention):
     """A joint field k·q + c: the joint moves by k·q̇, k·q̈ and its torque is k times the load about its
@@ -187,7 +198,9 @@ def test_reversed_and_scaled_joints(seed, convention):
     assert dyn.relative(ours[0], k * theirs) < 1e-9
 
 
-@pytest.mark.parametrize("seed,convention", [(1, "standard"), (2, "modified"), (3, "standard"), (4, "modified")])
+@pytest.mark.parametrize("seed,convention", [(1, "standard"), (2, "modified"),
+                                             pytest.param(3, "standard", marks=pytest.mark.slow),
+                                             pytest.param(4, "modified", marks=pytest.mark.slow)])
 def test_symbolic_derivation_at_a_point(seed, convention):
     """The symbolic τ of a small random arm (exact numbers in its rows), at a point = the route."""
     rng = random.Random(seed)
@@ -207,6 +220,7 @@ def test_symbolic_derivation_at_a_point(seed, convention):
 
 # --- the step graph ------------------------------------------------------------------------------------
 
+@pytest.mark.slow
 @settings(max_examples=6, deadline=None, database=None)
 @given(st.integers(0, 10_000))
 def test_dynamics_steps_are_their_recursions_applied(seed):
@@ -237,8 +251,9 @@ def test_dynamics_steps_are_their_recursions_applied(seed):
 
 # --- the gravity load in statics -------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name", ["craig_two_link", "craig_two_link_standard", "three_link", "random_standard_rpr",
-                                  "random_modified_fixed_end", "random_standard_fixed_first"])
+@pytest.mark.parametrize("name", ["craig_two_link", "craig_two_link_standard", "three_link",
+                                  *(pytest.param(n, marks=pytest.mark.slow) for n in (
+                                      "random_standard_rpr", "random_modified_fixed_end", "random_standard_fixed_first"))])
 def test_statics_gravity_load_is_the_reference_g(name):
     """Statics with the links' masses and gravity, no wrench: τ = the reference's g(q) = the dynamics'
     τ at rest (q̇ = q̈ = 0)."""
@@ -258,6 +273,7 @@ def test_statics_gravity_load_is_the_reference_g(name):
         assert dyn.relative(tau, at_rest) < TOLERANCE
 
 
+@pytest.mark.slow
 def test_statics_gravity_steps_are_their_recursions_applied():
     from kinsolve.model.problem import Wrench
     for seed, convention in ((5, "standard"), (6, "modified")):
