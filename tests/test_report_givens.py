@@ -199,7 +199,7 @@ def test_a_students_sheet_links_no_problem_file_and_draws_no_result(path, tmp_pa
     for solution in report.solutions:
         given = {(s.quantity, s.frame) for s in solution.derivation.steps if s.recursion is None}
         scene = arm_scene(solution.derivation, answers=False)
-        assert all(a.what in ("force", "moment") for a in scene.arrows)
+        assert all(a.what in ("force", "moment", "gravity") for a in scene.arrows)   # givens only
         assert len(scene.arrows) <= len(given)
         assert [p.name for p in pictures(solution.derivation, answers=False)] == ["arm"]
 
