@@ -19,6 +19,7 @@ import sympy
 from ..symbolic.constants import ConstantAngle   # given under the DH table, in the legend
 from ..derivation import Derivation, Quantity, Step
 from ..model.problem import Problem
+from ..model.inertia import GRAVITY_SYMBOL
 from ..model.robot import Joint
 from ..model.tasks import FORCE_METHOD_SYMBOLS
 from ..tasks import TASKS
@@ -72,7 +73,24 @@ def given_steps(derivation: Derivation) -> tuple[Step, ...]:
     """The steps that only state an input (a wrench at its frame, the base's velocity): the Given
     section shows them, the steps do not repeat them."""
     return tuple(s for s in derivation.steps
-                 if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V))
+                 if s.recursion is None and s.quantity in (Quantity.F, Quantity.N, Quantity.OMEGA, Quantity.V,
+                                                           Quantity.OMEGA_DOT, Quantity.V_DOT, Quantity.GRAVITY))
+
+
+def _given_what(derivation: Derivation, here: list, frame: int) -> str:
+    """What a group of given steps at ``frame`` is, in words."""
+    robot = derivation.robot
+    if here[0].quantity is Quantity.GRAVITY:
+        return "gravity, the acceleration of a falling body (each link's weight mᵢ·g⃗ at its centre of mass)"
+    if here[0].quantity in (Quantity.OMEGA, Quantity.V, Quantity.OMEGA_DOT, Quantity.V_DOT):
+        if here[0].quantity in (Quantity.OMEGA_DOT, Quantity.V_DOT) or any(
+                s.quantity in (Quantity.OMEGA_DOT, Quantity.V_DOT) for s in here):
+            return "the base at rest, given the acceleration opposite to gravity (its weight on every link)"
+        return "the velocity of the base"
+    if any(s.quantity in (Quantity.GRAVITY, Quantity.V_DOT) for s in derivation.steps):
+        return "the wrench the end exerts on its environment" + (f" (frame {frame} is frame {robot.n})"
+                                                                   if frame == robot.n + 1 else "")
+    return "the wrench at the tool point" if frame == robot.n + 1 else f"the wrench at the origin of frame {frame}"
 
 
 def _unit(unit: str | None) -> str:
@@ -102,9 +120,9 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         items.append("the robot's parameters: " + ", ".join(_inline(c) for c in known))
     if open_:
         items.append("the robot's parameters " + ", ".join(open_) + ": symbolic")
-    listed = joints | set(robot.symbols) | set(robot.joint_rates)        # the joint rates: their own line
+    listed = joints | set(robot.symbols) | set(robot.joint_rates) | set(robot.joint_accelerations)      # the joint rates: their own line
     others = [f"{latex(s)} = {latex(v, robot)}" for s, v in derivation.values
-              if s not in listed and not isinstance(s, ConstantAngle)]
+              if s not in listed and not isinstance(s, ConstantAngle) and s != GRAVITY_SYMBOL]
     if others:
         items.append("values: " + ", ".join(_inline(c) for c in others))
     extra = [s for s in problem.symbols if s not in values and s.name not in FORCE_METHOD_SYMBOLS]
@@ -113,12 +131,11 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
     steps = given_steps(derivation)
     for frame in dict.fromkeys(s.frame for s in steps):
         here = [s for s in steps if s.frame == frame]
-        what = ("the velocity of the base" if here[0].quantity in (Quantity.OMEGA, Quantity.V)
-                else f"the wrench at the tool point" if frame == robot.n + 1
-                else f"the wrench at the origin of frame {frame}") + f", in frame {frame}: "
+        what = _given_what(derivation, here, frame) + f", in frame {frame}: "
         items.append(what + ", ".join(_inline(label(s).latex + " = " + _with_unit(
             _column(s.expression, robot), (entry_units(s, robot) or (None,))[0])) for s in here))
     items += _rates(problem, robot)
+    items += _inertias(robot) + _gravity(derivation)
     items += _tool(spec, robot)
     if problem.changed:
         items.append("set on the command line in place of the problem file's values (`--set`): "
@@ -133,14 +150,49 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
 
 def _rates(problem: Problem, robot) -> list[str]:
     spec = problem.spec
-    rates = dict(getattr(spec, "joint_velocities", ()) or ())
     if not TASKS[problem.task].lists_rates:
         return []
-    if rates:
-        units = joint_units(robot, load=False) if robot.units else (None,) * len(rates)
-        return ["the joint rates: " + ", ".join(_inline(f"{latex(r)} = {latex(v, robot)}{_unit(u)}")
-                                                for (r, v), u in zip(rates.items(), units))]
-    return ["the joint rates " + ", ".join(_inline(latex(r)) for r in robot.joint_rates) + ": symbolic"]
+    lines = []
+    for field, symbols, what in (("joint_velocities", robot.joint_rates, "rates"),
+                                 ("joint_accelerations", robot.joint_accelerations, "accelerations")):
+        if field == "joint_accelerations" and TASKS[problem.task].joint_order < 2:
+            continue
+        rates = dict(getattr(spec, field, ()) or ())
+        if rates:
+            units = joint_units(robot, load=False) if robot.units and field == "joint_velocities" \
+                else (None,) * len(rates)
+            lines.append(f"the joint {what}: " + ", ".join(_inline(f"{latex(r)} = {latex(v, robot)}{_unit(u)}")
+                                                          for (r, v), u in zip(rates.items(), units)))
+        else:
+            lines.append(f"the joint {what} " + ", ".join(_inline(latex(r)) for r in symbols) + ": symbolic")
+    return lines
+
+
+def _gravity(derivation: Derivation) -> list[str]:
+    """The number of g, where the derivation uses it."""
+    values = dict(derivation.values)
+    uses = any(GRAVITY_SYMBOL in s.expression.free_symbols for s in derivation.steps)
+    if not uses or GRAVITY_SYMBOL not in values:
+        return []
+    return [f"the acceleration of gravity {_inline('g = ' + value_latex(values[GRAVITY_SYMBOL]))}"]
+
+
+def _inertias(robot) -> list[str]:
+    """Each loaded link's mass, centre of mass and tensor about it (frame i's axes)."""
+    lines = []
+    for link in robot.links:
+        inertia = link.inertia
+        if inertia is None or not inertia.loaded:
+            continue
+        i = link.index
+        mass = inertia.mass
+        parts = ["mass " + _inline(f"m_{{{i}}}" + ("" if isinstance(mass, sympy.Symbol) and mass.name == f"m{i}"
+                                                   else f" = {latex(mass, robot)}")),
+                 "centre of mass " + _inline(f"{{}}^{{{i}}}P_{{C_{{{i}}}}} = {_column(inertia.com, robot)}")]
+        if any(x != 0 for x in inertia.inertia):
+            parts.append("inertia " + _inline(f"{{}}^{{C_{{{i}}}}}I_{{{i}}} = {latex(inertia.inertia, robot)}"))
+        lines.append(f"link {i}: " + ", ".join(parts))
+    return lines
 
 
 def _tool(spec, robot) -> list[str]:
@@ -216,6 +268,22 @@ def _joint_axes(robot) -> str:
     return ", ".join(parts)
 
 
+# the symbols of the dynamics: (what the report's LaTeX holds, its definition)
+DYNAMICS_NOTATION = (
+    (r"P_{C_", r"{}^{i}P_{C_i}", "the centre of mass of link i, in frame {i}"),
+    (r"I_{", r"{}^{C_i}I_i", "the inertia tensor of link i about its centre of mass, in frame {i}'s axes"),
+    (r"\dot\omega", r"{}^{i}\dot\omega_{i}", "the angular acceleration of link i, in frame {i}"),
+    (r"\dot v_{C_", r"{}^{i}\dot v_{C_i}", "the acceleration of link i's centre of mass, in frame {i}"),
+    (r"F_{", r"{}^{i}F_{i} = m_i\,{}^{i}\dot v_{C_i}", "the inertial force of link i"),
+    (r"N_{", r"{}^{i}N_{i}", "the inertial moment of link i about its centre of mass"),
+    (r"W_{", r"{}^{i}W_{i} = m_i\,{}^{i}g", "the weight of link i, at its centre of mass"),
+)
+
+
+def _dynamics_notation(tex: str) -> list[str]:
+    return [f"{_inline(symbol)}: {words}" for mark, symbol, words in DYNAMICS_NOTATION if mark in tex]
+
+
 def notation_lines(tex: str, derivation: Derivation) -> list[str]:
     """Bullet items defining the kinds of symbol ``tex`` (the report's LaTeX) uses, and nothing else."""
     robot, used = derivation.robot, set(notation_used(tex))
@@ -251,6 +319,7 @@ def notation_lines(tex: str, derivation: Derivation) -> list[str]:
     if "jacobian" in used:
         items.append(_inline(r"{}^{m}J") + ": the Jacobian of the end point in frame {m}, "
                      + _inline(r"\begin{pmatrix}{}^{m}v\\{}^{m}\omega\end{pmatrix} = {}^{m}J\,\dot q"))
+    items += _dynamics_notation(tex)
     lost = [s for s in derivation.results if s.quantity is Quantity.LOST_DIRECTION]
     if lost:
         items.append(_inline(label(lost[0]).latex.replace(f"{{{lost[0].of}}}", "{k}", 1)

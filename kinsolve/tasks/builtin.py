@@ -1,12 +1,12 @@
 """The built-in tasks, one :class:`~kinsolve.tasks.Task` each: forward kinematics, statics,
-velocity propagation, the Jacobian, singularities and inverse rates."""
+velocity propagation, inverse dynamics, the Jacobian, singularities and inverse rates."""
 from __future__ import annotations
 
 from ..derivation.ids import Quantity
-from ..derivation.results import (FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
+from ..derivation.results import (DynamicsResult, FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
                                   VelocityResult)
 from ..model.problem import Problem
-from ..model.tasks import (FORCE_METHOD_SYMBOLS, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
+from ..model.tasks import (FORCE_METHOD_SYMBOLS, DynamicsSpec, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
                            VelocitySpec)
 from . import Cli, Task
 
@@ -77,4 +77,14 @@ INVERSE = Task(
         ("kinsolve inverse problems/planar_2r_inverse.yaml", "kinsolve inverse problems/planar_2r_inverse.yaml --set 'theta2=60 deg'"),
         options=("frame", "rows", "threshold")))
 
-BUILTIN = (STATICS, FK, VELOCITY, JACOBIAN, SINGULARITY, INVERSE)
+DYNAMICS = Task(
+    "dynamics", DynamicsSpec, "kinsolve.solvers.dynamics:solve_dynamics", DynamicsResult,
+    lambda p: ("Find the joint torques (forces, at prismatic joints) that give the arm the stated joint rates and "
+               "accelerations, by the Newton–Euler equations: the angular velocity and acceleration and the linear "
+               "acceleration carried outward from the base, each link's inertial force and moment, then the forces "
+               "and moments gathered inward."),
+    Cli("Inverse dynamics by Newton–Euler: ω, ω̇, v̇ outward, each link's F and N, f and n inward, τ.",
+        ("kinsolve dynamics problems/craig_two_link_dynamics.yaml", "kinsolve dynamics problems/three_link_dynamics.yaml --no-steps")),
+    lists_rates=True)
+
+BUILTIN = (STATICS, FK, VELOCITY, DYNAMICS, JACOBIAN, SINGULARITY, INVERSE)
