@@ -36,7 +36,7 @@ ELSEWHERE = {
     "python3 -m venv .venv && .venv/bin/pip install -e '.[test]' && .venv/bin/kinsolve statics problems/p01.yaml":
         "installs every dependency (minutes); tests/test_robot_library.py installs a wheel into a fresh "
         "virtual environment and runs kinsolve statics on a copy of p01.yaml",
-    ".venv/bin/python -m pytest": "the suite itself",
+    ".venv/bin/python -m pytest -n auto": "the suite itself (.ci/run runs it)",
     "lint-imports": "tests/test_architecture.py",
     "pdoc kinsolve -o site/api": "tests/test_python_docs.py (into a temporary folder)",
     "python3 -m venv /tmp/rtbvenv": "regenerating the reference data needs Robotics Toolbox from the network",
