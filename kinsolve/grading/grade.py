@@ -33,6 +33,7 @@ from .key import AnswerKey, ProblemKey, Reference
 from .results import ItemResult, Status, SubmissionResult, WrongEntry, coded
 from .sets import SetReference, grade_set
 from .submission import Submission, names_note
+from .variants import VariantKeys
 
 MAX_ENTRIES = 100
 MAX_GIVEN = 160
@@ -306,12 +307,14 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
     return results
 
 
-def grade_submission(key: AnswerKey, submission: Submission, budget: Budget | None = None) -> SubmissionResult:
+def grade_submission(key: AnswerKey | VariantKeys, submission: Submission, budget: Budget | None = None) -> SubmissionResult:
     """Grade one read submission (pure: no files, no printing)."""
     head = dict(file=submission.file, student=submission.student, name=submission.name, email=submission.email,
                 lms_id=submission.lms_id)
     if submission.error is not None:
         return SubmissionResult(notes=submission.notes, error=submission.error, **head)
+    if isinstance(key, VariantKeys):
+        key = key.key_for(submission.student)      # the student's own variant, drawn from the sheet's seed
     budget = budget or Budget()
     notes = list(submission.notes)
     items: list[ItemResult] = []

@@ -99,9 +99,11 @@ def _reference(item: SheetItem, step: Step, order: int, points: Points, robot) -
     return Reference(item, step, values, symbolic, entry_names(step), expected, order)
 
 
-def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
+def problem_key(sheet: Sheet, sp: SheetProblem, derivation: Derivation | None = None) -> ProblemKey:
+    """The key of one problem of the sheet: from ``derivation`` where it is given (a variant's, derived
+    once for the sheet and substituted), else from solving the problem."""
     problem = sp.problem
-    derivation = solve(problem)
+    derivation = derivation if derivation is not None else solve(problem)
     # the symbols of the derivation's own (the force method's wrench) are drawn after the problem's
     own = set().union(*(step.expression.free_symbols for step in derivation.computed()))
     points = problem_points(problem, f"{sheet.title}/{sp.id}", extra=own, values=dict(derivation.values))
@@ -137,5 +139,5 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
 def prepare(sheet: Sheet, seconds: float | None = None) -> AnswerKey:
     """Solve every problem of the sheet once and build its answer key, each problem within
     ``seconds`` (None or 0: no limit; an overrun is a TimeLimitError naming the problem file)."""
-    return AnswerKey(sheet, tuple(within(seconds, sp.problem.path, _problem_key, sheet, sp)
+    return AnswerKey(sheet, tuple(within(seconds, sp.problem.path, problem_key, sheet, sp)
                                   for sp in sheet.problems))

@@ -161,6 +161,7 @@ class CourseResult:
     class_list: str = ""            # the class list the identities come from (--class-list), if any
     unlisted: tuple[str, ...] = ()  # files whose student id is not on the class list (not exported)
     absent: tuple[str, ...] = ()    # students of the class list without a submission that was read
+    copies: tuple[tuple[str, str, str], ...] = ()   # (file, student, other): answered with the other's numbers
 
     @cached_property
     def _groups(self) -> dict[str, tuple[SubmissionResult, ...]]:

@@ -24,7 +24,8 @@ from .analytics import analyse
 from .export import LMS, gradebook, grades_csv
 from .feedback import feedback_files
 from .histogram import score_pictures
-from .key import AnswerKey, prepare
+from .key import AnswerKey
+from .variants import VariantKeys, prepare_keys, with_copies
 from .output import claimed
 from .results import CourseResult
 from .roster import with_class_list
@@ -38,10 +39,11 @@ from .terminal import course_overview, student_view
 FEEDBACK = ("with-key", "without-key")
 
 
-def outputs(key: AnswerKey, course: CourseResult, lms: str, with_key: bool = True) -> dict[str, str | bytes]:
+def outputs(key: AnswerKey | VariantKeys, course: CourseResult, lms: str, with_key: bool = True) -> dict[str, str | bytes]:
     """Every file of a run: relative path -> text (or bytes, for the PNG picture).  The histogram is
     drawn in a child process meanwhile, where one can be forked (matplotlib's import is most of it)."""
     sheet = key.sheet
+    key = key.base if isinstance(key, VariantKeys) else key     # the items, aggregated across the variants
     with in_background(score_pictures, sheet, course) as pictures:
         analysis = analyse(key, course)
         files: dict[str, str | bytes] = {
@@ -120,13 +122,15 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
                 class_list, moodle_identifier=sheet.export.moodle_identifier,
                 canvas_identifier=sheet.export.canvas_identifier)
             claim = held.enter_context(claimed(out)) if out is not None else None   # until it is written
-            key = prepare(sheet, key_timeout)
+            key = prepare_keys(sheet, key_timeout)
             single = not submissions.is_dir()
             results = _grade(key, files, workers, timeout, errors,
                              show_progress=errors.is_terminal and not single and len(files) > 1)
             course = CourseResult(tuple(results), tuple(skipped))
             if roster is not None:
                 course = with_class_list(course, roster)
+            if isinstance(key, VariantKeys):
+                course = with_copies(key, course, roster)
             if claim is not None:
                 finished_earlier = claim.write(outputs(key, course, lms, with_key))
     except KinsolveError as exc:

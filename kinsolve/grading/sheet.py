@@ -19,9 +19,11 @@ from ..io.fields import expression
 from ..errors import InputError
 from ..model.problem import DEFAULT_TOLERANCE, Problem, Tolerance
 from ..io.yamlsource import Node
+from .randomize import Randomize, drawable, read_randomize
 
-SHEET_FIELDS = ("title", "source", "description", "tolerance", "follow_through", "problems", "export")
-PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "follow_through", "items", "column", "canvas_id")
+SHEET_FIELDS = ("title", "source", "description", "tolerance", "follow_through", "problems", "export", "seed")
+PROBLEM_FIELDS = ("file", "part", "problem", "title", "tolerance", "follow_through", "items", "column", "canvas_id",
+                  "randomize")
 ITEM_FIELDS = ("points", "key", "accept", "tolerance", "partial", "follow_through", "title")
 EXPORT_FIELDS = ("total", "total_column", "canvas_total_id", "canvas_identifier", "moodle_identifier")
 ACCEPT = ("formula", "number", "either")
@@ -59,6 +61,7 @@ class SheetProblem:
     canvas_id: int | None = None
     field: str = ""
     line: int | None = None
+    randomize: Randomize | None = None     # what each student's variant draws (docs/variants.md)
 
     @property
     def points(self) -> Fraction:
@@ -86,6 +89,11 @@ class Sheet:
     problems: tuple[SheetProblem, ...]
     export: Export
     source: str = ""
+    seed: str = ""                          # what every student's variant is drawn from
+
+    @property
+    def randomized(self) -> bool:
+        return any(p.randomize is not None for p in self.problems)
 
     @property
     def points(self) -> Fraction:
@@ -221,7 +229,18 @@ def _problem(pid: str, node: Node, sheet_path: Path, sheet_title: str, tolerance
         id=pid, title=fields["title"].string() if "title" in fields else problem.title, problem=problem,
         items=tuple(items), column=fields["column"].string() if "column" in fields else f"{sheet_title} {pid}",
         canvas_id=fields["canvas_id"].integer(1, 10 ** 12, "an assignment id") if "canvas_id" in fields else None,
-        field=yamlsource.field_name(node.path), line=node.source.line(node.path))
+        field=yamlsource.field_name(node.path), line=node.source.line(node.path),
+        randomize=_randomize(fields, problem))
+
+
+def _randomize(fields: dict, problem: Problem) -> Randomize | None:
+    """The problem's ``randomize:`` block, checked against what the problem can draw."""
+    if "randomize" not in fields:
+        return None
+    if "part" in fields:
+        raise fields["randomize"].error("a part of a multi-task file cannot be randomised: give the part its "
+                                        "own problem file, or write it inline with 'problem:'")
+    return read_randomize(fields["randomize"], drawable(problem))
 
 
 def _export(node: Node | None, title: str) -> Export:
@@ -264,8 +283,21 @@ def load_sheet(path: str | Path, robots: str | Path | None = None) -> Sheet:
     columns = [p.column for p in problems]
     if len(set(columns)) != len(columns):
         raise problems_node.error("two problems have the same gradebook column name")
+    seed = _seed(fields.get("seed"))
+    if any(p.randomize is not None for p in problems) and not seed:
+        raise root.error("a sheet with a randomize: block needs a seed (any text, such as seed: ws2026-sheet03): "
+                         "each student's variant is drawn from it")
     return Sheet(title, str(path), tuple(problems), _export(fields.get("export"), title),
-                 fields["source"].string() if "source" in fields else "")
+                 fields["source"].string() if "source" in fields else "", seed)
+
+
+def _seed(node: Node | None) -> str:
+    """The sheet's seed, as written (a number or a text)."""
+    if node is None:
+        return ""
+    if isinstance(node.value, bool) or not isinstance(node.value, (str, int)) or not str(node.value).strip():
+        raise node.error(f"expected a seed: a text or a whole number, got {yamlsource.describe(node.value)}")
+    return str(node.value)
 
 
 def sheet_error(sheet: Sheet, what: str, field: str | None = None, line: int | None = None) -> InputError:

@@ -140,6 +140,18 @@ def _attention(course: CourseResult, book: Gradebook) -> list[str]:
     return lines + ["| file | student | why |", "|---|---|---|", *rows, ""]
 
 
+def _copies(course: CourseResult) -> list[str]:
+    """Submissions answered with another student's numbers (a randomised sheet): a hint, not a verdict."""
+    if not course.copies:
+        return []
+    lines = ["## Answers with another student's numbers", "",
+             "Every wrong number of these submissions is the number of another student's variant. A hint to "
+             "look at, not an accusation: the points above are unchanged by it.", "",
+             "| file | student | matches the variant of student |", "|---|---|---|"]
+    lines += [f"| {code(f)} | {code(s)} | {code(o)} |" for f, s, o in course.copies]
+    return lines + [""]
+
+
 def _notes(course: CourseResult) -> list[str]:
     kinds: dict[str, list[str]] = {}
     for r in course.noted():
@@ -158,7 +170,7 @@ def _notes(course: CourseResult) -> list[str]:
 def summary_markdown(sheet: Sheet, course: CourseResult, analysis: Analysis, book: Gradebook) -> str:
     """The whole summary page."""
     lines = (_overview(sheet, course, book) + _hardest(analysis) + _scores(sheet, course) + _items(analysis)
-             + _wrong(analysis) + _attention(course, book) + _notes(course))
+             + _wrong(analysis) + _attention(course, book) + _copies(course) + _notes(course))
     if course.skipped:
         lines += ["## Other files", "", "Not read (not .yaml, .yml or .json): "
                   + ", ".join(code(f) for f in course.skipped), ""]

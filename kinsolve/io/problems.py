@@ -45,7 +45,18 @@ def load_problems(path: str | Path, task: str | None = None,
     task, is dropped). ``robots``: the file of ``--robots`` (:func:`kinsolve.io.robots.libraries`,
     the lookup order).
     """
-    source = yamlsource.load(path)
+    return problems_of(yamlsource.load(path), path, task, robots)
+
+
+def problems_from_text(text: str, path: str | Path, robots: str | Path | None = None) -> tuple[Problem, ...]:
+    """A problem file's text -> its problems, as :func:`load_problems` reads the file ``path`` (its robot
+    looked up from the folder of ``path``)."""
+    return problems_of(yamlsource.loads(text, str(path)), path, None, robots)
+
+
+def problems_of(source: yamlsource.Source, path: str | Path, task: str | None = None,
+                robots: str | Path | None = None) -> tuple[Problem, ...]:
+    """The problems of a loaded problem file (:func:`load_problems`)."""
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
         _misplaced(root, PROBLEM_FIELDS + ("tasks",))

@@ -1,0 +1,411 @@
+"""Each student's variant of a randomised sheet: the drawn values, the problem files, the answer keys.
+
+A variant is a pure function of the sheet, its ``seed`` and the student id (:func:`.randomize.draw`).
+The derivation is done once per problem (:class:`Template`), with the drawn wrench components as
+symbols and the configuration and parameters symbolic as always; a variant substitutes its values
+into that derivation (:func:`substituted`) -- a step's expression with the drawn wrench, its value
+at the drawn configuration by :func:`kinsolve.derivation.step.evaluate`, as every solver computes
+it.  :func:`check_fresh` compares such a substituted derivation with one solved afresh from the
+variant's problem file; :func:`course_variants` runs it on the first variants of every run.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from dataclasses import dataclass, field
+from fractions import Fraction
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+import sympy
+import yaml
+
+from ..derivation import Derivation, Step
+from ..derivation.step import evaluate
+from ..errors import GradingError, InputError
+from ..io.expressions import parse_angle, parse_expression
+from ..io.problems import problems_from_text
+from ..kinematics.taskspace import conditioning
+from ..model.problem import Problem
+from ..model.tasks import JacobianSpec
+from ..solvers.registry import solve
+from .copies import copied
+from .key import AnswerKey, ProblemKey, prepare, problem_key
+from .randomize import WRENCH_NAMES, Randomize, draw, represented, value_text
+from .results import identity
+from .sheet import Sheet, SheetProblem
+
+CHECKED = 2          # variants of a run whose substituted keys are compared with fresh derivations
+
+
+@dataclass(frozen=True)
+class Template:
+    """A randomised problem of the sheet, derived once with its drawn quantities as symbols."""
+
+    sp: SheetProblem
+    block: Randomize
+    document: dict                        # the problem file's fields, the robot written out unless bundled
+    derivation: Derivation                # with the drawn wrench components as symbols
+    wrench: Mapping[str, sympy.Symbol]    # force_x ... -> the template's symbol
+    jacobian: sympy.ImmutableMatrix | None   # J, for the conditioning constraints
+
+
+@dataclass(frozen=True)
+class ProblemVariant:
+    """One problem of one student's variant."""
+
+    pid: str
+    drawn: tuple[tuple[str, Fraction], ...]
+    attempt: int
+    text: str                 # its problem file
+    problem: Problem
+    derivation: Derivation    # the template's, substituted
+
+    @property
+    def values_text(self) -> str:
+        """``theta2=30 deg; force_y=6``: the drawn values as the problem file writes them."""
+        return "; ".join(f"{name}={text}" for name, text in self.written)
+
+    @property
+    def written(self) -> tuple[tuple[str, str], ...]:
+        angles = {name for name, _ in self.drawn if self.problem.robot.is_angle(_symbol(self.problem, name))}
+        return tuple((name, value_text(v, name in angles)) for name, v in self.drawn)
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One student's variant of the sheet."""
+
+    student: str
+    problems: tuple[ProblemVariant, ...]
+
+    @property
+    def id(self) -> str:
+        """Eight hex digits of sha256 of the drawn values: two variants with one id drew the same."""
+        text = "\n".join(f"{p.pid}:{p.values_text}" for p in self.problems)
+        return hashlib.sha256(text.encode("utf-8")).hexdigest()[:8]
+
+    def problem(self, pid: str) -> ProblemVariant | None:
+        return next((p for p in self.problems if p.pid == pid), None)
+
+
+def _symbol(problem: Problem, name: str) -> sympy.Symbol | None:
+    robot = problem.robot
+    return next((s for s in (*robot.joint_variables, *robot.symbols) if s.name == name), None)
+
+
+def _document(sheet: Sheet, sp: SheetProblem) -> dict:
+    """The fields of the problem as written (its file, or the sheet's inline ``problem:``), with its robot
+    written out where it was found elsewhere than in the bundled library, and no answer key."""
+    problem = sp.problem
+    if sp.problem.path != sheet.path:
+        document = yaml.safe_load(Path(problem.path).read_text(encoding="utf-8"))
+    else:
+        document = dict(yaml.safe_load(Path(sheet.path).read_text(encoding="utf-8"))["problems"][sp.id]["problem"])
+    origin = problem.robot_origin
+    if isinstance(document.get("robot"), str) and origin.kind != "bundled":
+        document["robot"] = yaml.safe_load(Path(origin.file).read_text(encoding="utf-8"))[document["robot"]]
+    document.pop("expected", None)
+    return document
+
+
+def _jacobian(problem: Problem, derivation: Derivation) -> sympy.ImmutableMatrix | None:
+    """The problem's own J (a Jacobian task), else the geometric J of its robot in the base frame."""
+    step = derivation.quantity("J")
+    if step is not None:
+        return step.expression
+    spec = JacobianSpec(frame=problem.robot.n, method=None)
+    other = dataclasses.replace(problem, task="jacobian", spec=spec, expected=())
+    return solve(other).quantity("J").expression
+
+
+def template(sheet: Sheet, sp: SheetProblem) -> Template:
+    """Derive a randomised problem once, its drawn wrench components as symbols."""
+    block = sp.randomize
+    names = {d.name for d in block.drawn}
+    problem = dataclasses.replace(sp.problem, expected=())
+    wrench = {n: sympy.Dummy(n) for n in WRENCH_NAMES if n in names}
+    if wrench:
+        given = problem.spec.wrench
+        force = [wrench.get(f"force_{c}", given.force[i]) for i, c in enumerate("xyz")]
+        moment = [wrench.get(f"moment_{c}", given.moment[i]) for i, c in enumerate("xyz")]
+        spec = dataclasses.replace(problem.spec, wrench=dataclasses.replace(
+            given, force=sympy.ImmutableMatrix(force), moment=sympy.ImmutableMatrix(moment)))
+        problem = dataclasses.replace(problem, spec=spec)
+    derivation = solve(problem)
+    return Template(sp, block, _document(sheet, sp), derivation, wrench,
+                    _jacobian(problem, derivation) if block.needs_jacobian else None)
+
+
+def problem_text(t: Template, written: Sequence[tuple[str, str]], sheet: Sheet, student: str) -> str:
+    """The variant's problem file: the problem as written, the drawn values in place."""
+    document = {k: (dict(v) if isinstance(v, dict) else v) for k, v in t.document.items()}
+    robot = t.sp.problem.robot
+    values = dict(written)
+    configuration = document.get("configuration")
+    if isinstance(configuration, list):
+        configuration = {q.name: v for q, v in zip(robot.joint_variables, configuration)}
+    for q in robot.joint_variables:
+        if q.name in values:
+            configuration[q.name] = values[q.name]
+    if configuration is not None:
+        document["configuration"] = configuration
+    parameters = {s.name: values[s.name] for s in robot.symbols if s.name in values}
+    if parameters:
+        document["parameters"] = {**document.get("parameters", {}), **parameters}
+    if t.wrench:
+        wrench = {k: (list(v) if isinstance(v, list) else v) for k, v in document["wrench"].items()}
+        for name in t.wrench:
+            part, axis = name.split("_")
+            wrench[part]["xyz".index(axis)] = values[name]
+        document["wrench"] = wrench
+    head = (f"# {sheet.title}, problem {t.sp.id}: the variant of student {student} (drawn from the sheet's seed)\n")
+    return head + yaml.safe_dump(_plain(document), sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
+
+
+def _plain(value):
+    """Drawn values as a person writes them: numbers as numbers, fractions and angles as text."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    if isinstance(value, str):
+        try:
+            return int(value)
+        except ValueError:
+            pass
+        if value.replace(".", "", 1).lstrip("-").isdigit():
+            return float(value)
+    return value
+
+
+def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
+    """The template's derivation with a variant's values: the wrench in every expression, the values
+    (configuration, parameters) those of the variant's problem, and the value at the configuration of
+    every quantity the sheet's items and constraints read (the other steps' values are left out: no
+    key reads them, and a report is derived from the variant's problem file)."""
+    subs = {symbol: sympy.Rational(drawn[name].numerator, drawn[name].denominator)
+            for name, symbol in t.wrench.items()}
+    values = dict(t.derivation.values)
+    values.update(problem.values)
+    keyed = {item.key for item in t.sp.items} | {"J"}
+
+    def step(s: Step) -> Step:
+        expression = s.expression.xreplace(subs) if subs else s.expression
+        operands = tuple((n, m.xreplace(subs)) for n, m in s.operands) if subs else s.operands
+        return dataclasses.replace(s, expression=expression, operands=operands, factored=None,
+                                   value=evaluate(expression, values) if s.name in keyed else None)
+    result = t.derivation.result
+    if result is not None:
+        changes = {}
+        for f in dataclasses.fields(result):
+            value = getattr(result, f.name)
+            if isinstance(value, Step):
+                changes[f.name] = step(value)
+            elif isinstance(value, tuple) and value and all(isinstance(v, Step) for v in value):
+                changes[f.name] = tuple(step(v) for v in value)
+        result = dataclasses.replace(result, **changes)
+    return dataclasses.replace(t.derivation, title=problem.title, steps=tuple(step(s) for s in t.derivation.steps),
+                               result=result, values=tuple(values.items()))
+
+
+def variant_problem(t: Template, written: Sequence[tuple[str, str]], path: Path) -> Problem:
+    """The variant's problem as its file reads (:func:`problem_text`), built from the sheet's problem:
+    the drawn values read by the parser a file's are read by, the robot writing decimals where a drawn
+    value is a decimal (:func:`check_fresh` compares it with the file read afresh)."""
+    problem = t.sp.problem
+    robot = problem.robot
+    values = dict(written)
+    configuration = tuple((q, parse_angle(values[q.name]) if q.name in values else v)
+                          for q, v in problem.configuration)
+    parameters = dict(problem.parameters)
+    parameters.update({s: parse_expression(values[s.name]) for s in robot.symbols if s.name in values})
+    spec = problem.spec
+    if t.wrench:
+        given = spec.wrench
+        force = [parse_expression(values[f"force_{c}"]) if f"force_{c}" in values else given.force[i]
+                 for i, c in enumerate("xyz")]
+        moment = [parse_expression(values[f"moment_{c}"]) if f"moment_{c}" in values else given.moment[i]
+                  for i, c in enumerate("xyz")]
+        spec = dataclasses.replace(spec, wrench=dataclasses.replace(
+            given, force=sympy.ImmutableMatrix(force), moment=sympy.ImmutableMatrix(moment)))
+    if not robot.decimals and any("." in text for _, text in written):
+        robot = dataclasses.replace(robot, decimals=True)
+    return dataclasses.replace(problem, path=str(path), robot=robot, spec=spec, configuration=configuration,
+                               parameters=tuple(parameters.items()), expected=())
+
+
+def _refusal(t: Template, problem: Problem, derivation: Derivation) -> str | None:
+    """Why a draw breaks a constraint of the block, or None."""
+    block = t.block
+    if block.ratio is not None:
+        J = evaluate(t.jacobian, problem.values)
+        if J is None or any(v is None for row in J for v in row):
+            return "J has no value at the configuration"
+        c = conditioning(np.array(J, dtype=float), block.ratio)
+        if c.near_singular:
+            return f"J is near-singular there (sigma_min/sigma_max {c.sigma_min / c.sigma_max if c.sigma_max else 0:.3g})"
+    if block.digits is not None:
+        exact = dict(problem.values)
+        for item in t.sp.items:
+            if item.accept != "number":
+                continue
+            for entry in derivation.quantity(item.key).expression:
+                number = sympy.expand(entry.xreplace(exact))
+                if not number.is_Rational or not represented(Fraction(int(number.p), int(number.q)), block.digits):
+                    return f"{item.name} is not exact in {block.digits} significant digits"
+    return None
+
+
+def problem_variant(sheet: Sheet, t: Template, student: str, folder: str = "") -> ProblemVariant:
+    """The variant of one problem for ``student``: drawn, redrawn while a constraint refuses it."""
+    why = ""
+    names = {s.name: s for s in (*t.sp.problem.robot.joint_variables, *t.sp.problem.robot.symbols)}
+    path = Path(folder or Path(sheet.path).parent) / f"{t.sp.id}.yaml"
+    for attempt in range(t.block.attempts):
+        drawn = draw(t.block, sheet.seed, t.sp.id, identity(student), attempt)
+        written = tuple((n, value_text(v, n in names and t.sp.problem.robot.is_angle(names[n]))) for n, v in drawn)
+        problem = variant_problem(t, written, path)
+        derivation = substituted(t, problem, dict(drawn))
+        why = _refusal(t, problem, derivation)
+        if why is None:
+            return ProblemVariant(t.sp.id, drawn, attempt, problem_text(t, written, sheet, student), problem,
+                                  derivation)
+    raise InputError(f"no draw for student {student} met the constraints in {t.block.attempts} attempts "
+                     f"(the last: {why}); widen the ranges or relax the constraints",
+                     file=sheet.path, field=t.block.field, line=t.block.line)
+
+
+def templates(sheet: Sheet) -> tuple[Template, ...]:
+    return tuple(template(sheet, sp) for sp in sheet.problems if sp.randomize is not None)
+
+
+def variant(sheet: Sheet, ts: Sequence[Template], student: str, folder: str = "") -> Variant:
+    return Variant(student, tuple(problem_variant(sheet, t, student, folder) for t in ts))
+
+
+def check_fresh(pv: ProblemVariant, keys: Sequence[str]) -> None:
+    """Fail loudly unless the substituted derivation gives every keyed quantity as a fresh one does:
+    the same value at the configuration, the same expression at random points."""
+    read = problems_from_text(pv.text, pv.problem.path)[0]
+    if read.values != pv.problem.values or read.spec != pv.problem.spec or read.robot.decimals != pv.problem.robot.decimals:
+        raise GradingError(f"{pv.problem.path}: the variant's problem differs from its problem file read afresh")
+    fresh = solve(read)
+    rng = np.random.default_rng(7)
+    for key in keys:
+        a, b = pv.derivation.quantity(key), fresh.quantity(key)
+        if a is None or b is None:
+            continue
+        symbols = sorted(a.expression.free_symbols | b.expression.free_symbols, key=lambda s: s.name)
+        for _ in range(3):
+            point = {s: sympy.Float(rng.uniform(-2, 2)) for s in symbols}
+            da = np.array(evaluate(a.expression, point) or (), dtype=float)
+            db = np.array(evaluate(b.expression, point) or (), dtype=float)
+            if da.shape != db.shape or not np.allclose(da, db, rtol=1e-9, atol=1e-9):
+                raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation")
+        va = np.array(a.value if a.value is not None else (), dtype=float)
+        vb = np.array(b.value if b.value is not None else (), dtype=float)
+        if va.shape != vb.shape or not np.allclose(va, vb, rtol=1e-9, atol=1e-9, equal_nan=True):
+            raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation "
+                               "at the configuration")
+
+
+def course_variants(sheet: Sheet, students: Sequence[str], checked: int = CHECKED) -> tuple[Variant, ...]:
+    """Every student's variant (in the order given); the first ``checked`` are compared with fresh
+    derivations of their problem files (:func:`check_fresh`)."""
+    ts = templates(sheet)
+    out = tuple(variant(sheet, ts, s) for s in students)
+    for v in out[:checked]:
+        for pv, t in zip(v.problems, ts):
+            check_fresh(pv, [item.key for item in t.sp.items])
+    return out
+
+
+def coincidences(variants: Sequence[Variant]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """Variant ids drawn by more than one student, with those students."""
+    by_id: dict[str, list[str]] = {}
+    for v in variants:
+        by_id.setdefault(v.id, []).append(v.student)
+    return tuple((vid, tuple(who)) for vid, who in by_id.items() if len(who) > 1)
+
+
+@dataclass(frozen=True)
+class VariantKeys:
+    """The answer keys of a randomised sheet: the sheet's own (for the items and the analytics) and,
+    built when first asked for in each process, every student's (:meth:`key_for`)."""
+
+    base: AnswerKey
+    templates: tuple[Template, ...]
+    memo: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def sheet(self) -> Sheet:
+        return self.base.sheet
+
+    @property
+    def problems(self) -> tuple[ProblemKey, ...]:
+        return self.base.problems
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "memo": {}}
+
+    def variant(self, student: str) -> Variant:
+        return variant(self.sheet, self.templates, student)
+
+    def key_for(self, student: str) -> AnswerKey:
+        """The answer key of ``student``'s variant."""
+        wanted = identity(student)
+        if wanted not in self.memo:
+            v = self.variant(student)
+            problems = []
+            for pk in self.base.problems:
+                pv = v.problem(pk.problem.id)
+                if pv is None:
+                    problems.append(pk)
+                    continue
+                sp = dataclasses.replace(pk.problem, problem=pv.problem)
+                problems.append(problem_key(self.sheet, sp, pv.derivation))
+            self.memo[wanted] = AnswerKey(self.sheet, tuple(problems))
+        return self.memo[wanted]
+
+
+def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | VariantKeys:
+    """The sheet's answer key; for a randomised sheet every student's, drawn from the seed."""
+    base = prepare(sheet, seconds)
+    if not sheet.randomized:
+        return base
+    return VariantKeys(base, templates(sheet))
+
+
+def with_copies(keys: VariantKeys, course, roster=None):
+    """The course with the submissions answered with another student's numbers (:mod:`.copies`): every
+    student graded, and every student of the class list, is a candidate."""
+    students = [r.student for r in course.results if r.student is not None and r.error is None]
+    students += [p.student for p in roster.participants] if roster is not None else []
+    students = list({identity(s): s for s in students}.values())
+    variants = {identity(s): keys.variant(s) for s in students}
+    numbers = {s: _numbers(keys, variants[identity(s)]) for s in students}
+    ids = {who: v.id for who, v in variants.items()}
+    return dataclasses.replace(course, copies=copied(keys.sheet, course, numbers, ids))
+
+
+def _numbers(keys: VariantKeys, v: Variant) -> dict[tuple[str, str], np.ndarray]:
+    """(problem, item) -> a variant's numbers of the number items, from its substituted derivation."""
+    out = {}
+    for sp in keys.sheet.problems:
+        pv = v.problem(sp.id)
+        derivation = pv.derivation if pv is not None else None
+        for item in sp.items:
+            if item.accept != "number":
+                continue
+            if derivation is None:
+                ref = keys.base.problem(sp.id).references.get(item.name)
+                config = getattr(getattr(ref, "values", None), "config", None)
+                if config is not None:
+                    out[(sp.id, item.name)] = np.asarray(config).ravel()
+                continue
+            step = derivation.quantity(item.key)
+            if step is not None and step.value is not None:
+                out[(sp.id, item.name)] = np.array([np.nan if x is None else x for row in step.value for x in row])
+    return out
