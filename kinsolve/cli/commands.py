@@ -20,6 +20,7 @@ from ..errors import InputError, KinsolveError
 from ..present.escape import terminal_text
 from .console import (OutputClosed, console as _console, echo, encodes_symbols, end_closed, fail as _fail,
                       message, whole_writes)
+from .course import register as register_course
 from .grading import register as register_grading
 from .options import (ColorOption, FileArgument, FilesArgument, FrameOption, JsonOption, MethodOption,
                       RobotsOption, RowsOption, SetOption, StepsOption, ThresholdOption, TimeoutOption,
@@ -334,6 +335,7 @@ def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Sh
 
 
 register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
+register_course(app)    # kinsolve variants SHEET --roster CSV -o DIR; kinsolve export moodle SHEET -o FILE
 
 
 def main() -> None:  # console-script entry point

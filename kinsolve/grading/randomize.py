@@ -165,9 +165,10 @@ def read_randomize(node: Node, drawable: dict[str, bool]) -> Randomize:
             settings[name] = child
             continue
         if name not in drawable:
-            raise child.error(yamlsource.unknown("quantity to draw", name, (*drawable, *CONSTRAINTS))
-                              + "; this problem can draw " + (", ".join(drawable) or "nothing")
-                              + " (and take the constraints " + ", ".join(CONSTRAINTS) + ")")
+            raise child.error(f"{name!r} is not a quantity this problem can draw: it can draw "
+                              + (", ".join(drawable) or "nothing") + yamlsource.did_you_mean(name, drawable)
+                              + " (a joint angle where the problem has a configuration), and take the "
+                              "constraints " + ", ".join(CONSTRAINTS))
         drawn.append(Drawn(name, drawable[name], _source(child, drawable[name]), yamlsource.field_name(child.path),
                            child.source.line(child.path)))
     if not drawn:

@@ -375,7 +375,12 @@ def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | Vari
     base = prepare(sheet, seconds)
     if not sheet.randomized:
         return base
-    return VariantKeys(base, templates(sheet))
+    keys = VariantKeys(base, templates(sheet))
+    for k in range(1, CHECKED + 1):               # substitution against fresh derivations, on two variants
+        for pv in keys.variant(f"variant-{k}").problems:
+            sp = next(p for p in sheet.problems if p.id == pv.pid)
+            check_fresh(pv, [item.key for item in sp.items])
+    return keys
 
 
 def with_copies(keys: VariantKeys, course, roster=None):

@@ -1,0 +1,296 @@
+"""Variants of a randomised sheet: the draw, the constraints, the keys, the files, the grading, Moodle.
+
+References are independent of kinsolve: the draw re-implemented from its documented scheme
+(docs/variants.md), the tool wrench of problem 1 and the Jacobian of problem 2 by their textbook
+formulas with numpy.
+"""
+from __future__ import annotations
+
+import base64
+import hashlib
+import random
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from fractions import Fraction
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from kinsolve.errors import GradingError, InputError
+from kinsolve.grading.sheet import load_sheet
+from kinsolve.grading import variants as V
+
+ROOT = Path(__file__).resolve().parents[1]
+SHEET = ROOT / "sheets" / "sheet03-variants.yaml"
+
+
+def kinsolve(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "kinsolve", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=600)
+
+
+def documented_draw(seed, problem, student, attempt, grid):
+    """The documented draw: sha256 of seed, problem, student (casefolded, no spaces), attempt joined by
+    U+001F, its first 16 bytes big-endian seeding random.Random; one randrange per quantity."""
+    text = "\x1f".join((seed, problem, "".join(student.split()).casefold(), str(attempt)))
+    rng = random.Random(int.from_bytes(hashlib.sha256(text.encode()).digest()[:16], "big"))
+    return [g[rng.randrange(len(g))] for g in grid]
+
+
+def grid(start, stop, step):
+    start, stop, step = Fraction(start), Fraction(stop), Fraction(step)
+    return [start + k * step for k in range(int((stop - start) / step) + 1)]
+
+
+P1_GRID = [[Fraction(60), Fraction(90), Fraction(120)], grid(-120, -60, 15), grid(2, 9, 1), grid(3, 9, 1),
+           grid(4, 10, 2)]
+
+
+def tool_wrench(fy, mx, mz):
+    """Problem 1: the sensor's wrench in {4} moved to the tip 9 along z4: f, n - p x f."""
+    f, n = np.array([0, fy, 0.0]), np.array([mx, 0, mz], dtype=float)
+    return f, n - np.cross([0, 0, 9.0], f)
+
+
+def jacobian_3r(l1, l2, l3, t2, t3):
+    """Problem 2: the 3R arm's J in frame {4} (the sheet's textbook result)."""
+    s3, c3, c2, s23, c23 = np.sin(t3), np.cos(t3), np.cos(t2), np.sin(t2 + t3), np.cos(t2 + t3)
+    return np.array([[0, l2 * s3, 0], [0, l2 * c3 + l3, l3], [-(l1 + l2 * c2 + l3 * c23), 0, 0],
+                     [s23, 0, 0], [c23, 0, 0], [0, 1, 1]], dtype=float)
+
+
+def drawn_wrench(d):
+    return tool_wrench(float(d["force_y"]), float(d["moment_x"]), float(d["moment_z"]))
+
+
+def drawn_jacobian(d):
+    return jacobian_3r(*(float(d[n]) for n in ("l1", "l2", "l3")),
+                       *(float(d[n]) * np.pi / 180 for n in ("theta2", "theta3")))
+
+
+@pytest.fixture(scope="module")
+def sheet():
+    return load_sheet(SHEET)
+
+
+@pytest.fixture(scope="module")
+def keys(sheet):
+    return V.prepare_keys(sheet)
+
+
+def test_the_draw_is_the_documented_function_of_seed_problem_and_student(sheet):
+    ts = V.templates(sheet)
+    for student in ("s1", "S 1", "alice", "0123"):
+        pv = V.variant(sheet, ts, student).problems[0]
+        expected = documented_draw(sheet.seed, "p1", student, pv.attempt, P1_GRID)
+        assert [v for _, v in pv.drawn] == expected
+    # stable when the roster changes: a student's variant does not depend on the others
+    a = V.course_variants(sheet, ["x1", "x2", "x3"], checked=0)
+    b = V.course_variants(sheet, ["x3", "y9"], checked=0)
+    assert a[2].problems[0].text == b[0].problems[0].text and a[2].id == b[0].id
+
+
+def test_substituted_keys_equal_fresh_derivations_and_a_difference_fails_loudly(sheet):
+    vs = V.course_variants(sheet, [f"t{i}" for i in range(4)], checked=4)     # check_fresh on every one
+    pv = vs[0].problems[0]
+    wrong = pv.derivation.quantity("tool_moment")
+    import dataclasses
+    import sympy
+    bad_steps = tuple(dataclasses.replace(s, expression=s.expression + sympy.ones(*s.expression.shape))
+                      if s.name == "n_3" else s for s in pv.derivation.steps)
+    tampered = dataclasses.replace(pv, derivation=dataclasses.replace(pv.derivation, steps=bad_steps))
+    with pytest.raises(GradingError, match="differs from a fresh derivation"):
+        V.check_fresh(tampered, ["n_3"])
+    assert wrong is not None
+
+
+def test_keys_are_the_independent_values(keys):
+    for student in ("k1", "k2", "k3"):
+        v = keys.variant(student)
+        d1, d2 = dict(v.problems[0].drawn), dict(v.problems[1].drawn)
+        f, m = drawn_wrench(d1)
+        key = keys.key_for(student)
+        p1 = key.problem("p1").references
+        assert np.allclose(np.ravel(p1["tool_force"].values.config).real, f)
+        assert np.allclose(np.ravel(p1["tool_moment"].values.config).real, m)
+        J = drawn_jacobian(d2)
+        assert np.allclose(np.ravel(key.problem("p2").references["J_value"].values.config).real, J.ravel())
+
+
+@pytest.mark.slow
+def test_300_students_300_variants_none_near_singular(sheet):
+    vs = V.course_variants(sheet, [f"s{i:04d}" for i in range(300)])
+    assert len(vs) == 300 and len({v.student for v in vs}) == 300
+    for v in vs:
+        d2 = dict(v.problems[1].drawn)
+        J = drawn_jacobian(d2)
+        sigma = np.linalg.svd(J, compute_uv=False)
+        assert sigma.min() / sigma.max() >= 0.1
+
+
+SINGLE = """title: One choice
+seed: 7
+problems:
+  p1:
+    problem:
+      robot: planar_2r
+      task: statics
+      parameters: {{a1: 0.5, a2: 0.3}}
+      configuration: {{theta1: 0, theta2: 30 deg}}
+      wrench: {{frame: 2, force: [0, -10, 0], moment: [0, 0, 0]}}
+    randomize:
+      theta2: {{choices: [60 deg]}}
+{extra}    items:
+      tau: {{points: 2, accept: number}}
+"""
+
+
+def single_sheet(tmp_path, extra=""):
+    path = tmp_path / "single.yaml"
+    path.write_text(SINGLE.format(extra=extra))
+    return path
+
+
+def test_two_students_with_the_same_draw_are_reported(tmp_path):
+    sheet = single_sheet(tmp_path)
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student,name\nu1,A\nu2,B\n")
+    done = kinsolve("variants", str(sheet), "--roster", str(roster), "-o", str(tmp_path / "out"), "--no-reports")
+    assert done.returncode == 0, done.stderr
+    assert "students u1, u2 drew the same values" in done.stdout
+    rows = (tmp_path / "out" / "manifest.csv").read_text().splitlines()
+    assert rows[1].endswith(",u2") and rows[2].endswith(",u1")
+
+
+def test_digits_refuses_after_bounded_attempts_and_accepts_exact_keys(tmp_path):
+    s = single_sheet(tmp_path, "      digits: 4\n      attempts: 5\n").read_text()
+    (tmp_path / "exact.yaml").write_text(s)
+    assert load_sheet(tmp_path / "exact.yaml")     # tau = -(10 a1 c2 + 10 a2) at 60 deg: exact
+    V.course_variants(load_sheet(tmp_path / "exact.yaml"), ["d1"], checked=1)
+    (tmp_path / "irrational.yaml").write_text(s.replace("[60 deg]", "[45 deg]"))
+    with pytest.raises(InputError) as err:
+        V.course_variants(load_sheet(tmp_path / "irrational.yaml"), ["d1"])
+    message = err.value.message()
+    assert "irrational.yaml" in message and "problems.p1.randomize" in message and "5 attempts" in message
+
+
+@pytest.mark.parametrize("block, field, words", [
+    ("      theta9: {from: 0, to: 1, step: 1}\n", "theta9", "can draw theta1, theta2, a1, a2"),
+    ("      theta1: {from: 0 deg, to: 90 deg, step: 7 deg}\n", "step", "does not divide"),
+    ("      theta1: {from: 90 deg, to: 0 deg, step: 1 deg}\n", "to", "below"),
+    ("      theta1: {choices: [30]}\n", "choices", "degrees"),
+    ("      well_conditioned: 2\n", "well_conditioned", "(0, 1]"),
+])
+def test_bad_randomize_input_is_one_message_with_file_field_line_and_status_2(tmp_path, block, field, words):
+    sheet = single_sheet(tmp_path, block)
+    done = kinsolve("grade", str(sheet), str(tmp_path))
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert re.search(r"single\.yaml:\d+: problems\.p1\.randomize", done.stderr) and field in done.stderr
+    assert words in done.stderr
+
+
+def test_a_randomised_sheet_needs_a_seed(tmp_path):
+    path = single_sheet(tmp_path)
+    path.write_text(path.read_text().replace("seed: 7\n", ""))
+    with pytest.raises(InputError, match="needs a seed"):
+        load_sheet(path)
+
+
+@pytest.mark.slow
+def test_a_rerun_writes_the_same_bytes(tmp_path):
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student\nr1\nr2\n")
+    out = tmp_path / "out"
+    assert kinsolve("variants", str(SHEET), "--roster", str(roster), "-o", str(out)).returncode == 0
+    first = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert kinsolve("variants", str(SHEET), "--roster", str(roster), "-o", str(out)).returncode == 0
+    assert first == {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    names = {p.relative_to(out).as_posix() for p in first}
+    assert {"manifest.csv", "r1/p1.yaml", "r1/student/p1.md", "r1/student/p1.html", "r1/solution/p2.html"} <= names
+    # a variant's report is what kinsolve report gives for its problem file
+    again = kinsolve("report", str(out / "r1" / "p1.yaml"), "-o", str(tmp_path / "again"), "--audience", "student")
+    assert again.returncode == 0
+    assert (tmp_path / "again" / "p1.md").read_text().split("\n", 1)[1] == \
+        (out / "r1" / "student" / "p1.md").read_text().split("\n", 1)[1]
+
+
+@pytest.mark.slow
+def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged(tmp_path, keys):
+    students = [f"c{i:02d}" for i in range(12)]
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    intended, copier = {}, {}
+    for i, st in enumerate(students):
+        source = students[(i + 1) % len(students)] if i % 4 == 3 else st      # every fourth copies a neighbour
+        v = keys.variant(source)
+        d1, d2 = dict(v.problems[0].drawn), dict(v.problems[1].drawn)
+        f, m = drawn_wrench(d1)
+        J = drawn_jacobian(d2)
+        answers = {"tool_force": [round(float(x), 4) for x in f], "tool_moment": [round(float(x), 4) for x in m]}
+        points = Fraction(3) if source == st else Fraction(0)
+        if i % 4 == 1:                                   # one wrong entry of three in the tool moment
+            answers["tool_moment"][0] += 5
+            points = Fraction(1) + Fraction(2) * Fraction(2, 3)
+        if i % 4 == 2:                                   # follow-through: f_2 rotated from a wrong f_3
+            fy = int(d1["force_y"]) + 1                  # f_3 = Rz(theta4) f_4; f_2 = Rx(45 deg) Rz(theta3) f_3
+            answers["f_3"] = [f"-{fy}*s4", f"{fy}*c4", 0]
+            answers["f_2"] = [f"-{fy}*s34", f"{fy}/sqrt(2)*c34", f"{fy}/sqrt(2)*c34"]
+            points += Fraction(1, 3) + 1                 # f_3: only its zero entry right; f_2 follows in full
+        own = keys.variant(st)
+        if source != st:                                 # a copy: right where the two variants agree
+            o1 = dict(own.problems[0].drawn)
+            fo, mo = drawn_wrench(o1)
+            points = Fraction(sum(np.isclose(f, fo)), 3) + 2 * Fraction(sum(np.isclose(m, mo)), 3)
+            copier[st] = source
+        p2 = {"J_value": [[round(float(x), 5) for x in row] for row in J.tolist()]}
+        if source == st:
+            points += 2
+        else:
+            o2 = dict(own.problems[1].drawn)
+            Jo = drawn_jacobian(o2)
+            points += 2 * Fraction(int(np.isclose(J, Jo, rtol=1e-3, atol=1e-6).sum()), 18)
+        intended[st] = points
+        (subs / f"{st}.yaml").write_text(yaml.safe_dump({"student": st, "answers": {"p1": answers, "p2": p2}}))
+    out = tmp_path / "grades"
+    done = kinsolve("grade", str(SHEET), str(subs), "-o", str(out), "-w", "0")
+    assert done.returncode == 0, done.stderr
+    rows = [line.split(",") for line in (out / "grades.csv").read_text().splitlines()[1:]]
+    got = {r[0]: Fraction(r[-1]) for r in rows}
+    for st, points in intended.items():
+        assert abs(got[st] - points) <= Fraction(1, 100), st
+    feedback = (out / "feedback" / "c02.md").read_text()
+    assert "follow" in feedback.lower()
+    summary = (out / "summary.md").read_text()
+    flagged = dict(re.findall(r"\| `[^`]+` \| `([^`]+)` \| `([^`]+)` \|", summary.split("another student's numbers")[1]))
+    assert flagged == copier
+
+
+def test_moodle_quiz_structure(tmp_path, keys):
+    out = tmp_path / "quiz.xml"
+    done = kinsolve("export", "moodle", str(SHEET), "-o", str(out), "--count", "3")
+    assert done.returncode == 0, done.stderr
+    root = ET.parse(out).getroot()
+    questions = [q for q in root if q.get("type") == "cloze"]
+    names = [q.find("name/text").text for q in questions]
+    assert len(questions) == 6 and len(set(names)) == 6
+    for q in questions:
+        text = q.find("questiontext/text").text
+        pictures = re.findall(r'src="data:image/svg\+xml;base64,([A-Za-z0-9+/=]+)"', text)
+        assert pictures and all(base64.b64decode(p).startswith(b"<svg") for p in pictures)
+        assert "<svg" not in text
+        values = [float(v) for v in re.findall(r"\{1:NUMERICAL:=([-0-9.]+):[0-9.]+\}", text)]
+        name = q.find("name/text").text
+        who = re.search(r"(variant-\d+)", name).group(1)
+        v = keys.variant(who)
+        if " p2 " in name:
+            d2 = dict(v.problems[1].drawn)
+            J = drawn_jacobian(d2)
+            assert np.allclose(values, J.ravel(), atol=1e-9)
+        else:
+            d1 = dict(v.problems[0].drawn)
+            f, m = drawn_wrench(d1)
+            assert np.allclose(values[-6:], np.concatenate([f, m]), atol=1e-9)
