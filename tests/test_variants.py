@@ -161,7 +161,7 @@ def test_two_students_with_the_same_draw_are_reported(tmp_path):
     roster.write_text("student,name\nu1,A\nu2,B\n")
     done = kinsolve("variants", str(sheet), "--roster", str(roster), "-o", str(tmp_path / "out"), "--no-reports")
     assert done.returncode == 0, done.stderr
-    assert "students u1, u2 drew the same values" in done.stdout
+    assert "students u1, u2 drew the same values" in done.stderr
     rows = (tmp_path / "out" / "manifest.csv").read_text().splitlines()
     assert rows[1].endswith(",u2") and rows[2].endswith(",u1")
 
@@ -294,3 +294,45 @@ def test_moodle_quiz_structure(tmp_path, keys):
             d1 = dict(v.problems[0].drawn)
             f, m = drawn_wrench(d1)
             assert np.allclose(values[-6:], np.concatenate([f, m]), atol=1e-9)
+
+
+from decimal import Decimal, localcontext  # noqa: E402
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from kinsolve.grading.randomize import Range, represented, value_text  # noqa: E402
+
+fractions = st.builds(Fraction, st.integers(-10 ** 6, 10 ** 6), st.sampled_from([1, 2, 3, 4, 5, 8, 10, 7, 100, 1000]))
+
+
+@settings(database=None, max_examples=200)
+@given(fractions, st.booleans())
+def test_a_drawn_value_written_reads_back_exactly(value, angle):
+    text = value_text(value, angle)
+    number = text.removesuffix(" deg")
+    assert (" deg" in text) == angle
+    assert Fraction(number) == value          # Fraction reads both "0.125" and "1/3"
+    if "/" not in number:
+        assert Decimal(number) == Decimal(value.numerator) / Decimal(value.denominator)
+
+
+@settings(database=None, max_examples=200)
+@given(fractions, st.integers(1, 8))
+def test_significant_digits_against_decimal(value, digits):
+    with localcontext() as context:
+        context.prec = 60
+        d = Decimal(value.numerator) / Decimal(value.denominator)
+    if Fraction(d) != value:                  # no finite decimal
+        assert not represented(value, digits)
+        return
+    significant = len(d.normalize().as_tuple().digits) if value else 0
+    assert represented(value, digits) == (significant <= digits)
+
+
+@settings(database=None, max_examples=100)
+@given(st.integers(-50, 50), st.integers(1, 40), st.integers(1, 20), st.sampled_from([1, 2, 5, 10]))
+def test_a_grid_is_every_step_from_start_to_stop(a, n, k, den):
+    start, step = Fraction(a, den), Fraction(k, den)
+    points = Range(start, start + n * step, step).points()
+    assert len(points) == n + 1 and points[0] == start and points[-1] == start + n * step
+    assert all(q - p == step for p, q in zip(points, points[1:]))

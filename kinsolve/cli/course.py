@@ -11,7 +11,8 @@ from typing import Optional
 import typer
 
 from ..errors import KinsolveError
-from .console import fail
+from ..present.escape import terminal_text
+from .console import echo, fail, message
 from .options import Command, RobotsOption, examples
 
 
@@ -28,17 +29,19 @@ def register(app: typer.Typer) -> None:
                                              help="Where each student's folder and manifest.csv go."),
                  reports: bool = typer.Option(True, "--reports/--no-reports",
                                               help="Write each student's sheet and worked solution."),
+                 pdf: bool = typer.Option(False, "--pdf", help="Print the sheets and solutions to PDF too "
+                                                               "(headless Chromium)."),
                  robots: Optional[Path] = RobotsOption) -> None:
         """Draw every student's variant of a sheet: problem files, sheets, solutions, manifest.csv."""
         from ..course.variants import write_variants
         try:
-            done = write_variants(sheet, roster, output, reports=reports, robots=robots)
+            done = write_variants(sheet, roster, output, reports=reports, pdf=pdf, robots=robots)
         except KinsolveError as exc:
             fail(exc)
-        typer.echo(f"wrote {len(done.variants)} variant(s), {done.files} file(s) in {output} "
-                   f"(manifest: {output / 'manifest.csv'})")
+        echo(terminal_text(f"wrote {len(done.variants)} variant(s), {done.files} file(s) in {output} "
+                           f"(manifest: {output / 'manifest.csv'})"))
         for vid, who in done.same:
-            typer.echo(f"note: students {', '.join(who)} drew the same values (variant {vid})")
+            message(terminal_text(f"note: students {', '.join(who)} drew the same values (variant {vid})"))
 
     export = typer.Typer(no_args_is_help=True, help="Export a sheet to a learning platform.")
     app.add_typer(export, name="export")
@@ -57,4 +60,4 @@ def register(app: typer.Typer) -> None:
             n = write_quiz(sheet, output, count=count, robots=robots)
         except KinsolveError as exc:
             fail(exc)
-        typer.echo(f"wrote {n} question(s) to {output}")
+        echo(terminal_text(f"wrote {n} question(s) to {output}"))

@@ -2,10 +2,10 @@
 
 Per student (a folder named after the id): the problem files with the drawn values in place, the
 student sheet (student audience) and the worked solution (solution audience) of each problem, as
-Markdown and HTML; and for the course ``manifest.csv`` (student, variant id, the drawn values, the
+Markdown and HTML (and PDF, printed by headless Chromium, with ``--pdf``); and for the course ``manifest.csv`` (student, variant id, the drawn values, the
 students who drew the same).  Everything is rendered before anything is written, every file is
 written whole (:func:`kinsolve.io.files.write_atomic`), and a run with the same inputs writes the
-same bytes.
+same bytes (PDFs aside: Chromium stamps each with the time it was printed).
 """
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..app.printing import find_browser, print_pdfs
 from ..app.report import build_report
 from ..errors import InputError
 from ..grading.sheet import Sheet, load_sheet
@@ -70,9 +71,11 @@ def _reports(path: Path, folder: Path) -> dict[Path, bytes]:
     return files
 
 
-def write_variants(sheet_path: Path, roster_path: Path, out: Path, *, reports: bool = True,
+def write_variants(sheet_path: Path, roster_path: Path, out: Path, *, reports: bool = True, pdf: bool = False,
                    robots: Path | None = None) -> Written:
-    """Draw, render and write every student's variant (see the module)."""
+    """Draw, render and write every student's variant (see the module); ``pdf``: the sheets and solutions
+    printed to PDF too (by headless Chromium: without one, an error before anything is written)."""
+    browser = find_browser() if pdf and reports else None
     sheet = load_sheet(sheet_path, robots)
     if not sheet.randomized:
         raise InputError("the sheet draws nothing: give a problem a randomize: block (docs/variants.md)",
@@ -90,10 +93,15 @@ def write_variants(sheet_path: Path, roster_path: Path, out: Path, *, reports: b
                 count += 1
         for v in variants if reports else ():
             home = out / folder_name(v.student)
+            pages: dict[Path, list[tuple[str, str]]] = {}
             for pv in v.problems:
                 for path, data in _reports(home / f"{pv.pid}.yaml", home).items():
                     write_atomic(path, data)
                     count += 1
+                    if path.suffix == ".html":
+                        pages.setdefault(path.parent, []).append((path.stem, data.decode("utf-8")))
+            for folder, printed in pages.items() if browser is not None else ():
+                count += len(print_pdfs(printed, folder, browser))
         write_atomic(out / "manifest.csv", manifest(sheet, variants))
     except OSError as exc:
         raise InputError(f"cannot write the variants: {exc.strerror or exc}", file=str(exc.filename or out)) from None

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import sympy
 
-from ..errors import ExpressionError
+from ..errors import ExpressionError, KinsolveError
 from ..io.expressions import parse_expression
 from ..io.yamlsource import MAX_INTEGER_DIGITS, LongInteger
 from ..checking.entries import Entry, Target, check_entry
@@ -314,7 +314,11 @@ def grade_submission(key: AnswerKey | VariantKeys, submission: Submission, budge
     if submission.error is not None:
         return SubmissionResult(notes=submission.notes, error=submission.error, **head)
     if isinstance(key, VariantKeys):
-        key = key.key_for(submission.student)      # the student's own variant, drawn from the sheet's seed
+        try:
+            key = key.key_for(submission.student)  # the student's own variant, drawn from the sheet's seed
+        except KinsolveError as exc:               # no draw met the constraints: this student only
+            return SubmissionResult(notes=submission.notes, error=f"no variant for this student: {exc.message()}",
+                                    **head)
     budget = budget or Budget()
     notes = list(submission.notes)
     items: list[ItemResult] = []

@@ -9,6 +9,7 @@ points) and at the configuration.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Mapping
 
 import numpy as np
@@ -36,8 +37,15 @@ class Reference:
     values: Values
     symbolic: np.ndarray       # bool (rows, cols): the entry depends on the variables
     entries: tuple[str, ...]   # entry names: x, y, z / joint numbers / row-column
-    expected_text: tuple[str, ...]
     order: int                 # position in the derivation (for "the first wrong step")
+    robot: object = field(default=None, compare=False, repr=False)   # for the notation of the expected value
+
+    @cached_property
+    def expected_text(self) -> tuple[str, ...]:
+        """Each expected entry in the lecture's notation (worded when first shown: a course of
+        variants builds many keys whose texts only the wrong answers' feedback needs)."""
+        e = self.step.expression
+        return tuple(text(e[i, j], self.robot) for i in range(e.rows) for j in range(e.cols))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -94,9 +102,7 @@ def _reference(item: SheetItem, step: Step, order: int, points: Points, robot) -
         raise GradingError(f"the expected {item.key!r} cannot be evaluated: {exc}") from None
     symbolic = np.array([[bool(step.expression[i, j].free_symbols) for j in range(step.expression.cols)]
                          for i in range(step.expression.rows)])
-    expected = tuple(text(step.expression[i, j], robot) for i in range(step.expression.rows)
-                     for j in range(step.expression.cols))
-    return Reference(item, step, values, symbolic, entry_names(step), expected, order)
+    return Reference(item, step, values, symbolic, entry_names(step), order, robot)
 
 
 def problem_key(sheet: Sheet, sp: SheetProblem, derivation: Derivation | None = None) -> ProblemKey:

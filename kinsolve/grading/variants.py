@@ -23,7 +23,7 @@ import yaml
 
 from ..derivation import Derivation, Step
 from ..derivation.step import evaluate
-from ..errors import GradingError, InputError
+from ..errors import GradingError, InputError, KinsolveError
 from ..io.expressions import parse_angle, parse_expression
 from ..io.problems import problems_from_text
 from ..kinematics.taskspace import conditioning
@@ -183,13 +183,14 @@ def _plain(value):
 def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
     """The template's derivation with a variant's values: the wrench in every expression, the values
     (configuration, parameters) those of the variant's problem, and the value at the configuration of
-    every quantity the sheet's items and constraints read (the other steps' values are left out: no
-    key reads them, and a report is derived from the variant's problem file)."""
+    every quantity the sheet's number items read (the other steps' values are left out: the answer
+    key evaluates them at the configuration itself, and a report is derived from the variant's problem
+    file)."""
     subs = {symbol: sympy.Rational(drawn[name].numerator, drawn[name].denominator)
             for name, symbol in t.wrench.items()}
     values = dict(t.derivation.values)
     values.update(problem.values)
-    keyed = {item.key for item in t.sp.items} | {"J"}
+    keyed = {item.key for item in t.sp.items if item.accept == "number"}
 
     def step(s: Step) -> Step:
         expression = s.expression.xreplace(subs) if subs else s.expression
@@ -304,7 +305,7 @@ def check_fresh(pv: ProblemVariant, keys: Sequence[str]) -> None:
             db = np.array(evaluate(b.expression, point) or (), dtype=float)
             if da.shape != db.shape or not np.allclose(da, db, rtol=1e-9, atol=1e-9):
                 raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation")
-        va = np.array(a.value if a.value is not None else (), dtype=float)
+        va = np.array(evaluate(a.expression, pv.problem.values) or (), dtype=float)
         vb = np.array(b.value if b.value is not None else (), dtype=float)
         if va.shape != vb.shape or not np.allclose(va, vb, rtol=1e-9, atol=1e-9, equal_nan=True):
             raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation "
@@ -351,7 +352,10 @@ class VariantKeys:
         return {**self.__dict__, "memo": {}}
 
     def variant(self, student: str) -> Variant:
-        return variant(self.sheet, self.templates, student)
+        wanted = ("variant", identity(student))
+        if wanted not in self.memo:
+            self.memo[wanted] = variant(self.sheet, self.templates, student)
+        return self.memo[wanted]
 
     def key_for(self, student: str) -> AnswerKey:
         """The answer key of ``student``'s variant."""
@@ -388,8 +392,14 @@ def with_copies(keys: VariantKeys, course, roster=None):
     student graded, and every student of the class list, is a candidate."""
     students = [r.student for r in course.results if r.student is not None and r.error is None]
     students += [p.student for p in roster.participants] if roster is not None else []
+    variants = {}
+    for s in {identity(s): s for s in students}.values():
+        try:
+            variants[identity(s)] = keys.variant(s)
+        except KinsolveError:           # no draw met the constraints: that submission says so; no candidate
+            continue
+    students = [s for s in students if identity(s) in variants]
     students = list({identity(s): s for s in students}.values())
-    variants = {identity(s): keys.variant(s) for s in students}
     numbers = {s: _numbers(keys, variants[identity(s)]) for s in students}
     ids = {who: v.id for who, v in variants.items()}
     return dataclasses.replace(course, copies=copied(keys.sheet, course, numbers, ids))
