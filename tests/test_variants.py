@@ -122,9 +122,19 @@ def test_keys_are_the_independent_values(keys):
 
 
 @pytest.mark.slow
-def test_300_students_300_variants_none_near_singular(sheet):
-    vs = V.course_variants(sheet, [f"s{i:04d}" for i in range(300)])
+def test_300_students_300_variants_none_near_singular(tmp_path):
+    from kinsolve.course.variants import write_variants
+    roster = tmp_path / "participants.csv"          # Moodle's participants export
+    roster.write_text("First name,Last name,ID number,Email address\n"
+                      + "".join(f"Student,No{i},s{i:04d},s{i:04d}@example.org\n" for i in range(300)))
+    done = write_variants(SHEET, roster, tmp_path / "out", reports=False)
+    vs = done.variants
     assert len(vs) == 300 and len({v.student for v in vs}) == 300
+    rows = (tmp_path / "out" / "manifest.csv").read_text().splitlines()
+    assert len(rows) == 301 and rows[1].startswith("s0000,")
+    assert all((tmp_path / "out" / f"s{i:04d}" / "p2.yaml").is_file() for i in range(300))
+    same = {who for _, who in done.same}
+    assert all(r.rsplit(",", 1)[1] == "" for r in rows[1:]) == (not same)
     for v in vs:
         d2 = dict(v.problems[1].drawn)
         J = drawn_jacobian(d2)
