@@ -346,3 +346,20 @@ def test_a_grid_is_every_step_from_start_to_stop(a, n, k, den):
     points = Range(start, start + n * step, step).points()
     assert len(points) == n + 1 and points[0] == start and points[-1] == start + n * step
     assert all(q - p == step for p, q in zip(points, points[1:]))
+
+
+def test_moodle_escapes_titles_and_texts(tmp_path):
+    sheet = single_sheet(tmp_path)
+    sheet.write_text(sheet.read_text().replace("title: One choice", 'title: "A <b> & ]]> sheet"')
+                     .replace("      robot: planar_2r", '      description: "x < y & ]]> z"\n      robot: planar_2r'))
+    out = tmp_path / "quiz.xml"
+    done = kinsolve("export", "moodle", str(sheet), "-o", str(out), "--count", "2")
+    assert done.returncode == 0, done.stderr
+    root = ET.parse(out).getroot()                  # parses: every text escaped or in CDATA
+    category = root[0].find("category/text").text
+    assert category == "$course$/A <b> & ]]> sheet/p1"
+    questions = [q for q in root if q.get("type") == "cloze"]
+    assert len({q.find("name/text").text for q in questions}) == 2
+    texts = [q.find("questiontext/text").text for q in questions]
+    assert all("x &lt; y &amp; ]]&gt; z" in t for t in texts), texts[0][:2000]
+    assert "<b> &" not in out.read_text().split("<category>")[1].split("</category>")[0]

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..app.report import build_report
 from ..errors import InputError
+from ..grading.key import entry_names
 from ..grading.sheet import Sheet, SheetItem, load_sheet
 from ..grading.variants import ProblemVariant, templates, variant
 from ..io.files import write_atomic
@@ -58,13 +59,15 @@ def number_text(value: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def fields(item: SheetItem, label: str, values) -> str:
-    """The Cloze fields of one number item: one NUMERICAL per entry, the key and its tolerance."""
+def fields(item: SheetItem, label: str, names, values) -> str:
+    """The Cloze fields of one number item: one NUMERICAL per entry (named x, y, z / row i, column j),
+    the key and its tolerance."""
     cells = []
-    for k, v in enumerate(values):
+    for name, v in zip(names, values):
         tolerance = max(item.tolerance.relative * abs(v), item.tolerance.absolute)
-        cells.append(f"<li>{k + 1}: {{1:NUMERICAL:={number_text(v)}:{number_text(tolerance)}}}</li>")
-    return f"<p>{xml_text(label)}</p><ol>{''.join(cells)}</ol>"
+        shown = f"{xml_text(name)}: " if name else ""
+        cells.append(f"<li>{shown}{{1:NUMERICAL:={number_text(v)}:{number_text(tolerance)}}}</li>")
+    return f"<p>{xml_text(label)}</p><ul>{''.join(cells)}</ul>"
 
 
 def question_html(sheet: Sheet, pv: ProblemVariant, page: str) -> str:
@@ -78,7 +81,7 @@ def question_html(sheet: Sheet, pv: ProblemVariant, page: str) -> str:
             continue
         step = pv.derivation.quantity(item.key)
         values = [float(x) for row in step.value for x in row]
-        parts.append(fields(item, item.title or item.name, values))
+        parts.append(fields(item, item.title or item.name, entry_names(step), values))
     return "".join(parts)
 
 

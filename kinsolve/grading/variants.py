@@ -142,7 +142,7 @@ def problem_text(t: Template, written: Sequence[tuple[str, str]], sheet: Sheet, 
     """The variant's problem file: the problem as written, the drawn values in place."""
     document = {k: (dict(v) if isinstance(v, dict) else v) for k, v in t.document.items()}
     robot = t.sp.problem.robot
-    values = dict(written)
+    values = {name: _written(text) for name, text in written}
     configuration = document.get("configuration")
     if isinstance(configuration, list):
         configuration = {q.name: v for q, v in zip(robot.joint_variables, configuration)}
@@ -161,23 +161,23 @@ def problem_text(t: Template, written: Sequence[tuple[str, str]], sheet: Sheet, 
             wrench[part]["xyz".index(axis)] = values[name]
         document["wrench"] = wrench
     head = (f"# {sheet.title}, problem {t.sp.id}: the variant of student {student} (drawn from the sheet's seed)\n")
-    return head + yaml.safe_dump(_plain(document), sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
+    return head + yaml.safe_dump(document, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
 
 
-def _plain(value):
-    """Drawn values as a person writes them: numbers as numbers, fractions and angles as text."""
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_plain(v) for v in value]
-    if isinstance(value, str):
-        try:
-            return int(value)
-        except ValueError:
-            pass
-        if value.replace(".", "", 1).lstrip("-").isdigit():
-            return float(value)
-    return value
+def _written(text: str):
+    """A drawn value as the file writes it: a number as a YAML number, a fraction or an angle as text.
+
+    >>> _written("2"), _written("-0.5"), _written("1/3"), _written("30 deg")
+    (2, -0.5, '1/3', '30 deg')
+    """
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        return float(text) if "/" not in text and " " not in text else text
+    except ValueError:
+        return text
 
 
 def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
@@ -333,8 +333,8 @@ def coincidences(variants: Sequence[Variant]) -> tuple[tuple[str, tuple[str, ...
 
 @dataclass(frozen=True)
 class VariantKeys:
-    """The answer keys of a randomised sheet: the sheet's own (for the items and the analytics) and,
-    built when first asked for in each process, every student's (:meth:`key_for`)."""
+    """The answer keys of a randomised sheet: the sheet's own (for the items and the analytics) and
+    every student's (:meth:`key_for`), from their variant (drawn once per process, :meth:`variant`)."""
 
     base: AnswerKey
     templates: tuple[Template, ...]
@@ -358,20 +358,17 @@ class VariantKeys:
         return self.memo[wanted]
 
     def key_for(self, student: str) -> AnswerKey:
-        """The answer key of ``student``'s variant."""
-        wanted = identity(student)
-        if wanted not in self.memo:
-            v = self.variant(student)
-            problems = []
-            for pk in self.base.problems:
-                pv = v.problem(pk.problem.id)
-                if pv is None:
-                    problems.append(pk)
-                    continue
-                sp = dataclasses.replace(pk.problem, problem=pv.problem)
-                problems.append(problem_key(self.sheet, sp, pv.derivation))
-            self.memo[wanted] = AnswerKey(self.sheet, tuple(problems))
-        return self.memo[wanted]
+        """The answer key of ``student``'s variant (built anew: each student is graded once)."""
+        v = self.variant(student)
+        problems = []
+        for pk in self.base.problems:
+            pv = v.problem(pk.problem.id)
+            if pv is None:
+                problems.append(pk)
+                continue
+            sp = dataclasses.replace(pk.problem, problem=pv.problem)
+            problems.append(problem_key(self.sheet, sp, pv.derivation))
+        return AnswerKey(self.sheet, tuple(problems))
 
 
 def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | VariantKeys:
