@@ -363,3 +363,40 @@ def test_moodle_escapes_titles_and_texts(tmp_path):
     texts = [q.find("questiontext/text").text for q in questions]
     assert all("x &lt; y &amp; ]]&gt; z" in t for t in texts), texts[0][:2000]
     assert "<b> &" not in out.read_text().split("<category>")[1].split("</category>")[0]
+
+
+RATES = """title: Rates
+seed: 3
+problems:
+  p1:
+    problem:
+      robot: planar_2r
+      task: velocity
+      frame: 2
+      parameters: {a1: 0.5, a2: 0.3}
+      configuration: {theta1: 0, theta2: 30 deg}
+      joint_velocities: {dtheta1: 1, dtheta2: 2}
+    randomize:
+      dtheta1: {from: -2, to: 2, step: 0.5}
+      dtheta2: {from: 0.5, to: 2, step: 0.5}
+      theta2: {from: 15 deg, to: 165 deg, step: 15 deg}
+      a1: {from: 0.3, to: 0.9, step: 0.1}
+    items:
+      v_2: {points: 3, accept: number}
+"""
+
+
+def test_drawn_joint_rates_give_the_lecture_tip_velocity(tmp_path):
+    path = tmp_path / "rates.yaml"
+    path.write_text(RATES)
+    sheet = load_sheet(path)
+    keys = V.prepare_keys(sheet)
+    for student in ("a", "b", "c", "d"):
+        d = {n: float(v) for n, v in keys.variant(student).problems[0].drawn}
+        s2, c2 = np.sin(np.radians(d["theta2"])), np.cos(np.radians(d["theta2"]))
+        a1, a2, r1, r2 = d["a1"], 0.3, d["dtheta1"], d["dtheta2"]
+        v2 = [s2 * a1 * r1, a1 * c2 * r1 + a2 * (r1 + r2), 0]     # the lecture's ²v₂ of the planar 2R arm
+        got = keys.key_for(student).problem("p1").references["v_2"].values.config.ravel().real
+        assert np.allclose(got, v2)
+        text = keys.variant(student).problems[0].text
+        assert yaml.safe_load(text)["joint_velocities"] == {"dtheta1": d["dtheta1"], "dtheta2": d["dtheta2"]}

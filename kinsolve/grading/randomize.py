@@ -234,11 +234,14 @@ def represented(value, digits: int) -> bool:
 
 def drawable(problem) -> dict[str, bool]:
     """The names a problem's variant may draw -> whether each is an angle: the joint variables (where
-    the problem has a configuration), the robot's parameters, and the wrench's components
-    (``force_x`` ... ``moment_z``, where its task has a wrench)."""
+    the problem has a configuration), the robot's parameters, the joint rates (where the problem gives
+    ``joint_velocities``) and the wrench's components (``force_x`` ... ``moment_z``, where its task has
+    a wrench)."""
     robot = problem.robot
     names = {q.name: robot.is_angle(q) for q in robot.joint_variables} if problem.configuration else {}
     names.update({s.name: robot.is_angle(s) for s in robot.symbols})
+    if getattr(problem.spec, "joint_velocities", ()):
+        names.update({q.name: False for q, _ in problem.spec.joint_velocities})
     if getattr(problem.spec, "wrench", None) is not None:
         names.update({n: False for n in WRENCH_NAMES})
     return names

@@ -154,6 +154,12 @@ def problem_text(t: Template, written: Sequence[tuple[str, str]], sheet: Sheet, 
     parameters = {s.name: values[s.name] for s in robot.symbols if s.name in values}
     if parameters:
         document["parameters"] = {**document.get("parameters", {}), **parameters}
+    rates = getattr(t.sp.problem.spec, "joint_velocities", ())
+    if any(q.name in values for q, _ in rates):
+        given = document["joint_velocities"]
+        if isinstance(given, list):
+            given = {q.name: v for q, v in zip(robot.joint_rates, given)}
+        document["joint_velocities"] = {**given, **{q.name: values[q.name] for q, _ in rates if q.name in values}}
     if t.wrench:
         wrench = {k: (list(v) if isinstance(v, list) else v) for k, v in document["wrench"].items()}
         for name in t.wrench:
@@ -182,7 +188,7 @@ def _written(text: str):
 
 def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
     """The template's derivation with a variant's values: the wrench in every expression, the values
-    (configuration, parameters) those of the variant's problem, and the value at the configuration of
+    (configuration, parameters, joint rates) those of the variant's problem, and the value at the configuration of
     every quantity the sheet's number items read (the other steps' values are left out: the answer
     key evaluates them at the configuration itself, and a report is derived from the variant's problem
     file)."""
@@ -190,6 +196,7 @@ def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) ->
             for name, symbol in t.wrench.items()}
     values = dict(t.derivation.values)
     values.update(problem.values)
+    values.update(dict(getattr(problem.spec, "joint_velocities", ())))
     keyed = {item.key for item in t.sp.items if item.accept == "number"}
 
     def step(s: Step) -> Step:
@@ -223,6 +230,9 @@ def variant_problem(t: Template, written: Sequence[tuple[str, str]], path: Path)
     parameters = dict(problem.parameters)
     parameters.update({s: parse_expression(values[s.name]) for s in robot.symbols if s.name in values})
     spec = problem.spec
+    if any(q.name in values for q, _ in getattr(spec, "joint_velocities", ())):
+        spec = dataclasses.replace(spec, joint_velocities=tuple(
+            (q, parse_expression(values[q.name]) if q.name in values else v) for q, v in spec.joint_velocities))
     if t.wrench:
         given = spec.wrench
         force = [parse_expression(values[f"force_{c}"]) if f"force_{c}" in values else given.force[i]
@@ -305,7 +315,7 @@ def check_fresh(pv: ProblemVariant, keys: Sequence[str]) -> None:
             db = np.array(evaluate(b.expression, point) or (), dtype=float)
             if da.shape != db.shape or not np.allclose(da, db, rtol=1e-9, atol=1e-9):
                 raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation")
-        va = np.array(evaluate(a.expression, pv.problem.values) or (), dtype=float)
+        va = np.array(evaluate(a.expression, dict(pv.derivation.values)) or (), dtype=float)
         vb = np.array(b.value if b.value is not None else (), dtype=float)
         if va.shape != vb.shape or not np.allclose(va, vb, rtol=1e-9, atol=1e-9, equal_nan=True):
             raise GradingError(f"{pv.problem.path}: the substituted {key} differs from a fresh derivation "
