@@ -234,14 +234,14 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
     subs = tmp_path / "subs"
     subs.mkdir()
     intended, copier = {}, {}
-    for i, st in enumerate(students):
-        source = students[(i + 1) % len(students)] if i % 4 == 3 else st      # every fourth copies a neighbour
+    for i, who in enumerate(students):
+        source = students[(i + 1) % len(students)] if i % 4 == 3 else who      # every fourth copies a neighbour
         v = keys.variant(source)
         d1, d2 = dict(v.problems[0].drawn), dict(v.problems[1].drawn)
         f, m = drawn_wrench(d1)
         J = drawn_jacobian(d2)
         answers = {"tool_force": [round(float(x), 4) for x in f], "tool_moment": [round(float(x), 4) for x in m]}
-        points = Fraction(3) if source == st else Fraction(0)
+        points = Fraction(3) if source == who else Fraction(0)
         if i % 4 == 1:                                   # one wrong entry of three in the tool moment
             answers["tool_moment"][0] += 5
             points = Fraction(1) + Fraction(2) * Fraction(2, 3)
@@ -250,28 +250,28 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
             answers["f_3"] = [f"-{fy}*s4", f"{fy}*c4", 0]
             answers["f_2"] = [f"-{fy}*s34", f"{fy}/sqrt(2)*c34", f"{fy}/sqrt(2)*c34"]
             points += Fraction(1, 3) + 1                 # f_3: only its zero entry right; f_2 follows in full
-        own = keys.variant(st)
-        if source != st:                                 # a copy: right where the two variants agree
+        own = keys.variant(who)
+        if source != who:                                 # a copy: right where the two variants agree
             o1 = dict(own.problems[0].drawn)
             fo, mo = drawn_wrench(o1)
             points = Fraction(sum(np.isclose(f, fo)), 3) + 2 * Fraction(sum(np.isclose(m, mo)), 3)
-            copier[st] = source
+            copier[who] = source
         p2 = {"J_value": [[round(float(x), 5) for x in row] for row in J.tolist()]}
-        if source == st:
+        if source == who:
             points += 2
         else:
             o2 = dict(own.problems[1].drawn)
             Jo = drawn_jacobian(o2)
             points += 2 * Fraction(int(np.isclose(J, Jo, rtol=1e-3, atol=1e-6).sum()), 18)
-        intended[st] = points
-        (subs / f"{st}.yaml").write_text(yaml.safe_dump({"student": st, "answers": {"p1": answers, "p2": p2}}))
+        intended[who] = points
+        (subs / f"{who}.yaml").write_text(yaml.safe_dump({"student": who, "answers": {"p1": answers, "p2": p2}}))
     out = tmp_path / "grades"
     done = kinsolve("grade", str(SHEET), str(subs), "-o", str(out), "-w", "0")
     assert done.returncode == 0, done.stderr
     rows = [line.split(",") for line in (out / "grades.csv").read_text().splitlines()[1:]]
     got = {r[0]: Fraction(r[-1]) for r in rows}
-    for st, points in intended.items():
-        assert abs(got[st] - points) <= Fraction(1, 100), st
+    for who, points in intended.items():
+        assert abs(got[who] - points) <= Fraction(1, 100), who
     feedback = (out / "feedback" / "c02.md").read_text()
     assert "follow" in feedback.lower()
     summary = (out / "summary.md").read_text()

@@ -11,8 +11,12 @@ from typing import Mapping
 
 import numpy as np
 
+import dataclasses
+
+from ..errors import KinsolveError
 from .results import CourseResult, WrongEntry, identity
 from .sheet import Sheet
+from .variants import Variant, VariantKeys
 
 MIN_ENTRIES = 2
 
@@ -59,3 +63,42 @@ def copied(sheet: Sheet, course: CourseResult, numbers: Mapping[str, Mapping[tup
                 found.append((r.file, r.student, other))
                 break
     return tuple(found)
+
+
+def with_copies(keys: VariantKeys, course, roster=None):
+    """The course with the submissions answered with another student's numbers (:mod:`.copies`): every
+    student graded, and every student of the class list, is a candidate."""
+    students = [r.student for r in course.results if r.student is not None and r.error is None]
+    students += [p.student for p in roster.participants] if roster is not None else []
+    variants = {}
+    for s in {identity(s): s for s in students}.values():
+        try:
+            variants[identity(s)] = keys.variant(s)
+        except KinsolveError:           # no draw met the constraints: that submission says so; no candidate
+            continue
+    students = [s for s in students if identity(s) in variants]
+    students = list({identity(s): s for s in students}.values())
+    numbers = {s: _numbers(keys, variants[identity(s)]) for s in students}
+    ids = {who: v.id for who, v in variants.items()}
+    return dataclasses.replace(course, copies=copied(keys.sheet, course, numbers, ids))
+
+
+def _numbers(keys: VariantKeys, v: Variant) -> dict[tuple[str, str], np.ndarray]:
+    """(problem, item) -> a variant's numbers of the number items, from its substituted derivation."""
+    out = {}
+    for sp in keys.sheet.problems:
+        pv = v.problem(sp.id)
+        derivation = pv.derivation if pv is not None else None
+        for item in sp.items:
+            if item.accept != "number":
+                continue
+            if derivation is None:
+                ref = keys.base.problem(sp.id).references.get(item.name)
+                config = getattr(getattr(ref, "values", None), "config", None)
+                if config is not None:
+                    out[(sp.id, item.name)] = np.asarray(config).ravel()
+                continue
+            step = derivation.quantity(item.key)
+            if step is not None and step.value is not None:
+                out[(sp.id, item.name)] = np.array([np.nan if x is None else x for row in step.value for x in row])
+    return out

@@ -25,7 +25,8 @@ from .export import LMS, gradebook, grades_csv
 from .feedback import feedback_files
 from .histogram import score_pictures
 from .key import AnswerKey
-from .variants import VariantKeys, prepare_keys, with_copies
+from .copies import with_copies
+from .variants import VariantKeys, prepare_keys
 from .output import claimed
 from .results import CourseResult
 from .roster import with_class_list

@@ -19,19 +19,17 @@ from typing import Mapping, Sequence
 
 import numpy as np
 import sympy
-import yaml
 
 from ..derivation import Derivation, Step
 from ..derivation.step import evaluate
-from ..errors import GradingError, InputError, KinsolveError
-from ..io.expressions import parse_angle, parse_expression
+from ..errors import GradingError, InputError
 from ..io.problems import problems_from_text
 from ..kinematics.taskspace import conditioning
 from ..model.problem import Problem
 from ..model.tasks import JacobianSpec
 from ..solvers.registry import solve
-from .copies import copied
 from .key import AnswerKey, ProblemKey, prepare, problem_key
+from .variantfiles import document_of, problem_text, variant_problem
 from .randomize import WRENCH_NAMES, Randomize, draw, represented, value_text
 from .results import identity
 from .sheet import Sheet, SheetProblem
@@ -95,21 +93,6 @@ def _symbol(problem: Problem, name: str) -> sympy.Symbol | None:
     return next((s for s in (*robot.joint_variables, *robot.symbols) if s.name == name), None)
 
 
-def _document(sheet: Sheet, sp: SheetProblem) -> dict:
-    """The fields of the problem as written (its file, or the sheet's inline ``problem:``), with its robot
-    written out where it was found elsewhere than in the bundled library, and no answer key."""
-    problem = sp.problem
-    if sp.problem.path != sheet.path:
-        document = yaml.safe_load(Path(problem.path).read_text(encoding="utf-8"))
-    else:
-        document = dict(yaml.safe_load(Path(sheet.path).read_text(encoding="utf-8"))["problems"][sp.id]["problem"])
-    origin = problem.robot_origin
-    if isinstance(document.get("robot"), str) and origin.kind != "bundled":
-        document["robot"] = yaml.safe_load(Path(origin.file).read_text(encoding="utf-8"))[document["robot"]]
-    document.pop("expected", None)
-    return document
-
-
 def _jacobian(problem: Problem, derivation: Derivation) -> sympy.ImmutableMatrix | None:
     """The problem's own J (a Jacobian task), else the geometric J of its robot in the base frame."""
     step = derivation.quantity("J")
@@ -134,56 +117,8 @@ def template(sheet: Sheet, sp: SheetProblem) -> Template:
             given, force=sympy.ImmutableMatrix(force), moment=sympy.ImmutableMatrix(moment)))
         problem = dataclasses.replace(problem, spec=spec)
     derivation = solve(problem)
-    return Template(sp, block, _document(sheet, sp), derivation, wrench,
+    return Template(sp, block, document_of(sheet, sp), derivation, wrench,
                     _jacobian(problem, derivation) if block.needs_jacobian else None)
-
-
-def problem_text(t: Template, written: Sequence[tuple[str, str]], sheet: Sheet, student: str) -> str:
-    """The variant's problem file: the problem as written, the drawn values in place."""
-    document = {k: (dict(v) if isinstance(v, dict) else v) for k, v in t.document.items()}
-    robot = t.sp.problem.robot
-    values = {name: _written(text) for name, text in written}
-    configuration = document.get("configuration")
-    if isinstance(configuration, list):
-        configuration = {q.name: v for q, v in zip(robot.joint_variables, configuration)}
-    for q in robot.joint_variables:
-        if q.name in values:
-            configuration[q.name] = values[q.name]
-    if configuration is not None:
-        document["configuration"] = configuration
-    parameters = {s.name: values[s.name] for s in robot.symbols if s.name in values}
-    if parameters:
-        document["parameters"] = {**document.get("parameters", {}), **parameters}
-    rates = getattr(t.sp.problem.spec, "joint_velocities", ())
-    if any(q.name in values for q, _ in rates):
-        given = document["joint_velocities"]
-        if isinstance(given, list):
-            given = {q.name: v for q, v in zip(robot.joint_rates, given)}
-        document["joint_velocities"] = {**given, **{q.name: values[q.name] for q, _ in rates if q.name in values}}
-    if t.wrench:
-        wrench = {k: (list(v) if isinstance(v, list) else v) for k, v in document["wrench"].items()}
-        for name in t.wrench:
-            part, axis = name.split("_")
-            wrench[part]["xyz".index(axis)] = values[name]
-        document["wrench"] = wrench
-    head = (f"# {sheet.title}, problem {t.sp.id}: the variant of student {student} (drawn from the sheet's seed)\n")
-    return head + yaml.safe_dump(document, sort_keys=False, allow_unicode=True, width=100, default_flow_style=None)
-
-
-def _written(text: str):
-    """A drawn value as the file writes it: a number as a YAML number, a fraction or an angle as text.
-
-    >>> _written("2"), _written("-0.5"), _written("1/3"), _written("30 deg")
-    (2, -0.5, '1/3', '30 deg')
-    """
-    try:
-        return int(text)
-    except ValueError:
-        pass
-    try:
-        return float(text) if "/" not in text and " " not in text else text
-    except ValueError:
-        return text
 
 
 def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
@@ -216,35 +151,6 @@ def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) ->
         result = dataclasses.replace(result, **changes)
     return dataclasses.replace(t.derivation, title=problem.title, steps=tuple(step(s) for s in t.derivation.steps),
                                result=result, values=tuple(values.items()))
-
-
-def variant_problem(t: Template, written: Sequence[tuple[str, str]], path: Path) -> Problem:
-    """The variant's problem as its file reads (:func:`problem_text`), built from the sheet's problem:
-    the drawn values read by the parser a file's are read by, the robot writing decimals where a drawn
-    value is a decimal (:func:`check_fresh` compares it with the file read afresh)."""
-    problem = t.sp.problem
-    robot = problem.robot
-    values = dict(written)
-    configuration = tuple((q, parse_angle(values[q.name]) if q.name in values else v)
-                          for q, v in problem.configuration)
-    parameters = dict(problem.parameters)
-    parameters.update({s: parse_expression(values[s.name]) for s in robot.symbols if s.name in values})
-    spec = problem.spec
-    if any(q.name in values for q, _ in getattr(spec, "joint_velocities", ())):
-        spec = dataclasses.replace(spec, joint_velocities=tuple(
-            (q, parse_expression(values[q.name]) if q.name in values else v) for q, v in spec.joint_velocities))
-    if t.wrench:
-        given = spec.wrench
-        force = [parse_expression(values[f"force_{c}"]) if f"force_{c}" in values else given.force[i]
-                 for i, c in enumerate("xyz")]
-        moment = [parse_expression(values[f"moment_{c}"]) if f"moment_{c}" in values else given.moment[i]
-                  for i, c in enumerate("xyz")]
-        spec = dataclasses.replace(spec, wrench=dataclasses.replace(
-            given, force=sympy.ImmutableMatrix(force), moment=sympy.ImmutableMatrix(moment)))
-    if not robot.decimals and any("." in text for _, text in written):
-        robot = dataclasses.replace(robot, decimals=True)
-    return dataclasses.replace(problem, path=str(path), robot=robot, spec=spec, configuration=configuration,
-                               parameters=tuple(parameters.items()), expected=())
 
 
 def _refusal(t: Template, problem: Problem, derivation: Derivation) -> str | None:
@@ -393,41 +299,3 @@ def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | Vari
             check_fresh(pv, [item.key for item in sp.items])
     return keys
 
-
-def with_copies(keys: VariantKeys, course, roster=None):
-    """The course with the submissions answered with another student's numbers (:mod:`.copies`): every
-    student graded, and every student of the class list, is a candidate."""
-    students = [r.student for r in course.results if r.student is not None and r.error is None]
-    students += [p.student for p in roster.participants] if roster is not None else []
-    variants = {}
-    for s in {identity(s): s for s in students}.values():
-        try:
-            variants[identity(s)] = keys.variant(s)
-        except KinsolveError:           # no draw met the constraints: that submission says so; no candidate
-            continue
-    students = [s for s in students if identity(s) in variants]
-    students = list({identity(s): s for s in students}.values())
-    numbers = {s: _numbers(keys, variants[identity(s)]) for s in students}
-    ids = {who: v.id for who, v in variants.items()}
-    return dataclasses.replace(course, copies=copied(keys.sheet, course, numbers, ids))
-
-
-def _numbers(keys: VariantKeys, v: Variant) -> dict[tuple[str, str], np.ndarray]:
-    """(problem, item) -> a variant's numbers of the number items, from its substituted derivation."""
-    out = {}
-    for sp in keys.sheet.problems:
-        pv = v.problem(sp.id)
-        derivation = pv.derivation if pv is not None else None
-        for item in sp.items:
-            if item.accept != "number":
-                continue
-            if derivation is None:
-                ref = keys.base.problem(sp.id).references.get(item.name)
-                config = getattr(getattr(ref, "values", None), "config", None)
-                if config is not None:
-                    out[(sp.id, item.name)] = np.asarray(config).ravel()
-                continue
-            step = derivation.quantity(item.key)
-            if step is not None and step.value is not None:
-                out[(sp.id, item.name)] = np.array([np.nan if x is None else x for row in step.value for x in row])
-    return out
