@@ -275,6 +275,8 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
     feedback = (out / "feedback" / "c02.md").read_text()
     assert "follow" in feedback.lower()
     summary = (out / "summary.md").read_text()
+    assert all(f"({who}) matches the variant of student {source}" in done.stdout.replace("\n", " ")
+               for who, source in copier.items())
     flagged = dict(re.findall(r"\| `[^`]+` \| `([^`]+)` \| `([^`]+)` \|", summary.split("another student's numbers")[1]))
     assert flagged == copier
 

@@ -147,6 +147,9 @@ def run(sheet_path: Path, submissions: Path, out: Path | None, *, lms: str = "mo
     if not files:
         errors.print(terminal_text(f"note: no .yaml, .yml or .json files in {submissions}"), markup=False)
     console.print(course_overview(sheet, course, gradebook(sheet, course, lms).left_out))
+    for file, student, other in course.copies:
+        console.print(terminal_text(f"note: {file} ({student}) matches the variant of student {other}: a hint to "
+                                    "look at, the points are unchanged"), markup=False)
     if out is not None:
         console.print(terminal_text(f"wrote {out / 'grades.csv'} ({lms}), {out / 'summary.md'}, "
                                     f"{out / 'summary.csv'}, the score histogram and "
