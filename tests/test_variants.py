@@ -402,3 +402,49 @@ def test_drawn_joint_rates_give_the_lecture_tip_velocity(tmp_path):
         assert np.allclose(got, v2)
         text = keys.variant(student).problems[0].text
         assert yaml.safe_load(text)["joint_velocities"] == {"dtheta1": d["dtheta1"], "dtheta2": d["dtheta2"]}
+
+
+def test_a_robot_found_next_to_the_sheet_is_written_into_the_variant(tmp_path):
+    (tmp_path / "robots.yaml").write_text(
+        "arm2:\n  convention: standard\n  parameters: {b1: 0.5, b2: 0.3}\n  links:\n"
+        "    - {joint: revolute, theta: theta1, d: 0, a: b1, alpha: 0}\n"
+        "    - {joint: revolute, theta: theta2, d: 0, a: b2, alpha: 0}\n")
+    sheet = single_sheet(tmp_path).read_text().replace("robot: planar_2r", "robot: arm2") \
+        .replace("parameters: {a1: 0.5, a2: 0.3}", "parameters: {b1: 0.5, b2: 0.3}")
+    (tmp_path / "near.yaml").write_text(sheet.replace("theta2: {choices: [60 deg]}", "b1: {choices: [0.7]}"))
+    pv = V.variant(load_sheet(tmp_path / "near.yaml"), V.templates(load_sheet(tmp_path / "near.yaml")), "z1").problems[0]
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "p1.yaml").write_text(pv.text)
+    from kinsolve.io.problems import load_problem
+    problem = load_problem(elsewhere / "p1.yaml")       # no robots.yaml here: the robot is in the file
+    assert {s.name: v for s, v in problem.parameters}["b1"] == Fraction(7, 10)
+    tau = [float(x) for row in __import__("kinsolve.solvers.registry", fromlist=["solve"]).solve(problem)
+           .quantity("tau").value for x in row]
+    # planar 2R, force (0, -10) at the tip in frame 2, theta2 = 30 deg: tau = -(10 b1 c2 + 10 b2), -10 b2
+    assert np.allclose(tau, [-(10 * 0.7 * np.cos(np.radians(30)) + 3), -3])
+
+
+def test_a_student_without_an_admissible_draw_does_not_stop_the_batch(tmp_path):
+    sheet = single_sheet(tmp_path, "      digits: 4\n      attempts: 1\n")
+    sheet.write_text(sheet.read_text().replace("[60 deg]", "[45 deg, 60 deg]"))
+    loaded = load_sheet(sheet)
+    ts = V.templates(loaded)
+    ok, refused = [], []
+    for k in range(12):
+        try:
+            d = dict(V.variant(loaded, ts, f"w{k}").problems[0].drawn)
+            ok.append((f"w{k}", d))
+        except InputError:
+            refused.append(f"w{k}")
+    assert ok and refused                      # 45 deg never gives exact torques; 60 deg does
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    for who in [w for w, _ in ok] + refused:
+        (subs / f"{who}.yaml").write_text(yaml.safe_dump({"student": who, "answers": {"p1": {"tau": [0, 0]}}}))
+    done = kinsolve("grade", str(sheet), str(subs), "-o", str(tmp_path / "out"), "-w", "0")
+    assert done.returncode == 0, done.stderr
+    grades = (tmp_path / "out" / "grades.csv").read_text()
+    assert all(f"\n{w}," in grades for w, _ in ok)
+    summary = (tmp_path / "out" / "summary.md").read_text()
+    assert all(f"`{w}.yaml`" in summary for w in refused) and "no variant for this student" in summary

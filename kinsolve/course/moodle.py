@@ -7,7 +7,8 @@ its pictures as base64 ``data:`` URIs), followed by one ``{1:NUMERICAL:=value:to
 entry of each ``accept: number`` item -- the variant's key and the item's tolerance as Moodle's
 absolute error.  A quiz's *random question* from a category then gives each student a variant.
 Formula items have no Moodle field: they are left to ``kinsolve grade``.  The variants are those
-of the ids ``variant-1`` ... ``variant-N``, drawn from the sheet's seed as a student's are.
+of the ids ``variant-1``, ``variant-2``, ... drawn from the sheet's seed as a student's are (an id whose
+draw the constraints refuse is passed over).
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ from ..app.report import build_report
 from ..errors import InputError
 from ..grading.key import entry_names
 from ..grading.sheet import Sheet, SheetItem, load_sheet
-from ..grading.variants import ProblemVariant, templates, variant
+from ..grading.variants import ProblemVariant, sample_variants, templates
 from ..io.files import write_atomic
 from ..present.escape import xml_text
 
@@ -94,9 +95,8 @@ def quiz(sheet: Sheet, count: int) -> tuple[str, int]:
         for t in ts:
             out.append(f'<question type="category"><category><text>{xml_text(f"$course$/{sheet.title}/{t.sp.id}")}'
                        "</text></category></question>")
-            for k in range(1, count + 1):
-                who = f"variant-{k}"
-                pv = variant(sheet, [t], who).problems[0]
+            for v in sample_variants(sheet, [t], count):
+                who, pv = v.student, v.problems[0]
                 path = Path(staging) / f"{who}-{t.sp.id}.yaml"
                 path.write_text(pv.text, encoding="utf-8")
                 page = build_report(path, staging, audience="student", fmt="html").markdown

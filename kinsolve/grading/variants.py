@@ -293,9 +293,23 @@ def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | Vari
     if not sheet.randomized:
         return base
     keys = VariantKeys(base, templates(sheet))
-    for k in range(1, CHECKED + 1):               # substitution against fresh derivations, on two variants
-        for pv in keys.variant(f"variant-{k}").problems:
+    for v in sample_variants(sheet, keys.templates, CHECKED):   # substitution against fresh derivations
+        for pv in v.problems:
             sp = next(p for p in sheet.problems if p.id == pv.pid)
             check_fresh(pv, [item.key for item in sp.items])
     return keys
+
+
+def sample_variants(sheet: Sheet, ts: Sequence[Template], count: int) -> list[Variant]:
+    """The variants of the ids ``variant-1``, ``variant-2``, ... (as a student's are drawn), ``count`` of
+    them, passing over ids whose draws the constraints refuse (at most ``10 * count + 10`` ids tried)."""
+    found = []
+    for k in range(1, 10 * count + 11):
+        if len(found) == count:
+            break
+        try:
+            found.append(variant(sheet, ts, f"variant-{k}"))
+        except InputError:
+            continue
+    return found
 
