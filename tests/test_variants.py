@@ -277,7 +277,8 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
     summary = (out / "summary.md").read_text()
     assert all(f"({who}) matches the variant of student {source}" in done.stdout.replace("\n", " ")
                for who, source in copier.items())
-    flagged = dict(re.findall(r"\| `[^`]+` \| `([^`]+)` \| `([^`]+)` \|", summary.split("another student's numbers")[1]))
+    table = summary.split("another student's numbers")[1]
+    flagged = dict(re.findall(r"\| `[^`]+` \| `([^`]+)` \| `([^`]+)` \|", table))
     assert flagged == copier
 
 
@@ -412,15 +413,16 @@ def test_a_robot_found_next_to_the_sheet_is_written_into_the_variant(tmp_path):
     sheet = single_sheet(tmp_path).read_text().replace("robot: planar_2r", "robot: arm2") \
         .replace("parameters: {a1: 0.5, a2: 0.3}", "parameters: {b1: 0.5, b2: 0.3}")
     (tmp_path / "near.yaml").write_text(sheet.replace("theta2: {choices: [60 deg]}", "b1: {choices: [0.7]}"))
-    pv = V.variant(load_sheet(tmp_path / "near.yaml"), V.templates(load_sheet(tmp_path / "near.yaml")), "z1").problems[0]
+    near = load_sheet(tmp_path / "near.yaml")
+    pv = V.variant(near, V.templates(near), "z1").problems[0]
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     (elsewhere / "p1.yaml").write_text(pv.text)
     from kinsolve.io.problems import load_problem
     problem = load_problem(elsewhere / "p1.yaml")       # no robots.yaml here: the robot is in the file
     assert {s.name: v for s, v in problem.parameters}["b1"] == Fraction(7, 10)
-    tau = [float(x) for row in __import__("kinsolve.solvers.registry", fromlist=["solve"]).solve(problem)
-           .quantity("tau").value for x in row]
+    from kinsolve.solvers.registry import solve
+    tau = [float(x) for row in solve(problem).quantity("tau").value for x in row]
     # planar 2R, force (0, -10) at the tip in frame 2, theta2 = 30 deg: tau = -(10 b1 c2 + 10 b2), -10 b2
     assert np.allclose(tau, [-(10 * 0.7 * np.cos(np.radians(30)) + 3), -3])
 

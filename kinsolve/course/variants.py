@@ -2,7 +2,8 @@
 
 Per student (a folder named after the id): the problem files with the drawn values in place, the
 student sheet (student audience) and the worked solution (solution audience) of each problem, as
-Markdown and HTML (and PDF, printed by headless Chromium, with ``--pdf``); and for the course ``manifest.csv`` (student, variant id, the drawn values, the
+Markdown and HTML (and PDF, printed by headless Chromium, with ``--pdf``); and for the course
+``manifest.csv`` (student, variant id, the drawn values, the
 students who drew the same).  Everything is rendered before anything is written, every file is
 written whole (:func:`kinsolve.io.files.write_atomic`), and a run with the same inputs writes the
 same bytes (PDFs aside: Chromium stamps each with the time it was printed).

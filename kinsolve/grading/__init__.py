@@ -12,6 +12,9 @@ Modules: ``sheet`` (the sheet format), ``key`` (the answer key), ``submission``
 (reading untrusted files), ``followthrough`` (a step's own recursion re-applied to a
 student's values: follow-through from the step graph), ``grade`` (one submission), ``sets`` (items that grade a singular set), ``runner`` (worker processes and a
 time budget per submission), ``results``, ``analytics`` (what the course did per item),
+``randomize`` (a problem's ``randomize:`` block and the draw), ``variants`` (each student's
+variant: derived once, substituted, its answer key), ``variantfiles`` (a variant's problem file),
+``copies`` (answers with another student's numbers: a hint, never points),
 ``export``, ``feedback``, ``summary``, ``histogram`` (matplotlib), ``terminal`` (every
 piece of text through :mod:`kinsolve.present.escape`), ``output`` (the outputs replaced as
 one set), ``run`` (the ``kinsolve grade`` command).  Only ``output`` writes files.  Every comparison -- random points, tolerance, the exact test, verdicts --

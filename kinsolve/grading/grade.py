@@ -307,7 +307,8 @@ def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemRe
     return results
 
 
-def grade_submission(key: AnswerKey | VariantKeys, submission: Submission, budget: Budget | None = None) -> SubmissionResult:
+def grade_submission(key: AnswerKey | VariantKeys, submission: Submission,
+                     budget: Budget | None = None) -> SubmissionResult:
     """Grade one read submission (pure: no files, no printing)."""
     head = dict(file=submission.file, student=submission.student, name=submission.name, email=submission.email,
                 lms_id=submission.lms_id)

@@ -127,7 +127,8 @@ def _exact(node: Node, angle: bool) -> Fraction:
         raise node.error(f"expected {unit}, got {yamlsource.describe(value)}")
     number = Fraction(match.group(1))
     if angle and match.group(2) is None and number != 0:
-        raise node.error(f"an angle is drawn in degrees: write '{match.group(1)} deg', got {yamlsource.describe(value)}")
+        raise node.error(f"an angle is drawn in degrees: write '{match.group(1)} deg', "
+                         f"got {yamlsource.describe(value)}")
     if not angle and match.group(2) is not None:
         raise node.error("this quantity is not an angle: write it without 'deg'")
     return number

@@ -1,4 +1,4 @@
-"""Each student's variant of a randomised sheet: the drawn values, the problem files, the answer keys.
+"""Each student's variant of a randomised sheet: the drawn values, the derivation, the answer keys.
 
 A variant is a pure function of the sheet, its ``seed`` and the student id (:func:`.randomize.draw`).
 The derivation is done once per problem (:class:`Template`), with the drawn wrench components as
@@ -6,7 +6,8 @@ symbols and the configuration and parameters symbolic as always; a variant subst
 into that derivation (:func:`substituted`) -- a step's expression with the drawn wrench, its value
 at the drawn configuration by :func:`kinsolve.derivation.step.evaluate`, as every solver computes
 it.  :func:`check_fresh` compares such a substituted derivation with one solved afresh from the
-variant's problem file; :func:`course_variants` runs it on the first variants of every run.
+variant's problem file; :func:`course_variants` and :func:`prepare_keys` run it on two variants of
+every run.  The variant's problem file and the problem it reads as: :mod:`.variantfiles`.
 """
 from __future__ import annotations
 
@@ -26,8 +27,9 @@ from ..errors import GradingError, InputError
 from ..io.problems import problems_from_text
 from ..kinematics.taskspace import conditioning
 from ..model.problem import Problem
-from ..model.tasks import JacobianSpec
+from ..model.tasks import JacobianSpec, Method
 from ..solvers.registry import solve
+from ..solvers.timelimit import within
 from .key import AnswerKey, ProblemKey, prepare, problem_key
 from .variantfiles import document_of, problem_text, variant_problem
 from .randomize import WRENCH_NAMES, Randomize, draw, represented, value_text
@@ -94,11 +96,11 @@ def _symbol(problem: Problem, name: str) -> sympy.Symbol | None:
 
 
 def _jacobian(problem: Problem, derivation: Derivation) -> sympy.ImmutableMatrix | None:
-    """The problem's own J (a Jacobian task), else the geometric J of its robot in the base frame."""
+    """The problem's own J (a Jacobian task), else its robot's geometric ⁿJ (in the end frame {n})."""
     step = derivation.quantity("J")
     if step is not None:
         return step.expression
-    spec = JacobianSpec(frame=problem.robot.n, method=None)
+    spec = JacobianSpec(frame=problem.robot.n, method=Method.GEOMETRIC)
     other = dataclasses.replace(problem, task="jacobian", spec=spec, expected=())
     return solve(other).quantity("J").expression
 
@@ -123,10 +125,10 @@ def template(sheet: Sheet, sp: SheetProblem) -> Template:
 
 def substituted(t: Template, problem: Problem, drawn: Mapping[str, Fraction]) -> Derivation:
     """The template's derivation with a variant's values: the wrench in every expression, the values
-    (configuration, parameters, joint rates) those of the variant's problem, and the value at the configuration of
-    every quantity the sheet's number items read (the other steps' values are left out: the answer
-    key evaluates them at the configuration itself, and a report is derived from the variant's problem
-    file)."""
+    (configuration, parameters, joint rates) those of the variant's problem, and the value at the
+    configuration of every quantity the sheet's number items read (the other steps' values are left
+    out: the answer key evaluates them at the configuration itself, and a report is derived from the
+    variant's problem file)."""
     subs = {symbol: sympy.Rational(drawn[name].numerator, drawn[name].denominator)
             for name, symbol in t.wrench.items()}
     values = dict(t.derivation.values)
@@ -162,9 +164,10 @@ def _refusal(t: Template, problem: Problem, derivation: Derivation) -> str | Non
             return "J has no value at the configuration"
         c = conditioning(np.array(J, dtype=float), block.ratio)
         if c.near_singular:
-            return f"J is near-singular there (sigma_min/sigma_max {c.sigma_min / c.sigma_max if c.sigma_max else 0:.3g})"
+            ratio = c.sigma_min / c.sigma_max if c.sigma_max else 0.0
+            return f"J is near-singular there (sigma_min/sigma_max {ratio:.3g})"
     if block.digits is not None:
-        exact = dict(problem.values)
+        exact = dict(derivation.values)            # the configuration, parameters and rates, exactly
         for item in t.sp.items:
             if item.accept != "number":
                 continue
@@ -194,8 +197,10 @@ def problem_variant(sheet: Sheet, t: Template, student: str, folder: str = "") -
                      file=sheet.path, field=t.block.field, line=t.block.line)
 
 
-def templates(sheet: Sheet) -> tuple[Template, ...]:
-    return tuple(template(sheet, sp) for sp in sheet.problems if sp.randomize is not None)
+def templates(sheet: Sheet, seconds: float | None = None) -> tuple[Template, ...]:
+    """Every randomised problem derived once, each within ``seconds`` (None or 0: no limit)."""
+    return tuple(within(seconds, sp.problem.path, template, sheet, sp)
+                 for sp in sheet.problems if sp.randomize is not None)
 
 
 def variant(sheet: Sheet, ts: Sequence[Template], student: str, folder: str = "") -> Variant:
@@ -206,7 +211,7 @@ def check_fresh(pv: ProblemVariant, keys: Sequence[str]) -> None:
     """Fail loudly unless the substituted derivation gives every keyed quantity as a fresh one does:
     the same value at the configuration, the same expression at random points."""
     read = problems_from_text(pv.text, pv.problem.path)[0]
-    if read.values != pv.problem.values or read.spec != pv.problem.spec or read.robot.decimals != pv.problem.robot.decimals:
+    if (read.values, read.spec, read.robot.decimals) != (pv.problem.values, pv.problem.spec, pv.problem.robot.decimals):
         raise GradingError(f"{pv.problem.path}: the variant's problem differs from its problem file read afresh")
     fresh = solve(read)
     rng = np.random.default_rng(7)
@@ -292,7 +297,7 @@ def prepare_keys(sheet: Sheet, seconds: float | None = None) -> AnswerKey | Vari
     base = prepare(sheet, seconds)
     if not sheet.randomized:
         return base
-    keys = VariantKeys(base, templates(sheet))
+    keys = VariantKeys(base, templates(sheet, seconds))
     for v in sample_variants(sheet, keys.templates, CHECKED):   # substitution against fresh derivations
         for pv in v.problems:
             sp = next(p for p in sheet.problems if p.id == pv.pid)
