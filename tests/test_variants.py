@@ -272,6 +272,12 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
     got = {r[0]: Fraction(r[-1]) for r in rows}
     for who, points in intended.items():
         assert abs(got[who] - points) <= Fraction(1, 100), who
+    import csv
+    items = {(r["problem"], r["item"]): r for r in csv.DictReader((out / "summary.csv").open())}
+    assert set(items) == {(p.id, i.name) for p in keys.sheet.problems for i in p.items}   # one row per item
+    assert items[("p1", "tool_force")]["graded"] == str(len(students))      # across every variant
+    right = sum(1 for who in students if who not in copier)                 # the copies are wrong in x or y
+    assert int(items[("p1", "tool_force")]["full_marks"]) >= right
     feedback = (out / "feedback" / "c02.md").read_text()
     assert "follow" in feedback.lower()
     summary = (out / "summary.md").read_text()
