@@ -220,7 +220,10 @@ def test_a_rerun_writes_the_same_bytes(tmp_path):
     assert kinsolve("variants", str(SHEET), "--roster", str(roster), "-o", str(out)).returncode == 0
     assert first == {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
     names = {p.relative_to(out).as_posix() for p in first}
-    assert {"manifest.csv", "r1/p1.yaml", "r1/student/p1.md", "r1/student/p1.html", "r1/solution/p2.html"} <= names
+    assert {"manifest.csv", "r1/p1.yaml", "r1/student/p1.md", "r1/student/p1.html", "r1/solution/p2.html",
+            "r1/student/index.md", "r1/solution/index.html"} <= names
+    index = (out / "r1" / "student" / "index.md").read_text()
+    assert "p1.md" in index and "p2.md" in index
     # a variant's report is what kinsolve report gives for its problem file
     again = kinsolve("report", str(out / "r1" / "p1.yaml"), "-o", str(tmp_path / "again"), "--audience", "student")
     assert again.returncode == 0

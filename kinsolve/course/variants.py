@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..app.printing import find_browser, print_pdfs
-from ..app.report import build_report
+from ..app.report import build_report, index_page
 from ..errors import InputError
 from ..grading.sheet import Sheet, load_sheet
 from ..grading.variants import Variant, coincidences, course_variants
@@ -101,6 +101,10 @@ def write_variants(sheet_path: Path, roster_path: Path, out: Path, *, reports: b
                     count += 1
                     if path.suffix == ".html":
                         pages.setdefault(path.parent, []).append((path.stem, data.decode("utf-8")))
+            for folder in pages:                 # student/ and solution/: an index of their pages
+                for fmt in FORMATS:
+                    write_atomic(folder / f"index.{fmt}", index_page(folder, fmt))
+                    count += 1
             for folder, printed in pages.items() if browser is not None else ():
                 count += len(print_pdfs(printed, folder, browser))
         write_atomic(out / "manifest.csv", manifest(sheet, variants))
