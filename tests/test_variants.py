@@ -94,6 +94,7 @@ def test_the_draw_is_the_documented_function_of_seed_problem_and_student(sheet):
     assert a[2].problems[0].text == b[0].problems[0].text and a[2].id == b[0].id
 
 
+@pytest.mark.slow
 def test_substituted_keys_equal_fresh_derivations_and_a_difference_fails_loudly(sheet):
     vs = V.course_variants(sheet, [f"t{i}" for i in range(4)], checked=4)     # check_fresh on every one
     pv = vs[0].problems[0]
@@ -291,6 +292,7 @@ def test_a_generated_course_grades_to_the_intended_points_and_copies_are_flagged
     assert flagged == copier
 
 
+@pytest.mark.slow
 def test_moodle_quiz_structure(tmp_path, keys):
     out = tmp_path / "quiz.xml"
     done = kinsolve("export", "moodle", str(SHEET), "-o", str(out), "--count", "3")
@@ -360,6 +362,7 @@ def test_a_grid_is_every_step_from_start_to_stop(a, n, k, den):
     assert all(q - p == step for p, q in zip(points, points[1:]))
 
 
+@pytest.mark.slow
 def test_moodle_escapes_titles_and_texts(tmp_path):
     sheet = single_sheet(tmp_path)
     sheet.write_text(sheet.read_text().replace("title: One choice", 'title: "A <b> & ]]> sheet"')
@@ -436,6 +439,7 @@ def test_a_robot_found_next_to_the_sheet_is_written_into_the_variant(tmp_path):
     assert np.allclose(tau, [-(10 * 0.7 * np.cos(np.radians(30)) + 3), -3])
 
 
+@pytest.mark.slow
 def test_a_student_without_an_admissible_draw_does_not_stop_the_batch(tmp_path):
     sheet = single_sheet(tmp_path, "      digits: 4\n      attempts: 1\n")
     sheet.write_text(sheet.read_text().replace("[60 deg]", "[45 deg, 60 deg]"))
