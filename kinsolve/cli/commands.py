@@ -20,6 +20,7 @@ from ..errors import InputError, KinsolveError
 from ..present.escape import terminal_text
 from .console import (OutputClosed, console as _console, echo, encodes_symbols, end_closed, fail as _fail,
                       message, whole_writes)
+from .course import register as register_course
 from .grading import register as register_grading
 from .options import (TASK_OPTIONS, ColorOption, FileArgument, FilesArgument, JsonOption, RobotsOption,
                       SetOption, StepsOption, TimeoutOption, Command, Group, examples, output_option)
@@ -245,7 +246,7 @@ def robots(name: Optional[str] = typer.Argument(None, metavar="[NAME]", help="Sh
 
 def build_app() -> typer.Typer:
     """The ``kinsolve`` application: a command per registered task (:mod:`kinsolve.tasks`), then
-    ``solve``, ``report``, ``robots`` and ``grade``."""
+    ``solve``, ``report``, ``robots``, ``grade``, ``variants`` and ``export``."""
     from ..tasks import TASKS
     app = typer.Typer(cls=Group, no_args_is_help=True, rich_markup_mode=None,
                       context_settings={"help_option_names": ["-h", "--help"]},
@@ -264,6 +265,7 @@ def build_app() -> typer.Typer:
     app.command(cls=Command, epilog=examples("kinsolve robots", "kinsolve robots puma560",
                                           "kinsolve robots --robots my_robots.yaml"))(robots)
     register_grading(app)   # kinsolve grade SHEET SUBMISSIONS -o OUT
+    register_course(app)    # kinsolve variants SHEET --roster CSV -o DIR; kinsolve export moodle SHEET -o FILE
     return app
 
 

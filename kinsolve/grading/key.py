@@ -9,6 +9,7 @@ points) and at the configuration.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Mapping
 
 import numpy as np
@@ -36,8 +37,15 @@ class Reference:
     values: Values
     symbolic: np.ndarray       # bool (rows, cols): the entry depends on the variables
     entries: tuple[str, ...]   # entry names: x, y, z / joint numbers / row-column
-    expected_text: tuple[str, ...]
     order: int                 # position in the derivation (for "the first wrong step")
+    robot: object = field(default=None, compare=False, repr=False)   # for the notation of the expected value
+
+    @cached_property
+    def expected_text(self) -> tuple[str, ...]:
+        """Each expected entry in the lecture's notation (worded when first shown: a course of
+        variants builds many keys whose texts only the wrong answers' feedback needs)."""
+        e = self.step.expression
+        return tuple(text(e[i, j], self.robot) for i in range(e.rows) for j in range(e.cols))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -94,14 +102,14 @@ def _reference(item: SheetItem, step: Step, order: int, points: Points, robot) -
         raise GradingError(f"the expected {item.key!r} cannot be evaluated: {exc}") from None
     symbolic = np.array([[bool(step.expression[i, j].free_symbols) for j in range(step.expression.cols)]
                          for i in range(step.expression.rows)])
-    expected = tuple(text(step.expression[i, j], robot) for i in range(step.expression.rows)
-                     for j in range(step.expression.cols))
-    return Reference(item, step, values, symbolic, entry_names(step), expected, order)
+    return Reference(item, step, values, symbolic, entry_names(step), order, robot)
 
 
-def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
+def problem_key(sheet: Sheet, sp: SheetProblem, derivation: Derivation | None = None) -> ProblemKey:
+    """The key of one problem of the sheet: from ``derivation`` where it is given (a variant's, derived
+    once for the sheet and substituted), else from solving the problem."""
     problem = sp.problem
-    derivation = solve(problem)
+    derivation = derivation if derivation is not None else solve(problem)
     # the symbols of the derivation's own (the force method's wrench) are drawn after the problem's
     own = set().union(*(step.expression.free_symbols for step in derivation.computed()))
     points = problem_points(problem, f"{sheet.title}/{sp.id}", extra=own, values=dict(derivation.values))
@@ -137,5 +145,5 @@ def _problem_key(sheet: Sheet, sp: SheetProblem) -> ProblemKey:
 def prepare(sheet: Sheet, seconds: float | None = None) -> AnswerKey:
     """Solve every problem of the sheet once and build its answer key, each problem within
     ``seconds`` (None or 0: no limit; an overrun is a TimeLimitError naming the problem file)."""
-    return AnswerKey(sheet, tuple(within(seconds, sp.problem.path, _problem_key, sheet, sp)
+    return AnswerKey(sheet, tuple(within(seconds, sp.problem.path, problem_key, sheet, sp)
                                   for sp in sheet.problems))

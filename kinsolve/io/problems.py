@@ -55,6 +55,12 @@ def load_problems(path: str | Path, task: str | None = None,
     return problems_of(yamlsource.load(path), Path(path), task, robots)
 
 
+def problems_from_text(text: str, path: str | Path, robots: str | Path | None = None) -> tuple[Problem, ...]:
+    """A problem file's text -> its problems, as :func:`load_problems` reads the file ``path`` (its robot
+    looked up from the folder of ``path``)."""
+    return problems_of(yamlsource.loads(text, str(path)), Path(path), None, robots)
+
+
 def problems_of(source: yamlsource.Source, path: Path, task: str | None = None,
                 robots: str | Path | None = None, robot: tuple[Robot, RobotOrigin] | None = None
                 ) -> tuple[Problem, ...]:
