@@ -14,8 +14,14 @@ Figures, each beside a baseline measured in the same run:
   of the entries plus the definitions of the intermediates u_k they use) beside the same arm
   with every twist set to 90 degrees, and beside the same arm with the lengths as named
   symbols;
+* a generic 7-joint arm of 12 rows (modified DH, fixed rows between the joints, one generic
+  twist, reversed and scaled joints): every task, beside the same arm with that twist at -30
+  degrees (no atom) -- the target is every task under 3 s;
 * the textbook arms (PUMA 560, Panda, sheet 03): their Jacobians' time and size with atoms
   on and off (no generic angle: the two must agree).
+
+``--compare TREE`` adds the textbook arms, the 12-row arm's tasks and the generic 7R arm's 0J
+with the kinsolve of another checkout, each in child processes.
 """
 from __future__ import annotations
 
@@ -76,6 +82,27 @@ def arm_rows(seed: int, n: int | None = None, *, all_generic: bool = False, kind
             d = _length(rng) + (q if joint == "prismatic" else 0)
         rows.append(DHRow(joint, theta, d, _length(rng), _degrees(twist)))
     return rows, convention
+
+
+def arm_12_rows():
+    """(rows, convention): a 7-joint arm of 12 rows in the modified convention -- a fixed row between
+    most joints, one generic twist (-29.195 degrees, near the base, so that the statics propagates
+    through ten rows before it meets the atom), reversed and scaled joints (``-theta3``, ``2*theta4``)."""
+    t = {i: joint_variable(i, "revolute") for i in range(1, 13)}
+    L = sympy.Rational
+    rows = [DHRow("revolute", t[1], L("0.333"), 0, 0),
+            DHRow("fixed", _degrees(90), L("0.05"), L("0.1"), _degrees(-29.195)),
+            DHRow("revolute", -t[3], 0, 0, _degrees(90)),
+            DHRow("revolute", 2 * t[4], L("0.316"), L("0.0825"), _degrees(-90)),
+            DHRow("fixed", 0, L("0.12"), 0, _degrees(90)),
+            DHRow("revolute", t[6], L("0.384"), L("-0.0825"), _degrees(-90)),
+            DHRow("fixed", _degrees(-90), 0, L("0.07"), 0),
+            DHRow("revolute", t[8], 0, 0, _degrees(90)),
+            DHRow("fixed", 0, L("0.2"), L("0.088"), _degrees(180)),
+            DHRow("revolute", -t[10], L("0.107"), 0, _degrees(90)),
+            DHRow("fixed", _degrees(45), L("0.05"), 0, 0),
+            DHRow("revolute", t[12], L("0.103"), L("0.03"), _degrees(-90))]
+    return rows, "modified"
 
 
 def robot_of(rows, convention, atoms=True, name="arm") -> Robot:
@@ -217,6 +244,33 @@ def big_arms() -> None:
               f"lengths as named symbols: {named[0]:.2f} s, {named[1]} ops" + ("; FAILED" if g[2] else ""))
 
 
+def arm_12_tasks(twist=None) -> list[tuple[str, Problem]]:
+    """The 12-row arm's tasks (those of :func:`tasks_of`, and the joint rates for a tip velocity);
+    ``twist`` (degrees) replaces its generic twist."""
+    rows, convention = arm_12_rows()
+    if twist is not None:
+        rows[1] = DHRow(rows[1].joint, rows[1].theta, rows[1].d, rows[1].a, _degrees(twist))
+    robot = robot_of(rows, convention, name="arm12")
+    tasks = tasks_of(robot, 12)
+    tasks.append(("inverse", make_problem("b", "b", robot, "inverse", configuration=configuration(robot, 12),
+                                          cartesian_velocity=[1, 0, 0, 0, 0, 0])))
+    return tasks
+
+
+def twelve_rows() -> None:
+    print("\n## Generic 12-row arm: 7 joints, modified DH, fixed rows, one twist -29.195°, -theta3, 2*theta4 "
+          "(beside: that twist at -30°, no atom)")
+    line, slowest = [], 0.0
+    for (name, problem), (_, special) in zip(arm_12_tasks(), arm_12_tasks(twist=-30)):
+        seconds, d = timed(problem)
+        base, _ = timed(special)
+        slowest = max(slowest, seconds)
+        line.append(f"{name} {seconds:.2f} s ({len(d.intermediates)} u; -30°: {base:.2f} s)"
+                    + (" FAILED" if d.failures else ""))
+    print(", ".join(line))
+    print(f"slowest task {slowest:.2f} s (target: every task under 3 s)")
+
+
 def textbook() -> None:
     print("\n## Textbook arms (no generic angle): atoms on and off")
     robots = load_robots(ROOT / "kinsolve" / "library" / "robots.yaml")
@@ -282,14 +336,34 @@ print(f"generic 7R 0J all three {{seconds:.1f}} s (CPU {{cpu:.1f}} s), {{size(J)
 '''
 
 
+TWELVE = r'''
+import sys, time
+sys.path.insert(0, {tree!r}); sys.path.insert(0, {bench!r})
+from kinsolve.solvers.registry import solve     # the tree's kinsolve, before generic's path
+from generic import arm_12_tasks
+out = []
+for name, problem in arm_12_tasks():
+    start = time.perf_counter()
+    solve(problem)
+    out.append(f"{{name}} {{time.perf_counter() - start:.2f}} s")
+print(", ".join(out))
+'''
+
+
 def compare(tree: str, rounds: int = 2) -> None:
-    """The textbook arms with this tree's kinsolve and another checkout's (say, the main branch),
-    in alternating child processes; then the generic 7R arm's 0J once with each."""
+    """The textbook arms and the 12-row arm's tasks with this tree's kinsolve and another checkout's
+    (say, the main branch), in alternating child processes; then the generic 7R arm's 0J once with each."""
     print(f"\n## Textbook arms: this tree against {tree} (alternating, {rounds} rounds)")
     trees = (("this tree", str(ROOT)), ("other", tree))
     for _ in range(rounds):
         for label, path in trees:
             code = TEXTBOOK.format(tree=path, robots=str(ROOT / "kinsolve" / "library" / "robots.yaml"), problems=str(ROOT / "problems"))
+            out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+            print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
+    print(f"\n## Generic 12-row arm: this tree against {tree} (every task, alternating, {rounds} rounds)")
+    for _ in range(rounds):
+        for label, path in trees:
+            code = TWELVE.format(tree=path, bench=str(ROOT / "benchmarks"))
             out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
             print(f"{label}: {out.stdout.strip() or out.stderr.strip()[-200:]}")
     print(f"\n## Generic 7R arm: this tree against {tree} (the same arm and the benchmark's code)")
@@ -311,6 +385,7 @@ def main() -> None:
     gc.freeze()
     random_arms(6 if args.quick else args.arms, not args.quick)
     big_arms()
+    twelve_rows()
     textbook()
     if args.compare:
         compare(args.compare)

@@ -1,8 +1,8 @@
-"""The one error family of kinsolve.
+"""The one error family of kinsolve, and the one signal that a method does not apply.
 
-Solvers and loaders raise these; only the command-line edge turns them into a
+Solvers and loaders raise the errors; only the command-line edge turns them into a
 message and an exit status (input errors: 2, a wrong answer key or methods that
-disagree: 1).
+disagree: 1). :class:`Unsupported` is no error: it never leaves kinsolve.
 """
 from __future__ import annotations
 
@@ -60,3 +60,10 @@ class ExpressionError(KinsolveError):
 
 class GradingError(KinsolveError):
     """A grading run that cannot go on (a broken sheet, not a broken submission)."""
+
+
+class Unsupported(Exception):
+    """An input outside the class a method handles -- an expression that is no polynomial of the
+    ring (:mod:`kinsolve.symbolic.ring`), one a numeric evaluator cannot evaluate
+    (:mod:`kinsolve.checking.numeric`): the caller falls back to another method. Never reaches the
+    command line."""

@@ -3,7 +3,8 @@ import numpy as np
 import sympy
 
 from kinsolve.io.problems import load_problem
-from kinsolve.symbolic.simplify import compact, time_budget
+from kinsolve.symbolic.context import SolveContext
+from kinsolve.symbolic.simplify import compact
 from kinsolve.solvers.registry import solve
 from tests.conftest import ROOT, note_texts
 
@@ -27,9 +28,9 @@ def test_fallback_is_reported_and_numerically_equal():
 def test_without_budget_or_when_not_hurried_nothing_changes():
     t2, t3 = sympy.symbols("theta2 theta3")
     e = sympy.sin(t2) * sympy.cos(t3) + sympy.cos(t2) * sympy.sin(t3)
-    with time_budget(30) as fallbacks:
-        assert compact(e) == sympy.sin(t2 + t3)
-    assert fallbacks == []
-    with time_budget(1e-6) as fallbacks:
-        kept = compact(e)
-    assert fallbacks and sympy.simplify(kept - e) == 0
+    context = SolveContext.new(30)
+    assert compact(e, context=context) == sympy.sin(t2 + t3) == compact(e)
+    assert context.budget.fallbacks == []
+    hurried = SolveContext.new(1e-6)
+    kept = compact(e, context=hurried)
+    assert hurried.budget.fallbacks and sympy.simplify(kept - e) == 0

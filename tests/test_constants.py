@@ -10,12 +10,13 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from kinsolve.symbolic.constants import ConstantAngle, atomize_rows, is_special, vanishes, with_atoms
+from kinsolve.symbolic.constants import ConstantAngle, atomize_rows, is_special, with_atoms
+from kinsolve.symbolic.evaluation import vanishes
 from kinsolve.io.problems import load_problem
 from kinsolve.model.robot import DHRow
 from kinsolve.symbolic.nesting import nested_sum
 from kinsolve.model.problem import Tool, Wrench
-from kinsolve.symbolic.simplify import is_zero
+from kinsolve.symbolic.normal import is_zero
 from kinsolve.symbolic.sizes import count_ops
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
@@ -322,16 +323,19 @@ def test_inverse_and_singularity_on_a_generic_arm(convention):
     assert s.result.conditioning.sigma_min == pytest.approx(sigma.min(), rel=1e-6)
 
 
-def test_expansion_reuses_known_terms_and_never_a_number():
-    from kinsolve.symbolic.trigpoly import trig_terms
+def test_expansion_reuses_the_polynomial_the_ring_keeps_for_a_part():
+    from kinsolve.symbolic.normal import trig_terms
+    from kinsolve.symbolic.ring import Ring
     t = sympy.Symbol("theta1")
     a = ConstantAngle("alpha1", sympy.pi / 7)
     part = sympy.cos(a) * sympy.sin(t) + sympy.Rational(1, 2)
-    known = {part: [(sympy.Integer(1), {sympy.sin(t): 1, sympy.cos(a): 1}), (sympy.Rational(1, 2), {})],
-             sympy.sqrt(2) / 2: [(sympy.sqrt(2) / 2, {})]}
-    got = trig_terms(sympy.sqrt(2) / 2 * part * sympy.cos(t), known)
+    ring = Ring()
+    ring.cache[part] = ring.from_terms([(sympy.Integer(1), {sympy.sin(t): 1, sympy.cos(a): 1}),
+                                        (sympy.Rational(1, 2), {})])
+    got = trig_terms(sympy.sqrt(2) / 2 * part * sympy.cos(t), ring)
     flat = sympy.Add(*(c * sympy.Mul(*(b ** e for b, e in f.items())) for c, f in got))
     assert sympy.expand(flat - sympy.sqrt(2) / 2 * part * sympy.cos(t)) == 0
+    assert got == trig_terms(sympy.sqrt(2) / 2 * part * sympy.cos(t))
 
 
 @pytest.mark.parametrize("convention", ["standard", "modified"])

@@ -113,11 +113,12 @@ def test_torques_of_generic_arms_are_the_jacobian_transpose_times_the_wrench(see
 
 
 def test_sympy_diff_cannot_see_through_an_intermediate_and_derivative_can():
-    """Why every derivative of a derived quantity goes through intermediates.derivative."""
+    """Why every derivative of a derived quantity goes through calculus.derivative."""
+    from kinsolve.symbolic.calculus import derivative
     x = sympy.Symbol("x")
     u = intermediates.Intermediate(1, sympy.sin(x) ** 2)
     assert sympy.diff(3 * u, x) == 0
-    assert sympy.simplify(intermediates.derivative(3 * u, x) - 6 * sympy.sin(x) * sympy.cos(x)) == 0
+    assert sympy.simplify(derivative(3 * u, x) - 6 * sympy.sin(x) * sympy.cos(x)) == 0
 
 
 def test_a_coefficient_read_off_a_term_looks_into_the_intermediates():

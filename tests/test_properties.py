@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from kinsolve.model.problem import Tool, Wrench
-from kinsolve.symbolic.simplify import is_zero
+from kinsolve.symbolic.normal import is_zero
 from kinsolve.solvers.jacobian import solve_jacobian
 from kinsolve.solvers.statics import solve_statics
 from kinsolve.solvers.registry import make_problem

@@ -17,7 +17,7 @@ from ..derivation import Derivation, Step
 from ..errors import InputError
 from ..model.problem import Expected, Problem, Tolerance
 from ..symbolic.intermediates import has_intermediates
-from ..symbolic.simplify import is_zero
+from ..symbolic.normal import is_zero
 from .exact import Budget
 from .entries import Entry, Target, check_expected
 from .verdicts import Reason, Verdict, shape_error, weakest

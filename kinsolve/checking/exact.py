@@ -22,7 +22,7 @@ from ..model.problem import Tolerance
 from ..symbolic import deadline
 from ..symbolic.constants import atom_values, free_variables
 from ..symbolic.intermediates import Intermediate
-from ..symbolic.simplify import is_zero, trig_normal
+from ..symbolic.normal import is_zero, trig_normal
 from .verdicts import close
 
 __all__ = ["Exact", "Form", "Budget", "PER_CHECK", "TOTAL", "MAX_POWER", "compare", "decidable", "forms", "exact"]

@@ -24,6 +24,7 @@ import numpy as np
 import sympy
 
 from ..derivation import Step
+from ..errors import Unsupported
 from ..model.problem import Tolerance
 from ..symbolic.intermediates import Intermediate
 from .entries import Entry
@@ -33,10 +34,6 @@ __all__ = ["Unsupported", "Values", "evaluate", "agree", "agree_rows", "not_real
            "entry", "MIN_POINTS"]
 
 MIN_POINTS = 5   # finite points needed before the numbers may decide
-
-
-class Unsupported(Exception):
-    """An expression node this evaluator does not know."""
 
 
 _UNARY = {

@@ -18,7 +18,8 @@ import sympy
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion
-from ..symbolic.constants import has_named_values, value_at
+from ..symbolic.constants import has_named_values
+from ..symbolic.evaluation import Evaluation, value_at
 from ..symbolic.intermediates import intermediates_in
 from ..model.tasks import Method
 from .ids import Note, Quantity
@@ -269,7 +270,7 @@ def named_intermediates(derivation: Derivation) -> tuple[Named, ...]:
     for step in derivation.computed():
         if isinstance(step.factored, Factored):
             exprs += [step.factored.factor, *step.factored.matrix]
-    values = dict(derivation.values)
+    values = Evaluation(derivation.values)          # each u_k evaluated once, however many use it
     return tuple(Named(u, value_at(u, values) if values else None) for u in intermediates_in(exprs))
 
 

@@ -11,6 +11,7 @@ from typing import Iterable, Mapping
 from sympy import ImmutableMatrix
 
 from ..model.formulas import Recursion
+from ..symbolic.context import SolveContext
 from ..symbolic.simplify import compact_formula
 from .recursions import RECURSIONS
 
@@ -25,12 +26,12 @@ class Applied:
 
 
 def apply(recursion: Recursion, inputs: Iterable, operands: Mapping, collect_on=(), *,
-          simplify: bool = True) -> Applied:
-    """Apply a recursion to symbolic inputs; the result compacted (collected on ``collect_on``)
-    unless ``simplify`` is off (an intermediate nobody is shown)."""
+          simplify: bool = True, context: SolveContext | None = None) -> Applied:
+    """Apply a recursion to symbolic inputs; the result compacted (collected on ``collect_on``,
+    within the derivation's ``context``) unless ``simplify`` is off (an intermediate nobody is shown)."""
     operands = {k: ImmutableMatrix(v) for k, v in operands.items()}
     if simplify:
-        value = compact_formula(RECURSIONS[recursion], tuple(inputs), operands, collect_on)
+        value = compact_formula(RECURSIONS[recursion], tuple(inputs), operands, collect_on, context)
     else:
         value = ImmutableMatrix(RECURSIONS[recursion](*inputs, **operands))
     return Applied(recursion, tuple(operands.items()), value)

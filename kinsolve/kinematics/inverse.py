@@ -17,14 +17,16 @@ import numpy as np
 import sympy
 
 from ..derivation.results import Conditioning, InverseMethod
+from ..symbolic.context import SolveContext
 from ..symbolic.simplify import compact, compact_matrix
 from .taskspace import conditioning
 
 
-def symbolic_inverse(J) -> tuple[sympy.Expr, sympy.ImmutableMatrix]:
+def symbolic_inverse(J, context: SolveContext | None = None) -> tuple[sympy.Expr, sympy.ImmutableMatrix]:
     """(det J, adj J) of a square J, compacted: J^-1 = adj J / det J."""
     J = sympy.Matrix(J)
-    return compact(J.det(method="berkowitz")), compact_matrix(J.adjugate(method="berkowitz"))
+    return (compact(J.det(method="berkowitz"), (), context),
+            compact_matrix(J.adjugate(method="berkowitz"), (), context))
 
 
 def damped(Jn: np.ndarray, y: np.ndarray, damping: float) -> np.ndarray:

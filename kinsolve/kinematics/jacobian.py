@@ -22,18 +22,21 @@ from sympy import ImmutableMatrix
 from ..model.problem import Tool
 from ..model.robot import Joint, Link, Robot
 from ..model.tasks import FORCE_METHOD_SYMBOLS
-from ..symbolic.intermediates import derivative
-from ..symbolic.simplify import compact_jacobian, compact_matrix, is_zero
+from ..symbolic.calculus import compact_jacobian, derivative
+from ..symbolic.context import SolveContext
+from ..symbolic.normal import is_zero
+from ..symbolic.simplify import compact_matrix
 from .velocity import end_twist, outward, rates_of
 
 WRENCH = sympy.symbols(FORCE_METHOD_SYMBOLS)
 
 
-def linear_coefficients(expr, symbols) -> list:
+def linear_coefficients(expr, symbols, context: SolveContext | None = None) -> list:
     r"""The coefficients of ``symbols`` in an expression linear in them: $\partial e/\partial x_k$.
 
     Read off the terms when each holds one of the symbols as a plain factor (the collected
-    form the propagation gives), else by differentiation.
+    form the propagation gives), else by differentiation (through the intermediates of the
+    derivation's ``context``).
 
     >>> x, y, a = sympy.symbols("x y a")
     >>> linear_coefficients(a*x - (a + 1)*y, (x, y))
@@ -44,14 +47,14 @@ def linear_coefficients(expr, symbols) -> list:
         factors = sympy.Mul.make_args(term)
         hits = [f for f in factors if f in found]
         if len(hits) != 1 or any(f.free_symbols & found.keys() for f in factors if f is not hits[0]):
-            return [derivative(expr, x) for x in symbols]
+            return [derivative(expr, x, context) for x in symbols]
         rest = list(factors)
         rest.remove(hits[0])
         found[hits[0]].append(sympy.Mul(*rest))
     return [sympy.Add(*found[x]) for x in symbols]
 
 
-def twist_jacobian(twist, rates) -> ImmutableMatrix:
+def twist_jacobian(twist, rates, context: SolveContext | None = None) -> ImmutableMatrix:
     r"""$J_{rj} = \partial\,\dot y_r/\partial\dot q_j$: the columns of J from a twist linear in the
     joint rates. Shapes: twist (6, 1), n rates -> (6, n).
 
@@ -59,10 +62,10 @@ def twist_jacobian(twist, rates) -> ImmutableMatrix:
     >>> twist_jacobian(sympy.Matrix([2*w1 + w2, 0, 0, 0, 0, w1]), (w1, w2))[:, 0].T
     Matrix([[2, 0, 0, 0, 0, 1]])
     """
-    return compact_matrix(sympy.Matrix([linear_coefficients(twist[r], rates) for r in range(6)]))
+    return compact_matrix(sympy.Matrix([linear_coefficients(twist[r], rates, context) for r in range(6)]), (), context)
 
 
-def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
+def torques_jacobian(tau, wrench=WRENCH, context: SolveContext | None = None) -> ImmutableMatrix:
     r"""$J$ from $\tau = J^T\mathcal F$: $J^T_{jr} = \partial\tau_j/\partial\mathcal F_r$.
     Shapes: tau (n, 1) -> (6, n).
 
@@ -70,11 +73,12 @@ def torques_jacobian(tau, wrench=WRENCH) -> ImmutableMatrix:
     >>> torques_jacobian(sympy.Matrix([2*F2 + N3])).T
     Matrix([[0, 2, 0, 0, 0, 1]])
     """
-    JT = sympy.Matrix([linear_coefficients(t, wrench) for t in tau])
-    return compact_matrix(JT.T)
+    JT = sympy.Matrix([linear_coefficients(t, wrench, context) for t in tau])
+    return compact_matrix(JT.T, (), context)
 
 
-def velocity_jacobian(robot: Robot, frame: int, tool: Tool | None) -> ImmutableMatrix:
+def velocity_jacobian(robot: Robot, frame: int, tool: Tool | None, context: SolveContext | None = None
+                      ) -> ImmutableMatrix:
     r"""${}^mJ$ by the velocity method, without the steps (for the analyses that need J only). Shapes: (6, n).
 
     >>> from kinsolve.model.robot import DHRow
@@ -85,15 +89,16 @@ def velocity_jacobian(robot: Robot, frame: int, tool: Tool | None) -> ImmutableM
     """
     rates = robot.joint_rates
     twists = {0: (ImmutableMatrix.zeros(3, 1), ImmutableMatrix.zeros(3, 1))}
-    for j, link in outward(robot, rates_of(robot), collect_on=rates, shown=False).items():
+    for j, link in outward(robot, rates_of(robot), collect_on=rates, shown=False, context=context).items():
         twists[j] = (link.omega.value, link.v.value)
-    return twist_jacobian(end_twist(robot, twists, frame, tool, rates).value, rates)
+    return twist_jacobian(end_twist(robot, twists, frame, tool, rates, context).value, rates, context)
 
 
-def end_transform(robot: Robot, tool: Tool | None, frames=None) -> ImmutableMatrix:
+def end_transform(robot: Robot, tool: Tool | None, frames=None, context: SolveContext | None = None
+                  ) -> ImmutableMatrix:
     r"""${}^0T_e$ of the end point's frame: the tool frame when there is a tool, else frame n."""
-    frames = frames or robot.frames()
-    return compact_matrix(frames[tool.frame] * tool.T) if tool else frames[robot.n]
+    frames = frames or robot.frames(context)
+    return compact_matrix(frames[tool.frame] * tool.T, (), context) if tool else frames[robot.n]
 
 
 def joint_axis(frames, link: Link, end: int) -> ImmutableMatrix:
@@ -105,26 +110,26 @@ def joint_axis(frames, link: Link, end: int) -> ImmutableMatrix:
     return ImmutableMatrix(link.rate_scale * frames[link.axis_frame][:3, 2])
 
 
-def axes_jacobian(robot: Robot, frames, end: int) -> ImmutableMatrix:
+def axes_jacobian(robot: Robot, frames, end: int, context: SolveContext | None = None) -> ImmutableMatrix:
     r"""${}^0J_\omega$: the axis columns of every movable joint (:func:`joint_axis`). Shapes: (3, n)."""
-    return compact_matrix(sympy.Matrix.hstack(*(joint_axis(frames, link, end) for link in robot.joints)))
+    return compact_matrix(sympy.Matrix.hstack(*(joint_axis(frames, link, end) for link in robot.joints)), (), context)
 
 
-def position_jacobian(p, q) -> ImmutableMatrix:
+def position_jacobian(p, q, context: SolveContext | None = None) -> ImmutableMatrix:
     r"""${}^0J_v = \partial\,{}^0p/\partial q$. Shapes: p (3, 1), n variables -> (3, n).
 
     >>> t = sympy.Symbol("theta1")
     >>> position_jacobian(sympy.Matrix([sympy.cos(t), sympy.sin(t), 0]), (t,)).T
     Matrix([[-sin(theta1), cos(theta1), 0]])
     """
-    return compact_jacobian(list(p), q)
+    return compact_jacobian(list(p), q, context)
 
 
-def differences(A, B) -> list[tuple[int, int]]:
+def differences(A, B, context: SolveContext | None = None) -> list[tuple[int, int]]:
     """Entries (row, column) where two Jacobians are not identically equal.
 
     >>> t = sympy.Symbol("theta1")
     >>> differences(sympy.Matrix([[sympy.sin(2*t), 1]]), sympy.Matrix([[2*sympy.sin(t)*sympy.cos(t), 0]]))
     [(0, 1)]
     """
-    return [(r, c) for r in range(A.rows) for c in range(A.cols) if not is_zero(A[r, c] - B[r, c])]
+    return [(r, c) for r in range(A.rows) for c in range(A.cols) if not is_zero(A[r, c] - B[r, c], context)]

@@ -30,10 +30,12 @@ from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
+from ..symbolic.calculus import jacobian
 from ..symbolic.constants import has_atoms
+from ..symbolic.context import SolveContext
 from ..symbolic.deadline import Allowance
 from ..symbolic.floats import exact_float
-from ..symbolic.intermediates import jacobian, lambdify
+from ..symbolic.intermediates import lambdify
 from ..symbolic.simplify import compact_det, compact_matrix
 from ..symbolic.sizes import count_ops
 from .jacobian import end_transform
@@ -48,7 +50,7 @@ PARTS_SECONDS = 5.0     # all of those of one analysis together
 FACTOR_OPS = 400        # a measure of constant angles larger than this is split only where it is a product
 
 
-def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
+def rank_measure(J, context: SolveContext | None = None) -> tuple[sympy.Expr, Recursion]:
     """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted, and which of them.
 
     Columns that are identically zero on the selected rows (joints that do not move
@@ -64,10 +66,10 @@ def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
         J = J.extract(list(range(J.rows)), nonzero)
     rows, cols = J.shape
     if rows == cols:
-        return compact_det(J), Recursion.DET
+        return compact_det(J, context), Recursion.DET
     if rows > cols:
-        return compact_det(compact_matrix(J.T * J)), Recursion.DET_JTJ
-    return compact_det(compact_matrix(J * J.T)), Recursion.DET_JJT
+        return compact_det(compact_matrix(J.T * J, (), context), context), Recursion.DET_JTJ
+    return compact_det(compact_matrix(J * J.T, (), context), context), Recursion.DET_JJT
 
 
 def factor_measure(measure) -> tuple[sympy.Expr, list]:
@@ -133,15 +135,15 @@ def timed_symbolic(function, J, *args):
     return value if done else None
 
 
-def symbolic_measure(J):
+def symbolic_measure(J, context: SolveContext | None = None):
     """((measure, recursion), (coefficient, factors), unfinished), or None when the measure takes
     longer than :func:`measure_seconds` -- with constant angles, the measure and its factors
     together. Without them the factorisation has :data:`PART_SECONDS` of its own; when it does not
     finish, the measure is split where it is a product and ``unfinished`` says so."""
     if has_atoms(J):
-        both = timed_symbolic(_measured_and_factored, J)
+        both = timed_symbolic(_measured_and_factored, J, context)
         return None if both is None else (both[0], _numbers_in_front(*both[1]), ())
-    measured = timed_symbolic(rank_measure, J)
+    measured = timed_symbolic(rank_measure, J, context)
     if measured is None:
         return None
     done, factored = Allowance.starting(PART_SECONDS, PART_SECONDS).attempt(factor_measure, measured[0])
@@ -149,8 +151,8 @@ def symbolic_measure(J):
     return measured, _numbers_in_front(*(factored if done else product_factors(measured[0]))), unfinished
 
 
-def _measured_and_factored(J):
-    measured = rank_measure(J)
+def _measured_and_factored(J, context):
+    measured = rank_measure(J, context)
     return measured, factor_measure(measured[0])
 
 
@@ -214,12 +216,13 @@ class NumericArm:
     R: Callable
 
 
-def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values) -> NumericArm:
+def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values, context: SolveContext | None = None
+                ) -> NumericArm:
     q = robot.joint_variables
     fixed = {k: v for k, v in values.items() if k not in q}
-    p = sympy.Matrix(end_transform(robot, tool)[:3, 3])
+    p = sympy.Matrix(end_transform(robot, tool, context=context)[:3, 3])
     compiled = [lambdify([q], sympy.Matrix(M), "numpy", fixed=fixed) for M in
-                (J, p, jacobian(list(p), q), robot.rotation(0, frame))]
+                (J, p, jacobian(list(p), q, context), robot.rotation(0, frame, context))]
     return NumericArm(*compiled)
 
 
@@ -304,7 +307,7 @@ class Analysis:
 
 
 def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, values, measured=None,
-            seed: int = 0, sampled=frozenset()) -> Analysis:
+            seed: int = 0, sampled=frozenset(), context: SolveContext | None = None) -> Analysis:
     """Every singular configuration (factor, joint value, kind, lost direction, and the check
     sigma_min < 1e-9), the factors free of joint variables (parameter conditions) and the factors
     that vanish nowhere (:mod:`.zeros`; claimed only when none of their parameters is among the
@@ -318,8 +321,8 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
     The numeric searches for a factor's zeros (:func:`~.zeros.search`) have a time of their own, alike.
     """
     measured = measured or (frame, selection)
-    turn = robot.rotation(frame, measured[0]) if measured[0] != frame else None
-    arm = numeric_arm(robot, tool, selection.J, frame, values)
+    turn = robot.rotation(frame, measured[0], context) if measured[0] != frame else None
+    arm = numeric_arm(robot, tool, selection.J, frame, values, context)
     symbolic = Allowance.starting(PARTS_SECONDS, PART_SECONDS)
     searches = Allowance.starting(PARTS_SECONDS, PART_SECONDS)    # the numeric searches for zeros
     rng = random.Random(seed)
@@ -341,7 +344,8 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
             if x is None:
                 found.append(Singularity(factor, tuple(fixed.items()), SingularKind.UNKNOWN, "", (), False))
                 continue
-            done, direction = symbolic.attempt(symbolic_direction, measured[1], turn, fixed) if fixed else (True, None)
+            done, direction = (symbolic.attempt(symbolic_direction, measured[1], turn, fixed, context) if fixed
+                               else (True, None))
             if not done:
                 unfinished.append((Unfinished.DIRECTION, len(found) + 1))
             found.append(_singular_set(robot, arm, selection.rows, values, factor, fixed, x, direction))
@@ -381,14 +385,14 @@ def _search(factor, joints, parameters):
     return search(form) if form is not None else None
 
 
-def symbolic_direction(selection, turn, fixed: dict) -> list | None:
+def symbolic_direction(selection, turn, fixed: dict, context: SolveContext | None = None) -> list | None:
     """The lost direction at a closed-form singular set: a null vector of J^T there, scaled to
     clear its denominators and turned by ``turn`` (a rotation, or None) into the frame asked;
     None when J has more than three rows or constant angles (``simplify=True`` is slow then) or
     the vector is not short."""
     if selection.J.rows > 3 or has_atoms(selection.J):
         return None
-    M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
+    M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T, (), context)
     try:
         null = M.nullspace(simplify=True)
     except (NotImplementedError, ValueError):
@@ -397,9 +401,9 @@ def symbolic_direction(selection, turn, fixed: dict) -> list | None:
         return None
     entries = [sympy.together(x) for x in null[0]]
     denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
-    v = compact_matrix(sympy.Matrix(entries) * denominator)
+    v = compact_matrix(sympy.Matrix(entries) * denominator, (), context)
     if turn is not None:
-        v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
+        v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed), context)
     return list(v) if sum(sympy.count_ops(x) for x in v) <= 40 else None
 
 
@@ -409,8 +413,8 @@ def numeric_direction(lost: np.ndarray) -> list:
     return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else exact_float(x) for x in lost]
 
 
-def _turn_rows(v, rows, R) -> sympy.ImmutableMatrix:
+def _turn_rows(v, rows, R, context=None) -> sympy.ImmutableMatrix:
     """A direction on whole-block rows (in any order, such as vz, vx, vy) rotated by R."""
     block = TASK_ROWS[:3] if rows[0] in TASK_ROWS[:3] else TASK_ROWS[3:]   # one block of three rows
     turned = R * sympy.Matrix([v[rows.index(name)] for name in block])
-    return compact_matrix([turned[block.index(r)] for r in rows])
+    return compact_matrix([turned[block.index(r)] for r in rows], (), context)

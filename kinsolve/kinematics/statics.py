@@ -22,10 +22,11 @@ from sympy import ImmutableMatrix
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Joint, Link, Robot
+from ..symbolic.context import SolveContext
 from .applied import Applied, apply
 
 
-def shift_wrench(T, f, n, collect_on=()) -> tuple[ImmutableMatrix, ImmutableMatrix]:
+def shift_wrench(T, f, n, collect_on=(), context: SolveContext | None = None) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     r"""The wrench (f, n) at the origin of frame B, moved to frame A, where ``T`` $= {}^AT_B$:
     $f_A = R f_B$, $n_A = R n_B + P\times f_A$ (3x1 each, expressed in A).
 
@@ -33,15 +34,16 @@ def shift_wrench(T, f, n, collect_on=()) -> tuple[ImmutableMatrix, ImmutableMatr
     >>> shift_wrench(trans(0, 0, -9), sympy.Matrix([0, 6, 0]), sympy.Matrix([7, 0, 8]))[1].T
     Matrix([[61, 0, 8]])
     """
-    fa, na = inward_step(T, f, n, Recursion.MOMENT_P, collect_on)
+    fa, na = inward_step(T, f, n, Recursion.MOMENT_P, collect_on, context)
     return fa.value, na.value
 
 
-def inward_step(T, f, n, moment: Recursion, collect_on=()) -> tuple[Applied, Applied]:
+def inward_step(T, f, n, moment: Recursion, collect_on=(), context: SolveContext | None = None
+                ) -> tuple[Applied, Applied]:
     """:func:`shift_wrench` as the two recursions applied (``moment``: the convention's identifier)."""
     R, P = T[:3, :3], T[:3, 3]
-    fa = apply(Recursion.ROTATE, (ImmutableMatrix(f),), {"R": R}, collect_on)
-    na = apply(moment, (ImmutableMatrix(n), fa.value), {"R": R, "P": P}, collect_on)
+    fa = apply(Recursion.ROTATE, (ImmutableMatrix(f),), {"R": R}, collect_on, context=context)
+    na = apply(moment, (ImmutableMatrix(n), fa.value), {"R": R, "P": P}, collect_on, context=context)
     return fa, na
 
 
@@ -50,18 +52,20 @@ def lowest_frame(robot: Robot, frame: int) -> int:
     return min([link.axis_frame for link in robot.joints if link.index <= frame] + [frame])
 
 
-def inward(robot: Robot, frame: int, f, n, collect_on=()) -> dict[int, tuple[Applied, Applied]]:
+def inward(robot: Robot, frame: int, f, n, collect_on=(), context: SolveContext | None = None
+           ) -> dict[int, tuple[Applied, Applied]]:
     """{i: (f_i, n_i)} as applied recursions for i = frame-1, frame-2, ... down to the lowest joint
     axis frame (the given wrench at ``frame`` is not among them)."""
     wrenches: dict[int, tuple[Applied, Applied]] = {}     # (the name the time limit's message reads)
     f_next, n_next = ImmutableMatrix(f), ImmutableMatrix(n)
     for i in range(frame - 1, lowest_frame(robot, frame) - 1, -1):
-        wrenches[i] = inward_step(robot.link(i + 1).T, f_next, n_next, robot.convention.moment, collect_on)
+        wrenches[i] = inward_step(robot.link(i + 1).T, f_next, n_next, robot.convention.moment, collect_on, context)
         f_next, n_next = wrenches[i][0].value, wrenches[i][1].value
     return wrenches
 
 
-def propagate_wrench(robot: Robot, frame: int, f, n, collect_on=()) -> dict[int, tuple]:
+def propagate_wrench(robot: Robot, frame: int, f, n, collect_on=(), context: SolveContext | None = None
+                     ) -> dict[int, tuple]:
     """{i: (f_i, n_i)} for i = frame, frame-1, ... down to the lowest joint axis frame.
 
     >>> from kinsolve.model.robot import DHRow
@@ -71,7 +75,7 @@ def propagate_wrench(robot: Robot, frame: int, f, n, collect_on=()) -> dict[int,
     Matrix([[0, 0, 2]])
     """
     wrenches = {frame: (ImmutableMatrix(f), ImmutableMatrix(n))}
-    wrenches.update({i: (fa.value, na.value) for i, (fa, na) in inward(robot, frame, f, n, collect_on).items()})
+    wrenches.update({i: (fa.value, na.value) for i, (fa, na) in inward(robot, frame, f, n, collect_on, context).items()})
     return wrenches
 
 
@@ -98,7 +102,7 @@ def joint_torques(robot: Robot, frame: int, wrenches: dict[int, tuple]) -> Immut
     return ImmutableMatrix.vstack(*(joint_torque(link, frame, wrenches).value for link in robot.joints))
 
 
-def to_tool(tool: Tool, f, n, collect_on=()) -> tuple[ImmutableMatrix, ImmutableMatrix]:
+def to_tool(tool: Tool, f, n, collect_on=(), context: SolveContext | None = None) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     r"""The wrench at the tool point, in the tool frame: $f' = R^T f$, $n' = R^T(n - P\times f)$
     ($R$, $P$: the tool's rotation and position in its frame).
 
@@ -106,13 +110,14 @@ def to_tool(tool: Tool, f, n, collect_on=()) -> tuple[ImmutableMatrix, Immutable
     >>> to_tool(t, sympy.Matrix([0, 6, 0]), sympy.Matrix([7, 0, 8]))[1].T
     Matrix([[61, 0, 8]])
     """
-    ft, nt = tool_wrench(tool.rotation.T, tool.position, f, n, collect_on)
+    ft, nt = tool_wrench(tool.rotation.T, tool.position, f, n, collect_on, context)
     return ft.value, nt.value
 
 
-def tool_wrench(R, P, f, n, collect_on=()) -> tuple[Applied, Applied]:
+def tool_wrench(R, P, f, n, collect_on=(), context: SolveContext | None = None) -> tuple[Applied, Applied]:
     r"""A wrench $(f, n)$ at the origin of a frame moved to the point $P$ of that frame and turned by
     $R$ (the tool frame's axes seen from it, transposed): $R f$, $R(n - P\times f)$."""
-    ft = apply(Recursion.ROTATE, (ImmutableMatrix(f),), {"R": R}, collect_on)
-    nt = apply(Recursion.TOOL_MOMENT, (ImmutableMatrix(n), ImmutableMatrix(f)), {"R": R, "P": P}, collect_on)
+    ft = apply(Recursion.ROTATE, (ImmutableMatrix(f),), {"R": R}, collect_on, context=context)
+    nt = apply(Recursion.TOOL_MOMENT, (ImmutableMatrix(n), ImmutableMatrix(f)), {"R": R, "P": P}, collect_on,
+               context=context)
     return ft, nt

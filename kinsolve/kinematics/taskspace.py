@@ -17,8 +17,10 @@ import sympy
 from ..derivation.ids import Note, NoteCode
 from ..derivation.results import Conditioning
 from ..model.tasks import TASK_ROWS as ROWS
-from ..symbolic.constants import has_named_values, value_at
-from ..symbolic.simplify import is_zero
+from ..symbolic.constants import has_named_values
+from ..symbolic.context import SolveContext
+from ..symbolic.evaluation import value_at
+from ..symbolic.normal import is_zero
 
 
 @dataclass(frozen=True)
@@ -43,7 +45,7 @@ class Selection:
 
 
 
-def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
+def select_rows(J, rows: tuple[str, ...] | None = None, context: SolveContext | None = None) -> Selection:
     """The task-space rows of ``J`` (6xn, rows vx..wz) to analyse.
 
     >>> t1, t2 = sympy.symbols("theta1 theta2")
@@ -56,7 +58,7 @@ def select_rows(J, rows: tuple[str, ...] | None = None) -> Selection:
     if rows:
         chosen = tuple(rows)
     else:
-        chosen = tuple(r for i, r in enumerate(ROWS) if not all(is_zero(x) for x in J.row(i)))
+        chosen = tuple(r for i, r in enumerate(ROWS) if not all(is_zero(x, context) for x in J.row(i)))
         dropped = tuple(r for r in ROWS if r not in chosen)
         translational = tuple(r for r in chosen if r in ROWS[:3])
         if len(chosen) > J.cols and len(translational) == J.cols:

@@ -23,7 +23,7 @@ from sympy import ImmutableMatrix
 from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Z, Link, Robot
-from ..symbolic.intermediates import naming_parts
+from ..symbolic.context import SolveContext
 from ..symbolic.simplify import compact_matrix, compact_product
 from .applied import Applied, apply
 
@@ -59,31 +59,32 @@ def operands(recursion: Recursion, link: Link, rate) -> dict:
             Recursion.ROTATE_LEVER_SLIDE: {"R": R, "P": P, "rate": scaled, "axis": Z}}[recursion]
 
 
-def outward_link(robot: Robot, link: Link, omega, v, rate, collect_on=(), *, shown: bool = True) -> OutwardLink:
+def outward_link(robot: Robot, link: Link, omega, v, rate, collect_on=(), *, shown: bool = True,
+                 context: SolveContext | None = None) -> OutwardLink:
     """The twist of frame ``link.index`` from ${}^i\\omega_i$, ${}^iv_i$ (``omega``, ``v``) and the
     joint's ``rate`` (its rate symbol or number; anything for a fixed row). Quantities in frame i
-    are simplified only when ``shown``."""
+    are simplified only when ``shown``; ``context``: the derivation's."""
     steps = robot.convention.outward[link.joint]
     rate = link.rate_scale * rate if link.movable else 0
     omega_before = v_before = None
     omega_in = omega
     if steps.omega_before is not None:
         omega_before = apply(steps.omega_before, (omega,), operands(steps.omega_before, link, rate), collect_on,
-                             simplify=shown)
+                             simplify=shown, context=context)
         omega_in = omega_before.value
     v_in = v
     if steps.v_before is not None:
         v_before = apply(steps.v_before, (v, omega_in), operands(steps.v_before, link, rate), collect_on,
-                         simplify=shown)
+                         simplify=shown, context=context)
         v_in = v_before.value
-    new_omega = apply(steps.omega, (omega_in,), operands(steps.omega, link, rate), collect_on)
+    new_omega = apply(steps.omega, (omega_in,), operands(steps.omega, link, rate), collect_on, context=context)
     v_inputs = (v_in,) if steps.v_before is not None else (v, omega)
-    new_v = apply(steps.v, v_inputs, operands(steps.v, link, rate), collect_on)
+    new_v = apply(steps.v, v_inputs, operands(steps.v, link, rate), collect_on, context=context)
     return OutwardLink(link, omega_before, v_before, new_omega, new_v)
 
 
 def outward(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO, collect_on=(), *,
-            shown: bool = True) -> dict[int, OutwardLink]:
+            shown: bool = True, context: SolveContext | None = None) -> dict[int, OutwardLink]:
     r"""{j: the recursions over link j} for every link, from the base twist (``omega0``, ``v0``):
     ``links[j].omega.value``, ``links[j].v.value`` are ${}^j\omega_j$, ${}^jv_j$ (3x1, in frame j).
 
@@ -99,7 +100,8 @@ def outward(robot: Robot, rates: dict, omega0=ZERO, v0=ZERO, collect_on=(), *,
     links: dict[int, OutwardLink] = {}
     omega, v = ImmutableMatrix(omega0), ImmutableMatrix(v0)
     for link in robot.links:
-        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown)
+        links[link.index] = outward_link(robot, link, omega, v, rates.get(link.q, 0), collect_on, shown=shown,
+                                         context=context)
         omega, v = links[link.index].omega.value, links[link.index].v.value
     return links
 
@@ -109,7 +111,8 @@ def end_frame(robot: Robot, tool: Tool | None) -> int:
     return robot.n + 1 if tool is not None else robot.n
 
 
-def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> ImmutableMatrix:
+def turned(robot: Robot, x, source: int, target: int, collect_on=(), context: SolveContext | None = None
+           ) -> ImmutableMatrix:
     r"""${}^t_sR\,x$: a free vector (or the columns of a matrix) of frame ``source`` expressed in
     frame ``target``, turned one link at a time -- each product small and compacted.  On a
     long arm with constant-angle atoms the entries are short intermediates
@@ -123,32 +126,34 @@ def turned(robot: Robot, x, source: int, target: int, collect_on=()) -> Immutabl
     [cos(theta1), sin(theta1), 0]
     """
     x = ImmutableMatrix(x)
-    if robot.constants and naming_parts():     # entries are short intermediates: one product by the chain's rotation
-        return compact_product(robot.rotation(target, source), x, collect_on)
+    if robot.constants and context is not None and context.names:   # entries are short intermediates:
+        return compact_product(robot.rotation(target, source, context), x, collect_on, context)   # one product
     for link in reversed(robot.links[target:source]):      # towards the base
-        x = compact_matrix(link.R * x, collect_on)
+        x = compact_matrix(link.R * x, collect_on, context)
     for link in robot.links[source:target]:                # away from it
-        x = compact_matrix(link.R.T * x, collect_on)
+        x = compact_matrix(link.R.T * x, collect_on, context)
     return x
 
 
-def end_twist(robot: Robot, twists: dict, frame: int, tool: Tool | None, collect_on=()) -> Applied:
+def end_twist(robot: Robot, twists: dict, frame: int, tool: Tool | None, collect_on=(),
+              context: SolveContext | None = None) -> Applied:
     r"""$({}^mv;\ {}^m\omega)$ of the end point (the tool point, else the origin of frame n) in
     ``frame`` $m$, from the twist of the frame it is fixed to; the value is turned link by link
     (:func:`turned`), the record names the chain's rotation ${}^m_kR$."""
     k = tool.frame if tool else robot.n
     omega, v = twists[k]
     P = tool.position if tool else ZERO
-    operands = {"R": robot.rotation(frame, k), "P": P}
+    operands = {"R": robot.rotation(frame, k, context), "P": P}
     if frame == k:
-        return apply(Recursion.END_TWIST, (v, omega), operands, collect_on)
-    point = compact_matrix(ImmutableMatrix(v) + ImmutableMatrix(omega).cross(ImmutableMatrix(P)), collect_on)
-    value = ImmutableMatrix(turned(robot, point, k, frame, collect_on).col_join(turned(robot, omega, k, frame, collect_on)))
+        return apply(Recursion.END_TWIST, (v, omega), operands, collect_on, context=context)
+    point = compact_matrix(ImmutableMatrix(v) + ImmutableMatrix(omega).cross(ImmutableMatrix(P)), collect_on, context)
+    value = ImmutableMatrix(turned(robot, point, k, frame, collect_on, context).col_join(
+        turned(robot, omega, k, frame, collect_on, context)))
     return Applied(Recursion.END_TWIST, tuple((n, ImmutableMatrix(m)) for n, m in operands.items()), value)
 
 
-def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, collect_on=()
-                   ) -> tuple[Applied, Applied, int]:
+def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, collect_on=(),
+                   context: SolveContext | None = None) -> tuple[Applied, Applied, int]:
     r"""(${}^t\omega$, ${}^tv$, the frame read) of the end point in ``target`` $t$ (which may be the
     end frame itself): a result that is the end frame's own twist is ``SAME``."""
     k = tool.frame if tool else robot.n
@@ -158,13 +163,14 @@ def end_quantities(robot: Robot, twists: dict, target: int, tool: Tool | None, c
                 apply(Recursion.SAME, (v,), {}, simplify=False), k)
     if target == end_frame(robot, tool):
         R = tool.rotation.T
-        w = apply(Recursion.ROTATE, (omega,), {"R": R}, collect_on)
-        return w, apply(Recursion.END_VELOCITY, (v, omega), {"R": R, "P": tool.position}, collect_on), k
-    R = ImmutableMatrix(robot.rotation(target, k))        # the record; the values are turned link by link
+        w = apply(Recursion.ROTATE, (omega,), {"R": R}, collect_on, context=context)
+        return w, apply(Recursion.END_VELOCITY, (v, omega), {"R": R, "P": tool.position}, collect_on,
+                        context=context), k
+    R = ImmutableMatrix(robot.rotation(target, k, context))   # the record; the values are turned link by link
 
     def record(recursion, x, **extra) -> Applied:
         operands = (("R", R), *((n, ImmutableMatrix(m)) for n, m in extra.items()))
-        return Applied(recursion, operands, turned(robot, x, k, target, collect_on))
+        return Applied(recursion, operands, turned(robot, x, k, target, collect_on, context))
     w = record(Recursion.ROTATE, omega)
     if tool is None:
         return w, record(Recursion.ROTATE, v), k

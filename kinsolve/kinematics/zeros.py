@@ -29,11 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 import sympy
 
+from ..errors import Unsupported
 from ..model.formulas import Identifier
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle
 from ..symbolic.intermediates import lambdify
-from ..symbolic.trigpoly import Unsupported, trig_terms
+from ..symbolic.normal import trig_terms
 
 TOUCH = 1e-9          # |f| below this share of S: a possible zero
 MARGIN = 1e-10        # the rounding of a float evaluation, as a share of S
@@ -171,7 +172,7 @@ def trig_form(factor, joints, parameters: dict) -> TrigForm | None:
 
 def _terms(expr, joints) -> list[tuple[sympy.Expr, dict]] | None:
     r"""(coefficient, {generator: exponent}) of ``expr`` expanded in single-angle sines and
-    cosines: :func:`~kinsolve.symbolic.trigpoly.trig_terms`, else sympy's ``expand_trig`` (angles
+    cosines: :func:`~kinsolve.symbolic.normal.trig_terms`, else sympy's ``expand_trig`` (angles
     with constant parts such as $\theta + \pi/5$); None when it is no such polynomial."""
     try:
         return trig_terms(expr)

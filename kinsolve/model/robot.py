@@ -362,8 +362,9 @@ class Robot:
         r"""The link whose transform is ${}^{i-1}T_i$ (1-based)."""
         return self.links[i - 1]
 
-    def transform(self, i: int, j: int) -> ImmutableMatrix:
-        r"""${}^{i}T_{j}$, frame j expressed in frame i, for any frames 0..n (compacted).
+    def transform(self, i: int, j: int, context=None) -> ImmutableMatrix:
+        r"""${}^{i}T_{j}$, frame j expressed in frame i, for any frames 0..n (compacted, within the
+        derivation's ``context``, a :class:`~kinsolve.symbolic.context.SolveContext`).
 
         >>> t1 = sympy.Symbol("theta1")
         >>> arm = Robot.from_rows("r", "modified", [DHRow("revolute", t1, 0, 0, 0)])
@@ -373,30 +374,30 @@ class Robot:
         if not (0 <= i <= self.n and 0 <= j <= self.n):
             raise IndexError(f"frames are 0..{self.n}")
         if i > j:
-            return invert_transform(self.transform(j, i))
+            return invert_transform(self.transform(j, i, context), context)
         T = ImmutableMatrix.eye(4)
         for link in self.links[i:j]:
-            T = compact_product(T, link.T)
+            T = compact_product(T, link.T, context=context)
         return T
 
-    def frames(self) -> tuple[ImmutableMatrix, ...]:
+    def frames(self, context=None) -> tuple[ImmutableMatrix, ...]:
         r"""$({}^0T_0, {}^0T_1, \dots, {}^0T_n)$, each from the previous one, compacted at every step."""
         frames = [ImmutableMatrix.eye(4)]
         for link in self.links:
-            frames.append(compact_product(frames[-1], link.T))
+            frames.append(compact_product(frames[-1], link.T, context=context))
         return tuple(frames)
 
-    def rotation(self, i: int, j: int) -> ImmutableMatrix:
+    def rotation(self, i: int, j: int, context=None) -> ImmutableMatrix:
         r"""${}^{i}_{j}R$, the rotation part of ${}^iT_j$ (the product of the links' rotations only)."""
         if i > j:
-            return ImmutableMatrix(self.rotation(j, i).T)
+            return ImmutableMatrix(self.rotation(j, i, context).T)
         R = ImmutableMatrix.eye(3)
         for link in self.links[i:j]:
-            R = compact_product(R, link.R)
+            R = compact_product(R, link.R, context=context)
         return R
 
 
-def invert_transform(T) -> ImmutableMatrix:
+def invert_transform(T, context=None) -> ImmutableMatrix:
     r"""${}^{j}T_{i} = ({}^{i}T_{j})^{-1} = \begin{pmatrix}R^T & -R^TP\\0&1\end{pmatrix}$.
 
     >>> invert_transform(trans(1, 2, 3))[:3, 3].T
@@ -405,4 +406,4 @@ def invert_transform(T) -> ImmutableMatrix:
     R, P = T[:3, :3], T[:3, 3]
     Rt = R.T
     top = Rt.row_join(-Rt * P)
-    return ImmutableMatrix(compact_matrix(top.col_join(sympy.Matrix([[0, 0, 0, 1]]))))
+    return ImmutableMatrix(compact_matrix(top.col_join(sympy.Matrix([[0, 0, 0, 1]])), context=context))

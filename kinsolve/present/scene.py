@@ -39,7 +39,8 @@ from ..derivation import Derivation, Quantity, Recursion
 from ..derivation.results import SingularityResult
 from ..kinematics.poses import frame_poses, regular_configuration
 from ..model.robot import Joint
-from ..symbolic.constants import free_variables, value_at
+from ..symbolic.constants import free_variables
+from ..symbolic.evaluation import value_at
 from .labels import label
 from .notation import angle_text, latex, number, text
 

@@ -4,16 +4,20 @@ from __future__ import annotations
 from ..derivation import Derivation, Quantity, Recursion, make_step
 from ..derivation.results import FkResult
 from ..model.problem import Problem
+from ..symbolic.evaluation import Evaluation
+from .context import SolveContext, finished
 
 
-def solve_fk(problem: Problem) -> Derivation:
-    """Link transforms from the DH rows, then ${}^0T_n = \\prod {}^{i-1}T_i$."""
-    robot, values = problem.robot, problem.values
+def solve_fk(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """Link transforms from the DH rows, then ${}^0T_n = \\prod {}^{i-1}T_i$ (within ``context``;
+    without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
+    robot, values = problem.robot, Evaluation(problem.values)
     steps = [make_step(f"T_{link.index - 1}_{link.index}", Quantity.T, link.T, values, frame=link.index - 1,
                        of=(link.index - 1, link.index), recursion=robot.convention.transform)
              for link in robot.links]
     n = robot.n
-    total = robot.transform(0, n)
+    total = robot.transform(0, n, context)
     end = make_step(f"T_0_{n}", Quantity.T, total, values, frame=0, of=(0, n), chain=tuple(range(n + 1)),
                     recursion=Recursion.TRANSFORM_PRODUCT, inputs=tuple(s.name for s in steps))
     steps.append(end)
@@ -21,4 +25,4 @@ def solve_fk(problem: Problem) -> Derivation:
                                 inputs=(end.name,)),
                       make_step("position", Quantity.P, total[:3, 3], values, frame=0, of=n,
                                 recursion=Recursion.TRANSLATION, inputs=(end.name,)))
-    return Derivation("fk", problem.title, robot, tuple(steps), result, tuple(values.items()))
+    return finished(Derivation("fk", problem.title, robot, tuple(steps), result, tuple(values.items())), context)

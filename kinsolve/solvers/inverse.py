@@ -17,20 +17,25 @@ from ..kinematics.singular import measure_seconds, timed_symbolic
 from ..kinematics.taskspace import numeric, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
+from ..symbolic.evaluation import Evaluation
 from ..symbolic.floats import exact_float
 from ..symbolic.intermediates import has_intermediates
-from ..symbolic.simplify import common_factor, compact_matrix
+from ..symbolic.lecture import common_factor
+from ..symbolic.simplify import compact_matrix
+from .context import SolveContext, finished
 from .propagation import joint_numbers
 
 FORMULAS = {InverseMethod.INVERSE: Recursion.INVERSE_RATES, InverseMethod.LEAST_SQUARES: Recursion.LEAST_SQUARES,
             InverseMethod.MINIMUM_NORM: Recursion.MINIMUM_NORM, InverseMethod.DAMPED: Recursion.DAMPED_LEAST_SQUARES}
 
 
-def solve_inverse(problem: Problem) -> Derivation:
-    """Joint rates for the problem's ``cartesian_velocity`` on the selected rows."""
-    robot, spec, values = problem.robot, problem.spec, problem.values
+def solve_inverse(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """Joint rates for the problem's ``cartesian_velocity`` on the selected rows (within
+    ``context``; without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
+    robot, spec, values = problem.robot, problem.spec, Evaluation(problem.values)
     frame = spec.frame if spec.frame is not None else 0
-    selection = select_rows(velocity_jacobian(robot, frame, spec.tool), spec.rows)
+    selection = select_rows(velocity_jacobian(robot, frame, spec.tool, context), spec.rows, context)
     J, rows = selection.J, selection.rows
     y = sympy.ImmutableMatrix(spec.cartesian_velocity)
     if y.shape != (len(rows), 1):
@@ -40,45 +45,46 @@ def solve_inverse(problem: Problem) -> Derivation:
              make_step("y", Quantity.TWIST_RATE, y, values, components=rows)]
     notes = [n for n in (selection.note,) if n]
     square = J.rows == J.cols
-    symbolic = _symbolic_inverse(J, y, notes) if square else None
+    symbolic = _symbolic_inverse(J, y, notes, context) if square else None
     if symbolic is not None:
         det, inverse, factored, _ = symbolic
         steps.append(make_step("det", Quantity.DET, det, values, recursion=Recursion.DET, inputs=("J",)))
         steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
                                recursion=Recursion.INVERSE, inputs=("J", "det")))
-    rates, method, residual = _numeric_rates(problem, J, y, square, notes)
+    rates, method, residual = _numeric_rates(problem, values, J, y, square, notes)
     if symbolic is not None and method is InverseMethod.INVERSE:
         rates = make_step("joint_rates", Quantity.JOINT_RATES, symbolic[3], values,
                           components=joint_numbers(robot), recursion=Recursion.INVERSE_RATES, inputs=("J_inv", "y"))
     steps.append(rates)
-    return Derivation("inverse", problem.title, robot, tuple(steps),
-                      InverseResult(rates, frame, rows, method, residual), tuple(values.items()), notes=tuple(notes))
+    result = InverseResult(rates, frame, rows, method, residual)
+    return finished(Derivation("inverse", problem.title, robot, tuple(steps), result, tuple(values.items()),
+                               notes=tuple(notes)), context)
 
 
-def _symbolic_inverse(J, y, notes: list):
+def _symbolic_inverse(J, y, notes: list, context: SolveContext):
     """(det J, J^-1, its common factor, J^-1 y), or None -- with a note -- when J is written with
     intermediates, or they take longer to derive than
     :func:`~kinsolve.kinematics.singular.measure_seconds` allows."""
     if has_intermediates(J):                # adj J / det J in u's: no form to read or check
         notes.append(Note.of(NoteCode.IN_INTERMEDIATES, recursion=Recursion.INVERSE, joints=J.cols))
         return None
-    found = timed_symbolic(_inverse_and_rates, J, y)
+    found = timed_symbolic(_inverse_and_rates, J, y, context)
     if found is None:
         notes.append(Note.of(NoteCode.SYMBOLIC_TOO_LARGE, recursion=Recursion.INVERSE, joints=J.cols,
                              seconds=measure_seconds(J), generic=has_atoms(J)))
     return found
 
 
-def _inverse_and_rates(J, y):
+def _inverse_and_rates(J, y, context):
     """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted."""
-    det, adj = symbolic_inverse(J)
-    inverse = compact_matrix(adj / det)
-    return det, inverse, common_factor(inverse), compact_matrix((adj / det) * y)
+    det, adj = symbolic_inverse(J, context)
+    inverse = compact_matrix(adj / det, (), context)
+    return det, inverse, common_factor(inverse, context), compact_matrix((adj / det) * y, (), context)
 
 
-def _numeric_rates(problem: Problem, J, y, square: bool, notes: list):
+def _numeric_rates(problem: Problem, values, J, y, square: bool, notes: list):
     """(the joint-rates step, method, residual) from the numeric J where there is one."""
-    robot, spec, values = problem.robot, problem.spec, problem.values
+    robot, spec = problem.robot, problem.spec
     components = joint_numbers(robot)
     Jn, yn = numeric(J, values), numeric(y, values)
     if Jn is None or yn is None:

@@ -25,6 +25,8 @@ from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of,
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
 from ..model.tasks import Method
+from ..symbolic.evaluation import Evaluation
+from .context import SolveContext, finished
 from .propagation import (applied_step, base_steps, frame_twist, given_wrench, inward_steps, joint_numbers,
                           values_of, velocity_steps)
 
@@ -41,13 +43,14 @@ def method_jacobian(method: Method) -> str:
     return f"J_{method.value}"
 
 
-def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
+def by_velocity(robot: Robot, frame: int, tool: Tool | None, values, context: SolveContext | None = None
+                ) -> tuple[ImmutableMatrix, list[Step]]:
     """Columns of J = coefficients of the joint rates in the propagated end twist."""
     method, rates = Method.VELOCITY, robot.joint_rates
-    links = outward(robot, rates_of(robot), collect_on=rates)
+    links = outward(robot, rates_of(robot), collect_on=rates, context=context)
     twists = {0: (ZERO, ZERO), **{j: (out.omega.value, out.v.value) for j, out in links.items()}}
-    twist = end_twist(robot, twists, frame, tool, rates)
-    J = twist_jacobian(twist.value, rates)
+    twist = end_twist(robot, twists, frame, tool, rates, context)
+    J = twist_jacobian(twist.value, rates, context)
     k = tool.frame if tool else robot.n
     steps = base_steps(ZERO, ZERO, values, method) + velocity_steps(links, values, method)
     steps.append(applied_step("twist", Quantity.TWIST, twist, (frame_twist("v", k), frame_twist("omega", k)),
@@ -57,29 +60,30 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     return J, steps
 
 
-def by_force(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
+def by_force(robot: Robot, frame: int, tool: Tool | None, values, context: SolveContext | None = None
+             ) -> tuple[ImmutableMatrix, list[Step]]:
     """J^T read off tau for a symbolic wrench given in ``frame`` at the end point."""
     method = Method.FORCE
     F = make_step("F", Quantity.WRENCH, sympy.Matrix(WRENCH), values, frame=frame, method=method,
                   components=WRENCH_ENTRIES)
     end = end_frame(robot, tool)
-    R = (tool.rotation.T * robot.rotation(tool.frame, frame)) if tool else robot.rotation(robot.n, frame)
-    f_end = apply(Recursion.WRENCH_FORCE, (F.expression,), {"R": R}, WRENCH)
-    n_end = apply(Recursion.WRENCH_MOMENT, (F.expression,), {"R": R}, WRENCH)
+    k = tool.frame if tool else robot.n                 # the frame the end point is fixed to
+    R = robot.rotation(k, frame, context)
+    R = tool.rotation.T * R if tool else R
+    f_end = apply(Recursion.WRENCH_FORCE, (F.expression,), {"R": R}, WRENCH, context=context)
+    n_end = apply(Recursion.WRENCH_MOMENT, (F.expression,), {"R": R}, WRENCH, context=context)
     steps = [F, *given_wrench(end, None, None, values, method, source=F, applied=(f_end, n_end))]
-    k = robot.n
     f_k, n_k = f_end.value, n_end.value
     if tool is not None:
-        k = tool.frame
-        at_k = inward_step(tool.T, f_k, n_k, robot.convention.moment, WRENCH)
+        at_k = inward_step(tool.T, f_k, n_k, robot.convention.moment, WRENCH, context)
         steps += inward_steps({k: at_k}, end, values, method)
         f_k, n_k = at_k[0].value, at_k[1].value
-    applied = inward(robot, k, f_k, n_k, WRENCH)
+    applied = inward(robot, k, f_k, n_k, WRENCH, context)
     steps += inward_steps(applied, k, values, method)
     wrenches = values_of(applied, k, f_k, n_k)
     tau = _joint_loads(robot, k, wrenches, values)
     steps.append(tau)
-    J = torques_jacobian(tau.expression)
+    J = torques_jacobian(tau.expression, context=context)
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
                            recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",)))
     return J, steps
@@ -106,18 +110,19 @@ def _joint_loads(robot: Robot, frame: int, wrenches: dict, values) -> Step:
                      recursion=Recursion.JOINT_LOADS, inputs=tuple(sources), operands=(("M", M),))
 
 
-def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[ImmutableMatrix, list[Step]]:
+def by_geometry(robot: Robot, frame: int, tool: Tool | None, values, context: SolveContext | None = None
+                ) -> tuple[ImmutableMatrix, list[Step]]:
     r"""${}^0J_v$ from differentiating the FK position, ${}^0J_\omega$ from the axes of the joints that
     precede the end point's frame, then both blocks turned into ``frame``."""
     method = Method.GEOMETRIC
-    frames = robot.frames()
+    frames = robot.frames(context)
     k = tool.frame if tool else robot.n                 # the frame the end point is fixed to
     end = end_frame(robot, tool)
-    T = end_transform(robot, tool, frames)
+    T = end_transform(robot, tool, frames, context)
     chain = tuple(range(k + 1)) + ((end,) if tool else ())
     factors = [(f"T_{i - 1}_{i}", robot.link(i).T) for i in range(1, k + 1)] + ([("tool", tool.T)] if tool else [])
-    Jv = position_jacobian(T[:3, 3], robot.joint_variables)
-    Jw = axes_jacobian(robot, frames, k)
+    Jv = position_jacobian(T[:3, 3], robot.joint_variables, context)
+    Jw = axes_jacobian(robot, frames, k, context)
     steps = [make_step(f"T_0_{end}", Quantity.T, T, values, frame=0, of=(0, end), chain=chain, method=method,
                        recursion=Recursion.TRANSFORM_PRODUCT, operands=factors),
              make_step("p", Quantity.POINT, T[:3, 3], values, frame=0, method=method,
@@ -129,8 +134,8 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
     if frame != 0:
         R0 = frames[frame][:3, :3]
         operands = (("R", ImmutableMatrix(R0.T)),)      # the values are turned link by link
-        Jv_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jv, 0, frame))
-        Jw_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jw, 0, frame))
+        Jv_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jv, 0, frame, context=context))
+        Jw_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jw, 0, frame, context=context))
         Jv, Jw = Jv_m.value, Jw_m.value
         blocks = (f"J_v_{frame}", f"J_w_{frame}")
         steps += [make_step(f"R_{frame}_0", Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),
@@ -146,14 +151,16 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values) -> tuple[Im
 BY_METHOD = {Method.VELOCITY: by_velocity, Method.FORCE: by_force, Method.GEOMETRIC: by_geometry}
 
 
-def solve_jacobian(problem: Problem) -> Derivation:
-    """The Jacobian by the requested method(s); with several, a check that they agree."""
-    robot, spec, values = problem.robot, problem.spec, problem.values
+def solve_jacobian(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """The Jacobian by the requested method(s); with several, a check that they agree (within
+    ``context``; without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
+    robot, spec, values = problem.robot, problem.spec, Evaluation(problem.values)
     frame = spec.frame if spec.frame is not None else 0
     methods = spec.methods
     results, steps = {}, []
     for method in methods:
-        results[method], method_steps = BY_METHOD[method](robot, frame, spec.tool, values)
+        results[method], method_steps = BY_METHOD[method](robot, frame, spec.tool, values, context)
         steps += method_steps
     first = methods[0]
     J = make_step("J", Quantity.J, results[first], values, frame=frame)
@@ -162,12 +169,12 @@ def solve_jacobian(problem: Problem) -> Derivation:
         by_method = tuple(make_step(method_jacobian(m), Quantity.J, results[m], values, frame=frame, method=m,
                                     secondary=True) for m in methods)
         for method in methods[1:]:
-            wrong = differences(results[first], results[method])
+            wrong = differences(results[first], results[method], context)
             if wrong:
                 failures.append(Note.of(NoteCode.METHODS_DISAGREE, method=method, reference=first,
                                         cells=tuple(wrong)))
         agree = not failures
     notes = (Note.of(NoteCode.METHODS_AGREE, methods=methods),) if agree else ()
-    return Derivation("jacobian", problem.title, robot, tuple(steps),
-                      JacobianResult(J, by_method, frame, methods, agree), tuple(values.items()),
-                      notes=notes, failures=tuple(failures))
+    return finished(Derivation("jacobian", problem.title, robot, tuple(steps),
+                               JacobianResult(J, by_method, frame, methods, agree), tuple(values.items()),
+                               notes=notes, failures=tuple(failures)), context)

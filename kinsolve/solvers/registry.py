@@ -4,6 +4,8 @@ The loader reads a problem file's task fields into the task's spec, the command 
 task on a file of another task it accepts, ``solve`` and reports derive any file through it,
 and answer keys may name the symbols a task introduces (the force method's F1 ... N3).
 Each solver is imported when first used, so that a command pays only for what it runs.
+:func:`solve` gives each derivation a solve context of its own (:mod:`.context`), with the time
+budget of its simplifications, and passes it to the task's solver.
 
 >>> TASKS["statics"].spec.__name__, TASKS["jacobian"].symbols[:3]
 ('StaticsSpec', ('F1', 'F2', 'F3'))
@@ -12,11 +14,9 @@ Each solver is imported when first used, so that a command pays only for what it
 """
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable
 
-from ..derivation import Note, NoteCode
 from ..derivation.results import (FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
                                   VelocityResult)
 from ..model.tasks import (FORCE_METHOD_SYMBOLS, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
@@ -25,6 +25,9 @@ from ..model.tasks import (FORCE_METHOD_SYMBOLS, FkSpec, InverseSpec, JacobianSp
 if TYPE_CHECKING:
     from ..derivation import Derivation
     from ..model.problem import Problem
+    from ..symbolic.context import SolveContext
+
+Solver = Callable[["Problem", "SolveContext"], "Derivation"]   # a solver: the problem, its context
 
 
 def _statics():
@@ -64,7 +67,7 @@ class TaskSpec:
 
     name: str
     spec: type
-    load_solver: Callable[[], Callable[["Problem"], "Derivation"]]
+    load_solver: Callable[[], Solver]
     result: type
     accepts: tuple[str, ...] = ()
     symbols: tuple[str, ...] = ()
@@ -93,7 +96,7 @@ TASKS: dict[str, TaskSpec] = {t.name: t for t in (
 TASK_FIELDS = tuple(dict.fromkeys(f for t in TASKS.values() for f in t.fields))   # every task field, once
 
 
-def solver(task: str) -> Callable[["Problem"], "Derivation"]:
+def solver(task: str) -> Solver:
     """The solver function of a task."""
     return TASKS[task].load_solver()
 
@@ -102,23 +105,14 @@ SIMPLIFY_SECONDS = 20.0   # the time budget of one simplification (documented in
 
 
 def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation":
-    """Derive a problem with its task's solver, each simplification within ``seconds``.
+    """Derive a problem with its task's solver in a solve context of its own, each
+    simplification within ``seconds``.
 
     Expressions whose simplification ran out of time stay as derived (exact); the
     derivation then says how many, in a note that every renderer shows.
     """
-    from ..derivation.step import named_intermediates
-    from ..symbolic.intermediates import FROM_ROWS
-    from ..symbolic.simplify import time_budget
-    with time_budget(seconds, name_parts=problem.robot.n >= FROM_ROWS) as fallbacks:
-        derivation = solver(problem.task)(problem)
-        named = named_intermediates(derivation)
-    if named:
-        derivation = dataclasses.replace(derivation, intermediates=named)
-    if fallbacks:
-        note = Note.of(NoteCode.NOT_SIMPLIFIED, count=len(fallbacks), seconds=seconds)
-        derivation = dataclasses.replace(derivation, notes=derivation.notes + (note,))
-    return derivation
+    from .context import context_for
+    return solver(problem.task)(problem, context_for(problem, seconds))
 
 
 PROBLEM_FIELDS = ("configuration", "parameters", "symbols", "expected", "tolerance", "source", "part")

@@ -17,38 +17,42 @@ from ..kinematics.singular import analyse, measure_seconds, part_seconds, sample
 from ..kinematics.taskspace import Selection, conditioning, numeric, select_rows
 from ..model.problem import Problem
 from ..symbolic.constants import has_atoms
+from ..symbolic.evaluation import Evaluation
 from ..symbolic.intermediates import has_intermediates
 from ..model.tasks import TASK_ROWS
+from .context import SolveContext, finished
 
 
-def solve_singularity(problem: Problem) -> Derivation:
-    """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is."""
-    robot, spec, values = problem.robot, problem.spec, problem.values
+def solve_singularity(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """Singularities of the problem's arm on the selected rows, and, at a configuration, how close it is
+    (within ``context``; without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
+    robot, spec, values = problem.robot, problem.spec, Evaluation(problem.values)
     frame = spec.frame if spec.frame is not None else 0    # lost directions are given here
-    selection = select_rows(velocity_jacobian(robot, frame, spec.tool), spec.rows)
+    selection = select_rows(velocity_jacobian(robot, frame, spec.tool, context), spec.rows, context)
     generic = has_atoms(selection.J)
     # with constant angles every frame's J costs as much as this one: no search for the simplest
-    shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection)
+    shown, measured = (frame, selection) if generic else _simplest_frame(problem, frame, selection, context)
     J = make_step("J", Quantity.J, measured.J, values, frame=shown, components=measured.rows,
                   recursion=Recursion.SELECT_ROWS, note=measured.note)
     if has_intermediates(measured.J):       # a measure in u's hides its factors: nothing to solve
-        return _numeric_only(problem, frame, selection, J, NoteCode.IN_INTERMEDIATES)
-    symbolic = symbolic_measure(measured.J)
+        return finished(_numeric_only(problem, frame, selection, J, NoteCode.IN_INTERMEDIATES), context)
+    symbolic = symbolic_measure(measured.J, context)
     if symbolic is None:
-        return _numeric_only(problem, frame, selection, J, NoteCode.SYMBOLIC_TOO_LARGE)
+        return finished(_numeric_only(problem, frame, selection, J, NoteCode.SYMBOLIC_TOO_LARGE), context)
     (measure, recursion), (coefficient, factors), unfinished = symbolic
     product = Product(coefficient, tuple(factors)) if factors else Product(measure, ())
     det = make_step("det", Quantity.DET, measure, values, recursion=recursion, inputs=("J",), factored=product)
     sampled = frozenset(s for s in robot.symbols if s not in values or sympy.sympify(values[s]).free_symbols)
     found = analyse(robot, spec.tool, selection, frame, factors, sample_values(robot, values), (shown, measured),
-                    sampled=sampled)
+                    sampled=sampled, context=context)
     lost = tuple(_lost_step(i, item, selection.rows, frame) for i, item in enumerate(found.found, start=1))
     notes = _analysis_notes(robot, measured.note, found, unfinished + found.unfinished, recursion)
     at = _at_configuration(problem, selection, notes)
     result = SingularityResult(make_step("det", Quantity.DET, measure, values, recursion=recursion), lost, frame,
                                shown, selection.rows, product, found.found, at, found.never_zero)
-    return Derivation("singularity", problem.title, robot, (J, det), result, tuple(values.items()),
-                      notes=tuple(notes))
+    return finished(Derivation("singularity", problem.title, robot, (J, det), result, tuple(values.items()),
+                               notes=tuple(notes)), context)
 
 
 def _analysis_notes(robot, selection_note, found, unfinished, recursion) -> list[Note]:
@@ -94,7 +98,8 @@ def _numeric_only(problem: Problem, frame: int, selection: Selection, J, why: No
                       notes=tuple(notes))
 
 
-def _simplest_frame(problem: Problem, frame: int, selection: Selection) -> tuple[int, Selection]:
+def _simplest_frame(problem: Problem, frame: int, selection: Selection, context: SolveContext
+                    ) -> tuple[int, Selection]:
     r"""(frame, selection) to compute the rank measure in. When the rows are whole blocks
     ($v$ and/or $\omega$), the measure does not depend on the frame
     ($\det\operatorname{diag}(R, R) = 1$): the frame whose J has the most zeros, where the
@@ -105,7 +110,8 @@ def _simplest_frame(problem: Problem, frame: int, selection: Selection) -> tuple
     for candidate in range(problem.robot.n + 1):
         if candidate == frame:
             continue
-        sel = select_rows(velocity_jacobian(problem.robot, candidate, problem.spec.tool), selection.rows)
+        sel = select_rows(velocity_jacobian(problem.robot, candidate, problem.spec.tool, context), selection.rows,
+                          context)
         zeros = sum(1 for x in sel.J if x == 0)
         if zeros > best[0]:
             best = (zeros, candidate, sel)

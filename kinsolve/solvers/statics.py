@@ -13,6 +13,8 @@ from ..derivation.results import StaticsResult
 from ..kinematics.statics import inward, inward_step, joint_torque, tool_wrench
 from ..model.problem import Problem, Tool
 from ..model.robot import Joint, Robot
+from ..symbolic.evaluation import Evaluation
+from .context import SolveContext, finished
 from .propagation import applied_step, given_wrench, inward_steps, joint_numbers, values_of
 
 
@@ -29,24 +31,27 @@ def torque_steps(robot: Robot, frame: int, wrenches: dict, values) -> list[Step]
     return steps
 
 
-def _at_tool_frame(robot: Robot, tool: Tool, f, n, values) -> tuple[int, object, object, list[Step]]:
+def _at_tool_frame(robot: Robot, tool: Tool, f, n, values, context: SolveContext
+                   ) -> tuple[int, object, object, list[Step]]:
     r"""A wrench given at the tool point, in the tool frame $t$, moved to the origin of the tool's frame
     $k$: ${}^kf_k = {}^k_tR\,{}^tf_t$, ${}^kn_k = {}^k_tR\,{}^tn_t + {}^kP_t	imes{}^kf_k$; (k, f, n, steps)."""
     t, k = robot.n + 1, tool.frame
-    at_k = inward_step(tool.T, f, n, robot.convention.moment)
+    at_k = inward_step(tool.T, f, n, robot.convention.moment, context=context)
     steps = given_wrench(t, f, n, values) + inward_steps({k: at_k}, t, values)
     return k, at_k[0].value, at_k[1].value, steps
 
 
-def solve_statics(problem: Problem) -> Derivation:
-    """The statics task of a problem: propagation steps, joint torques, tool wrench."""
-    robot, spec, values = problem.robot, problem.spec, problem.values
+def solve_statics(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """The statics task of a problem: propagation steps, joint torques, tool wrench (within
+    ``context``; without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
+    robot, spec, values = problem.robot, problem.spec, Evaluation(problem.values)
     k, f, n = spec.wrench.frame, spec.wrench.force, spec.wrench.moment
     if k == robot.n + 1:                                # at the tool point
-        k, f, n, steps = _at_tool_frame(robot, spec.tool, f, n, values)
+        k, f, n, steps = _at_tool_frame(robot, spec.tool, f, n, values, context)
     else:
         steps = given_wrench(k, f, n, values)
-    applied = inward(robot, k, f, n)
+    applied = inward(robot, k, f, n, context=context)
     wrenches = values_of(applied, k, f, n)
     steps += inward_steps(applied, k, values)
     torques = torque_steps(robot, k, wrenches, values)
@@ -57,26 +62,26 @@ def solve_statics(problem: Problem) -> Derivation:
     if spec.wrench.frame == robot.n + 1:
         tool = _given_at_tool(robot, steps, values)
     else:
-        tool = _tool_results(robot, spec.tool, k, wrenches, values, steps) if spec.tool is not None else {}
-    return Derivation("statics", problem.title, robot, tuple(steps), StaticsResult(tau, **tool),
-                      tuple(values.items()))
+        tool = _tool_results(robot, spec.tool, k, wrenches, values, steps, context) if spec.tool is not None else {}
+    return finished(Derivation("statics", problem.title, robot, tuple(steps), StaticsResult(tau, **tool),
+                               tuple(values.items())), context)
 
 
-def _tool_wrench(robot: Robot, tool: Tool, frame: int, wrenches: dict):
+def _tool_wrench(robot: Robot, tool: Tool, frame: int, wrenches: dict, context: SolveContext):
     """(source frame, f, n at the tool point): from the tool's own frame when the propagation
     reached it, else from the wrench's frame through the transform between them."""
     w = tool.frame
     if w in wrenches:
-        return w, tool_wrench(tool.rotation.T, tool.position, *wrenches[w])
-    T = robot.transform(frame, w)                       # the tool frame's parent seen from the wrench's frame
+        return w, tool_wrench(tool.rotation.T, tool.position, *wrenches[w], context=context)
+    T = robot.transform(frame, w, context)              # the tool frame's parent seen from the wrench's frame
     point = (T * sympy.Matrix([*tool.position, 1]))[:3, 0]
-    R = tool.rotation.T * robot.rotation(w, frame)
-    return frame, tool_wrench(R, ImmutableMatrix(point), *wrenches[frame])
+    R = tool.rotation.T * robot.rotation(w, frame, context)
+    return frame, tool_wrench(R, ImmutableMatrix(point), *wrenches[frame], context=context)
 
 
-def _tool_results(robot, tool, frame, wrenches, values, steps) -> dict:
+def _tool_results(robot, tool, frame, wrenches, values, steps, context) -> dict:
     k = robot.n + 1
-    source, (ft, nt) = _tool_wrench(robot, tool, frame, wrenches)
+    source, (ft, nt) = _tool_wrench(robot, tool, frame, wrenches, context)
     steps += [applied_step(f"f_{k}", Quantity.F, ft, (f"f_{source}",), values, frame=k, of=k),
               applied_step(f"n_{k}", Quantity.N, nt, (f"n_{source}", f"f_{source}"), values, frame=k, of=k)]
     return _tool_quantities(k, ft.value, nt.value, values)

@@ -10,17 +10,21 @@ from ..derivation import Derivation, Quantity, Recursion
 from ..derivation.results import VelocityResult
 from ..kinematics.velocity import ZERO, end_frame, end_quantities, outward, rates_of
 from ..model.problem import Problem
-from ..symbolic.simplify import group_matrix_on_sums
+from ..symbolic.evaluation import Evaluation
+from ..symbolic.lecture import group_matrix_on_sums
+from .context import SolveContext, finished
 from .propagation import applied_step, base_steps, frame_twist, velocity_steps
 
 
-def solve_velocity(problem: Problem) -> Derivation:
-    """Velocity propagation; the end-frame (or tool-point) twist in the requested frame and the base."""
+def solve_velocity(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """Velocity propagation; the end-frame (or tool-point) twist in the requested frame and the base
+    (within ``context``; without one, a plain context, :mod:`.context`)."""
+    context = SolveContext.new() if context is None else context
     robot, spec = problem.robot, problem.spec
-    values = {**problem.values, **dict(spec.joint_velocities)}
+    values = Evaluation({**problem.values, **dict(spec.joint_velocities)})
     omega0, v0 = spec.base_velocity or (ZERO, ZERO)
     rates = robot.joint_rates
-    links = outward(robot, rates_of(robot), omega0, v0, rates)
+    links = outward(robot, rates_of(robot), omega0, v0, rates, context=context)
 
     def shown(vector):        # the lecture's form: common rate sums kept, a2·(θ̇1 + θ̇2)
         return group_matrix_on_sums(vector, rates)
@@ -31,7 +35,7 @@ def solve_velocity(problem: Problem) -> Derivation:
     frame = spec.frame if spec.frame is not None else end
     result = {}
     for target, suffix in ((frame, ""), (0, "_0")):
-        omega, v, k = end_quantities(robot, twists, target, spec.tool, rates)
+        omega, v, k = end_quantities(robot, twists, target, spec.tool, rates, context)
         twice = suffix and target == frame          # frame 0 asked for: one quantity, two names
         at_point = v.recursion is Recursion.END_VELOCITY   # the tool point: v + ω × P
         for name, quantity, applied, inputs in (("omega", Quantity.OMEGA, omega, (frame_twist("omega", k),)),
@@ -39,5 +43,5 @@ def solve_velocity(problem: Problem) -> Derivation:
                                                  if at_point else (frame_twist("v", k),))):
             result[name + suffix] = applied_step(name + suffix, quantity, applied, inputs, values, shown=shown,
                                                  frame=target, of=end, same_as=name if twice else "")
-    return Derivation("velocity", problem.title, robot, tuple(steps), VelocityResult(frame=frame, **result),
-                      tuple(values.items()))
+    return finished(Derivation("velocity", problem.title, robot, tuple(steps), VelocityResult(frame=frame, **result),
+                               tuple(values.items())), context)

@@ -11,7 +11,8 @@ modulo $s^2 + c^2 - 1$), and numbers come from substituting the atom's exact val
 into the same expression at the very end.
 
 The atom carries its exact value, so any expression that holds it can be evaluated
-without further context (the zero test's numeric second opinion does so).
+without further context (:mod:`.evaluation`: the zero test's numeric second opinion, values
+at a configuration).
 
 >>> from kinsolve.model.robot import DHRow
 >>> theta1, theta2 = sympy.symbols("theta1 theta2")
@@ -30,11 +31,10 @@ from typing import Iterable, Sequence
 import sympy
 from sympy import cos, sin
 
-from .intermediates import Intermediate, current
+from .intermediates import Intermediate
 
 __all__ = ["ConstantAngle", "Constant", "atomize_rows", "is_special", "with_atoms", "atom_values",
-           "has_atoms", "holds_atom", "free_variables", "may_hide_zero", "vanishes", "terms_constant",
-           "has_named_values", "value_at"]
+           "has_atoms", "holds_atom", "free_variables", "has_named_values"]
 
 
 class ConstantAngle(sympy.Symbol):
@@ -169,7 +169,7 @@ def has_atoms(expr) -> bool:
 
 def has_named_values(expr) -> bool:
     """True when ``expr`` holds an atom or an intermediate $u_k$: symbols that stand for exact
-    values, which :func:`value_at` evaluates (an expression or a matrix)."""
+    values, which :func:`~kinsolve.symbolic.evaluation.value_at` evaluates (an expression or a matrix)."""
     return any(isinstance(s, (ConstantAngle, Intermediate)) for s in sympy.sympify(expr).free_symbols)
 
 
@@ -209,219 +209,3 @@ def with_atoms(expr, atoms: Iterable[ConstantAngle]):
 
     return sympy.sympify(expr).replace(generic, rewrite)
 
-
-
-# --- the zero test's second opinion ---------------------------------------------------------
-
-def may_hide_zero(expr) -> bool:
-    """True when ``expr`` holds atoms or sines/cosines of generic constants: numbers whose
-    algebraic relations the canonical form does not know (it treats them as independent) --
-    or intermediates, whose definitions it does not look into."""
-    expr = sympy.sympify(expr)
-    return has_named_values(expr) or any(not f.args[0].free_symbols for f in expr.atoms(sin, cos))
-
-
-def vanishes(expr, points: int = 3, seed: int = 0) -> bool:
-    r"""True when ``expr`` (atoms at their values, other symbols at seeded random points in
-    $[-2, 2]$) is zero at every point to 45 of 60 significant digits, relative to the size of
-    its terms.
-
-    The canonical form proves a zero; a non-zero canonical form of atoms may still denote zero
-    through a relation between the constants ($\sin 2\alpha = 2 s_\alpha c_\alpha$ where both
-    $\alpha$ and $2\alpha$ are in the table, or a key that writes $\cos 29.195^\circ$ as a
-    radical).  Those are decided here: one point where the value is clearly not zero proves it
-    is not zero; a value below 1e-45 of its terms' size at every point is taken as zero.
-
-    >>> a = ConstantAngle("alpha1", sympy.pi / 60)            # 3 degrees
-    >>> vanishes(sympy.sin(2 * a) - 2 * sympy.sin(a) * sympy.cos(a)), vanishes(sympy.cos(a) - 1)
-    (True, False)
-    """
-    expr = sympy.sympify(expr)
-    return _vanishes(lambda point, exact, memo: _evaluate(expr, point, exact, memo), free_variables(expr),
-                     points, seed)
-
-
-def terms_constant(terms, points: int = 3, seed: int = 0, denominator: int = 100):
-    """The rational number (denominator up to ``denominator``) a sum of terms equals at every
-    point (as :func:`vanishes` decides a zero), or None: a sum of intermediates that is a
-    constant such as 1, which their names hide from the canonical form.
-
-    >>> x = sympy.Symbol("x")
-    >>> s, c = sympy.sin(x), sympy.cos(x)
-    >>> terms_constant([(1, {s: 2}), (1, {c: 2})]), terms_constant([(1, {s: 1})])
-    (1, None)
-    """
-    import math
-    from fractions import Fraction
-
-    import mpmath
-
-    evaluate, free = _terms_evaluator(terms)
-    table = current()
-    if table is not None:
-        point, _ = _shared_point(table, (seed, 0), sorted(free, key=lambda s: s.name))
-        memo = table.memo(point, "float")
-    else:
-        import random
-        rng = random.Random(seed)
-        point, memo = {s: rng.uniform(-2, 2) for s in sorted(free, key=lambda s: s.name)}, {}
-    try:
-        value, size = evaluate(point, False, memo)
-        value, size = float(value), float(size)
-    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
-        return None             # not a real number here (complex, or symbols left): no constant
-    if not math.isfinite(value):
-        return None
-    r = Fraction(value).limit_denominator(denominator)
-    if abs(value - float(r)) > 1e-9 * max(size, 1e-300):
-        return None
-
-    def shifted(point, exact, memo):
-        v, m = evaluate(point, exact, memo)
-        return v - (mpmath.mpf(r.numerator) / r.denominator if exact else float(r)), m + abs(float(r))
-    return sympy.Rational(r.numerator, r.denominator) if _vanishes(shifted, free, points, seed) else None
-
-
-def _terms_evaluator(terms):
-    """(evaluate(point, exact, memo) -> (value, size), free variables) of a sum of terms."""
-    terms = [(sympy.sympify(c), f) for c, f in terms]
-    free = set()
-    for c, f in terms:
-        for b in f:
-            free |= free_variables(b)
-
-    def evaluate(point, exact, memo):
-        value = size = 0
-        for c, f in terms:
-            v, m = memo.get(c) or _evaluate(c, point, exact, memo)
-            for b, e in f.items():
-                bv, bm = memo.get(b) or _evaluate(b, point, exact, memo)
-                v, m = (v * bv, m * bm) if e == 1 else (v * bv ** e, m * bm ** e)
-            value, size = value + v, size + m
-        return value, size
-    return evaluate, free
-
-
-def _vanishes(evaluate, free, points: int, seed: int) -> bool:
-    """The test of :func:`vanishes`, for ``evaluate(point, exact, memo) -> (value, size)``."""
-    import random
-
-    import mpmath
-
-    free = sorted(free, key=lambda s: s.name)
-    table = current()
-    rng = random.Random(seed)
-    try:
-        for k in range(points):
-            if table is not None:       # the derivation's own points: each intermediate evaluated once
-                point, exact_point = _shared_point(table, (seed, k), free)
-                memo, exact_memo = table.memo(point, "float"), table.memo(exact_point, "mp60")
-            else:
-                point = {s: rng.uniform(-2, 2) for s in free}
-                exact_point, memo, exact_memo = {s: mpmath.mpf(v) for s, v in point.items()}, {}, {}
-            value, size = evaluate(point, False, memo)
-            if abs(value) > 1e-9 * size:
-                return False
-            with mpmath.workdps(60):
-                value, size = evaluate(exact_point, True, exact_memo)
-                if abs(value) > mpmath.mpf(10) ** -45 * max(size, mpmath.mpf(10) ** -300):
-                    return False
-    except (TypeError, ValueError, ZeroDivisionError, OverflowError):
-        return False          # not decidable by numbers: the canonical form's verdict stands
-    return True
-
-
-def value_at(expr, values) -> float | None:
-    """The float value of an expression holding atoms at ``values`` (exact numbers for every
-    other symbol), computed with 40 significant digits; None while symbols remain.
-
-    As exact as ``sympy.N(expr.xreplace(values), 17)`` wherever the terms do not cancel to
-    below 1e-23 of their size, and many times faster on large expressions.
-    """
-    import mpmath
-
-    expr = sympy.sympify(expr)
-    free = free_variables(expr)
-    if not free <= set(values):
-        return None
-    table = current()
-    memo = table.memo(values, "mp40") if table is not None else {}
-    numbers = table.memo(values, "mp40 point") if table is not None else {}     # each value converted once
-    with mpmath.workdps(40):
-        try:
-            for s in free - numbers.keys():
-                numbers[s] = mpmath.mpmathify(sympy.N(values[s], 45))
-            value, _ = _evaluate(expr, {s: numbers[s] for s in free}, exact=True, memo=memo)
-            value = complex(value)
-        except (TypeError, ValueError, ZeroDivisionError):
-            return None
-    return value.real + 0.0 if abs(value.imag) <= 1e-12 * max(1.0, abs(value.real)) else None
-
-
-def _shared_point(table, key, free) -> tuple[dict, dict]:
-    """One of the derivation's seeded points (floats, and the same as mpmath numbers), with a
-    value drawn once for every symbol the first time it is asked for."""
-    import random
-
-    import mpmath
-    point, exact_point = table.points.setdefault(key, ({}, {}))
-    new = [s for s in free if s not in point]
-    if new:
-        rng = random.Random(f"{key}:{len(point)}")
-        for s in new:
-            point[s] = rng.uniform(-2, 2)
-            exact_point[s] = mpmath.mpf(point[s])
-    return point, exact_point
-
-
-def _evaluate(expr, point: dict, exact: bool, memo: dict | None = None):
-    """(value, size) of ``expr`` at ``point``, in floats or (``exact``) 60-digit mpmath numbers;
-    size adds and multiplies absolute values, a bound of what rounding can leave.  An
-    intermediate is its definition's value; ``memo`` (the same point, the same precision)
-    may be shared between calls."""
-    import math
-
-    import mpmath
-    lib = mpmath if exact else math
-    memo = {} if memo is None else memo
-
-    def number(e):
-        free = e.free_symbols
-        if any(s in point for s in free):
-            raise TypeError(f"cannot evaluate {e.func.__name__} here")
-        atoms = {s: s.value for s in free if isinstance(s, ConstantAngle)}
-        v = sympy.N(e.xreplace(atoms), 70 if exact else 17)
-        return mpmath.mpmathify(v) if exact else float(v)
-
-    def walk(e):
-        if e in memo:
-            return memo[e]
-        if e.is_Symbol and e in point:
-            v = point[e]
-            out = (v, abs(v))
-        elif isinstance(e, Intermediate):
-            out = walk(e.definition)
-        elif e.is_Add or e.is_Mul:
-            parts = [walk(a) for a in e.args]
-            if e.is_Add:
-                out = (sum(p[0] for p in parts), sum(p[1] for p in parts))
-            else:
-                out = parts[0]
-                for v, size in parts[1:]:
-                    out = (out[0] * v, out[1] * size)
-        elif e.is_Pow and e.exp.is_Integer:
-            v, size = walk(e.base)
-            out = (v ** int(e.exp), size ** int(e.exp))
-        elif e.is_Pow and e.exp.is_Rational and e.base.free_symbols and exact:
-            (v, size), k = walk(e.base), mpmath.mpf(int(e.exp.p)) / int(e.exp.q)
-            out = (v ** k, size ** k)
-        elif isinstance(e, (sin, cos)):
-            v = (lib.sin if isinstance(e, sin) else lib.cos)(walk(e.args[0])[0])
-            out = (v, abs(v))
-        else:                                   # numbers, atoms, anything else: by sympy
-            v = number(e)
-            out = (v, abs(v))
-        memo[e] = out
-        return out
-
-    return walk(expr)

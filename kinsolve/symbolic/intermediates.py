@@ -6,33 +6,33 @@ constant factor per link (every link's rotation has all nine entries non-zero), 
 copes with it.  Symbolic robot models for such arms are therefore written, since Khalil and
 Kleinfinger's *customized symbolic* models, with *intermediate variables*: each link's
 quantities are expressed in those of the link before, and a sub-expression that would
-otherwise be copied into every later one gets a name.  Here, within a derivation
-(:func:`naming`), every part of a compacted expression of an arm with constant-angle atoms
+otherwise be copied into every later one gets a name.  Here, within a derivation that
+names parts (its :class:`Table` enabled), every part of a compacted expression of an arm with constant-angle atoms
 that is longer than :data:`LIMIT` operations becomes an :class:`Intermediate` $u_k$ whose
 definition uses the joint variables, the atoms and earlier $u$'s; an identical part gets the
 same $u_k$.  Sizes then grow linearly with the number of links.
 
 The definitions are exact, so nothing is lost: numbers evaluate each $u_k$ from its
 definition (:func:`kinsolve.symbolic.constants.value_at`), derivatives follow the chain rule
-through the definitions (a $\partial u_k/\partial\theta_j$ is itself named when long), and
-the zero test, which cannot see through a name, decides with the numeric second opinion at
-seeded points (:func:`kinsolve.symbolic.constants.vanishes`), each $u_k$ evaluated once per
-point.
+through the definitions (:mod:`.calculus`: a $\partial u_k/\partial\theta_j$ is itself named when
+long), and the zero test, which cannot see through a name, decides with the numeric second
+opinion at seeded points (:func:`kinsolve.symbolic.constants.vanishes`), each $u_k$ evaluated
+once per point.  A derivation's intermediates, and what is remembered about them, are its
+:class:`Table` (one of its :class:`~kinsolve.symbolic.context.SolveContext`).
 
 >>> x, y = sympy.symbols("x y")
 >>> u = Intermediate(1, x * y + 1)
 >>> u, u.definition, sorted(u.free_symbols, key=str)
 (u1, x*y + 1, [u1, x, y])
->>> derivative(3 * u, x)
-3*y
 >>> inline(u ** 2 - 1)
 (x*y + 1)**2 - 1
+>>> table = Table()
+>>> name_part(x * y, 2, table), name_part(sum(sympy.symbols("a:9")) * x, 9, table)
+(x*y, u1)
 """
 from __future__ import annotations
 
 import secrets
-from contextlib import contextmanager
-from contextvars import ContextVar
 from dataclasses import dataclass, field
 from typing import Iterable
 
@@ -40,8 +40,8 @@ import sympy
 
 from .sizes import count_ops
 
-__all__ = ["Intermediate", "LIMIT", "TERMS", "FROM_ROWS", "naming", "naming_parts", "name_part", "intermediates_in", "has_intermediates", "inline",
-           "lambdify", "derivative", "jacobian", "Table", "current"]
+__all__ = ["Intermediate", "LIMIT", "TERMS", "FROM_ROWS", "Table", "name_part", "intermediates_in",
+           "has_intermediates", "inline", "lambdify"]
 
 LIMIT = 40          # operations (count_ops) above which a part of a generic arm's expression is named
 TERMS = 8           # ... or terms written out: a short nested form may expand to many, and products multiply them
@@ -52,9 +52,10 @@ class Intermediate(sympy.Symbol):
     """$u_k$: a symbol standing for its exact ``definition`` (in joint variables, atoms, earlier $u$'s).
 
     Its free symbols are itself and those of its definition, so that what it depends on
-    (joint variables, atoms) is known; derivatives are taken by :func:`derivative` (sympy's
-    ``diff`` looks for a variable among the arguments, and an intermediate has none); two
-    intermediates are equal only when number and definition are.
+    (joint variables, atoms) is known; derivatives are taken by
+    :func:`kinsolve.symbolic.calculus.derivative` (sympy's ``diff`` looks for a variable among the
+    arguments, and an intermediate has none: it takes one for a constant); two intermediates are
+    equal only when number and definition are.
     """
 
     __slots__ = ("number", "definition", "table", "_free", "_all")
@@ -80,70 +81,35 @@ class Intermediate(sympy.Symbol):
     def free_symbols(self) -> set:
         return set(self._all)
 
-    def _eval_derivative(self, s):
-        # sympy's diff never gets here for a variable of the definition (it looks for the
-        # variable among the arguments, and an intermediate has none): use :func:`derivative`
-        return derivative(self, s)
-
 
 @dataclass
 class Table:
     """The intermediates of one derivation, and what is remembered about them within it."""
 
-    simplify: object = staticmethod(lambda e: e)       # the compaction a derivative goes through
     enabled: bool = True                                # False: nothing is named (a short arm)
     token: int = field(default_factory=lambda: secrets.randbits(62))   # this derivation's, in every u_k
     named: dict = field(default_factory=dict)           # definition -> its Intermediate
-    derivatives: dict = field(default_factory=dict)     # (u, symbol) -> d u / d symbol
-    points: dict = field(default_factory=dict)          # point number -> {symbol: value}, drawn once
-    values: dict = field(default_factory=dict)          # (point key, exact) -> {expression: (value, size)}
-    held: list = field(default_factory=list)            # the value mappings whose ids are keys above
+    derivatives: dict = field(default_factory=dict)     # (u, symbol) -> d u / d symbol, compacted
+    points: dict = field(default_factory=dict)          # point key -> ({symbol: float}, {symbol: mpf}), drawn once
+    memos: dict = field(default_factory=dict)           # (point key, precision) -> {expression: (value, size)}
 
     def name(self, definition) -> "Intermediate":
         if definition not in self.named:
             self.named[definition] = Intermediate(len(self.named) + 1, definition, self.token)
         return self.named[definition]
 
-    def memo(self, point, exact: bool) -> dict:
-        """The shared evaluation memo for one point (a mapping kept alive while the table is)."""
-        if not any(p is point for p in self.held):
-            self.held.append(point)
-        return self.values.setdefault((id(point), exact), {})
+    def memo(self, key, precision: str) -> dict:
+        """The evaluation memo at one of the seeded points (``precision``: ``float`` or ``mp60``)."""
+        return self.memos.setdefault((key, precision), {})
 
 
-_TABLE: ContextVar[Table | None] = ContextVar("kinsolve_intermediates", default=None)
-
-
-def current() -> Table | None:
-    """The table of the derivation running in this context, if any."""
-    return _TABLE.get()
-
-
-@contextmanager
-def naming(simplify=None, enabled: bool = True):
-    """Within this block long parts of generic arms' expressions are named (:func:`name_part`)
-    when ``enabled``; ``simplify`` compacts the derivatives taken through the definitions."""
-    table = Table(simplify=simplify or (lambda e: e), enabled=enabled)
-    token = _TABLE.set(table)
-    try:
-        yield table
-    finally:
-        _TABLE.reset(token)
-
-
-def name_part(part, terms: int = 0):
+def name_part(part, terms: int = 0, table: Table | None = None):
     """``part`` itself when it is short -- at most :data:`LIMIT` operations and :data:`TERMS`
-    terms written out (``terms``) -- or no derivation is naming, else its :class:`Intermediate`."""
-    table = _TABLE.get()
+    terms written out (``terms``) -- or nothing is named (no ``table``, or one not enabled), else
+    its :class:`Intermediate` in ``table``."""
     if table is None or not table.enabled or part.is_Atom or (terms <= TERMS and count_ops(part) <= LIMIT):
         return part
     return table.name(part)
-
-
-def naming_parts() -> bool:
-    """True within a derivation that names long parts."""
-    table = _TABLE.get()
-    return table is not None and table.enabled
 
 
 def has_intermediates(expr) -> bool:
@@ -204,73 +170,6 @@ def lambdify(args, expr, modules="numpy", fixed=None, cse=False):
         shared, reduced = sympy.cse(body if isinstance(body, list) else [body])
         return definitions + shared, reduced if isinstance(body, list) else reduced[0]
     return sympy.lambdify(args, exprs, modules, cse=eliminate)
-
-
-def derivative(expr, s):
-    r"""$\partial e/\partial s$ of an expression that may hold intermediates, by the chain rule
-    through their definitions ($\partial u_k/\partial s$ remembered within the derivation, and
-    named when long).  ``sympy.diff`` cannot be used on such an expression: it takes an
-    intermediate for a constant.
-
-    >>> x, y = sympy.symbols("x y")
-    >>> u = Intermediate(1, sympy.sin(x) * y)
-    >>> derivative(u**2 + x, x), sympy.diff(u**2 + x, x)
-    (2*u1*y*cos(x) + 1, 1)
-    """
-    expr = sympy.sympify(expr)
-    return _Differentiator(s).d(expr)
-
-
-def jacobian(exprs, variables) -> sympy.ImmutableMatrix:
-    r"""$\partial e_r/\partial q_c$ for a column of expressions (see :func:`derivative`)."""
-    exprs = list(exprs)
-    return sympy.ImmutableMatrix(len(exprs), len(variables),
-                                 [derivative(e, q) for e in exprs for q in variables])
-
-
-class _Differentiator:
-    def __init__(self, s):
-        self.s = s
-        self.memo: dict = {}
-
-    def d(self, e):
-        if e in self.memo:
-            return self.memo[e]
-        if self.s not in e.free_symbols:
-            out = sympy.S.Zero
-        elif isinstance(e, Intermediate):
-            out = self.intermediate(e)
-        elif e.is_Symbol:
-            out = sympy.S.One if e == self.s else sympy.S.Zero
-        elif e.is_Add:
-            out = sympy.Add(*(self.d(a) for a in e.args))
-        elif e.is_Mul:               # the product rule, over the factors that depend on s
-            args = e.args
-            out = sympy.Add(*(sympy.Mul(*args[:k], da, *args[k + 1:])
-                              for k, da in ((k, self.d(a)) for k, a in enumerate(args)) if da != 0))
-        elif e.is_Pow and not e.exp.free_symbols:
-            out = e.exp * e.base ** (e.exp - 1) * self.d(e.base)
-        elif isinstance(e, sympy.sin):
-            out = sympy.cos(e.args[0]) * self.d(e.args[0])
-        elif isinstance(e, sympy.cos):
-            out = -sympy.sin(e.args[0]) * self.d(e.args[0])
-        elif not has_intermediates(e):
-            out = sympy.diff(e, self.s)
-        else:
-            raise TypeError(f"cannot differentiate {type(e).__name__} holding intermediates")
-        self.memo[e] = out
-        return out
-
-    def intermediate(self, u: Intermediate):
-        table = _TABLE.get()
-        key = (u, self.s)
-        if table is not None and key in table.derivatives:
-            return table.derivatives[key]
-        out = self.d(u.definition)
-        if table is not None:
-            out = table.simplify(out)
-            table.derivatives[key] = out
-        return out
 
 
 def _replace(exprs, mapping):

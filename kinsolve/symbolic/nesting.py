@@ -22,32 +22,25 @@ from sympy.core.sorting import default_sort_key
 Term = tuple  # (numeric coefficient, {factor: exponent})
 
 
-def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None,
-               name=None, constant=None) -> sympy.Expr:
-    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates), each part nested.
-
-    ``parts``, when given, receives (nested part, its terms) for every collected part;
-    ``name``, when given, maps each nested part and its number of terms to what is written
-    instead (an intermediate);
-    ``constant``, when given, tells the parts (their terms) that are a number in disguise
-    (returns it, or None): those are written as the number, and left out when zero.
-    """
+def collected(terms: list[Term], collect_on: Iterable[sympy.Symbol] = ()) -> dict:
+    """{symbol of ``collect_on`` (a rate), or 1: the terms it multiplies, without it}: a term that
+    holds exactly one of the symbols, to the first power, goes with it; any other with 1."""
     groups: dict = {}
     for coeff, factors in terms:
         keys = [k for k in collect_on if factors.get(k) == 1]
         key = keys[0] if len(keys) == 1 else sympy.S.One
         rest = {b: e for b, e in factors.items() if b != key}
         groups.setdefault(key, []).append((coeff, rest))
-    numbers = {}
-    if constant is not None:
-        numbers = {key: c for key, c in ((key, constant(group)) for key, group in groups.items()) if c is not None}
-        groups = {key: group for key, group in groups.items() if key not in numbers}
-    nested = {key: nest(group) for key, group in groups.items()}
-    if name is not None:
-        nested = {key: name(part, len(groups[key])) for key, part in nested.items()}
+    return groups
+
+
+def nested_sum(terms: list[Term], collect_on: Iterable[sympy.Symbol] = (), parts: list | None = None) -> sympy.Expr:
+    """The sum of ``terms``, collected on the symbols ``collect_on`` (rates, :func:`collected`),
+    each part nested; ``parts``, when given, receives (nested part, its terms) for every part."""
+    nested = {key: (nest(group), group) for key, group in collected(terms, collect_on).items()}
     if parts is not None:
-        parts.extend((nested[key], group) for key, group in groups.items())
-    return sympy.Add(*(part * key for key, part in nested.items()), *(c * key for key, c in numbers.items()))
+        parts.extend(nested.values())
+    return sympy.Add(*(part * key for key, (part, _) in nested.items()))
 
 
 def _split_rational(coeff) -> tuple[int, int]:

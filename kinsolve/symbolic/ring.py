@@ -1,19 +1,28 @@
-r"""A recursion's formula evaluated on polynomials rather than on sympy expressions.
+r"""The one polynomial ring: exact trigonometric polynomials, reduced as they are built.
 
-On an arm with constant-angle atoms every quantity is a short polynomial in sines and
-cosines, atoms, lengths, rates and intermediates $u_k$ (:mod:`.intermediates`).  Building the
-formula's raw sympy products only to expand them again into the canonical form costs more
-than the rest of the derivation, so here the same formula runs on :class:`P` values --
-exact polynomials over one :class:`Ring` per derivation, reduced modulo $c^2 = 1 - s^2$ and
-$(\sqrt p)^2 = p$ after every product -- and only the compacted result becomes sympy again.
-The formulas are the ones of :mod:`kinsolve.kinematics.recursions`, called with numpy object
-arrays of :class:`P` (their numpy path), so there is one source of each formula.
+Every quantity of a kinematic derivation is a polynomial in sines and cosines of the joint
+angles (and of constant-angle atoms), symbols (lengths, rates, intermediates $u_k$) and square
+roots of integers.  A :class:`Ring` numbers those generators as it meets them -- a symbol,
+$\sin x$ and $\cos x$ of a symbol, $\sqrt p$ of a prime -- and a :class:`P` is an exact
+polynomial over them, {monomial: rational}, reduced modulo $c^2 = 1 - s^2$ and
+$(\sqrt p)^2 = p$ after every product.  The polynomials $s_i^2 + c_i^2 - 1$ of distinct angles
+form a Groebner basis, so the reduced polynomial is canonical: two expressions are equal exactly
+when their polynomials are, and :meth:`Ring.terms` lists a polynomial's terms in an order that
+depends on the generators only.  This is the normal form of :mod:`.normal` and the arithmetic
+the recursions run on (:func:`kinsolve.symbolic.simplify.compact_formula`): numpy object arrays
+of :class:`P` go through the formulas' numpy path.
+
+Angles must be integer combinations of symbols (as DH joint angles are), multiples at most
+:data:`MAX_MULTIPLE`; anything else -- $\theta/2$, $\theta + \pi/5$, floats, other functions --
+raises :class:`~kinsolve.errors.Unsupported` and the caller uses sympy instead.
 
 >>> x, t = sympy.symbols("x theta1")
 >>> ring = Ring()
 >>> a, b = ring.lift(sympy.cos(t) * x), ring.lift(sympy.cos(t) + sympy.sqrt(2))
 >>> ring.expression(a * b)
 -x*sin(theta1)**2 + sqrt(2)*x*cos(theta1) + x
+>>> ring.expression(ring.lift(sympy.sqrt(2) * sympy.sqrt(3) * sympy.sin(2*t)))
+2*sqrt(6)*sin(theta1)*cos(theta1)
 """
 from __future__ import annotations
 
@@ -22,13 +31,12 @@ from sympy import cos, sin
 from sympy.core.sorting import default_sort_key
 from sympy.polys.domains import QQ
 
-__all__ = ["Ring", "P", "Unsupported"]
+from ..errors import Unsupported
 
-MAX_MULTIPLE = 12
+__all__ = ["Ring", "P", "Term", "Unsupported", "MAX_MULTIPLE"]
 
-
-class Unsupported(Exception):
-    """An expression outside the polynomials this module handles (the caller uses sympy)."""
+MAX_MULTIPLE = 12   # sin(k*theta) for |k| up to this, by k - 1 angle sums; larger k is left to sympy
+Term = tuple        # (numeric coefficient, {factor: exponent}): a term of a polynomial written out
 
 
 class P:
@@ -86,13 +94,14 @@ class P:
         reduce = self.ring.reduce_into
         for ma, ca in self.terms.items():
             for mb, cb in o.terms.items():
-                reduce(out, _times(ma, mb), ca * cb)
+                reduce(out, times(ma, mb), ca * cb)
         return P(self.ring, {m: c for m, c in out.items() if c})
 
     __rmul__ = __mul__
 
 
-def _times(a: tuple, b: tuple) -> tuple:
+def times(a: tuple, b: tuple) -> tuple:
+    """The product of two monomials."""
     if not a:
         return b
     if not b:
@@ -103,28 +112,52 @@ def _times(a: tuple, b: tuple) -> tuple:
     return tuple(sorted(d.items()))
 
 
+def without(m: tuple, i: int, k: int = 1) -> tuple:
+    """The monomial ``m`` with the exponent of generator ``i`` lowered by ``k``."""
+    d = dict(m)
+    d[i] -= k
+    if not d[i]:
+        del d[i]
+    return tuple(sorted(d.items()))
+
+
 class Ring:
     """The generators of one derivation -- symbols, $\\sin$ and $\\cos$ of symbols, square roots
-    of primes -- numbered as they are met, with the reductions between them."""
+    of primes -- numbered as they are met, with the reductions between them, and the polynomial
+    of every expression lifted so far (``cache``)."""
 
     def __init__(self):
         self.gens: list = []
         self.index: dict = {}
+        self.keys: dict = {}        # generator number -> its default_sort_key, for the canonical order
         self.sine: dict = {}        # cos generator -> its sine's generator
         self.square: dict = {}      # sqrt(p) generator -> p
-        self.angles: dict = {}
-        self.cache: dict = {}       # sympy expression -> P
+        self.angles: dict = {}      # angle -> (its sine, its cosine)
+        self.cache: dict = {}       # sympy expression -> P (exact: an expression is immutable)
 
     # --- generators and reductions ---------------------------------------------------------
     def gen(self, base) -> int:
+        """The number of a generator, numbering it when it is new.
+
+        A derivation's simplifications run under a deadline that may interrupt them anywhere, and
+        the ring outlives them: a generator becomes reachable (``index``) only once its number,
+        sort key and reduction rule are all in place, so an interrupted numbering leaves nothing
+        half done.
+        """
         i = self.index.get(base)
-        if i is None:
-            i = self.index[base] = len(self.gens)
-            self.gens.append(base)
-            if isinstance(base, cos):
-                self.sine[i] = self.gen(sin(base.args[0]))
-            elif base.is_Pow:
-                self.square[i] = QQ(int(base.base))
+        if i is not None:
+            return i
+        sine = self.gen(sin(base.args[0])) if isinstance(base, cos) else None
+        i = len(self.gens)
+        self.sine.pop(i, None)               # what an interrupted numbering of i may have left
+        self.square.pop(i, None)
+        self.keys[i] = default_sort_key(base)
+        if sine is not None:
+            self.sine[i] = sine
+        elif base.is_Pow:
+            self.square[i] = QQ(int(base.base))
+        self.gens.append(base)
+        self.index[base] = i
         return i
 
     def unit(self, base) -> P:
@@ -132,25 +165,20 @@ class Ring:
 
     def reduce_into(self, out: dict, m: tuple, c) -> None:
         """out[m] += c, with $c_i^2 \\to 1 - s_i^2$ and $(\\sqrt p)^2 \\to p$ applied to m."""
-        for k, (i, e) in enumerate(m):
+        for i, e in m:
             if e >= 2 and (i in self.sine or i in self.square):
-                rest = dict(m)
-                rest[i] = e - 2
-                if not rest[i]:
-                    del rest[i]
+                rest = without(m, i, 2)
                 if i in self.square:
-                    self.reduce_into(out, tuple(sorted(rest.items())), c * self.square[i])
+                    self.reduce_into(out, rest, c * self.square[i])
                 else:
-                    self.reduce_into(out, tuple(sorted(rest.items())), c)
-                    j = self.sine[i]
-                    rest[j] = rest.get(j, 0) + 2
-                    self.reduce_into(out, tuple(sorted(rest.items())), -c)
+                    self.reduce_into(out, rest, c)
+                    self.reduce_into(out, times(rest, ((self.sine[i], 2),)), -c)
                 return
         out[m] = out.get(m, QQ.zero) + c
 
     # --- from sympy --------------------------------------------------------------------------
     def lift(self, e) -> P:
-        """The polynomial of a sympy expression (:class:`Unsupported` outside the class)."""
+        """The polynomial of a sympy expression (:class:`~kinsolve.errors.Unsupported` outside the class)."""
         e = sympy.sympify(e)
         hit = self.cache.get(e)
         if hit is not None:
@@ -177,10 +205,7 @@ class Ring:
                 out = out * self.lift(a)
             return out
         if e.is_Pow and e.exp.is_Integer and e.exp > 0:
-            out, base = P(self, {(): QQ.one}), self.lift(e.base)
-            for _ in range(int(e.exp)):
-                out = out * base
-            return out
+            return self.power(self.lift(e.base), int(e.exp))
         if e.is_Pow and e.exp == sympy.S.Half and e.base.is_Integer and e.base > 0:
             out = P(self, {(): QQ.one})
             for p, k in sympy.factorint(int(e.base)).items():
@@ -190,6 +215,17 @@ class Ring:
                     out = out * self.unit(sympy.sqrt(p))
             return out
         raise Unsupported(e)
+
+    def power(self, p: P, k: int) -> P:
+        """p**k by repeated squaring, reduced after every product."""
+        out, square = P(self, {(): QQ.one}), p
+        while k:
+            if k & 1:
+                out = out * square
+            k >>= 1
+            if k:
+                square = square * square
+        return out
 
     def sin_cos(self, angle) -> tuple[P, P]:
         """($\\sin$, $\\cos$) of an integer combination of symbols, by the angle-sum formulas."""
@@ -214,6 +250,17 @@ class Ring:
         self.angles[angle] = (sa * cb + ca * sb, ca * cb - sa * sb)
         return self.angles[angle]
 
+    def from_terms(self, terms) -> P:
+        """The polynomial of terms (coefficient, {factor: exponent}): as :meth:`terms` gives them, or
+        recombined (a factor may be the sine of an angle sum, lifted as such)."""
+        out = P(self, {})
+        for coeff, factors in terms:
+            term = self.lift(coeff)
+            for b, k in factors.items():
+                term = term * self.power(self.lift(b), int(k))
+            out = out + term
+        return out
+
     def array(self, M):
         """A sympy matrix as a numpy object array of polynomials."""
         import numpy as np               # only here: the command line imports numpy when it needs it
@@ -224,57 +271,33 @@ class Ring:
                 out[r, c] = self.lift(M[r, c])
         return out
 
-    # --- derivatives -------------------------------------------------------------------------
-    def derivative(self, p: P, s, through) -> P:
-        r"""$\partial p/\partial s$ for a symbol ``s``; ``through(u)`` gives the polynomial of
-        $\partial u/\partial s$ for an intermediate generator $u$ (the chain rule)."""
-        out: dict = {}
-        for m, c in p.terms.items():
-            for k, (i, e) in enumerate(m):
-                d = self._d_gen(i, s, through)
-                if not d.terms:
-                    continue
-                rest = dict(m)
-                rest[i] = e - 1
-                if not rest[i]:
-                    del rest[i]
-                rest_m = tuple(sorted(rest.items()))
-                for dm, dc in d.terms.items():
-                    self.reduce_into(out, _times(rest_m, dm), c * e * dc)
-        return P(self, {m: c for m, c in out.items() if c})
-
-    def _d_gen(self, i: int, s, through) -> P:
-        g = self.gens[i]
-        if g == s:
-            return P(self, {(): QQ.one})
-        if isinstance(g, sin) and g.args[0] == s:
-            return self.unit(cos(s))
-        if isinstance(g, cos) and g.args[0] == s:
-            return -self.unit(sin(s))
-        if g.is_Symbol and s in g.free_symbols and g != s:
-            return through(g)            # an intermediate depending on s
-        if isinstance(g, (sin, cos)) and s in g.args[0].free_symbols:
-            raise Unsupported(g)         # not a generator's angle (cannot happen for lifted angles)
-        return P(self, {})
-
     # --- back to sympy -------------------------------------------------------------------------
-    def terms(self, p: P) -> list[tuple[sympy.Expr, dict]]:
+    def generators(self, p: P) -> list:
+        """The generators ``p`` uses (square roots among them)."""
+        return [self.gens[i] for i in sorted({i for m in p.terms for i, _ in m})]
+
+    def terms(self, p: P) -> list[Term]:
         """p as (numeric coefficient, {factor: exponent}) pairs, square roots in the coefficient,
-        in an order that depends on the generators only (not on when they were numbered)."""
-        used = sorted({i for m in p.terms for i, _ in m}, key=lambda i: default_sort_key(self.gens[i]))
+        in an order that depends on the generators only (not on when they were numbered): by the
+        exponents of the generators in their canonical order, the highest first; each term's
+        factors in that order too."""
+        used = sorted({i for m in p.terms for i, _ in m}, key=self.keys.__getitem__)
         place = {i: k for k, i in enumerate(used)}
         dense = []
         for m, c in p.terms.items():
             row = [0] * len(used)
             for i, e in m:
                 row[place[i]] = e
-            dense.append((tuple(row), m, c))
+            dense.append((tuple(row), c))
+        dense.sort(key=lambda x: x[0], reverse=True)
+        gens = [(self.gens[i], i in self.square) for i in used]
         out = []
-        for _, m, c in sorted(dense, key=lambda x: x[0], reverse=True):
+        for row, c in dense:
             coeff, factors = QQ.to_sympy(c), {}
-            for i, e in m:
-                g = self.gens[i]
-                if i in self.square:
+            for (g, root), e in zip(gens, row):
+                if not e:
+                    continue
+                if root:
                     coeff *= g ** e
                 else:
                     factors[g] = e
