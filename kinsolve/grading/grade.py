@@ -15,6 +15,7 @@ from fractions import Fraction
 from typing import Any
 
 import numpy as np
+import sympy
 
 from ..errors import ExpressionError
 from ..io.expressions import parse_expression
@@ -22,12 +23,15 @@ from ..io.yamlsource import MAX_INTEGER_DIGITS, LongInteger
 from ..checking.entries import Entry, Target, check_entry
 from ..checking.exact import Budget
 from ..checking.numeric import Values, entry
-from ..checking.verdicts import Reason, Verdict, shape_error, show_number, weakest
+from ..checking.verdicts import Reason, Verdict, shape_error, weakest
 from ..present.labels import label
+from ..present.notation import entries_text
+from ..present.verdicts import value_text
 from ..symbolic.intermediates import has_intermediates
 from .followthrough import OwnSteps, follows
 from .key import AnswerKey, ProblemKey, Reference
-from .results import ItemResult, SubmissionResult, WrongEntry, rounded
+from .results import ItemResult, Status, SubmissionResult, WrongEntry, coded
+from .sets import SetReference, grade_set
 from .submission import Submission, names_note
 
 MAX_ENTRIES = 100
@@ -123,12 +127,23 @@ def _parsed_rows(pk: ProblemKey, ref: Reference, rows: list[list[Any]]) -> list[
     return entries
 
 
+def _functional(ref: Reference, entries: list[list[Entry]]) -> bool:
+    """Whether every entry is a function of the variables where the expected one is."""
+    return all(e.points is not None and (e.is_formula or not ref.symbolic[i, j])
+               for i, row in enumerate(entries) for j, e in enumerate(row))
+
+
+def student_formula(ref: Reference, entries: list[list[Entry]]) -> sympy.ImmutableMatrix | None:
+    """The student's answer as a formula (None unless every entry is a function of the variables
+    where the expected one is: numbers are no formula to differentiate)."""
+    return sympy.ImmutableMatrix([[e.expr for e in row] for row in entries]) if _functional(ref, entries) else None
+
+
 def student_values(ref: Reference, entries: list[list[Entry]]) -> Values:
     """The student's answer as :class:`Values`; no point values unless every entry is a function
     of the variables where the expected one is (numbers stand only for the configuration)."""
     rows, cols = ref.shape
-    functional = all(e.points is not None and (e.is_formula or not ref.symbolic[i, j])
-                     for i, row in enumerate(entries) for j, e in enumerate(row))
+    functional = _functional(ref, entries)
     points = np.array([[e.points for e in row] for row in entries]) if functional else None
     config = np.array([[e.config if e.config is not None else complex(np.nan) for e in row]
                        for row in entries]).reshape(rows, cols)
@@ -159,9 +174,6 @@ def _score(ref: Reference, verdicts: list[Verdict]) -> Fraction:
     return ref.item.points * (right + share * followed) / len(verdicts)
 
 
-def _detail(ref: Reference, verdicts: list[Verdict]) -> str:
-    wrong = [(name, v) for name, v in zip(ref.entries, verdicts) if not v.ok]
-    return "; ".join(f"{name}: {v.detail or v.code}" if name else (v.detail or v.code) for name, v in wrong)
 
 
 def _code(verdicts: list[Verdict]) -> str:
@@ -202,6 +214,8 @@ def show_value(raw: Any) -> str:
     """A submitted value as text, shortened."""
     if isinstance(raw, list):
         text = "[" + ", ".join(show_value(v) for v in raw) + "]"
+    elif isinstance(raw, dict):
+        text = "{" + ", ".join(f"{k}: {show_value(v)}" for k, v in raw.items()) + "}"
     elif isinstance(raw, float):
         text = repr(raw)
     else:
@@ -210,29 +224,26 @@ def show_value(raw: Any) -> str:
     return text if len(text) <= MAX_GIVEN else text[:MAX_GIVEN - 1] + "…"
 
 
-def expected_text(ref: Reference) -> str:
+def expected_text(ref: Reference | SetReference) -> str:
     """The expected value: formulas, or numbers at the configuration for ``accept: number`` --
     and for a formula written with intermediates $u_k$ (a long generic arm), which would mean
-    nothing to a student without their definitions."""
+    nothing to a student without their definitions; a singular set's values and condition."""
+    if isinstance(ref, SetReference):
+        return ref.expected
     named = has_intermediates(ref.step.expression) and ref.values.config is not None
     if ref.item.accept == "number" or named:
-        parts = [show_number(complex(v)) for v in ref.values.config.ravel()]
+        parts = [value_text(complex(v)) for v in ref.values.config.ravel()]
     else:
         parts = list(ref.expected_text)
-    rows, cols = ref.shape
-    if (rows, cols) == (1, 1):
-        return parts[0]
-    if cols == 1:
-        return "(" + ", ".join(parts) + ")"
-    return "[" + "; ".join(", ".join(parts[i * cols:(i + 1) * cols]) for i in range(rows)) + "]"
+    return entries_text(parts, ref.shape)
 
 
-def _status(score: Fraction, verdicts: list[Verdict]) -> str:
+def _status(score: Fraction, verdicts: list[Verdict]) -> Status:
     if any(v.ok is None for v in verdicts):
-        return "review"
+        return Status.REVIEW
     if all(v.ok for v in verdicts):
-        return "correct"
-    return "partial" if score > 0 else "wrong"
+        return Status.CORRECT
+    return Status.PARTIAL if score > 0 else Status.WRONG
 
 
 def _wrong_entries(rows: list[list[Any]], entries, direct: list[Verdict]) -> tuple[tuple | None, ...]:
@@ -242,10 +253,6 @@ def _wrong_entries(rows: list[list[Any]], entries, direct: list[Verdict]) -> tup
     return tuple(None if v.ok else WrongEntry.sent(value, e) for value, e, v in zip(values, flat, direct))
 
 
-def _share_words(share: Fraction) -> str:
-    return "" if share == 1 else f" (follow-through earns {rounded(100 * share)} % of the credit)"
-
-
 def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own: OwnSteps, budget: Budget) -> dict:
     """Verdicts on a parsed answer, with follow-through where it earns more: the ItemResult fields."""
     direct = verdicts = _verdicts(entries, ref.values, ref, budget, exact=True)
@@ -253,41 +260,46 @@ def _checked(pk: ProblemKey, ref: Reference, rows: list[list[Any]], entries, own
     if ref.item.follow_through and not all(v.ok for v in verdicts):
         verdicts, followed = _credit(verdicts, _follow_through(pk, ref, entries, own))
     score = _score(ref, verdicts)
-    status, detail, code = _status(score, verdicts), _detail(ref, verdicts), _code(verdicts)
+    status, code, follows = _status(score, verdicts), _code(verdicts), ()
     if followed:
-        labels = {r.item.key: label(r.step).text for r in pk.references.values()}
-        status = "follow_through" if status == "correct" else status
+        labels = {r.item.key: label(r.step).text for r in pk.references.values() if isinstance(r, Reference)}
+        status = Status.FOLLOW_THROUGH if status is Status.CORRECT else status
         code = Reason.FOLLOW_THROUGH.value
-        detail = "; ".join(filter(None, ["follows from your " + ", ".join(labels[f] for f in followed)
-                                         + _share_words(ref.item.follow_through), detail]))
-    wrong = _wrong_entries(rows, entries, direct) if status in ("partial", "wrong", "follow_through") else ()
-    reasons = tuple((name, v.reason.value) for name, v in zip(ref.entries, verdicts) if not v.ok)
-    return dict(points=score, status=status, detail=detail, code=code, follows_from=followed, wrong=wrong,
-                reasons=reasons)
+        follows = tuple(labels[f] for f in followed)
+    wrong = _wrong_entries(rows, entries, direct) if status in (Status.PARTIAL, Status.WRONG,
+                                                                Status.FOLLOW_THROUGH) else ()
+    return dict(points=score, status=status, entries=coded(ref.entries, verdicts), code=code, follows_from=followed,
+                follows=follows, share=ref.item.follow_through, wrong=wrong)
 
 
 def _grade_problem(pk: ProblemKey, answers: dict, budget: Budget) -> list[ItemResult]:
     """Every item of one problem: parsed first (a later step may need an earlier one), then checked."""
-    parsed, answered, tolerances = {}, {}, {}
+    parsed, answered, tolerances, formulas = {}, {}, {}, {}
     for name, ref in pk.references.items():
-        if name in answers:
+        if name in answers and not isinstance(ref, SetReference):
             try:
                 rows = _rows(ref, answers[name])
                 parsed[name] = (rows, _parsed_rows(pk, ref, rows))
                 at = pk.graph.positions[ref.item.key]
                 if at not in answered:
                     answered[at], tolerances[at] = student_values(ref, parsed[name][1]), ref.item.tolerance
+                    formula = student_formula(ref, parsed[name][1])
+                    if formula is not None:
+                        formulas[at] = formula
             except _Invalid as exc:
                 parsed[name] = exc
-    own, results = OwnSteps(pk.graph, answered, tolerances), []
+    own, results = OwnSteps(pk.graph, answered, tolerances, formulas), []
     for name, ref in pk.references.items():
         base = dict(problem=pk.problem.id, item=name, label=ref.label,
                     max_points=ref.item.points, expected=expected_text(ref), order=ref.order)
         if name not in answers:
-            results.append(ItemResult(points=Fraction(0), status="missing", given="", **base))
+            results.append(ItemResult(points=Fraction(0), status=Status.MISSING, given="", **base))
+        elif isinstance(ref, SetReference):
+            given = show_value(answers[name])
+            results.append(ItemResult(given=given, **grade_set(pk, ref, answers[name], given, budget), **base))
         elif isinstance(parsed[name], _Invalid):
-            results.append(ItemResult(points=Fraction(0), status="invalid", given=show_value(answers[name]),
-                                      detail=parsed[name].detail, code=parsed[name].code, **base))
+            results.append(ItemResult(points=Fraction(0), status=Status.INVALID, given=show_value(answers[name]),
+                                      message=parsed[name].detail, code=parsed[name].code, **base))
         else:
             results.append(ItemResult(given=show_value(answers[name]),
                                       **_checked(pk, ref, *parsed[name], own, budget), **base))

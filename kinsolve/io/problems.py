@@ -2,7 +2,7 @@
 
 A problem file names its robot (in a ``robots.yaml`` next to it or above it, or inline) and
 its task; the fields a task reads are those of its spec type
-(:mod:`kinsolve.model.tasks`, tied to the task by :mod:`kinsolve.solvers.registry`).  Every
+(:mod:`kinsolve.model.tasks`, tied to the task by the registry, :mod:`kinsolve.tasks`).  Every
 failure is an :class:`~kinsolve.errors.InputError` that names the file, the field and the line.
 """
 from __future__ import annotations
@@ -14,20 +14,27 @@ import sympy
 from sympy import ImmutableMatrix
 
 from . import yamlsource
-from ..errors import ExpressionError, InputError
-from .expressions import RESERVED_NAMES, parse_angle, parse_expression
+from ..errors import InputError
+from .expressions import RESERVED_NAMES
 from .fields import NAME_RE, expression, matrix, numeric_values, units_field, writes_decimals
 from ..model.problem import Document, Expected, Problem, RobotOrigin, Tolerance, Tool, Wrench
+from ..model.joints import ORDER_WORDS, ORDERS, JointSymbol
 from ..model.robot import Robot
 from ..symbolic.constants import ConstantAngle, with_atoms
 from ..model.tasks import TASK_ROWS, Method
-from ..solvers.registry import TASK_FIELDS, TASKS
+from ..tasks import TASKS, all_task_fields
 from .robots import find_robot, robot_from_node
 from .yamlsource import Node
 
 COMMON_FIELDS = ("title", "source", "robot", "task", "configuration", "parameters", "symbols", "expected",
                  "tolerance", "description", "picture", "units")
-PROBLEM_FIELDS = COMMON_FIELDS + TASK_FIELDS
+
+
+def problem_fields() -> tuple[str, ...]:
+    """Every field a problem mapping may have: the common ones and those of every registered task."""
+    return COMMON_FIELDS + all_task_fields()
+
+
 JACOBIAN_METHODS = ("all",) + tuple(m.value for m in Method)
 # the row names a file or --rows may use, and the row each one means
 ROW_NAMES = {**{r: r for r in TASK_ROWS}, **{f"ω{r[1]}": r for r in TASK_ROWS[3:]},
@@ -47,8 +54,8 @@ def load_problems(path: str | Path, task: str | None = None,
     source = yamlsource.load(path)
     root = source.node()
     if isinstance(root.value, dict) and "tasks" in root.value:
-        _misplaced(root, PROBLEM_FIELDS + ("tasks",))
-        shared = root.mapping(required=("tasks",), optional=PROBLEM_FIELDS,
+        _misplaced(root, problem_fields() + ("tasks",))
+        shared = root.mapping(required=("tasks",), optional=problem_fields(),
                               what="a sheet mapping {title, robot, tasks: [...]}")
         parts = shared.pop("tasks").items(what="a list of tasks")
         if not parts:
@@ -83,11 +90,11 @@ def task_fields(node: Node, required: tuple, what: str, extra: tuple = ()) -> di
     task = node.value.get("task") if isinstance(node.value, dict) else None
     if isinstance(node.value, dict) and "task" in node.value and task not in TASKS:
         raise node.child("task").error(yamlsource.unknown("task", task, TASKS))
-    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else TASK_FIELDS) + extra
+    allowed = COMMON_FIELDS + (TASKS[task].fields if task in TASKS else all_task_fields()) + extra
     _misplaced(node, allowed)
     if task in TASKS and isinstance(node.value, dict):
         for key in node.value:
-            if key in TASK_FIELDS and key not in allowed:
+            if key in all_task_fields() and key not in allowed:
                 others = [t for t in TASKS if key in TASKS[t].fields]
                 raise node.child(key).error(f"field {key!r} is not read by task {task!r} (it belongs to "
                                             f"{', '.join(others)}); fields of {task}: "
@@ -137,23 +144,23 @@ def _problem(root: Node, fields: dict, path: Path, part_node: Node | None = None
     if task not in TASKS:
         raise fields["task"].error(yamlsource.unknown("task", task, TASKS))
     names = _names(robot, fields.get("symbols"), TASKS[task].symbols, fields["task"],
-                   rates=task not in NO_RATES)
+                   order=TASKS[task].spec.joint_order)
     context = (robot, names, robot.angles)
-    read = {key: FIELD_READERS[key](node, *context) for key, node in fields.items() if key in FIELD_READERS}
+    readers = {**FIELD_READERS, **dict(TASKS[task].readers)}
+    read = {key: readers[key](node, *context) for key, node in fields.items() if key in readers}
     _check_wrench(read, fields, robot)
     common = dict(title=fields["title"].string() if "title" in fields else path.stem,
                   path=str(path), robot=robot, robot_origin=origin,
                   source=fields["source"].string() if "source" in fields else "",
                   description=fields["description"].string() if "description" in fields else "",
                   symbols=tuple(s for s in names.values() if s not in set(robot.symbols)
-                                | set(robot.joint_variables) | set(robot.joint_rates)
-                                and not isinstance(s, ConstantAngle)),
+                                and not isinstance(s, (ConstantAngle, JointSymbol))),
                   **{k: read[k] for k in ("configuration", "parameters", "expected", "tolerance", "picture")
                      if k in read})
     if part_node is not None:
         common["part"] = str(fields["part"].value) if "part" in fields else str(number)
     if as_task is not None and as_task != task:
-        if task not in TASKS[as_task].accepts:
+        if not TASKS[as_task].accepts(task):
             raise InputError(f"the task is {task!r}; run 'kinsolve {task} {path}'", file=str(path), field="task")
         task, common["expected"] = as_task, ()
     for key in TASKS[task].required:
@@ -173,15 +180,14 @@ def _problem_robot(node: Node, path: Path, robots: str | Path | None) -> tuple[R
     raise node.error(f"expected a robot name or an inline robot mapping, got {yamlsource.describe(node.value)}")
 
 
-NO_RATES = ("statics", "fk")        # tasks whose expressions never hold joint rates
-
-
 def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=None,
-           rates: bool = True) -> dict[str, sympy.Symbol]:
-    """The names a problem's expressions may use: the robot's symbols and joint variables, its joint
-    rates (``rates``), the task's own symbols and those declared under ``symbols:``."""
-    names = {s.name: s for s in (*robot.symbols, *robot.joint_variables, *(robot.joint_rates if rates else ()),
-                                 *(c.symbol for c in robot.constants))}
+           order: int = 1) -> dict[str, sympy.Symbol]:
+    """The names a problem's expressions may use: the robot's symbols, its joints' symbols up to the
+    derivative ``order`` of the task (the variables; from 1 the rates, ``dtheta1``; from 2 the
+    accelerations, ``ddtheta1``), the task's own symbols and those declared under ``symbols:``."""
+    joints = (q for k in range(order + 1) for q in robot.joint_symbols(k))
+    names = {s.name: s for s in (*robot.symbols, *joints, *(c.symbol for c in robot.constants))}
+    beyond = {q.name: ORDER_WORDS[k] for k in ORDERS[order + 1:] for q in robot.joint_symbols(k)}
     for name in task_symbols:
         if name in names:
             raise task_node.error(f"the robot's symbol {name!r} clashes with a symbol this task introduces")
@@ -194,8 +200,9 @@ def _names(robot: Robot, symbols_node: Node | None, task_symbols=(), task_node=N
                 raise child.error(f"expected a symbol name (a word such as f2x), got {yamlsource.describe(name)}")
             if name in names:
                 raise child.error(f"symbol {name!r} is already defined by the robot")
-            if name in {r.name for r in robot.joint_rates}:
-                raise child.error(f"{name!r} is the robot's joint rate; this task's expressions have no joint rates")
+            if name in beyond:
+                raise child.error(f"{name!r} is the robot's {beyond[name]}; this task's expressions have no "
+                                  f"{beyond[name]}s")
             names[name] = sympy.Symbol(name)
     return names
 
@@ -315,16 +322,25 @@ def _parameters(node: Node, robot: Robot, names, joint_angles) -> tuple:
     return tuple(numeric_values(node, known, "a parameter of the robot").items())
 
 
-def _joint_velocities(node: Node, robot: Robot, names, joint_angles) -> tuple:
-    """Joint rates: a mapping {dtheta1: 0.5, dd3: 0.1} naming every joint, or a list in joint order."""
-    rates = robot.joint_rates
-    if isinstance(node.value, list):
-        items = node.items(len(rates), what=f"a list of joint rates ({', '.join(r.name for r in rates)})")
-        pairs = list(zip(rates, items))
-    else:
-        fields = node.mapping(required=tuple(r.name for r in rates), what="a mapping joint rate -> value")
-        pairs = [(r, fields[r.name]) for r in rates]
-    return tuple((r, expression(child, {})) for r, child in pairs)
+# the spec fields that give the joints' symbols of a derivative order their values
+GIVEN_ORDERS = {"joint_velocities": 1, "joint_accelerations": 2}
+
+
+def _joint_values(order: int):
+    """The reader of the values of every joint's symbol of derivative ``order``: a mapping naming every
+    joint (``{dtheta1: 0.5, dd3: 0.1}``, ``{ddtheta1: 2, ddd3: 0}``) or a list in joint order."""
+    word = ORDER_WORDS[order]
+
+    def read(node: Node, robot: Robot, names, joint_angles) -> tuple:
+        symbols = robot.joint_symbols(order)
+        if isinstance(node.value, list):
+            items = node.items(len(symbols), what=f"a list of {word}s ({', '.join(q.name for q in symbols)})")
+            pairs = list(zip(symbols, items))
+        else:
+            fields = node.mapping(required=tuple(q.name for q in symbols), what=f"a mapping {word} -> value")
+            pairs = [(q, fields[q.name]) for q in symbols]
+        return tuple((q, expression(child, {})) for q, child in pairs)
+    return read
 
 
 def _base_velocity(node: Node, robot: Robot, names, joint_angles) -> tuple:
@@ -376,7 +392,7 @@ FIELD_READERS = {
     "picture": lambda node, robot, names, ja: _picture(node, robot),
     "expected": lambda node, robot, names, ja: _expected(node, names, ja),
     "frame": lambda node, robot, names, ja: node.integer(0, robot.n),
-    "joint_velocities": _joint_velocities,
+    **{field: _joint_values(order) for field, order in GIVEN_ORDERS.items()},
     "base_velocity": _base_velocity,
     "method": _method,
     "rows": _rows,
@@ -384,99 +400,3 @@ FIELD_READERS = {
     "threshold": _positive,
     "damping": _positive,
 }
-
-
-def apply_overrides(problem: Problem, **overrides) -> Problem:
-    """The problem with command-line options (``frame``, ``method``, ``rows``, ``threshold``) applied to
-    its spec."""
-    changes = {k: v for k, v in overrides.items() if v is not None}
-    where = dict(file=problem.path)
-    if "rows" in changes:
-        names = [r.strip() for r in changes["rows"].split(",") if r.strip()]
-        bad = [r for r in names if r not in ROW_NAMES]
-        if bad or not names or len({ROW_NAMES[r] for r in names}) != len(names):
-            raise InputError(f"expected distinct rows from vx, vy, vz, wx, wy, wz separated by commas, "
-                             f"got {changes['rows']!r}", field="--rows", **where)
-        changes["rows"] = tuple(ROW_NAMES[r] for r in names)
-    if "threshold" in changes and not changes["threshold"] > 0:
-        raise InputError(f"expected a positive number, got {changes['threshold']}", field="--threshold", **where)
-    if "frame" in changes and not 0 <= changes["frame"] <= problem.robot.n:
-        raise InputError(f"frame {changes['frame']} is out of range 0..{problem.robot.n}", field="--frame", **where)
-    if "method" in changes:
-        if changes["method"] not in JACOBIAN_METHODS:
-            raise InputError(f"expected one of {', '.join(JACOBIAN_METHODS)}, got {changes['method']!r}",
-                             field="--method", **where)
-        changes["method"] = method_of(changes["method"])
-    if not changes:
-        return problem
-    return dataclasses.replace(problem, spec=dataclasses.replace(problem.spec, **changes))
-
-
-def _settable(problem: Problem) -> tuple[dict[str, sympy.Symbol], bool]:
-    """The names ``--set`` may change in ``problem`` (joint variables, robot parameters, and joint rates
-    where its task has them), and whether it has joint rates."""
-    robot = problem.robot
-    rates = "joint_velocities" in {f.name for f in dataclasses.fields(problem.spec)} if problem.spec else False
-    names = (*robot.joint_variables, *robot.symbols, *(robot.joint_rates if rates else ()))
-    return {q.name: q for q in names}, rates
-
-
-def setting_name(setting: str) -> str:
-    """The name a ``--set NAME=VALUE`` setting changes."""
-    return setting.partition("=")[0].strip()
-
-
-def apply_settings(problem: Problem, settings: tuple[str, ...] | list[str]) -> Problem:
-    """The problem with ``--set NAME=VALUE`` settings applied: a joint variable sets the configuration,
-    a robot parameter its value, a joint rate (tasks with ``joint_velocities``) that rate.  Values go
-    through the whitelist parser (angles with a unit, as in a file); an unknown name is refused with
-    the names this problem can set.  A changed problem is another question: its answer key is dropped,
-    and ``changed`` records the values set.
-    """
-    if not settings:
-        return problem
-    robot = problem.robot
-    settable, rates = _settable(problem)
-    configuration, parameters = dict(problem.configuration), dict(problem.parameters)
-    velocities = dict(problem.spec.joint_velocities) if rates else {}
-    changed = {}
-    for setting in settings:
-        where = dict(file=problem.path, field=f"--set {setting}")
-        name, equals, text = (part.strip() for part in setting.partition("="))
-        if not equals or not name or not text:
-            raise InputError("expected NAME=VALUE, e.g. --set 'theta2=30 deg'", **where)
-        if name not in settable:
-            raise InputError(yamlsource.unknown("name", name, settable) + " (a joint variable, a robot parameter"
-                             + (" or a joint rate)" if rates else "; this task has no joint rates)"), **where)
-        symbol = settable[name]
-        try:
-            value = (parse_angle if robot.is_angle(symbol) else parse_expression)(text, {})
-        except ExpressionError as exc:
-            raise InputError(exc.what, **where) from None
-        target = configuration if symbol in robot.joint_variables else \
-            velocities if symbol in robot.joint_rates else parameters
-        target[symbol] = changed[symbol] = value
-    for given, symbols, what in ((configuration, robot.joint_variables, "configuration"),
-                                 (velocities, robot.joint_rates if rates else (), "joint rates")):
-        missing = [q.name for q in symbols if given and q not in given]
-        if missing:
-            raise InputError(f"the problem has no {what}: set all of them ({', '.join(missing)} missing)",
-                             file=problem.path, field="--set")
-    spec = dataclasses.replace(problem.spec, joint_velocities=tuple(velocities.items())) if rates else problem.spec
-    return dataclasses.replace(problem, spec=spec, expected=(), parameters=tuple(parameters.items()),
-                               configuration=tuple((q, configuration[q]) for q in robot.joint_variables
-                                                   if q in configuration),
-                               changed=problem.changed + tuple(changed.items()))
-
-
-def apply_settings_to_parts(problems: tuple[Problem, ...], settings: tuple[str, ...] | list[str]) -> tuple[Problem, ...]:
-    """``--set`` on every part of a file: each setting changes the parts that have its name (a joint rate
-    only the parts whose task has joint rates); a name that no part has is refused as for one problem.
-    A part the settings do not reach keeps its answer key."""
-    if not settings:
-        return problems
-    for setting in settings:
-        if not any(setting_name(setting) in _settable(p)[0] for p in problems):
-            apply_settings(problems[0], (setting,))         # raises: the message names what it can set
-    return tuple(apply_settings(p, [s for s in settings if setting_name(s) in _settable(p)[0]])
-                 for p in problems)

@@ -32,6 +32,7 @@ from ..derivation import Derivation, Factored, Recursion, Step
 from ..symbolic.constants import ConstantAngle
 from ..model.problem import Problem
 from .escape import link_target, markdown_text
+from .fitting import display
 from .formulas import formula as formula_of
 from .givens import (INTERMEDIATES_HEADING, description_paragraphs, given_lines, given_steps, intermediate_lines,
                      notation_lines, origin_line, statement)
@@ -91,11 +92,6 @@ def escape(text: str) -> str:
 def inline(tex: str) -> str:
     r"""Inline math, safe inside a table cell (``|`` written ``\vert``)."""
     return "$" + tex.replace("|", r"\vert ") + "$"
-
-
-def display(tex: str) -> list[str]:
-    """A display-math block on lines of its own, with blank lines around it."""
-    return ["", "$$", tex, "$$", ""]
 
 
 def angle_latex(angle) -> str:
@@ -166,7 +162,7 @@ def _squeeze(tex: str) -> str:
 
 # --- steps ----------------------------------------------------------------------------------------
 
-def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: str) -> list[str]:
+def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: str | None) -> list[str]:
     r"""A step: a head line, the formula applied with the symbolic value, then the numeric value.
 
     Without ``head`` (results) the head line appears only to carry a note or a word.
@@ -199,15 +195,16 @@ def step_lines(step: Step, derivation: Derivation, head: str | None, lead_in: st
         words[0] = words[0] + f" ({escape(note)})" if head else f"{inline(label_)}: {escape(note)}"
     line = " — ".join(w for w in words if w)
     lines = ["", line.strip(), *blocks, *display(equation)]
-    numeric = numeric_latex(step, derivation.robot)
+    numeric = numeric_latex(step, derivation.robot) if lead_in else None
     if numeric is not None:
         lines += [lead_in, *display(f"{label_} = {numeric}")]
     return lines
 
 
-def _lead_in(derivation: Derivation) -> str:
+def _lead_in(derivation: Derivation) -> str | None:
+    """What introduces a step's numbers: the configuration; None without one (then there are none)."""
     joints = set(derivation.robot.joint_variables)
-    return "At the configuration:" if any(s in joints for s, _ in derivation.values) else "With the given values:"
+    return "At the configuration:" if any(s in joints for s, _ in derivation.values) else None
 
 
 def steps_section(derivation: Derivation, level: int) -> tuple[list[str], dict[str, int]]:
@@ -234,9 +231,10 @@ def _stacked(step: Step, derivation: Derivation, numbers: dict[str, int]) -> lis
         return None
     entries = [label(derivation.quantity(name) or step).latex for name in step.inputs]
     lines = display(f"{label(step).latex} = " + _pmatrix([[e] for e in entries]))
-    numeric = numeric_latex(step, derivation.robot)
+    lead_in = _lead_in(derivation)
+    numeric = numeric_latex(step, derivation.robot) if lead_in else None
     if numeric is not None:
-        lines += [_lead_in(derivation), *display(f"{label(step).latex} = {numeric}")]
+        lines += [lead_in, *display(f"{label(step).latex} = {numeric}")]
     return lines
 
 
@@ -406,8 +404,10 @@ def _answer_lines(part: Part, level: int) -> list[str]:
     """One part for a tutor: what it asks, then its results (the intermediates they use defined first)."""
     d = part.derivation
     named = intermediate_lines(d, number_latex)
-    return (["", escape(statement(part.problem)), *([heading(level, INTERMEDIATES_HEADING), *named] if named else []),
-             *result_section(d, level)])
+    answers = [*([heading(level, INTERMEDIATES_HEADING), *named] if named else []), *result_section(d, level)]
+    notation = notation_lines("\n".join(answers), d)          # stated before the results that use it
+    return ["", escape(statement(part.problem)), *([heading(level, "Notation"), "", *notation] if notation else []),
+            *answers]
 
 
 def _part_lines(part: Part, level: int, robots: list, figure_number: int, audience: Audience,

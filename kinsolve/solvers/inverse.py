@@ -41,7 +41,8 @@ def solve_inverse(problem: Problem, context: SolveContext | None = None) -> Deri
     if y.shape != (len(rows), 1):
         raise InputError(f"expected {len(rows)} entries, one per row ({', '.join(rows)}), got {y.shape[0]}",
                          file=problem.path, field="cartesian_velocity")
-    steps = [make_step("J", Quantity.J, J, values, frame=frame, components=rows, note=selection.note),
+    steps = [make_step("J", Quantity.J, J, values, frame=frame, components=rows, note=selection.note,
+                       recursion=Recursion.SELECT_ROWS, operands=selection.operands),
              make_step("y", Quantity.TWIST_RATE, y, values, components=rows)]
     notes = [n for n in (selection.note,) if n]
     square = J.rows == J.cols
@@ -49,8 +50,12 @@ def solve_inverse(problem: Problem, context: SolveContext | None = None) -> Deri
     if symbolic is not None:
         det, inverse, factored, _ = symbolic
         steps.append(make_step("det", Quantity.DET, det, values, recursion=Recursion.DET, inputs=("J",)))
-        steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
-                               recursion=Recursion.INVERSE, inputs=("J", "det")))
+        if inverse is None:                 # singular everywhere: no J^-1 to write, the numbers decide
+            notes.append(Note.of(NoteCode.ALWAYS_SINGULAR, recursion=Recursion.DET))
+            symbolic = None
+        else:
+            steps.append(make_step("J_inv", Quantity.J_INV, inverse, values, factored=factored,
+                                   recursion=Recursion.INVERSE, inputs=("J", "det")))
     rates, method, residual = _numeric_rates(problem, values, J, y, square, notes)
     if symbolic is not None and method is InverseMethod.INVERSE:
         rates = make_step("joint_rates", Quantity.JOINT_RATES, symbolic[3], values,
@@ -76,8 +81,11 @@ def _symbolic_inverse(J, y, notes: list, context: SolveContext):
 
 
 def _inverse_and_rates(J, y, context):
-    """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted."""
+    """(det J, J^-1 = adj J / det J, its common factor, J^-1 y), compacted; (0, None, None, None)
+    when det J is identically zero (J has no inverse at any configuration)."""
     det, adj = symbolic_inverse(J, context)
+    if det == 0:
+        return det, None, None, None
     inverse = compact_matrix(adj / det, (), context)
     return det, inverse, common_factor(inverse, context), compact_matrix((adj / det) * y, (), context)
 
@@ -99,7 +107,7 @@ def _numeric_rates(problem: Problem, values, J, y, square: bool, notes: list):
     if solution.method is InverseMethod.DAMPED:
         notes.append(Note.of(NoteCode.INVERSE_REFUSED, singular=c.rank < min(Jn.shape), sigma_min=c.sigma_min,
                              sigma_max=c.sigma_max, damping=solution.damping))
-        operands = (("lambda", [[exact_float(solution.damping)]]),)
+        operands = (("damping", [[exact_float(solution.damping)]]),)
     elif solution.method is InverseMethod.MINIMUM_NORM:
         notes.append(Note.of(NoteCode.NULL_SPACE, count=Jn.shape[1] - c.rank))
     exact = sympy.Matrix([exact_float(x) for x in solution.rates])

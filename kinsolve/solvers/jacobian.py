@@ -15,10 +15,11 @@ from __future__ import annotations
 import sympy
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation import Derivation, Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..derivation.results import JacobianResult
 from ..kinematics.applied import Applied, apply
-from ..kinematics.jacobian import (WRENCH, axes_jacobian, differences, end_transform, position_jacobian,
+from ..kinematics.jacobian import (WRENCH, axes_jacobian, axes_operands, differences, end_transform, position_jacobian,
                                    torques_jacobian, twist_jacobian)
 from ..kinematics.statics import inward, inward_step, joint_torque
 from ..kinematics.velocity import ZERO, end_frame, end_twist, outward, rates_of, turned
@@ -27,7 +28,7 @@ from ..model.robot import Joint, Robot
 from ..model.tasks import Method
 from ..symbolic.evaluation import Evaluation
 from .context import SolveContext, finished
-from .propagation import (applied_step, base_steps, frame_twist, given_wrench, inward_steps, joint_numbers,
+from .propagation import (applied_step, base_steps, given_wrench, inward_steps, joint_numbers,
                           values_of, velocity_steps)
 
 WRENCH_ENTRIES = ("fx", "fy", "fz", "nx", "ny", "nz")
@@ -40,7 +41,7 @@ def method_jacobian(method: Method) -> str:
     >>> method_jacobian(Method.FORCE)
     'J_force'
     """
-    return f"J_{method.value}"
+    return names.method_jacobian(method.value)
 
 
 def by_velocity(robot: Robot, frame: int, tool: Tool | None, values, context: SolveContext | None = None
@@ -53,10 +54,11 @@ def by_velocity(robot: Robot, frame: int, tool: Tool | None, values, context: So
     J = twist_jacobian(twist.value, rates, context)
     k = tool.frame if tool else robot.n
     steps = base_steps(ZERO, ZERO, values, method) + velocity_steps(links, values, method)
-    steps.append(applied_step("twist", Quantity.TWIST, twist, (frame_twist("v", k), frame_twist("omega", k)),
+    steps.append(applied_step("twist", Quantity.TWIST, twist, (names.twist("v", k), names.twist("omega", k)),
                               values, frame=frame, of=end_frame(robot, tool), method=method))
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
-                           recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",)))
+                           recursion=Recursion.JACOBIAN_OF_TWIST, inputs=("twist",),
+                           operands=(("rates", ImmutableMatrix(rates)),)))
     return J, steps
 
 
@@ -85,7 +87,8 @@ def by_force(robot: Robot, frame: int, tool: Tool | None, values, context: Solve
     steps.append(tau)
     J = torques_jacobian(tau.expression, context=context)
     steps.append(make_step(method_jacobian(method), Quantity.J, J, values, frame=frame, method=method,
-                           recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",)))
+                           recursion=Recursion.JACOBIAN_OF_TORQUES, inputs=("tau",),
+                           operands=(("wrench", ImmutableMatrix(WRENCH)),)))
     return J, steps
 
 
@@ -97,7 +100,7 @@ def _joint_loads(robot: Robot, frame: int, wrenches: dict, values) -> Step:
         if link.index > frame:
             weights.append(None)
             continue
-        name = f"{'n' if link.joint is Joint.REVOLUTE else 'f'}_{link.axis_frame}"
+        name = names.load(link.joint is Joint.REVOLUTE, link.axis_frame)
         if name not in sources:
             sources.append(name)
         weights.append((sources.index(name), link.rate_scale))
@@ -120,16 +123,18 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values, context: So
     end = end_frame(robot, tool)
     T = end_transform(robot, tool, frames, context)
     chain = tuple(range(k + 1)) + ((end,) if tool else ())
-    factors = [(f"T_{i - 1}_{i}", robot.link(i).T) for i in range(1, k + 1)] + ([("tool", tool.T)] if tool else [])
+    factors = [(names.transform(i - 1, i), robot.link(i).T) for i in range(1, k + 1)] + ([("tool", tool.T)] if tool else [])
     Jv = position_jacobian(T[:3, 3], robot.joint_variables, context)
     Jw = axes_jacobian(robot, frames, k, context)
-    steps = [make_step(f"T_0_{end}", Quantity.T, T, values, frame=0, of=(0, end), chain=chain, method=method,
+    steps = [make_step(names.transform(0, end), Quantity.T, T, values, frame=0, of=(0, end), chain=chain, method=method,
                        recursion=Recursion.TRANSFORM_PRODUCT, operands=factors),
              make_step("p", Quantity.POINT, T[:3, 3], values, frame=0, method=method,
-                       recursion=Recursion.TRANSLATION, inputs=(f"T_0_{end}",)),
+                       recursion=Recursion.TRANSLATION, inputs=(names.transform(0, end),)),
              make_step("J_v", Quantity.J_V, Jv, values, frame=0, method=method,
-                       recursion=Recursion.POSITION_DERIVATIVE, inputs=("p",)),
-             make_step("J_w", Quantity.J_W, Jw, values, frame=0, method=method, recursion=Recursion.JOINT_AXES)]
+                       recursion=Recursion.POSITION_DERIVATIVE, inputs=("p",),
+                       operands=(("q", ImmutableMatrix(robot.joint_variables)),)),
+             make_step("J_w", Quantity.J_W, Jw, values, frame=0, method=method, recursion=Recursion.JOINT_AXES,
+                       operands=axes_operands(robot, frames, k, context))]
     blocks = ("J_v", "J_w")
     if frame != 0:
         R0 = frames[frame][:3, :3]
@@ -137,8 +142,8 @@ def by_geometry(robot: Robot, frame: int, tool: Tool | None, values, context: So
         Jv_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jv, 0, frame, context=context))
         Jw_m = Applied(Recursion.ROTATE_BLOCK, operands, turned(robot, Jw, 0, frame, context=context))
         Jv, Jw = Jv_m.value, Jw_m.value
-        blocks = (f"J_v_{frame}", f"J_w_{frame}")
-        steps += [make_step(f"R_{frame}_0", Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),
+        blocks = (names.block("J_v", frame), names.block("J_w", frame))
+        steps += [make_step(names.rotation(frame, 0), Quantity.R, ImmutableMatrix(R0.T), values, frame=frame, of=(frame, 0),
                             method=method, recursion=Recursion.TRANSPOSE, operands=(("R", R0),)),
                   applied_step(blocks[0], Quantity.J_V, Jv_m, ("J_v",), values, frame=frame, method=method),
                   applied_step(blocks[1], Quantity.J_W, Jw_m, ("J_w",), values, frame=frame, method=method)]
@@ -163,7 +168,8 @@ def solve_jacobian(problem: Problem, context: SolveContext | None = None) -> Der
         results[method], method_steps = BY_METHOD[method](robot, frame, spec.tool, values, context)
         steps += method_steps
     first = methods[0]
-    J = make_step("J", Quantity.J, results[first], values, frame=frame)
+    J = make_step("J", Quantity.J, results[first], values, frame=frame, recursion=Recursion.SAME,
+                  inputs=(method_jacobian(first),))
     failures, by_method, agree = [], (), None
     if len(methods) > 1:
         by_method = tuple(make_step(method_jacobian(m), Quantity.J, results[m], values, frame=frame, method=m,
