@@ -1,6 +1,7 @@
 """The solve context: a solver is a function of its problem and its context, and no derivation sees
 another's state."""
 import random
+import threading
 
 import pytest
 import sympy
@@ -95,6 +96,31 @@ def test_two_derivations_interleaved_in_one_thread_see_nothing_of_each_other():
                                                            for u in intermediates_in([e for link in a for e in link])]
 
 
+def test_two_derivations_in_two_threads_see_nothing_of_each_other():
+    """Two arms' derivations run side by side in two threads, each in its own context, the threads
+    started together and each one's links alternating with the other's: each derivation is the one
+    it is alone (the same forms, the same intermediates u1, u2, ... with the same definitions)."""
+    arms = [robot_from(generic_rows(seed, joints=5), convention) for seed, convention in ((6, "standard"),
+                                                                                         (7, "modified"))]
+    problems = [make_problem("t", "t.yaml", robot, "velocity", frame=0,
+                             configuration=tuple((q, R(i + 1, 5)) for i, q in enumerate(robot.joint_variables)))
+                for robot in arms]
+    alone = [printed(solver("velocity")(p, context_for(p))) for p in problems]
+    start, results = threading.Barrier(2), [None, None]
+
+    def derive(k):
+        start.wait()
+        results[k] = printed(solver("velocity")(problems[k], context_for(problems[k])))
+
+    threads = [threading.Thread(target=derive, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results == alone
+    assert all(any(line.startswith("u1 = ") for line in r) for r in results)      # both named parts
+
+
 def test_an_over_budget_context_marks_only_its_own_derivation():
     t2, t3 = sympy.symbols("theta2 theta3")
     e = sympy.sin(t2) * sympy.cos(t3) + sympy.cos(t2) * sympy.sin(t3)
@@ -103,7 +129,6 @@ def test_an_over_budget_context_marks_only_its_own_derivation():
     assert compact(e, context=hurried) == e
     assert compact(e + 1, context=calm) == sympy.sin(t2 + t3) + 1
     assert len(hurried.budget.fallbacks) == 1 and not calm.budget.fallbacks
-
 
 
 def test_a_ring_survives_simplifications_interrupted_anywhere():
@@ -124,3 +149,17 @@ def test_a_ring_survives_simplifications_interrupted_anywhere():
         assert hurried.ring.terms(hurried.ring.lift(e)) == fresh.ring.terms(fresh.ring.lift(e))
     for e in exprs[:5]:
         assert compact(e, context=hurried) == compact(e) or e in hurried.budget.fallbacks
+
+
+def test_a_derivation_is_finished_once():
+    """The registry finishes what any task's solver returns (a plug-in's solver need not): a built-in
+    solver's derivation, finished already, keeps its one note on what ran out of time."""
+    from kinsolve.solvers.context import finished
+    from kinsolve.derivation import NoteCode
+    problem = load_problem(ROOT / "problems/p02.yaml")
+    context = context_for(problem, seconds=1e-6)
+    derivation = solver(problem.task)(problem, context)
+    assert context.budget.fallbacks
+    again = finished(derivation, context)
+    assert [n.code for n in again.notes].count(NoteCode.NOT_SIMPLIFIED) == 1
+    assert again == derivation

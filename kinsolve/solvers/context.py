@@ -42,12 +42,14 @@ def context_for(problem: Problem, seconds: float | None = None) -> SolveContext:
 
 def finished(derivation: Derivation, context: SolveContext) -> Derivation:
     """The derivation with the intermediates its quantities use (each with its value) and, when
-    some simplification ran out of time, the note that says how many."""
-    named = named_intermediates(derivation)
+    some simplification ran out of time, the note that says how many; a derivation already
+    finished stays as it is (the registry finishes what a task's solver returns, which a built-in
+    solver has finished itself)."""
+    named = () if derivation.intermediates else named_intermediates(derivation)
     if named:
         derivation = dataclasses.replace(derivation, intermediates=named)
     fallbacks = context.budget.fallbacks
-    if fallbacks:
+    if fallbacks and not any(n.code is NoteCode.NOT_SIMPLIFIED for n in derivation.notes):
         note = Note.of(NoteCode.NOT_SIMPLIFIED, count=len(fallbacks), seconds=context.budget.seconds)
         derivation = dataclasses.replace(derivation, notes=derivation.notes + (note,))
     return derivation

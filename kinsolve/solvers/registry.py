@@ -36,8 +36,9 @@ def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation"
     Expressions whose simplification ran out of time stay as derived (exact); the
     derivation then says how many, in a note that every renderer shows.
     """
-    from .context import context_for
-    return solver(problem.task)(problem, context_for(problem, seconds))
+    from .context import context_for, finished
+    context = context_for(problem, seconds)
+    return finished(solver(problem.task)(problem, context), context)
 
 
 PROBLEM_FIELDS = ("configuration", "parameters", "symbols", "expected", "tolerance", "source", "part")
