@@ -55,12 +55,44 @@ def derivative(expr, s, context: SolveContext | None = None) -> sympy.Expr:
     r"""$\partial e/\partial s$ of an expression that may hold intermediates: sympy's derivative
     with each intermediate held constant, plus $\partial e/\partial u\cdot$ :func:`chain` for
     each one that depends on ``s``."""
-    expr = sympy.sympify(expr)
-    out = sympy.diff(expr, s)
-    for u in sorted(expr.atoms(Intermediate), key=lambda u: u.number):
-        if s in u.free_symbols:
-            out += sympy.diff(expr, u) * chain(u, s, context)
-    return out
+    return _Differentiator(s, context).d(sympy.sympify(expr))
+
+
+class _Differentiator:
+    """:func:`derivative` by the sum, product, power and sine/cosine rules, each subexpression
+    once (sympy's ``diff`` rebuilds a large expression term by term), an intermediate by
+    :func:`chain`, anything else by ``sympy.diff``."""
+
+    def __init__(self, s, context: SolveContext | None):
+        self.s, self.context, self.memo = s, context, {}
+
+    def d(self, e):
+        if e not in self.memo:
+            self.memo[e] = self._d(e)
+        return self.memo[e]
+
+    def _d(self, e):
+        if self.s not in e.free_symbols:
+            return sympy.S.Zero
+        if isinstance(e, Intermediate):
+            return chain(e, self.s, self.context)
+        if e.is_Symbol:
+            return sympy.S.One
+        if e.is_Add:
+            return sympy.Add(*(self.d(a) for a in e.args))
+        if e.is_Mul:                 # the product rule, over the factors that depend on s
+            args = e.args
+            return sympy.Add(*(sympy.Mul(*args[:k], da, *args[k + 1:])
+                               for k, da in ((k, self.d(a)) for k, a in enumerate(args)) if da != 0))
+        if e.is_Pow and not e.exp.free_symbols:
+            return e.exp * e.base ** (e.exp - 1) * self.d(e.base)
+        if isinstance(e, sin):
+            return cos(e.args[0]) * self.d(e.args[0])
+        if isinstance(e, cos):
+            return -sin(e.args[0]) * self.d(e.args[0])
+        if not e.atoms(Intermediate):
+            return sympy.diff(e, self.s)
+        raise TypeError(f"cannot differentiate {type(e).__name__} holding intermediates")
 
 
 def jacobian(exprs, variables, context: SolveContext | None = None) -> sympy.ImmutableMatrix:
