@@ -52,7 +52,7 @@ def _lever(node, robot, names, angles) -> ImmutableMatrix:
     return matrix(node, names, shape=(3, 1))
 
 
-def solve_reach(problem) -> Derivation:
+def solve_reach(problem, context=None) -> Derivation:
     robot, values, n = problem.robot, problem.values, problem.robot.n
     links = [make_step(f"T_{i - 1}_{i}", Quantity.T, link.T, values, frame=i - 1, of=(i - 1, i),
                        recursion=robot.convention.transform,

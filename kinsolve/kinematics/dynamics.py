@@ -65,8 +65,8 @@ class _Chain:
     """The recursions applied so far, by name: symbolically (each one a :class:`Term`, compacted) or on
     numbers (``numeric``: numpy arrays with a leading batch dimension, the same functions, no records)."""
 
-    def __init__(self, robot: Robot, collect_on=(), numeric: "_Numbers | None" = None):
-        self.robot, self.numeric = robot, numeric
+    def __init__(self, robot: Robot, collect_on=(), numeric: "_Numbers | None" = None, context=None):
+        self.robot, self.numeric, self.context = robot, numeric, context     # context: the derivation's
         self.terms: list[Term] = []
         self.values: dict = {}
         self.collect_on = tuple(collect_on)
@@ -101,7 +101,7 @@ class _Chain:
         if self.numeric is not None:
             self.values[name] = RECURSIONS[recursion](*args, **operands)
             return
-        applied = apply(recursion, args, operands, self.collect_on, simplify=simplify)
+        applied = apply(recursion, args, operands, self.collect_on, simplify=simplify, context=self.context)
         self.terms.append(Term(name, quantity, frame, of, applied, tuple(inputs)))
         self.values[name] = applied.value
 
@@ -211,11 +211,13 @@ def end_frame(robot: Robot) -> int:
     return robot.n + 1 if robot.convention.force_balance is _R.FORCE_BALANCE_P else robot.n
 
 
-def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()) -> tuple[dict, list[Term]]:
+def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=(), context=None
+                 ) -> tuple[dict, list[Term]]:
     r"""(the given values, the terms) of statics under gravity: gravity turned into every frame,
     ${}^ig = {}^i_{i-1}R\,{}^{i-1}g$, each loaded link's weight ${}^iW_i = m_i\,{}^ig$ at its centre of
     mass, the wrenches inward from the end ``wrench`` with the weights, and every joint's torque
-    (RTB's ``gravload`` with a wrench: $\tau = g(q) + J^T\mathcal F$).
+    (RTB's ``gravload`` with a wrench: $\tau = g(q) + J^T\mathcal F$); compacted within the
+    derivation's solve ``context`` (None: a plain one).
 
     >>> import sympy
     >>> from kinsolve.model.robot import DHRow
@@ -227,7 +229,7 @@ def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()) -> t
     >>> terms[-1].applied.value[0]
     g*l*m*cos(theta1)
     """
-    chain = _Chain(robot, collect_on)
+    chain = _Chain(robot, collect_on, context=context)
     e = end_frame(robot)
     given = {"g_0": chain.const(gravity), f"f_{e}": chain.const(wrench[0]), f"n_{e}": chain.const(wrench[1])}
     chain.values.update(given)
@@ -277,13 +279,13 @@ def _run(chain: _Chain, gravity, wrench) -> dict:
     return given
 
 
-def newton_euler(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()
+def newton_euler(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=(), context=None
                  ) -> tuple[dict[str, ImmutableMatrix], list[Term]]:
     r"""(the given values by name, the terms applied): ω, ω̇, v̇ outward from a base at rest that
     accelerates at $-\vec g$ (``gravity``, 3x1 in frame 0), each loaded link's $\dot v_C$, $F$, $N$, the
     wrenches inward from the end ``wrench`` (f, n at the last frame, in its axes: what the robot
     exerts), and every joint's torque ``tau_j`` -- in the joints' symbols: their variables, rates
-    (``dtheta1``) and accelerations (``ddtheta1``).
+    (``dtheta1``) and accelerations (``ddtheta1``); compacted within the derivation's solve ``context``.
 
     >>> import sympy
     >>> from kinsolve.model.robot import DHRow
@@ -295,7 +297,7 @@ def newton_euler(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=()
     >>> sympy.factor(terms[-1].applied.value[0])        # τ = m l² θ̈ + m g l cos θ
     l*m*(ddtheta1*l + g*cos(theta1))
     """
-    chain = _Chain(robot, collect_on)
+    chain = _Chain(robot, collect_on, context=context)
     given = _run(chain, gravity, wrench)
     return given, chain.terms
 

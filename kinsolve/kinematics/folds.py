@@ -17,7 +17,9 @@ from ..derivation.results import SingularKind
 from ..model.problem import Tool
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
-from ..symbolic.intermediates import jacobian, lambdify
+from ..symbolic.calculus import jacobian
+from ..symbolic.context import SolveContext
+from ..symbolic.intermediates import lambdify
 from .jacobian import end_transform
 
 FLAT = 1e-9          # a distance that changes by less than this share along the joint does not change
@@ -39,15 +41,16 @@ class NumericArm:
     axes: Callable
 
 
-def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values) -> NumericArm:
+def numeric_arm(robot: Robot, tool: Tool | None, J, frame: int, values, context: SolveContext | None = None
+                ) -> NumericArm:
     q = robot.joint_variables
     fixed = {k: v for k, v in values.items() if k not in q}
-    p = sympy.Matrix(end_transform(robot, tool)[:3, 3])
-    axes = sympy.Matrix.hstack(*(sympy.Matrix([*robot.transform(0, link.axis_frame)[:3, 3],
-                                               *robot.transform(0, link.axis_frame)[:3, 2]])
+    p = sympy.Matrix(end_transform(robot, tool, context=context)[:3, 3])
+    axes = sympy.Matrix.hstack(*(sympy.Matrix([*robot.transform(0, link.axis_frame, context)[:3, 3],
+                                               *robot.transform(0, link.axis_frame, context)[:3, 2]])
                                  for link in robot.joints))
     compiled = [lambdify([q], sympy.Matrix(M), "numpy", fixed=fixed) for M in
-                (J, p, jacobian(list(p), q), robot.rotation(0, frame), axes)]
+                (J, p, jacobian(list(p), q, context), robot.rotation(0, frame, context), axes)]
     return NumericArm(*compiled)
 
 

@@ -29,7 +29,9 @@ from ..model.formulas import Recursion
 from ..model.problem import Tool
 from ..model.robot import Robot
 from ..model.tasks import TASK_ROWS
+from ..symbolic.calculus import jacobian
 from ..symbolic.constants import has_atoms
+from ..symbolic.context import SolveContext
 from ..symbolic.deadline import Allowance
 from ..symbolic.floats import exact_float
 from ..symbolic.intermediates import lambdify
@@ -47,7 +49,7 @@ PARTS_SECONDS = 5.0     # all of those of one analysis together
 FACTOR_OPS = 400        # a measure of constant angles larger than this is split only where it is a product
 
 
-def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
+def rank_measure(J, context: SolveContext | None = None) -> tuple[sympy.Expr, Recursion]:
     """det J (square), det(J^T J) (tall) or det(J J^T) (wide), compacted, and which of them.
 
     Columns that are identically zero on the selected rows (joints that do not move
@@ -63,10 +65,10 @@ def rank_measure(J) -> tuple[sympy.Expr, Recursion]:
         J = J.extract(list(range(J.rows)), list(kept))
     rows, cols = J.shape
     if rows == cols:
-        return compact_det(J), Recursion.DET
+        return compact_det(J, context), Recursion.DET
     if rows > cols:
-        return compact_det(compact_matrix(J.T * J)), Recursion.DET_JTJ
-    return compact_det(compact_matrix(J * J.T)), Recursion.DET_JJT
+        return compact_det(compact_matrix(J.T * J, (), context), context), Recursion.DET_JTJ
+    return compact_det(compact_matrix(J * J.T, (), context), context), Recursion.DET_JJT
 
 
 def measured_columns(J) -> tuple[int, ...]:
@@ -157,15 +159,15 @@ def timed_symbolic(function, J, *args):
     return value if done else None
 
 
-def symbolic_measure(J):
+def symbolic_measure(J, context: SolveContext | None = None):
     """((measure, recursion), (coefficient, factors), unfinished), or None when the measure takes
     longer than :func:`measure_seconds` -- with constant angles, the measure and its factors
     together. Without them the factorisation has :data:`PART_SECONDS` of its own; when it does not
     finish, the measure is split where it is a product and ``unfinished`` says so."""
     if has_atoms(J):
-        both = timed_symbolic(_measured_and_factored, J)
+        both = timed_symbolic(_measured_and_factored, J, context)
         return None if both is None else (both[0], _numbers_in_front(*both[1]), ())
-    measured = timed_symbolic(rank_measure, J)
+    measured = timed_symbolic(rank_measure, J, context)
     if measured is None:
         return None
     done, factored = Allowance.starting(PART_SECONDS, PART_SECONDS).attempt(factor_measure, measured[0])
@@ -173,8 +175,8 @@ def symbolic_measure(J):
     return measured, _numbers_in_front(*(factored if done else product_factors(measured[0]))), unfinished
 
 
-def _measured_and_factored(J):
-    measured = rank_measure(J)
+def _measured_and_factored(J, context):
+    measured = rank_measure(J, context)
     return measured, factor_measure(measured[0])
 
 
@@ -219,7 +221,8 @@ class Numbers:
 
 
 def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, values, measured=None,
-            seed: int = 0, sampled=frozenset(), configuration: dict | None = None) -> Analysis:
+            seed: int = 0, sampled=frozenset(), configuration: dict | None = None,
+            context: SolveContext | None = None) -> Analysis:
     """Every singular configuration (factor, joint value, kind, lost direction, and the check
     sigma_min < 1e-9), the factors free of joint variables (parameter conditions) and the factors
     that vanish nowhere (:mod:`.zeros`, or a linear factor's closed form; claimed only when none of
@@ -235,9 +238,9 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
     (completed with the set's joint value), else to the point used, which the result names.
     """
     measured = measured or (frame, selection)
-    turn = robot.rotation(frame, measured[0]) if measured[0] != frame else None
+    turn = robot.rotation(frame, measured[0], context) if measured[0] != frame else None
     lengths = sorted(sampled & selection.J.free_symbols, key=lambda s: s.name)
-    numbers = Numbers(numeric_arm(robot, tool, selection.J, frame, values), values,
+    numbers = Numbers(numeric_arm(robot, tool, selection.J, frame, values, context), values,
                       tuple((s, values[s]) for s in lengths), configuration)
     symbolic = Allowance.starting(PARTS_SECONDS, PART_SECONDS)
     searches = Allowance.starting(PARTS_SECONDS, PART_SECONDS)    # the numeric searches for zeros
@@ -254,7 +257,7 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
         if closed is not None and not closed.values:          # no real zero for the given lengths
             never.append(unreal(closed.linear, factor, given))
             continue
-        own = _real_lengths(robot, tool, selection, frame, numbers, closed, sampled, seed)
+        own = _real_lengths(robot, tool, selection, frame, numbers, closed, sampled, seed, context)
         for fixed in ([{closed.joint: v} for v in closed.values] if closed else [{}]):
             x = point_on(robot, factor, fixed, own.values, rng)
             if x is None and not fixed:
@@ -265,23 +268,23 @@ def analyse(robot: Robot, tool: Tool | None, selection, frame: int, factors, val
             if x is None:
                 found.append(Singularity(factor, tuple(fixed.items()), SingularKind.UNKNOWN, "", (), False))
                 continue
-            done, direction = _direction(robot, measured[1], turn, own, factor, fixed, x, rng, symbolic)
+            done, direction = _direction(robot, measured[1], turn, own, factor, fixed, x, rng, symbolic, context)
             if not done:
                 unfinished.append((Unfinished.DIRECTION, len(found) + 1))
             bounded = closed.linear.ratio if closed is not None and closed.bounded else None
-            found.append(_singular_set(robot, own, selection.rows, factor, fixed, x, direction, bounded))
+            found.append(_singular_set(robot, own, selection.rows, factor, fixed, x, direction, bounded, context))
     return Analysis(tuple(found), tuple(parameters), tuple(never), tuple(unfinished))
 
 
 def _direction(robot: Robot, measured, turn, numbers: Numbers, factor, fixed: dict, x: np.ndarray, rng,
-               allowance: Allowance):
+               allowance: Allowance, context: SolveContext | None = None):
     """(done, the symbolic lost direction or None) of a singular set, within the ``allowance``: at a
     closed form :func:`symbolic_direction`, else :func:`set_direction`, checked at ``x`` and two more
     points of the set."""
     if fixed:
-        return allowance.attempt(symbolic_direction, measured, turn, fixed)
+        return allowance.attempt(symbolic_direction, measured, turn, fixed, context)
     points = [x] + [y for y in (point_on(robot, factor, {}, numbers.values, rng) for _ in range(2)) if y is not None]
-    return allowance.attempt(set_direction, robot, measured, turn, numbers, points)
+    return allowance.attempt(set_direction, robot, measured, turn, numbers, points, context)
 
 
 def unreal(linear: Linear, factor, given: dict) -> NoZero:
@@ -293,7 +296,7 @@ def unreal(linear: Linear, factor, given: dict) -> NoZero:
 
 
 def _real_lengths(robot: Robot, tool, selection, frame: int, numbers: Numbers, closed: ClosedForm | None,
-                  sampled, seed: int) -> Numbers:
+                  sampled, seed: int, context: SolveContext | None = None) -> Numbers:
     r"""The numbers for the sets of ``closed``: where its values are real only for some lengths
     ($|r| \le 1$) and the drawn lengths miss them, lengths drawn again (seeded) until $|r| < 1$."""
     if closed is None or not closed.bounded:
@@ -309,11 +312,11 @@ def _real_lengths(robot: Robot, tool, selection, frame: int, numbers: Numbers, c
     if values is numbers.values:
         return numbers
     lengths = tuple((s, values[s]) for s, _ in numbers.drawn)
-    return Numbers(numeric_arm(robot, tool, selection.J, frame, values), values, lengths, numbers.configuration)
+    return Numbers(numeric_arm(robot, tool, selection.J, frame, values, context), values, lengths, numbers.configuration)
 
 
 def _singular_set(robot: Robot, numbers: Numbers, rows, factor, fixed: dict, x: np.ndarray,
-                  direction: list | None, bounded) -> Singularity:
+                  direction: list | None, bounded, context: SolveContext | None = None) -> Singularity:
     """The singular set of ``factor`` (at ``fixed``) classified at its point ``x``, with the
     symbolic lost ``direction`` where there is one (numbers at the problem's configuration, where
     it has one), else the numeric one at the configuration :func:`_numbers_at` names."""
@@ -382,14 +385,14 @@ def _search(factor, joints, parameters):
     return search(form) if form is not None else None
 
 
-def symbolic_direction(selection, turn, fixed: dict) -> list | None:
+def symbolic_direction(selection, turn, fixed: dict, context: SolveContext | None = None) -> list | None:
     """The lost direction at a closed-form singular set: a null vector of J^T there, scaled to
     clear its denominators and turned by ``turn`` (a rotation, or None) into the frame asked;
     None when J has more than three rows or constant angles (``simplify=True`` is slow then) or
     the vector is not short."""
     if selection.J.rows > 3 or has_atoms(selection.J):
         return None
-    M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T)
+    M = compact_matrix(sympy.Matrix(selection.J).xreplace(fixed).T, (), context)
     try:
         null = M.nullspace(simplify=True)
     except (NotImplementedError, ValueError):
@@ -398,13 +401,14 @@ def symbolic_direction(selection, turn, fixed: dict) -> list | None:
         return None
     entries = [sympy.together(x) for x in null[0]]
     denominator = sympy.lcm([sympy.fraction(x)[1] for x in entries])
-    v = compact_matrix(sympy.Matrix(entries) * denominator)
+    v = compact_matrix(sympy.Matrix(entries) * denominator, (), context)
     if turn is not None:
-        v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed))
+        v = _turn_rows(v, selection.rows, sympy.Matrix(turn).xreplace(fixed), context)
     return list(v) if sum(sympy.count_ops(x) for x in v) <= 40 else None
 
 
-def set_direction(robot: Robot, measured, turn, numbers: Numbers, points: list) -> list | None:
+def set_direction(robot: Robot, measured, turn, numbers: Numbers, points: list, context: SolveContext | None = None
+                  ) -> list | None:
     r"""The lost direction on a singular set without a closed form, symbolic: a row of $\operatorname{adj}J$
     ($\operatorname{adj}J\,J = \det J\,I$, so each row is a null vector of $J^T$ wherever $\det J = 0$),
     cleared of the factors its entries share, turned into the frame asked -- the shortest one that is
@@ -416,8 +420,8 @@ def set_direction(robot: Robot, measured, turn, numbers: Numbers, points: list) 
         return None
     fixed = {k: v for k, v in numbers.values.items() if k not in robot.joint_variables}
     checks = [np.array(numbers.arm.J(x), dtype=float) for x in points]
-    for v in sorted(_adjugate_rows(J), key=lambda v: sum(sympy.count_ops(x) for x in v)):
-        v = _turn_rows(v, measured.rows, sympy.Matrix(turn)) if turn is not None else v
+    for v in sorted(_adjugate_rows(J, context), key=lambda v: sum(sympy.count_ops(x) for x in v)):
+        v = _turn_rows(v, measured.rows, sympy.Matrix(turn), context) if turn is not None else v
         if sum(sympy.count_ops(x) for x in v) > 40:
             return None
         f = lambdify([robot.joint_variables], sympy.Matrix(v), "numpy", fixed=fixed)
@@ -426,16 +430,16 @@ def set_direction(robot: Robot, measured, turn, numbers: Numbers, points: list) 
     return None
 
 
-def _adjugate_rows(J) -> list:
+def _adjugate_rows(J, context: SolveContext | None = None) -> list:
     """The rows of adj J that are not zero, each divided by what its entries share."""
     rows = []
-    adjugate = compact_matrix(J.adjugate())
+    adjugate = compact_matrix(J.adjugate(), (), context)
     for r in range(adjugate.rows):
         row = [sympy.factor(x) for x in adjugate.row(r)]
         if all(x == 0 for x in row):
             continue
         shared = sympy.gcd_list([x for x in row if x != 0])
-        rows.append(compact_matrix([sympy.cancel(x / shared) for x in row]))
+        rows.append(compact_matrix([sympy.cancel(x / shared) for x in row], (), context))
     return rows
 
 
@@ -451,8 +455,8 @@ def numeric_direction(lost: np.ndarray) -> list:
     return [sympy.Integer(round(x)) if abs(x - round(x)) < 1e-9 else exact_float(x) for x in lost]
 
 
-def _turn_rows(v, rows, R) -> sympy.ImmutableMatrix:
+def _turn_rows(v, rows, R, context=None) -> sympy.ImmutableMatrix:
     """A direction on whole-block rows (in any order, such as vz, vx, vy) rotated by R."""
     block = TASK_ROWS[:3] if rows[0] in TASK_ROWS[:3] else TASK_ROWS[3:]   # one block of three rows
     turned = R * sympy.Matrix([v[rows.index(name)] for name in block])
-    return compact_matrix([turned[block.index(r)] for r in rows])
+    return compact_matrix([turned[block.index(r)] for r in rows], (), context)

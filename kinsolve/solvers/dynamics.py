@@ -17,7 +17,8 @@ from ..errors import InputError
 from ..kinematics.dynamics import ZERO, end_frame, newton_euler
 from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE
 from ..model.problem import Problem
-from ..symbolic.simplify import group_matrix_on_sums
+from ..symbolic.lecture import group_matrix_on_sums
+from .context import SolveContext
 from .propagation import inertia_notes, term_steps, torque_vector
 
 _GIVEN = (("omega_0_0", Quantity.OMEGA), ("domega_0_0", Quantity.OMEGA_DOT), ("dv_0_0", Quantity.V_DOT))
@@ -43,8 +44,10 @@ def _wrench(problem: Problem) -> tuple:
     return wrench.force, wrench.moment
 
 
-def solve_dynamics(problem: Problem) -> Derivation:
-    """Outward ω, ω̇, v̇ (gravity as the base's acceleration), each link's v̇_C, F, N; inward f, n; τ."""
+def solve_dynamics(problem: Problem, context: SolveContext | None = None) -> Derivation:
+    """Outward ω, ω̇, v̇ (gravity as the base's acceleration), each link's v̇_C, F, N; inward f, n; τ
+    (within ``context``; without one, a plain context)."""
+    context = SolveContext.new() if context is None else context
     robot, spec = problem.robot, problem.spec
     if not robot.has_inertia:
         raise InputError(f"robot {robot.name!r} has no inertial parameters: give its rows mass, com and inertia "
@@ -53,7 +56,7 @@ def solve_dynamics(problem: Problem) -> Derivation:
     gravity = ImmutableMatrix(spec.gravity if spec.gravity is not None else DEFAULT_GRAVITY)
     force, moment = _wrench(problem)
     given, terms = newton_euler(robot, gravity, (force, moment),
-                                collect_on=(*robot.joint_accelerations, *robot.joint_rates))
+                                collect_on=(*robot.joint_accelerations, *robot.joint_rates), context=context)
     steps = [make_step(name, quantity, given[name], values, frame=0, of=0,
                        note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if name == "dv_0_0" else None)
              for name, quantity in _GIVEN]

@@ -1,23 +1,27 @@
-"""Running a task: its solver from the task registry (:mod:`kinsolve.tasks`) under the
-simplification budget, and problems built in code.
+"""Running a task: its solver from the task registry (:mod:`kinsolve.tasks`) in a solve context
+of its own, and problems built in code.
+
+:func:`solve` gives each derivation a solve context of its own (:mod:`.context`), with the time
+budget of its simplifications, and passes it to the task's solver.
 
 >>> solver("fk").__name__
 'solve_fk'
 """
 from __future__ import annotations
 
-import dataclasses
 from typing import TYPE_CHECKING, Callable
 
-from ..derivation import Note, NoteCode
 from ..tasks import TASKS
 
 if TYPE_CHECKING:
     from ..derivation import Derivation
     from ..model.problem import Problem
+    from ..symbolic.context import SolveContext
+
+Solver = Callable[["Problem", "SolveContext"], "Derivation"]   # a solver: the problem, its context
 
 
-def solver(task: str) -> Callable[["Problem"], "Derivation"]:
+def solver(task: str) -> Solver:
     """The solver function of a task."""
     return TASKS[task].load_solver()
 
@@ -26,23 +30,15 @@ SIMPLIFY_SECONDS = 20.0   # the time budget of one simplification (documented in
 
 
 def solve(problem: "Problem", seconds: float = SIMPLIFY_SECONDS) -> "Derivation":
-    """Derive a problem with its task's solver, each simplification within ``seconds``.
+    """Derive a problem with its task's solver in a solve context of its own, each
+    simplification within ``seconds``.
 
     Expressions whose simplification ran out of time stay as derived (exact); the
     derivation then says how many, in a note that every renderer shows.
     """
-    from ..derivation.step import named_intermediates
-    from ..symbolic.intermediates import FROM_ROWS
-    from ..symbolic.simplify import time_budget
-    with time_budget(seconds, name_parts=problem.robot.n >= FROM_ROWS) as fallbacks:
-        derivation = solver(problem.task)(problem)
-        named = named_intermediates(derivation)
-    if named:
-        derivation = dataclasses.replace(derivation, intermediates=named)
-    if fallbacks:
-        note = Note.of(NoteCode.NOT_SIMPLIFIED, count=len(fallbacks), seconds=seconds)
-        derivation = dataclasses.replace(derivation, notes=derivation.notes + (note,))
-    return derivation
+    from .context import context_for, finished
+    context = context_for(problem, seconds)
+    return finished(solver(problem.task)(problem, context), context)
 
 
 PROBLEM_FIELDS = ("configuration", "parameters", "symbols", "expected", "tolerance", "source", "part")

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Callable
 if TYPE_CHECKING:
     from ..derivation import Derivation, Quantity
     from ..model.problem import Problem
+    from ..symbolic.context import SolveContext
 
 ENTRY_POINTS = "kinsolve.tasks"   # the entry-point group of tasks from other packages
 
@@ -50,8 +51,10 @@ class Cli:
 class Task:
     """One task, whole (see the module's docstring).
 
-    ``solver`` is the function ``problem -> Derivation`` or, so that a command imports only the
-    solver it runs, its place ``"module:function"``.  ``accepted``: the tasks whose problem files
+    ``solver`` is the function ``(problem, context) -> Derivation`` (``context``: the problem's
+    :class:`~kinsolve.symbolic.context.SolveContext`, which it passes to every symbolic function
+    it calls) or, so that a command imports only the solver it runs, its place
+    ``"module:function"``.  ``accepted``: the tasks whose problem files
     this task also runs on (None: every task's -- a file has a robot and maybe a configuration;
     what the task needs beyond that, the file must give).  ``arrows``: the result quantities the
     arm's picture draws at their point (with answers shown).  ``pictures``: the kinds of extra
@@ -62,7 +65,7 @@ class Task:
 
     name: str
     spec: type
-    solver: "str | Callable[[Problem], Derivation]"
+    solver: "str | Callable[[Problem, SolveContext], Derivation]"
     result: type
     statement: "Callable[[Problem], str]"
     cli: Cli
@@ -92,7 +95,7 @@ class Task:
         """Whether this task runs on a problem file of ``task``."""
         return self.accepted is None or task == self.name or task in self.accepted
 
-    def load_solver(self) -> "Callable[[Problem], Derivation]":
+    def load_solver(self) -> "Callable[[Problem, SolveContext], Derivation]":
         """The solver function (imported now if the task names its place)."""
         if callable(self.solver):
             return self.solver
