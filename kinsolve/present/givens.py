@@ -268,20 +268,29 @@ def _joint_axes(robot) -> str:
     return ", ".join(parts)
 
 
-# the symbols of the dynamics: (what the report's LaTeX holds, its definition)
+# the symbols of the dynamics: (a pattern of what the report's LaTeX holds, its definition); each
+# written with its frame (^{i}F_{i}), so that the force method's wrench F_{1} ... N_{3} is not one
+_IN_FRAME = r"\{\}\^\{[^{}]+\}"
 DYNAMICS_NOTATION = (
-    (r"P_{C_", r"{}^{i}P_{C_i}", "the centre of mass of link i, in frame {i}"),
-    (r"I_{", r"{}^{C_i}I_i", "the inertia tensor of link i about its centre of mass, in frame {i}'s axes"),
-    (r"\dot\omega", r"{}^{i}\dot\omega_{i}", "the angular acceleration of link i, in frame {i}"),
-    (r"\dot v_{C_", r"{}^{i}\dot v_{C_i}", "the acceleration of link i's centre of mass, in frame {i}"),
-    (r"F_{", r"{}^{i}F_{i} = m_i\,{}^{i}\dot v_{C_i}", "the inertial force of link i"),
-    (r"N_{", r"{}^{i}N_{i}", "the inertial moment of link i about its centre of mass"),
-    (r"W_{", r"{}^{i}W_{i} = m_i\,{}^{i}g", "the weight of link i, at its centre of mass"),
+    (re.escape(r"P_{C_"), r"{}^{i}P_{C_i}", "the centre of mass of link i, in frame {i}"),
+    (re.escape(r"{}^{C_"), r"{}^{C_i}I_i", "the inertia tensor of link i about its centre of mass, in frame {i}'s axes"),
+    (re.escape(r"\dot\omega"), r"{}^{i}\dot\omega_{i}", "the angular acceleration of link i, in frame {i}"),
+    (re.escape(r"\dot v_{C_"), r"{}^{i}\dot v_{C_i}", "the acceleration of link i's centre of mass, in frame {i}"),
+    (_IN_FRAME + r"F_\{", r"{}^{i}F_{i} = m_i\,{}^{i}\dot v_{C_i}", "the inertial force of link i"),
+    (_IN_FRAME + r"N_\{", r"{}^{i}N_{i}", "the inertial moment of link i about its centre of mass"),
+    (_IN_FRAME + r"W_\{", r"{}^{i}W_{i} = m_i\,{}^{i}g", "the weight of link i, at its centre of mass"),
 )
 
 
 def _dynamics_notation(tex: str) -> list[str]:
-    return [f"{_inline(symbol)}: {words}" for mark, symbol, words in DYNAMICS_NOTATION if mark in tex]
+    r"""The dynamics' symbols ``tex`` uses, defined.
+
+    >>> [line.split(":")[-1] for line in _dynamics_notation(r"{}^{2}F_{2} + F_{1}")]
+    [' the inertial force of link i']
+    >>> _dynamics_notation(r"\begin{pmatrix}F_{1}\\N_{3}\end{pmatrix}")
+    []
+    """
+    return [f"{_inline(symbol)}: {words}" for mark, symbol, words in DYNAMICS_NOTATION if re.search(mark, tex)]
 
 
 def notation_lines(tex: str, derivation: Derivation) -> list[str]:
