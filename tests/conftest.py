@@ -229,8 +229,8 @@ def fold_kind(rows, convention, q0, selected, frame=None, point=None, eps=1e-3, 
     return "boundary" if one_sided else "interior"
 
 
-# the fast tier (-m "not slow") also leaves out the tests listed here: those that take a second or
-# more (tools/slow_tests.py writes the list from a timed run); they still run by default
+# the fast tier (-m "not slow") also leaves out the tests listed here: those that take 0.3 s or more
+# (tools/slow_tests.py adds to the list from a timed run); they still run by default
 SLOW_TESTS = ROOT / "tests" / "data" / "slow_tests.txt"
 
 

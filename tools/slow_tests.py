@@ -1,9 +1,10 @@
 """Write tests/data/slow_tests.txt: the tests the fast tier (``pytest -m "not slow"``) leaves out.
 
-Reads the timings of a run (``python -m pytest -m "not slow" --durations=0 -q > run.txt``) and
-lists every test whose setup and call took ``--seconds`` or more (default 1), besides those
-marked ``slow`` in their module already; ``tests/conftest.py`` marks the listed ones slow.
-Usage: ``python tools/slow_tests.py run.txt [--seconds 1.0]``.
+Reads the timings of a run (``python -m pytest -n auto -m "not slow" --durations=0 > run.txt``) and
+adds to the list every test whose setup and call took ``--seconds`` or more (default 0.3); the
+tests listed before stay (that run does not run them), and those marked ``slow`` in their module
+need no entry. ``tests/conftest.py`` marks the listed ones slow.
+Usage: ``python tools/slow_tests.py run.txt [--seconds 0.3]``.
 """
 from __future__ import annotations
 
@@ -29,10 +30,13 @@ def timings(log: str) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("log", type=Path)
-    parser.add_argument("--seconds", type=float, default=1.0)
+    parser.add_argument("--seconds", type=float, default=0.3)
     args = parser.parse_args()
-    slow = sorted(t for t, s in timings(args.log.read_text()).items() if s >= args.seconds)
-    LIST.write_text("# tests the fast tier leaves out (tools/slow_tests.py): a second or more on a 2-core machine\n"
+    listed = {line.strip() for line in LIST.read_text().splitlines() if line.strip() and line[0] != "#"}
+    # a run of the fast tier does not run the listed tests: they stay listed
+    slow = sorted(listed | {t for t, s in timings(args.log.read_text()).items() if s >= args.seconds})
+    LIST.write_text("# tests the fast tier leaves out (tools/slow_tests.py): 0.3 s or more on a quiet 2-core machine, or a\n"
+                    "# second or more on a loaded one\n"
                     + "".join(f"{t}\n" for t in slow))
     print(f"{len(slow)} tests listed in {LIST}")
 
