@@ -31,7 +31,8 @@ def load(revolute: bool, frame: int) -> str:
 
 
 def twist(name: str, frame: int) -> str:
-    r"""${}^i\omega_i$ or ${}^iv_i$ (``name`` ``omega`` or ``v``) of ``frame`` $i$: ``omega_2``; the
+    r"""${}^i\omega_i$ or ${}^iv_i$ (``name`` ``omega`` or ``v``; their derivatives ``domega``, ``dv``) of
+    ``frame`` $i$: ``omega_2``; the
     base's is ``omega_0_0`` (${}^0\omega_0$), as ``omega_0_1`` is ${}^0\omega_1$ -- ``omega_0`` and
     ``v_0`` name the end point's twist in the base, a result of the velocity task."""
     return f"{name}_0_0" if frame == 0 else f"{name}_{frame}"
@@ -41,6 +42,31 @@ def before(name: str, frame: int, of: int) -> str:
     r"""${}^i\omega_j$ or ${}^iv_j$: frame $j$'s velocity still in frame $i$ (standard DH, before the
     rotation into frame $j$): ``omega_1_2``."""
     return f"{name}_{frame}_{of}"
+
+
+def com_acceleration(frame: int) -> str:
+    r"""${}^i\dot v_{C_i}$: ``dvc_i``."""
+    return f"dvc_{frame}"
+
+
+def inertial_force(frame: int) -> str:
+    r"""${}^iF_i$, link i's inertial force: ``F_i``."""
+    return f"F_{frame}"
+
+
+def inertial_moment(frame: int) -> str:
+    r"""${}^iN_i$, link i's inertial moment: ``N_i``."""
+    return f"N_{frame}"
+
+
+def weight(frame: int) -> str:
+    r"""${}^iW_i$, link i's weight: ``W_i``."""
+    return f"W_{frame}"
+
+
+def gravity(frame: int) -> str:
+    r"""${}^ig$, gravity in frame i: ``g_i``."""
+    return f"g_{frame}"
 
 
 def transform(i: int, j: int) -> str:

@@ -18,6 +18,7 @@ from .fields import expression, identifiers_of
 from ..model.inertia import TENSOR_ENTRIES, LinkInertia, tensor
 from ..model.joints import is_angle_name
 from .yamlsource import Node
+from ..symbolic.normal import is_zero
 
 INERTIAL_FIELDS = ("mass", "com", "inertia", "motor_inertia", "gear_ratio", "friction")
 DRIVE_FIELDS = ("motor_inertia", "gear_ratio", "friction")
@@ -64,7 +65,7 @@ def _tensor(node: Node, read: _Names) -> ImmutableMatrix:
                               "or a mapping {xx, yy, zz, xy, yz, xz}")
     matrix = ImmutableMatrix([[read(c) for c in r.items(3, what="a row of the 3x3 inertia tensor")] for r in rows])
     for i, j in ((0, 1), (1, 2), (0, 2)):
-        if sympy.simplify(matrix[i, j] - matrix[j, i]) != 0:
+        if not is_zero(matrix[i, j] - matrix[j, i]):
             raise node.error(f"the inertia tensor must be symmetric: entry ({i + 1}, {j + 1}) is "
                              f"{sympy.sstr(matrix[i, j])} but ({j + 1}, {i + 1}) is {sympy.sstr(matrix[j, i])}")
     for i in range(3):

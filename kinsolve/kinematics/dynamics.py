@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation.ids import Quantity
 from ..model.formulas import Recursion
 from ..model.robot import Z, Joint, Link, Robot
@@ -49,11 +50,6 @@ class Term:
     of: int
     applied: Applied
     inputs: tuple[str, ...]
-
-
-def base_name(name: str, frame: int) -> str:
-    """``omega_2``; the base's ``omega_0_0`` (as the velocity task names it)."""
-    return f"{name}_0_0" if frame == 0 else f"{name}_{frame}"
 
 
 def first_loaded(robot: Robot) -> int:
@@ -124,42 +120,42 @@ def _outward_link(chain: _Chain, link: Link) -> None:
     """ω, ω̇ and v̇ of link j = ``link.index`` from those of link i = j - 1."""
     robot = chain.robot
     j, i = link.index, link.index - 1
-    w_i, dw_i, dv_i = base_name("omega", i), base_name("domega", i), base_name("dv", i)
+    w_i, dw_i, dv_i = names.twist("omega", i), names.twist("domega", i), names.twist("dv", i)
     # ω, as the velocity task propagates it
     steps = robot.convention.outward[link.joint]
     w_in = w_i
     if steps.omega_before is not None:
-        chain.add(f"omega_{i}_{j}", Quantity.OMEGA, i, j, steps.omega_before, (w_i,),
+        chain.add(names.before("omega", i, j), Quantity.OMEGA, i, j, steps.omega_before, (w_i,),
                   _acceleration_operands(chain, steps.omega_before, link))
-        w_in = f"omega_{i}_{j}"
-    chain.add(f"omega_{j}", Quantity.OMEGA, j, j, steps.omega, (w_in,), _acceleration_operands(chain, steps.omega, link))
+        w_in = names.before("omega", i, j)
+    chain.add(names.twist("omega", j), Quantity.OMEGA, j, j, steps.omega, (w_in,), _acceleration_operands(chain, steps.omega, link))
     # ω̇
     acc = robot.convention.accelerations[link.joint]
     dw_in = dw_i
     if acc.omega_before is not None:                        # standard, revolute: in frame i first
-        chain.add(f"domega_{i}_{j}", Quantity.OMEGA_DOT, i, j, acc.omega_before, (dw_i, w_i),
+        chain.add(names.before("domega", i, j), Quantity.OMEGA_DOT, i, j, acc.omega_before, (dw_i, w_i),
                   _acceleration_operands(chain, acc.omega_before, link))
-        dw_in = f"domega_{i}_{j}"
+        dw_in = names.before("domega", i, j)
     inputs = (dw_i, w_i) if acc.omega is _R.ROTATE_ANGULAR_ACCELERATION else (dw_in,)
-    chain.add(f"domega_{j}", Quantity.OMEGA_DOT, j, j, acc.omega, inputs, _acceleration_operands(chain, acc.omega, link))
+    chain.add(names.twist("domega", j), Quantity.OMEGA_DOT, j, j, acc.omega, inputs, _acceleration_operands(chain, acc.omega, link))
     # v̇
     if acc.v_before is not None:                            # standard: in frame i first, then turned
         pair = (dv_i, dw_in, w_in) if acc.v_before is _R.LEVER_ACCELERATION else (dv_i, dw_i, w_i)
-        chain.add(f"dv_{i}_{j}", Quantity.V_DOT, i, j, acc.v_before, pair,
+        chain.add(names.before("dv", i, j), Quantity.V_DOT, i, j, acc.v_before, pair,
                   _acceleration_operands(chain, acc.v_before, link))
-        chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, (f"dv_{i}_{j}",), {"R": chain.rotation(link, inverse=True)})
+        chain.add(names.twist("dv", j), Quantity.V_DOT, j, j, acc.v, (names.before("dv", i, j),), {"R": chain.rotation(link, inverse=True)})
         return
-    inputs = (dv_i, dw_i, w_i) + ((f"omega_{j}",) if acc.v is _R.ROTATE_LEVER_ACCELERATION_SLIDE else ())
-    chain.add(f"dv_{j}", Quantity.V_DOT, j, j, acc.v, inputs, _acceleration_operands(chain, acc.v, link))
+    inputs = (dv_i, dw_i, w_i) + ((names.twist("omega", j),) if acc.v is _R.ROTATE_LEVER_ACCELERATION_SLIDE else ())
+    chain.add(names.twist("dv", j), Quantity.V_DOT, j, j, acc.v, inputs, _acceleration_operands(chain, acc.v, link))
 
 
 def _link_load(chain: _Chain, link: Link) -> None:
     """${}^j\\dot v_{C_j}$, ${}^jF_j$ and ${}^jN_j$ of a link with mass or inertia."""
     j, inertia = link.index, link.inertia
-    chain.add(f"dvc_{j}", Quantity.VC_DOT, j, j, _R.COM_ACCELERATION, (f"dv_{j}", f"domega_{j}", f"omega_{j}"),
+    chain.add(names.com_acceleration(j), Quantity.VC_DOT, j, j, _R.COM_ACCELERATION, (names.twist("dv", j), names.twist("domega", j), names.twist("omega", j)),
               {"P": chain.const(inertia.com)})
-    chain.add(f"F_{j}", Quantity.F_INERTIAL, j, j, _R.INERTIAL_FORCE, (f"dvc_{j}",), {"m": chain.const([[inertia.mass]])})
-    chain.add(f"N_{j}", Quantity.N_INERTIAL, j, j, _R.INERTIAL_MOMENT, (f"domega_{j}", f"omega_{j}"),
+    chain.add(names.inertial_force(j), Quantity.F_INERTIAL, j, j, _R.INERTIAL_FORCE, (names.com_acceleration(j),), {"m": chain.const([[inertia.mass]])})
+    chain.add(names.inertial_moment(j), Quantity.N_INERTIAL, j, j, _R.INERTIAL_MOMENT, (names.twist("domega", j), names.twist("omega", j)),
               {"I": chain.const(inertia.inertia)})
 
 
@@ -173,18 +169,18 @@ def _inward_modified(chain: _Chain, start: int, weights: bool = False) -> None:
             R, P = chain.const(EYE), chain.const(ZERO)
         else:
             R, P = chain.rotation(robot.link(i + 1)), chain.offset(robot.link(i + 1))
-        f_next, n_next = f"f_{i + 1}", f"n_{i + 1}"
+        f_next, n_next = names.force(i + 1), names.moment(i + 1)
         if link.loaded and weights:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.WEIGHT_FORCE_P, (f_next, f"W_{i}"), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.WEIGHT_MOMENT_P, (n_next, f_next, f"W_{i}"),
+            chain.add(names.force(i), Quantity.F, i, i, _R.WEIGHT_FORCE_P, (f_next, names.weight(i)), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.WEIGHT_MOMENT_P, (n_next, f_next, names.weight(i)),
                       {"R": R, "P": P, "C": chain.const(link.inertia.com)})
         elif link.loaded:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_P, (f_next, f"F_{i}"), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_P, (n_next, f_next, f"F_{i}", f"N_{i}"),
+            chain.add(names.force(i), Quantity.F, i, i, _R.FORCE_BALANCE_P, (f_next, names.inertial_force(i)), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.MOMENT_BALANCE_P, (n_next, f_next, names.inertial_force(i), names.inertial_moment(i)),
                       {"R": R, "P": P, "C": chain.const(link.inertia.com)})
         else:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.ROTATE, (f_next,), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_P, (n_next, f"f_{i}"), {"R": R, "P": P})
+            chain.add(names.force(i), Quantity.F, i, i, _R.ROTATE, (f_next,), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.MOMENT_P, (n_next, names.force(i)), {"R": R, "P": P})
 
 
 def _inward_standard(chain: _Chain, start: int, weights: bool = False) -> None:
@@ -194,16 +190,16 @@ def _inward_standard(chain: _Chain, start: int, weights: bool = False) -> None:
         j, link = i + 1, robot.link(i + 1)
         R, u = chain.rotation(link), chain.offset(link)
         if link.loaded and weights:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.WEIGHT_FORCE_U, (f"f_{j}", f"W_{j}"), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.WEIGHT_MOMENT_U, (f"n_{j}", f"W_{j}", f"f_{i}"),
+            chain.add(names.force(i), Quantity.F, i, i, _R.WEIGHT_FORCE_U, (names.force(j), names.weight(j)), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.WEIGHT_MOMENT_U, (names.moment(j), names.weight(j), names.force(i)),
                       {"R": R, "u": u, "C": chain.const(link.inertia.com)})
         elif link.loaded:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.FORCE_BALANCE_U, (f"f_{j}", f"F_{j}"), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_BALANCE_U, (f"n_{j}", f"F_{j}", f"N_{j}", f"f_{i}"),
+            chain.add(names.force(i), Quantity.F, i, i, _R.FORCE_BALANCE_U, (names.force(j), names.inertial_force(j)), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.MOMENT_BALANCE_U, (names.moment(j), names.inertial_force(j), names.inertial_moment(j), names.force(i)),
                       {"R": R, "u": u, "C": chain.const(link.inertia.com)})
         else:
-            chain.add(f"f_{i}", Quantity.F, i, i, _R.ROTATE, (f"f_{j}",), {"R": R})
-            chain.add(f"n_{i}", Quantity.N, i, i, _R.MOMENT_U, (f"n_{j}", f"f_{i}"), {"R": R, "P": u})
+            chain.add(names.force(i), Quantity.F, i, i, _R.ROTATE, (names.force(j),), {"R": R})
+            chain.add(names.moment(i), Quantity.N, i, i, _R.MOMENT_U, (names.moment(j), names.force(i)), {"R": R, "P": u})
 
 
 def end_frame(robot: Robot) -> int:
@@ -231,14 +227,14 @@ def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=(), cont
     """
     chain = _Chain(robot, collect_on, context=context)
     e = end_frame(robot)
-    given = {"g_0": chain.const(gravity), f"f_{e}": chain.const(wrench[0]), f"n_{e}": chain.const(wrench[1])}
+    given = {names.gravity(0): chain.const(gravity), names.force(e): chain.const(wrench[0]), names.moment(e): chain.const(wrench[1])}
     chain.values.update(given)
     start = first_loaded(robot)
     for link in robot.links:
         j = link.index
-        chain.add(f"g_{j}", Quantity.GRAVITY, j, j, _R.ROTATE, (f"g_{j - 1}",), {"R": chain.rotation(link, inverse=True)})
+        chain.add(names.gravity(j), Quantity.GRAVITY, j, j, _R.ROTATE, (names.gravity(j - 1),), {"R": chain.rotation(link, inverse=True)})
         if j >= start and link.loaded:
-            chain.add(f"W_{j}", Quantity.WEIGHT, j, j, _R.WEIGHT, (f"g_{j}",), {"m": chain.const([[link.inertia.mass]])})
+            chain.add(names.weight(j), Quantity.WEIGHT, j, j, _R.WEIGHT, (names.gravity(j),), {"m": chain.const([[link.inertia.mass]])})
     (_inward_modified if e == robot.n + 1 else _inward_standard)(chain, start, weights=True)
     for link in robot.joints:
         _joint_torque(chain, link, drive=False)
@@ -248,16 +244,16 @@ def gravity_load(robot: Robot, gravity, wrench=(ZERO, ZERO), collect_on=(), cont
 def _joint_torque(chain: _Chain, link: Link, drive: bool = True) -> None:
     """τⱼ from the load about (along) the joint's axis; with ``drive``, its motor and friction too."""
     a, j = link.axis_frame, link.index
-    source = (f"n_{a}",) if link.joint is Joint.REVOLUTE else (f"f_{a}",)
+    source = (names.load(link.joint is Joint.REVOLUTE, a),)
     inertia, k = link.inertia, chain.const([[link.rate_scale]])
     if drive and inertia is not None and inertia.has_drive:
         operands = {"k": k, "armature": chain.const([[inertia.armature]]), "rate": chain.joint(link, -1),
                     "accel": chain.joint(link, -2), "viscous": chain.const([[inertia.viscous]]),
                     "coulomb": chain.const([[c] for c in inertia.coulomb])}
-        chain.add(f"tau_{j}", Quantity.TAU, j, j, _R.JOINT_DRIVE, source, operands, simplify=False)   # sign q̇
+        chain.add(names.torque(j), Quantity.TAU, j, j, _R.JOINT_DRIVE, source, operands, simplify=False)   # sign q̇
         return
     recursion = _R.JOINT_TORQUE if link.joint is Joint.REVOLUTE else _R.JOINT_FORCE
-    chain.add(f"tau_{j}", Quantity.TAU, j, j, recursion, source, {"k": k}, simplify=False)
+    chain.add(names.torque(j), Quantity.TAU, j, j, recursion, source, {"k": k}, simplify=False)
 
 
 def _run(chain: _Chain, gravity, wrench) -> dict:
@@ -266,7 +262,7 @@ def _run(chain: _Chain, gravity, wrench) -> dict:
     e = end_frame(robot)
     zero = chain.const(ZERO)
     given = {"omega_0_0": zero, "domega_0_0": zero, "dv_0_0": -chain.const(gravity),
-             f"f_{e}": chain.const(wrench[0]), f"n_{e}": chain.const(wrench[1])}
+             names.force(e): chain.const(wrench[0]), names.moment(e): chain.const(wrench[1])}
     chain.values.update(given)
     start = first_loaded(robot)
     for link in robot.links:
@@ -354,5 +350,5 @@ def inverse_dynamics(robot: Robot, q, qd, qdd, gravity=None, wrench=None, values
     gravity = DEFAULT_NUMERIC_GRAVITY if gravity is None else [[float(x)] for x in np.ravel(gravity)]
     wrench = (ZERO, ZERO) if wrench is None else tuple([[float(x)] for x in np.ravel(w)] for w in wrench)
     _run(chain, gravity, wrench)
-    torques = [np.broadcast_to(chain.values[f"tau_{link.index}"], (numbers.size, 1, 1)) for link in robot.joints]
+    torques = [np.broadcast_to(chain.values[names.torque(link.index)], (numbers.size, 1, 1)) for link in robot.joints]
     return np.concatenate(torques, axis=-2)[..., 0]

@@ -45,7 +45,8 @@ def finished(derivation: Derivation, context: SolveContext) -> Derivation:
     some simplification ran out of time, the note that says how many; a derivation already
     finished stays as it is (the registry finishes what a task's solver returns, which a built-in
     solver has finished itself)."""
-    named = () if derivation.intermediates else named_intermediates(derivation)
+    # only a context that names parts makes intermediates: without one there is nothing to look for
+    named = () if derivation.intermediates or not context.names else named_intermediates(derivation)
     if named:
         derivation = dataclasses.replace(derivation, intermediates=named)
     fallbacks = context.budget.fallbacks

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from sympy import ImmutableMatrix
 
+from ..derivation import names
 from ..derivation import Derivation, Note, NoteCode, Quantity, make_step
 from ..derivation.results import DynamicsResult
 from ..errors import InputError
@@ -19,9 +20,10 @@ from ..model.inertia import DEFAULT_GRAVITY, GRAVITY_SYMBOL, GRAVITY_VALUE
 from ..model.problem import Problem
 from ..symbolic.lecture import group_matrix_on_sums
 from .context import SolveContext
-from .propagation import inertia_notes, term_steps, torque_vector
+from .propagation import given_wrench, inertia_notes, term_steps, torque_vector
 
-_GIVEN = (("omega_0_0", Quantity.OMEGA), ("domega_0_0", Quantity.OMEGA_DOT), ("dv_0_0", Quantity.V_DOT))
+_GIVEN = ((names.twist("omega", 0), Quantity.OMEGA), (names.twist("domega", 0), Quantity.OMEGA_DOT),
+          (names.twist("dv", 0), Quantity.V_DOT))
 
 
 def dynamics_values(problem: Problem, *orders) -> dict:
@@ -58,11 +60,10 @@ def solve_dynamics(problem: Problem, context: SolveContext | None = None) -> Der
     given, terms = newton_euler(robot, gravity, (force, moment),
                                 collect_on=(*robot.joint_accelerations, *robot.joint_rates), context=context)
     steps = [make_step(name, quantity, given[name], values, frame=0, of=0,
-                       note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if name == "dv_0_0" else None)
+                       note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if quantity is Quantity.V_DOT else None)
              for name, quantity in _GIVEN]
     e = end_frame(robot)
-    steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
-              for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
+    steps += given_wrench(e, given[names.force(e)], given[names.moment(e)], values)
     accelerations = robot.joint_accelerations
 
     def shown(vector):        # the lecture's form: common sums of accelerations kept, m2·l2²·(θ̈1 + θ̈2)

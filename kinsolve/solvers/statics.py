@@ -127,10 +127,9 @@ def _under_gravity(problem: Problem, context: SolveContext) -> Derivation:
     values = {GRAVITY_SYMBOL: GRAVITY_VALUE, **problem.values}
     given, terms = gravity_load(robot, spec.gravity, (spec.wrench.force, spec.wrench.moment), context=context)
     e = end_frame(robot)
-    steps = [make_step("g_0", Quantity.GRAVITY, given["g_0"], values, frame=0, of=0,
+    steps = [make_step(names.gravity(0), Quantity.GRAVITY, given[names.gravity(0)], values, frame=0, of=0,
                        note=Note.of(NoteCode.GRAVITY_LOAD, links=tuple(l.index for l in robot.links if l.loaded)))]
-    steps += [make_step(f"{x}_{e}", quantity, given[f"{x}_{e}"], values, frame=e, of=e)
-              for x, quantity in (("f", Quantity.F), ("n", Quantity.N))]
+    steps += given_wrench(e, given[names.force(e)], given[names.moment(e)], values)
     steps += term_steps(terms, values)
     return Derivation("statics", problem.title, robot, tuple(steps), StaticsResult(torque_vector(robot, steps, values)),
                       tuple(values.items()),
