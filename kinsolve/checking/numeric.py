@@ -77,6 +77,8 @@ def _eval(node: sympy.Basic, env: Mapping, memo: dict) -> np.ndarray | complex:
         value = env[node]
     elif node.is_Rational:
         value = _rational(node)
+    elif node.is_Float:                          # a number computed numerically (forward dynamics' q̈)
+        value = complex(float(node))
     elif node in _CONSTANTS:
         value = _CONSTANTS[node]
     elif node.is_Add:

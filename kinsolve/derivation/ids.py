@@ -42,6 +42,10 @@ class Quantity(Identifier):
     N_INERTIAL = "N"              # a link's inertial moment ⁱNᵢ about its centre of mass
     GRAVITY = "g"                 # the acceleration of gravity in a frame, ⁱg
     WEIGHT = "W"                  # a link's weight ⁱWᵢ = mᵢ ⁱg, at its centre of mass
+    MASS_MATRIX = "M"             # the mass (inertia) matrix M(q)
+    CORIOLIS = "C"                # the Coriolis and centrifugal matrix C(q, q̇) (Christoffel's)
+    GRAVITY_TORQUES = "g_q"       # the gravity torques g(q)
+    JOINT_ACCELERATIONS = "q_ddot"   # joint accelerations q̈ (forward dynamics)
 
 
 class NoteCode(Identifier):
@@ -76,6 +80,14 @@ class NoteCode(Identifier):
     GRAVITY_AS_ACCELERATION = "gravity_as_acceleration"   # the base accelerates at -g: every link's weight
     INERTIA_INCONSISTENT = "inertia_inconsistent"  # row, reason ('not_psd' | 'triangle'), moments: not a body's
     GRAVITY_LOAD = "gravity_load"              # links: each link's weight m g at its centre of mass, inward
+    EOM_ROUTE = "eom_route"                    # M, g from the Newton–Euler τ; C from M by Christoffel symbols
+    FRICTION_APART = "friction_apart"          # τ = Mq̈ + Cq̇ + g + τ_f: friction in neither C nor g
+    MASS_MATRIX_SYMMETRIC = "mass_matrix_symmetric"   # M = Mᵀ, exactly
+    SKEW_SYMMETRIC = "skew_symmetric"          # largest, states: Ṁ − 2C skew-symmetric at random states
+    EQUATIONS_MATCH = "equations_match"        # largest, states: Mq̈ + Cq̇ + g + τ_f = the Newton–Euler τ
+    MASS_MATRIX_POSITIVE_DEFINITE = "mass_matrix_positive_definite"   # smallest, largest eigenvalue
+    MASS_MATRIX_NOT_POSITIVE_DEFINITE = "mass_matrix_not_positive_definite"   # smallest, largest
+    EOM_IDENTITY_FAILED = "eom_identity_failed"   # identity (symmetric | skew | match), cells or largest, states
 
 
 class Unfinished(Identifier):

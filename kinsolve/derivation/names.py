@@ -97,3 +97,7 @@ def method_jacobian(method: str) -> str:
 def lost_direction(k: int) -> str:
     """The direction lost at the ``k``-th singular configuration: ``singularity_k``."""
     return f"singularity_{k}"
+
+
+# the equations of motion: M(q), C(q, q̇), g(q), and the forward dynamics' q̈
+MASS_MATRIX, CORIOLIS, GRAVITY_TORQUES, JOINT_ACCELERATIONS = "M", "C", "g", "ddq"

@@ -53,6 +53,15 @@ class DynamicsResult(Result):
 
 
 @dataclass(frozen=True)
+class EquationsOfMotionResult(Result):
+    M: Step                              # the mass matrix M(q)
+    C: Step                              # the Christoffel C(q, q̇): Ṁ − 2C skew-symmetric
+    g: Step                              # the gravity torques g(q)
+    ddq: Step | None = None              # forward dynamics q̈ at the given torques (numbers)
+    gravity: tuple = ()                  # the acceleration of gravity in frame 0, as used (exact entries)
+
+
+@dataclass(frozen=True)
 class VelocityResult(Result):
     omega: Step         # the end point's twist in ``frame``
     omega_0: Step       # and in the base

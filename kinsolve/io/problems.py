@@ -418,6 +418,7 @@ FIELD_READERS = {
     "rows": _rows,
     "cartesian_velocity": lambda node, robot, names, ja: matrix(node, names, declare=True),
     "gravity": lambda node, robot, names, ja: matrix(node, names, (3, 1), declare=True),
+    "joint_torques": lambda node, robot, names, ja: matrix(node, names, (len(robot.joints), 1), declare=True),
     "threshold": _positive,
     "damping": _positive,
 }

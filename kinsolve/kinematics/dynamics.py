@@ -352,3 +352,30 @@ def inverse_dynamics(robot: Robot, q, qd, qdd, gravity=None, wrench=None, values
     _run(chain, gravity, wrench)
     torques = [np.broadcast_to(chain.values[names.torque(link.index)], (numbers.size, 1, 1)) for link in robot.joints]
     return np.concatenate(torques, axis=-2)[..., 0]
+
+
+def friction_torques(robot: Robot, qd, values=None):
+    r"""$\tau_f = B\dot q + T_c\operatorname{sign}\dot q$ per joint (n x 1) at the joint rates ``qd`` (n,)
+    (``values``: numbers for the symbols of $B$ and $T_c$):
+    the drives' friction, which the equations of motion keep apart from $C$ and $g$ (Coulomb's
+    $T_c^+$ when $\dot q > 0$, $T_c^-$ when $\dot q < 0$, 0 at rest).
+
+    >>> import sympy
+    >>> from kinsolve.model.robot import DHRow
+    >>> from kinsolve.model.inertia import LinkInertia
+    >>> arm = Robot.from_rows("slide", "modified", [DHRow("prismatic", 0, sympy.Symbol("d1"), 0, 0)],
+    ...                       inertias=[LinkInertia(1, [0, 0, 0], viscous=2, coulomb=(0.5, -0.25))])
+    >>> friction_torques(arm, [-3.0]).tolist()          # 2·(−3) + T_c⁻
+    [[-6.25]]
+    """
+    import numpy as np
+    values = dict(values or {})
+    number = lambda x: float(ImmutableMatrix([[x]]).xreplace(values)[0, 0])   # noqa: E731
+    out = np.zeros((len(robot.joints), 1))
+    for k, link in enumerate(robot.joints):
+        inertia, rate = link.inertia, float(qd[k])
+        if inertia is None or not inertia.has_drive:
+            continue
+        plus, minus = (number(c) for c in inertia.coulomb)
+        out[k, 0] = number(inertia.viscous) * rate + (plus if rate > 0 else minus if rate < 0 else 0.0)
+    return out

@@ -24,6 +24,7 @@ from .arrays import cross as _cross, rows as _rows, scalar as _scalar, stack as 
 from .matrices import (NotNumeric, damped_least_squares, det, det_jjt, det_jtj, inverse, jacobian_of_torques, jacobian_of_twist,
                        joint_axes, least_squares, link_transform_modified, link_transform_standard, lost_direction,
                        minimum_norm, position_derivative, selected_rows)
+from . import motion as _motion
 from . import newton_euler as _ne
 
 
@@ -324,12 +325,16 @@ RECURSIONS: Mapping[Recursion, Callable] = {
     Recursion.JOINT_DRIVE: _ne.joint_drive, Recursion.WEIGHT: _ne.inertial_force,
     Recursion.WEIGHT_FORCE_P: _ne.weight_force_p, Recursion.WEIGHT_MOMENT_P: _ne.weight_moment_p,
     Recursion.WEIGHT_FORCE_U: _ne.weight_force_u, Recursion.WEIGHT_MOMENT_U: _ne.weight_moment_u,
+    # the equations of motion (kinsolve.kinematics.motion)
+    Recursion.MASS_MATRIX: _motion.mass_matrix, Recursion.GRAVITY_TORQUES: _motion.gravity_torques,
+    Recursion.CHRISTOFFEL: _motion.christoffel, Recursion.FORWARD_DYNAMICS: _motion.forward_dynamics,
 }
 
 # The formulas that have no form on numbers (derivatives, and a direction found by solving on the
 # symbols): follow-through re-applies them to the student's formulas.
 SYMBOLIC_ONLY = frozenset({Recursion.POSITION_DERIVATIVE, Recursion.JACOBIAN_OF_TWIST,
-                           Recursion.JACOBIAN_OF_TORQUES, Recursion.LOST_DIRECTION})
+                           Recursion.JACOBIAN_OF_TORQUES, Recursion.LOST_DIRECTION,
+                           Recursion.MASS_MATRIX, Recursion.GRAVITY_TORQUES, Recursion.CHRISTOFFEL})
 
 
 def apply(step, inputs, operands: Mapping | None = None):

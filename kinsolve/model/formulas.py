@@ -69,6 +69,11 @@ class Recursion(Identifier):
     WEIGHT_FORCE_U = "weight_force_u"                     # ⁱfᵢ = ⁱᵢ₊₁R (ⁱ⁺¹fᵢ₊₁ − ⁱ⁺¹Wᵢ₊₁) (standard)
     WEIGHT_MOMENT_U = "weight_moment_u"                   # ⁱnᵢ = ⁱᵢ₊₁R (ⁱ⁺¹nᵢ₊₁ − ⁱ⁺¹P_C × ⁱ⁺¹Wᵢ₊₁) + ⁱuᵢ₊₁ × ⁱfᵢ
     JOINT_DRIVE = "joint_drive"                           # τⱼ = k ᵃnₐ·ẑ + G²I_m q̈ⱼ + B q̇ⱼ + T_c sign q̇ⱼ
+    # -- the equations of motion ------------------------------------------------------------------
+    MASS_MATRIX = "mass_matrix"                            # M_kj = ∂τ_k/∂q̈_j
+    GRAVITY_TORQUES = "gravity_torques"                    # g = τ at q̇ = 0, q̈ = 0
+    CHRISTOFFEL = "christoffel"                            # C_kj = Σᵢ ½(∂M_kj/∂qᵢ + ∂M_ki/∂q_j − ∂M_ij/∂q_k) q̇ᵢ
+    FORWARD_DYNAMICS = "forward_dynamics"                  # q̈ = M⁻¹(τ − Cq̇ − g − τ_f)
     # -- the Jacobian -----------------------------------------------------------------------------
     END_TWIST = "end_twist"                                # (ᵉvₑ; ᵉωₑ), turned into frame m
     JACOBIAN_OF_TWIST = "jacobian_of_twist"                # J_rj = ∂ẏ_r/∂q̇_j

@@ -84,6 +84,20 @@ class DynamicsSpec:
 
 
 @dataclass(frozen=True)
+class EquationsOfMotionSpec:
+    r"""$\tau = M(q)\ddot q + C(q, \dot q)\dot q + g(q)$ from the Newton–Euler torques, under ``gravity``
+    (frame 0; None: $(0, 0, -g)$); the numbers at the configuration and ``joint_velocities``; with
+    ``joint_torques`` (one per joint, numbers) the forward dynamics $\ddot q = M^{-1}(\tau - C\dot q - g)$."""
+
+    joint_order: ClassVar[int] = 2
+    default_gravity: ClassVar[bool] = True
+
+    joint_velocities: tuple[tuple[object, object], ...] = ()
+    gravity: ImmutableMatrix | None = None
+    joint_torques: ImmutableMatrix | None = None
+
+
+@dataclass(frozen=True)
 class JacobianSpec:
     r"""${}^mJ$ with ``frame`` $m$ (None: the base) by ``method`` (None: all three, which must
     agree); ``rows`` and ``threshold`` are those of the ``--samples`` survey."""

@@ -334,10 +334,19 @@ FORMULAS: dict[Recursion, Callable] = {
     R_.DAMPED_LEAST_SQUARES: _damped,
     **{r: _acceleration for r in ACCELERATIONS}, R_.LEVER_ACCELERATION: _lever_acceleration,
     **{r: _link_load for r in LINK_LOADS}, **{r: _balance for r in BALANCES}, R_.JOINT_DRIVE: _joint_drive,
+    R_.MASS_MATRIX: _fixed(r"M_{kj} = \partial\tau_k / \partial\ddot q_j", "M[k, j] = ∂τ_k/∂q̈_j"),
+    R_.GRAVITY_TORQUES: _fixed(r"g(q) = \tau\,\big|_{\dot q = 0,\ \ddot q = 0}", "g(q) = τ at q̇ = 0, q̈ = 0"),
+    R_.CHRISTOFFEL: _fixed(r"C_{kj} = \sum_i \tfrac{1}{2}\Big(\frac{\partial M_{kj}}{\partial q_i} + "
+                           r"\frac{\partial M_{ki}}{\partial q_j} - \frac{\partial M_{ij}}{\partial q_k}\Big)\dot q_i",
+                           "C[k, j] = Σᵢ ½(∂M_kj/∂qᵢ + ∂M_ki/∂q_j − ∂M_ij/∂q_k)·q̇ᵢ"),
+    R_.FORWARD_DYNAMICS: lambda s, c: (Formula(r"\ddot q = M^{-1}(\tau - C\dot q - g - \tau_f)", "q̈ = M⁻¹(τ − C·q̇ − g − τ_f)")
+                                       if any(s.operand("friction")) else
+                                       Formula(r"\ddot q = M^{-1}(\tau - C\dot q - g)", "q̈ = M⁻¹(τ − C·q̇ − g)")),
 }
 FORMULAS[R_.LINK_TRANSFORM_MODIFIED] = FORMULAS[R_.LINK_TRANSFORM_STANDARD]
 SILENT = (R_.STACK, R_.SAME, R_.Z_COMPONENT, R_.END_VELOCITY)   # bookkeeping: nothing to write
-STATED = (R_.LOST_DIRECTION, R_.INVERSE_RATES, R_.LEAST_SQUARES, R_.MINIMUM_NORM, R_.DAMPED_LEAST_SQUARES)
+STATED = (R_.LOST_DIRECTION, R_.INVERSE_RATES, R_.LEAST_SQUARES, R_.MINIMUM_NORM, R_.DAMPED_LEAST_SQUARES,
+          R_.MASS_MATRIX, R_.GRAVITY_TORQUES, R_.CHRISTOFFEL, R_.FORWARD_DYNAMICS)
 
 
 class _Context:

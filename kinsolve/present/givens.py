@@ -145,6 +145,10 @@ def given_lines(problem: Problem, derivation: Derivation, angle_latex, escape) -
         rows = ", ".join(spec.rows) if spec.rows else "the rows of the Jacobian"
         ydot = _inline(r"\dot y = " + _column(wanted, robot))
         items.append(f"the wanted Cartesian velocity {ydot} (rows {escape(rows)}, in frame {spec.frame or 0})")
+    torques = getattr(spec, "joint_torques", None)
+    if torques is not None:
+        tau = _inline(r"\tau = " + _with_unit(_column(torques, robot), None))
+        items.append(f"the joint torques {tau} (for the forward dynamics)")
     return [f"- {item[0].upper()}{item[1:]}." for item in items]
 
 
@@ -279,6 +283,8 @@ DYNAMICS_NOTATION = (
     (_IN_FRAME + r"F_\{", r"{}^{i}F_{i} = m_i\,{}^{i}\dot v_{C_i}", "the inertial force of link i"),
     (_IN_FRAME + r"N_\{", r"{}^{i}N_{i}", "the inertial moment of link i about its centre of mass"),
     (_IN_FRAME + r"W_\{", r"{}^{i}W_{i} = m_i\,{}^{i}g", "the weight of link i, at its centre of mass"),
+    (r"\\tau(?![_A-Za-z])", r"\tau", "the joint torques (forces, at prismatic joints) as a column, joint by joint"),
+    (re.escape(r"\tau_f"), r"\tau_f = B\dot q + T_c\operatorname{sign}\dot q", "the drives' friction"),
 )
 
 

@@ -34,7 +34,9 @@ METHOD_SUFFIX = {Method.VELOCITY: " (velocities)", Method.FORCE: " (forces)", Me
 DET_LABELS = {Recursion.DET: Formula(r"\det J", "det J"), Recursion.DET_JTJ: Formula(r"\det(J^TJ)", "det(JᵀJ)"),
               Recursion.DET_JJT: Formula(r"\det(JJ^T)", "det(JJᵀ)")}
 FIXED = {Quantity.TWIST_RATE: Formula(r"\dot y", "ẏ"), Quantity.JOINT_RATES: Formula(r"\dot q", "q̇"),
-         Quantity.J_INV: Formula(r"J^{-1}", "J⁻¹")}
+         Quantity.J_INV: Formula(r"J^{-1}", "J⁻¹"), Quantity.MASS_MATRIX: Formula("M(q)", "M(q)"),
+         Quantity.CORIOLIS: Formula(r"C(q, \dot q)", "C(q, q̇)"), Quantity.GRAVITY_TORQUES: Formula("g(q)", "g(q)"),
+         Quantity.JOINT_ACCELERATIONS: Formula(r"\ddot q", "q̈")}
 # the DH table's columns and a row's transform, per convention (keyed by its transform's formula)
 DH_COLUMNS = {Recursion.LINK_TRANSFORM_STANDARD: {"theta": ("θᵢ", r"\theta_i"), "d": ("dᵢ", "d_i"),
                                                   "a": ("aᵢ", "a_i"), "alpha": ("αᵢ", r"\alpha_i")},
@@ -263,6 +265,29 @@ NOTES = {
                                       + ", ".join(map(str, n['links'])) + "): τ holds the arm against gravity too"),
     NoteCode.ALWAYS_SINGULAR: lambda n: (f"{DET_LABELS[n['recursion']].text} is identically zero: the selected rows "
                                          "lose rank at every configuration"),
+    NoteCode.EOM_ROUTE: lambda n: ("τ = M(q)q̈ + C(q, q̇)q̇ + g(q) from the Newton–Euler τ: M is its coefficients of "
+                                   "q̈, g its value at rest (q̇ = q̈ = 0), and C follows from M by the Christoffel "
+                                   "symbols. C is not unique (another C' with C'q̇ = Cq̇ gives the same τ): this is "
+                                   "the one for which Ṁ − 2C is skew-symmetric"),
+    NoteCode.FRICTION_APART: lambda n: ("the drives' friction τ_f = B·q̇ + T_c·sign q̇ is part of neither C nor g: "
+                                        "τ = Mq̈ + Cq̇ + g + τ_f (the motors' G²·I_m is part of M)"),
+    NoteCode.MASS_MATRIX_SYMMETRIC: lambda n: ("M is symmetric (exactly)" if n.get("exact") else
+                                               f"M is symmetric (checked at {n['states']} random states; largest "
+                                               f"|M − Mᵀ| relative to M: {n['largest']:.1e})"),
+    NoteCode.SKEW_SYMMETRIC: lambda n: (f"Ṁ − 2C is skew-symmetric (checked at {n['states']} random states; "
+                                        f"largest |N + Nᵀ| relative to Ṁ: {n['largest']:.1e})"),
+    NoteCode.EQUATIONS_MATCH: lambda n: (f"Mq̈ + Cq̇ + g{' + τ_f' if n.get('friction') else ''} equals the Newton–Euler τ (checked at {n['states']} "
+                                         f"random states; largest difference relative to τ: {n['largest']:.1e})"),
+    NoteCode.MASS_MATRIX_POSITIVE_DEFINITE: lambda n: (f"M is positive definite here: its eigenvalues lie from "
+                                                       f"{n['smallest']:.4g} to {n['largest']:.4g}"),
+    NoteCode.MASS_MATRIX_NOT_POSITIVE_DEFINITE: lambda n: (f"M is not positive definite here (smallest eigenvalue "
+                                                           f"{n['smallest']:.4g}): no body has these inertial "
+                                                           "parameters"),
+    NoteCode.EOM_IDENTITY_FAILED: lambda n: (
+        "M is not symmetric (entries " + ", ".join(f"({k}, {j})" for k, j in n['cells']) + ")"
+        if n['identity'] == "symmetric" else
+        ("Ṁ − 2C is not skew-symmetric" if n['identity'] == "skew" else "Mq̈ + Cq̇ + g + τ_f differs from the "
+         "Newton–Euler τ") + f" (largest relative difference {n['largest']:.1e} at {n['states']} random states)"),
 }
 
 

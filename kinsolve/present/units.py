@@ -52,8 +52,8 @@ def entry_units(step: Step, robot) -> tuple[str, ...] | None:
     size = len(step.expression)
     if step.quantity in _VECTOR:
         return (getattr(units, _VECTOR[step.quantity]),) * size
-    if step.quantity in (Quantity.TAU, Quantity.JOINT_RATES):
-        per_joint = joint_units(robot, step.quantity is Quantity.TAU)
+    if step.quantity in (Quantity.TAU, Quantity.GRAVITY_TORQUES, Quantity.JOINT_RATES):
+        per_joint = joint_units(robot, step.quantity is not Quantity.JOINT_RATES)
         if isinstance(step.of, int) and size == 1:                      # τⱼ of one joint
             index = [link.index for link in robot.joints].index(step.of)
             return (per_joint[index],)

@@ -11,9 +11,11 @@ from sympy import ImmutableMatrix
 
 from ..derivation import names
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step, make_step
+from ..errors import InputError
 from ..kinematics.applied import Applied
+from ..kinematics.dynamics import end_frame, newton_euler
 from ..kinematics.velocity import OutwardLink
-from ..model.inertia import consistency
+from ..model.inertia import GRAVITY_SYMBOL, GRAVITY_VALUE, consistency
 from ..model.robot import Robot
 from ..model.tasks import Method
 
@@ -127,3 +129,40 @@ def torque_vector(robot: Robot, steps: list[Step], values) -> Step:
     return make_step("tau", Quantity.TAU, ImmutableMatrix.vstack(*(t.expression for t in torques)), values,
                      recursion=Recursion.STACK, inputs=tuple(t.name for t in torques),
                      components=joint_numbers(robot))
+
+
+def needs_inertia(problem) -> None:
+    """Refuse a robot without inertial parameters (a dynamics task needs them)."""
+    if not problem.robot.has_inertia:
+        raise InputError(f"robot {problem.robot.name!r} has no inertial parameters: give its rows mass, com and "
+                         "inertia (docs/formats.md, Inertial parameters)", file=problem.path, field="robot")
+
+
+def dynamics_values(problem, *orders) -> dict:
+    """The values to evaluate at: $g = 9.81$ unless given, the problem's, and the given joint rates and
+    accelerations (the spec fields named in ``orders``)."""
+    values = {GRAVITY_SYMBOL: GRAVITY_VALUE, **problem.values}
+    for name in orders:
+        values.update(dict(getattr(problem.spec, name, ()) or ()))
+    return values
+
+
+_BASE = ((names.twist("omega", 0), Quantity.OMEGA), (names.twist("domega", 0), Quantity.OMEGA_DOT),
+         (names.twist("dv", 0), Quantity.V_DOT))
+
+
+def newton_euler_steps(robot: Robot, gravity, wrench, values, context) -> list[Step]:
+    r"""Every step of the Newton–Euler equations (:func:`kinsolve.kinematics.dynamics.newton_euler`):
+    the base at rest accelerating at $-\vec g$, the end ``wrench`` (force, moment), then the
+    recursions, shown as the lecture groups them (a sum of accelerations that terms share kept,
+    $m_2l_2^2(\ddot\theta_1 + \ddot\theta_2)$); compacted within ``context``."""
+    from ..symbolic.lecture import group_matrix_on_sums
+    accelerations = robot.joint_accelerations
+    given, terms = newton_euler(robot, gravity, wrench, collect_on=(*accelerations, *robot.joint_rates),
+                                context=context)
+    steps = [make_step(name, quantity, given[name], values, frame=0, of=0,
+                       note=Note.of(NoteCode.GRAVITY_AS_ACCELERATION) if quantity is Quantity.V_DOT else None)
+             for name, quantity in _BASE]
+    e = end_frame(robot)
+    steps += given_wrench(e, given[names.force(e)], given[names.moment(e)], values)
+    return steps + term_steps(terms, values, lambda vector: group_matrix_on_sums(vector, accelerations))

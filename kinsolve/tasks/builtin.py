@@ -3,10 +3,10 @@ velocity propagation, inverse dynamics, the Jacobian, singularities and inverse 
 from __future__ import annotations
 
 from ..derivation.ids import Quantity
-from ..derivation.results import (DynamicsResult, FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
+from ..derivation.results import (DynamicsResult, EquationsOfMotionResult, FkResult, InverseResult, JacobianResult, SingularityResult, StaticsResult,
                                   VelocityResult)
 from ..model.problem import Problem
-from ..model.tasks import (FORCE_METHOD_SYMBOLS, DynamicsSpec, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
+from ..model.tasks import (FORCE_METHOD_SYMBOLS, DynamicsSpec, EquationsOfMotionSpec, FkSpec, InverseSpec, JacobianSpec, SingularitySpec, StaticsSpec,
                            VelocitySpec)
 from . import Cli, Task
 
@@ -87,4 +87,19 @@ DYNAMICS = Task(
         ("kinsolve dynamics problems/craig_two_link_dynamics.yaml", "kinsolve dynamics problems/three_link_dynamics.yaml --no-steps")),
     lists_rates=True)
 
-BUILTIN = (STATICS, FK, VELOCITY, DYNAMICS, JACOBIAN, SINGULARITY, INVERSE)
+def _equations_of_motion(p: Problem) -> str:
+    forward = (" Then find the joint accelerations the given joint torques give at this configuration and these "
+               "joint rates (forward dynamics)." if p.spec.joint_torques is not None else "")
+    return ("Find the equations of motion τ = M(q)q̈ + C(q, q̇)q̇ + g(q): the mass matrix, the Coriolis and "
+            "centrifugal matrix and the gravity torques, from the Newton–Euler torques." + forward)
+
+
+EQUATIONS_OF_MOTION = Task(
+    "equations_of_motion", EquationsOfMotionSpec, "kinsolve.solvers.motion:solve_equations_of_motion",
+    EquationsOfMotionResult, _equations_of_motion,
+    Cli("The equations of motion: M(q), C(q, q̇) by Christoffel symbols, g(q); forward dynamics q̈.",
+        ("kinsolve equations_of_motion problems/craig_two_link_eom.yaml",
+         "kinsolve equations_of_motion problems/craig_two_link_eom.yaml --no-steps --json")),
+    lists_rates=True)
+
+BUILTIN = (STATICS, FK, VELOCITY, DYNAMICS, EQUATIONS_OF_MOTION, JACOBIAN, SINGULARITY, INVERSE)
