@@ -42,6 +42,7 @@ _UNARY = {
     sympy.csc: lambda z: 1 / np.sin(z),
     sympy.asin: np.arcsin, sympy.acos: np.arccos, sympy.atan: np.arctan,
     sympy.exp: np.exp, sympy.log: np.log, sympy.Abs: lambda z: np.abs(z).astype(complex),
+    sympy.sign: lambda z: np.where(z == 0, 0, z / np.abs(z)).astype(complex),   # z/|z| as sympy's (Coulomb friction)
 }
 _CONSTANTS = {sympy.pi: math.pi, sympy.E: math.e, sympy.I: 1j}
 

@@ -43,13 +43,17 @@ def _json(data) -> None:
 
 
 def _derive(path: Path, task: str, samples: int, robots, settings, overrides: dict) -> tuple:
-    """Load one problem, apply command-line overrides, solve, check the answer key (and survey)."""
+    """Load one problem, apply command-line overrides, solve, check the answer key (and, with
+    ``samples``, the task's survey at that many random states: :attr:`kinsolve.tasks.Task.survey`)."""
     from ..api.loading import derive
     solution = derive(path, task, robots, tuple(settings or ()), **overrides).solution
     survey = None
     if samples:
-        from ..kinematics.batch import jacobian_survey
-        survey = jacobian_survey(solution.problem, solution.derivation.quantity("J").expression, samples)
+        from ..tasks import TASKS
+        sampler = TASKS[task].load_survey()
+        if sampler is None:
+            raise InputError(f"the {task} task has no survey at random states", file=str(path), field="--samples")
+        survey = sampler(solution.problem, solution.derivation, samples)
     return solution, survey
 
 
@@ -64,12 +68,13 @@ def _run_task(path: Path, task: str, as_json: bool, steps: bool, no_color: bool,
         _fail(exc)
     if as_json:
         out = task_json(solution, steps=steps)
-        if survey:
-            out["survey"] = {"rows": list(survey[1]), **dataclasses.asdict(survey[0])}
+        if survey is not None:
+            out["survey"] = dataclasses.asdict(survey)
         _json(out)
     else:
         from ..present.terminal import survey_table
-        print_solution(_console(no_color), solution, steps=steps, extra=[survey_table(*survey)] if survey else ())
+        print_solution(_console(no_color), solution, steps=steps,
+                       extra=[survey_table(survey)] if survey is not None else ())
     if solution.derivation.failures or any(not c.passed for c in solution.checks):
         raise typer.Exit(1)
 

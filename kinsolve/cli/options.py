@@ -41,7 +41,8 @@ MethodOption = typer.Option(None, "--method", "-m", metavar="all|velocity|force|
 
 
 SamplesOption = typer.Option(0, "--samples", min=0, max=10_000_000, metavar="N",
-                             help="Also evaluate J at N random configurations: a manipulability survey.")
+                             help="Also evaluate the derived result, compiled, at N random states: "
+                                  "J's manipulability (jacobian), τ's peak and RMS per joint (dynamics).")
 
 # the options a task's command may take besides those every task command has (the names a task's
 # kinsolve.tasks.Cli lists): each its type and its option

@@ -250,9 +250,23 @@ def progress(items: Iterable, description: str, console: Console) -> Iterator:
             bar.advance(task)
 
 
-def survey_table(survey, rows) -> Table:
+def survey_table(survey) -> Table:
+    """A survey at random states (``--samples``), as its record's type shows it."""
+    from ..kinematics.batch import Survey, TorqueSurvey
+    shown = {Survey: manipulability_table, TorqueSurvey: torque_table}.get(type(survey))
+    if shown is None:
+        raise TypeError(f"no table for a survey of type {type(survey).__name__}")
+    return shown(survey)
+
+
+def _evaluation(seconds: float, samples: int) -> tuple[str, str]:
+    """The time a batch took: in all, and per sample."""
+    return f"{seconds * 1e3:.1f} ms", f"{seconds / max(samples, 1) * 1e6:.2f} µs each"
+
+
+def manipulability_table(survey) -> Table:
     """The manipulability survey of a batch of configurations."""
-    table = Table(title=f"survey of {survey.samples} random configurations (rows {', '.join(rows)})",
+    table = Table(title=f"survey of {survey.samples} random configurations (rows {', '.join(survey.rows)})",
                   title_justify="left")
     for head in ("", "min", "median", "max"):
         table.add_column(head, justify="right" if head else "left")
@@ -260,6 +274,19 @@ def survey_table(survey, rows) -> Table:
     table.add_row(*plain("σ_min", *(number(x, 4) for x in survey.sigma_min)))
     table.add_row(f"near a singularity (σ_min ≤ {survey.threshold:g}·σ_max)",
                   f"{100 * survey.near_singular_share:.2f} %", "", "")
-    per = survey.seconds / max(survey.samples, 1) * 1e6
-    table.add_row("evaluation", f"{survey.seconds * 1e3:.1f} ms", f"{per:.2f} µs each", "")
+    table.add_row("evaluation", *_evaluation(survey.seconds, survey.samples), "")
+    return table
+
+
+def torque_table(survey) -> Table:
+    """The joint torques at a batch of random states: per joint the peak and the root mean square,
+    the time, and the check against the numeric Newton–Euler recursion."""
+    table = Table(title=f"τ at {survey.samples} random states (q̇, q̈ in [-1, 1])", title_justify="left")
+    for head in ("", "peak |τ|", "rms τ"):
+        table.add_column(head, justify="right" if head else "left")
+    for j, (peak, rms) in enumerate(zip(survey.peak, survey.rms), start=1):
+        table.add_row(*plain(f"joint {j}", number(peak, 4), number(rms, 4)))
+    table.add_row("evaluation", *_evaluation(survey.seconds, survey.samples))
+    table.add_row("compiling", f"{survey.compile_seconds:.2f} s", "")
+    table.add_row(f"Newton–Euler, {survey.checked} states", f"{survey.max_relative_difference:.1e}", "relative")
     return table

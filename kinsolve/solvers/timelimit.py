@@ -56,7 +56,7 @@ ACTIVITIES = {
     ("kinsolve.symbolic.evaluation", "value_at"): "a value with the constant angles substituted",
     ("kinsolve.symbolic.nesting", None): "the nested form of a sum",
     ("kinsolve.checking.answer_key", "check_answers"): "checking the answer key",
-    ("kinsolve.kinematics.batch", None): "the survey at random configurations",
+    ("kinsolve.kinematics.batch", None): "the survey at random states",
     ("kinsolve.app.report", None): "the report",
 }
 

@@ -6,8 +6,9 @@ A :class:`Task` holds everything that makes a task: its name, what a problem of 
 reach into the joints' derivatives), its solver, its result type, the task in words (its
 ``statement``), what the Given section lists, which result steps the arm's picture draws as
 arrows, the kinds of extra picture it has, the symbols it introduces, readers of fields of its
-own, and its command (help, examples, the options it takes).  The loader, the command line,
-the reports, the pictures, the answer keys and grading read all of that from here.
+own, its survey at random states (``--samples``) and its command (help, examples, the options
+it takes).  The loader, the command line, the reports, the pictures, the answer keys and
+grading read all of that from here.
 
 The built-in tasks are in :mod:`kinsolve.tasks.builtin`; another package adds a task through
 the entry-point group ``kinsolve.tasks`` (each entry point a :class:`Task`), and a program or a
@@ -60,7 +61,10 @@ class Task:
     arm's picture draws at their point (with answers shown).  ``pictures``: the kinds of extra
     picture (``kinsolve.present.figures.PICTURE_KINDS``).  ``readers``: (field, reader) for spec
     fields no built-in reader knows (a reader is called as the loader's are:
-    ``reader(node, robot, names, angles)``).
+    ``reader(node, robot, names, angles)``).  ``survey``: the function ``(problem, derivation, samples)
+    -> record`` that evaluates the derived result at ``samples`` random states (``--samples``), or its
+    place ``"module:function"``; the record is a dataclass, its fields the JSON's ``survey``, and the
+    terminal shows it by its type (None: the task has no survey).
     """
 
     name: str
@@ -75,6 +79,7 @@ class Task:
     arrows: "tuple[Quantity, ...]" = ()
     pictures: tuple[str, ...] = ()
     readers: tuple[tuple[str, Callable], ...] = ()
+    survey: "str | Callable[[Problem, Derivation, int], object] | None" = None
 
     @property
     def fields(self) -> tuple[str, ...]:
@@ -97,10 +102,19 @@ class Task:
 
     def load_solver(self) -> "Callable[[Problem, SolveContext], Derivation]":
         """The solver function (imported now if the task names its place)."""
-        if callable(self.solver):
-            return self.solver
-        module, _, function = self.solver.partition(":")
-        return getattr(importlib.import_module(module), function)
+        return _load(self.solver)
+
+    def load_survey(self) -> "Callable[[Problem, Derivation, int], object] | None":
+        """The survey function (imported now if the task names its place); None without one."""
+        return None if self.survey is None else _load(self.survey)
+
+
+def _load(place):
+    """A function, or the one ``"module:function"`` names, imported now."""
+    if callable(place):
+        return place
+    module, _, function = place.partition(":")
+    return getattr(importlib.import_module(module), function)
 
 
 _tasks: dict[str, Task] | None = None

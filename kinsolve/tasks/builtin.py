@@ -59,7 +59,7 @@ JACOBIAN = Task(
         ("kinsolve jacobian problems/p02.yaml", "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
          "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"),
         options=("frame", "method", "samples")),
-    symbols=FORCE_METHOD_SYMBOLS, lists_rates=True)
+    symbols=FORCE_METHOD_SYMBOLS, lists_rates=True, survey="kinsolve.kinematics.batch:jacobian_samples")
 
 SINGULARITY = Task(
     "singularity", SingularitySpec, "kinsolve.solvers.singularity:solve_singularity", SingularityResult,
@@ -84,7 +84,9 @@ DYNAMICS = Task(
                "acceleration carried outward from the base, each link's inertial force and moment, then the forces "
                "and moments gathered inward."),
     Cli("Inverse dynamics by Newton–Euler: ω, ω̇, v̇ outward, each link's F and N, f and n inward, τ.",
-        ("kinsolve dynamics problems/craig_two_link_dynamics.yaml", "kinsolve dynamics problems/three_link_dynamics.yaml --no-steps")),
-    lists_rates=True)
+        ("kinsolve dynamics problems/craig_two_link_dynamics.yaml", "kinsolve dynamics problems/three_link_dynamics.yaml --no-steps",
+         "kinsolve dynamics problems/robots/puma560_dynamics.yaml --samples 100000 --no-steps"),
+        options=("samples",)),
+    lists_rates=True, survey="kinsolve.kinematics.batch:dynamics_samples")
 
 BUILTIN = (STATICS, FK, VELOCITY, DYNAMICS, JACOBIAN, SINGULARITY, INVERSE)
