@@ -1,4 +1,5 @@
-"""Every command shown in README.md and docs/*.md runs with the exit status the text documents.
+"""Every command shown in README.md and docs/*.md, and every example a task's ``--help`` shows, runs
+with the exit status the text documents (an example: 0).
 
 Commands are the lines of ``sh`` and ``console`` blocks (``$ `` lines of a console block) and inline
 code spans that start with ``kinsolve`` and name their arguments (a span with a placeholder such as
@@ -21,6 +22,7 @@ import pytest
 from typer.testing import CliRunner
 
 from kinsolve.cli.commands import app
+from kinsolve.tasks import TASKS
 from tests.conftest import ROOT
 from tests.needs import on_this_machine
 
@@ -86,7 +88,8 @@ def documented() -> list[tuple[str, str, int]]:
 
 
 DOCUMENTED = documented()
-KINSOLVE = sorted({(c, s) for _, c, s in DOCUMENTED if c.startswith("kinsolve ")})
+HELP_EXAMPLES = {(example, 0) for task in TASKS.values() for example in task.cli.examples}
+KINSOLVE = sorted({(c, s) for _, c, s in DOCUMENTED if c.startswith("kinsolve ")} | HELP_EXAMPLES)
 
 
 def test_the_documents_show_commands_and_each_is_run():

@@ -211,7 +211,7 @@ def _task_doc(task: str, spec) -> str:
     own = [f"    {f.name}{'' if f.name in spec.required else ' (optional)'}: {_kind(f.type)}"
            for f in dataclasses.fields(spec.spec)]
     return "\n".join([
-        f"Solve a {task} problem: the task ``{task}`` of a problem file, with its fields as keyword arguments.",
+        f"Solve {'an' if task[0] in 'aeiou' else 'a'} {task} problem: the task ``{task}`` of a problem file, with its fields as keyword arguments.",
         "", about, "",
         "robot: a robot name (looked up as a problem file's is; ``robots``: a robots file, as --robots)"
         " or a Robot (kinsolve.robot, kinsolve.robot_from_dict).", "",

@@ -87,7 +87,7 @@ class DynamicsSpec:
 class EquationsOfMotionSpec:
     r"""$\tau = M(q)\ddot q + C(q, \dot q)\dot q + g(q)$ from the Newton–Euler torques, under ``gravity``
     (frame 0; None: $(0, 0, -g)$); the numbers at the configuration and ``joint_velocities``; with
-    ``joint_torques`` (one per joint, numbers) the forward dynamics $\ddot q = M^{-1}(\tau - C\dot q - g)$."""
+    ``joint_torques`` (one per joint, numbers) the forward dynamics $\ddot q = M^{-1}(\tau - C\dot q - g - \tau_f)$."""
 
     joint_order: ClassVar[int] = 2
     default_gravity: ClassVar[bool] = True

@@ -57,7 +57,7 @@ JACOBIAN = Task(
     "jacobian", JacobianSpec, "kinsolve.solvers.jacobian:solve_jacobian", JacobianResult, _jacobian,
     Cli("The Jacobian in any frame, by velocity propagation, force propagation and geometry.",
         ("kinsolve jacobian problems/p02.yaml", "kinsolve jacobian problems/robots/puma560_jacobian.yaml --method geometric",
-         "kinsolve jacobian problems/p02.yaml --samples 10000 --no-steps"),
+         "kinsolve jacobian problems/robots/puma560_jacobian.yaml --samples 10000 --no-steps"),
         options=("frame", "method", "samples")),
     symbols=FORCE_METHOD_SYMBOLS, lists_rates=True, survey="kinsolve.kinematics.batch:jacobian_samples")
 
