@@ -34,8 +34,10 @@ from tests.conftest import ROOT
 from tests.test_dynamics import ARMS, TOLERANCE, _random_arm, robot_of
 
 # the reference arms with generic angles and full tensors in floating point take the symbolic
-# derivation tens of seconds: the slow tier's
+# derivation tens of seconds each (the slow tier's); those of five joints and more, minutes (their
+# M is checked numerically in tests/test_dynamics.py, the PUMA's symbolically from the library below)
 QUICK = ("craig_two_link", "craig_two_link_standard", "three_link")
+SYMBOLIC = tuple(n for n, e in ARMS.items() if sum(r["joint"] != "fixed" for r in e["rows"]) <= 4)
 
 
 def exact_arm(rng: random.Random, joints: int, convention: str) -> dict:
@@ -94,7 +96,7 @@ def _at(M, robot: Robot, q, qd=None) -> np.ndarray:
     return np.array(evaluate(sympy.ImmutableMatrix(M), values), dtype=float)   # through its u_k and atoms
 
 
-@pytest.mark.parametrize("name", [n if n in QUICK else pytest.param(n, marks=pytest.mark.slow) for n in ARMS])
+@pytest.mark.parametrize("name", [n if n in QUICK else pytest.param(n, marks=pytest.mark.slow) for n in SYMBOLIC])
 def test_m_c_g_of_every_reference_arm(name):
     entry = ARMS[name]
     robot = robot_of(entry)
@@ -105,6 +107,21 @@ def test_m_c_g_of_every_reference_arm(name):
         assert dyn.relative(_at(M, robot, case["q"]), case["M"]) < TOLERANCE, name
         assert dyn.relative(_at(C, robot, case["q"], case["qd"]), case["C"]) < TOLERANCE, name
         assert dyn.relative(_at(g, robot, case["q"])[:, 0], case["g"]) < TOLERANCE, name
+
+
+@pytest.mark.slow
+def test_the_library_puma560_has_the_reference_m_c_g():
+    """The bundled PUMA 560 problem's symbolic M, C, g at the reference states: Pinocchio's, frozen."""
+    problem = load_problem(ROOT / "problems/robots/puma560_eom.yaml")
+    d = solve(problem)
+    assert not d.failures, d.failures
+    robot, entry = problem.robot, ARMS["puma560_craig"]
+    values = dict(d.values)
+    for case in entry["cases"]:
+        point = {**values, **dict(zip(robot.joint_variables, case["q"])), **dict(zip(robot.joint_rates, case["qd"]))}
+        M, C, g = (np.array(evaluate(X.expression, point), dtype=float) for X in (d.result.M, d.result.C, d.result.g))
+        assert dyn.relative(M, case["M"]) < TOLERANCE and dyn.relative(C, case["C"]) < TOLERANCE
+        assert dyn.relative(g[:, 0], case["g"]) < TOLERANCE
 
 
 def _craig():
