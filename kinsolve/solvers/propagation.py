@@ -13,7 +13,6 @@ from ..derivation import names
 from ..derivation import Note, NoteCode, Quantity, Recursion, Step, make_step
 from ..errors import InputError
 from ..kinematics.applied import Applied
-from ..kinematics.dynamics import end_frame, newton_euler
 from ..kinematics.velocity import OutwardLink
 from ..model.inertia import GRAVITY_SYMBOL, GRAVITY_VALUE, consistency
 from ..model.robot import Robot
@@ -156,6 +155,7 @@ def newton_euler_steps(robot: Robot, gravity, wrench, values, context) -> list[S
     the base at rest accelerating at $-\vec g$, the end ``wrench`` (force, moment), then the
     recursions, shown as the lecture groups them (a sum of accelerations that terms share kept,
     $m_2l_2^2(\ddot\theta_1 + \ddot\theta_2)$); compacted within ``context``."""
+    from ..kinematics.dynamics import end_frame, newton_euler     # here: statics and the Jacobian need no numpy
     from ..symbolic.lecture import group_matrix_on_sums
     accelerations = robot.joint_accelerations
     given, terms = newton_euler(robot, gravity, wrench, collect_on=(*accelerations, *robot.joint_rates),
