@@ -29,7 +29,10 @@ def expressions(max_leaves: int = 12):
 
 
 def at(expr, point):
-    return complex(expr.xreplace(point).evalf(30))
+    """The value at ``point``, evaluated adaptively (substituting 30-digit floats first lets a long
+    expansion's cancellation eat the digits: 3e-10 off on a degree-18 one)."""
+    exact = {s: sympy.Rational(v) for s, v in point.items()}
+    return complex(sympy.N(expr.xreplace(exact), 30))
 
 
 @settings(max_examples=200, deadline=None)

@@ -66,9 +66,19 @@ def compact(expr, collect_on: Iterable[sympy.Symbol] = (), context: SolveContext
     return result
 
 
+def _decimals(expr) -> sympy.Expr:
+    """Each float of ``expr`` as the exact decimal of its printed digits (sympy's ``nsimplify`` takes
+    0.99999994836 for 1 and 0.42056… for a product of powers of primes).
+
+    >>> _decimals(sympy.cos(sympy.Float(0.000321362884746268)))
+    999999948362949/1000000000000000
+    """
+    return expr.xreplace({f: sympy.Rational(str(f)) for f in expr.atoms(sympy.Float)})
+
+
 def _compact(expr, collect_on, context) -> sympy.Expr:
-    if expr.is_number:
-        return sympy.nsimplify(expr) if expr.has(sympy.Float) else sympy.radsimp(expr)
+    if expr.is_number:     # a float as the exact decimal it prints as: never a "simpler" number near it
+        return sympy.radsimp(_decimals(expr)) if expr.has(sympy.Float) else sympy.radsimp(expr)
     if not expr.has(sympy.Add) and not has_cos_square(expr):
         return expr                      # a single product of atoms: nothing to combine
     ring = context.ring if context is not None else Ring()
